@@ -1,0 +1,399 @@
+//! The `cet` command line.
+
+use std::{
+    fmt::Write as _,
+    fs,
+    io::{self, Write},
+    path::{Path, PathBuf},
+    process::ExitCode,
+    sync::Arc,
+};
+
+use clap::{Args, CommandFactory, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::{
+    check,
+    engine::{Evolution, Settings},
+    genotype::{Population, MAX_POPULATION},
+    plugin::{Catalog, PluginPath, Species},
+    seed::{self, Stream},
+};
+
+/// The Character Evolution Tool: evolve animated characters with a genetic
+/// algorithm, guided by fitness functions and by you.
+#[derive(Debug, Parser)]
+#[command(name = "cet", version, about, long_about = None)]
+pub struct Cli {
+    /// Where to look for species plugins (repeatable). Searched before
+    /// CET_PLUGIN_PATH and the folder of the cet executable.
+    #[arg(long = "plugins", value_name = "DIR", global = true)]
+    pub plugins: Vec<PathBuf>,
+
+    /// Search only the --plugins folders: not CET_PLUGIN_PATH, not the
+    /// executable's folder.
+    #[arg(long, global = true)]
+    pub plugins_only: bool,
+
+    /// The command; none opens the interface.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the loaded species and every plugin that failed to load.
+    Species {
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Load one plugin file and check it thoroughly: manifest, phenotypes
+    /// built from random and extreme genomes, every output.
+    CheckPlugin {
+        /// The plugin's shared library.
+        path: PathBuf,
+        /// Seed for the random genomes.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Evolve a species headless, as fast as the machine allows.
+    Evolve(EvolveArgs),
+}
+
+/// Options of `cet evolve`.
+#[derive(Debug, Args)]
+pub struct EvolveArgs {
+    /// The species id (see `cet species`).
+    #[arg(long)]
+    pub species: String,
+    /// Individuals per generation [default: 24, or the --init file's size].
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Generations to breed after the initial one.
+    #[arg(long, default_value_t = 20)]
+    pub generations: u32,
+    /// Seconds of simulated time per evaluation [default: the species'].
+    #[arg(long)]
+    pub duration: Option<f32>,
+    /// Per-gene mutation probability.
+    #[arg(long, default_value_t = 0.1)]
+    pub mutation_rate: f32,
+    /// Weight of a fitness function, as ID=W (repeatable); others keep their
+    /// default weights.
+    #[arg(long = "weight", value_name = "FITNESS_ID=W")]
+    pub weights: Vec<String>,
+    /// The run's seed: the same seed and options give the same result.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Evaluation threads [default: one per core]; the result does not depend
+    /// on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Start from this genotype file instead of a random population.
+    #[arg(long, value_name = "FILE")]
+    pub init: Option<PathBuf>,
+    /// Save the final population to this genotype file.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write a CSV log (generation,mean,best,mean_<fitness id>...) here.
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
+}
+
+/// Runs the command line; the error text is printed by `main`.
+pub fn run(cli: Cli) -> Result<ExitCode, String> {
+    let path = if cli.plugins_only {
+        PluginPath::only(&cli.plugins)
+    } else {
+        PluginPath::from_env(&cli.plugins)
+    };
+    match cli.command {
+        None => {
+            // The interface arrives with the next milestone; until then, usage.
+            let mut cmd = Cli::command();
+            cmd.print_help().map_err(|e| e.to_string())?;
+            println!();
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::Species { json }) => list_species(&Catalog::load(&path), json),
+        Some(Command::CheckPlugin { path, seed }) => check_plugin(&path, seed),
+        Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
+    }
+}
+
+fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
+    let mut out = String::new();
+    if json {
+        let species: Vec<_> = catalog
+            .species()
+            .iter()
+            .map(|s| {
+                let m = s.manifest();
+                serde_json::json!({
+                    "id": m.id.as_str(),
+                    "name": m.name.as_str(),
+                    "version": m.version.as_str(),
+                    "genes": m.genes.len(),
+                    "fitness": m.fitness.iter().map(|f| f.id.as_str()).collect::<Vec<_>>(),
+                    "path": s.origin().to_string(),
+                })
+            })
+            .collect();
+        let errors: Vec<_> = catalog
+            .errors()
+            .iter()
+            .map(|e| {
+                serde_json::json!({
+                    "path": e.path.display().to_string(),
+                    "kind": format!("{:?}", e.kind),
+                    "reason": e.reason,
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({ "species": species, "errors": errors });
+        out = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())? + "\n";
+    } else {
+        for s in catalog.species() {
+            let m = s.manifest();
+            let fitness: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+            let _ = writeln!(
+                out,
+                "{:<16} {:<28} {:<8} {:>2} genes  fitness: {}",
+                m.id.as_str(),
+                m.name.as_str(),
+                m.version.as_str(),
+                m.genes.len(),
+                if fitness.is_empty() {
+                    "-".to_owned()
+                } else {
+                    fitness.join(", ")
+                }
+            );
+        }
+        if catalog.species().is_empty() {
+            out.push_str("no species loaded\n");
+        }
+        for e in catalog.errors() {
+            let _ = writeln!(out, "{}: {e}", if e.is_note() { "note" } else { "error" });
+        }
+    }
+    print!("{out}");
+    Ok(if catalog.species().is_empty() {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
+    let report = check::check_plugin(path, seed)?;
+    let m = report.species.manifest();
+    println!(
+        "{}: species `{}` ({} {}), {} genes, {} fitness functions, {} s evaluations",
+        path.display(),
+        m.id,
+        m.name,
+        m.version,
+        m.genes.len(),
+        m.fitness.len(),
+        m.default_duration
+    );
+    let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+    println!("{:<18} {}", "genome", ids.join("  "));
+    for t in &report.trials {
+        match &t.result {
+            Ok(terms) => {
+                let cells: Vec<String> = terms
+                    .iter()
+                    .zip(&ids)
+                    .map(|(v, id)| format!("{v:>width$.4}", width = id.len().max(8)))
+                    .collect();
+                println!("{:<18} {}", t.label, cells.join("  "));
+            }
+            Err(f) => println!("{:<18} FAULT: {f}", t.label),
+        }
+    }
+    let faults = report.faults().count();
+    if faults == 0 {
+        println!(
+            "ok: {} phenotypes built, run and checked",
+            report.trials.len()
+        );
+        Ok(ExitCode::SUCCESS)
+    } else {
+        let (label, first) = report
+            .faults()
+            .next()
+            .map(|(l, f)| (l.to_owned(), f.to_string()))
+            .unwrap_or_default();
+        Err(format!(
+            "{}: {faults} of {} phenotypes faulted; first, on {label}: {first}",
+            path.display(),
+            report.trials.len()
+        ))
+    }
+}
+
+fn parse_weights(species: &Species, given: &[String]) -> Result<Vec<f32>, String> {
+    let m = species.manifest();
+    let mut weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
+    let known = || {
+        m.fitness
+            .iter()
+            .map(|f| f.id.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for w in given {
+        let (id, value) = w
+            .split_once('=')
+            .ok_or_else(|| format!("--weight `{w}` is not of the form FITNESS_ID=W"))?;
+        let i = m.fitness_index(id.trim()).ok_or_else(|| {
+            format!(
+                "--weight: species `{}` has no fitness function `{id}` (it has: {})",
+                m.id,
+                known()
+            )
+        })?;
+        let v: f32 = value
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f32| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| format!("--weight `{w}`: the weight must be a number >= 0"))?;
+        weights[i] = v;
+    }
+    Ok(weights)
+}
+
+fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
+    let species: Arc<Species> = match catalog.get(&args.species) {
+        Some(s) => Arc::clone(s),
+        None => {
+            let ids: Vec<&str> = catalog.species().iter().map(|s| s.id()).collect();
+            let mut msg = format!(
+                "no species `{}` is loaded (loaded: {})",
+                args.species,
+                if ids.is_empty() {
+                    "none".to_owned()
+                } else {
+                    ids.join(", ")
+                }
+            );
+            for e in catalog.errors() {
+                let _ = write!(msg, "\n  {e}");
+            }
+            return Err(msg);
+        }
+    };
+    let manifest = species.manifest();
+    if !(0.0..=1.0).contains(&args.mutation_rate) {
+        return Err(format!(
+            "--mutation-rate {} is outside [0, 1]",
+            args.mutation_rate
+        ));
+    }
+    let population = match &args.init {
+        Some(file) => Population::load(file, manifest).map_err(|e| e.to_string())?,
+        None => {
+            let n = args.population.unwrap_or(24);
+            Population::random(manifest, n, &mut seed::rng(args.seed, Stream::Init, 0))
+        }
+    };
+    let size = args.population.unwrap_or(population.len());
+    if size == 0 || size > MAX_POPULATION {
+        return Err(format!(
+            "--population {size} is outside 1 to {MAX_POPULATION}"
+        ));
+    }
+    let mut settings = Settings::for_species(manifest);
+    settings.population_size = size;
+    settings.mutation_rate = args.mutation_rate;
+    settings.weights = parse_weights(&species, &args.weights)?;
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(format!(
+                "--duration {d} must be a positive number of seconds"
+            ));
+        }
+        settings.duration = d;
+    }
+    if args.threads == Some(0) {
+        return Err("--threads must be at least 1".into());
+    }
+    let mut log = match &args.log {
+        Some(path) => {
+            let f = fs::File::create(path)
+                .map_err(|e| format!("{}: cannot create the log: {e}", path.display()))?;
+            let mut w = io::BufWriter::new(f);
+            let mut header = "generation,mean,best".to_owned();
+            for f in manifest.fitness.iter() {
+                let _ = write!(header, ",mean_{}", f.id);
+            }
+            writeln!(w, "{header}").map_err(|e| format!("{}: {e}", path.display()))?;
+            Some((path.clone(), w))
+        }
+        None => None,
+    };
+    let mut run = Evolution::new(
+        Arc::clone(&species),
+        population,
+        settings,
+        args.seed,
+        args.threads,
+    )?;
+
+    let bar = ProgressBar::new(args.generations as u64 + 1);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} generations  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut first = None;
+    let mut last = None;
+    for g in 0..=args.generations {
+        let evaluated = run.evaluate();
+        let stats = evaluated.stats(species.fitness_count());
+        if let Some((path, w)) = &mut log {
+            let mut row = format!("{},{},{}", stats.generation, stats.mean, stats.best);
+            for t in &stats.mean_terms {
+                let _ = write!(row, ",{t}");
+            }
+            writeln!(w, "{row}").map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        bar.set_message(format!("mean {:.4}  best {:.4}", stats.mean, stats.best));
+        bar.inc(1);
+        if stats.faults > 0 {
+            bar.suspend(|| {
+                eprintln!(
+                    "warning: generation {}: {} of {} evaluations faulted",
+                    stats.generation,
+                    stats.faults,
+                    evaluated.outcomes.len()
+                );
+            });
+        }
+        first.get_or_insert(stats.mean);
+        last = Some(stats.mean);
+        if g < args.generations {
+            run.breed(&evaluated, &[]);
+        }
+    }
+    bar.finish_and_clear();
+    if let Some((path, mut w)) = log {
+        w.flush().map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if let Some(out) = &args.out {
+        run.population.save(out).map_err(|e| e.to_string())?;
+    }
+    eprintln!(
+        "{}: {} generations of {}: mean fitness {:.4} -> {:.4}",
+        species.id(),
+        args.generations,
+        size,
+        first.unwrap_or(f32::NAN),
+        last.unwrap_or(f32::NAN)
+    );
+    Ok(ExitCode::SUCCESS)
+}

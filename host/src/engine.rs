@@ -1,0 +1,303 @@
+//! The automatic evolution engine: evaluate every phenotype for the biological
+//! clock's duration, weight and sum its fitness terms, rank, and mate in
+//! proportion to rank; optionally blended with the user's interactive fitness.
+//!
+//! Evaluation runs in parallel (rayon). Each individual's phenotype seed is
+//! derived from the run seed, the generation and its index, and results are
+//! combined in index order, so a run is bit-identical on any thread count.
+
+use std::sync::Arc;
+
+use phenotype_api::Manifest;
+use rayon::prelude::*;
+
+use crate::{
+    ga::{self, GaParams},
+    genotype::Population,
+    plugin::{Fault, Species},
+    seed::{self, Stream},
+};
+
+/// The fixed simulation time step, seconds.
+pub const STEP_DT: f32 = 1.0 / 60.0;
+
+/// The engine's settings, all user-adjustable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Individuals per generation.
+    pub population_size: usize,
+    /// Per-gene mutation probability.
+    pub mutation_rate: f32,
+    /// The biological clock: seconds of simulated time per evaluation.
+    pub duration: f32,
+    /// Weight of each of the species' fitness terms, in manifest order.
+    pub weights: Vec<f32>,
+    /// How much interactive (user) fitness counts against automatic fitness,
+    /// 0 (automatic only) to 1 (user only).
+    pub user_weight: f32,
+}
+
+impl Settings {
+    /// The defaults for a species: its default duration and weights, 12
+    /// individuals (the interface's grid), mutation rate 0.1.
+    pub fn for_species(manifest: &Manifest) -> Self {
+        Self {
+            population_size: 12,
+            mutation_rate: 0.1,
+            duration: manifest.default_duration,
+            weights: manifest.fitness.iter().map(|f| f.default_weight).collect(),
+            user_weight: 0.0,
+        }
+    }
+
+    /// Number of fixed steps one evaluation takes.
+    pub fn steps(&self) -> usize {
+        (self.duration.max(0.0) / STEP_DT).round() as usize
+    }
+}
+
+/// The weighted sum of raw terms: rewards add `weight * value`, penalties
+/// subtract it.
+pub fn weighted_score(manifest: &Manifest, weights: &[f32], terms: &[f32]) -> f32 {
+    manifest
+        .fitness
+        .iter()
+        .zip(weights)
+        .zip(terms)
+        .map(|((info, w), v)| info.sense.sign().unwrap_or(0.0) * w * v)
+        .sum()
+}
+
+/// Builds a phenotype, steps it `steps` times and returns its raw terms.
+pub fn evaluate(
+    species: &Species,
+    genes: &[f32],
+    seed: u64,
+    steps: usize,
+) -> Result<Vec<f32>, Fault> {
+    let mut phenotype = species.build(genes, seed)?;
+    for _ in 0..steps {
+        phenotype.step(STEP_DT)?;
+    }
+    let mut terms = vec![0.0; species.fitness_count()];
+    phenotype.fitness(&mut terms)?;
+    Ok(terms)
+}
+
+/// One individual's evaluation: its raw terms and weighted score, or the fault.
+pub type Outcome = Result<(Vec<f32>, f32), Fault>;
+
+/// The evaluation of a whole generation.
+#[derive(Debug, Clone)]
+pub struct Evaluated {
+    /// The generation evaluated.
+    pub generation: u32,
+    /// Per individual, in population order.
+    pub outcomes: Vec<Outcome>,
+}
+
+impl Evaluated {
+    /// The scores, `None` where the evaluation failed.
+    pub fn scores(&self) -> Vec<Option<f32>> {
+        self.outcomes
+            .iter()
+            .map(|o| o.as_ref().ok().map(|(_, s)| *s))
+            .collect()
+    }
+
+    /// Mean and best score, and the mean of each raw term, over the individuals
+    /// that evaluated without fault (NaN when none did).
+    pub fn stats(&self, term_count: usize) -> Stats {
+        let ok: Vec<&(Vec<f32>, f32)> = self
+            .outcomes
+            .iter()
+            .filter_map(|o| o.as_ref().ok())
+            .collect();
+        let n = ok.len() as f64;
+        let mean = ok.iter().map(|(_, s)| *s as f64).sum::<f64>() / n;
+        let best = ok.iter().map(|(_, s)| *s).fold(f32::NAN, f32::max);
+        let mean_terms = (0..term_count)
+            .map(|t| (ok.iter().map(|(v, _)| v[t] as f64).sum::<f64>() / n) as f32)
+            .collect();
+        Stats {
+            generation: self.generation,
+            mean: mean as f32,
+            best,
+            mean_terms,
+            faults: self.outcomes.len() - ok.len(),
+        }
+    }
+}
+
+/// Summary of one generation, as the log and the graph show it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stats {
+    /// Generation number.
+    pub generation: u32,
+    /// Mean weighted score.
+    pub mean: f32,
+    /// Best weighted score.
+    pub best: f32,
+    /// Mean raw value of each term, in manifest order.
+    pub mean_terms: Vec<f32>,
+    /// Individuals whose evaluation failed.
+    pub faults: usize,
+}
+
+/// Blends automatic scores with interactive fitness: the automatic scores are
+/// rescaled to `[0, 1]` over the population (min to max), then mixed as
+/// `(1 - user_weight) * auto + user_weight * user`. A failed evaluation keeps
+/// only its user part, and none at all when the user weight is 0.
+pub fn blend(auto: &[Option<f32>], user: &[f32], user_weight: f32) -> Vec<Option<f32>> {
+    let u = user_weight.clamp(0.0, 1.0);
+    let (lo, hi) = auto
+        .iter()
+        .flatten()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &s| {
+            (lo.min(s), hi.max(s))
+        });
+    let span = hi - lo;
+    auto.iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let user_part = u * user.get(i).copied().unwrap_or(0.0).clamp(0.0, 1.0);
+            match a {
+                Some(s) => {
+                    let norm = if span > 0.0 { (s - lo) / span } else { 0.5 };
+                    Some((1.0 - u) * norm + user_part)
+                }
+                None if u > 0.0 => Some(user_part),
+                None => None,
+            }
+        })
+        .collect()
+}
+
+/// An evolution run of one species: its population, settings and seed, and
+/// the thread pool that evaluates it.
+pub struct Evolution {
+    species: Arc<Species>,
+    /// The population being evolved.
+    pub population: Population,
+    /// The engine's settings.
+    pub settings: Settings,
+    run_seed: u64,
+    pool: rayon::ThreadPool,
+}
+
+impl Evolution {
+    /// A run over `population`. `threads` of `None` uses every core.
+    pub fn new(
+        species: Arc<Species>,
+        population: Population,
+        settings: Settings,
+        run_seed: u64,
+        threads: Option<usize>,
+    ) -> Result<Self, String> {
+        if settings.weights.len() != species.fitness_count() {
+            return Err(format!(
+                "{} weights given for the {} fitness terms of `{}`",
+                settings.weights.len(),
+                species.fitness_count(),
+                species.id()
+            ));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.unwrap_or(0))
+            .build()
+            .map_err(|e| format!("cannot start the evaluation threads: {e}"))?;
+        Ok(Self {
+            species,
+            population,
+            settings,
+            run_seed,
+            pool,
+        })
+    }
+
+    /// The species evolved.
+    pub fn species(&self) -> &Arc<Species> {
+        &self.species
+    }
+
+    /// Evaluates every individual of the current generation in parallel and
+    /// records each one's score as its last fitness.
+    pub fn evaluate(&mut self) -> Evaluated {
+        let species = &self.species;
+        let manifest = species.manifest();
+        let steps = self.settings.steps();
+        let weights = &self.settings.weights;
+        let generation = self.population.generation;
+        let run_seed = self.run_seed;
+        let individuals = &self.population.individuals;
+        let outcomes: Vec<Outcome> = self.pool.install(|| {
+            individuals
+                .par_iter()
+                .enumerate()
+                .map(|(i, ind)| {
+                    let seed =
+                        seed::derive(run_seed, Stream::Phenotype, generation as u64, i as u64);
+                    let terms = evaluate(species, &ind.genes, seed, steps)?;
+                    let score = weighted_score(manifest, weights, &terms);
+                    Ok((terms, score))
+                })
+                .collect()
+        });
+        for (ind, o) in self.population.individuals.iter_mut().zip(&outcomes) {
+            ind.fitness = o.as_ref().ok().map(|(_, s)| *s);
+        }
+        Evaluated {
+            generation,
+            outcomes,
+        }
+    }
+
+    /// Replaces the population with the next generation, mated in proportion
+    /// to the rank of each individual's blended fitness (`user` holds the
+    /// interactive fitness per individual, empty for none).
+    pub fn breed(&mut self, evaluated: &Evaluated, user: &[f32]) {
+        let blended = blend(&evaluated.scores(), user, self.settings.user_weight);
+        let weights = ga::rank_weights(&blended);
+        let params = GaParams::for_genome(self.species.gene_count(), self.settings.mutation_rate);
+        let mut rng = seed::rng(
+            self.run_seed,
+            Stream::Breed,
+            self.population.generation as u64,
+        );
+        let size = self.settings.population_size;
+        let offspring = ga::breed(&mut self.population, &weights, size, &params, &mut rng);
+        self.population.replace_generation(offspring);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blend_rescales_auto_and_mixes_user() {
+        let auto = [Some(-2.0), Some(0.0), Some(2.0), None];
+        let user = [1.0, 0.0, 0.0, 0.5];
+        assert_eq!(
+            blend(&auto, &user, 0.0),
+            vec![Some(0.0), Some(0.5), Some(1.0), None]
+        );
+        assert_eq!(
+            blend(&auto, &user, 1.0),
+            vec![Some(1.0), Some(0.0), Some(0.0), Some(0.5)]
+        );
+        let half = blend(&auto, &user, 0.5);
+        assert_eq!(half[0], Some(0.5));
+        assert_eq!(half[2], Some(0.5));
+    }
+
+    #[test]
+    fn penalties_subtract() {
+        use phenotype_api::FitnessInfo;
+        let m = Manifest::new("s", "S", "1")
+            .gene("a", "A", "")
+            .fitness(FitnessInfo::reward("r", "R", 1.0, ""))
+            .fitness(FitnessInfo::penalty("p", "P", 1.0, ""));
+        assert_eq!(weighted_score(&m, &[2.0, 3.0], &[1.0, 1.0]), -1.0);
+    }
+}

@@ -1,0 +1,461 @@
+//! The genotype library: populations of genomes, and genotype files.
+//!
+//! A genotype file is TOML:
+//!
+//! ```toml
+//! format = 1
+//! species = "tree"
+//! species_version = "1.0.0"
+//! generation = 20
+//! genes = ["x", "y", "angle1", "angle2", "size", "levels", "length-ratio", "thickness"]
+//!
+//! [[individual]]
+//! id = 431
+//! parents = [402, 417]
+//! generation = 20
+//! fitness = 1.25
+//! genes = [0.5, 0.25, 0.1, 0.9, 0.3, 0.6, 0.75, 0.2]
+//! ```
+//!
+//! Genes are listed by id, so a species may reorder its genes without breaking
+//! saved files. Loading checks everything before anything changes; saving
+//! writes a temporary file beside the target and renames it over, so a crash
+//! never leaves half a file.
+
+use std::{
+    collections::HashMap,
+    fmt, fs,
+    io::{self, Write},
+    path::{Path, PathBuf},
+};
+
+use phenotype_api::Manifest;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// The genotype file format this host writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The largest population the host keeps for one species.
+pub const MAX_POPULATION: usize = 10_000;
+
+/// One genome and its history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Individual {
+    /// Unique within its population's lineage.
+    pub id: u64,
+    /// Gene values in the species' order, each in `[0, 1]`.
+    pub genes: Vec<f32>,
+    /// Ids of the parents: none for a random individual, one for an asexual
+    /// offspring, two for a crossover.
+    pub parents: Vec<u64>,
+    /// The generation it was born in.
+    pub generation: u32,
+    /// Its last fitness, if it has been evaluated or rated.
+    pub fitness: Option<f32>,
+}
+
+/// The population of one species.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Population {
+    /// The species id.
+    pub species: String,
+    /// The species version that last wrote it.
+    pub species_version: String,
+    /// Gene ids, in genome order.
+    pub gene_ids: Vec<String>,
+    /// The current generation number.
+    pub generation: u32,
+    /// The individuals.
+    pub individuals: Vec<Individual>,
+    /// The next fresh individual id.
+    pub next_id: u64,
+}
+
+impl Population {
+    /// `size` individuals with uniformly random genes.
+    pub fn random(manifest: &Manifest, size: usize, rng: &mut impl Rng) -> Self {
+        let n = manifest.genes.len();
+        let individuals = (0..size as u64)
+            .map(|id| Individual {
+                id,
+                genes: (0..n).map(|_| rng.random::<f32>()).collect(),
+                parents: Vec::new(),
+                generation: 0,
+                fitness: None,
+            })
+            .collect();
+        Self {
+            species: manifest.id.to_string(),
+            species_version: manifest.version.to_string(),
+            gene_ids: manifest.genes.iter().map(|g| g.id.to_string()).collect(),
+            generation: 0,
+            individuals,
+            next_id: size as u64,
+        }
+    }
+
+    /// Number of individuals.
+    pub fn len(&self) -> usize {
+        self.individuals.len()
+    }
+
+    /// True when the population has no individual.
+    pub fn is_empty(&self) -> bool {
+        self.individuals.is_empty()
+    }
+
+    /// Hands out a fresh individual id.
+    pub fn fresh_id(&mut self) -> u64 {
+        let id = self.next_id;
+        self.next_id += 1;
+        id
+    }
+
+    /// Replaces the individuals with a new generation.
+    pub fn replace_generation(&mut self, offspring: Vec<Individual>) {
+        self.generation += 1;
+        self.individuals = offspring;
+    }
+
+    /// Saves to `path` atomically (a temporary file beside it, then a rename).
+    pub fn save(&self, path: &Path) -> Result<(), GenotypeError> {
+        let text = self.to_toml();
+        write_atomically(path, text.as_bytes()).map_err(|e| GenotypeError {
+            path: path.to_path_buf(),
+            problem: format!("cannot write the file: {e}"),
+        })
+    }
+
+    /// The file's text.
+    pub fn to_toml(&self) -> String {
+        let file = FileRepr {
+            format: FORMAT_VERSION,
+            species: self.species.clone(),
+            species_version: self.species_version.clone(),
+            generation: self.generation,
+            next_id: Some(self.next_id),
+            genes: self.gene_ids.clone(),
+            individual: self
+                .individuals
+                .iter()
+                .map(|i| IndividualRepr {
+                    id: i.id,
+                    parents: i.parents.clone(),
+                    generation: i.generation,
+                    fitness: i.fitness.map(short_f64),
+                    genes: i.genes.iter().copied().map(short_f64).collect(),
+                })
+                .collect(),
+        };
+        // Serialising plain data to TOML cannot fail: every field is a string,
+        // number or array of those.
+        toml::to_string(&file).unwrap_or_default()
+    }
+
+    /// Loads a genotype file for the species of `manifest`, checking everything:
+    /// the format, the species, the gene ids, every value. On any problem,
+    /// nothing is returned and the error says what and where.
+    pub fn load(path: &Path, manifest: &Manifest) -> Result<Self, GenotypeError> {
+        let err = |problem: String| GenotypeError {
+            path: path.to_path_buf(),
+            problem,
+        };
+        let text = fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
+        Self::from_toml(&text, manifest).map_err(err)
+    }
+
+    /// Parses and checks a genotype file's text (see [`Population::load`]).
+    pub fn from_toml(text: &str, manifest: &Manifest) -> Result<Self, String> {
+        let file: FileRepr =
+            toml::from_str(text).map_err(|e| format!("not a valid genotype file: {e}"))?;
+        if file.format != FORMAT_VERSION {
+            return Err(format!(
+                "format version {} is not supported (this cet reads version {FORMAT_VERSION})",
+                file.format
+            ));
+        }
+        if file.species != manifest.id.as_str() {
+            return Err(format!(
+                "it holds species `{}`, not `{}`",
+                file.species, manifest.id
+            ));
+        }
+        // Map each of the file's gene columns to the species' gene index.
+        let n = manifest.genes.len();
+        if file.genes.len() != n {
+            return Err(format!(
+                "it lists {} genes, species `{}` has {n}",
+                file.genes.len(),
+                manifest.id
+            ));
+        }
+        let mut column_of = vec![usize::MAX; n];
+        for (col, id) in file.genes.iter().enumerate() {
+            let Some(i) = manifest.gene_index(id) else {
+                return Err(format!(
+                    "gene `{id}` (column {}) is not a gene of species `{}`",
+                    col + 1,
+                    manifest.id
+                ));
+            };
+            if column_of[i] != usize::MAX {
+                return Err(format!("gene `{id}` is listed twice"));
+            }
+            column_of[i] = col;
+        }
+        if file.individual.is_empty() {
+            return Err("it holds no individual".into());
+        }
+        if file.individual.len() > MAX_POPULATION {
+            return Err(format!(
+                "it holds {} individuals, more than the {MAX_POPULATION} a population may have",
+                file.individual.len()
+            ));
+        }
+        let mut individuals = Vec::with_capacity(file.individual.len());
+        let mut ids = HashMap::new();
+        for (k, ind) in file.individual.iter().enumerate() {
+            let at = format!("individual {} (id {})", k + 1, ind.id);
+            if let Some(first) = ids.insert(ind.id, k) {
+                return Err(format!(
+                    "{at}: id {} is also used by individual {}",
+                    ind.id,
+                    first + 1
+                ));
+            }
+            if ind.genes.len() != n {
+                return Err(format!(
+                    "{at}: {} gene values, expected {n}",
+                    ind.genes.len()
+                ));
+            }
+            let mut genes = vec![0.0f32; n];
+            for (i, slot) in genes.iter_mut().enumerate() {
+                let col = column_of[i];
+                let v = ind.genes[col];
+                if !v.is_finite() || !(0.0..=1.0).contains(&v) {
+                    return Err(format!(
+                        "{at}: gene `{}` is {v}, expected a number in [0, 1]",
+                        file.genes[col]
+                    ));
+                }
+                *slot = v as f32;
+            }
+            if ind.parents.len() > 2 {
+                return Err(format!("{at}: {} parents, at most 2", ind.parents.len()));
+            }
+            let fitness = match ind.fitness {
+                Some(f) if !f.is_finite() => {
+                    return Err(format!("{at}: fitness is {f}, expected a finite number"))
+                }
+                f => f.map(|f| f as f32),
+            };
+            individuals.push(Individual {
+                id: ind.id,
+                genes,
+                parents: ind.parents.clone(),
+                generation: ind.generation,
+                fitness,
+            });
+        }
+        let max_id = individuals.iter().map(|i| i.id).max().unwrap_or(0);
+        let next_id = file.next_id.unwrap_or(0).max(max_id.saturating_add(1));
+        Ok(Self {
+            species: file.species,
+            species_version: manifest.version.to_string(),
+            gene_ids: manifest.genes.iter().map(|g| g.id.to_string()).collect(),
+            generation: file.generation,
+            individuals,
+            next_id,
+        })
+    }
+}
+
+/// A genotype file that could not be read or written: which file, and what.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GenotypeError {
+    /// The file.
+    pub path: PathBuf,
+    /// What was wrong, and where in the file.
+    pub problem: String,
+}
+
+impl fmt::Display for GenotypeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.path.display(), self.problem)
+    }
+}
+
+impl std::error::Error for GenotypeError {}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileRepr {
+    format: u32,
+    species: String,
+    species_version: String,
+    #[serde(default)]
+    generation: u32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    next_id: Option<u64>,
+    genes: Vec<String>,
+    #[serde(default)]
+    individual: Vec<IndividualRepr>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IndividualRepr {
+    id: u64,
+    #[serde(default)]
+    parents: Vec<u64>,
+    #[serde(default)]
+    generation: u32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fitness: Option<f64>,
+    genes: Vec<f64>,
+}
+
+/// The `f64` whose shortest text is the `f32`'s shortest text ("0.1", not
+/// "0.10000000149011612"); it converts back to the same `f32`.
+fn short_f64(v: f32) -> f64 {
+    format!("{v}").parse().unwrap_or(v as f64)
+}
+
+/// Writes `bytes` to a temporary file in `path`'s folder, syncs it, and
+/// renames it over `path`.
+fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the path names no file"))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".tmp{}", std::process::id()));
+    let tmp = dir.join(tmp_name);
+    let result = (|| {
+        let mut f = fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Every species' population, kept for the whole run: switching species and
+/// back finds the population as it was.
+#[derive(Debug, Default, Clone)]
+pub struct Library {
+    populations: HashMap<String, Population>,
+}
+
+impl Library {
+    /// An empty library.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The population of `manifest`'s species, made random (`size`
+    /// individuals, from `rng`) the first time it is asked for.
+    pub fn population(
+        &mut self,
+        manifest: &Manifest,
+        size: usize,
+        rng: &mut impl Rng,
+    ) -> &mut Population {
+        self.populations
+            .entry(manifest.id.to_string())
+            .or_insert_with(|| Population::random(manifest, size, rng))
+    }
+
+    /// The population of a species, if it has one yet.
+    pub fn get(&self, species: &str) -> Option<&Population> {
+        self.populations.get(species)
+    }
+
+    /// Replaces a species' population (after a successful load).
+    pub fn set(&mut self, population: Population) {
+        self.populations
+            .insert(population.species.clone(), population);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn manifest() -> Manifest {
+        Manifest::new("s", "S", "1.0.0")
+            .gene("a", "A", "")
+            .gene("b", "B", "")
+            .gene("c", "C", "")
+    }
+
+    fn population() -> Population {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut p = Population::random(&manifest(), 5, &mut rng);
+        p.individuals[1].parents = vec![0];
+        p.individuals[2].parents = vec![0, 1];
+        p.individuals[2].fitness = Some(0.75);
+        p
+    }
+
+    #[test]
+    fn toml_round_trips_exactly() {
+        let p = population();
+        let back = Population::from_toml(&p.to_toml(), &manifest()).unwrap();
+        assert_eq!(back, p);
+    }
+
+    #[test]
+    fn short_floats_round_trip_for_many_values() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..200_000 {
+            let v: f32 = rng.random();
+            assert_eq!(short_f64(v) as f32, v, "{v}");
+        }
+    }
+
+    #[test]
+    fn reordered_gene_columns_are_mapped_by_id() {
+        let p = population();
+        let text = p.to_toml().replace(
+            "genes = [\"a\", \"b\", \"c\"]",
+            "genes = [\"c\", \"a\", \"b\"]",
+        );
+        let back = Population::from_toml(&text, &manifest()).unwrap();
+        let g = &p.individuals[0].genes;
+        assert_eq!(back.individuals[0].genes, vec![g[1], g[2], g[0]]);
+    }
+
+    #[test]
+    fn each_kind_of_bad_file_is_named() {
+        let good = population().to_toml();
+        let cases = [
+            ("not toml at all [[[", "not a valid genotype file"),
+            (
+                &good.replace("format = 1", "format = 9"),
+                "format version 9",
+            ),
+            (
+                &good.replace("species = \"s\"", "species = \"t\""),
+                "species `t`",
+            ),
+            (&good.replace("\"c\"]", "\"d\"]"), "gene `d`"),
+            (&good.replace("\"b\", \"c\"]", "\"b\"]"), "lists 2 genes"),
+        ];
+        for (text, expected) in cases {
+            let e = Population::from_toml(text, &manifest()).unwrap_err();
+            assert!(e.contains(expected), "{e:?} should mention {expected:?}");
+        }
+    }
+}

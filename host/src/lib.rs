@@ -1,0 +1,13 @@
+//! The Character Evolution Tool's host: the plugin loader, the genotype
+//! library, the genetic algorithm, the automatic evolution engine and the
+//! command line. See ARCHITECTURE.md at the repository root for the map.
+
+#![deny(missing_docs)]
+
+pub mod check;
+pub mod cli;
+pub mod engine;
+pub mod ga;
+pub mod genotype;
+pub mod plugin;
+pub mod seed;

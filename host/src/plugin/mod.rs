@@ -1,0 +1,12 @@
+//! Species plugins: where they are found, how they are loaded, and the checked
+//! wrapper through which the rest of the host calls them.
+
+pub mod loader;
+pub mod output;
+pub mod path;
+pub mod species;
+
+pub use loader::{open_species, Catalog, LoadError, LoadErrorKind};
+pub use output::{check_draw_list, DrawLimits};
+pub use path::{PluginPath, PLUGIN_PATH_VAR};
+pub use species::{Fault, Origin, Phenotype, Species};

@@ -1,0 +1,96 @@
+//! Checks on what a plugin draws, before anything reaches a renderer.
+
+use phenotype_api::{DrawList, Shape};
+
+/// The most a phenotype may draw in one frame. A list over these limits is
+/// refused as a whole: a plugin that emits millions of primitives is broken,
+/// and drawing part of it would hide that.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DrawLimits {
+    /// Most commands per frame.
+    pub commands: usize,
+    /// Most points per frame.
+    pub points: usize,
+    /// Most bytes of text per frame.
+    pub text_bytes: usize,
+}
+
+impl Default for DrawLimits {
+    fn default() -> Self {
+        Self {
+            commands: 100_000,
+            points: 1_000_000,
+            text_bytes: 1 << 20,
+        }
+    }
+}
+
+/// Checks a draw list: within `limits`, every command's ranges inside the
+/// list, every point, width and size finite. Shapes this host does not know
+/// are allowed (a newer plugin); the renderer skips them.
+pub fn check_draw_list(list: &DrawList, limits: &DrawLimits) -> Result<(), String> {
+    let (n_cmd, n_pts, n_txt) = (
+        list.commands().len(),
+        list.points().len(),
+        list.text().len(),
+    );
+    if n_cmd > limits.commands || n_pts > limits.points || n_txt > limits.text_bytes {
+        return Err(format!(
+            "{n_cmd} primitives, {n_pts} points and {n_txt} bytes of text exceed the limit of \
+             {} primitives, {} points and {} bytes per frame",
+            limits.commands, limits.points, limits.text_bytes
+        ));
+    }
+    if let Some(p) = list.points().iter().position(|p| !p.is_finite()) {
+        return Err(format!("point {p} is {:?}", list.points()[p]));
+    }
+    for (i, c) in list.commands().iter().enumerate() {
+        if list.points_of(c).is_none() {
+            return Err(format!(
+                "primitive {i} refers to points {}..+{} of {n_pts}",
+                c.first, c.count
+            ));
+        }
+        if !c.width.is_finite() || !c.size.is_finite() {
+            return Err(format!(
+                "primitive {i} has width {} and size {}",
+                c.width, c.size
+            ));
+        }
+        if c.shape == Shape::TEXT && list.text_of(c).is_none() {
+            return Err(format!("primitive {i} refers to text outside the list"));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use phenotype_api::Rgba;
+
+    #[test]
+    fn non_finite_points_and_oversized_lists_are_refused() {
+        let mut list = DrawList::new();
+        list.line([0.0, 0.0], [1.0, 1.0], Rgba::BLACK, 1.0);
+        assert_eq!(check_draw_list(&list, &DrawLimits::default()), Ok(()));
+        list.disc([f32::NAN, 0.0], 1.0, Rgba::BLACK);
+        assert!(check_draw_list(&list, &DrawLimits::default())
+            .unwrap_err()
+            .contains("NaN"));
+        list.clear();
+        for _ in 0..11 {
+            list.line([0.0, 0.0], [1.0, 1.0], Rgba::BLACK, 1.0);
+        }
+        let small = DrawLimits {
+            commands: 10,
+            ..DrawLimits::default()
+        };
+        assert!(check_draw_list(&list, &small)
+            .unwrap_err()
+            .contains("exceed"));
+        list.clear();
+        list.circle([0.0, 0.0], f32::INFINITY, Rgba::BLACK, 1.0);
+        assert!(check_draw_list(&list, &DrawLimits::default()).is_err());
+    }
+}

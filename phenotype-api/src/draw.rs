@@ -1,0 +1,414 @@
+//! Drawing: a flat list of plain primitives that the host renders.
+//!
+//! The host owns one [`DrawList`] per window and clears it before each call to
+//! `Phenotype::draw`, so a phenotype only appends. Nothing here allocates per
+//! primitive once the list has grown to its working size: commands and points live
+//! in two flat vectors, text in one string.
+//!
+//! Coordinates: plane primitives use the species' [`crate::View`] bounds (y up);
+//! space primitives use world coordinates (y up, metres if you like), which the host
+//! projects through its camera. Sizes (`width`, radius, text size) are in the same
+//! units as the coordinates, so a picture scales with its window.
+
+use abi_stable::{
+    std_types::{RString, RVec},
+    StableAbi,
+};
+
+/// A colour, 8 bits per channel, not premultiplied.
+#[repr(C)]
+#[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Rgba {
+    /// Red.
+    pub r: u8,
+    /// Green.
+    pub g: u8,
+    /// Blue.
+    pub b: u8,
+    /// Alpha: 0 transparent, 255 opaque.
+    pub a: u8,
+}
+
+impl Rgba {
+    /// An opaque colour.
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
+        Self { r, g, b, a: 255 }
+    }
+
+    /// A colour with alpha.
+    pub const fn new(r: u8, g: u8, b: u8, a: u8) -> Self {
+        Self { r, g, b, a }
+    }
+
+    /// An opaque colour from channels in `[0, 1]` (clamped), handy for genes.
+    pub fn from_unit(r: f32, g: f32, b: f32) -> Self {
+        let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+        Self::rgb(byte(r), byte(g), byte(b))
+    }
+
+    /// Opaque black.
+    pub const BLACK: Self = Self::rgb(0, 0, 0);
+    /// Opaque white.
+    pub const WHITE: Self = Self::rgb(255, 255, 255);
+}
+
+/// A point; plane primitives leave `z` at 0.
+#[repr(C)]
+#[derive(StableAbi, Debug, Clone, Copy, PartialEq, Default)]
+pub struct Point3 {
+    /// x
+    pub x: f32,
+    /// y (up)
+    pub y: f32,
+    /// z
+    pub z: f32,
+}
+
+impl Point3 {
+    /// A point from its coordinates.
+    pub const fn new(x: f32, y: f32, z: f32) -> Self {
+        Self { x, y, z }
+    }
+
+    /// All three coordinates are finite.
+    pub fn is_finite(&self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+    }
+}
+
+impl From<[f32; 3]> for Point3 {
+    fn from([x, y, z]: [f32; 3]) -> Self {
+        Self { x, y, z }
+    }
+}
+
+impl From<(f32, f32, f32)> for Point3 {
+    fn from((x, y, z): (f32, f32, f32)) -> Self {
+        Self { x, y, z }
+    }
+}
+
+impl From<Point3> for [f32; 3] {
+    fn from(p: Point3) -> Self {
+        [p.x, p.y, p.z]
+    }
+}
+
+/// A plane point: anything convertible into `[f32; 2]`-like pairs.
+///
+/// Implemented for `[f32; 2]` and `(f32, f32)`, so `out.line([0.0, 0.0], [1.0, 1.0], ..)`
+/// and glam's `Vec2::to_array()` both work.
+pub trait Plane {
+    /// The point's `(x, y)`.
+    fn xy(self) -> (f32, f32);
+}
+
+impl Plane for [f32; 2] {
+    fn xy(self) -> (f32, f32) {
+        (self[0], self[1])
+    }
+}
+
+impl Plane for (f32, f32) {
+    fn xy(self) -> (f32, f32) {
+        self
+    }
+}
+
+/// What a [`DrawCommand`] draws. A newtype so later versions can add shapes; the
+/// host skips (and counts) shapes it does not know.
+#[repr(transparent)]
+#[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Shape(pub u8);
+
+impl Shape {
+    /// A segment between two points, `width` thick.
+    pub const LINE: Self = Self(0);
+    /// An open polyline through `count` points, `width` thick.
+    pub const POLYLINE: Self = Self(1);
+    /// A filled convex polygon through `count` points (concave ones may render
+    /// imperfectly).
+    pub const POLYGON: Self = Self(2);
+    /// A filled axis-aligned rectangle: two points, opposite corners.
+    pub const RECT: Self = Self(3);
+    /// A circle outline: one point, radius `size`, `width` thick.
+    pub const CIRCLE: Self = Self(4);
+    /// A filled disc: one point, radius `size`.
+    pub const DISC: Self = Self(5);
+    /// Text: one anchor point (the text's top-left corner), height `size`.
+    pub const TEXT: Self = Self(6);
+}
+
+/// Whether a command's points are plane or world coordinates.
+#[repr(transparent)]
+#[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Space(pub u8);
+
+impl Space {
+    /// Plane coordinates inside the view's bounds.
+    pub const PLANE: Self = Self(0);
+    /// World coordinates, projected by the host's camera.
+    pub const WORLD: Self = Self(1);
+}
+
+/// One primitive: a shape, its style and a range of points (and of text).
+///
+/// Field names and order are part of the ABI; new fields may only be appended in
+/// a new draw-list type, never here.
+#[repr(C)]
+#[derive(StableAbi, Debug, Clone, Copy, PartialEq)]
+pub struct DrawCommand {
+    /// What to draw.
+    pub shape: Shape,
+    /// Plane or world coordinates.
+    pub space: Space,
+    /// Colour of the stroke, fill or text.
+    pub color: Rgba,
+    /// Stroke width for lines, polylines and circles.
+    pub width: f32,
+    /// Radius for circles and discs, height for text.
+    pub size: f32,
+    /// Index of the first point in [`DrawList::points`].
+    pub first: u32,
+    /// Number of points.
+    pub count: u32,
+    /// Byte offset of the text in [`DrawList::text`] (text only).
+    pub text_start: u32,
+    /// Byte length of the text (text only).
+    pub text_len: u32,
+}
+
+/// The flat list a phenotype draws into. Owned by the host, cleared before each
+/// `draw`, appended to by the phenotype.
+#[repr(C)]
+#[derive(StableAbi, Debug, Clone, Default, PartialEq)]
+pub struct DrawList {
+    commands: RVec<DrawCommand>,
+    points: RVec<Point3>,
+    text: RString,
+}
+
+impl DrawList {
+    /// An empty list.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Removes everything, keeping the capacity (the host calls this each frame).
+    pub fn clear(&mut self) {
+        self.commands.clear();
+        self.points.clear();
+        self.text.clear();
+    }
+
+    /// The commands, in drawing order (later ones on top).
+    pub fn commands(&self) -> &[DrawCommand] {
+        &self.commands
+    }
+
+    /// Every command's points, back to back.
+    pub fn points(&self) -> &[Point3] {
+        &self.points
+    }
+
+    /// Every text command's characters, back to back.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The points of one command, or `None` if its range is out of bounds (which
+    /// only a list built by hand, not through these methods, can have).
+    pub fn points_of(&self, command: &DrawCommand) -> Option<&[Point3]> {
+        let start = command.first as usize;
+        let end = start.checked_add(command.count as usize)?;
+        self.points.get(start..end)
+    }
+
+    /// The text of one command, or `None` if its range is out of bounds or splits
+    /// a character.
+    pub fn text_of(&self, command: &DrawCommand) -> Option<&str> {
+        let start = command.text_start as usize;
+        let end = start.checked_add(command.text_len as usize)?;
+        self.text.get(start..end)
+    }
+
+    /// True when nothing has been drawn.
+    pub fn is_empty(&self) -> bool {
+        self.commands.is_empty()
+    }
+
+    fn push<I: IntoIterator<Item = Point3>>(
+        &mut self,
+        shape: Shape,
+        space: Space,
+        color: Rgba,
+        width: f32,
+        size: f32,
+        points: I,
+    ) {
+        let first = self.points.len();
+        self.points.extend(points);
+        let count = self.points.len() - first;
+        self.commands.push(DrawCommand {
+            shape,
+            space,
+            color,
+            width,
+            size,
+            first: first as u32,
+            count: count as u32,
+            text_start: 0,
+            text_len: 0,
+        });
+    }
+
+    fn plane<P: Plane>(p: P) -> Point3 {
+        let (x, y) = p.xy();
+        Point3::new(x, y, 0.0)
+    }
+
+    /// A plane segment.
+    pub fn line(&mut self, a: impl Plane, b: impl Plane, color: Rgba, width: f32) {
+        let pts = [Self::plane(a), Self::plane(b)];
+        self.push(Shape::LINE, Space::PLANE, color, width, 0.0, pts);
+    }
+
+    /// An open plane polyline.
+    pub fn polyline<P: Plane>(
+        &mut self,
+        points: impl IntoIterator<Item = P>,
+        color: Rgba,
+        width: f32,
+    ) {
+        let pts = points.into_iter().map(Self::plane);
+        self.push(Shape::POLYLINE, Space::PLANE, color, width, 0.0, pts);
+    }
+
+    /// A filled plane polygon.
+    pub fn polygon<P: Plane>(&mut self, points: impl IntoIterator<Item = P>, color: Rgba) {
+        let pts = points.into_iter().map(Self::plane);
+        self.push(Shape::POLYGON, Space::PLANE, color, 0.0, 0.0, pts);
+    }
+
+    /// A filled axis-aligned rectangle between two opposite corners.
+    pub fn rect(&mut self, a: impl Plane, b: impl Plane, color: Rgba) {
+        let pts = [Self::plane(a), Self::plane(b)];
+        self.push(Shape::RECT, Space::PLANE, color, 0.0, 0.0, pts);
+    }
+
+    /// A plane circle outline.
+    pub fn circle(&mut self, center: impl Plane, radius: f32, color: Rgba, width: f32) {
+        let pts = [Self::plane(center)];
+        self.push(Shape::CIRCLE, Space::PLANE, color, width, radius, pts);
+    }
+
+    /// A filled plane disc.
+    pub fn disc(&mut self, center: impl Plane, radius: f32, color: Rgba) {
+        let pts = [Self::plane(center)];
+        self.push(Shape::DISC, Space::PLANE, color, 0.0, radius, pts);
+    }
+
+    /// Text whose top-left corner is at `anchor`, `size` high. For
+    /// [`crate::ViewKind::TEXT`] species the host wraps it to the window's width.
+    pub fn text_at(&mut self, anchor: impl Plane, size: f32, color: Rgba, text: &str) {
+        let text_start = self.text.len() as u32;
+        self.text.push_str(text);
+        self.push(
+            Shape::TEXT,
+            Space::PLANE,
+            color,
+            0.0,
+            size,
+            [Self::plane(anchor)],
+        );
+        if let Some(last) = self.commands.last_mut() {
+            last.text_start = text_start;
+            last.text_len = text.len() as u32;
+        }
+    }
+
+    /// A world-space segment.
+    pub fn line3(&mut self, a: impl Into<Point3>, b: impl Into<Point3>, color: Rgba, width: f32) {
+        let pts = [a.into(), b.into()];
+        self.push(Shape::LINE, Space::WORLD, color, width, 0.0, pts);
+    }
+
+    /// An open world-space polyline.
+    pub fn polyline3<P: Into<Point3>>(
+        &mut self,
+        points: impl IntoIterator<Item = P>,
+        color: Rgba,
+        width: f32,
+    ) {
+        let pts = points.into_iter().map(Into::into);
+        self.push(Shape::POLYLINE, Space::WORLD, color, width, 0.0, pts);
+    }
+
+    /// A filled world-space polygon (a shadow on the ground, a face).
+    pub fn polygon3<P: Into<Point3>>(&mut self, points: impl IntoIterator<Item = P>, color: Rgba) {
+        let pts = points.into_iter().map(Into::into);
+        self.push(Shape::POLYGON, Space::WORLD, color, 0.0, 0.0, pts);
+    }
+
+    /// A filled disc facing the camera at a world point, `radius` in world units.
+    pub fn disc3(&mut self, center: impl Into<Point3>, radius: f32, color: Rgba) {
+        self.push(
+            Shape::DISC,
+            Space::WORLD,
+            color,
+            0.0,
+            radius,
+            [center.into()],
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn commands_point_at_their_own_points_and_text() {
+        let mut list = DrawList::new();
+        list.line([0.0, 0.0], (1.0, 2.0), Rgba::BLACK, 1.0);
+        list.text_at([0.5, 0.5], 0.1, Rgba::WHITE, "héllo");
+        list.polyline3(
+            [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [2.0, 0.0, 1.0]],
+            Rgba::WHITE,
+            2.0,
+        );
+        let c = list.commands();
+        assert_eq!(c.len(), 3);
+        assert_eq!(list.points_of(&c[0]).map(<[_]>::len), Some(2));
+        assert_eq!(
+            list.points_of(&c[0]).unwrap()[1],
+            Point3::new(1.0, 2.0, 0.0)
+        );
+        assert_eq!(list.text_of(&c[1]), Some("héllo"));
+        assert_eq!(c[2].space, Space::WORLD);
+        assert_eq!(
+            list.points_of(&c[2]).unwrap()[2],
+            Point3::new(2.0, 0.0, 1.0)
+        );
+        list.clear();
+        assert!(list.is_empty() && list.points().is_empty() && list.text().is_empty());
+    }
+
+    #[test]
+    fn out_of_range_commands_are_detected() {
+        let list = DrawList::new();
+        let bogus = DrawCommand {
+            shape: Shape::LINE,
+            space: Space::PLANE,
+            color: Rgba::BLACK,
+            width: 1.0,
+            size: 0.0,
+            first: u32::MAX,
+            count: 2,
+            text_start: 5,
+            text_len: 1,
+        };
+        assert!(list.points_of(&bogus).is_none());
+        assert!(list.text_of(&bogus).is_none());
+    }
+}

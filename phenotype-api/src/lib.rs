@@ -1,0 +1,195 @@
+//! # phenotype-api: write a species for the Character Evolution Tool
+//!
+//! The Character Evolution Tool (`cet`) evolves populations of animated
+//! "behavior objects" with a genetic algorithm. The host owns the population,
+//! the GA and the interface; each *species* is a plugin: a shared library built
+//! against this crate, loaded at run time from a plugins folder.
+//!
+//! A species is two small traits and one macro:
+//!
+//! ```
+//! use phenotype_api::{
+//!     export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Species,
+//!     View,
+//! };
+//!
+//! pub struct Pulse;
+//!
+//! pub struct PulsePhenotype {
+//!     radius: f32,
+//!     rate: f32,
+//!     time: f32,
+//!     grown: f32,
+//! }
+//!
+//! impl Species for Pulse {
+//!     type Phenotype = PulsePhenotype;
+//!
+//!     fn manifest() -> Manifest {
+//!         Manifest::new("pulse", "Pulse", "1.0.0")
+//!             .explanation("A disc that breathes. Genes set its size and its rate.")
+//!             .gene("radius", "Radius", "Size of the disc")
+//!             .gene("rate", "Rate", "Breaths per second, 0.2 to 2")
+//!             .fitness(FitnessInfo::reward("growth", "Growth", 1.0, "Mean radius over time"))
+//!             .duration(3.0)
+//!             .view(View::plane(Bounds::new(-1.0, -1.0, 1.0, 1.0)))
+//!     }
+//!
+//!     fn build(genes: &Genes<'_>, _seed: u64) -> Result<PulsePhenotype, String> {
+//!         Ok(PulsePhenotype {
+//!             radius: genes.range(0, 0.1, 0.9),
+//!             rate: genes.range(1, 0.2, 2.0),
+//!             time: 0.0,
+//!             grown: 0.0,
+//!         })
+//!     }
+//! }
+//!
+//! impl Phenotype for PulsePhenotype {
+//!     fn step(&mut self, dt: f32) {
+//!         self.time += dt;
+//!         self.grown += self.current() * dt;
+//!     }
+//!     fn draw(&self, out: &mut DrawList) {
+//!         out.disc([0.0, 0.0], self.current(), Rgba::rgb(200, 80, 40));
+//!     }
+//!     fn fitness(&self, terms: &mut [f32]) {
+//!         terms[0] = self.grown / self.time.max(1e-6);
+//!     }
+//! }
+//!
+//! impl PulsePhenotype {
+//!     fn current(&self) -> f32 {
+//!         let phase = (self.time * self.rate * std::f32::consts::TAU).sin();
+//!         self.radius * (0.75 + 0.25 * phase)
+//!     }
+//! }
+//!
+//! export_species!(Pulse);
+//! ```
+//!
+//! with a `Cargo.toml` whose `[lib]` has `crate-type = ["cdylib", "rlib"]`.
+//! Build it, put the library on the plugin path (`cet --plugins DIR`, or the
+//! `CET_PLUGIN_PATH` variable) and check it with `cet check-plugin PATH`.
+//!
+//! ## Genes
+//!
+//! A genome is 1 to [`MAX_GENES`] genes, each an `f32` in `[0, 1]`, declared in
+//! the manifest with a stable id, a label and a one-line doc. The phenotype
+//! scales each to what it means; [`Genes`] has helpers (`range`, `int`,
+//! `choice`, `byte`). The GA mutates genes by wrapping around the unit range,
+//! so a gene's 0 and 1 are neighbours: prefer meanings where that is harmless.
+//!
+//! ## Drawing
+//!
+//! [`Phenotype::draw`] appends plain primitives to a host-owned [`DrawList`]:
+//! plane lines, polylines, polygons, rectangles, circles and text in the view's
+//! coordinates, and world-space (`*3`) lines, polylines, polygons and discs that
+//! the host projects with its camera for [`ViewKind::SPACE`] species.
+//! [`ViewKind::TEXT`] species draw text and the host lays it out.
+//!
+//! ## Fitness
+//!
+//! Declare each automatic fitness function with [`FitnessInfo::reward`] or
+//! [`FitnessInfo::penalty`] and report its *raw magnitude* in
+//! [`Phenotype::fitness`]; the host applies the sign and the user's weights.
+//!
+//! ## Determinism
+//!
+//! The same genes and seed must give the same phenotype, step for step, on any
+//! thread: use [`Rng`] seeded from `build`'s seed, no global state, no clocks.
+//!
+//! ## Trust
+//!
+//! A plugin is native code that runs inside the host: loading one runs its
+//! initialisers. The host loads only from the folders the user configured.
+//! Panics are caught by the generated wrappers and shown as errors; the host
+//! also checks every value that comes back (finite fitness, in-range draw
+//! data). Build plugins with `panic = "unwind"` (the default): with
+//! `panic = "abort"` a panic cannot be caught and ends the whole tool.
+//!
+//! ## Stability
+//!
+//! The ABI is described, entry point by entry point, in [`abi`]: which calls
+//! the host makes, when, on which thread, and who owns what, and how the ABI
+//! may evolve. A plugin built against any `0.1.x` of this crate loads in any
+//! host built against `0.1.y`; a `0.2` host refuses it with a message naming
+//! both versions.
+
+#![deny(missing_docs)]
+
+pub mod abi;
+mod draw;
+mod manifest;
+mod rng;
+mod sdk;
+
+pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
+pub use manifest::{
+    Bounds, FitnessInfo, FitnessSense, GeneInfo, Manifest, View, ViewKind, MAX_DEFAULT_DURATION,
+    MAX_GENES,
+};
+pub use rng::Rng;
+pub use sdk::{module_of, Genes, Phenotype, Species};
+
+/// Items the export macro's expansion needs; not part of the public API.
+#[doc(hidden)]
+pub mod __private {
+    pub use abi_stable::library::{
+        __call_root_module_loader, CheckTypeLayout, IntoRootModuleResult, LibHeader,
+        RootModuleResult,
+    };
+}
+
+/// Exports a [`Species`] as this library's root module.
+///
+/// Write it once, at the crate root, naming the type that implements
+/// [`Species`]. It generates:
+///
+/// - `pub fn species_module()`, the species' root module, to link it
+///   statically (benchmarks, tests of a whole evolution run);
+/// - the exported symbol through which the host loads the library, with the
+///   layout information `abi_stable` checks before any of your code runs.
+///
+/// Every entry point is wrapped so that a panic in your code becomes an error
+/// message for the user instead of aborting the tool.
+#[macro_export]
+macro_rules! export_species {
+    ($species:ty) => {
+        /// The root module of this crate's species, for static linking.
+        pub fn species_module() -> $crate::abi::SpeciesModuleRef {
+            $crate::module_of::<$species>()
+        }
+
+        // The symbol name is the one `abi_stable` looks up
+        // (`abi_stable::library::ROOT_MODULE_LOADER_NAME`); a test in
+        // phenotype-api keeps the two equal.
+        #[doc(hidden)]
+        #[allow(non_upper_case_globals)]
+        #[unsafe(no_mangle)]
+        pub static _1as_0lib_1header_0root_bmodule_bloader: $crate::__private::LibHeader = {
+            extern "C" fn load_root_module() -> $crate::__private::RootModuleResult {
+                $crate::__private::__call_root_module_loader(species_module)
+            }
+            // SAFETY: the constructor returns the root module of type
+            // `SpeciesModuleRef`, the type given here.
+            unsafe {
+                $crate::__private::LibHeader::from_constructor::<$crate::abi::SpeciesModuleRef>(
+                    load_root_module,
+                    $crate::__private::CheckTypeLayout::Yes,
+                )
+            }
+        };
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn export_symbol_matches_abi_stable() {
+        assert_eq!(
+            abi_stable::library::ROOT_MODULE_LOADER_NAME,
+            "_1as_0lib_1header_0root_bmodule_bloader"
+        );
+    }
+}
