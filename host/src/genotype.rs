@@ -380,10 +380,18 @@ impl Library {
         self.populations.get(species)
     }
 
-    /// Replaces a species' population (after a successful load).
+    /// Replaces a species' population.
     pub fn set(&mut self, population: Population) {
         self.populations
             .insert(population.species.clone(), population);
+    }
+
+    /// Loads a genotype file as the population of `manifest`'s species. On any
+    /// error the library is left exactly as it was.
+    pub fn load_file(&mut self, path: &Path, manifest: &Manifest) -> Result<(), GenotypeError> {
+        let population = Population::load(path, manifest)?;
+        self.set(population);
+        Ok(())
     }
 }
 
