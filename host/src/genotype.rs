@@ -353,26 +353,31 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
 /// back finds the population as it was.
 #[derive(Debug, Default, Clone)]
 pub struct Library {
+    run_seed: u64,
     populations: HashMap<String, Population>,
 }
 
 impl Library {
-    /// An empty library.
-    pub fn new() -> Self {
-        Self::default()
+    /// An empty library whose random populations derive from `run_seed`.
+    pub fn new(run_seed: u64) -> Self {
+        Self {
+            run_seed,
+            populations: HashMap::new(),
+        }
     }
 
     /// The population of `manifest`'s species, made random (`size`
-    /// individuals, from `rng`) the first time it is asked for.
-    pub fn population(
-        &mut self,
-        manifest: &Manifest,
-        size: usize,
-        rng: &mut impl Rng,
-    ) -> &mut Population {
+    /// individuals) the first time it is asked for. Its genes depend only on
+    /// the run seed and the species id, not on which species came first.
+    pub fn population(&mut self, manifest: &Manifest, size: usize) -> &mut Population {
+        let seed = self.run_seed;
         self.populations
             .entry(manifest.id.to_string())
-            .or_insert_with(|| Population::random(manifest, size, rng))
+            .or_insert_with(|| {
+                let species = crate::seed::hash_text(&manifest.id);
+                let mut rng = crate::seed::rng(seed, crate::seed::Stream::Init, species);
+                Population::random(manifest, size, &mut rng)
+            })
     }
 
     /// The population of a species, if it has one yet.
@@ -443,6 +448,21 @@ mod tests {
         let back = Population::from_toml(&text, &manifest()).unwrap();
         let g = &p.individuals[0].genes;
         assert_eq!(back.individuals[0].genes, vec![g[1], g[2], g[0]]);
+    }
+
+    #[test]
+    fn the_library_keeps_each_species_population_independent_of_order() {
+        let a = manifest();
+        let b = Manifest::new("t", "T", "1").gene("x", "X", "");
+        let mut one = Library::new(4);
+        let pa = one.population(&a, 5).clone();
+        one.population(&b, 3);
+        // Asking again returns the same population, not a new random one.
+        assert_eq!(one.population(&a, 9), &pa);
+        let mut two = Library::new(4);
+        two.population(&b, 3);
+        assert_eq!(two.population(&a, 5), &pa);
+        assert_ne!(Library::new(5).population(&a, 5), &pa);
     }
 
     #[test]

@@ -36,6 +36,14 @@ pub fn derive(run_seed: u64, stream: Stream, generation: u64, index: u64) -> u64
     h
 }
 
+/// A stable 64-bit hash of a text (FNV-1a), to derive per-species seeds that
+/// do not depend on the order species are used in.
+pub fn hash_text(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
 /// A reproducible generator for `stream` of `generation` in the run `run_seed`.
 pub fn rng(run_seed: u64, stream: Stream, generation: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(derive(run_seed, stream, generation, 0))

@@ -350,6 +350,19 @@ impl DrawList {
         self.push(Shape::POLYGON, Space::WORLD, color, 0.0, 0.0, pts);
     }
 
+    /// A circle outline facing the camera at a world point, `radius` in world
+    /// units.
+    pub fn circle3(&mut self, center: impl Into<Point3>, radius: f32, color: Rgba, width: f32) {
+        self.push(
+            Shape::CIRCLE,
+            Space::WORLD,
+            color,
+            width,
+            radius,
+            [center.into()],
+        );
+    }
+
     /// A filled disc facing the camera at a world point, `radius` in world units.
     pub fn disc3(&mut self, center: impl Into<Point3>, radius: f32, color: Rgba) {
         self.push(

@@ -123,6 +123,7 @@ mod draw;
 mod manifest;
 mod rng;
 mod sdk;
+pub mod testing;
 
 pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
 pub use manifest::{

@@ -157,10 +157,8 @@ fn every_kind_of_bad_file_gives_a_clear_error_and_changes_nothing() {
     let m = tree();
     let dir = tempfile::tempdir().unwrap();
     let good = sample(&m).to_toml();
-    let mut library = Library::new();
-    let before = library
-        .population(&m, 12, &mut seed::rng(1, Stream::Init, 0))
-        .clone();
+    let mut library = Library::new(1);
+    let before = library.population(&m, 12).clone();
     for (name, text, phrase) in bad_files(&good) {
         assert_ne!(text, good, "case `{name}` must change the file");
         let file = dir.path().join(format!("{}.toml", name.replace(' ', "-")));
@@ -197,8 +195,8 @@ fn a_good_file_replaces_the_population() {
     let file = dir.path().join("good.toml");
     let p = sample(&m);
     p.save(&file).unwrap();
-    let mut library = Library::new();
-    library.population(&m, 12, &mut seed::rng(1, Stream::Init, 0));
+    let mut library = Library::new(1);
+    library.population(&m, 12);
     library.load_file(&file, &m).unwrap();
     assert_eq!(library.get("tree"), Some(&p));
 }

@@ -198,8 +198,9 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
             "no such file",
         ));
     }
-    let header = lib_header_from_path(file).map_err(|e| library_error(file, e))?;
+    let header = lib_header_from_path(file).map_err(|e| library_error(file, e, None))?;
     let consts = header.root_mod_consts();
+    let plugin_version = header.version_strings().to_string();
     let ours = SpeciesModuleRef::CONSTANTS;
     if consts.base_name().as_str() != ours.base_name().as_str() {
         return Err(LoadError::new(
@@ -213,15 +214,17 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
     }
     let module = header
         .init_root_module::<SpeciesModuleRef>()
-        .map_err(|e| library_error(file, e))?;
+        .map_err(|e| library_error(file, e, Some(&plugin_version)))?;
     Species::from_module(module, Origin::File(file.to_path_buf()))
         .map_err(|reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason))
 }
 
-/// Turns abi_stable's error into one line a user can act on.
-fn library_error(file: &Path, e: LibraryError) -> LoadError {
+/// Turns abi_stable's error into one line a user can act on. `plugin_version`
+/// is the ABI version the plugin declares, once its header could be read.
+fn library_error(file: &Path, e: LibraryError, plugin_version: Option<&str>) -> LoadError {
     use LoadErrorKind::*;
     let host = abi_version();
+    let plugin = plugin_version.unwrap_or("unknown");
     let (kind, reason) = match e {
         LibraryError::OpenError { err, .. } => (
             NotALibrary,
@@ -245,7 +248,8 @@ fn library_error(file: &Path, e: LibraryError) -> LoadError {
         LibraryError::AbiInstability(err) => (
             IncompatibleAbi,
             format!(
-                "its phenotype ABI layout differs from this cet's (ABI {host}): {}",
+                "built against phenotype ABI {plugin} with a different layout than this cet's \
+                 ABI {host} (a modified phenotype-api?): {}",
                 last_lines(&err.to_string(), 4)
             ),
         ),
@@ -256,7 +260,7 @@ fn library_error(file: &Path, e: LibraryError) -> LoadError {
         other => (
             IncompatibleAbi,
             format!(
-                "incompatible with this cet (ABI {host}): {}",
+                "built against phenotype ABI {plugin}, incompatible with this cet's ABI {host}: {}",
                 last_lines(&other.to_string(), 4)
             ),
         ),

@@ -236,23 +236,14 @@ export_species!(Albers);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use phenotype_api::{Rng, Shape};
+    use phenotype_api::{testing, testing::draw, Rng, Shape};
 
     fn build(values: &[f32]) -> AlbersPhenotype {
-        match Albers::build(&Genes::new(values), 11) {
-            Ok(p) => p,
-            Err(e) => panic!("build failed: {e}"),
-        }
-    }
-
-    fn draw(p: &AlbersPhenotype) -> DrawList {
-        let mut out = DrawList::new();
-        p.draw(&mut out);
-        out
+        testing::build::<Albers>(values, 11)
     }
 
     fn random_genes(rng: &mut Rng) -> Vec<f32> {
-        (0..gene::COUNT).map(|_| rng.unit()).collect()
+        testing::random_genes(rng, gene::COUNT)
     }
 
     /// Genes with the given region colours (bytes) and placement genes.
@@ -373,12 +364,8 @@ mod tests {
     }
 
     #[test]
-    fn same_genes_and_seed_draw_the_same() {
-        let mut rng = Rng::new(8);
-        for _ in 0..20 {
-            let g = random_genes(&mut rng);
-            assert_eq!(draw(&build(&g)), draw(&build(&g)));
-        }
+    fn passes_the_sdk_checks_and_is_deterministic() {
+        assert_eq!(testing::check_species::<Albers>(50, 2.0), Ok(()));
     }
 
     #[test]

@@ -379,23 +379,14 @@ export_species!(Tree);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use phenotype_api::{Rng, Shape};
+    use phenotype_api::{testing, testing::draw, Rng, Shape};
 
     fn build(values: &[f32]) -> TreePhenotype {
-        match Tree::build(&Genes::new(values), 7) {
-            Ok(p) => p,
-            Err(e) => panic!("build failed: {e}"),
-        }
-    }
-
-    fn draw(p: &TreePhenotype) -> DrawList {
-        let mut out = DrawList::new();
-        p.draw(&mut out);
-        out
+        testing::build::<Tree>(values, 7)
     }
 
     fn random_genes(rng: &mut Rng) -> Vec<f32> {
-        (0..gene::COUNT).map(|_| rng.unit()).collect()
+        testing::random_genes(rng, gene::COUNT)
     }
 
     /// Genes as the scaled values they stand for (the inverse of `from_genes`).
@@ -472,12 +463,8 @@ mod tests {
     }
 
     #[test]
-    fn same_genes_and_seed_draw_the_same() {
-        let mut rng = Rng::new(3);
-        for _ in 0..20 {
-            let g = random_genes(&mut rng);
-            assert_eq!(draw(&build(&g)), draw(&build(&g)));
-        }
+    fn passes_the_sdk_checks_and_is_deterministic() {
+        assert_eq!(testing::check_species::<Tree>(50, 2.0), Ok(()));
     }
 
     #[test]

@@ -1,0 +1,141 @@
+//! Helpers for a species' own unit tests: build, step and draw a phenotype
+//! without a host, and one call that checks the rules the host enforces.
+//!
+//! ```
+//! # use phenotype_api::{Bounds, DrawList, Genes, Manifest, Phenotype, Rgba, Species, View};
+//! # struct Dot;
+//! # struct DotPhenotype(f32);
+//! # impl Species for Dot {
+//! #     type Phenotype = DotPhenotype;
+//! #     fn manifest() -> Manifest {
+//! #         Manifest::new("dot", "Dot", "1.0.0").gene("r", "Radius", "Size of the dot")
+//! #     }
+//! #     fn build(genes: &Genes<'_>, _seed: u64) -> Result<DotPhenotype, String> {
+//! #         Ok(DotPhenotype(genes.range(0, 0.1, 0.9)))
+//! #     }
+//! # }
+//! # impl Phenotype for DotPhenotype {
+//! #     fn step(&mut self, _dt: f32) {}
+//! #     fn draw(&self, out: &mut DrawList) { out.disc([0.0, 0.0], self.0, Rgba::BLACK); }
+//! # }
+//! use phenotype_api::testing;
+//!
+//! // Valid manifest; genes at 0, at 1 and 30 random genomes give finite
+//! // pictures and fitness over 2 simulated seconds; same genes and seed, same
+//! // frames.
+//! testing::check_species::<Dot>(30, 2.0).unwrap();
+//! let dot = testing::build::<Dot>(&[0.5], 7);
+//! assert_eq!(testing::draw(&dot).commands().len(), 1);
+//! ```
+
+use crate::{DrawList, Genes, Phenotype, Rng, Species};
+
+/// The time step the checks use, the host's (1/60 s).
+pub const DT: f32 = 1.0 / 60.0;
+
+/// Builds a phenotype of `S`, panicking with the species' message if it fails
+/// (this is for tests).
+pub fn build<S: Species>(genes: &[f32], seed: u64) -> S::Phenotype {
+    match S::build(&Genes::new(genes), seed) {
+        Ok(p) => p,
+        Err(e) => panic!("build failed for genes {genes:?}: {e}"),
+    }
+}
+
+/// The phenotype's current picture.
+pub fn draw<P: Phenotype>(phenotype: &P) -> DrawList {
+    let mut out = DrawList::new();
+    phenotype.draw(&mut out);
+    out
+}
+
+/// The phenotype's current fitness terms (`count` of them).
+pub fn fitness<P: Phenotype>(phenotype: &P, count: usize) -> Vec<f32> {
+    let mut terms = vec![0.0; count];
+    phenotype.fitness(&mut terms);
+    terms
+}
+
+/// Steps the phenotype for `seconds` at the host's time step.
+pub fn run<P: Phenotype>(phenotype: &mut P, seconds: f32) {
+    for _ in 0..(seconds / DT).round() as usize {
+        phenotype.step(DT);
+    }
+}
+
+/// `n` uniformly random genes.
+pub fn random_genes(rng: &mut Rng, n: usize) -> Vec<f32> {
+    (0..n).map(|_| rng.unit()).collect()
+}
+
+/// Checks what the host will check, and determinism: the manifest validates;
+/// for genes all 0, all 1 and `random` random genomes, the phenotype builds,
+/// runs `seconds`, and every frame (drawn each simulated second) and every
+/// fitness term is finite with in-range draw data; a second phenotype from
+/// the same genes and seed draws the same frames and reports the same terms.
+pub fn check_species<S: Species>(random: usize, seconds: f32) -> Result<(), String> {
+    let manifest = S::manifest();
+    manifest.validate()?;
+    let n = manifest.genes.len();
+    let terms = manifest.fitness.len();
+    let mut rng = Rng::new(0x5eed);
+    let mut genomes = vec![vec![0.0; n], vec![1.0; n]];
+    genomes.extend((0..random).map(|_| random_genes(&mut rng, n)));
+    let frames = (seconds.max(DT)).ceil() as usize;
+    for (k, genes) in genomes.iter().enumerate() {
+        let seed = k as u64;
+        let film = |p: &mut S::Phenotype| -> Result<Vec<(DrawList, Vec<f32>)>, String> {
+            let mut shots = Vec::with_capacity(frames + 1);
+            for f in 0..=frames {
+                if f > 0 {
+                    run(p, seconds / frames as f32);
+                }
+                let picture = draw(p);
+                check_picture(&picture).map_err(|e| format!("genes {genes:?}, frame {f}: {e}"))?;
+                let values = fitness(p, terms);
+                if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                    return Err(format!(
+                        "genes {genes:?}, frame {f}: fitness term {i} is {}",
+                        values[i]
+                    ));
+                }
+                if let Some(h) = p.head() {
+                    if !h.is_finite() {
+                        return Err(format!(
+                            "genes {genes:?}, frame {f}: head {h:?} is not finite"
+                        ));
+                    }
+                }
+                shots.push((picture, values));
+            }
+            Ok(shots)
+        };
+        let first = film(&mut build::<S>(genes, seed))?;
+        let second = film(&mut build::<S>(genes, seed))?;
+        if first != second {
+            return Err(format!(
+                "genes {genes:?} with seed {seed} drew different frames or fitness on two runs"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every point finite, every range inside the list.
+fn check_picture(list: &DrawList) -> Result<(), String> {
+    for (i, c) in list.commands().iter().enumerate() {
+        let points = list
+            .points_of(c)
+            .ok_or_else(|| format!("primitive {i} has an out-of-range point range"))?;
+        if let Some(p) = points.iter().find(|p| !p.is_finite()) {
+            return Err(format!("primitive {i} has point {p:?}"));
+        }
+        if !c.width.is_finite() || !c.size.is_finite() {
+            return Err(format!(
+                "primitive {i} has width {} and size {}",
+                c.width, c.size
+            ));
+        }
+    }
+    Ok(())
+}
