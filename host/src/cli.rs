@@ -97,7 +97,7 @@ pub struct EvolveArgs {
     /// Save the final population to this genotype file.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Write a CSV log (generation,mean,best,mean_<fitness id>...) here.
+    /// Write a CSV log here: `generation,mean,best,mean_<fitness id>...`.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
 }

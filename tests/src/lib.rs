@@ -132,3 +132,103 @@ pub fn cet_ok(args: &[&str]) -> String {
 pub fn arg(p: &Path) -> &str {
     p.to_str().expect("test paths are UTF-8")
 }
+
+/// How to alter the scratch copy of phenotype-api a faulty plugin is built
+/// against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ApiChange {
+    /// The real phenotype-api, unchanged.
+    None,
+    /// Its version bumped to 0.2.0: an incompatible ABI series.
+    NextSeries,
+    /// Same version, but `FitnessSense` widened from u8 to u16: a layout the
+    /// host must refuse.
+    Layout,
+}
+
+/// Builds `tests/fixtures/faulty/lib.rs` with `FAULT = fault` against
+/// phenotype-api altered by `api`, in a scratch crate under
+/// `target/fixtures/`, and returns the library's path (named
+/// `libfaulty_<name>`).
+pub fn build_faulty_plugin(name: &str, fault: &str, api: ApiChange) -> PathBuf {
+    let target = artifacts().dir.parent().expect("target/").join("fixtures");
+    let root = target.join(name);
+    let api_dir = root.join("phenotype-api");
+    let crate_dir = root.join("plugin");
+    let _ = fs::remove_dir_all(&root);
+    copy_dir(&workspace_root().join("phenotype-api"), &api_dir);
+    let manifest = fs::read_to_string(api_dir.join("Cargo.toml")).expect("api manifest");
+    let manifest = manifest
+        .replace("edition.workspace = true", "edition = \"2021\"")
+        .replace("license.workspace = true", "")
+        .replace("abi_stable.workspace = true", "abi_stable = \"0.11.3\"");
+    let manifest = match api {
+        ApiChange::NextSeries => manifest.replace("version = \"0.1.0\"", "version = \"0.2.0\""),
+        _ => manifest,
+    };
+    fs::write(api_dir.join("Cargo.toml"), manifest).expect("write api manifest");
+    if api == ApiChange::Layout {
+        let path = api_dir.join("src/manifest.rs");
+        let src = fs::read_to_string(&path).expect("manifest.rs");
+        let changed = src.replace(
+            "pub struct FitnessSense(pub u8);",
+            "pub struct FitnessSense(pub u16);",
+        );
+        assert_ne!(src, changed, "the layout change must apply");
+        fs::write(path, changed).expect("write manifest.rs");
+    }
+    fs::create_dir_all(crate_dir.join("src")).expect("scratch crate");
+    let package = format!("faulty_{}", name.replace('-', "_"));
+    fs::write(
+        crate_dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"{package}\"\nversion = \"0.0.1\"\nedition = \"2021\"\n\n\
+             [lib]\ncrate-type = [\"cdylib\"]\n\n[dependencies]\n\
+             phenotype-api = {{ path = \"../phenotype-api\" }}\n\n[workspace]\n"
+        ),
+    )
+    .expect("write plugin manifest");
+    let src =
+        fs::read_to_string(workspace_root().join("tests/fixtures/faulty/lib.rs")).expect("fixture");
+    let src = src.replace(
+        "const FAULT: &str = \"none\";",
+        &format!("const FAULT: &str = {fault:?};"),
+    );
+    fs::write(crate_dir.join("src/lib.rs"), src).expect("write plugin source");
+    // Same dependency versions as the workspace: no new downloads.
+    fs::copy(
+        workspace_root().join("Cargo.lock"),
+        crate_dir.join("Cargo.lock"),
+    )
+    .expect("copy lock");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(cargo)
+        .arg("build")
+        .arg("--quiet")
+        .arg("--manifest-path")
+        .arg(crate_dir.join("Cargo.toml"))
+        .arg("--target-dir")
+        .arg(target.join("target"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "building fixture {name} failed");
+    let built = target
+        .join("target/debug")
+        .join(library_file_name(&package));
+    let out = root.join(library_file_name(&package));
+    fs::copy(&built, &out).expect("copy the fixture library");
+    out
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    fs::create_dir_all(to).expect("create dir");
+    for entry in fs::read_dir(from).expect("read dir") {
+        let entry = entry.expect("dir entry");
+        let path = entry.path();
+        if path.is_dir() {
+            copy_dir(&path, &to.join(entry.file_name()));
+        } else {
+            fs::copy(&path, to.join(entry.file_name())).expect("copy file");
+        }
+    }
+}

@@ -212,6 +212,23 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
             ),
         ));
     }
+    // abi_stable would report a version mismatch inside its layout dump; say
+    // it plainly first, with both versions.
+    let theirs = header.version_strings().parsed();
+    let ours = SpeciesModuleRef::VERSION_STRINGS.parsed();
+    if let (Ok(theirs), Ok(ours)) = (theirs, ours) {
+        if !ours.is_loosely_compatible(theirs) {
+            return Err(LoadError::new(
+                file,
+                LoadErrorKind::IncompatibleAbi,
+                format!(
+                    "built against phenotype ABI {theirs}, but this cet speaks {ours}: rebuild \
+                     the plugin against phenotype-api {}.{}",
+                    ours.major, ours.minor
+                ),
+            ));
+        }
+    }
     let module = header
         .init_root_module::<SpeciesModuleRef>()
         .map_err(|e| library_error(file, e, Some(&plugin_version)))?;
@@ -276,5 +293,5 @@ fn last_lines(text: &str, n: usize) -> String {
         .map(str::trim)
         .filter(|l| !l.is_empty())
         .collect();
-    lines[lines.len().saturating_sub(n)..].join(" / ")
+    lines[lines.len().saturating_sub(n)..].join(" ")
 }

@@ -31,7 +31,7 @@ impl fmt::Display for Origin {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Fault {
     /// The plugin returned an error (a caught panic included) from `call`.
-    #[error("{call}: {message}")]
+    #[error("{}", plugin_message(call, message))]
     Plugin {
         /// The entry point: build, step, draw, fitness or head.
         call: &'static str,
@@ -46,6 +46,16 @@ pub enum Fault {
         /// What was wrong.
         problem: String,
     },
+}
+
+/// The SDK's messages already start with the call ("step panicked: ...");
+/// other plugins' may not.
+fn plugin_message(call: &str, message: &str) -> String {
+    if message.starts_with(call) {
+        message.to_owned()
+    } else {
+        format!("{call}: {message}")
+    }
 }
 
 fn plugin_result<T>(
