@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use phenotype_api::DrawList;
+use phenotype_api::{DrawList, Gesture, GestureAlgorithm, GesturePoint};
 
 use crate::{
     engine::STEP_DT,
@@ -80,6 +80,20 @@ pub fn check_species(species: &Species, run_seed: u64) -> Vec<Trial> {
         .collect()
 }
 
+/// A stroke to exercise a species' gesture code: one loop of a circle in
+/// two seconds, on the plane (and the world's x/y plane for space species).
+fn sample_gesture() -> Gesture {
+    let points = (0..=40).map(|i| {
+        let a = i as f32 / 40.0 * std::f32::consts::TAU;
+        GesturePoint {
+            x: 0.5 * a.cos(),
+            y: 0.5 * a.sin(),
+            t: i as f32 * 0.05,
+        }
+    });
+    Gesture::on_plane(points, GestureAlgorithm::ABSOLUTE_DISTANCE)
+}
+
 fn run_one(
     species: &Species,
     genes: &[f32],
@@ -89,6 +103,7 @@ fn run_one(
 ) -> Result<Vec<f32>, Fault> {
     let limits = DrawLimits::default();
     let mut p = species.build(genes, seed)?;
+    p.set_gesture(&sample_gesture())?;
     let mut terms = vec![0.0; species.fitness_count()];
     p.draw(list, &limits)?;
     // Draw about once a simulated second, and check fitness along the way:

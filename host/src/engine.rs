@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use phenotype_api::Manifest;
+use phenotype_api::{Gesture, Manifest};
 use rayon::prelude::*;
 
 use crate::{
@@ -35,6 +35,8 @@ pub struct Settings {
     /// How much interactive (user) fitness counts against automatic fitness,
     /// 0 (automatic only) to 1 (user only).
     pub user_weight: f32,
+    /// The user's gesture, handed to every phenotype before it steps.
+    pub gesture: Option<Gesture>,
 }
 
 impl Settings {
@@ -47,6 +49,7 @@ impl Settings {
             duration: manifest.default_duration,
             weights: manifest.fitness.iter().map(|f| f.default_weight).collect(),
             user_weight: 0.0,
+            gesture: None,
         }
     }
 
@@ -68,14 +71,19 @@ pub fn weighted_score(manifest: &Manifest, weights: &[f32], terms: &[f32]) -> f3
         .sum()
 }
 
-/// Builds a phenotype, steps it `steps` times and returns its raw terms.
+/// Builds a phenotype, hands it the gesture (if any), steps it `steps` times
+/// and returns its raw terms.
 pub fn evaluate(
     species: &Species,
     genes: &[f32],
     seed: u64,
     steps: usize,
+    gesture: Option<&Gesture>,
 ) -> Result<Vec<f32>, Fault> {
     let mut phenotype = species.build(genes, seed)?;
+    if let Some(g) = gesture {
+        phenotype.set_gesture(g)?;
+    }
     for _ in 0..steps {
         phenotype.step(STEP_DT)?;
     }
@@ -227,6 +235,7 @@ impl Evolution {
         let manifest = species.manifest();
         let steps = self.settings.steps();
         let weights = &self.settings.weights;
+        let gesture = self.settings.gesture.as_ref();
         let generation = self.population.generation;
         let run_seed = self.run_seed;
         let individuals = &self.population.individuals;
@@ -237,7 +246,7 @@ impl Evolution {
                 .map(|(i, ind)| {
                     let seed =
                         seed::derive(run_seed, Stream::Phenotype, generation as u64, i as u64);
-                    let terms = evaluate(species, &ind.genes, seed, steps)?;
+                    let terms = evaluate(species, &ind.genes, seed, steps, gesture)?;
                     let score = weighted_score(manifest, weights, &terms);
                     Ok((terms, score))
                 })

@@ -63,7 +63,7 @@ use abi_stable::{
     StableAbi,
 };
 
-use crate::{draw::DrawList, draw::Point3, manifest::Manifest};
+use crate::{draw::DrawList, draw::Point3, gesture::Gesture, manifest::Manifest};
 
 /// A phenotype behind the ABI: one live individual of a species.
 ///
@@ -96,8 +96,16 @@ pub trait PhenotypeObject: Send {
     /// if it has one; the gesture tool follows it.
     ///
     /// Called after each step when a gesture is active, on the stepping thread.
-    #[sabi(last_prefix_field)]
     fn head(&self) -> RResult<ROption<Point3>, RString>;
+
+    /// Hands the phenotype the user's current gesture (borrowed for the call;
+    /// copy what you keep).
+    ///
+    /// Called by the host right after `build`, before the first `step`, when
+    /// a gesture exists, and again whenever the user draws a new one; on the
+    /// thread that owns the phenotype.
+    #[sabi(last_prefix_field)]
+    fn set_gesture(&mut self, gesture: &Gesture) -> RResult<(), RString>;
 }
 
 /// An owned, type-erased phenotype as the host holds it.

@@ -94,6 +94,12 @@
 //! [`FitnessInfo::penalty`] and report its *raw magnitude* in
 //! [`Phenotype::fitness`]; the host applies the sign and the user's weights.
 //!
+//! ## Gestures
+//!
+//! Species with a tracked point report it from [`Phenotype::head`]; the host's
+//! gesture tool draws it and hands each phenotype the user's stroke through
+//! [`Phenotype::set_gesture`] (a [`Gesture`]: timed points on a view plane).
+//!
 //! ## Determinism
 //!
 //! The same genes and seed must give the same phenotype, step for step, on any
@@ -120,12 +126,14 @@
 
 pub mod abi;
 mod draw;
+mod gesture;
 mod manifest;
 mod rng;
 mod sdk;
 pub mod testing;
 
 pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
+pub use gesture::{Gesture, GestureAlgorithm, GesturePoint};
 pub use manifest::{
     Bounds, FitnessInfo, FitnessSense, GeneInfo, Manifest, View, ViewKind, MAX_DEFAULT_DURATION,
     MAX_GENES,

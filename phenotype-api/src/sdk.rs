@@ -12,6 +12,7 @@ use abi_stable::{
 use crate::{
     abi::{PhenotypeBox, PhenotypeObject, PhenotypeObject_TO, SpeciesModule, SpeciesModuleRef},
     draw::{DrawList, Point3},
+    gesture::Gesture,
     manifest::Manifest,
 };
 
@@ -59,6 +60,14 @@ pub trait Phenotype: Send + 'static {
     /// the same coordinates the phenotype draws in.
     fn head(&self) -> Option<Point3> {
         None
+    }
+
+    /// Receives the user's gesture (see [`crate::Gesture`]): right after
+    /// build when one exists, and whenever the user draws a new one. Species
+    /// with a `gesture` fitness term keep a copy and score against it while
+    /// stepping; the default ignores it.
+    fn set_gesture(&mut self, gesture: &Gesture) {
+        let _ = gesture;
     }
 }
 
@@ -153,6 +162,10 @@ impl<P: Phenotype> PhenotypeObject for Guarded<P> {
 
     fn head(&self) -> RResult<ROption<Point3>, RString> {
         guard("head", || self.0.head().into())
+    }
+
+    fn set_gesture(&mut self, gesture: &Gesture) -> RResult<(), RString> {
+        guard("set_gesture", || self.0.set_gesture(gesture))
     }
 }
 

@@ -5,7 +5,7 @@ use std::{
     fs,
     path::{Path, PathBuf},
     process::{Command, Output},
-    sync::OnceLock,
+    sync::{Mutex, OnceLock},
 };
 
 /// The species plugins the workspace ships, by package and library file stem.
@@ -93,6 +93,26 @@ pub fn build_not_a_species(into: &Path) -> PathBuf {
         "building the not-a-species fixture failed"
     );
     out
+}
+
+/// Builds the plugin crate `package` (e.g. `"species-swarm"`) with the test
+/// binary's profile, once per test process, and returns its library's path.
+pub fn plugin(package: &str) -> PathBuf {
+    static BUILT: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    let dir = &artifacts().dir;
+    let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+    if !built.iter().any(|p| p == package) {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let mut cmd = Command::new(cargo);
+        cmd.current_dir(workspace_root()).args(["build", "-p", package]);
+        if dir.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("cargo runs");
+        assert!(status.success(), "building {package} failed");
+        built.push(package.to_owned());
+    }
+    dir.join(library_file_name(&package.replace('-', "_")))
 }
 
 /// Copies the shipped plugins into `dir` (a folder of the test's own).

@@ -4,7 +4,9 @@
 use std::{fmt, path::PathBuf};
 
 use abi_stable::std_types::{RResult, RSlice, RSliceMut};
-use phenotype_api::{abi::PhenotypeBox, abi::SpeciesModuleRef, DrawList, Manifest, Point3};
+use phenotype_api::{
+    abi::PhenotypeBox, abi::SpeciesModuleRef, DrawList, Gesture, Manifest, Point3,
+};
 
 use super::output::{check_draw_list, DrawLimits};
 
@@ -209,6 +211,11 @@ impl Phenotype {
             });
         }
         Ok(())
+    }
+
+    /// Hands the phenotype the user's gesture.
+    pub fn set_gesture(&mut self, gesture: &Gesture) -> Result<(), Fault> {
+        plugin_result("set_gesture", self.inner.set_gesture(gesture))
     }
 
     /// The tracked point, if the phenotype has one; a non-finite point is a fault.
