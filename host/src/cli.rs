@@ -9,12 +9,12 @@ use std::{
     sync::Arc,
 };
 
-use clap::{Args, CommandFactory, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::{
     check,
-    engine::{Evolution, Settings},
+    engine::{Engine, Settings},
     genotype::{Population, MAX_POPULATION},
     plugin::{Catalog, PluginPath, Species},
     seed::{self, Stream},
@@ -60,6 +60,25 @@ pub enum Command {
     },
     /// Evolve a species headless, as fast as the machine allows.
     Evolve(EvolveArgs),
+    /// Open the interface (the default when no command is given).
+    Gui(GuiArgs),
+}
+
+/// Options of `cet gui`.
+#[derive(Debug, Args, Default)]
+pub struct GuiArgs {
+    /// The run's seed: every random population and mutation derives from it.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The species to show first.
+    #[arg(long)]
+    pub species: Option<String>,
+    /// Render some frames, write a PNG of the window here, and exit.
+    #[arg(long, value_name = "FILE")]
+    pub screenshot: Option<PathBuf>,
+    /// Frames to render before the screenshot.
+    #[arg(long, default_value_t = 30)]
+    pub frames: u64,
 }
 
 /// Options of `cet evolve`.
@@ -110,17 +129,32 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         PluginPath::from_env(&cli.plugins)
     };
     match cli.command {
-        None => {
-            // The interface arrives with the next milestone; until then, usage.
-            let mut cmd = Cli::command();
-            cmd.print_help().map_err(|e| e.to_string())?;
-            println!();
-            Ok(ExitCode::SUCCESS)
-        }
+        None => gui(
+            Catalog::load(&path),
+            &GuiArgs {
+                frames: 30,
+                ..GuiArgs::default()
+            },
+        ),
+        Some(Command::Gui(args)) => gui(Catalog::load(&path), &args),
         Some(Command::Species { json }) => list_species(&Catalog::load(&path), json),
         Some(Command::CheckPlugin { path, seed }) => check_plugin(&path, seed),
         Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
     }
+}
+
+fn gui(catalog: Catalog, args: &GuiArgs) -> Result<ExitCode, String> {
+    for e in catalog.errors() {
+        eprintln!("{}: {e}", if e.is_note() { "note" } else { "error" });
+    }
+    let options = crate::ui::GuiOptions {
+        seed: args.seed,
+        species: args.species.clone(),
+        screenshot: args.screenshot.clone(),
+        frames: args.frames,
+    };
+    crate::ui::run(catalog, options)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
@@ -337,13 +371,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         }
         None => None,
     };
-    let mut run = Evolution::new(
-        Arc::clone(&species),
-        population,
-        settings,
-        args.seed,
-        args.threads,
-    )?;
+    Engine::check_settings(&species, &settings)?;
+    let engine = Engine::new(args.seed, args.threads)?;
+    let mut population = population;
 
     let bar = ProgressBar::new(args.generations as u64 + 1);
     bar.set_style(
@@ -353,7 +383,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     let mut first = None;
     let mut last = None;
     for g in 0..=args.generations {
-        let evaluated = run.evaluate();
+        let evaluated = engine.evaluate(&species, &mut population, &settings);
         let stats = evaluated.stats(species.fitness_count());
         if let Some((path, w)) = &mut log {
             let mut row = format!("{},{},{}", stats.generation, stats.mean, stats.best);
@@ -377,7 +407,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         first.get_or_insert(stats.mean);
         last = Some(stats.mean);
         if g < args.generations {
-            run.breed(&evaluated, &[]);
+            engine.breed(&species, &mut population, &settings, &evaluated, &[]);
         }
     }
     bar.finish_and_clear();
@@ -385,7 +415,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         w.flush().map_err(|e| format!("{}: {e}", path.display()))?;
     }
     if let Some(out) = &args.out {
-        run.population.save(out).map_err(|e| e.to_string())?;
+        population.save(out).map_err(|e| e.to_string())?;
     }
     eprintln!(
         "{}: {} generations of {}: mean fitness {:.4} -> {:.4}",

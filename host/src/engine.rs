@@ -181,78 +181,71 @@ pub fn blend(auto: &[Option<f32>], user: &[f32], user_weight: f32) -> Vec<Option
         .collect()
 }
 
-/// An evolution run of one species: its population, settings and seed, and
-/// the thread pool that evaluates it.
-pub struct Evolution {
-    species: Arc<Species>,
-    /// The population being evolved.
-    pub population: Population,
-    /// The engine's settings.
-    pub settings: Settings,
+/// The automatic evolution engine: the run seed and the threads that evaluate.
+/// Cheap to clone; clones share the threads.
+#[derive(Clone)]
+pub struct Engine {
     run_seed: u64,
-    pool: rayon::ThreadPool,
+    pool: Arc<rayon::ThreadPool>,
 }
 
-impl Evolution {
-    /// A run over `population`. `threads` of `None` uses every core.
-    pub fn new(
-        species: Arc<Species>,
-        population: Population,
-        settings: Settings,
-        run_seed: u64,
-        threads: Option<usize>,
-    ) -> Result<Self, String> {
-        if settings.weights.len() != species.fitness_count() {
-            return Err(format!(
-                "{} weights given for the {} fitness terms of `{}`",
-                settings.weights.len(),
-                species.fitness_count(),
-                species.id()
-            ));
-        }
+impl Engine {
+    /// An engine for the run seeded `run_seed`. `threads` of `None` uses
+    /// every core.
+    pub fn new(run_seed: u64, threads: Option<usize>) -> Result<Self, String> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads.unwrap_or(0))
             .build()
             .map_err(|e| format!("cannot start the evaluation threads: {e}"))?;
         Ok(Self {
-            species,
-            population,
-            settings,
             run_seed,
-            pool,
+            pool: Arc::new(pool),
         })
     }
 
-    /// The species evolved.
-    pub fn species(&self) -> &Arc<Species> {
-        &self.species
+    /// The run seed.
+    pub fn run_seed(&self) -> u64 {
+        self.run_seed
     }
 
-    /// Evaluates every individual of the current generation in parallel and
-    /// records each one's score as its last fitness.
-    pub fn evaluate(&mut self) -> Evaluated {
-        let species = &self.species;
+    /// The seed the phenotype of individual `index` in `generation` is built
+    /// with, in evaluation and on screen alike.
+    pub fn phenotype_seed(&self, generation: u32, index: usize) -> u64 {
+        seed::derive(
+            self.run_seed,
+            Stream::Phenotype,
+            generation as u64,
+            index as u64,
+        )
+    }
+
+    /// Evaluates every individual of `population` in parallel and records each
+    /// one's score as its last fitness.
+    pub fn evaluate(
+        &self,
+        species: &Species,
+        population: &mut Population,
+        settings: &Settings,
+    ) -> Evaluated {
         let manifest = species.manifest();
-        let steps = self.settings.steps();
-        let weights = &self.settings.weights;
-        let gesture = self.settings.gesture.as_ref();
-        let generation = self.population.generation;
-        let run_seed = self.run_seed;
-        let individuals = &self.population.individuals;
+        let steps = settings.steps();
+        let weights = &settings.weights;
+        let gesture = settings.gesture.as_ref();
+        let generation = population.generation;
+        let individuals = &population.individuals;
         let outcomes: Vec<Outcome> = self.pool.install(|| {
             individuals
                 .par_iter()
                 .enumerate()
                 .map(|(i, ind)| {
-                    let seed =
-                        seed::derive(run_seed, Stream::Phenotype, generation as u64, i as u64);
+                    let seed = self.phenotype_seed(generation, i);
                     let terms = evaluate(species, &ind.genes, seed, steps, gesture)?;
                     let score = weighted_score(manifest, weights, &terms);
                     Ok((terms, score))
                 })
                 .collect()
         });
-        for (ind, o) in self.population.individuals.iter_mut().zip(&outcomes) {
+        for (ind, o) in population.individuals.iter_mut().zip(&outcomes) {
             ind.fitness = o.as_ref().ok().map(|(_, s)| *s);
         }
         Evaluated {
@@ -261,21 +254,43 @@ impl Evolution {
         }
     }
 
-    /// Replaces the population with the next generation, mated in proportion
-    /// to the rank of each individual's blended fitness (`user` holds the
-    /// interactive fitness per individual, empty for none).
-    pub fn breed(&mut self, evaluated: &Evaluated, user: &[f32]) {
-        let blended = blend(&evaluated.scores(), user, self.settings.user_weight);
+    /// Replaces the population with the next generation of
+    /// `settings.population_size`, mated in proportion to the rank of each
+    /// individual's blended fitness (`user` holds the interactive fitness per
+    /// individual, empty for none).
+    pub fn breed(
+        &self,
+        species: &Species,
+        population: &mut Population,
+        settings: &Settings,
+        evaluated: &Evaluated,
+        user: &[f32],
+    ) {
+        let blended = blend(&evaluated.scores(), user, settings.user_weight);
         let weights = ga::rank_weights(&blended);
-        let params = GaParams::for_genome(self.species.gene_count(), self.settings.mutation_rate);
-        let mut rng = seed::rng(
-            self.run_seed,
-            Stream::Breed,
-            self.population.generation as u64,
+        let params = GaParams::for_genome(species.gene_count(), settings.mutation_rate);
+        let mut rng = seed::rng(self.run_seed, Stream::Breed, population.generation as u64);
+        let offspring = ga::breed(
+            population,
+            &weights,
+            settings.population_size,
+            &params,
+            &mut rng,
         );
-        let size = self.settings.population_size;
-        let offspring = ga::breed(&mut self.population, &weights, size, &params, &mut rng);
-        self.population.replace_generation(offspring);
+        population.replace_generation(offspring);
+    }
+
+    /// Checks that settings fit a species.
+    pub fn check_settings(species: &Species, settings: &Settings) -> Result<(), String> {
+        if settings.weights.len() != species.fitness_count() {
+            return Err(format!(
+                "{} weights given for the {} fitness terms of `{}`",
+                settings.weights.len(),
+                species.fitness_count(),
+                species.id()
+            ));
+        }
+        Ok(())
     }
 }
 

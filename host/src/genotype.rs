@@ -23,7 +23,7 @@
 //! never leaves half a file.
 
 use std::{
-    collections::HashMap,
+    collections::{hash_map::Entry, HashMap},
     fmt, fs,
     io::{self, Write},
     path::{Path, PathBuf},
@@ -349,12 +349,21 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
     result
 }
 
+/// The random population a species gets after `resets` resets in the run
+/// seeded `run_seed`: independent of the order species are used in.
+fn fresh_population(run_seed: u64, manifest: &Manifest, size: usize, resets: u64) -> Population {
+    let stream = crate::seed::hash_text(&manifest.id) ^ resets.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut rng = crate::seed::rng(run_seed, crate::seed::Stream::Init, stream);
+    Population::random(manifest, size, &mut rng)
+}
+
 /// Every species' population, kept for the whole run: switching species and
 /// back finds the population as it was.
 #[derive(Debug, Default, Clone)]
 pub struct Library {
     run_seed: u64,
     populations: HashMap<String, Population>,
+    resets: HashMap<String, u64>,
 }
 
 impl Library {
@@ -363,7 +372,28 @@ impl Library {
         Self {
             run_seed,
             populations: HashMap::new(),
+            resets: HashMap::new(),
         }
+    }
+
+    /// Replaces a species' population with new random genes (`size`
+    /// individuals); each reset gives different genes, reproducibly.
+    pub fn reset(&mut self, manifest: &Manifest, size: usize) -> &mut Population {
+        let count = self.resets.entry(manifest.id.to_string()).or_insert(0);
+        *count += 1;
+        let fresh = fresh_population(self.run_seed, manifest, size, *count);
+        match self.populations.entry(manifest.id.to_string()) {
+            Entry::Occupied(mut e) => {
+                e.insert(fresh);
+                e.into_mut()
+            }
+            Entry::Vacant(v) => v.insert(fresh),
+        }
+    }
+
+    /// The population of a species, mutably, if it has one yet.
+    pub fn get_mut(&mut self, species: &str) -> Option<&mut Population> {
+        self.populations.get_mut(species)
     }
 
     /// The population of `manifest`'s species, made random (`size`
@@ -373,11 +403,7 @@ impl Library {
         let seed = self.run_seed;
         self.populations
             .entry(manifest.id.to_string())
-            .or_insert_with(|| {
-                let species = crate::seed::hash_text(&manifest.id);
-                let mut rng = crate::seed::rng(seed, crate::seed::Stream::Init, species);
-                Population::random(manifest, size, &mut rng)
-            })
+            .or_insert_with(|| fresh_population(seed, manifest, size, 0))
     }
 
     /// The population of a species, if it has one yet.

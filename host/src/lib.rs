@@ -11,3 +11,4 @@ pub mod ga;
 pub mod genotype;
 pub mod plugin;
 pub mod seed;
+pub mod ui;

@@ -104,7 +104,8 @@ pub fn plugin(package: &str) -> PathBuf {
     if !built.iter().any(|p| p == package) {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let mut cmd = Command::new(cargo);
-        cmd.current_dir(workspace_root()).args(["build", "-p", package]);
+        cmd.current_dir(workspace_root())
+            .args(["build", "-p", package]);
         if dir.file_name().is_some_and(|n| n == "release") {
             cmd.arg("--release");
         }
@@ -113,6 +114,28 @@ pub fn plugin(package: &str) -> PathBuf {
         built.push(package.to_owned());
     }
     dir.join(library_file_name(&package.replace('-', "_")))
+}
+
+/// Every species plugin package in the workspace (`plugins/*` whose package
+/// name starts with `species-`), sorted.
+pub fn species_packages() -> Vec<String> {
+    let mut found = Vec::new();
+    if let Ok(dirs) = fs::read_dir(workspace_root().join("plugins")) {
+        for d in dirs.flatten() {
+            let Ok(text) = fs::read_to_string(d.path().join("Cargo.toml")) else {
+                continue;
+            };
+            let name = text
+                .lines()
+                .find_map(|l| l.strip_prefix("name = \""))
+                .and_then(|rest| rest.strip_suffix('"'));
+            if let Some(name) = name.filter(|n| n.starts_with("species-")) {
+                found.push(name.to_owned());
+            }
+        }
+    }
+    found.sort();
+    found
 }
 
 /// Copies the shipped plugins into `dir` (a folder of the test's own).

@@ -1,0 +1,734 @@
+//! The eframe application: panels around a grid of animated windows, laid out
+//! after the thesis' figure 13. All decisions live in [`Session`]; this module
+//! only draws it and turns mouse input into its calls.
+
+use std::{
+    collections::{BTreeSet, HashMap},
+    path::PathBuf,
+    sync::{Arc, Mutex},
+};
+
+use eframe::egui::{self, Color32, PointerButton, Rect, RichText, Sense, Stroke, Vec2};
+use glam::Vec3;
+use phenotype_api::{DrawList, FitnessSense, ViewKind};
+
+use super::{
+    file_dialog::{FileDialog, Purpose},
+    render::{self, Camera, Projection},
+    session::{Session, MAX_INTERFACE_POPULATION},
+};
+use crate::plugin::DrawLimits;
+
+/// Width of the fitness thermometer at each window's left, in points.
+const THERMOMETER: f32 = 9.0;
+
+/// What the window shows besides the session: per-window buffers, cameras,
+/// open genome panels, tools and dialogs.
+pub struct CetApp {
+    /// The interface state and logic.
+    pub session: Session,
+    cells: Vec<Cell>,
+    cameras: HashMap<String, Camera>,
+    genomes: BTreeSet<usize>,
+    asexual_tool: bool,
+    dialog: Option<FileDialog>,
+    limits: DrawLimits,
+    screenshot: Option<Screenshot>,
+    frame: u64,
+}
+
+/// A window's reused draw buffer and the point its 3D camera follows.
+struct Cell {
+    list: DrawList,
+    target: Option<Vec3>,
+}
+
+/// `cet gui --screenshot`: after `frames` frames, capture and exit.
+struct Screenshot {
+    path: PathBuf,
+    frames: u64,
+    requested: bool,
+    image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    saved: Option<Result<(), String>>,
+}
+
+impl CetApp {
+    /// The application over a session.
+    pub fn new(session: Session) -> Self {
+        Self {
+            session,
+            cells: Vec::new(),
+            cameras: HashMap::new(),
+            genomes: BTreeSet::new(),
+            asexual_tool: false,
+            dialog: None,
+            limits: DrawLimits::default(),
+            screenshot: None,
+            frame: 0,
+        }
+    }
+
+    /// Captures the window after `frames` frames into a PNG at `path`, then
+    /// closes it.
+    pub fn with_screenshot(mut self, path: PathBuf, frames: u64) -> Self {
+        self.screenshot = Some(Screenshot {
+            path,
+            frames: frames.max(1),
+            requested: false,
+            image: Arc::new(Mutex::new(None)),
+            saved: None,
+        });
+        self
+    }
+
+    /// The screenshot's outcome, once written.
+    pub fn screenshot_result(&self) -> Option<&Result<(), String>> {
+        self.screenshot.as_ref().and_then(|s| s.saved.as_ref())
+    }
+
+    /// Whether the asexual-parent tool is armed.
+    pub fn asexual_tool(&self) -> bool {
+        self.asexual_tool
+    }
+
+    /// The whole frame.
+    pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.frame += 1;
+        let dt = ctx.input(|i| i.stable_dt).clamp(0.0, 0.1);
+        if self.session.background_running() {
+            // Any click anywhere stops background evolution.
+            if ctx.input(|i| i.pointer.any_pressed()) {
+                self.session.stop_background();
+            }
+        }
+        self.session.tick(dt);
+
+        egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("species")
+            .resizable(true)
+            .default_size(230.0)
+            .show(ui, |ui| self.species_panel(ui));
+        egui::Panel::right("controls")
+            .resizable(true)
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls_panel(ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            if self.session.background_running() {
+                self.background_view(ui);
+            } else {
+                self.grid(ui, dt);
+            }
+        });
+        self.genome_windows(&ctx);
+        self.file_dialog(&ctx);
+        self.handle_screenshot(&ctx);
+        ctx.request_repaint();
+    }
+
+    fn status_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.heading("Character Evolution Tool");
+            ui.separator();
+            match (self.session.species(), self.session.population()) {
+                (Some(s), Some(p)) => {
+                    ui.label(RichText::new(s.manifest().name.as_str()).strong());
+                    ui.label(format!("generation {}", p.generation));
+                    ui.label(format!("{} individuals", p.len()));
+                }
+                _ => {
+                    ui.label("no species loaded");
+                }
+            }
+            if let Some(left) = self.session.countdown() {
+                ui.separator();
+                ui.label(
+                    RichText::new(format!("evolving: next generation in {left:.1} s"))
+                        .color(Color32::LIGHT_GREEN),
+                );
+            }
+            if self.asexual_tool {
+                ui.separator();
+                ui.label(RichText::new("asexual parent: click a window").color(Color32::GOLD));
+            }
+        });
+        let notices = self.session.notices().to_vec();
+        if let Some(last) = notices.last() {
+            ui.horizontal(|ui| {
+                let color = if last.error {
+                    Color32::from_rgb(255, 120, 110)
+                } else {
+                    Color32::LIGHT_BLUE
+                };
+                ui.label(RichText::new(&last.text).color(color));
+                if ui.small_button("dismiss").clicked() {
+                    self.session.clear_notices();
+                }
+            });
+        }
+    }
+
+    fn species_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Species");
+        let current = self.session.current_index();
+        let names: Vec<String> = self
+            .session
+            .catalog()
+            .species()
+            .iter()
+            .map(|s| s.manifest().name.to_string())
+            .collect();
+        let mut chosen = None;
+        for (i, name) in names.iter().enumerate() {
+            if ui.selectable_label(current == Some(i), name).clicked() {
+                chosen = Some(i);
+            }
+        }
+        if let Some(i) = chosen {
+            if Some(i) != current {
+                self.genomes.clear();
+                self.asexual_tool = false;
+                self.session.select(i);
+            }
+        }
+        ui.separator();
+        if let Some(s) = self.session.species() {
+            let m = s.manifest();
+            egui::ScrollArea::vertical()
+                .id_salt("explanation")
+                .max_height(ui.available_height() * 0.6)
+                .show(ui, |ui| {
+                    ui.label(RichText::new(m.name.as_str()).strong());
+                    ui.label(m.explanation.as_str());
+                    ui.add_space(4.0);
+                    ui.weak(format!("{} genes · version {}", m.genes.len(), m.version));
+                });
+        }
+        ui.separator();
+        let catalog = self.session.catalog();
+        let problems = catalog.errors().iter().filter(|e| !e.is_note()).count();
+        let header = format!(
+            "Plugins ({} loaded, {} problems)",
+            catalog.species().len(),
+            problems
+        );
+        egui::CollapsingHeader::new(header)
+            .id_salt("plugins")
+            .default_open(problems > 0)
+            .show(ui, |ui| {
+                for s in catalog.species() {
+                    ui.label(s.id().to_owned())
+                        .on_hover_text(s.origin().to_string());
+                }
+                for e in catalog.errors() {
+                    let color = if e.is_note() {
+                        Color32::GRAY
+                    } else {
+                        Color32::from_rgb(255, 120, 110)
+                    };
+                    ui.label(
+                        RichText::new(format!("{}: {}", e.path.display(), e.reason))
+                            .color(color)
+                            .small(),
+                    );
+                }
+            });
+    }
+
+    fn controls_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(species) = self.session.species().cloned() else {
+            ui.label("Load a species plugin to begin.");
+            return;
+        };
+        let Some(state) = self.session.state().cloned() else {
+            return;
+        };
+        let m = species.manifest();
+
+        ui.heading("Darwin");
+        let mut s = state.settings.clone();
+        ui.add(
+            egui::Slider::new(&mut s.population_size, 1..=MAX_INTERFACE_POPULATION)
+                .text("Population"),
+        );
+        ui.add(egui::Slider::new(&mut s.mutation_rate, 0.0..=1.0).text("Mutation rate"));
+        ui.add(egui::Slider::new(&mut s.duration, 0.5..=60.0).text("Clock (s)"))
+            .on_hover_text("The biological clock: seconds each generation lives before the engine evaluates it");
+        if !m.fitness.is_empty() {
+            ui.label(RichText::new("Fitness weights").strong());
+            for (i, f) in m.fitness.iter().enumerate() {
+                let (tag, color) = if f.sense == FitnessSense::PENALTY {
+                    ("penalty", Color32::from_rgb(255, 130, 110))
+                } else {
+                    ("reward", Color32::from_rgb(130, 220, 130))
+                };
+                ui.horizontal(|ui| {
+                    ui.label(RichText::new(tag).color(color).small());
+                    if let Some(w) = s.weights.get_mut(i) {
+                        ui.add(egui::Slider::new(w, 0.0..=5.0).text(f.label.as_str()))
+                            .on_hover_text(f.doc.as_str());
+                    }
+                });
+            }
+        }
+        ui.add(egui::Slider::new(&mut s.user_weight, 0.0..=1.0).text("Your fitness weight"))
+            .on_hover_text(
+                "How much the fitness you give counts against the automatic fitness functions",
+            );
+        if s != state.settings {
+            self.session.update_settings(|t| *t = s);
+        }
+        ui.horizontal(|ui| {
+            let label = if state.running {
+                "Stop evolution"
+            } else {
+                "Start evolution"
+            };
+            if ui.button(label).clicked() {
+                self.session.set_running(!state.running);
+            }
+            if ui
+                .button("Background")
+                .on_hover_text(
+                    "Evolve without drawing, as fast as possible; click anywhere to stop",
+                )
+                .clicked()
+            {
+                self.session.start_background();
+            }
+        });
+        if let Some(left) = self.session.countdown() {
+            let frac = 1.0 - left / state.settings.duration.max(1e-3);
+            ui.add(egui::ProgressBar::new(frac).text(format!("next generation in {left:.1} s")));
+        }
+        if ui
+            .button("Reset population")
+            .on_hover_text("New random genes for every individual")
+            .clicked()
+        {
+            self.genomes.clear();
+            self.session.reset_population();
+        }
+        if !state.history.is_empty() {
+            fitness_plot(ui, &state.history, 120.0);
+        }
+
+        ui.separator();
+        ui.heading("Creator");
+        ui.label(
+            RichText::new(
+                "Hold the mouse in a window to raise its fitness; drag its thermometer to set it.",
+            )
+            .small(),
+        );
+        ui.horizontal(|ui| {
+            if ui
+                .button("New generation")
+                .on_hover_text("Breed from the fitness you gave: none, equal chances; one, asexual")
+                .clicked()
+            {
+                self.genomes.clear();
+                self.session.new_generation();
+            }
+            if ui
+                .selectable_label(self.asexual_tool, "Asexual parent")
+                .on_hover_text("Then click a window: its variations become the next generation")
+                .clicked()
+            {
+                self.asexual_tool = !self.asexual_tool;
+            }
+        });
+
+        ui.separator();
+        ui.heading("Files");
+        ui.horizontal(|ui| {
+            let name = format!("{}.toml", species.id());
+            let folder = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+            if ui.button("Save population…").clicked() {
+                self.dialog = Some(FileDialog::new(Purpose::Save, folder.clone(), name.clone()));
+            }
+            if ui.button("Load population…").clicked() {
+                self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
+            }
+        });
+    }
+
+    fn grid(&mut self, ui: &mut egui::Ui, dt: f32) {
+        let Some(species) = self.session.species().cloned() else {
+            ui.centered_and_justified(|ui| {
+                ui.label("No species is loaded. See the Plugins panel for why.");
+            });
+            return;
+        };
+        if self.session.quarantined() {
+            ui.centered_and_justified(|ui| {
+                ui.label(RichText::new("This species is quarantined after repeated faults. Reset or load a population to try again.").color(Color32::from_rgb(255, 120, 110)));
+            });
+            return;
+        }
+        let view = species.manifest().view;
+        let camera_key = species.id().to_owned();
+        let mut camera = *self
+            .cameras
+            .entry(camera_key.clone())
+            .or_insert_with(|| Camera::for_view(&view));
+        let n = self.session.live().len().min(MAX_INTERFACE_POPULATION);
+        if self.cells.len() != n {
+            self.cells.resize_with(n, || Cell {
+                list: DrawList::new(),
+                target: None,
+            });
+        }
+        let area = ui.available_rect_before_wrap();
+        let (cols, size) = grid_layout(area.size(), n, 8.0);
+        let ids: Vec<u64> = self
+            .session
+            .population()
+            .map(|p| p.individuals.iter().map(|i| i.id).collect())
+            .unwrap_or_default();
+        for i in 0..n {
+            let (row, col) = (i / cols, i % cols);
+            let min =
+                area.min + Vec2::new(col as f32 * (size.x + 8.0), row as f32 * (size.y + 8.0));
+            let rect = Rect::from_min_size(min, size);
+            let id = ids.get(i).copied().unwrap_or(i as u64);
+            self.cell(ui, i, id, rect, &view, &mut camera, dt);
+        }
+        self.cameras.insert(camera_key, camera);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn cell(
+        &mut self,
+        ui: &mut egui::Ui,
+        i: usize,
+        id: u64,
+        rect: Rect,
+        view: &phenotype_api::View,
+        camera: &mut Camera,
+        dt: f32,
+    ) {
+        let response = ui.allocate_rect(rect, Sense::click_and_drag());
+        response.widget_info(|| {
+            egui::WidgetInfo::labeled(egui::Role::Canvas, true, format!("individual {i}"))
+        });
+        let painter = ui.painter_at(rect);
+        let dark = ui.visuals().dark_mode;
+        let background = if dark {
+            Color32::from_gray(24)
+        } else {
+            Color32::from_gray(250)
+        };
+        painter.rect_filled(rect, 4.0, background);
+        let thermo = Rect::from_min_max(rect.min, egui::pos2(rect.min.x + THERMOMETER, rect.max.y));
+        let picture = Rect::from_min_max(egui::pos2(thermo.max.x + 2.0, rect.min.y), rect.max);
+
+        // Interaction: thermometer drag sets the rating; holding elsewhere
+        // raises it; the asexual tool picks the parent; right-drag orbits.
+        if response.is_pointer_button_down_on() && ui.input(|inp| inp.pointer.primary_down()) {
+            if let Some(pos) = response.interact_pointer_pos() {
+                if thermo.expand2(Vec2::new(3.0, 0.0)).contains(pos) {
+                    let v = 1.0 - (pos.y - thermo.top()) / thermo.height();
+                    self.session.set_rating(i, v);
+                } else if !self.asexual_tool {
+                    self.session.hold(i, dt);
+                }
+            }
+        }
+        if self.asexual_tool && response.clicked() {
+            self.asexual_tool = false;
+            self.genomes.clear();
+            self.session.asexual(i);
+            return;
+        }
+        if view.kind == ViewKind::SPACE {
+            if response.dragged_by(PointerButton::Secondary) {
+                camera.orbit(response.drag_delta());
+            }
+            if response.hovered() {
+                let scroll = ui.input(|inp| inp.smooth_scroll_delta.y);
+                if scroll != 0.0 {
+                    camera.zoom(scroll);
+                }
+            }
+        }
+
+        // The picture.
+        let fault = self.session.live().get(i).and_then(|l| l.fault.clone());
+        let mut new_fault = None;
+        if let (Some(live), Some(cell)) = (self.session.live().get(i), self.cells.get_mut(i)) {
+            if let Some(p) = &live.phenotype {
+                match p.draw(&mut cell.list, &self.limits) {
+                    Ok(()) => {
+                        if view.kind == ViewKind::SPACE {
+                            let head = p.head().ok().flatten().map(|h| Vec3::new(h.x, 0.0, h.z));
+                            let seen = head.or_else(|| render::world_center(&cell.list));
+                            if let Some(t) = seen {
+                                // Follow smoothly, so a walker stays in view.
+                                let prev = cell.target.unwrap_or(t);
+                                cell.target = Some(prev.lerp(t, 0.05));
+                            }
+                        }
+                        let target = cell.target.unwrap_or(Vec3::ZERO);
+                        let projection = Projection::new(view, picture, camera, target);
+                        render::paint(&painter.with_clip_rect(picture), &projection, &cell.list);
+                    }
+                    Err(f) => new_fault = Some(f.to_string()),
+                }
+            }
+        }
+        if let Some(f) = new_fault {
+            self.session.fault(i, f);
+        }
+
+        // Thermometer.
+        let rating = self.session.rating(i);
+        painter.rect_filled(
+            thermo,
+            2.0,
+            if dark {
+                Color32::from_gray(50)
+            } else {
+                Color32::from_gray(215)
+            },
+        );
+        if rating > 0.0 {
+            let top = thermo.bottom() - rating * thermo.height();
+            painter.rect_filled(
+                Rect::from_min_max(egui::pos2(thermo.left(), top), thermo.max),
+                2.0,
+                Color32::from_rgb(230, 90, 50),
+            );
+        }
+        let border = if response.hovered() {
+            Color32::from_gray(140)
+        } else {
+            Color32::from_gray(70)
+        };
+        painter.rect_stroke(
+            rect,
+            4.0,
+            Stroke::new(1.0, border),
+            egui::StrokeKind::Inside,
+        );
+        painter.text(
+            picture.left_top() + Vec2::new(4.0, 2.0),
+            egui::Align2::LEFT_TOP,
+            format!("#{id}"),
+            egui::FontId::proportional(10.0),
+            Color32::GRAY,
+        );
+        if let Some(f) = fault {
+            let galley = painter.layout(
+                format!("fault: {f}"),
+                egui::FontId::proportional(11.0),
+                Color32::from_rgb(255, 120, 110),
+                picture.width() - 8.0,
+            );
+            painter.galley(
+                picture.left_top() + Vec2::new(4.0, 16.0),
+                galley,
+                Color32::WHITE,
+            );
+        }
+        let button = Rect::from_min_size(
+            egui::pos2(rect.right() - 44.0, rect.top() + 2.0),
+            Vec2::new(42.0, 16.0),
+        );
+        let toggled = ui
+            .put(button, egui::Button::new(RichText::new("genes").small()))
+            .on_hover_text("Open this genome")
+            .clicked();
+        if toggled && !self.genomes.remove(&i) {
+            self.genomes.insert(i);
+        }
+    }
+
+    fn genome_windows(&mut self, ctx: &egui::Context) {
+        let Some(species) = self.session.species().cloned() else {
+            return;
+        };
+        let m = species.manifest();
+        let open: Vec<usize> = self.genomes.iter().copied().collect();
+        for i in open {
+            let Some(ind) = self
+                .session
+                .population()
+                .and_then(|p| p.individuals.get(i))
+                .cloned()
+            else {
+                self.genomes.remove(&i);
+                continue;
+            };
+            let mut keep = true;
+            egui::Window::new(format!("Genome of #{}", ind.id))
+                .id(egui::Id::unique(("genome", i)))
+                .open(&mut keep)
+                .resizable(false)
+                .default_width(280.0)
+                .show(ctx, |ui| {
+                    let parents = match ind.parents.as_slice() {
+                        [] => "random".to_owned(),
+                        [a] => format!("asexual from #{a}"),
+                        ps => format!(
+                            "from {}",
+                            ps.iter()
+                                .map(|p| format!("#{p}"))
+                                .collect::<Vec<_>>()
+                                .join(" × ")
+                        ),
+                    };
+                    ui.weak(format!("generation {} · {parents}", ind.generation));
+                    egui::ScrollArea::vertical()
+                        .max_height(420.0)
+                        .show(ui, |ui| {
+                            for (g, info) in m.genes.iter().enumerate() {
+                                let mut v = ind.genes.get(g).copied().unwrap_or(0.0);
+                                let changed = ui
+                                    .add(
+                                        egui::Slider::new(&mut v, 0.0..=1.0)
+                                            .text(info.label.as_str()),
+                                    )
+                                    .on_hover_text(info.doc.as_str())
+                                    .changed();
+                                if changed {
+                                    self.session.set_gene(i, g, v);
+                                }
+                            }
+                        });
+                });
+            if !keep {
+                self.genomes.remove(&i);
+            }
+        }
+    }
+
+    fn file_dialog(&mut self, ctx: &egui::Context) {
+        let Some(dialog) = &mut self.dialog else {
+            return;
+        };
+        let purpose = dialog.purpose();
+        if let Some(choice) = dialog.show(ctx) {
+            self.dialog = None;
+            if let Some(path) = choice {
+                match purpose {
+                    Purpose::Save => {
+                        self.session.save(&path);
+                    }
+                    Purpose::Load => {
+                        if self.session.load(&path) {
+                            self.genomes.clear();
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn background_view(&mut self, ui: &mut egui::Ui) {
+        ui.vertical_centered(|ui| {
+            ui.heading("Evolving in the background");
+            ui.label("Drawing is off and every core evaluates. Click anywhere to stop and see the population.");
+        });
+        if let Some(state) = self.session.state() {
+            let history = state.history.clone();
+            if let Some(last) = history.last() {
+                ui.label(format!(
+                    "generation {}: mean {:.4}, best {:.4}",
+                    last.generation, last.mean, last.best
+                ));
+            }
+            fitness_plot(ui, &history, ui.available_height() - 10.0);
+        }
+    }
+
+    fn handle_screenshot(&mut self, ctx: &egui::Context) {
+        let Some(shot) = &mut self.screenshot else {
+            return;
+        };
+        if shot.saved.is_some() {
+            return;
+        }
+        if !shot.requested && self.frame >= shot.frames {
+            shot.requested = true;
+            let slot = Arc::clone(&shot.image);
+            ctx.request_screenshot(move |image| {
+                if let Ok(mut s) = slot.lock() {
+                    *s = Some(image);
+                }
+            });
+        }
+        let image = shot.image.lock().ok().and_then(|mut s| s.take());
+        if let Some(image) = image {
+            let result = save_png(&shot.path, &image);
+            if let Err(e) = &result {
+                eprintln!("cet: error: {e}");
+            }
+            shot.saved = Some(result);
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+}
+
+impl eframe::App for CetApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.frame_ui(ui);
+    }
+}
+
+/// Columns and window size that fit `n` windows in `area` as large as
+/// possible, counting only the part of each window within a 3:2 aspect (a
+/// long thin window shows no more of a picture).
+pub fn grid_layout(area: Vec2, n: usize, gap: f32) -> (usize, Vec2) {
+    let n = n.max(1);
+    let mut best = (1, Vec2::splat(1.0));
+    let mut best_area = -1.0;
+    for cols in 1..=n {
+        let rows = n.div_ceil(cols);
+        let w = ((area.x - gap * (cols - 1) as f32) / cols as f32).max(1.0);
+        let h = ((area.y - gap * (rows - 1) as f32) / rows as f32).max(1.0);
+        let useful = w.min(1.5 * h) * h.min(1.5 * w);
+        if useful > best_area {
+            best_area = useful;
+            best = (cols, Vec2::new(w, h));
+        }
+    }
+    best
+}
+
+fn fitness_plot(ui: &mut egui::Ui, history: &[crate::engine::Stats], height: f32) {
+    use egui_plot::{Legend, Line, Plot, PlotPoints};
+    let mean: PlotPoints = history
+        .iter()
+        .filter(|s| s.mean.is_finite())
+        .map(|s| [s.generation as f64, s.mean as f64])
+        .collect();
+    let best: PlotPoints = history
+        .iter()
+        .filter(|s| s.best.is_finite())
+        .map(|s| [s.generation as f64, s.best as f64])
+        .collect();
+    Plot::new("fitness")
+        .height(height.max(60.0))
+        .legend(Legend::default())
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            plot.line(Line::new("mean fitness", mean).color(Color32::from_rgb(100, 180, 255)));
+            plot.line(Line::new("best fitness", best).color(Color32::from_rgb(255, 180, 80)));
+        });
+}
+
+fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), String> {
+    let [w, h] = image.size;
+    let mut bytes = Vec::with_capacity(w * h * 4);
+    for c in &image.pixels {
+        bytes.extend_from_slice(&c.to_srgba_unmultiplied());
+    }
+    let buffer = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
+        .ok_or_else(|| format!("{}: the screenshot has no pixels", path.display()))?;
+    buffer
+        .save(path)
+        .map_err(|e| format!("{}: cannot write the screenshot: {e}", path.display()))
+}

@@ -1,0 +1,157 @@
+//! A small file dialog drawn with egui: a folder listing, a file name field,
+//! and OK/Cancel. It runs inside the window (so it works the same everywhere,
+//! under test too) and shows genotype files (`.toml`) and folders.
+
+use std::{
+    fs,
+    path::{Path, PathBuf},
+};
+
+use eframe::egui;
+
+/// What the dialog is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Purpose {
+    /// Choose a genotype file to load.
+    Load,
+    /// Choose where to save a genotype file.
+    Save,
+}
+
+/// An open file dialog.
+#[derive(Debug, Clone)]
+pub struct FileDialog {
+    purpose: Purpose,
+    folder: PathBuf,
+    name: String,
+    entries: Vec<(String, bool)>,
+    error: Option<String>,
+}
+
+impl FileDialog {
+    /// A dialog starting in `folder`, suggesting `name`.
+    pub fn new(purpose: Purpose, folder: PathBuf, name: String) -> Self {
+        let mut d = Self {
+            purpose,
+            folder,
+            name,
+            entries: Vec::new(),
+            error: None,
+        };
+        d.refresh();
+        d
+    }
+
+    /// What the dialog is for.
+    pub fn purpose(&self) -> Purpose {
+        self.purpose
+    }
+
+    fn refresh(&mut self) {
+        self.entries.clear();
+        self.error = None;
+        match fs::read_dir(&self.folder) {
+            Ok(list) => {
+                for e in list.flatten() {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    let dir = e.path().is_dir();
+                    if name.starts_with('.') {
+                        continue;
+                    }
+                    if dir || Path::new(&name).extension().is_some_and(|x| x == "toml") {
+                        self.entries.push((name, dir));
+                    }
+                }
+                self.entries
+                    .sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+            }
+            Err(e) => self.error = Some(format!("cannot list {}: {e}", self.folder.display())),
+        }
+    }
+
+    /// Shows the dialog. Returns `Some(Some(path))` when the user confirms,
+    /// `Some(None)` when they cancel, `None` while it stays open.
+    pub fn show(&mut self, ctx: &egui::Context) -> Option<Option<PathBuf>> {
+        let title = match self.purpose {
+            Purpose::Load => "Load genotype file",
+            Purpose::Save => "Save genotype file",
+        };
+        let mut result = None;
+        egui::Window::new(title)
+            .collapsible(false)
+            .resizable(true)
+            .default_width(420.0)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .show(ctx, |ui| {
+                ui.horizontal(|ui| {
+                    if ui.button("Up").clicked() {
+                        if let Some(parent) = self.folder.parent() {
+                            self.folder = parent.to_path_buf();
+                            self.refresh();
+                        }
+                    }
+                    ui.label(self.folder.display().to_string());
+                });
+                ui.separator();
+                egui::ScrollArea::vertical()
+                    .max_height(240.0)
+                    .show(ui, |ui| {
+                        let mut enter = None;
+                        for (name, dir) in &self.entries {
+                            let label = if *dir {
+                                format!("{name}/")
+                            } else {
+                                name.clone()
+                            };
+                            if ui
+                                .selectable_label(!*dir && self.name == *name, label)
+                                .clicked()
+                            {
+                                if *dir {
+                                    enter = Some(name.clone());
+                                } else {
+                                    self.name = name.clone();
+                                }
+                            }
+                        }
+                        if self.entries.is_empty() {
+                            ui.weak("no genotype files here");
+                        }
+                        if let Some(dir) = enter {
+                            self.folder.push(dir);
+                            self.refresh();
+                        }
+                    });
+                if let Some(e) = &self.error {
+                    ui.colored_label(egui::Color32::LIGHT_RED, e);
+                }
+                ui.separator();
+                ui.horizontal(|ui| {
+                    ui.label("File name:");
+                    ui.add(egui::TextEdit::singleline(&mut self.name).desired_width(260.0));
+                });
+                ui.horizontal(|ui| {
+                    let ok = match self.purpose {
+                        Purpose::Load => "Load",
+                        Purpose::Save => "Save",
+                    };
+                    if ui
+                        .add_enabled(!self.name.trim().is_empty(), egui::Button::new(ok))
+                        .clicked()
+                    {
+                        let name = self.name.trim();
+                        let path = if Path::new(name).is_absolute() {
+                            PathBuf::from(name)
+                        } else {
+                            self.folder.join(name)
+                        };
+                        result = Some(Some(path));
+                    }
+                    if ui.button("Cancel").clicked() {
+                        result = Some(None);
+                    }
+                });
+            });
+        result
+    }
+}

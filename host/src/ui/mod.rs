@@ -1,0 +1,88 @@
+//! The interface: the whole Character Evolution Tool in an egui/eframe window.
+//!
+//! [`session`] holds the state and every action (no egui), [`app`] draws it,
+//! [`render`] turns draw lists into pixels, [`file_dialog`] picks files.
+
+pub mod app;
+pub mod file_dialog;
+pub mod render;
+pub mod session;
+
+use std::path::PathBuf;
+
+pub use app::CetApp;
+pub use session::Session;
+
+use crate::plugin::Catalog;
+
+/// How to open the window.
+#[derive(Debug, Clone, Default)]
+pub struct GuiOptions {
+    /// The run seed.
+    pub seed: u64,
+    /// The species to show first (its id); the first loaded otherwise.
+    pub species: Option<String>,
+    /// Write a PNG of the window after `frames` frames, then exit.
+    pub screenshot: Option<PathBuf>,
+    /// Frames to render before the screenshot.
+    pub frames: u64,
+}
+
+/// Builds the session for a catalog and options.
+pub fn session(catalog: Catalog, options: &GuiOptions) -> Result<Session, String> {
+    let mut session = Session::new(catalog, options.seed)?;
+    if let Some(id) = &options.species {
+        if !session.select_id(id) {
+            return Err(format!("no species `{id}` is loaded"));
+        }
+    }
+    Ok(session)
+}
+
+/// Opens the window and runs until it is closed (or the screenshot is taken).
+pub fn run(catalog: Catalog, options: GuiOptions) -> Result<(), String> {
+    let session = session(catalog, &options)?;
+    let mut app = CetApp::new(session);
+    if let Some(path) = &options.screenshot {
+        app = app.with_screenshot(path.clone(), options.frames);
+    }
+    let native = eframe::NativeOptions {
+        viewport: eframe::egui::ViewportBuilder::default()
+            .with_title("Character Evolution Tool")
+            .with_inner_size([1280.0, 800.0]),
+        renderer: eframe::Renderer::Glow,
+        ..Default::default()
+    };
+    let outcome = std::sync::Arc::new(std::sync::Mutex::new(None));
+    let slot = std::sync::Arc::clone(&outcome);
+    eframe::run_native(
+        "Character Evolution Tool",
+        native,
+        Box::new(move |_cc| Ok(Box::new(Reporting { app, slot }))),
+    )
+    .map_err(|e| format!("cannot open the window: {e}"))?;
+    let result = outcome.lock().ok().and_then(|mut s| s.take());
+    match result {
+        Some(Err(e)) => Err(e),
+        _ => Ok(()),
+    }
+}
+
+/// Passes the screenshot's outcome out of eframe, which owns the app.
+struct Reporting {
+    app: CetApp,
+    slot: std::sync::Arc<std::sync::Mutex<Option<Result<(), String>>>>,
+}
+
+impl eframe::App for Reporting {
+    fn ui(&mut self, ui: &mut eframe::egui::Ui, _frame: &mut eframe::Frame) {
+        self.app.frame_ui(ui);
+        if let Some(r) = self.app.screenshot_result() {
+            if let Ok(mut s) = self.slot.lock() {
+                if s.is_none() {
+                    *s = Some(r.clone());
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,754 @@
+//! The interface's state and logic, with no window: which species is shown,
+//! its settings, the live phenotypes in the windows, interactive fitness, the
+//! engine's biological clock, background evolution and files. The egui code
+//! in the sibling modules only draws this and calls its methods, so the whole
+//! interface logic is testable headless.
+
+use std::{
+    collections::HashMap,
+    path::Path,
+    sync::{
+        atomic::{AtomicBool, Ordering},
+        mpsc, Arc,
+    },
+    thread,
+};
+
+use phenotype_api::Gesture;
+
+use crate::{
+    engine::{Engine, Settings, Stats, STEP_DT},
+    ga::{self, GaParams},
+    genotype::{Library, Population},
+    plugin::{Catalog, Phenotype, Species},
+    seed::{self, Stream},
+};
+
+/// The most individuals a population may have in the interface (the thesis').
+pub const MAX_INTERFACE_POPULATION: usize = 100;
+
+/// How fast holding the mouse in a window raises its fitness, per second.
+pub const RATING_PER_SECOND: f32 = 0.5;
+
+/// At most this many simulation steps per frame, so a slow frame does not
+/// snowball into slower ones.
+const MAX_STEPS_PER_FRAME: usize = 8;
+
+/// A phenotype faulting this many times in one species quarantines the species
+/// until the user resets or loads a population.
+pub const SPECIES_FAULT_LIMIT: usize = 24;
+
+/// One window's phenotype.
+pub struct Live {
+    /// The running phenotype; `None` once it faulted.
+    pub phenotype: Option<Phenotype>,
+    /// What went wrong, shown on the window.
+    pub fault: Option<String>,
+}
+
+/// What the interface keeps per species besides its population.
+#[derive(Debug, Clone)]
+pub struct SpeciesState {
+    /// The engine's settings (weights, clock, mutation rate, size...).
+    pub settings: Settings,
+    /// Interactive fitness per individual, 0 to 1.
+    pub user_fitness: Vec<f32>,
+    /// Whether the automatic evolution engine is running.
+    pub running: bool,
+    /// Simulated seconds since the current generation appeared.
+    pub clock: f32,
+    /// One entry per evaluated generation (engine or background), for the graph.
+    pub history: Vec<Stats>,
+    /// Faults seen in this species since the last reset or load.
+    pub faults: usize,
+}
+
+/// A message for the user.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Notice {
+    /// True for errors, false for information.
+    pub error: bool,
+    /// The text.
+    pub text: String,
+}
+
+/// Background evolution in progress on a worker thread.
+struct Background {
+    species: String,
+    stop: Arc<AtomicBool>,
+    updates: mpsc::Receiver<(Stats, Population)>,
+    handle: thread::JoinHandle<()>,
+    latest: Option<Population>,
+}
+
+/// The whole interface state.
+pub struct Session {
+    catalog: Catalog,
+    engine: Engine,
+    library: Library,
+    states: HashMap<String, SpeciesState>,
+    current: Option<usize>,
+    live: Vec<Live>,
+    accumulator: f32,
+    background: Option<Background>,
+    notices: Vec<Notice>,
+    generation_counter: u64,
+}
+
+impl Session {
+    /// A session over the loaded species, showing the first one.
+    pub fn new(catalog: Catalog, run_seed: u64) -> Result<Self, String> {
+        let engine = Engine::new(run_seed, None)?;
+        let mut session = Self {
+            catalog,
+            engine,
+            library: Library::new(run_seed),
+            states: HashMap::new(),
+            current: None,
+            live: Vec::new(),
+            accumulator: 0.0,
+            background: None,
+            notices: Vec::new(),
+            generation_counter: 0,
+        };
+        if !session.catalog.species().is_empty() {
+            session.select(0);
+        }
+        Ok(session)
+    }
+
+    /// The loaded species and load errors.
+    pub fn catalog(&self) -> &Catalog {
+        &self.catalog
+    }
+
+    /// The index of the species shown.
+    pub fn current_index(&self) -> Option<usize> {
+        self.current
+    }
+
+    /// The species shown.
+    pub fn species(&self) -> Option<&Arc<Species>> {
+        self.current.and_then(|i| self.catalog.species().get(i))
+    }
+
+    /// Shows species `index` (channel surfing). Its population, settings and
+    /// ratings are kept from the last time it was shown.
+    pub fn select(&mut self, index: usize) {
+        let Some(species) = self.catalog.species().get(index).cloned() else {
+            return;
+        };
+        if self.background.is_some() {
+            self.stop_background();
+        }
+        self.current = Some(index);
+        let manifest = species.manifest();
+        let state = self
+            .states
+            .entry(species.id().to_owned())
+            .or_insert_with(|| SpeciesState {
+                settings: Settings::for_species(manifest),
+                user_fitness: Vec::new(),
+                running: false,
+                clock: 0.0,
+                history: Vec::new(),
+                faults: 0,
+            });
+        let size = state.settings.population_size;
+        let pop = self.library.population(manifest, size);
+        state.user_fitness.resize(pop.len(), 0.0);
+        self.rebuild_all();
+    }
+
+    /// Shows the species with this id, if loaded.
+    pub fn select_id(&mut self, id: &str) -> bool {
+        match self.catalog.species().iter().position(|s| s.id() == id) {
+            Some(i) => {
+                self.select(i);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The current species' state.
+    pub fn state(&self) -> Option<&SpeciesState> {
+        self.species().and_then(|s| self.states.get(s.id()))
+    }
+
+    fn state_mut(&mut self) -> Option<&mut SpeciesState> {
+        let id = self.species()?.id().to_owned();
+        self.states.get_mut(&id)
+    }
+
+    /// The current species' population.
+    pub fn population(&self) -> Option<&Population> {
+        self.species().and_then(|s| self.library.get(s.id()))
+    }
+
+    /// The windows' phenotypes, one per individual, in population order.
+    pub fn live(&self) -> &[Live] {
+        &self.live
+    }
+
+    /// Messages for the user, oldest first.
+    pub fn notices(&self) -> &[Notice] {
+        &self.notices
+    }
+
+    /// Forgets the messages shown so far.
+    pub fn clear_notices(&mut self) {
+        self.notices.clear();
+    }
+
+    fn notify(&mut self, error: bool, text: impl Into<String>) {
+        self.notices.push(Notice {
+            error,
+            text: text.into(),
+        });
+        if self.notices.len() > 20 {
+            self.notices.remove(0);
+        }
+    }
+
+    /// Whether the current species is quarantined after repeated faults.
+    pub fn quarantined(&self) -> bool {
+        self.state()
+            .is_some_and(|s| s.faults >= SPECIES_FAULT_LIMIT)
+    }
+
+    // ---- phenotypes -------------------------------------------------------
+
+    fn build_live(&self, species: &Species, index: usize) -> Live {
+        let Some(pop) = self.population() else {
+            return Live {
+                phenotype: None,
+                fault: Some("no population".into()),
+            };
+        };
+        let Some(ind) = pop.individuals.get(index) else {
+            return Live {
+                phenotype: None,
+                fault: Some("no individual".into()),
+            };
+        };
+        let seed = self.engine.phenotype_seed(pop.generation, index);
+        let gesture = self.state().and_then(|s| s.settings.gesture.clone());
+        let built = species.build(&ind.genes, seed).and_then(|mut p| {
+            if let Some(g) = &gesture {
+                p.set_gesture(g)?;
+            }
+            Ok(p)
+        });
+        match built {
+            Ok(p) => Live {
+                phenotype: Some(p),
+                fault: None,
+            },
+            Err(f) => Live {
+                phenotype: None,
+                fault: Some(f.to_string()),
+            },
+        }
+    }
+
+    fn rebuild_all(&mut self) {
+        self.live.clear();
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        if self.quarantined() {
+            return;
+        }
+        let n = self.population().map_or(0, Population::len);
+        let live: Vec<Live> = (0..n).map(|i| self.build_live(&species, i)).collect();
+        let faults = live.iter().filter(|l| l.fault.is_some()).count();
+        self.live = live;
+        self.record_faults(faults);
+        if let Some(state) = self.state_mut() {
+            state.clock = 0.0;
+        }
+    }
+
+    fn rebuild_one(&mut self, index: usize) {
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        let live = self.build_live(&species, index);
+        let faulted = live.fault.is_some();
+        if let Some(slot) = self.live.get_mut(index) {
+            *slot = live;
+        }
+        self.record_faults(faulted as usize);
+    }
+
+    fn record_faults(&mut self, n: usize) {
+        if n == 0 {
+            return;
+        }
+        let Some(id) = self.species().map(|s| s.id().to_owned()) else {
+            return;
+        };
+        let Some(state) = self.states.get_mut(&id) else {
+            return;
+        };
+        let before = state.faults;
+        state.faults += n;
+        if before < SPECIES_FAULT_LIMIT && state.faults >= SPECIES_FAULT_LIMIT {
+            state.running = false;
+            let text = format!(
+                "species `{id}` is quarantined after {} faults: its phenotypes stopped; \
+                 reset or load a population to try again",
+                state.faults
+            );
+            self.live.clear();
+            self.notify(true, text);
+        }
+    }
+
+    /// Advances the live phenotypes by `dt` seconds of real time (in fixed
+    /// steps) and runs the engine's biological clock.
+    pub fn tick(&mut self, dt: f32) {
+        if self.background.is_some() {
+            self.poll_background();
+            return;
+        }
+        self.accumulator =
+            (self.accumulator + dt.clamp(0.0, 0.25)).min(STEP_DT * MAX_STEPS_PER_FRAME as f32);
+        let mut steps = 0;
+        while self.accumulator >= STEP_DT {
+            self.accumulator -= STEP_DT;
+            steps += 1;
+        }
+        for _ in 0..steps {
+            self.step_once();
+        }
+    }
+
+    /// Advances everything by exactly one fixed step.
+    pub fn step_once(&mut self) {
+        let mut faults = 0;
+        for live in &mut self.live {
+            if let Some(p) = &mut live.phenotype {
+                if let Err(f) = p.step(STEP_DT) {
+                    live.fault = Some(f.to_string());
+                    live.phenotype = None;
+                    faults += 1;
+                }
+            }
+        }
+        self.record_faults(faults);
+        let due = match self.state_mut() {
+            Some(state) if state.running => {
+                state.clock += STEP_DT;
+                state.clock >= state.settings.duration
+            }
+            _ => false,
+        };
+        if due {
+            self.engine_generation();
+        }
+    }
+
+    /// Marks a window's phenotype as faulted (e.g. its drawing failed).
+    pub fn fault(&mut self, index: usize, message: String) {
+        if let Some(live) = self.live.get_mut(index) {
+            live.fault = Some(message);
+            live.phenotype = None;
+        }
+        self.record_faults(1);
+    }
+
+    // ---- Watson and Crick level -------------------------------------------
+
+    /// Sets gene `gene` of individual `index` and rebuilds its phenotype, so
+    /// the change shows at once.
+    pub fn set_gene(&mut self, index: usize, gene: usize, value: f32) {
+        let Some(id) = self.species().map(|s| s.id().to_owned()) else {
+            return;
+        };
+        let Some(pop) = self.library.get_mut(&id) else {
+            return;
+        };
+        let Some(slot) = pop
+            .individuals
+            .get_mut(index)
+            .and_then(|i| i.genes.get_mut(gene))
+        else {
+            return;
+        };
+        *slot = if value.is_finite() {
+            value.clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        self.rebuild_one(index);
+    }
+
+    // ---- Darwin level -----------------------------------------------------
+
+    /// Changes the engine's settings of the current species. A new population
+    /// size applies at once: new random individuals join, or the last leave.
+    pub fn update_settings(&mut self, change: impl FnOnce(&mut Settings)) {
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        let id = species.id().to_owned();
+        let Some(state) = self.states.get_mut(&id) else {
+            return;
+        };
+        let before = state.settings.clone();
+        change(&mut state.settings);
+        let s = &mut state.settings;
+        s.population_size = s.population_size.clamp(1, MAX_INTERFACE_POPULATION);
+        s.mutation_rate = s.mutation_rate.clamp(0.0, 1.0);
+        s.duration = s.duration.clamp(STEP_DT, 600.0);
+        s.user_weight = s.user_weight.clamp(0.0, 1.0);
+        for w in &mut s.weights {
+            if !w.is_finite() || *w < 0.0 {
+                *w = 0.0;
+            }
+        }
+        let size = s.population_size;
+        let gesture_changed = before.gesture != s.gesture;
+        if size != before.population_size {
+            self.resize_population(&species, size);
+        } else if gesture_changed {
+            self.rebuild_all();
+        }
+    }
+
+    fn resize_population(&mut self, species: &Species, size: usize) {
+        let manifest = species.manifest();
+        let id = species.id();
+        let counter = self.next_counter();
+        let Some(pop) = self.library.get_mut(id) else {
+            return;
+        };
+        if size < pop.len() {
+            pop.individuals.truncate(size);
+        } else {
+            let extra = size - pop.len();
+            let mut rng = seed::rng(self.engine.run_seed(), Stream::Init, counter);
+            let fresh = Population::random(manifest, extra, &mut rng);
+            for mut ind in fresh.individuals {
+                ind.id = pop.fresh_id();
+                ind.generation = pop.generation;
+                pop.individuals.push(ind);
+            }
+        }
+        if let Some(state) = self.states.get_mut(id) {
+            state.user_fitness.resize(size, 0.0);
+        }
+        self.rebuild_all();
+    }
+
+    fn next_counter(&mut self) -> u64 {
+        self.generation_counter += 1;
+        seed::derive(
+            self.engine.run_seed(),
+            Stream::Breed,
+            u64::MAX,
+            self.generation_counter,
+        )
+    }
+
+    /// Starts or stops the automatic evolution engine. Starting restarts the
+    /// biological clock with the current generation.
+    pub fn set_running(&mut self, running: bool) {
+        if self.quarantined() {
+            return;
+        }
+        let was = self.state().is_some_and(|s| s.running);
+        if let Some(state) = self.state_mut() {
+            state.running = running;
+        }
+        if running && !was {
+            self.rebuild_all();
+        }
+    }
+
+    /// Seconds left on the biological clock, when the engine runs.
+    pub fn countdown(&self) -> Option<f32> {
+        self.state()
+            .filter(|s| s.running)
+            .map(|s| (s.settings.duration - s.clock).max(0.0))
+    }
+
+    /// The clock ran out: evaluate every individual, blend with the ratings,
+    /// breed by rank, show the new generation.
+    fn engine_generation(&mut self) {
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        let id = species.id().to_owned();
+        let Some(state) = self.states.get(&id).cloned() else {
+            return;
+        };
+        let Some(pop) = self.library.get_mut(&id) else {
+            return;
+        };
+        let evaluated = self.engine.evaluate(&species, pop, &state.settings);
+        let stats = evaluated.stats(species.fitness_count());
+        self.engine.breed(
+            &species,
+            pop,
+            &state.settings,
+            &evaluated,
+            &state.user_fitness,
+        );
+        let size = pop.len();
+        if let Some(s) = self.states.get_mut(&id) {
+            s.history.push(stats.clone());
+            s.user_fitness = vec![0.0; size];
+        }
+        if stats.faults > 0 {
+            self.notify(
+                true,
+                format!(
+                    "generation {}: {} evaluations faulted",
+                    stats.generation, stats.faults
+                ),
+            );
+        }
+        self.rebuild_all();
+    }
+
+    /// Replaces the population with new random genes.
+    pub fn reset_population(&mut self) {
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        let size = self.state().map_or(12, |s| s.settings.population_size);
+        self.library.reset(species.manifest(), size);
+        if let Some(state) = self.state_mut() {
+            state.user_fitness = vec![0.0; size];
+            state.history.clear();
+            state.faults = 0;
+        }
+        self.rebuild_all();
+    }
+
+    // ---- Creator level ----------------------------------------------------
+
+    /// Raises individual `index`'s interactive fitness as if the mouse were
+    /// held in its window for `seconds`; capped at 1.0.
+    pub fn hold(&mut self, index: usize, seconds: f32) {
+        if let Some(f) = self.state_mut().and_then(|s| s.user_fitness.get_mut(index)) {
+            *f = (*f + RATING_PER_SECOND * seconds.max(0.0)).min(1.0);
+        }
+    }
+
+    /// Sets individual `index`'s interactive fitness (dragging its thermometer).
+    pub fn set_rating(&mut self, index: usize, value: f32) {
+        if let Some(f) = self.state_mut().and_then(|s| s.user_fitness.get_mut(index)) {
+            *f = if value.is_finite() {
+                value.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+        }
+    }
+
+    /// Individual `index`'s interactive fitness.
+    pub fn rating(&self, index: usize) -> f32 {
+        self.state()
+            .and_then(|s| s.user_fitness.get(index).copied())
+            .unwrap_or(0.0)
+    }
+
+    fn breed_with(&mut self, parents: Option<usize>) {
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        let id = species.id().to_owned();
+        let Some(state) = self.states.get(&id).cloned() else {
+            return;
+        };
+        let counter = self.next_counter();
+        let Some(pop) = self.library.get_mut(&id) else {
+            return;
+        };
+        let params = GaParams::for_genome(species.gene_count(), state.settings.mutation_rate);
+        let mut rng = seed::rng(self.engine.run_seed(), Stream::Breed, counter);
+        let size = state.settings.population_size;
+        let offspring = match parents {
+            Some(parent) => ga::asexual(pop, parent, size, &params, &mut rng),
+            None => ga::breed(pop, &state.user_fitness, size, &params, &mut rng),
+        };
+        pop.replace_generation(offspring);
+        if let Some(s) = self.states.get_mut(&id) {
+            s.user_fitness = vec![0.0; size];
+            s.clock = 0.0;
+        }
+        self.rebuild_all();
+    }
+
+    /// "New generation": breeds from the ratings given (none: equal chances;
+    /// one: asexual from it; several: in proportion).
+    pub fn new_generation(&mut self) {
+        self.breed_with(None);
+    }
+
+    /// The asexual-parent tool: individual `index`'s variations become the
+    /// next generation.
+    pub fn asexual(&mut self, index: usize) {
+        if self.population().is_some_and(|p| index < p.len()) {
+            self.breed_with(Some(index));
+        }
+    }
+
+    /// Sets (or clears) the gesture every phenotype of this species follows.
+    pub fn set_gesture(&mut self, gesture: Option<Gesture>) {
+        self.update_settings(|s| s.gesture = gesture);
+    }
+
+    // ---- background evolution ---------------------------------------------
+
+    /// Whether background evolution is running.
+    pub fn background_running(&self) -> bool {
+        self.background.is_some()
+    }
+
+    /// Stops drawing and evolves the current species as fast as the machine
+    /// allows on a worker thread; each generation's statistics join the
+    /// history (the graph).
+    pub fn start_background(&mut self) {
+        if self.background.is_some() || self.quarantined() {
+            return;
+        }
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        let id = species.id().to_owned();
+        let (Some(state), Some(pop)) = (self.states.get(&id), self.library.get(&id)) else {
+            return;
+        };
+        let settings = state.settings.clone();
+        let mut population = pop.clone();
+        let engine = self.engine.clone();
+        let stop = Arc::new(AtomicBool::new(false));
+        let (tx, rx) = mpsc::channel();
+        let flag = Arc::clone(&stop);
+        let handle = thread::spawn(move || {
+            while !flag.load(Ordering::Relaxed) {
+                let evaluated = engine.evaluate(&species, &mut population, &settings);
+                let stats = evaluated.stats(species.fitness_count());
+                engine.breed(&species, &mut population, &settings, &evaluated, &[]);
+                if tx.send((stats, population.clone())).is_err() {
+                    break;
+                }
+            }
+        });
+        self.live.clear();
+        self.background = Some(Background {
+            species: id,
+            stop,
+            updates: rx,
+            handle,
+            latest: None,
+        });
+    }
+
+    fn poll_background(&mut self) {
+        let Some(bg) = &mut self.background else {
+            return;
+        };
+        let mut stats = Vec::new();
+        while let Ok((s, pop)) = bg.updates.try_recv() {
+            stats.push(s);
+            bg.latest = Some(pop);
+        }
+        let id = bg.species.clone();
+        if let Some(state) = self.states.get_mut(&id) {
+            state.history.extend(stats);
+        }
+    }
+
+    /// Stops background evolution (after the generation in progress) and shows
+    /// the evolved population again.
+    pub fn stop_background(&mut self) {
+        let Some(bg) = self.background.take() else {
+            return;
+        };
+        bg.stop.store(true, Ordering::Relaxed);
+        let mut latest = bg.latest;
+        let mut stats = Vec::new();
+        if bg.handle.join().is_err() {
+            self.notify(true, "background evolution stopped with an internal error");
+        }
+        while let Ok((s, pop)) = bg.updates.try_recv() {
+            stats.push(s);
+            latest = Some(pop);
+        }
+        let size = latest.as_ref().map_or(0, Population::len);
+        if let Some(state) = self.states.get_mut(&bg.species) {
+            state.history.extend(stats);
+            if latest.is_some() {
+                state.user_fitness = vec![0.0; size];
+            }
+        }
+        if let Some(pop) = latest {
+            self.library.set(pop);
+        }
+        self.rebuild_all();
+    }
+
+    // ---- files ------------------------------------------------------------
+
+    /// Saves the current species' population to a genotype file.
+    pub fn save(&mut self, path: &Path) -> bool {
+        let Some(pop) = self.population() else {
+            return false;
+        };
+        match pop.save(path) {
+            Ok(()) => {
+                let text = format!("saved {} individuals to {}", pop.len(), path.display());
+                self.notify(false, text);
+                true
+            }
+            Err(e) => {
+                self.notify(true, e.to_string());
+                false
+            }
+        }
+    }
+
+    /// Loads a genotype file as the current species' population; on any error
+    /// the population stays as it was and the error is shown.
+    pub fn load(&mut self, path: &Path) -> bool {
+        let Some(species) = self.species().cloned() else {
+            return false;
+        };
+        match self.library.load_file(path, species.manifest()) {
+            Ok(()) => {
+                let n = self.population().map_or(0, Population::len);
+                if let Some(state) = self.state_mut() {
+                    state.user_fitness = vec![0.0; n];
+                    state.settings.population_size = n.min(MAX_INTERFACE_POPULATION);
+                    state.history.clear();
+                    state.faults = 0;
+                }
+                self.notify(
+                    false,
+                    format!("loaded {n} individuals from {}", path.display()),
+                );
+                self.rebuild_all();
+                true
+            }
+            Err(e) => {
+                self.notify(true, e.to_string());
+                false
+            }
+        }
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        if let Some(bg) = self.background.take() {
+            bg.stop.store(true, Ordering::Relaxed);
+            let _ = bg.handle.join();
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! `cargo bench -p cet-e2e --bench interface`: the interface's frame time with
+//! 12 and with 100 visible individuals of every species built, measured by
+//! driving the real app through egui_kittest (stepping, plugin drawing, egui
+//! layout and tessellation-free painting; no GPU rasterisation). Prints
+//! figures; asserts nothing about time.
+
+use std::time::Instant;
+
+use cet::{
+    plugin::{Catalog, PluginPath},
+    ui::{CetApp, GuiOptions},
+};
+use eframe::egui;
+use egui_kittest::Harness;
+
+fn main() {
+    let packages = cet_e2e::species_packages();
+    let mut dirs = Vec::new();
+    for p in &packages {
+        let lib = cet_e2e::plugin(p);
+        if let Some(d) = lib.parent() {
+            dirs.push(d.to_path_buf());
+        }
+    }
+    dirs.dedup();
+    let ids: Vec<String> = Catalog::load(&PluginPath::only(&dirs))
+        .species()
+        .iter()
+        .map(|s| s.id().to_owned())
+        .collect();
+    println!("interface frame time (ms per frame, mean of 120 frames after 30 of warm-up)");
+    println!("{:<16} {:>10} {:>10}", "species", "12", "100");
+    for id in ids {
+        let mut cells = Vec::new();
+        for n in [12usize, 100] {
+            let catalog = Catalog::load(&PluginPath::only(&dirs));
+            let options = GuiOptions {
+                species: Some(id.clone()),
+                ..GuiOptions::default()
+            };
+            let mut session = cet::ui::session(catalog, &options).expect("session");
+            session.update_settings(|s| s.population_size = n);
+            let app = CetApp::new(session);
+            let mut h = Harness::builder()
+                .with_size(egui::vec2(1600.0, 1000.0))
+                .with_step_dt(1.0 / 60.0)
+                .build_eframe(move |_cc| app);
+            h.run_steps(30);
+            let start = Instant::now();
+            h.run_steps(120);
+            cells.push(start.elapsed().as_secs_f64() * 1000.0 / 120.0);
+        }
+        println!("{id:<16} {:>10.2} {:>10.2}", cells[0], cells[1]);
+    }
+}

@@ -1,0 +1,191 @@
+//! The real interface (egui_kittest driving the eframe app) with the real
+//! plugins: every test below clicks, holds and drags as a user would.
+
+use cet::{
+    plugin::{Catalog, PluginPath},
+    ui::{CetApp, GuiOptions},
+};
+use cet_e2e::{copy_shipped_plugins, SHIPPED};
+use eframe::egui;
+use egui_kittest::{kittest::Queryable, Harness};
+
+/// The app over copies of the shipped plugins, tree first.
+fn harness() -> (Harness<'static, CetApp>, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(dir.path());
+    let catalog = Catalog::load(&PluginPath::only(&[dir.path().to_path_buf()]));
+    assert_eq!(catalog.species().len(), SHIPPED.len());
+    let options = GuiOptions {
+        seed: 3,
+        species: Some("tree".into()),
+        ..GuiOptions::default()
+    };
+    let session = cet::ui::session(catalog, &options).unwrap();
+    let app = CetApp::new(session);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_eframe(move |_cc| app);
+    h.run_steps(2);
+    (h, dir)
+}
+
+fn genes(h: &Harness<'_, CetApp>) -> Vec<Vec<f32>> {
+    h.state()
+        .session
+        .population()
+        .unwrap()
+        .individuals
+        .iter()
+        .map(|i| i.genes.clone())
+        .collect()
+}
+
+#[test]
+fn switching_species_and_back_keeps_the_population() {
+    let (mut h, _dir) = harness();
+    let before = h.state().session.population().unwrap().clone();
+    h.get_by_label("Homage to the Square").click();
+    h.run_steps(3);
+    assert_eq!(h.state().session.species().unwrap().id(), "albers");
+    h.get_by_label("Tree biomorph").click();
+    h.run_steps(3);
+    assert_eq!(h.state().session.species().unwrap().id(), "tree");
+    assert_eq!(h.state().session.population().unwrap(), &before);
+}
+
+#[test]
+fn a_genome_slider_changes_the_genes() {
+    let (mut h, _dir) = harness();
+    let before = genes(&h);
+    h.get_all_by_label("genes").nth(2).unwrap().click();
+    h.run_steps(3);
+    // The tree's third gene is "Angle 1".
+    h.get_by_role_and_label(egui::Role::Slider, "Angle 1")
+        .set_value_accesskit(0.125);
+    h.run_steps(3);
+    let after = genes(&h);
+    assert_eq!(after[2][2], 0.125);
+    assert_eq!(after[2][3..], before[2][3..]);
+    assert_eq!(after[0], before[0]);
+}
+
+#[test]
+fn holding_on_a_window_raises_its_fitness_to_at_most_one() {
+    let (mut h, _dir) = harness();
+    let rect = h.get_by_label("individual 1").rect();
+    let pos = rect.center();
+    h.hover_at(pos);
+    h.drag_at(pos);
+    h.run_steps(60); // one second held
+    let after_one = h.state().session.rating(1);
+    assert!((0.4..0.6).contains(&after_one), "{after_one}");
+    h.run_steps(240); // four more seconds
+    assert_eq!(h.state().session.rating(1), 1.0);
+    h.drop_at(pos);
+    h.run_steps(2);
+    assert_eq!(h.state().session.rating(0), 0.0);
+    // Dragging the thermometer down lowers it.
+    let thermo = egui::pos2(rect.left() + 4.0, rect.bottom() - rect.height() * 0.25);
+    h.hover_at(thermo);
+    h.drag_at(thermo);
+    h.run_steps(2);
+    h.drop_at(thermo);
+    h.run_steps(1);
+    let lowered = h.state().session.rating(1);
+    assert!((0.15..0.35).contains(&lowered), "{lowered}");
+}
+
+#[test]
+fn a_new_generation_with_one_rated_individual_descends_from_it() {
+    let (mut h, _dir) = harness();
+    h.state_mut().session.set_rating(4, 0.8);
+    let parent = h.state().session.population().unwrap().individuals[4].id;
+    h.get_by_label("New generation").click();
+    h.run_steps(3);
+    let pop = h.state().session.population().unwrap();
+    assert_eq!(pop.generation, 1);
+    assert!(
+        pop.individuals.iter().all(|i| i.parents == vec![parent]),
+        "{:?}",
+        pop.individuals
+    );
+    // The asexual tool: arm it, click a window.
+    let chosen = pop.individuals[7].id;
+    h.get_by_label("Asexual parent").click();
+    h.run_steps(2);
+    let rect = h.get_by_label("individual 7").rect();
+    h.hover_at(rect.center());
+    h.get_by_label("individual 7").click();
+    h.run_steps(3);
+    let pop = h.state().session.population().unwrap();
+    assert_eq!(pop.generation, 2);
+    assert!(pop.individuals.iter().all(|i| i.parents == vec![chosen]));
+}
+
+#[test]
+fn the_engine_makes_a_new_generation_after_one_clock_period() {
+    let (mut h, _dir) = harness();
+    h.state_mut().session.update_settings(|s| s.duration = 1.0);
+    h.get_by_label("Start evolution").click();
+    h.run_steps(2);
+    assert!(h.state().session.countdown().is_some());
+    assert_eq!(h.state().session.population().unwrap().generation, 0);
+    h.run_steps(70);
+    assert_eq!(h.state().session.population().unwrap().generation, 1);
+    assert_eq!(h.state().session.state().unwrap().history.len(), 1);
+    h.get_by_label("Stop evolution").click();
+    h.run_steps(80);
+    assert_eq!(h.state().session.population().unwrap().generation, 1);
+    assert!(h.state().session.countdown().is_none());
+}
+
+#[test]
+fn background_evolution_adds_points_to_the_graph_and_stops_on_a_click() {
+    let (mut h, _dir) = harness();
+    h.get_by_label("Background").click();
+    h.run_steps(2);
+    assert!(h.state().session.background_running());
+    let mut waited = 0;
+    while h.state().session.state().unwrap().history.len() < 3 && waited < 600 {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.run_steps(1);
+        waited += 1;
+    }
+    assert!(h.state().session.state().unwrap().history.len() >= 3);
+    h.get_by_label("Evolving in the background").click();
+    h.run_steps(3);
+    assert!(!h.state().session.background_running());
+    let generation = h.state().session.population().unwrap().generation as usize;
+    assert!(
+        generation >= 3,
+        "the evolved population is shown: generation {generation}"
+    );
+    assert_eq!(h.state().session.live().len(), 12);
+}
+
+#[test]
+fn loading_a_bad_genotype_file_shows_the_error_and_changes_nothing() {
+    let (mut h, dir) = harness();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "format = 1\nspecies = \"tree\"\n").unwrap();
+    let before = h.state().session.population().unwrap().clone();
+    h.get_by_label("Load population…").click();
+    h.run_steps(2);
+    h.get_all_by_role(egui::Role::TextInput)
+        .next()
+        .unwrap()
+        .set_text_value_accesskit(bad.to_str().unwrap());
+    h.run_steps(2);
+    h.get_by_label("Load").click();
+    h.run_steps(3);
+    let notices = h.state().session.notices().to_vec();
+    let last = notices.last().unwrap();
+    assert!(
+        last.error && last.text.contains("bad.toml") && last.text.contains("missing field"),
+        "{last:?}"
+    );
+    assert_eq!(h.state().session.population().unwrap(), &before);
+    // The message is on screen.
+    assert!(h.query_by_label_contains("missing field").is_some());
+}
