@@ -189,3 +189,95 @@ fn loading_a_bad_genotype_file_shows_the_error_and_changes_nothing() {
     // The message is on screen.
     assert!(h.query_by_label_contains("missing field").is_some());
 }
+
+#[test]
+fn a_gesture_drawn_into_a_window_is_kept_with_its_timing() {
+    let (mut h, _dir) = harness();
+    h.get_by_label("Draw gesture").click();
+    h.run_steps(2);
+    let rect = h.get_by_label("individual 3").rect();
+    let start = rect.left_center() + egui::vec2(30.0, 0.0);
+    h.hover_at(start);
+    h.drag_at(start);
+    h.run_steps(2);
+    for k in 1..=20 {
+        h.hover_at(start + egui::vec2(k as f32 * 6.0, -(k as f32) * 2.0));
+        h.run_steps(2);
+    }
+    let end = start + egui::vec2(120.0, -40.0);
+    h.drop_at(end);
+    h.run_steps(2);
+    let gesture = h.state().session.state().unwrap().settings.gesture.clone();
+    let gesture = gesture.expect("the stroke became the gesture");
+    assert!(
+        gesture.points.len() >= 10,
+        "{} points",
+        gesture.points.len()
+    );
+    // Drawn left to right and upwards (plane y is up), over about 2/3 s.
+    let (first, last) = (gesture.points[0], gesture.points[gesture.points.len() - 1]);
+    assert!(
+        last.x > first.x && last.y > first.y,
+        "{first:?} -> {last:?}"
+    );
+    assert!(gesture.points.windows(2).all(|w| w[1].t >= w[0].t));
+    assert!(
+        (0.4..1.2).contains(&gesture.duration()),
+        "{}",
+        gesture.duration()
+    );
+    // No fitness was given while drawing.
+    assert_eq!(h.state().session.rating(3), 0.0);
+    h.get_by_label("Clear gesture").click();
+    h.run_steps(2);
+    assert!(h
+        .state()
+        .session
+        .state()
+        .unwrap()
+        .settings
+        .gesture
+        .is_none());
+}
+
+#[test]
+fn a_faulty_plugin_shows_its_fault_and_the_rest_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(dir.path());
+    let faulty =
+        cet_e2e::build_faulty_plugin("ui-panic-step", "panic-step", cet_e2e::ApiChange::None);
+    std::fs::copy(&faulty, dir.path().join(faulty.file_name().unwrap())).unwrap();
+    let catalog = Catalog::load(&PluginPath::only(&[dir.path().to_path_buf()]));
+    let options = GuiOptions {
+        species: Some("faulty".into()),
+        ..GuiOptions::default()
+    };
+    let app = CetApp::new(cet::ui::session(catalog, &options).unwrap());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_eframe(move |_cc| app);
+    // The dots panic in step after half a second.
+    h.run_steps(45);
+    let live = h.state().session.live();
+    assert!(live.iter().all(|l| l.phenotype.is_none()));
+    let fault = live[0].fault.clone().unwrap();
+    assert!(
+        fault.contains("step panicked: deliberate panic in step"),
+        "{fault}"
+    );
+    assert!(
+        h.query_all_by_label_contains("deliberate panic in step")
+            .count()
+            > 0
+    );
+    // The other species still work.
+    h.get_by_label("Tree biomorph").click();
+    h.run_steps(5);
+    assert!(h
+        .state()
+        .session
+        .live()
+        .iter()
+        .all(|l| l.phenotype.is_some()));
+}

@@ -10,7 +10,9 @@ use std::{
 
 use eframe::egui::{self, Color32, PointerButton, Rect, RichText, Sense, Stroke, Vec2};
 use glam::Vec3;
-use phenotype_api::{DrawList, FitnessSense, ViewKind};
+use phenotype_api::{
+    DrawList, FitnessSense, Gesture, GestureAlgorithm, GesturePoint, Point3, ViewKind,
+};
 
 use super::{
     file_dialog::{FileDialog, Purpose},
@@ -31,10 +33,23 @@ pub struct CetApp {
     cameras: HashMap<String, Camera>,
     genomes: BTreeSet<usize>,
     asexual_tool: bool,
+    gesture_tool: bool,
+    gesture_algorithm: GestureAlgorithm,
+    stroke: Option<StrokeInProgress>,
     dialog: Option<FileDialog>,
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
+}
+
+/// A gesture being drawn into window `cell`, on its view plane.
+struct StrokeInProgress {
+    cell: usize,
+    started: f64,
+    origin: Vec3,
+    right: Vec3,
+    up: Vec3,
+    points: Vec<GesturePoint>,
 }
 
 /// A window's reused draw buffer and the point its 3D camera follows.
@@ -61,6 +76,9 @@ impl CetApp {
             cameras: HashMap::new(),
             genomes: BTreeSet::new(),
             asexual_tool: false,
+            gesture_tool: false,
+            gesture_algorithm: GestureAlgorithm::DIRECTION_SPEED,
+            stroke: None,
             dialog: None,
             limits: DrawLimits::default(),
             screenshot: None,
@@ -152,6 +170,20 @@ impl CetApp {
             if self.asexual_tool {
                 ui.separator();
                 ui.label(RichText::new("asexual parent: click a window").color(Color32::GOLD));
+            }
+            if self.gesture_tool {
+                ui.separator();
+                ui.label(
+                    RichText::new("gesture: drag a stroke in any window").color(Color32::GOLD),
+                );
+            }
+            if self
+                .session
+                .species()
+                .is_some_and(|s| s.manifest().view.kind == ViewKind::SPACE)
+            {
+                ui.separator();
+                ui.weak("right-drag a window to orbit, scroll to zoom");
             }
         });
         let notices = self.session.notices().to_vec();
@@ -341,6 +373,47 @@ impl CetApp {
             }
         });
 
+        let has_gesture_term = m.fitness.iter().any(|f| f.id.as_str() == "gesture");
+        ui.horizontal(|ui| {
+            let draw = ui
+                .selectable_label(self.gesture_tool, "Draw gesture")
+                .on_hover_text("Then drag in any window: the characters learn to move like your stroke (its timing counts)");
+            if draw.clicked() {
+                self.gesture_tool = !self.gesture_tool;
+                self.asexual_tool = false;
+            }
+            if state.settings.gesture.is_some() && ui.button("Clear gesture").clicked() {
+                self.session.set_gesture(None);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Compare by");
+            let before = self.gesture_algorithm;
+            ui.selectable_value(
+                &mut self.gesture_algorithm,
+                GestureAlgorithm::DIRECTION_SPEED,
+                "direction & speed",
+            );
+            ui.selectable_value(
+                &mut self.gesture_algorithm,
+                GestureAlgorithm::ABSOLUTE_DISTANCE,
+                "distance",
+            );
+            if before != self.gesture_algorithm {
+                if let Some(mut g) = state.settings.gesture.clone() {
+                    g.algorithm = self.gesture_algorithm;
+                    self.session.set_gesture(Some(g));
+                }
+            }
+        });
+        if state.settings.gesture.is_some() && !has_gesture_term {
+            ui.label(
+                RichText::new("This species has no gesture fitness: the stroke is only shown.")
+                    .small()
+                    .weak(),
+            );
+        }
+
         ui.separator();
         ui.heading("Files");
         ui.horizontal(|ui| {
@@ -425,9 +498,20 @@ impl CetApp {
         let thermo = Rect::from_min_max(rect.min, egui::pos2(rect.min.x + THERMOMETER, rect.max.y));
         let picture = Rect::from_min_max(egui::pos2(thermo.max.x + 2.0, rect.min.y), rect.max);
 
-        // Interaction: thermometer drag sets the rating; holding elsewhere
-        // raises it; the asexual tool picks the parent; right-drag orbits.
-        if response.is_pointer_button_down_on() && ui.input(|inp| inp.pointer.primary_down()) {
+        let target = self
+            .cells
+            .get(i)
+            .and_then(|c| c.target)
+            .unwrap_or(Vec3::ZERO);
+        let projection = Projection::new(view, picture, camera, target);
+
+        // Interaction: the gesture tool records a stroke; otherwise a
+        // thermometer drag sets the rating, holding elsewhere raises it, the
+        // asexual tool picks the parent; right-drag orbits a 3D camera.
+        if self.gesture_tool {
+            self.record_stroke(ui, &response, i, &projection, camera, target);
+        } else if response.is_pointer_button_down_on() && ui.input(|inp| inp.pointer.primary_down())
+        {
             if let Some(pos) = response.interact_pointer_pos() {
                 if thermo.expand2(Vec2::new(3.0, 0.0)).contains(pos) {
                     let v = 1.0 - (pos.y - thermo.top()) / thermo.height();
@@ -471,8 +555,6 @@ impl CetApp {
                                 cell.target = Some(prev.lerp(t, 0.05));
                             }
                         }
-                        let target = cell.target.unwrap_or(Vec3::ZERO);
-                        let projection = Projection::new(view, picture, camera, target);
                         render::paint(&painter.with_clip_rect(picture), &projection, &cell.list);
                     }
                     Err(f) => new_fault = Some(f.to_string()),
@@ -482,6 +564,8 @@ impl CetApp {
         if let Some(f) = new_fault {
             self.session.fault(i, f);
         }
+
+        self.paint_gesture(&painter.with_clip_rect(picture), &projection, i);
 
         // Thermometer.
         let rating = self.session.rating(i);
@@ -521,16 +605,16 @@ impl CetApp {
             Color32::GRAY,
         );
         if let Some(f) = fault {
-            let galley = painter.layout(
-                format!("fault: {f}"),
-                egui::FontId::proportional(11.0),
-                Color32::from_rgb(255, 120, 110),
-                picture.width() - 8.0,
-            );
-            painter.galley(
-                picture.left_top() + Vec2::new(4.0, 16.0),
-                galley,
-                Color32::WHITE,
+            // A label, not paint: screen readers (and tests) see it.
+            let area = picture.shrink2(Vec2::new(4.0, 16.0));
+            ui.put(
+                area,
+                egui::Label::new(
+                    RichText::new(format!("fault: {f}"))
+                        .small()
+                        .color(Color32::from_rgb(255, 120, 110)),
+                )
+                .wrap(),
             );
         }
         let button = Rect::from_min_size(
@@ -543,6 +627,116 @@ impl CetApp {
             .clicked();
         if toggled && !self.genomes.remove(&i) {
             self.genomes.insert(i);
+        }
+    }
+
+    /// Records the gesture tool's stroke in window `i`: press, drag, release.
+    fn record_stroke(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        i: usize,
+        projection: &Projection,
+        camera: &Camera,
+        target: Vec3,
+    ) {
+        let now = ui.input(|inp| inp.time);
+        if response.drag_started_by(PointerButton::Primary) {
+            let (right, up) = if projection.is_space() {
+                camera.plane_axes(target)
+            } else {
+                (Vec3::X, Vec3::Y)
+            };
+            let origin = if projection.is_space() {
+                target
+            } else {
+                Vec3::ZERO
+            };
+            self.stroke = Some(StrokeInProgress {
+                cell: i,
+                started: now,
+                origin,
+                right,
+                up,
+                points: Vec::new(),
+            });
+        }
+        let Some(stroke) = self.stroke.as_mut().filter(|s| s.cell == i) else {
+            return;
+        };
+        if let Some(pos) = response.interact_pointer_pos() {
+            let on_plane = if projection.is_space() {
+                projection.screen_to_plane(pos, stroke.origin, stroke.right, stroke.up)
+            } else {
+                Some(projection.unplane(pos))
+            };
+            if let Some((x, y)) = on_plane {
+                let t = (now - stroke.started) as f32;
+                if stroke.points.last().is_none_or(|p| p.x != x || p.y != y) {
+                    stroke.points.push(GesturePoint { x, y, t });
+                }
+            }
+        }
+        if response.drag_stopped() {
+            let done = self.stroke.take();
+            self.gesture_tool = false;
+            if let Some(s) = done.filter(|s| s.points.len() >= 2) {
+                let p3 = |v: Vec3| Point3::new(v.x, v.y, v.z);
+                let gesture = Gesture {
+                    points: s.points.into_iter().collect(),
+                    origin: p3(s.origin),
+                    right: p3(s.right),
+                    up: p3(s.up),
+                    algorithm: self.gesture_algorithm,
+                };
+                self.session.set_gesture(Some(gesture));
+            }
+        }
+    }
+
+    /// Draws the current gesture (or the stroke being drawn) over a window.
+    fn paint_gesture(&self, painter: &egui::Painter, projection: &Projection, i: usize) {
+        let color = Color32::from_rgba_unmultiplied(255, 220, 60, 200);
+        let to_screen = |origin: Vec3, right: Vec3, up: Vec3, x: f32, y: f32| {
+            if projection.is_space() {
+                let w = origin + right * x + up * y;
+                projection.world(Point3::new(w.x, w.y, w.z)).map(|(p, _)| p)
+            } else {
+                Some(projection.plane(x, y))
+            }
+        };
+        let draw =
+            |origin: Vec3, right: Vec3, up: Vec3, pts: &mut dyn Iterator<Item = (f32, f32)>| {
+                let mut last: Option<egui::Pos2> = None;
+                for (x, y) in pts {
+                    let p = to_screen(origin, right, up, x, y);
+                    if let (Some(a), Some(b)) = (last, p) {
+                        painter.line_segment([a, b], Stroke::new(2.0, color));
+                    } else if let Some(b) = p {
+                        painter.circle_filled(b, 3.5, color);
+                    }
+                    last = p;
+                }
+            };
+        if let Some(s) = self.stroke.as_ref().filter(|s| s.cell == i) {
+            draw(
+                s.origin,
+                s.right,
+                s.up,
+                &mut s.points.iter().map(|p| (p.x, p.y)),
+            );
+        } else if let Some(g) = self
+            .session
+            .state()
+            .and_then(|s| s.settings.gesture.as_ref())
+        {
+            let v = |p: Point3| Vec3::new(p.x, p.y, p.z);
+            draw(
+                v(g.origin),
+                v(g.right),
+                v(g.up),
+                &mut g.points.iter().map(|p| (p.x, p.y)),
+            );
         }
     }
 

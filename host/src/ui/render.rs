@@ -142,6 +142,38 @@ impl Projection {
         Some((pos, per_unit))
     }
 
+    /// The point of the plane through `origin` spanned by `right` and `up`
+    /// under a screen position, in that plane's coordinates (space views; the
+    /// gesture tool draws on the camera's view plane this way).
+    pub fn screen_to_plane(
+        &self,
+        pos: Pos2,
+        origin: Vec3,
+        right: Vec3,
+        up: Vec3,
+    ) -> Option<(f32, f32)> {
+        let ndc_x = (pos.x - self.rect.center().x) / (0.5 * self.rect.width());
+        let ndc_y = -(pos.y - self.rect.center().y) / (0.5 * self.rect.height());
+        let inverse = self.view_proj.inverse();
+        let near = inverse.project_point3(Vec3::new(ndc_x, ndc_y, -1.0));
+        let far = inverse.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
+        let dir = far - near;
+        let normal = right.cross(up);
+        let denom = dir.dot(normal);
+        if denom.abs() < 1e-9 {
+            return None;
+        }
+        let t = (origin - near).dot(normal) / denom;
+        let hit = near + dir * t;
+        let d = hit - origin;
+        Some((d.dot(right), d.dot(up)))
+    }
+
+    /// Whether this projects world points through a camera.
+    pub fn is_space(&self) -> bool {
+        self.kind == ViewKind::SPACE
+    }
+
     /// A point of a command on screen, by its space.
     fn point(&self, space: Space, p: Point3) -> Option<(Pos2, f32)> {
         if space == Space::WORLD && self.kind == ViewKind::SPACE {
