@@ -130,20 +130,21 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
     };
     match cli.command {
         None => gui(
-            Catalog::load(&path),
+            path,
             &GuiArgs {
                 frames: 30,
                 ..GuiArgs::default()
             },
         ),
-        Some(Command::Gui(args)) => gui(Catalog::load(&path), &args),
+        Some(Command::Gui(args)) => gui(path, &args),
         Some(Command::Species { json }) => list_species(&Catalog::load(&path), json),
         Some(Command::CheckPlugin { path, seed }) => check_plugin(&path, seed),
         Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
     }
 }
 
-fn gui(catalog: Catalog, args: &GuiArgs) -> Result<ExitCode, String> {
+fn gui(path: PluginPath, args: &GuiArgs) -> Result<ExitCode, String> {
+    let catalog = Catalog::load(&path);
     for e in catalog.errors() {
         eprintln!("{}: {e}", if e.is_note() { "note" } else { "error" });
     }
@@ -153,7 +154,7 @@ fn gui(catalog: Catalog, args: &GuiArgs) -> Result<ExitCode, String> {
         screenshot: args.screenshot.clone(),
         frames: args.frames,
     };
-    crate::ui::run(catalog, options)?;
+    crate::ui::run(catalog, path, options)?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -118,6 +118,35 @@ impl Population {
         self.individuals = offspring;
     }
 
+    /// Fits the population to a new build of its species: genes are matched by
+    /// id (values kept), genes the new build added get random values, genes
+    /// it dropped are forgotten. Returns whether anything changed.
+    pub fn adapt_to(&mut self, manifest: &Manifest, rng: &mut impl Rng) -> bool {
+        let ids: Vec<String> = manifest.genes.iter().map(|g| g.id.to_string()).collect();
+        self.species_version = manifest.version.to_string();
+        if ids == self.gene_ids {
+            return false;
+        }
+        let old: HashMap<&str, usize> = self
+            .gene_ids
+            .iter()
+            .enumerate()
+            .map(|(i, id)| (id.as_str(), i))
+            .collect();
+        for ind in &mut self.individuals {
+            ind.genes = ids
+                .iter()
+                .map(|id| match old.get(id.as_str()) {
+                    Some(&i) => ind.genes.get(i).copied().unwrap_or(0.5),
+                    None => rng.random::<f32>(),
+                })
+                .collect();
+            ind.fitness = None;
+        }
+        self.gene_ids = ids;
+        true
+    }
+
     /// Saves to `path` atomically (a temporary file beside it, then a rename).
     pub fn save(&self, path: &Path) -> Result<(), GenotypeError> {
         let text = self.to_toml();
@@ -409,6 +438,19 @@ impl Library {
     /// The population of a species, if it has one yet.
     pub fn get(&self, species: &str) -> Option<&Population> {
         self.populations.get(species)
+    }
+
+    /// Fits a species' population (if it has one) to a new build.
+    pub fn adapt(&mut self, manifest: &Manifest) -> bool {
+        let seed = self.run_seed;
+        match self.populations.get_mut(manifest.id.as_str()) {
+            Some(pop) => {
+                let stream = crate::seed::hash_text(&manifest.version) ^ pop.generation as u64;
+                let mut rng = crate::seed::rng(seed, crate::seed::Stream::Init, stream);
+                pop.adapt_to(manifest, &mut rng)
+            }
+            None => false,
+        }
     }
 
     /// Replaces a species' population.

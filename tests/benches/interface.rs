@@ -33,12 +33,13 @@ fn main() {
     for id in ids {
         let mut cells = Vec::new();
         for n in [12usize, 100] {
-            let catalog = Catalog::load(&PluginPath::only(&dirs));
+            let path = PluginPath::only(&dirs);
+            let catalog = Catalog::load(&path);
             let options = GuiOptions {
                 species: Some(id.clone()),
                 ..GuiOptions::default()
             };
-            let mut session = cet::ui::session(catalog, &options).expect("session");
+            let mut session = cet::ui::session(catalog, path, &options).expect("session");
             session.update_settings(|s| s.population_size = n);
             let app = CetApp::new(session);
             let mut h = Harness::builder()

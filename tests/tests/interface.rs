@@ -13,14 +13,15 @@ use egui_kittest::{kittest::Queryable, Harness};
 fn harness() -> (Harness<'static, CetApp>, tempfile::TempDir) {
     let dir = tempfile::tempdir().unwrap();
     copy_shipped_plugins(dir.path());
-    let catalog = Catalog::load(&PluginPath::only(&[dir.path().to_path_buf()]));
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let catalog = Catalog::load(&path);
     assert_eq!(catalog.species().len(), SHIPPED.len());
     let options = GuiOptions {
         seed: 3,
         species: Some("tree".into()),
         ..GuiOptions::default()
     };
-    let session = cet::ui::session(catalog, &options).unwrap();
+    let session = cet::ui::session(catalog, path, &options).unwrap();
     let app = CetApp::new(session);
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
@@ -247,12 +248,13 @@ fn a_faulty_plugin_shows_its_fault_and_the_rest_goes_on() {
     let faulty =
         cet_e2e::build_faulty_plugin("ui-panic-step", "panic-step", cet_e2e::ApiChange::None);
     std::fs::copy(&faulty, dir.path().join(faulty.file_name().unwrap())).unwrap();
-    let catalog = Catalog::load(&PluginPath::only(&[dir.path().to_path_buf()]));
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let catalog = Catalog::load(&path);
     let options = GuiOptions {
         species: Some("faulty".into()),
         ..GuiOptions::default()
     };
-    let app = CetApp::new(cet::ui::session(catalog, &options).unwrap());
+    let app = CetApp::new(cet::ui::session(catalog, path, &options).unwrap());
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .with_step_dt(1.0 / 60.0)

@@ -6,10 +6,11 @@
 //! species for every file. Libraries are never unloaded.
 
 use std::{
-    collections::HashSet,
+    collections::HashMap,
     fmt, fs,
     path::{Path, PathBuf},
     sync::Arc,
+    time::SystemTime,
 };
 
 use abi_stable::library::{lib_header_from_path, LibraryError, RootModule};
@@ -77,7 +78,43 @@ impl std::error::Error for LoadError {}
 pub struct Catalog {
     species: Vec<Arc<Species>>,
     errors: Vec<LoadError>,
-    seen: HashSet<PathBuf>,
+    /// Every file tried, by canonical path, with what it looked like then.
+    seen: HashMap<PathBuf, Fingerprint>,
+}
+
+/// Size and modification time: a changed file is a new build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Fingerprint {
+    len: u64,
+    modified: Option<SystemTime>,
+}
+
+impl Fingerprint {
+    fn of(path: &Path) -> Option<Self> {
+        let m = fs::metadata(path).ok()?;
+        Some(Self {
+            len: m.len(),
+            modified: m.modified().ok(),
+        })
+    }
+}
+
+/// What a [`Catalog::rescan`] changed.
+#[derive(Debug, Default, Clone, PartialEq, Eq)]
+pub struct Rescan {
+    /// Ids of species that appeared.
+    pub added: Vec<String>,
+    /// Ids of species whose plugin file was rebuilt and loaded anew.
+    pub replaced: Vec<String>,
+    /// Files that failed (new errors).
+    pub failed: Vec<PathBuf>,
+}
+
+impl Rescan {
+    /// True when nothing changed.
+    pub fn is_empty(&self) -> bool {
+        self.added.is_empty() && self.replaced.is_empty() && self.failed.is_empty()
+    }
 }
 
 impl Catalog {
@@ -90,33 +127,32 @@ impl Catalog {
     /// folder, by file name).
     pub fn load(path: &PluginPath) -> Self {
         let mut catalog = Self::new();
-        for dir in &path.explicit {
-            catalog.scan(dir, true);
-        }
-        for dir in &path.implicit {
-            catalog.scan(dir, false);
+        for (entry, explicit) in path.entries() {
+            for f in catalog.candidates(entry, explicit) {
+                catalog.load_file(&f);
+            }
         }
         catalog
     }
 
-    /// Loads one folder's shared libraries, or one file. A missing `entry` is
-    /// an error when `explicit` (the user named it), silently skipped otherwise.
-    pub fn scan(&mut self, entry: &Path, explicit: bool) {
+    /// The plugin files of one search-path entry (a folder, or one file). A
+    /// missing entry is an error when `explicit` (the user named it, and it
+    /// has not been reported yet), silently skipped otherwise.
+    fn candidates(&mut self, entry: &Path, explicit: bool) -> Vec<PathBuf> {
         if entry.is_file() {
-            self.load_file(entry);
-            return;
+            return vec![entry.to_path_buf()];
         }
         let listing = match fs::read_dir(entry) {
             Ok(l) => l,
             Err(e) => {
-                if explicit {
+                if explicit && !self.errors.iter().any(|x| x.path == entry) {
                     self.errors.push(LoadError::new(
                         entry,
                         LoadErrorKind::Unreadable,
                         format!("cannot read this plugin folder: {e}"),
                     ));
                 }
-                return;
+                return Vec::new();
             }
         };
         let mut files: Vec<PathBuf> = listing
@@ -124,17 +160,97 @@ impl Catalog {
             .filter(|p| p.is_file() && is_shared_library(p))
             .collect();
         files.sort();
-        for f in files {
-            self.load_file(&f);
+        files
+    }
+
+    /// Looks at the search path again (the user asked, or a watched folder
+    /// changed): loads plugins that appeared, and loads a fresh copy of any
+    /// plugin file that was rebuilt since it was loaded, replacing the old
+    /// species of the same id. Files that failed before are tried again when
+    /// they change.
+    pub fn rescan(&mut self, path: &PluginPath) -> Rescan {
+        let mut report = Rescan::default();
+        for (entry, explicit) in path.entries() {
+            for file in self.candidates(entry, explicit) {
+                let key = canonical(&file);
+                let now = Fingerprint::of(&file);
+                match self.seen.get(&key) {
+                    None => {
+                        let errors = self.errors.len();
+                        match self.load_file(&file) {
+                            Some(s) => report.added.push(s.id().to_owned()),
+                            None if self.errors.len() > errors => report.failed.push(file.clone()),
+                            None => {}
+                        }
+                    }
+                    Some(before) if Some(*before) != now => {
+                        self.errors.retain(|e| canonical(&e.path) != key);
+                        self.seen.remove(&key);
+                        let loaded = self
+                            .species
+                            .iter()
+                            .position(|s| s.origin() == &Origin::File(file.clone()));
+                        match loaded {
+                            Some(index) => match self.reload(&file, index) {
+                                Ok(id) => report.replaced.push(id),
+                                Err(e) => {
+                                    report.failed.push(file.clone());
+                                    self.errors.push(e);
+                                }
+                            },
+                            None => {
+                                if self.load_file(&file).is_some() {
+                                    if let Some(s) = self.species.last() {
+                                        report.added.push(s.id().to_owned());
+                                    }
+                                } else {
+                                    report.failed.push(file.clone());
+                                }
+                            }
+                        }
+                        if let Some(f) = now {
+                            self.seen.insert(key, f);
+                        }
+                    }
+                    Some(_) => {}
+                }
+            }
         }
+        report
+    }
+
+    /// Loads a new build of the species at `index` from `file` and puts it
+    /// in the old species' place (the old library stays loaded for whatever
+    /// still uses it).
+    fn reload(&mut self, file: &Path, index: usize) -> Result<String, LoadError> {
+        let species = open_species(file)?;
+        let id = species.id().to_owned();
+        let old_id = self.species[index].id().to_owned();
+        if id != old_id {
+            if let Some(other) = self.get(&id) {
+                return Err(LoadError::new(
+                    file,
+                    LoadErrorKind::DuplicateId,
+                    format!(
+                        "the new build is species `{id}`, already loaded from {}",
+                        other.origin()
+                    ),
+                ));
+            }
+        }
+        self.species[index] = Arc::new(species);
+        Ok(id)
     }
 
     /// Loads one plugin file, recording the species or the error. A file
     /// already seen (under any path) is skipped.
     pub fn load_file(&mut self, file: &Path) -> Option<Arc<Species>> {
-        let key = fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
-        if !self.seen.insert(key) {
+        let key = canonical(file);
+        if self.seen.contains_key(&key) {
             return None;
+        }
+        if let Some(f) = Fingerprint::of(file) {
+            self.seen.insert(key, f);
         }
         match open_species(file).and_then(|s| self.check_unique(file, s)) {
             Ok(species) => {
@@ -189,7 +305,17 @@ impl Catalog {
     }
 }
 
+fn canonical(path: &Path) -> PathBuf {
+    fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
 /// Opens one plugin file and reads its species.
+///
+/// The library is opened from a private copy with a unique name, never from
+/// the user's file: a library the system has mapped must not change under it,
+/// and copying a new build over a loaded plugin (as `cp` does, in place) would
+/// otherwise crash the tool. A unique name also makes the system load a new
+/// build rather than hand back the library already open.
 pub fn open_species(file: &Path) -> Result<Species, LoadError> {
     if !file.exists() {
         return Err(LoadError::new(
@@ -198,6 +324,46 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
             "no such file",
         ));
     }
+    let opened = match private_copy(file) {
+        Ok(copy) => {
+            let r = open_file(&copy);
+            // The copy stays mapped while loaded; its name is not needed.
+            let _ = fs::remove_file(&copy);
+            match r {
+                // A temporary folder mounted noexec refuses to map code:
+                // fall back to the file itself.
+                Err(e) if e.kind == LoadErrorKind::NotALibrary => open_file(file),
+                other => other,
+            }
+        }
+        Err(_) => open_file(file),
+    };
+    let module = opened.map_err(|mut e| {
+        e.path = file.to_path_buf();
+        e
+    })?;
+    Species::from_module(module, Origin::File(file.to_path_buf()))
+        .map_err(|reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason))
+}
+
+/// Copies a plugin file to a unique name in this process' temporary folder.
+fn private_copy(file: &Path) -> std::io::Result<PathBuf> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let dir = std::env::temp_dir().join(format!("cet-plugins-{}", std::process::id()));
+    fs::create_dir_all(&dir)?;
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let copy = dir.join(format!("{stem}-{n}.{}", std::env::consts::DLL_EXTENSION));
+    fs::copy(file, &copy)?;
+    Ok(copy)
+}
+
+/// Opens one library and initialises its root module, with every check.
+fn open_file(file: &Path) -> Result<SpeciesModuleRef, LoadError> {
     let header = lib_header_from_path(file).map_err(|e| library_error(file, e, None))?;
     let consts = header.root_mod_consts();
     let plugin_version = header.version_strings().to_string();
@@ -229,11 +395,9 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
             ));
         }
     }
-    let module = header
+    header
         .init_root_module::<SpeciesModuleRef>()
-        .map_err(|e| library_error(file, e, Some(&plugin_version)))?;
-    Species::from_module(module, Origin::File(file.to_path_buf()))
-        .map_err(|reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason))
+        .map_err(|e| library_error(file, e, Some(&plugin_version)))
 }
 
 /// Turns abi_stable's error into one line a user can act on. `plugin_version`

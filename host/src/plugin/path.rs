@@ -57,6 +57,16 @@ impl PluginPath {
     }
 }
 
+impl PluginPath {
+    /// Every entry in search order, with whether the user named it.
+    pub fn entries(&self) -> impl Iterator<Item = (&Path, bool)> {
+        self.explicit
+            .iter()
+            .map(|p| (p.as_path(), true))
+            .chain(self.implicit.iter().map(|p| (p.as_path(), false)))
+    }
+}
+
 /// Whether a file name looks like a shared library on this platform.
 pub fn is_shared_library(path: &Path) -> bool {
     path.extension()

@@ -40,7 +40,11 @@ pub struct CetApp {
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
+    last_rescan: f64,
 }
+
+/// How often the plugin folders are looked at, in seconds.
+const RESCAN_SECONDS: f64 = 2.0;
 
 /// A gesture being drawn into window `cell`, on its view plane.
 struct StrokeInProgress {
@@ -83,6 +87,7 @@ impl CetApp {
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
+            last_rescan: 0.0,
         }
     }
 
@@ -104,6 +109,14 @@ impl CetApp {
         self.screenshot.as_ref().and_then(|s| s.saved.as_ref())
     }
 
+    fn rescan(&mut self) {
+        let report = self.session.rescan_plugins();
+        if !report.replaced.is_empty() {
+            self.genomes.clear();
+            self.cells.clear();
+        }
+    }
+
     /// Whether the asexual-parent tool is armed.
     pub fn asexual_tool(&self) -> bool {
         self.asexual_tool
@@ -121,6 +134,13 @@ impl CetApp {
             }
         }
         self.session.tick(dt);
+        // Watch the plugin folders: a plugin dropped in (or rebuilt) appears
+        // without a restart.
+        let now = ctx.input(|i| i.time);
+        if now - self.last_rescan >= RESCAN_SECONDS && !self.session.background_running() {
+            self.last_rescan = now;
+            self.rescan();
+        }
 
         egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
         egui::Panel::left("species")
@@ -239,6 +259,7 @@ impl CetApp {
                 });
         }
         ui.separator();
+        let mut rescan = false;
         let catalog = self.session.catalog();
         let problems = catalog.errors().iter().filter(|e| !e.is_note()).count();
         let header = format!(
@@ -250,6 +271,13 @@ impl CetApp {
             .id_salt("plugins")
             .default_open(problems > 0)
             .show(ui, |ui| {
+                if ui
+                    .button("Rescan plugins")
+                    .on_hover_text("The plugin folders are also watched every two seconds")
+                    .clicked()
+                {
+                    rescan = true;
+                }
                 for s in catalog.species() {
                     ui.label(s.id().to_owned())
                         .on_hover_text(s.origin().to_string());
@@ -267,6 +295,9 @@ impl CetApp {
                     );
                 }
             });
+        if rescan {
+            self.rescan();
+        }
     }
 
     fn controls_panel(&mut self, ui: &mut egui::Ui) {

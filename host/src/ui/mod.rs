@@ -13,7 +13,7 @@ use std::path::PathBuf;
 pub use app::CetApp;
 pub use session::Session;
 
-use crate::plugin::Catalog;
+use crate::plugin::{Catalog, PluginPath};
 
 /// How to open the window.
 #[derive(Debug, Clone, Default)]
@@ -28,9 +28,13 @@ pub struct GuiOptions {
     pub frames: u64,
 }
 
-/// Builds the session for a catalog and options.
-pub fn session(catalog: Catalog, options: &GuiOptions) -> Result<Session, String> {
-    let mut session = Session::new(catalog, options.seed)?;
+/// Builds the session for a catalog loaded from `path`, and options.
+pub fn session(
+    catalog: Catalog,
+    path: PluginPath,
+    options: &GuiOptions,
+) -> Result<Session, String> {
+    let mut session = Session::new(catalog, path, options.seed)?;
     if let Some(id) = &options.species {
         if !session.select_id(id) {
             return Err(format!("no species `{id}` is loaded"));
@@ -40,8 +44,8 @@ pub fn session(catalog: Catalog, options: &GuiOptions) -> Result<Session, String
 }
 
 /// Opens the window and runs until it is closed (or the screenshot is taken).
-pub fn run(catalog: Catalog, options: GuiOptions) -> Result<(), String> {
-    let session = session(catalog, &options)?;
+pub fn run(catalog: Catalog, path: PluginPath, options: GuiOptions) -> Result<(), String> {
+    let session = session(catalog, path, &options)?;
     let mut app = CetApp::new(session);
     if let Some(path) = &options.screenshot {
         app = app.with_screenshot(path.clone(), options.frames);

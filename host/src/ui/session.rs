@@ -20,7 +20,7 @@ use crate::{
     engine::{Engine, Settings, Stats, STEP_DT},
     ga::{self, GaParams},
     genotype::{Library, Population},
-    plugin::{Catalog, Phenotype, Species},
+    plugin::{Catalog, Phenotype, PluginPath, Rescan, Species},
     seed::{self, Stream},
 };
 
@@ -84,6 +84,7 @@ struct Background {
 /// The whole interface state.
 pub struct Session {
     catalog: Catalog,
+    plugin_path: PluginPath,
     engine: Engine,
     library: Library,
     states: HashMap<String, SpeciesState>,
@@ -97,10 +98,12 @@ pub struct Session {
 
 impl Session {
     /// A session over the loaded species, showing the first one.
-    pub fn new(catalog: Catalog, run_seed: u64) -> Result<Self, String> {
+    /// `plugin_path` is where [`Self::rescan_plugins`] looks for new plugins.
+    pub fn new(catalog: Catalog, plugin_path: PluginPath, run_seed: u64) -> Result<Self, String> {
         let engine = Engine::new(run_seed, None)?;
         let mut session = Self {
             catalog,
+            plugin_path,
             engine,
             library: Library::new(run_seed),
             states: HashMap::new(),
@@ -215,6 +218,56 @@ impl Session {
     pub fn quarantined(&self) -> bool {
         self.state()
             .is_some_and(|s| s.faults >= SPECIES_FAULT_LIMIT)
+    }
+
+    /// Looks for plugins that appeared or were rebuilt on the plugin path
+    /// and loads them without a restart. A rebuilt species keeps its
+    /// population (genes matched by id) and its settings where they still fit.
+    pub fn rescan_plugins(&mut self) -> Rescan {
+        let report = self.catalog.rescan(&self.plugin_path);
+        for id in &report.replaced {
+            let Some(species) = self.catalog.get(id).cloned() else {
+                continue;
+            };
+            let manifest = species.manifest();
+            self.library.adapt(manifest);
+            if let Some(state) = self.states.get_mut(id) {
+                let old = std::mem::replace(&mut state.settings, Settings::for_species(manifest));
+                let fresh = &mut state.settings;
+                fresh.population_size = old.population_size;
+                fresh.mutation_rate = old.mutation_rate;
+                fresh.duration = old.duration;
+                fresh.user_weight = old.user_weight;
+                fresh.gesture = old.gesture;
+                state.faults = 0;
+            }
+        }
+        for id in &report.added {
+            self.notify(false, format!("new species `{id}` loaded"));
+        }
+        for id in &report.replaced {
+            self.notify(false, format!("species `{id}` reloaded from its new build"));
+        }
+        for file in &report.failed {
+            let reason = self
+                .catalog
+                .errors()
+                .iter()
+                .rev()
+                .find(|e| &e.path == file)
+                .map(|e| e.reason.clone())
+                .unwrap_or_default();
+            self.notify(true, format!("{}: {reason}", file.display()));
+        }
+        let current_replaced = self
+            .species()
+            .is_some_and(|s| report.replaced.iter().any(|id| id == s.id()));
+        if current_replaced {
+            self.rebuild_all();
+        } else if self.current.is_none() && !self.catalog.species().is_empty() {
+            self.select(0);
+        }
+        report
     }
 
     // ---- phenotypes -------------------------------------------------------
