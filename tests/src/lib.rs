@@ -8,7 +8,8 @@ use std::{
     sync::{Mutex, OnceLock},
 };
 
-/// The species plugins the workspace ships, by package and library file stem.
+/// The two species most end-to-end tests run against (tree and albers), by
+/// package and library file stem; `species_packages` lists them all.
 pub const SHIPPED: &[(&str, &str)] = &[
     ("species-tree", "species_tree"),
     ("species-albers", "species_albers"),
