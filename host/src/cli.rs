@@ -143,6 +143,12 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
     }
 }
 
+#[cfg(not(feature = "gui"))]
+fn gui(_path: PluginPath, _args: &GuiArgs) -> Result<ExitCode, String> {
+    Err("this cet was built without the interface (feature `gui`)".into())
+}
+
+#[cfg(feature = "gui")]
 fn gui(path: PluginPath, args: &GuiArgs) -> Result<ExitCode, String> {
     let catalog = Catalog::load(&path);
     for e in catalog.errors() {
@@ -195,7 +201,7 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
             let fitness: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
             let _ = writeln!(
                 out,
-                "{:<16} {:<28} {:<8} {:>2} genes  fitness: {}",
+                "{:<16} {:<38} {:<8} {:>2} genes  fitness: {}",
                 m.id.as_str(),
                 m.name.as_str(),
                 m.version.as_str(),

@@ -11,4 +11,5 @@ pub mod ga;
 pub mod genotype;
 pub mod plugin;
 pub mod seed;
+#[cfg(feature = "gui")]
 pub mod ui;

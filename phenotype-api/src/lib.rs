@@ -69,6 +69,9 @@
 //! ```
 //!
 //! with a `Cargo.toml` whose `[lib]` has `crate-type = ["cdylib", "rlib"]`.
+//! The fastest start is the cargo-generate template (`cargo generate --path
+//! templates/species --name my-species`), and the tutorial is `PHENOTYPES.md`
+//! at the root of the cet repository.
 //! Build it, put the library on the plugin path (`cet --plugins DIR`, or the
 //! `CET_PLUGIN_PATH` variable) and check it with `cet check-plugin PATH`.
 //!

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Generates a species from templates/species outside the workspace with
+# cargo-generate (installed when missing), builds it and runs its tests,
+# checks it with `cet check-plugin`, loads it beside the shipped species and
+# evolves it headless for a few generations. Needs target/release/cet.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cet="${CET:-$root/target/release/cet}"
+[ -x "$cet" ] || { echo "check-template: build cet first (cargo build --release --workspace)" >&2; exit 1; }
+
+if ! command -v cargo-generate >/dev/null 2>&1; then
+  # 0.23.7 is the newest release whose locked dependencies build on rustc 1.95.
+  cargo install cargo-generate@0.23.7 --locked
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cargo generate --path "$root/templates/species" --name firefly-check \
+  --destination "$work" --silent --vcs none \
+  --define species_id=firefly-check --define species_name="Firefly check" \
+  --define phenotype_api_path="$root/phenotype-api"
+crate="$work/firefly-check"
+# The workspace's lock: the same dependency versions, nothing new to fetch.
+cp "$root/Cargo.lock" "$crate/Cargo.lock"
+export CARGO_TARGET_DIR="$root/target/template"
+(cd "$crate" && cargo test --quiet && cargo build --release --quiet)
+plugin="$CARGO_TARGET_DIR/release/libfirefly_check.so"
+
+"$cet" check-plugin "$plugin"
+species=$("$cet" --plugins "$plugin" species)
+echo "$species"
+for id in firefly-check tree albers; do
+  grep -q "^$id " <<<"$species" || { echo "check-template: species $id not listed" >&2; exit 1; }
+done
+"$cet" --plugins "$plugin" evolve --species firefly-check --population 16 --generations 4 --log "$work/log.csv"
+cat "$work/log.csv"
+echo "check-template: ok"
