@@ -9,7 +9,7 @@ use phenotype_api::{DrawList, Gesture, GestureAlgorithm, GesturePoint};
 use crate::{
     engine::STEP_DT,
     genotype::Population,
-    plugin::{open_species, DrawLimits, Fault, Species},
+    plugin::{open_species, DrawLimits, Fault, Phenotype, Species},
     seed::{self, Stream},
 };
 
@@ -94,6 +94,17 @@ fn sample_gesture() -> Gesture {
     Gesture::on_plane(points, GestureAlgorithm::ABSOLUTE_DISTANCE)
 }
 
+/// For a plugin's author, a frame over the limits is a fault, not a warning.
+fn draw_checked(p: &Phenotype, list: &mut DrawList, limits: &DrawLimits) -> Result<(), Fault> {
+    match p.draw(list, limits)? {
+        None => Ok(()),
+        Some(problem) => Err(Fault::BadOutput {
+            call: "draw",
+            problem,
+        }),
+    }
+}
+
 fn run_one(
     species: &Species,
     genes: &[f32],
@@ -105,14 +116,14 @@ fn run_one(
     let mut p = species.build(genes, seed)?;
     p.set_gesture(&sample_gesture())?;
     let mut terms = vec![0.0; species.fitness_count()];
-    p.draw(list, &limits)?;
+    draw_checked(&p, list, &limits)?;
     // Draw about once a simulated second, and check fitness along the way:
     // an interface may show it at any time.
     let every = (1.0 / STEP_DT) as usize;
     for s in 1..=steps {
         p.step(STEP_DT)?;
         if s % every == 0 || s == steps {
-            p.draw(list, &limits)?;
+            draw_checked(&p, list, &limits)?;
             p.fitness(&mut terms)?;
             p.head()?;
         }

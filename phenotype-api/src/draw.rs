@@ -232,6 +232,32 @@ impl DrawList {
         self.text.get(start..end)
     }
 
+    /// Keeps only the first `commands` commands (and the points and text they
+    /// use). The host uses it to cap a runaway frame.
+    pub fn truncate(&mut self, commands: usize) {
+        if commands >= self.commands.len() {
+            return;
+        }
+        self.commands.truncate(commands);
+        let points = self
+            .commands
+            .iter()
+            .map(|c| (c.first as usize).saturating_add(c.count as usize))
+            .max()
+            .unwrap_or(0);
+        let text = self
+            .commands
+            .iter()
+            .map(|c| (c.text_start as usize).saturating_add(c.text_len as usize))
+            .max()
+            .unwrap_or(0);
+        self.points.truncate(points);
+        if text < self.text.len() && self.text.is_char_boundary(text) {
+            // Rare (a runaway frame): a copy is fine.
+            self.text = RString::from(&self.text[..text]);
+        }
+    }
+
     /// True when nothing has been drawn.
     pub fn is_empty(&self) -> bool {
         self.commands.is_empty()

@@ -70,6 +70,7 @@ fn check_plugin_names_each_fault_and_a_good_plugin_passes() {
         ("panic-draw", "draw panicked: deliberate panic in draw"),
         ("nan-fitness", "fitness returned bad output: term 0 is NaN"),
         ("nan-draw", "draw returned bad output: point 0 is"),
+        ("flood-draw", "drawing capped: 250001 primitives"),
     ] {
         let lib = build_faulty_plugin(fault, fault, ApiChange::None);
         let out = cet(&["check-plugin", arg(&lib)]);

@@ -283,3 +283,82 @@ fn a_faulty_plugin_shows_its_fault_and_the_rest_goes_on() {
         .iter()
         .all(|l| l.phenotype.is_some()));
 }
+
+#[test]
+fn faulty_plugins_are_listed_or_quarantined_and_the_tool_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(dir.path());
+    for (name, fault, api) in [
+        ("ui-nan-draw", "nan-draw", cet_e2e::ApiChange::None),
+        ("ui-abi-next", "none", cet_e2e::ApiChange::NextSeries),
+    ] {
+        let lib = cet_e2e::build_faulty_plugin(name, fault, api);
+        std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
+    }
+    cet_e2e::build_not_a_species(dir.path());
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let catalog = Catalog::load(&path);
+    let options = GuiOptions {
+        species: Some("faulty".into()),
+        ..GuiOptions::default()
+    };
+    let app = CetApp::new(cet::ui::session(catalog, path, &options).unwrap());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_eframe(move |_cc| app);
+    h.run_steps(3);
+    // NaN coordinates never reach the renderer: each window shows the fault.
+    assert!(
+        h.query_all_by_label_contains("draw returned bad output: point 0 is Point3 { x: NaN")
+            .count()
+            >= 1
+    );
+    assert!(h
+        .state()
+        .session
+        .live()
+        .iter()
+        .all(|l| l.phenotype.is_none()));
+    // The refused and skipped files are listed with their reasons (the
+    // Plugins panel opens by itself when a plugin failed).
+    assert!(h
+        .query_by_label_contains("built against phenotype ABI 0.2.0")
+        .is_some());
+    assert!(h
+        .query_by_label_contains("without a cet species root module")
+        .is_some());
+    h.get_by_label("Tree biomorph").click();
+    h.run_steps(5);
+    assert!(h
+        .state()
+        .session
+        .live()
+        .iter()
+        .all(|l| l.phenotype.is_some()));
+}
+
+#[test]
+fn a_runaway_drawing_is_capped_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = cet_e2e::build_faulty_plugin("ui-flood", "flood-draw", cet_e2e::ApiChange::None);
+    std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let catalog = Catalog::load(&path);
+    let mut session = cet::ui::session(catalog, path, &GuiOptions::default()).unwrap();
+    session.update_settings(|s| s.population_size = 2);
+    let app = CetApp::new(session);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_eframe(move |_cc| app);
+    h.run_steps(3);
+    assert!(h.query_all_by_label_contains("drawing capped").count() >= 1);
+    // Capped, not broken: the phenotypes go on.
+    assert!(h
+        .state()
+        .session
+        .live()
+        .iter()
+        .all(|l| l.phenotype.is_some()));
+}

@@ -7,6 +7,6 @@ pub mod path;
 pub mod species;
 
 pub use loader::{open_species, Catalog, LoadError, LoadErrorKind, Rescan};
-pub use output::{check_draw_list, DrawLimits};
+pub use output::{cap_draw_list, check_draw_list, DrawLimits};
 pub use path::{PluginPath, PLUGIN_PATH_VAR};
 pub use species::{Fault, Origin, Phenotype, Species};

@@ -2,9 +2,9 @@
 
 use phenotype_api::{DrawList, Shape};
 
-/// The most a phenotype may draw in one frame. A list over these limits is
-/// refused as a whole: a plugin that emits millions of primitives is broken,
-/// and drawing part of it would hide that.
+/// The most a phenotype may draw in one frame. A frame over these limits is
+/// capped (its first primitives kept) with a warning, so a runaway plugin
+/// cannot stall the interface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DrawLimits {
     /// Most commands per frame.
@@ -25,22 +25,39 @@ impl Default for DrawLimits {
     }
 }
 
-/// Checks a draw list: within `limits`, every command's ranges inside the
-/// list, every point, width and size finite. Shapes this host does not know
-/// are allowed (a newer plugin); the renderer skips them.
-pub fn check_draw_list(list: &DrawList, limits: &DrawLimits) -> Result<(), String> {
+/// Caps a frame to `limits`: returns the warning when it had to cut.
+pub fn cap_draw_list(list: &mut DrawList, limits: &DrawLimits) -> Option<String> {
     let (n_cmd, n_pts, n_txt) = (
         list.commands().len(),
         list.points().len(),
         list.text().len(),
     );
-    if n_cmd > limits.commands || n_pts > limits.points || n_txt > limits.text_bytes {
-        return Err(format!(
-            "{n_cmd} primitives, {n_pts} points and {n_txt} bytes of text exceed the limit of \
-             {} primitives, {} points and {} bytes per frame",
-            limits.commands, limits.points, limits.text_bytes
-        ));
+    if n_cmd <= limits.commands && n_pts <= limits.points && n_txt <= limits.text_bytes {
+        return None;
     }
+    // Keep the longest prefix of commands whose points and text fit.
+    let keep = list
+        .commands()
+        .iter()
+        .take(limits.commands)
+        .take_while(|c| {
+            (c.first as usize).saturating_add(c.count as usize) <= limits.points
+                && (c.text_start as usize).saturating_add(c.text_len as usize) <= limits.text_bytes
+        })
+        .count();
+    list.truncate(keep);
+    Some(format!(
+        "drawing capped: {n_cmd} primitives, {n_pts} points and {n_txt} bytes of text exceed \
+         the limit of {} primitives, {} points and {} bytes per frame",
+        limits.commands, limits.points, limits.text_bytes
+    ))
+}
+
+/// Checks a draw list (after [`cap_draw_list`]): every command's ranges
+/// inside the list, every point, width and size finite. Shapes this host does
+/// not know are allowed (a newer plugin); the renderer skips them.
+pub fn check_draw_list(list: &DrawList) -> Result<(), String> {
+    let n_pts = list.points().len();
     if let Some(p) = list.points().iter().position(|p| !p.is_finite()) {
         return Err(format!("point {p} is {:?}", list.points()[p]));
     }
@@ -70,14 +87,12 @@ mod tests {
     use phenotype_api::Rgba;
 
     #[test]
-    fn non_finite_points_and_oversized_lists_are_refused() {
+    fn non_finite_points_are_refused_and_oversized_lists_capped() {
         let mut list = DrawList::new();
         list.line([0.0, 0.0], [1.0, 1.0], Rgba::BLACK, 1.0);
-        assert_eq!(check_draw_list(&list, &DrawLimits::default()), Ok(()));
+        assert_eq!(check_draw_list(&list), Ok(()));
         list.disc([f32::NAN, 0.0], 1.0, Rgba::BLACK);
-        assert!(check_draw_list(&list, &DrawLimits::default())
-            .unwrap_err()
-            .contains("NaN"));
+        assert!(check_draw_list(&list).unwrap_err().contains("NaN"));
         list.clear();
         for _ in 0..11 {
             list.line([0.0, 0.0], [1.0, 1.0], Rgba::BLACK, 1.0);
@@ -86,11 +101,13 @@ mod tests {
             commands: 10,
             ..DrawLimits::default()
         };
-        assert!(check_draw_list(&list, &small)
-            .unwrap_err()
-            .contains("exceed"));
+        assert!(cap_draw_list(&mut list, &small).unwrap().contains("exceed"));
+        assert_eq!(list.commands().len(), 10);
+        assert_eq!(list.points().len(), 20);
+        assert_eq!(check_draw_list(&list), Ok(()));
+        assert_eq!(cap_draw_list(&mut list, &small), None);
         list.clear();
         list.circle([0.0, 0.0], f32::INFINITY, Rgba::BLACK, 1.0);
-        assert!(check_draw_list(&list, &DrawLimits::default()).is_err());
+        assert!(check_draw_list(&list).is_err());
     }
 }

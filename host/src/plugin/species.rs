@@ -8,7 +8,7 @@ use phenotype_api::{
     abi::PhenotypeBox, abi::SpeciesModuleRef, DrawList, Gesture, Manifest, Point3,
 };
 
-use super::output::{check_draw_list, DrawLimits};
+use super::output::{cap_draw_list, check_draw_list, DrawLimits};
 
 /// Where a species came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -176,14 +176,17 @@ impl Phenotype {
     }
 
     /// Draws into `out` (cleared first) and checks the result: every point and
-    /// size finite, every range inside the list, and at most `limits`.
-    pub fn draw(&self, out: &mut DrawList, limits: &DrawLimits) -> Result<(), Fault> {
+    /// size finite, every range inside the list. A frame over `limits` is
+    /// capped; the warning comes back as `Ok(Some(..))`.
+    pub fn draw(&self, out: &mut DrawList, limits: &DrawLimits) -> Result<Option<String>, Fault> {
         out.clear();
         plugin_result("draw", self.inner.draw(out))?;
-        check_draw_list(out, limits).map_err(|problem| Fault::BadOutput {
+        let warning = cap_draw_list(out, limits);
+        check_draw_list(out).map_err(|problem| Fault::BadOutput {
             call: "draw",
             problem,
-        })
+        })?;
+        Ok(warning)
     }
 
     /// Writes the raw fitness terms into `out` (one per declared function) and

@@ -60,6 +60,8 @@ struct StrokeInProgress {
 struct Cell {
     list: DrawList,
     target: Option<Vec3>,
+    /// Set when the last frame had to be capped.
+    warning: Option<String>,
 }
 
 /// `cet gui --screenshot`: after `frames` frames, capture and exit.
@@ -483,6 +485,7 @@ impl CetApp {
             self.cells.resize_with(n, || Cell {
                 list: DrawList::new(),
                 target: None,
+                warning: None,
             });
         }
         let area = ui.available_rect_before_wrap();
@@ -576,7 +579,8 @@ impl CetApp {
         if let (Some(live), Some(cell)) = (self.session.live().get(i), self.cells.get_mut(i)) {
             if let Some(p) = &live.phenotype {
                 match p.draw(&mut cell.list, &self.limits) {
-                    Ok(()) => {
+                    Ok(warning) => {
+                        cell.warning = warning;
                         if view.kind == ViewKind::SPACE {
                             let head = p.head().ok().flatten().map(|h| Vec3::new(h.x, 0.0, h.z));
                             let seen = head.or_else(|| render::world_center(&cell.list));
@@ -635,6 +639,7 @@ impl CetApp {
             egui::FontId::proportional(10.0),
             Color32::GRAY,
         );
+        let fault = fault.or_else(|| self.cells.get(i).and_then(|c| c.warning.clone()));
         if let Some(f) = fault {
             // A label, not paint: screen readers (and tests) see it.
             let area = picture.shrink2(Vec2::new(4.0, 16.0));

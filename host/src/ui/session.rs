@@ -313,7 +313,11 @@ impl Session {
         if self.quarantined() {
             return;
         }
-        let n = self.population().map_or(0, Population::len);
+        // A loaded file may hold more individuals than the interface shows.
+        let n = self
+            .population()
+            .map_or(0, Population::len)
+            .min(MAX_INTERFACE_POPULATION);
         let live: Vec<Live> = (0..n).map(|i| self.build_live(&species, i)).collect();
         let faults = live.iter().filter(|l| l.fault.is_some()).count();
         self.live = live;
