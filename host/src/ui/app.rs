@@ -538,6 +538,27 @@ impl CetApp {
             .and_then(|c| c.target)
             .unwrap_or(Vec3::ZERO);
         let projection = Projection::new(view, picture, camera, target);
+        match view.kind {
+            ViewKind::PLANE => {
+                // Show the picture space itself, so letterboxing reads as margin.
+                let b = view.bounds;
+                let space = Rect::from_two_pos(
+                    projection.plane(b.min_x, b.min_y),
+                    projection.plane(b.max_x, b.max_y),
+                );
+                let paper = if dark {
+                    Color32::from_gray(32)
+                } else {
+                    Color32::WHITE
+                };
+                painter.rect_filled(space, 0.0, paper);
+            }
+            // Text reads best as ink on paper, whatever the theme.
+            ViewKind::TEXT => {
+                painter.rect_filled(picture.shrink(3.0), 2.0, Color32::from_rgb(246, 243, 234))
+            }
+            _ => {}
+        }
 
         // Interaction: the gesture tool records a stroke; otherwise a
         // thermometer drag sets the rating, holding elsewhere raises it, the
