@@ -555,7 +555,7 @@ impl CetApp {
             }
             // Text reads best as ink on paper, whatever the theme.
             ViewKind::TEXT => {
-                painter.rect_filled(picture.shrink(3.0), 2.0, Color32::from_rgb(246, 243, 234))
+                painter.rect_filled(picture.shrink(3.0), 2.0, Color32::from_rgb(246, 243, 234));
             }
             _ => {}
         }
