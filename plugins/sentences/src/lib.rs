@@ -1,0 +1,1104 @@
+//! # Sentences
+//!
+//! Random, grammatically correct English sentences, the thesis' only
+//! non-graphical behavior object: the genes choose the grammatical structure
+//! (statement, question or exclamation; tense and aspect; negation; a fronted
+//! or final time adverb; pronoun, name or noun phrase subjects with up to
+//! three adjectives in English order, a prepositional phrase or a relative
+//! clause; intransitive or transitive verbs; a manner adverb; a place; a
+//! second, coordinated or subordinate clause) and every word.
+//!
+//! The sentence is composed once, at build, from the genes alone, so the same
+//! genes always say the same thing whatever the seed: evolution selects
+//! sentences, not luck. The seed only sets the rhythm with which the words
+//! appear, one by one, like someone typing; after that the sentence stays.
+//!
+//! Grammar is guaranteed by construction rather than checked afterwards:
+//! every word comes from a closed lexicon with all its inflected forms
+//! spelled out (no suffix rules to get wrong), determiners are picked from
+//! lists that agree with the noun's number, the finite verb is chosen from
+//! the subject's person and number, time clauses after a future main clause
+//! take the present tense, and `a`/`an` is decided from the next word's sound.
+//! The tests compose thousands of random genomes and check all of that on the
+//! output.
+//!
+//! One fitness function, `length`, rewards longer, more elaborate sentences.
+
+#![warn(missing_docs)]
+
+use phenotype_api::{
+    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Rng, Species,
+    View,
+};
+
+pub mod lexicon;
+
+use lexicon::{Noun, Verb};
+
+/// The picture space of the text view (y up). The text starts at its
+/// top-left corner, with a margin; the host wraps it to the window's width.
+pub const BOUNDS: Bounds = Bounds::new(-1.0, -1.0, 1.0, 1.0);
+
+/// Where the text's top-left corner sits.
+pub const ANCHOR: [f32; 2] = [-0.92, 0.92];
+
+/// Height of the text, in view units: about twelve lines fit the picture.
+pub const TEXT_SIZE: f32 = 0.13;
+
+/// Dark ink, readable on the light paper a text window shows.
+pub const INK: Rgba = Rgba::rgb(28, 28, 36);
+
+/// The most words this grammar can produce (each fitness value is a share
+/// of it). A test composes the longest possible sentence and checks it.
+pub const MAX_WORDS: usize = 29;
+
+/// Share of an optional gene's range that means "none", so that about half
+/// of random sentences have each optional part.
+const NONE_SHARE: f32 = 0.5;
+
+/// Seconds before each word appears: a base delay plus a delay per letter,
+/// times a random factor from the seed (see [`REVEAL_JITTER`]).
+const REVEAL_BASE: f32 = 0.06;
+const REVEAL_PER_LETTER: f32 = 0.015;
+/// The random factor on each word's delay lies in `1 ± REVEAL_JITTER`.
+const REVEAL_JITTER: f32 = 0.3;
+
+/// Gene indices, in genome order.
+pub mod gene {
+    /// Statement, question or exclamation.
+    pub const KIND: usize = 0;
+    /// Past, present or future.
+    pub const TENSE: usize = 1;
+    /// Simple, progressive or perfect.
+    pub const ASPECT: usize = 2;
+    /// Affirmative or negative main clause.
+    pub const NEGATION: usize = 3;
+    /// Time adverb (none or one matching the tense).
+    pub const TIME: usize = 4;
+    /// Subject: pronoun, name or noun phrase.
+    pub const SUBJECT_FORM: usize = 5;
+    /// Subject singular or plural.
+    pub const SUBJECT_NUMBER: usize = 6;
+    /// Which pronoun, when the subject is one.
+    pub const PRONOUN: usize = 7;
+    /// Which name, when the subject is one.
+    pub const NAME: usize = 8;
+    /// The subject's determiner.
+    pub const DETERMINER: usize = 9;
+    /// Opinion adjective (none or one).
+    pub const OPINION: usize = 10;
+    /// Size adjective (none or one).
+    pub const SIZE: usize = 11;
+    /// Colour adjective (none or one).
+    pub const COLOUR: usize = 12;
+    /// The subject's noun.
+    pub const NOUN: usize = 13;
+    /// The subject's modifier: none, a prepositional phrase or a relative clause.
+    pub const MODIFIER: usize = 14;
+    /// Preposition of the subject's prepositional phrase.
+    pub const MODIFIER_PREPOSITION: usize = 15;
+    /// Noun of the subject's prepositional phrase.
+    pub const MODIFIER_NOUN: usize = 16;
+    /// Verb of the subject's relative clause.
+    pub const RELATIVE_VERB: usize = 17;
+    /// Intransitive or transitive main verb.
+    pub const FRAME: usize = 18;
+    /// The main verb.
+    pub const VERB: usize = 19;
+    /// Object singular or plural.
+    pub const OBJECT_NUMBER: usize = 20;
+    /// The object's determiner.
+    pub const OBJECT_DETERMINER: usize = 21;
+    /// The object's adjective (none or one).
+    pub const OBJECT_ADJECTIVE: usize = 22;
+    /// The object's noun.
+    pub const OBJECT_NOUN: usize = 23;
+    /// Manner adverb (none or one).
+    pub const ADVERB: usize = 24;
+    /// Place preposition (none or one).
+    pub const PLACE: usize = 25;
+    /// The place's determiner.
+    pub const PLACE_DETERMINER: usize = 26;
+    /// The place's noun.
+    pub const PLACE_NOUN: usize = 27;
+    /// Conjunction of a second clause (none or one).
+    pub const CONJUNCTION: usize = 28;
+    /// Second clause's subject: pronoun or noun phrase.
+    pub const CLAUSE_SUBJECT: usize = 29;
+    /// Second clause's subject singular or plural.
+    pub const CLAUSE_NUMBER: usize = 30;
+    /// Second clause's pronoun or noun.
+    pub const CLAUSE_NOUN: usize = 31;
+    /// Second clause's determiner.
+    pub const CLAUSE_DETERMINER: usize = 32;
+    /// Second clause's aspect.
+    pub const CLAUSE_ASPECT: usize = 33;
+    /// Second clause's verb: intransitive or transitive.
+    pub const CLAUSE_FRAME: usize = 34;
+    /// Second clause's verb.
+    pub const CLAUSE_VERB: usize = 35;
+    /// Second clause's object singular or plural.
+    pub const CLAUSE_OBJECT_NUMBER: usize = 36;
+    /// Second clause's object noun.
+    pub const CLAUSE_OBJECT_NOUN: usize = 37;
+    /// Number of genes.
+    pub const COUNT: usize = 38;
+}
+
+/// Id, label and doc of every gene, in genome order.
+const GENES: [(&str, &str, &str); gene::COUNT] = [
+    (
+        "kind",
+        "Kind",
+        "Statement (.), question (?) or exclamation (!)",
+    ),
+    ("tense", "Tense", "Past, present or future"),
+    (
+        "aspect",
+        "Aspect",
+        "Simple, progressive (is singing) or perfect (has sung)",
+    ),
+    (
+        "negation",
+        "Negation",
+        "Lower half affirmative, upper half negative (does not sing)",
+    ),
+    (
+        "time",
+        "Time adverb",
+        "Lower half none, upper half one matching the tense (yesterday, soon)",
+    ),
+    (
+        "subject-form",
+        "Subject form",
+        "Pronoun, name or noun phrase (the noun phrase takes half the range)",
+    ),
+    (
+        "subject-number",
+        "Subject number",
+        "Singular or plural subject",
+    ),
+    (
+        "pronoun",
+        "Pronoun",
+        "Which pronoun, when the subject is one (I, you, she, we, they...)",
+    ),
+    ("name", "Name", "Which name, when the subject is one"),
+    (
+        "determiner",
+        "Determiner",
+        "The subject's determiner (the, a, this, every, some, two...)",
+    ),
+    (
+        "opinion",
+        "Opinion adjective",
+        "Lower half none, upper half an opinion adjective (clever, strange)",
+    ),
+    (
+        "size",
+        "Size adjective",
+        "Lower half none, upper half a size adjective (tiny, enormous)",
+    ),
+    (
+        "colour",
+        "Colour adjective",
+        "Lower half none, upper half a colour (red, silver)",
+    ),
+    ("noun", "Noun", "The subject's noun (fox, sailor, child...)"),
+    (
+        "modifier",
+        "Modifier",
+        "Thirds: none, a phrase (with a kite), a relative clause (that sings)",
+    ),
+    (
+        "modifier-preposition",
+        "Modifier preposition",
+        "Preposition of the subject's phrase",
+    ),
+    (
+        "modifier-noun",
+        "Modifier noun",
+        "Noun of the subject's phrase",
+    ),
+    (
+        "relative-verb",
+        "Relative verb",
+        "Verb of the subject's relative clause",
+    ),
+    (
+        "frame",
+        "Verb frame",
+        "Lower half intransitive (sleeps), upper half transitive (chases a kite)",
+    ),
+    ("verb", "Verb", "The main verb"),
+    (
+        "object-number",
+        "Object number",
+        "Singular or plural object",
+    ),
+    (
+        "object-determiner",
+        "Object determiner",
+        "The object's determiner",
+    ),
+    (
+        "object-adjective",
+        "Object adjective",
+        "Lower half none, upper half an adjective for the object",
+    ),
+    ("object-noun", "Object noun", "The object's noun"),
+    (
+        "adverb",
+        "Adverb",
+        "Lower half none, upper half a manner adverb (quietly)",
+    ),
+    (
+        "place",
+        "Place",
+        "Lower half none, upper half a place preposition (in, under, beyond...)",
+    ),
+    (
+        "place-determiner",
+        "Place determiner",
+        "The place's determiner",
+    ),
+    (
+        "place-noun",
+        "Place noun",
+        "The place (forest, harbour, attic...)",
+    ),
+    (
+        "conjunction",
+        "Conjunction",
+        "Lower half none, upper half a second clause (and, but, because, while...)",
+    ),
+    (
+        "clause-subject",
+        "Clause subject",
+        "Second clause's subject: pronoun or noun phrase",
+    ),
+    (
+        "clause-number",
+        "Clause number",
+        "Second clause's subject singular or plural",
+    ),
+    (
+        "clause-noun",
+        "Clause noun",
+        "Second clause's pronoun or noun",
+    ),
+    (
+        "clause-determiner",
+        "Clause determiner",
+        "Second clause's determiner",
+    ),
+    (
+        "clause-aspect",
+        "Clause aspect",
+        "Second clause's aspect (time clauses stay simple)",
+    ),
+    (
+        "clause-frame",
+        "Clause frame",
+        "Second clause's verb intransitive or transitive",
+    ),
+    ("clause-verb", "Clause verb", "Second clause's verb"),
+    (
+        "clause-object-number",
+        "Clause object number",
+        "Second clause's object singular or plural",
+    ),
+    (
+        "clause-object-noun",
+        "Clause object noun",
+        "Second clause's object noun",
+    ),
+];
+
+/// Statement, question or exclamation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Ends with a full stop.
+    Statement,
+    /// Inverted (`Does the fox sleep?`), ends with a question mark.
+    Question,
+    /// A statement ending with an exclamation mark.
+    Exclamation,
+}
+
+/// When the action happens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tense {
+    /// slept, was sleeping, had slept
+    Past,
+    /// sleeps, is sleeping, has slept
+    Present,
+    /// will sleep, will be sleeping, will have slept
+    Future,
+}
+
+/// How the action unfolds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aspect {
+    /// sleeps
+    Simple,
+    /// is sleeping
+    Progressive,
+    /// has slept
+    Perfect,
+}
+
+/// What a finite verb agrees with: the subject's person (1 to 3) and number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Agreement {
+    /// 1 (I, we), 2 (you) or 3 (everything else).
+    pub person: u8,
+    /// Plural subject.
+    pub plural: bool,
+}
+
+impl Agreement {
+    /// Third person singular: the one that takes `sleeps`, `is`, `has`, `does`.
+    pub fn third_singular(self) -> bool {
+        self.person == 3 && !self.plural
+    }
+
+    const THIRD_SINGULAR: Self = Self {
+        person: 3,
+        plural: false,
+    };
+}
+
+/// The grammatical role of a token, kept so the tests can check grammar on
+/// the structure as well as on the text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tag {
+    /// `a` or `an`.
+    Article,
+    /// Any other determiner.
+    Determiner,
+    /// An adjective.
+    Adjective,
+    /// A common noun, singular or plural.
+    Noun {
+        /// Plural form.
+        plural: bool,
+    },
+    /// A proper name (third person singular).
+    Name,
+    /// A subject pronoun.
+    Pronoun(Agreement),
+    /// A preposition.
+    Preposition,
+    /// The relative pronoun `that`.
+    Relative,
+    /// An auxiliary: be, have, do or will.
+    Auxiliary,
+    /// A main verb form.
+    Verb,
+    /// `not`.
+    Not,
+    /// A manner or time adverb.
+    Adverb,
+    /// A conjunction.
+    Conjunction,
+    /// A comma (no space before it).
+    Comma,
+    /// The final punctuation (no space before it).
+    End,
+}
+
+/// One word (or several fixed words, like `last night`) or punctuation mark.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Token {
+    /// The text, lower case except names and `I` (the sentence's first
+    /// letter is capitalised when rendering).
+    pub text: &'static str,
+    /// Its role.
+    pub tag: Tag,
+}
+
+/// A clause's agreement record: its subject, its finite verb and the tense
+/// and aspect they were composed with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Clause {
+    /// Token index of the subject's head (noun, name or pronoun).
+    pub subject_head: usize,
+    /// Person and number of the subject.
+    pub subject: Agreement,
+    /// Token index of the finite verb (auxiliary or main verb).
+    pub finite: usize,
+    /// Token index of the main verb (the finite one in `sings`).
+    pub main: usize,
+    /// Tense.
+    pub tense: Tense,
+    /// Aspect.
+    pub aspect: Aspect,
+    /// Negated (`not` follows the finite auxiliary, or the subject in a question).
+    pub negated: bool,
+    /// Inverted: the finite auxiliary comes before the subject.
+    pub inverted: bool,
+    /// The main verb.
+    pub verb: Verb,
+}
+
+/// A composed sentence: its tokens and the clauses they form.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Sentence {
+    /// Statement, question or exclamation.
+    pub kind: Kind,
+    /// Every token, in order, articles resolved.
+    pub tokens: Vec<Token>,
+    /// The main clause first, then a relative clause and a second clause if
+    /// present.
+    pub clauses: Vec<Clause>,
+}
+
+impl Sentence {
+    /// The sentence as text: words separated by single spaces, no space
+    /// before punctuation, the first letter capitalised.
+    pub fn render(&self) -> String {
+        let mut out = String::with_capacity(self.tokens.len() * 8);
+        for t in &self.tokens {
+            if !out.is_empty() && !matches!(t.tag, Tag::Comma | Tag::End) {
+                out.push(' ');
+            }
+            if out.is_empty() {
+                let mut chars = t.text.chars();
+                if let Some(first) = chars.next() {
+                    out.extend(first.to_uppercase());
+                    out.push_str(chars.as_str());
+                }
+            } else {
+                out.push_str(t.text);
+            }
+        }
+        out
+    }
+}
+
+/// Whether `word` starts with a vowel sound, which takes `an`.
+///
+/// The first letter decides, with the exceptions English spelling needs:
+/// a silent `h` (hour, honest, heir, honour) sounds like a vowel, and a `u`,
+/// `eu` or `o` pronounced "you" or "won" (unicorn, useful, euro, one) like a
+/// consonant. Only the lexicon's words need to be right; the tests check the
+/// lexicon's words that start with those letters.
+pub fn starts_with_vowel_sound(word: &str) -> bool {
+    let w = word.to_ascii_lowercase();
+    const SILENT_H: [&str; 4] = ["hour", "honest", "heir", "honour"];
+    const YOU_OR_WON: [&str; 6] = ["uni", "use", "usu", "eu", "one", "once"];
+    if SILENT_H.iter().any(|p| w.starts_with(p)) {
+        return true;
+    }
+    if YOU_OR_WON.iter().any(|p| w.starts_with(p)) {
+        return false;
+    }
+    w.starts_with(['a', 'e', 'i', 'o', 'u'])
+}
+
+/// Gene `i` as an item of `list`, or `None` over the lower [`NONE_SHARE`]
+/// of its range.
+fn optional<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> Option<T> {
+    let u = genes.unit(i);
+    if u < NONE_SHARE || list.is_empty() {
+        return None;
+    }
+    let k = ((u - NONE_SHARE) / (1.0 - NONE_SHARE) * list.len() as f32) as usize;
+    list.get(k.min(list.len() - 1)).copied()
+}
+
+/// Gene `i` as an item of `list` (never empty: the lexicon's lists are consts).
+fn pick<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> T {
+    list[genes.choice(i, list.len())]
+}
+
+/// The finite and non-finite words of a verb phrase, finite first.
+///
+/// `inverted` asks for a question's word order, which needs an auxiliary
+/// first: plain present and past take `do`/`does`/`did`.
+fn verb_chain(
+    verb: Verb,
+    agr: Agreement,
+    tense: Tense,
+    aspect: Aspect,
+    negated: bool,
+    inverted: bool,
+) -> Vec<Token> {
+    let aux = |text| Token {
+        text,
+        tag: Tag::Auxiliary,
+    };
+    let main = |text| Token {
+        text,
+        tag: Tag::Verb,
+    };
+    let not = Token {
+        text: "not",
+        tag: Tag::Not,
+    };
+    let be = match (tense, agr.person, agr.plural) {
+        (Tense::Present, 1, false) => "am",
+        (Tense::Present, _, _) if agr.third_singular() => "is",
+        (Tense::Present, _, _) => "are",
+        (Tense::Past, 1 | 3, false) => "was",
+        _ => "were",
+    };
+    let have = match tense {
+        Tense::Past => "had",
+        _ if agr.third_singular() => "has",
+        _ => "have",
+    };
+    let mut chain = Vec::with_capacity(4);
+    if tense == Tense::Future {
+        chain.push(aux("will"));
+        if negated {
+            chain.push(not);
+        }
+        match aspect {
+            Aspect::Simple => chain.push(main(verb.base)),
+            Aspect::Progressive => chain.extend([aux("be"), main(verb.ing)]),
+            Aspect::Perfect => chain.extend([aux("have"), main(verb.participle)]),
+        }
+        return chain;
+    }
+    let (first, rest) = match aspect {
+        Aspect::Progressive => (aux(be), main(verb.ing)),
+        Aspect::Perfect => (aux(have), main(verb.participle)),
+        Aspect::Simple if negated || inverted => {
+            let does = match tense {
+                Tense::Past => "did",
+                _ if agr.third_singular() => "does",
+                _ => "do",
+            };
+            (aux(does), main(verb.base))
+        }
+        Aspect::Simple => {
+            let form = match tense {
+                Tense::Past => verb.past,
+                _ if agr.third_singular() => verb.third,
+                _ => verb.base,
+            };
+            return vec![main(form)];
+        }
+    };
+    chain.push(first);
+    if negated {
+        chain.push(not);
+    }
+    chain.push(rest);
+    chain
+}
+
+/// Composes sentences token by token.
+struct Composer {
+    tokens: Vec<Token>,
+    clauses: Vec<Clause>,
+}
+
+impl Composer {
+    fn push(&mut self, text: &'static str, tag: Tag) -> usize {
+        self.tokens.push(Token { text, tag });
+        self.tokens.len() - 1
+    }
+
+    fn extend(&mut self, tokens: &[Token]) {
+        self.tokens.extend_from_slice(tokens);
+    }
+
+    /// Determiner, adjectives and noun; returns the noun's token index.
+    fn noun_phrase(
+        &mut self,
+        determiner: Token,
+        adjectives: &[&'static str],
+        noun: Noun,
+        plural: bool,
+    ) -> usize {
+        self.tokens.push(determiner);
+        for &a in adjectives {
+            self.push(a, Tag::Adjective);
+        }
+        let text = if plural { noun.plural } else { noun.singular };
+        self.push(text, Tag::Noun { plural })
+    }
+
+    /// Sets every `a` to `an` before a vowel sound.
+    fn resolve_articles(&mut self) {
+        for i in 0..self.tokens.len() {
+            if self.tokens[i].tag != Tag::Article {
+                continue;
+            }
+            let vowel = self
+                .tokens
+                .get(i + 1)
+                .is_some_and(|next| starts_with_vowel_sound(next.text));
+            self.tokens[i].text = if vowel { "an" } else { "a" };
+        }
+    }
+}
+
+/// A determiner token for a noun of this number, from gene `i`.
+fn determiner(genes: &Genes<'_>, i: usize, plural: bool) -> Token {
+    let list = if plural {
+        lexicon::PLURAL_DETERMINERS
+    } else {
+        lexicon::SINGULAR_DETERMINERS
+    };
+    let text = pick(genes, i, list);
+    let tag = if text == lexicon::ARTICLE {
+        Tag::Article
+    } else {
+        Tag::Determiner
+    };
+    Token { text, tag }
+}
+
+/// Composes the sentence the genes describe. Everything comes from the
+/// genes: the same genes always give the same sentence.
+pub fn compose(genes: &Genes<'_>) -> Sentence {
+    let kind = [Kind::Statement, Kind::Question, Kind::Exclamation][genes.choice(gene::KIND, 3)];
+    let tense = [Tense::Past, Tense::Present, Tense::Future][genes.choice(gene::TENSE, 3)];
+    let aspect =
+        [Aspect::Simple, Aspect::Progressive, Aspect::Perfect][genes.choice(gene::ASPECT, 3)];
+    let negated = genes.choice(gene::NEGATION, 2) == 1;
+    let inverted = kind == Kind::Question;
+    let time = optional(genes, gene::TIME, lexicon::time_adverbs(tense));
+
+    let mut c = Composer {
+        tokens: Vec::with_capacity(40),
+        clauses: Vec::with_capacity(3),
+    };
+
+    // A statement fronts its time adverb with a comma; a question keeps it
+    // for the end ("Did the fox sleep yesterday?").
+    if let (Some(t), false) = (time, inverted) {
+        c.push(t, Tag::Adverb);
+        c.push(",", Tag::Comma);
+    }
+
+    // The main clause's subject and verb.
+    let verb_frame = genes.choice(gene::FRAME, 2);
+    let verb = if verb_frame == 0 {
+        pick(genes, gene::VERB, lexicon::INTRANSITIVE)
+    } else {
+        pick(genes, gene::VERB, lexicon::TRANSITIVE)
+    };
+    let plural = genes.choice(gene::SUBJECT_NUMBER, 2) == 1;
+    let form = genes.choice(gene::SUBJECT_FORM, 4);
+    let subject = match form {
+        0 => {
+            let list = if plural {
+                lexicon::PLURAL_PRONOUNS
+            } else {
+                lexicon::SINGULAR_PRONOUNS
+            };
+            let (text, agr) = pick(genes, gene::PRONOUN, list);
+            Subject::Pronoun(text, agr)
+        }
+        1 => Subject::Name(pick(genes, gene::NAME, lexicon::NAMES)),
+        _ => Subject::Phrase(plural),
+    };
+    let agr = subject.agreement();
+    let chain = verb_chain(verb, agr, tense, aspect, negated, inverted);
+    let finite_offset = if inverted {
+        c.extend(&chain[..1]);
+        c.tokens.len() - 1
+    } else {
+        0
+    };
+    let head = match subject {
+        Subject::Pronoun(text, agr) => c.push(text, Tag::Pronoun(agr)),
+        Subject::Name(text) => c.push(text, Tag::Name),
+        Subject::Phrase(plural) => {
+            let det = determiner(genes, gene::DETERMINER, plural);
+            let adjectives: Vec<&'static str> = [
+                optional(genes, gene::OPINION, lexicon::OPINION),
+                optional(genes, gene::SIZE, lexicon::SIZE),
+                optional(genes, gene::COLOUR, lexicon::COLOUR),
+            ]
+            .into_iter()
+            .flatten()
+            .collect();
+            let noun = pick(genes, gene::NOUN, lexicon::CREATURES);
+            let head = c.noun_phrase(det, &adjectives, noun, plural);
+            match genes.choice(gene::MODIFIER, 3) {
+                1 => {
+                    // "with a kite", "from the harbour": companions take an
+                    // article, places "the".
+                    let (prep, companion) = pick(
+                        genes,
+                        gene::MODIFIER_PREPOSITION,
+                        lexicon::MODIFIER_PREPOSITIONS,
+                    );
+                    c.push(prep, Tag::Preposition);
+                    if companion {
+                        let noun = pick(genes, gene::MODIFIER_NOUN, lexicon::THINGS);
+                        let article = Token {
+                            text: lexicon::ARTICLE,
+                            tag: Tag::Article,
+                        };
+                        c.noun_phrase(article, &[], noun, false);
+                    } else {
+                        let noun = pick(genes, gene::MODIFIER_NOUN, lexicon::PLACES);
+                        let the = Token {
+                            text: "the",
+                            tag: Tag::Determiner,
+                        };
+                        c.noun_phrase(the, &[], noun, false);
+                    }
+                }
+                2 => {
+                    // "that sings": agrees with the head noun, in the main tense.
+                    c.push("that", Tag::Relative);
+                    // Never the main verb itself ("the owls that sing sing").
+                    let list = lexicon::INTRANSITIVE;
+                    let mut k = genes.choice(gene::RELATIVE_VERB, list.len());
+                    if list[k].base == verb.base {
+                        k = (k + 1) % list.len();
+                    }
+                    let rel = list[k];
+                    let rel_agr = Agreement { person: 3, plural };
+                    let words = verb_chain(rel, rel_agr, tense, Aspect::Simple, false, false);
+                    let finite = c.tokens.len();
+                    c.extend(&words);
+                    c.clauses.push(Clause {
+                        subject_head: head,
+                        subject: rel_agr,
+                        finite,
+                        main: c.tokens.len() - 1,
+                        tense,
+                        aspect: Aspect::Simple,
+                        negated: false,
+                        inverted: false,
+                        verb: rel,
+                    });
+                }
+                _ => {}
+            }
+            head
+        }
+    };
+    let finite = if inverted {
+        finite_offset
+    } else {
+        c.tokens.len()
+    };
+    c.extend(if inverted { &chain[1..] } else { &chain[..] });
+    // The main clause goes first in the record.
+    c.clauses.insert(
+        0,
+        Clause {
+            subject_head: head,
+            subject: agr,
+            finite,
+            main: c.tokens.len() - 1,
+            tense,
+            aspect,
+            negated,
+            inverted,
+            verb,
+        },
+    );
+
+    // The rest of the verb phrase.
+    if verb_frame == 1 {
+        let plural = genes.choice(gene::OBJECT_NUMBER, 2) == 1;
+        let det = determiner(genes, gene::OBJECT_DETERMINER, plural);
+        let adjective = optional(genes, gene::OBJECT_ADJECTIVE, lexicon::OBJECT_ADJECTIVES);
+        let noun = pick(genes, gene::OBJECT_NOUN, lexicon::THINGS);
+        c.noun_phrase(det, adjective.as_slice(), noun, plural);
+    }
+    if let Some(adverb) = optional(genes, gene::ADVERB, lexicon::MANNER) {
+        c.push(adverb, Tag::Adverb);
+    }
+    if let Some(prep) = optional(genes, gene::PLACE, lexicon::PLACE_PREPOSITIONS) {
+        c.push(prep, Tag::Preposition);
+        let det = determiner(genes, gene::PLACE_DETERMINER, false);
+        let noun = pick(genes, gene::PLACE_NOUN, lexicon::PLACES);
+        c.noun_phrase(det, &[], noun, false);
+    }
+    if let (Some(t), true) = (time, inverted) {
+        c.push(t, Tag::Adverb);
+    }
+
+    // A second clause.
+    if let Some(conj) = optional(genes, gene::CONJUNCTION, lexicon::CONJUNCTIONS) {
+        // A question cannot be coordinated with a statement: it takes a
+        // subordinate clause instead ("Did the fox sleep because...?"). And
+        // "has sung when the owl sleeps" mixes a finished present with a
+        // time: a present perfect takes a reason or a concession instead.
+        let present_perfect = tense == Tense::Present && aspect == Aspect::Perfect;
+        let allowed = if present_perfect {
+            lexicon::REASONS
+        } else {
+            lexicon::SUBORDINATING
+        };
+        let conj = match conj {
+            lexicon::Conjunction::Coordinating(_) if inverted => {
+                lexicon::Conjunction::Subordinating(pick(genes, gene::CONJUNCTION, allowed))
+            }
+            lexicon::Conjunction::Subordinating((_, true)) if present_perfect => {
+                lexicon::Conjunction::Subordinating(pick(genes, gene::CONJUNCTION, allowed))
+            }
+            _ => conj,
+        };
+        let (clause_tense, clause_aspect) = match conj {
+            lexicon::Conjunction::Coordinating(text) => {
+                c.push(",", Tag::Comma);
+                c.push(text, Tag::Conjunction);
+                (tense, pick_aspect(genes))
+            }
+            lexicon::Conjunction::Subordinating((text, temporal)) => {
+                c.push(text, Tag::Conjunction);
+                if temporal {
+                    // Time clauses keep a simple aspect, and after a future
+                    // main clause they take the present ("will sleep when
+                    // the owl sings").
+                    let t = if tense == Tense::Future {
+                        Tense::Present
+                    } else {
+                        tense
+                    };
+                    (t, Aspect::Simple)
+                } else {
+                    (tense, pick_aspect(genes))
+                }
+            }
+        };
+        let plural = genes.choice(gene::CLAUSE_NUMBER, 2) == 1;
+        let (head, agr) = if genes.choice(gene::CLAUSE_SUBJECT, 2) == 0 {
+            let list = if plural {
+                lexicon::PLURAL_PRONOUNS
+            } else {
+                lexicon::SINGULAR_PRONOUNS
+            };
+            let (text, agr) = pick(genes, gene::CLAUSE_NOUN, list);
+            (c.push(text, Tag::Pronoun(agr)), agr)
+        } else {
+            let det = determiner(genes, gene::CLAUSE_DETERMINER, plural);
+            let noun = pick(genes, gene::CLAUSE_NOUN, lexicon::CREATURES);
+            let head = c.noun_phrase(det, &[], noun, plural);
+            (head, Agreement { person: 3, plural })
+        };
+        let transitive = genes.choice(gene::CLAUSE_FRAME, 2) == 1;
+        let verb = if transitive {
+            pick(genes, gene::CLAUSE_VERB, lexicon::TRANSITIVE)
+        } else {
+            pick(genes, gene::CLAUSE_VERB, lexicon::INTRANSITIVE)
+        };
+        let finite = c.tokens.len();
+        let words = verb_chain(verb, agr, clause_tense, clause_aspect, false, false);
+        c.extend(&words);
+        c.clauses.push(Clause {
+            subject_head: head,
+            subject: agr,
+            finite,
+            main: c.tokens.len() - 1,
+            tense: clause_tense,
+            aspect: clause_aspect,
+            negated: false,
+            inverted: false,
+            verb,
+        });
+        if transitive {
+            let plural = genes.choice(gene::CLAUSE_OBJECT_NUMBER, 2) == 1;
+            let noun = pick(genes, gene::CLAUSE_OBJECT_NOUN, lexicon::THINGS);
+            let the = Token {
+                text: "the",
+                tag: Tag::Determiner,
+            };
+            c.noun_phrase(the, &[], noun, plural);
+        }
+    }
+
+    let end = match kind {
+        Kind::Statement => ".",
+        Kind::Question => "?",
+        Kind::Exclamation => "!",
+    };
+    c.push(end, Tag::End);
+    c.resolve_articles();
+    Sentence {
+        kind,
+        tokens: c.tokens,
+        clauses: c.clauses,
+    }
+}
+
+/// The second clause's aspect gene.
+fn pick_aspect(genes: &Genes<'_>) -> Aspect {
+    [Aspect::Simple, Aspect::Progressive, Aspect::Perfect][genes.choice(gene::CLAUSE_ASPECT, 3)]
+}
+
+/// The main clause's subject before it is written out.
+#[derive(Debug, Clone, Copy)]
+enum Subject {
+    Pronoun(&'static str, Agreement),
+    Name(&'static str),
+    Phrase(bool),
+}
+
+impl Subject {
+    fn agreement(self) -> Agreement {
+        match self {
+            Self::Pronoun(_, agr) => agr,
+            Self::Name(_) => Agreement::THIRD_SINGULAR,
+            Self::Phrase(plural) => Agreement { person: 3, plural },
+        }
+    }
+}
+
+/// The sentences species.
+pub struct Sentences;
+
+/// A sentence being typed out, word by word, then held.
+#[derive(Debug, Clone)]
+pub struct SentencePhenotype {
+    sentence: Sentence,
+    text: String,
+    /// Byte offset just after each word (its punctuation included).
+    word_ends: Vec<usize>,
+    /// When each word appears, seconds; the first at 0.
+    reveal_at: Vec<f32>,
+    /// Words shown so far (at least one).
+    shown: usize,
+    time: f32,
+    length: f32,
+}
+
+impl SentencePhenotype {
+    /// Composes the sentence for `genes`; `seed` sets the typing rhythm.
+    pub fn new(genes: &Genes<'_>, seed: u64) -> Self {
+        let sentence = compose(genes);
+        let text = sentence.render();
+        let word_ends: Vec<usize> = text
+            .char_indices()
+            .filter(|&(_, ch)| ch == ' ')
+            .map(|(i, _)| i)
+            .chain([text.len()])
+            .collect();
+        let mut rng = Rng::new(seed);
+        let mut at = 0.0;
+        let reveal_at = text
+            .split(' ')
+            .enumerate()
+            .map(|(i, word)| {
+                if i > 0 {
+                    let jitter = rng.range(1.0 - REVEAL_JITTER, 1.0 + REVEAL_JITTER);
+                    at += (REVEAL_BASE + REVEAL_PER_LETTER * word.len() as f32) * jitter;
+                }
+                at
+            })
+            .collect();
+        let words = word_ends.len();
+        Self {
+            sentence,
+            text,
+            word_ends,
+            reveal_at,
+            shown: 1,
+            time: 0.0,
+            length: words as f32 / MAX_WORDS as f32,
+        }
+    }
+
+    /// The composed sentence.
+    pub fn sentence(&self) -> &Sentence {
+        &self.sentence
+    }
+
+    /// The whole text.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The part shown now: whole words, from the start.
+    pub fn shown(&self) -> &str {
+        let end = self
+            .word_ends
+            .get(self.shown.saturating_sub(1))
+            .copied()
+            .unwrap_or(self.text.len());
+        self.text.get(..end).unwrap_or(&self.text)
+    }
+
+    /// Number of words.
+    pub fn words(&self) -> usize {
+        self.word_ends.len()
+    }
+
+    /// The length fitness: words over [`MAX_WORDS`].
+    pub fn length(&self) -> f32 {
+        self.length
+    }
+
+    /// Seconds until the whole sentence is shown.
+    pub fn reveal_time(&self) -> f32 {
+        self.reveal_at.last().copied().unwrap_or(0.0)
+    }
+}
+
+impl Species for Sentences {
+    type Phenotype = SentencePhenotype;
+
+    fn manifest() -> Manifest {
+        let mut m = Manifest::new("sentences", "Sentences", "1.0.0").explanation(
+            "Random English sentences that are always grammatical: the only behavior objects \
+             made of words instead of pictures. The genes choose the structure and every word: \
+             statement, question or exclamation; past, present or future; simple, progressive \
+             (is singing) or perfect (has sung); negative or not; a time adverb that fits the \
+             tense; a pronoun, a name or a noun phrase as the subject, with up to three \
+             adjectives in English order (opinion, size, colour), a phrase (with a kite) or a \
+             relative clause (that sings); an intransitive or a transitive verb with its \
+             object; a manner adverb; a place; and a second clause joined by and, but, so, \
+             because, although, when, while, before or after. Optional parts are present when \
+             their gene is in the upper half. Grammar comes from construction: every word's \
+             forms are spelled out in a closed lexicon, determiners agree with their noun, \
+             verbs with their subject, time clauses after a future take the present, and a or \
+             an follows the next word's sound. The sentence depends on the genes alone; the \
+             seed only sets the typing rhythm with which its words appear. The length fitness \
+             rewards longer, more elaborate sentences: the number of words over the most this \
+             grammar can make (29), so two-word sentences score 0.07 and the longest 1.",
+        );
+        for (id, label, doc) in GENES {
+            m = m.gene(id, label, doc);
+        }
+        m.fitness(FitnessInfo::reward(
+            "length",
+            "Length",
+            1.0,
+            "Words in the sentence over 29, the most this grammar makes (2 words 0.07, 29 words 1)",
+        ))
+        .duration(1.0)
+        .view(View::text(BOUNDS))
+    }
+
+    fn build(genes: &Genes<'_>, seed: u64) -> Result<SentencePhenotype, String> {
+        Ok(SentencePhenotype::new(genes, seed))
+    }
+}
+
+impl Phenotype for SentencePhenotype {
+    fn step(&mut self, dt: f32) {
+        self.time += dt;
+        while self.shown < self.reveal_at.len() && self.reveal_at[self.shown] <= self.time {
+            self.shown += 1;
+        }
+    }
+
+    fn draw(&self, out: &mut DrawList) {
+        // One text primitive: the host wraps it to the window's width.
+        out.text_at(ANCHOR, TEXT_SIZE, INK, self.shown());
+    }
+
+    fn fitness(&self, terms: &mut [f32]) {
+        if let Some(t) = terms.first_mut() {
+            *t = self.length;
+        }
+    }
+}
+
+export_species!(Sentences);
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,659 @@
+//! # Sine biomorph
+//!
+//! Closed curves made of sine functions, the thesis' "biomorphs consisting
+//! of curves defined by multiple sine functions". Each axis is three sines
+//! (integer frequency, amplitude, phase) combined one of three ways:
+//!
+//! - **sum**: `s1 + a2·s2 + a3·s3`, normalised (harmonograph and Lissajous
+//!   figures);
+//! - **product**: `s1 · (1 - a2 + a2·s2) · (1 - a3 + a3·s3)`, an amplitude
+//!   modulation (beaded, pinched loops);
+//! - **nested**: `sin(n1·t + p1 + M·a2·sin(n2·t + p2 + M·a3·sin(n3·t + p3)))`,
+//!   a phase modulation (curls and knots);
+//!
+//! and drawn either in a Cartesian frame (x and y are the two axes: closed
+//! Lissajous-like curves) or a polar one (the first axis is the radius, the
+//! second bends the angle: roses and spirals). Every frequency is a whole
+//! number, so the curve always closes after one turn of its parameter.
+//!
+//! The first amplitude of each axis sets its extent (or, for the polar
+//! angle, how much it bends); every value is kept in `[-1, 1]` by
+//! construction, so the curve stays inside the picture for any genes. The
+//! phases drift slowly, each at its own rate, so the curve morphs without
+//! ever leaving its family. The seed is not needed: nothing is random, so
+//! fitness does not depend on luck.
+//!
+//! Two fitness functions, both measured on the moving curve every quarter
+//! second and averaged: `intricacy` (how much of the picture the curve's ink
+//! passes through) and `symmetry` (how well it matches its own mirror image
+//! or half-turn).
+
+#![warn(missing_docs)]
+
+use std::f32::consts::{PI, TAU};
+
+use phenotype_api::{
+    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Species, View,
+};
+
+/// The picture space (y up).
+pub const BOUNDS: Bounds = Bounds::new(-1.0, -1.0, 1.0, 1.0);
+
+/// Sines per axis.
+pub const TERMS: usize = 3;
+
+/// Highest frequency of any sine (whole turns per turn of the curve).
+pub const MAX_FREQUENCY: i32 = 7;
+
+/// Points along the curve: enough for the fastest nested curve to look smooth.
+pub const SAMPLES: usize = 960;
+
+/// Coloured stretches the curve is drawn in (for the hue spread).
+pub const SEGMENTS: usize = 12;
+
+/// Cells per side of the grid the fitness functions rasterise the curve on
+/// (one `u64` bit per cell).
+pub const GRID: usize = 64;
+
+/// Seconds between two fitness measurements of the drifting curve.
+pub const MEASURE_EVERY: f32 = 0.25;
+
+/// The reported intricacy is the share of grid cells the curve passes
+/// through times this: a circle filling the picture scores about 0.3, the
+/// median random curve 0.3, one in twenty random curves over 0.9, a dense
+/// knot about 2.
+pub const INTRICACY_GAIN: f32 = 5.0;
+
+/// The curve's largest extent, a fraction of the picture's half-width.
+const MARGIN: f32 = 0.94;
+
+/// Phase modulation index of the nested combination at full amplitude.
+const MODULATION: f32 = 2.5;
+
+/// How far the second axis bends the angle in the polar frame at most, radians.
+const SWIRL: f32 = 1.2;
+
+/// Smallest radius share in the polar frame, so roses keep a heart.
+const POLAR_CORE: f32 = 0.15;
+
+/// Each phase drifts at the drift gene times its own multiplier: unequal
+/// and not proportional to the frequencies, so the shape really morphs
+/// (equal drifts per frequency would only slide points along the curve).
+const DRIFT: [[f32; TERMS]; 2] = [[1.0, -0.62, 0.37], [-0.81, 0.53, -0.29]];
+
+/// Mirror axes the symmetry measure tries, evenly spaced over half a turn
+/// (2 degrees apart, so a reflected point is never more than a cell from
+/// where the best axis would put it).
+const MIRROR_AXES: usize = 90;
+
+/// The symmetry measure reflects every this many of the curve's samples.
+const SYMMETRY_STRIDE: usize = 4;
+
+/// Gene indices, in genome order.
+pub mod gene {
+    /// Sum, product or nested.
+    pub const COMBINE: usize = 0;
+    /// Cartesian or polar.
+    pub const FRAME: usize = 1;
+    /// First of the sine genes: axis `a`'s term `k` has frequency, amplitude
+    /// and phase at `TERMS_START + 9a + 3k`, `+ 1` and `+ 2`.
+    pub const TERMS_START: usize = 2;
+    /// Phase drift speed.
+    pub const DRIFT: usize = 20;
+    /// Line hue.
+    pub const HUE: usize = 21;
+    /// Hue change along the curve.
+    pub const HUE_SPREAD: usize = 22;
+    /// Line width.
+    pub const WIDTH: usize = 23;
+    /// Number of genes.
+    pub const COUNT: usize = 24;
+
+    /// The gene of axis `axis`'s term `term`, `field` 0 frequency, 1
+    /// amplitude, 2 phase.
+    pub const fn term(axis: usize, term: usize, field: usize) -> usize {
+        TERMS_START + 9 * axis + 3 * term + field
+    }
+}
+
+/// How an axis' three sines combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Combine {
+    /// Weighted sum.
+    Sum,
+    /// Amplitude modulation of the first by the others.
+    Product,
+    /// Phase modulation, each sine inside the one before.
+    Nested,
+}
+
+/// How the two axes become a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Frame {
+    /// x and y.
+    Cartesian,
+    /// Radius and bent angle.
+    Polar,
+}
+
+/// One sine: `amplitude · sin(frequency · t + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Term {
+    /// Whole turns per turn of the curve, 1 to [`MAX_FREQUENCY`].
+    pub frequency: f32,
+    /// 0 to 1 (the first term's sets the axis' extent).
+    pub amplitude: f32,
+    /// Radians at time 0.
+    pub phase: f32,
+}
+
+/// The curve the genes describe.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineParams {
+    /// How each axis' sines combine.
+    pub combine: Combine,
+    /// Cartesian or polar.
+    pub frame: Frame,
+    /// The sines of the first axis (x or radius) and the second (y or angle).
+    pub terms: [[Term; TERMS]; 2],
+    /// Phase drift, radians per second (before each term's multiplier).
+    pub drift: f32,
+    /// Hue at the curve's start, in turns.
+    pub hue: f32,
+    /// Hue change from start to end, in turns.
+    pub hue_spread: f32,
+    /// Line width.
+    pub width: f32,
+}
+
+impl SineParams {
+    /// Scales a genome to a curve.
+    pub fn from_genes(genes: &Genes<'_>) -> Self {
+        let terms = std::array::from_fn(|axis| {
+            std::array::from_fn(|k| Term {
+                frequency: genes.int(gene::term(axis, k, 0), 1, MAX_FREQUENCY) as f32,
+                amplitude: genes.unit(gene::term(axis, k, 1)),
+                phase: genes.range(gene::term(axis, k, 2), 0.0, TAU),
+            })
+        });
+        Self {
+            combine: [Combine::Sum, Combine::Product, Combine::Nested]
+                [genes.choice(gene::COMBINE, 3)],
+            frame: [Frame::Cartesian, Frame::Polar][genes.choice(gene::FRAME, 2)],
+            terms,
+            drift: genes.range(gene::DRIFT, 0.0, 0.5),
+            hue: genes.unit(gene::HUE),
+            hue_spread: genes.unit(gene::HUE_SPREAD),
+            width: genes.range(gene::WIDTH, 0.004, 0.03),
+        }
+    }
+
+    /// One axis' value in `[-1, 1]` at curve parameter `t` and time `time`.
+    fn axis(&self, axis: usize, t: f32, time: f32) -> f32 {
+        let [a, b, c] = self.terms[axis];
+        let drift = self.drift * time;
+        let arg = |term: Term, k: usize| term.frequency * t + term.phase + drift * DRIFT[axis][k];
+        match self.combine {
+            Combine::Sum => {
+                let sum =
+                    arg(a, 0).sin() + b.amplitude * arg(b, 1).sin() + c.amplitude * arg(c, 2).sin();
+                sum / (1.0 + b.amplitude + c.amplitude)
+            }
+            Combine::Product => {
+                let m = |term: Term, k| 1.0 - term.amplitude + term.amplitude * arg(term, k).sin();
+                arg(a, 0).sin() * m(b, 1) * m(c, 2)
+            }
+            Combine::Nested => {
+                let inner = MODULATION * c.amplitude * arg(c, 2).sin();
+                let middle = MODULATION * b.amplitude * (arg(b, 1) + inner).sin();
+                (arg(a, 0) + middle).sin()
+            }
+        }
+    }
+
+    /// The curve's point at parameter `t` (one turn is `0..TAU`) and time
+    /// `time`, inside [`BOUNDS`].
+    pub fn point(&self, t: f32, time: f32) -> [f32; 2] {
+        let u = self.axis(0, t, time);
+        let v = self.axis(1, t, time);
+        let extent = |axis: usize| 0.35 + 0.65 * self.terms[axis][0].amplitude;
+        let p = match self.frame {
+            Frame::Cartesian => [u * extent(0), v * extent(1)],
+            Frame::Polar => {
+                let r = extent(0) * (POLAR_CORE + (1.0 - POLAR_CORE) * 0.5 * (u + 1.0));
+                // The second axis' first amplitude sets the bend from none
+                // (a pure rose) to SWIRL.
+                let angle = t + SWIRL * self.terms[1][0].amplitude * v;
+                [r * angle.cos(), r * angle.sin()]
+            }
+        };
+        // Values are in [-1, 1] by construction; the clamp only guards
+        // against rounding.
+        [
+            (MARGIN * p[0]).clamp(BOUNDS.min_x, BOUNDS.max_x),
+            (MARGIN * p[1]).clamp(BOUNDS.min_y, BOUNDS.max_y),
+        ]
+    }
+
+    /// The `i`-th of the `SAMPLES + 1` points of the closed curve at `time`.
+    pub fn sample(&self, i: usize, time: f32) -> [f32; 2] {
+        self.point(TAU * i as f32 / SAMPLES as f32, time)
+    }
+}
+
+/// A rasterised curve: one bit per grid cell, row by row (y down from the
+/// top; which way does not matter to the measures).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Grid([u64; GRID]);
+
+impl Grid {
+    /// No cell marked.
+    pub const EMPTY: Self = Self([0; GRID]);
+
+    fn cell(p: [f32; 2]) -> (usize, usize) {
+        let f = |v: f32, lo: f32, hi: f32| {
+            let c = ((v - lo) / (hi - lo) * GRID as f32).floor();
+            c.clamp(0.0, (GRID - 1) as f32) as usize
+        };
+        (
+            f(p[0], BOUNDS.min_x, BOUNDS.max_x),
+            f(p[1], BOUNDS.min_y, BOUNDS.max_y),
+        )
+    }
+
+    /// Marks every cell the polyline through `points` passes through (each
+    /// segment is walked in steps of under half a cell).
+    pub fn rasterise(points: &[[f32; 2]]) -> Self {
+        let mut g = Self::EMPTY;
+        let step = (BOUNDS.max_x - BOUNDS.min_x) / GRID as f32 / 2.0;
+        for w in points.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let n = ((len / step).ceil() as usize).clamp(1, 4 * GRID);
+            for s in 0..=n {
+                let f = s as f32 / n as f32;
+                g.set(Self::cell([
+                    a[0] + f * (b[0] - a[0]),
+                    a[1] + f * (b[1] - a[1]),
+                ]));
+            }
+        }
+        if let [only] = points {
+            g.set(Self::cell(*only));
+        }
+        g
+    }
+
+    fn set(&mut self, (x, y): (usize, usize)) {
+        self.0[y] |= 1 << x;
+    }
+
+    /// Whether the cell holding `p` is marked.
+    pub fn contains(&self, p: [f32; 2]) -> bool {
+        let (x, y) = Self::cell(p);
+        self.0[y] & (1 << x) != 0
+    }
+
+    /// Marked cells.
+    pub fn count(&self) -> u32 {
+        self.0.iter().map(|r| r.count_ones()).sum()
+    }
+}
+
+/// The share of the picture's grid cells the curve passes through, times
+/// [`INTRICACY_GAIN`].
+pub fn intricacy(grid: &Grid) -> f32 {
+    grid.count() as f32 / (GRID * GRID) as f32 * INTRICACY_GAIN
+}
+
+/// The symmetry score is `exp(-d / SYMMETRY_SCALE)`, `d` the mean distance
+/// (view units) between the curve's mirror image and the curve: off by 0.01
+/// on average (half a percent of the picture) scores 0.67, by 0.02 0.45, by
+/// 0.05 0.14.
+pub const SYMMETRY_SCALE: f32 = 0.025;
+
+/// Chamfer distances in thirds of a cell: 3 to a side neighbour, 4 to a
+/// diagonal one (within 6% of Euclidean).
+const SIDE: u16 = 3;
+const DIAGONAL: u16 = 4;
+
+/// Distance from every grid cell to the nearest inked cell: the symmetry
+/// measure's lookup table, recomputed into the same buffer each time.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DistanceField {
+    /// Row by row, in thirds of a cell.
+    cells: Vec<u16>,
+}
+
+impl Default for DistanceField {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl DistanceField {
+    /// A field of the right size (the only allocation).
+    pub fn new() -> Self {
+        Self {
+            cells: vec![u16::MAX; GRID * GRID],
+        }
+    }
+
+    /// Recomputes the field for `ink`: two chamfer passes, no allocation.
+    pub fn compute(&mut self, ink: &Grid) {
+        let d = &mut self.cells;
+        for y in 0..GRID {
+            for x in 0..GRID {
+                d[y * GRID + x] = if ink.0[y] >> x & 1 == 1 { 0 } else { u16::MAX };
+            }
+        }
+        let relax = |d: &mut [u16], i: usize, j: usize, cost: u16| {
+            d[i] = d[i].min(d[j].saturating_add(cost));
+        };
+        for y in 0..GRID {
+            for x in 0..GRID {
+                let i = y * GRID + x;
+                if x > 0 {
+                    relax(d, i, i - 1, SIDE);
+                }
+                if y > 0 {
+                    relax(d, i, i - GRID, SIDE);
+                    if x > 0 {
+                        relax(d, i, i - GRID - 1, DIAGONAL);
+                    }
+                    if x + 1 < GRID {
+                        relax(d, i, i - GRID + 1, DIAGONAL);
+                    }
+                }
+            }
+        }
+        for y in (0..GRID).rev() {
+            for x in (0..GRID).rev() {
+                let i = y * GRID + x;
+                if x + 1 < GRID {
+                    relax(d, i, i + 1, SIDE);
+                }
+                if y + 1 < GRID {
+                    relax(d, i, i + GRID, SIDE);
+                    if x + 1 < GRID {
+                        relax(d, i, i + GRID + 1, DIAGONAL);
+                    }
+                    if x > 0 {
+                        relax(d, i, i + GRID - 1, DIAGONAL);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Distance in view units from `p` to the nearest ink, less one cell
+    /// (the rasterisation's own error); a point outside the picture adds
+    /// how far out it is.
+    pub fn distance(&self, p: [f32; 2]) -> f32 {
+        let cell = (BOUNDS.max_x - BOUNDS.min_x) / GRID as f32;
+        let (x, y) = Grid::cell(p);
+        let v = self.cells[y * GRID + x];
+        if v == u16::MAX {
+            // No ink at all.
+            return BOUNDS.max_x - BOUNDS.min_x;
+        }
+        let out_x = (BOUNDS.min_x - p[0]).max(p[0] - BOUNDS.max_x).max(0.0);
+        let out_y = (BOUNDS.min_y - p[1]).max(p[1] - BOUNDS.max_y).max(0.0);
+        (f32::from(v) / f32::from(SIDE) - 1.0).max(0.0) * cell + out_x + out_y
+    }
+}
+
+/// How well the curve matches its own mirror image: for each of
+/// [`MIRROR_AXES`] lines through the picture's centre, and for the half turn
+/// about it, the mean distance from the images of the curve's `points` to
+/// the curve (`field`, see [`DistanceField::distance`]); the smallest, `d`,
+/// reported as `exp(-d / SYMMETRY_SCALE)`. 1 for a perfectly symmetric
+/// curve, towards 0 for a lopsided one.
+pub fn symmetry(points: &[[f32; 2]], field: &DistanceField) -> f32 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let mean = |image: &dyn Fn([f32; 2]) -> [f32; 2]| {
+        let sum: f32 = points.iter().map(|&p| field.distance(image(p))).sum();
+        sum / points.len() as f32
+    };
+    let half_turn = mean(&|p| [-p[0], -p[1]]);
+    let best = (0..MIRROR_AXES)
+        .map(|k| {
+            // Reflection across the line at angle a: a rotation by 2a of the
+            // point's mirror in the x axis.
+            let a = PI * k as f32 / MIRROR_AXES as f32;
+            let (s, c) = (2.0 * a).sin_cos();
+            mean(&|p| [c * p[0] + s * p[1], s * p[0] - c * p[1]])
+        })
+        .fold(half_turn, f32::min);
+    (-best / SYMMETRY_SCALE).exp()
+}
+
+/// An opaque colour from hue (turns), saturation and value in `[0, 1]`.
+fn hsv(hue: f32, s: f32, v: f32) -> Rgba {
+    let h = hue.rem_euclid(1.0) * 6.0;
+    let f = |n: f32| {
+        let k = (n + h).rem_euclid(6.0);
+        v - v * s * k.min(4.0 - k).clamp(0.0, 1.0)
+    };
+    Rgba::from_unit(f(5.0), f(3.0), f(1.0))
+}
+
+/// The sine biomorph species.
+pub struct Sine;
+
+/// A drifting sine curve and its fitness measurements.
+#[derive(Debug, Clone)]
+pub struct SinePhenotype {
+    params: SineParams,
+    time: f32,
+    next_measure: f32,
+    /// The curve's points at the last measurement (reused, never reallocated).
+    points: Vec<[f32; 2]>,
+    /// Every [`SYMMETRY_STRIDE`]-th of them, for the symmetry measure.
+    sparse: Vec<[f32; 2]>,
+    /// The distance field of the last measurement's ink.
+    field: DistanceField,
+    measurements: u32,
+    intricacy_sum: f32,
+    symmetry_sum: f32,
+}
+
+impl SinePhenotype {
+    /// The curve for `params`, measured once at time 0.
+    pub fn new(params: SineParams) -> Self {
+        let mut p = Self {
+            params,
+            time: 0.0,
+            next_measure: MEASURE_EVERY,
+            points: vec![[0.0; 2]; SAMPLES + 1],
+            sparse: vec![[0.0; 2]; SAMPLES.div_ceil(SYMMETRY_STRIDE)],
+            field: DistanceField::new(),
+            measurements: 0,
+            intricacy_sum: 0.0,
+            symmetry_sum: 0.0,
+        };
+        p.measure();
+        p
+    }
+
+    /// The curve's parameters.
+    pub fn params(&self) -> &SineParams {
+        &self.params
+    }
+
+    /// Samples the curve at the current time and adds its intricacy and
+    /// symmetry to the running means.
+    fn measure(&mut self) {
+        let time = self.time;
+        for (i, p) in self.points.iter_mut().enumerate() {
+            *p = self.params.sample(i, time);
+        }
+        let grid = Grid::rasterise(&self.points);
+        self.intricacy_sum += intricacy(&grid);
+        let every_few = self.points[..SAMPLES].iter().step_by(SYMMETRY_STRIDE);
+        for (slot, p) in self.sparse.iter_mut().zip(every_few) {
+            *slot = *p;
+        }
+        self.field.compute(&grid);
+        self.symmetry_sum += symmetry(&self.sparse, &self.field);
+        self.measurements += 1;
+    }
+
+    /// Mean intricacy over the measurements so far.
+    pub fn intricacy(&self) -> f32 {
+        self.intricacy_sum / self.measurements.max(1) as f32
+    }
+
+    /// Mean symmetry over the measurements so far.
+    pub fn symmetry(&self) -> f32 {
+        self.symmetry_sum / self.measurements.max(1) as f32
+    }
+
+    /// Measurements taken so far (one at build, then one per
+    /// [`MEASURE_EVERY`] seconds).
+    pub fn measurements(&self) -> u32 {
+        self.measurements
+    }
+}
+
+impl Species for Sine {
+    type Phenotype = SinePhenotype;
+
+    fn manifest() -> Manifest {
+        let mut m = Manifest::new("sine", "Sine biomorph", "1.0.0").explanation(
+            "Closed curves made of sine waves. Each of the two axes adds up three sines, each \
+             with a whole-number frequency (1 to 7 turns), an amplitude and a phase, combined \
+             one of three ways: a sum (harmonograph and Lissajous figures), a product (the \
+             first sine's amplitude swelling and pinching with the others: beads and lobes) or \
+             nested (each sine shifting the phase of the one before: curls and knots). In the \
+             Cartesian frame the axes are x and y, and the first amplitude of each sets its \
+             extent; in the polar frame the first axis is the radius and the second bends the \
+             angle (by as much as its first amplitude says), giving roses and spirals. The \
+             second and third amplitudes say how strongly those sines act. Whole-number \
+             frequencies make every curve close on itself. The phases drift slowly at unequal \
+             rates, so the curve morphs while it keeps its character; Drift sets how fast, Hue \
+             the colour, Hue spread the rainbow along the curve, Width the line. Nothing is \
+             random: the same genes always draw the same curve. Fitness, measured every \
+             quarter second on the moving curve and averaged: intricacy rewards curves whose \
+             ink passes through much of the picture (the share of a 64 by 64 grid's cells it \
+             touches, times 5: a circle about 0.3, a dense knot 2; retracing a path adds \
+             nothing); symmetry rewards curves that match their own mirror image across some \
+             line through the centre, or their half turn: the mean distance d between the \
+             image and the curve becomes exp(-d / 0.025), so a perfect match scores 1, a \
+             mismatch of half a percent of the picture 0.67, a lopsided curve under 0.2.",
+        );
+        m = m
+            .gene(
+                "combine",
+                "Combine",
+                "Sum, product (amplitude modulation) or nested (phase modulation)",
+            )
+            .gene(
+                "frame",
+                "Frame",
+                "Cartesian (x and y) or polar (radius and bent angle)",
+            );
+        for (axis, name) in [("x", "x / radius"), ("y", "y / angle")] {
+            for k in 1..=TERMS {
+                let role = if k == 1 {
+                    "the axis' extent (polar angle: how much it bends)"
+                } else {
+                    "how strongly this sine acts"
+                };
+                m = m
+                    .gene(
+                        &format!("{axis}{k}-frequency"),
+                        &format!("{} frequency {k}", axis.to_uppercase()),
+                        &format!("Sine {k} of the {name} axis: whole turns per curve, 1 to 7"),
+                    )
+                    .gene(
+                        &format!("{axis}{k}-amplitude"),
+                        &format!("{} amplitude {k}", axis.to_uppercase()),
+                        &format!("Sine {k} of the {name} axis: amplitude, {role}"),
+                    )
+                    .gene(
+                        &format!("{axis}{k}-phase"),
+                        &format!("{} phase {k}", axis.to_uppercase()),
+                        &format!("Sine {k} of the {name} axis: phase, 0 to 360 degrees"),
+                    );
+            }
+        }
+        m.gene(
+            "drift",
+            "Drift",
+            "Speed of the phases' slow drift, 0 to 0.5 radians a second",
+        )
+        .gene("hue", "Hue", "Colour of the line at the curve's start")
+        .gene(
+            "hue-spread",
+            "Hue spread",
+            "Hue change along the curve, none to a full rainbow",
+        )
+        .gene(
+            "width",
+            "Width",
+            "Line width, 0.004 to 0.03 of the picture's half-width",
+        )
+        .fitness(FitnessInfo::reward(
+            "intricacy",
+            "Intricacy",
+            1.0,
+            "Share of a 64x64 grid's cells the curve passes through, times 5, averaged over \
+             time (a circle about 0.3, a dense knot 2)",
+        ))
+        .fitness(FitnessInfo::reward(
+            "symmetry",
+            "Symmetry",
+            1.0,
+            "exp(-d / 0.025), d the mean distance from the curve's best mirror image (90 axes \
+             through the centre, or the half turn) to the curve, averaged over time (1 perfect)",
+        ))
+        .duration(3.0)
+        .view(View::plane(BOUNDS))
+    }
+
+    fn build(genes: &Genes<'_>, _seed: u64) -> Result<SinePhenotype, String> {
+        // Nothing is random: the same genes draw the same curve whatever the seed.
+        Ok(SinePhenotype::new(SineParams::from_genes(genes)))
+    }
+}
+
+impl Phenotype for SinePhenotype {
+    fn step(&mut self, dt: f32) {
+        self.time += dt;
+        // Measure on a fixed clock, whatever the step: the fitness is a mean
+        // over time, not over steps. At most once a step, so a long step
+        // costs no more than a short one.
+        if self.time >= self.next_measure {
+            self.measure();
+            while self.next_measure <= self.time {
+                self.next_measure += MEASURE_EVERY;
+            }
+        }
+    }
+
+    fn draw(&self, out: &mut DrawList) {
+        let per = SAMPLES / SEGMENTS;
+        let p = &self.params;
+        for s in 0..SEGMENTS {
+            let hue = p.hue + p.hue_spread * s as f32 / SEGMENTS as f32;
+            let color = hsv(hue, 0.8, 0.85);
+            let points = (s * per..=(s + 1) * per).map(|i| p.sample(i, self.time));
+            out.polyline(points, color, p.width);
+        }
+    }
+
+    fn fitness(&self, terms: &mut [f32]) {
+        if let [intricacy, symmetry, ..] = terms {
+            *intricacy = self.intricacy();
+            *symmetry = self.symmetry();
+        }
+    }
+}
+
+export_species!(Sine);
+
+#[cfg(test)]
+mod tests;
