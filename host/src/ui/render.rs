@@ -271,7 +271,8 @@ fn paint_command(
 
 fn paint_text_view(painter: &Painter, pr: &Projection, list: &DrawList) {
     let rect = pr.rect.shrink(8.0);
-    let mut y = rect.top();
+    // Below the window's id and buttons.
+    let mut y = rect.top() + 14.0;
     for c in list.commands() {
         if c.shape != Shape::TEXT {
             continue;
