@@ -1,0 +1,202 @@
+//! Checks each articulated species runs in its own tests on figures it
+//! builds: the gesture, head-bump and flip terms respond to what they
+//! measure. Each returns `Err` with what went wrong.
+
+use glam::{Quat, Vec3};
+use phenotype_api::{Gesture, GestureAlgorithm, GesturePoint, Phenotype};
+
+use crate::figure::{Figure, SUBSTEP};
+use crate::fitness::term;
+use crate::plan::Dim;
+
+/// Seconds between the points of a recorded stroke.
+const STROKE_DT: f32 = 0.05;
+
+/// Runs `figure` for `seconds` and returns its head's trajectory, in the
+/// coordinates it is drawn in, as a stroke (a point every 0.05 s, starting
+/// before the first step).
+pub fn head_stroke(figure: &mut Figure, seconds: f32, algorithm: GestureAlgorithm) -> Gesture {
+    let per_point = (STROKE_DT / SUBSTEP).round() as usize;
+    let n = (seconds / STROKE_DT).round() as usize;
+    let mut points = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        if k > 0 {
+            figure.advance(per_point as f32 * SUBSTEP);
+        }
+        let h = figure.head_view();
+        points.push(GesturePoint {
+            x: h.x,
+            y: h.y,
+            t: k as f32 * STROKE_DT,
+        });
+    }
+    Gesture::on_plane(points, algorithm)
+}
+
+/// The gesture term of `figure` after `seconds` with `gesture` set.
+pub fn gesture_term(mut figure: Figure, gesture: &Gesture, seconds: f32) -> f32 {
+    figure.set_gesture(gesture);
+    figure.advance(seconds);
+    figure.terms()[term::GESTURE]
+}
+
+/// A figure's own head path, drawn as a gesture, must score high for a
+/// fresh twin of it (which moves the same), and clearly higher than for
+/// `other` (a figure that moves otherwise), with both algorithms. `make`
+/// must build the same figure each time, with scan delay 0 and rate 1.
+pub fn gesture_follows(
+    make: impl Fn() -> Figure,
+    other: impl Fn() -> Figure,
+) -> Result<(), String> {
+    for algorithm in [
+        GestureAlgorithm::ABSOLUTE_DISTANCE,
+        GestureAlgorithm::DIRECTION_SPEED,
+    ] {
+        let seconds = 3.0;
+        let stroke = head_stroke(&mut make(), seconds, algorithm);
+        let follows = gesture_term(make(), &stroke, seconds + 0.5);
+        let differs = gesture_term(other(), &stroke, seconds + 0.5);
+        let none = {
+            let mut f = make();
+            f.advance(seconds);
+            f.terms()[term::GESTURE]
+        };
+        if none != 0.0 {
+            return Err(format!("gesture term {none} with no gesture set"));
+        }
+        if follows < 0.9 {
+            return Err(format!(
+                "{algorithm:?}: a figure following its own stroke scored only {follows}"
+            ));
+        }
+        if follows < differs + 0.1 {
+            return Err(format!(
+                "{algorithm:?}: following scored {follows}, not following {differs}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The orientation (of those tried) that puts the head furthest below every
+/// other node in the figure's current shape, and by how much.
+fn head_down(figure: &Figure) -> (Quat, f32) {
+    let nodes = figure.body().pose().nodes();
+    let head = figure.plan().head();
+    let margin = |q: Quat| {
+        let h = (q * nodes[head]).y;
+        nodes
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != head)
+            .map(|(_, n)| (q * *n).y - h)
+            .fold(f32::INFINITY, f32::min)
+    };
+    let tau = std::f32::consts::TAU;
+    let mut best = (Quat::IDENTITY, f32::NEG_INFINITY);
+    let mut consider = |q: Quat| {
+        let m = margin(q);
+        if m > best.1 {
+            best = (q, m);
+        }
+    };
+    for a in 0..72 {
+        let roll = Quat::from_rotation_z(a as f32 * tau / 72.0);
+        if figure.plan().dim() == Dim::Planar {
+            consider(roll);
+        } else {
+            for b in 0..24 {
+                consider(Quat::from_rotation_x(b as f32 * tau / 24.0) * roll);
+            }
+        }
+    }
+    best
+}
+
+/// A figure dropped head first from 0.6 units must count a head bump, and
+/// one more when lifted and dropped again; its motorless twin standing
+/// head up must count none. `make` builds the figure.
+pub fn head_bumps_count(make: impl Fn() -> Figure) -> Result<(), String> {
+    let mut f = make();
+    let (down, margin) = head_down(&f);
+    if margin < 0.05 {
+        return Err(format!(
+            "no orientation puts the head clearly lowest (best by {margin}): pick another figure"
+        ));
+    }
+    f.drop_from(0.6, down);
+    f.advance(1.5);
+    let once = f.tracker().head_bumps();
+    if once < 1 {
+        return Err(format!("a head-first drop counted {once} head bumps"));
+    }
+    if f.terms()[term::HEAD_BUMP] != once as f32 {
+        return Err("the head-bump term is not the count".into());
+    }
+    let (down, _) = head_down(&f);
+    f.lift(0.6, down);
+    f.advance(1.5);
+    let twice = f.tracker().head_bumps();
+    if twice <= once {
+        return Err(format!(
+            "a second head-first drop went from {once} to {twice} bumps"
+        ));
+    }
+    let mut still = Figure::new(
+        f.plan().still(),
+        crate::gesture::Scan::default(),
+        *f.style(),
+    )?;
+    // Standing as built, lowest point on the ground: unless the head is that
+    // low point, it never touches.
+    if still.head_world().y > 0.2 {
+        still.advance(2.0);
+        let n = still.tracker().head_bumps();
+        if n != 0 {
+            return Err(format!("a still, upright figure counted {n} head bumps"));
+        }
+    }
+    Ok(())
+}
+
+/// A figure sent tumbling (motor off, dropped from a height, spinning)
+/// must accumulate clearly more flip than the same figure standing still,
+/// and flip must never fall as it accumulates.
+pub fn flip_grows_when_tumbling(make: impl Fn() -> Figure) -> Result<(), String> {
+    let f = make();
+    let still = || {
+        Figure::new(
+            f.plan().still(),
+            crate::gesture::Scan::default(),
+            *f.style(),
+        )
+    };
+    let spin = match f.plan().dim() {
+        Dim::Planar => Vec3::new(0.0, 0.0, 9.0),
+        Dim::Spatial => Vec3::new(6.0, 0.0, 6.0),
+    };
+    let mut tumbling = still()?;
+    tumbling.drop_from(1.0, Quat::IDENTITY);
+    tumbling.spin(spin);
+    let mut calm = still()?;
+    let mut moving = make();
+    let mut last = 0.0;
+    let mut last_moving = 0.0;
+    for _ in 0..20 {
+        tumbling.advance(0.1);
+        calm.advance(0.1);
+        moving.advance(0.1);
+        let now = tumbling.terms()[term::FLIP];
+        let now_moving = moving.terms()[term::FLIP];
+        if now < last || now_moving < last_moving {
+            return Err(format!("flip fell from {last} to {now}"));
+        }
+        (last, last_moving) = (now, now_moving);
+    }
+    let calm_flip = calm.terms()[term::FLIP];
+    // A second in the air at 9 rad/s is over a turn; standing is nearly none.
+    if last < calm_flip + 0.5 {
+        return Err(format!("tumbling flip {last} vs still {calm_flip}"));
+    }
+    Ok(())
+}

@@ -1,0 +1,119 @@
+//! Drawing a [`Figure`], with the cues that make its motion readable.
+//!
+//! 2D: the host shows fixed plane bounds, so the picture follows the figure
+//! along x (see [`Figure::to_view`]) and the ground scrolls under it: a
+//! ground band and line with tick marks every [`TICK`] units (a longer one
+//! every metre) and a flag where the figure started. A walk reads as ticks
+//! streaming backwards.
+//!
+//! 3D (world coordinates, y up): a ground grid on y = 0 around the figure,
+//! fixed in the world (so it slides past as the figure travels), the limbs'
+//! shadow flattened onto the ground (dark, translucent: it shows where the
+//! feet touch), a cross where the figure started, then the limbs and head.
+
+use glam::Vec3;
+use phenotype_api::{DrawList, Rgba};
+
+use crate::figure::{point, Figure};
+
+/// Spacing of the 2D ground's tick marks, units.
+pub const TICK: f32 = 0.25;
+
+/// Spacing of the 3D ground grid, units.
+pub const GRID: f32 = 0.5;
+
+const GROUND: Rgba = Rgba::rgb(222, 214, 196);
+const GROUND_LINE: Rgba = Rgba::rgb(120, 110, 95);
+const GRID_LINE: Rgba = Rgba::new(110, 110, 120, 160);
+const SHADOW: Rgba = Rgba::new(0, 0, 0, 70);
+const START: Rgba = Rgba::rgb(200, 70, 60);
+
+/// Draws a 2D figure in plane coordinates.
+pub fn plane(figure: &Figure, out: &mut DrawList) {
+    let style = figure.style();
+    let b = style.bounds;
+    let cam = figure.camera();
+    out.rect([b.min_x, b.min_y], [b.max_x, 0.0], GROUND);
+    out.line([b.min_x, 0.0], [b.max_x, 0.0], GROUND_LINE, 0.015);
+    // Ticks at fixed world x, drawn where they fall in the moving view.
+    let first = ((cam + b.min_x) / TICK).ceil() as i64;
+    let last = ((cam + b.max_x) / TICK).floor() as i64;
+    let depth = (0.3 * -b.min_y).max(0.02);
+    for k in first..=last.min(first + 400) {
+        let x = k as f32 * TICK - cam;
+        let len = if k % 4 == 0 { depth } else { 0.5 * depth };
+        out.line([x, 0.0], [x, -len], GROUND_LINE, 0.01);
+    }
+    let flag = figure.start().x - cam;
+    if flag >= b.min_x && flag <= b.max_x {
+        out.line([flag, 0.0], [flag, 0.3], START, 0.012);
+        out.polygon([[flag, 0.3], [flag, 0.22], [flag + 0.1, 0.26]], START);
+    }
+    let plan = figure.plan();
+    let nodes = figure.body().nodes();
+    for i in 0..plan.limbs().len() {
+        let a = figure.to_view(nodes[plan.start_node(i)]);
+        let c = figure.to_view(nodes[plan.end_node(i)]);
+        out.line([a.x, a.y], [c.x, c.y], style.limb, style.width);
+    }
+    for n in nodes {
+        let p = figure.to_view(*n);
+        out.disc([p.x, p.y], 0.5 * style.width, style.limb);
+    }
+    let h = figure.head_view();
+    out.disc([h.x, h.y], style.head_radius, style.head);
+}
+
+/// Draws a 3D figure in world coordinates.
+pub fn space(figure: &Figure, out: &mut DrawList) {
+    let style = figure.style();
+    let plan = figure.plan();
+    let nodes = figure.body().nodes();
+    let c = figure.body().position();
+    // The grid: world-fixed lines snapped to GRID, around the figure.
+    let half_x = 0.5 * (style.bounds.max_x - style.bounds.min_x).max(GRID);
+    let half_z = 0.5 * (style.bounds.max_y - style.bounds.min_y).max(GRID);
+    let (x0, x1) = (snap(c.x - half_x), snap(c.x + half_x));
+    let (z0, z1) = (snap(c.z - half_z), snap(c.z + half_z));
+    let lines = |lo: f32, hi: f32| (((hi - lo) / GRID).round() as i64).clamp(0, 200);
+    for k in 0..=lines(x0, x1) {
+        let x = x0 + k as f32 * GRID;
+        out.line3([x, 0.0, z0], [x, 0.0, z1], GRID_LINE, 0.008);
+    }
+    for k in 0..=lines(z0, z1) {
+        let z = z0 + k as f32 * GRID;
+        out.line3([x0, 0.0, z], [x1, 0.0, z], GRID_LINE, 0.008);
+    }
+    let s = figure.start();
+    let m = 0.12;
+    out.line3([s.x - m, 0.0, s.z], [s.x + m, 0.0, s.z], START, 0.015);
+    out.line3([s.x, 0.0, s.z - m], [s.x, 0.0, s.z + m], START, 0.015);
+    // The shadow: every limb flattened onto the ground, just above it.
+    let flat = |p: Vec3| [p.x, 0.002, p.z];
+    for i in 0..plan.limbs().len() {
+        let (a, b) = (nodes[plan.start_node(i)], nodes[plan.end_node(i)]);
+        out.line3(flat(a), flat(b), SHADOW, style.width);
+    }
+    let h = figure.head_world();
+    let r = style.head_radius;
+    out.polygon3(
+        (0..8).map(|k| {
+            let a = k as f32 * std::f32::consts::TAU / 8.0;
+            [h.x + r * a.cos(), 0.002, h.z + r * a.sin()]
+        }),
+        SHADOW,
+    );
+    for i in 0..plan.limbs().len() {
+        let (a, b) = (nodes[plan.start_node(i)], nodes[plan.end_node(i)]);
+        out.line3(point(a), point(b), style.limb, style.width);
+    }
+    for n in nodes {
+        out.disc3(point(*n), 0.5 * style.width, style.limb);
+    }
+    out.disc3(point(h), r, style.head);
+}
+
+/// `v` rounded to the nearest grid line.
+fn snap(v: f32) -> f32 {
+    (v / GRID).round() * GRID
+}

@@ -1,0 +1,251 @@
+//! The five fitness functions every articulated species shares (thesis
+//! section 4, "The Darwin Level"), their bookkeeping, and the manifest
+//! entries that declare them and the two motion scanning genes.
+
+use std::f32::consts::TAU;
+
+use glam::Vec3;
+use phenotype_api::{FitnessInfo, Manifest};
+
+/// Fitness term indices, in manifest order.
+pub mod term {
+    /// `travel`: reward, horizontal distance from start to end.
+    pub const TRAVEL: usize = 0;
+    /// `head-up`: reward, mean head height over the figure's reach.
+    pub const HEAD_UP: usize = 1;
+    /// `gesture`: reward, how well the head followed the user's stroke.
+    pub const GESTURE: usize = 2;
+    /// `flip`: penalty, accumulated angular velocity of the body, in turns.
+    pub const FLIP: usize = 3;
+    /// `head-bump`: penalty, number of head contacts with the ground.
+    pub const HEAD_BUMP: usize = 4;
+    /// Number of terms.
+    pub const COUNT: usize = 5;
+}
+
+/// The terms' stable ids, in manifest order.
+pub const IDS: [&str; term::COUNT] = ["travel", "head-up", "gesture", "flip", "head-bump"];
+
+/// The default weights: travel dominates so that plain `cet evolve` evolves
+/// locomotion; a drawn gesture counts as much; small penalties discourage
+/// tumbling and head-first crawling without forbidding them.
+pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 0.05, 0.05];
+
+/// The head counts as touching the ground below this height.
+pub const HEAD_TOUCH: f32 = 0.02;
+
+/// After a bump the head must rise above this height before another counts,
+/// so one contact that jitters is one bump.
+pub const HEAD_REARM: f32 = 0.1;
+
+/// The two motion scanning genes' ids.
+pub const SCAN_GENE_IDS: [&str; 2] = ["scan-delay", "scan-rate"];
+
+/// The paragraph about fitness and scanning that every species' explanation
+/// ends with.
+pub const EXPLANATION: &str = "Five fitness functions can drive automatic evolution. Travel \
+    rewards the horizontal distance between where a figure starts and where it is at the end of \
+    the evaluation: it breeds walkers, crawlers, hoppers and rollers. Head up rewards keeping the \
+    head high (its mean height over the figure's reach). Gesture rewards a head whose motion \
+    follows the stroke you draw: either its position against a point moving along the stroke \
+    (absolute distance), or its direction and speed (direction/speed, which also counts a match \
+    somewhere else in the window). Flip penalises rotation of the whole body (turns accumulated \
+    over the evaluation), and head bump penalises every time the head hits the ground. The last \
+    two genes are the motion scanning genes: Scan delay sets when the gesture starts being read \
+    (0 to 4 seconds after it is set) and Scan rate how fast it is read (half to twice the pace \
+    it was drawn at), so a figure whose head does the right thing later, or slower, can still \
+    match. The physics is qualitative: gravity, momentum, friction and damping act on a body that \
+    only its own joints can bend; the ground changes only its overall velocity and spin.";
+
+/// Appends the five fitness functions, with [`DEFAULT_WEIGHTS`].
+pub fn declare_fitness(manifest: Manifest) -> Manifest {
+    let w = DEFAULT_WEIGHTS;
+    manifest
+        .fitness(FitnessInfo::reward(
+            IDS[term::TRAVEL],
+            "Travel",
+            w[term::TRAVEL],
+            "Horizontal distance of the centre of mass from start to end, in units (a figure is \
+             about one unit tall)",
+        ))
+        .fitness(FitnessInfo::reward(
+            IDS[term::HEAD_UP],
+            "Head up",
+            w[term::HEAD_UP],
+            "Mean height of the head over the evaluation, divided by the figure's reach: 0 to 1",
+        ))
+        .fitness(FitnessInfo::reward(
+            IDS[term::GESTURE],
+            "Gesture",
+            w[term::GESTURE],
+            "How well the head's motion follows the drawn gesture, 0 to 1; 0 without a gesture",
+        ))
+        .fitness(FitnessInfo::penalty(
+            IDS[term::FLIP],
+            "Flip",
+            w[term::FLIP],
+            "Accumulated angular velocity of the body: turns of rotation over the evaluation",
+        ))
+        .fitness(FitnessInfo::penalty(
+            IDS[term::HEAD_BUMP],
+            "Head bump",
+            w[term::HEAD_BUMP],
+            "Number of times the head hit the ground",
+        ))
+}
+
+/// Appends the two motion scanning genes (read them with
+/// [`crate::Scan::from_genes`]).
+pub fn declare_scan_genes(manifest: Manifest) -> Manifest {
+    manifest
+        .gene(
+            SCAN_GENE_IDS[0],
+            "Scan delay",
+            "When the gesture starts being read: 0 to 4 seconds after it is set",
+        )
+        .gene(
+            SCAN_GENE_IDS[1],
+            "Scan rate",
+            "How fast the gesture is read: half to twice the pace it was drawn at",
+        )
+}
+
+/// Measures travel, head height, rotation and head bumps while a figure
+/// moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracker {
+    start: Vec3,
+    now: Vec3,
+    reach: f32,
+    time: f64,
+    head_height: f64,
+    rotation: f64,
+    bumps: u32,
+    armed: bool,
+}
+
+impl Tracker {
+    /// Starts measuring from centre of mass `start` with the head at `head`.
+    /// `reach` (the longest path from the head through the body) normalises
+    /// the head height.
+    pub fn new(start: Vec3, head: Vec3, reach: f32) -> Self {
+        Self {
+            start,
+            now: start,
+            reach: reach.max(1e-6),
+            time: 0.0,
+            head_height: 0.0,
+            rotation: 0.0,
+            bumps: 0,
+            // A head that starts on the ground has not bumped into it.
+            armed: head.y > HEAD_REARM,
+        }
+    }
+
+    /// Records `h` seconds with the centre of mass at `position`, the body
+    /// turning at `omega` (rad/s) and the head (world) at `head`.
+    pub fn observe(&mut self, position: Vec3, omega: Vec3, head: Vec3, h: f32) {
+        self.now = position;
+        self.time += f64::from(h);
+        self.head_height += f64::from(head.y.max(0.0) * h);
+        self.rotation += f64::from(omega.length() * h);
+        if head.y < HEAD_TOUCH {
+            if self.armed {
+                self.bumps += 1;
+                self.armed = false;
+            }
+        } else if head.y > HEAD_REARM {
+            self.armed = true;
+        }
+    }
+
+    /// Horizontal distance from the start.
+    pub fn travel(&self) -> f32 {
+        let d = self.now - self.start;
+        (d.x * d.x + d.z * d.z).sqrt()
+    }
+
+    /// Mean head height over the reach, 0 to 1 (0 before the first step).
+    pub fn head_up(&self) -> f32 {
+        if self.time <= 0.0 {
+            return 0.0;
+        }
+        ((self.head_height / self.time) as f32 / self.reach).clamp(0.0, 1.0)
+    }
+
+    /// Accumulated rotation, in turns.
+    pub fn flip(&self) -> f32 {
+        (self.rotation / f64::from(TAU)) as f32
+    }
+
+    /// Number of head contacts with the ground.
+    pub fn head_bumps(&self) -> u32 {
+        self.bumps
+    }
+
+    /// Seconds observed.
+    pub fn time(&self) -> f32 {
+        self.time as f32
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tracker_measures_what_each_term_says() {
+        let mut t = Tracker::new(Vec3::new(1.0, 0.5, 2.0), Vec3::new(0.0, 0.8, 0.0), 2.0);
+        let h = 0.01;
+        // One second: the head bobs down to the ground twice (with jitter
+        // near the ground counting once), the body turns at one turn/s.
+        for k in 0..100 {
+            let phase = k as f32 / 100.0;
+            let head_y = if (20..30).contains(&k) || (60..70).contains(&k) {
+                if k % 2 == 0 {
+                    0.0
+                } else {
+                    0.03
+                }
+            } else {
+                1.0
+            };
+            t.observe(
+                Vec3::new(1.0 + 3.0 * phase, 0.5, 2.0 + 4.0 * phase),
+                Vec3::new(0.0, 0.0, TAU),
+                Vec3::new(0.0, head_y, 0.0),
+                h,
+            );
+        }
+        assert_eq!(t.head_bumps(), 2);
+        assert!((t.flip() - 1.0).abs() < 1e-4);
+        assert!((t.travel() - 5.0 * 0.99).abs() < 1e-3, "{}", t.travel());
+        let mean = (80.0 * 1.0 + 10.0 * 0.03) / 100.0;
+        assert!((t.head_up() - mean / 2.0).abs() < 1e-4, "{}", t.head_up());
+    }
+
+    #[test]
+    fn a_head_starting_on_the_ground_is_not_a_bump() {
+        let mut t = Tracker::new(Vec3::ZERO, Vec3::ZERO, 1.0);
+        t.observe(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 0.1);
+        assert_eq!(t.head_bumps(), 0);
+        t.observe(Vec3::ZERO, Vec3::ZERO, Vec3::new(0.0, 0.5, 0.0), 0.1);
+        t.observe(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 0.1);
+        assert_eq!(t.head_bumps(), 1);
+    }
+
+    #[test]
+    fn manifest_entries_have_the_agreed_ids() {
+        let m = declare_scan_genes(declare_fitness(
+            phenotype_api::Manifest::new("x", "X", "1.0.0").gene("a", "A", "a"),
+        ));
+        let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+        assert_eq!(ids, IDS);
+        assert_eq!(m.fitness[term::TRAVEL].sense.sign(), Some(1.0));
+        assert_eq!(m.fitness[term::FLIP].sense.sign(), Some(-1.0));
+        assert_eq!(m.fitness[term::HEAD_BUMP].sense.sign(), Some(-1.0));
+        assert_eq!(m.genes[1].id.as_str(), "scan-delay");
+        assert_eq!(m.genes[2].id.as_str(), "scan-rate");
+        assert_eq!(m.validate(), Ok(()));
+    }
+}

@@ -1,0 +1,355 @@
+//! # Stick figure 2D
+//!
+//! The simplest articulated figure of the thesis (section 4, "Motor
+//! Control", figure 11): five limbs with a fixed topology, a torso with the
+//! head on top and two legs of two segments each, joined at four joints (two
+//! hips, two knees). Each joint angle swings on its own sine function whose
+//! amplitude, frequency and phase are genes; the frequencies are the
+//! figure's base frequency, half or twice it, so every motion repeats.
+//!
+//! The figure lives in the x/y plane under the shared qualitative physics of
+//! the `articulated` library (appendix C) and is scored by its five fitness
+//! functions. Fifteen genes: the base frequency, three per joint, and the two
+//! motion scanning genes.
+
+#![warn(missing_docs)]
+
+use std::f32::consts::{FRAC_PI_2, PI, TAU};
+
+use articulated::{
+    declare_fitness, declare_scan_genes, Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style,
+};
+use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
+
+/// The picture space: the figure stands at x = 0 on the ground line y = 0;
+/// the view follows it as it travels.
+pub const BOUNDS: Bounds = Bounds::new(-1.5, -0.4, 1.5, 2.6);
+
+/// Torso length (the head sits on its top end).
+pub const TORSO: f32 = 0.55;
+/// Thigh length.
+pub const THIGH: f32 = 0.45;
+/// Shin length.
+pub const SHIN: f32 = 0.45;
+
+/// Each thigh's rest angle away from straight down, radians: the legs stand
+/// a little apart.
+pub const HIP_SPREAD: f32 = 0.2;
+
+/// The largest joint swing, radians either side of rest (60 degrees).
+pub const MAX_AMPLITUDE: f32 = PI / 3.0;
+
+/// The base frequency's range, Hz.
+pub const FREQUENCY: (f32, f32) = (0.2, 1.0);
+
+/// Gene indices, in genome order.
+pub mod gene {
+    /// Base frequency of the motor program.
+    pub const FREQUENCY: usize = 0;
+    /// First gene of joint `j`'s sine (amplitude, then frequency ratio, then
+    /// phase): `JOINT + 3 * j`, joints in [`super::JOINTS`] order.
+    pub const JOINT: usize = 1;
+    /// Genes per joint.
+    pub const PER_JOINT: usize = 3;
+    /// Motion scanning genes: delay, then rate.
+    pub const SCAN: usize = 13;
+    /// Number of genes.
+    pub const COUNT: usize = 15;
+}
+
+/// The four joints, in gene order: id stem and label stem.
+pub const JOINTS: [(&str, &str); 4] = [
+    ("left-hip", "Left hip"),
+    ("left-knee", "Left knee"),
+    ("right-hip", "Right hip"),
+    ("right-knee", "Right knee"),
+];
+
+/// The stick figure 2D species.
+pub struct Figure2d;
+
+/// Joint `j`'s sine from its three genes.
+fn joint_sine(genes: &Genes<'_>, j: usize) -> Sine {
+    let g = gene::JOINT + gene::PER_JOINT * j;
+    Sine::new(
+        genes.range(g, 0.0, MAX_AMPLITUDE),
+        Ratio::from_unit(genes.unit(g + 1)),
+        genes.range(g + 2, 0.0, TAU),
+    )
+}
+
+/// The body plan the genes describe: pelvis at the root, torso up, two
+/// two-segment legs down, head at the torso's top.
+pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
+    let mut p = Plan::new(
+        Dim::Planar,
+        genes.range(gene::FREQUENCY, FREQUENCY.0, FREQUENCY.1),
+    );
+    let torso = p.add(Limb::new(None, TORSO, 0.0, FRAC_PI_2))?;
+    for (side, spread) in [(0, HIP_SPREAD), (1, -HIP_SPREAD)] {
+        // Positive x is forward: the left thigh rests a little forward.
+        let thigh = p.add(
+            Limb::new(None, THIGH, 0.0, -FRAC_PI_2 + spread).pitching(joint_sine(genes, 2 * side)),
+        )?;
+        p.add(Limb::new(Some(thigh), SHIN, 0.0, 0.0).pitching(joint_sine(genes, 2 * side + 1)))?;
+    }
+    p.set_head(p.end_node(torso))?;
+    Ok(p)
+}
+
+impl Species for Figure2d {
+    type Phenotype = Figure;
+
+    fn manifest() -> Manifest {
+        let mut m = Manifest::new("figure2d", "Stick figure 2D", "1.0.0")
+            .explanation(&format!(
+                "The simplest of the articulated figures: a stick figure of five limbs, a torso \
+                 with the head on top and two legs of two segments each, seen from the side. Its \
+                 shape never changes; only its rhythm does. Each of its four joints (the hips and \
+                 the knees) swings back and forth on a sine function whose amplitude, frequency \
+                 and phase are genes. Frequency sets the base rhythm; each joint runs at that \
+                 rhythm, half of it or twice it, so every dance step repeats. Gravity, momentum \
+                 and friction do the rest: a leg that sweeps back while its foot is on the \
+                 ground pushes the figure forward, a quick kick makes it hop, a bad rhythm makes \
+                 it fall on its face. The ground's tick marks scroll as it travels; the red flag \
+                 marks where it started. {}",
+                articulated::fitness::EXPLANATION
+            ))
+            .gene(
+                "frequency",
+                "Frequency",
+                "Base rhythm of every joint, 0.3 to 1.5 swings per second",
+            );
+        for (id, label) in JOINTS {
+            m = m
+                .gene(
+                    &format!("{id}-amplitude"),
+                    &format!("{label} amplitude"),
+                    "How far the joint swings either side of rest, 0 to 60 degrees",
+                )
+                .gene(
+                    &format!("{id}-frequency"),
+                    &format!("{label} frequency"),
+                    "The joint's rhythm: half (low third), equal to (middle) or twice (top third) \
+                     the base frequency",
+                )
+                .gene(
+                    &format!("{id}-phase"),
+                    &format!("{label} phase"),
+                    "Where in its swing the joint starts, 0 to 360 degrees",
+                );
+        }
+        declare_fitness(declare_scan_genes(m))
+            .duration(10.0)
+            .view(View::plane(BOUNDS))
+    }
+
+    fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
+        // Nothing about this figure is random: the seed is not needed.
+        let style = Style::new(Rgba::rgb(40, 90, 170), BOUNDS);
+        Figure::new(plan(genes)?, Scan::from_genes(genes, gene::SCAN), style)
+    }
+}
+
+export_species!(Figure2d);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use articulated::{checks, term, SUBSTEP};
+    use phenotype_api::{testing, Phenotype, Rng};
+
+    /// Genes for given sines (amplitude as a fraction of the maximum,
+    /// ratio gene, phase gene), frequency gene, scan delay 0 and rate 1.
+    fn genes(freq: f32, joints: [(f32, f32, f32); 4]) -> Vec<f32> {
+        let mut g = vec![freq];
+        for (a, r, p) in joints {
+            g.extend([a, r, p]);
+        }
+        g.extend([0.0, 0.5]);
+        g
+    }
+
+    fn figure(g: &[f32]) -> Figure {
+        testing::build::<Figure2d>(g, 1)
+    }
+
+    /// A hand-built walking rhythm: hips in antiphase, knees leading them.
+    fn walker() -> Vec<f32> {
+        genes(
+            0.5,
+            [
+                (0.5, 0.5, 0.0),
+                (0.6, 0.5, 0.25),
+                (0.5, 0.5, 0.5),
+                (0.6, 0.5, 0.75),
+            ],
+        )
+    }
+
+    #[test]
+    fn manifest_is_valid_and_as_specified() {
+        let m = Figure2d::manifest();
+        assert_eq!(m.validate(), Ok(()));
+        assert_eq!(m.id.as_str(), "figure2d");
+        assert_eq!(m.genes.len(), gene::COUNT);
+        assert_eq!(m.gene_index("scan-delay"), Some(gene::SCAN));
+        assert_eq!(m.gene_index("scan-rate"), Some(gene::SCAN + 1));
+        assert_eq!(m.gene_index("right-knee-phase"), Some(12));
+        let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+        assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        assert_eq!(m.fitness[term::TRAVEL].default_weight, 1.0);
+        assert_eq!(m.view.kind, phenotype_api::ViewKind::PLANE);
+        assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
+    }
+
+    #[test]
+    fn passes_the_sdk_checks_and_is_deterministic() {
+        assert_eq!(testing::check_species::<Figure2d>(30, 10.0), Ok(()));
+    }
+
+    #[test]
+    fn five_limbs_four_moving_joints() {
+        let p = plan(&Genes::new(&walker())).unwrap();
+        assert_eq!(p.limbs().len(), 5);
+        let moving = p
+            .limbs()
+            .iter()
+            .filter(|l| l.pitch_motion.amplitude > 0.0)
+            .count();
+        assert_eq!(moving, 4);
+        // The head is the torso's top: the highest point at rest.
+        let f = figure(&walker());
+        let head = f.head_world();
+        assert!(f.body().nodes().iter().all(|n| n.y <= head.y + 1e-6));
+        // Joint frequencies: only F/2, F and 2F.
+        let mut rng = Rng::new(5);
+        for _ in 0..200 {
+            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let p = plan(&Genes::new(&g)).unwrap();
+            for l in p.limbs() {
+                assert!([0.5, 1.0, 2.0].contains(&l.pitch_motion.ratio.factor()));
+            }
+        }
+    }
+
+    #[test]
+    fn a_walking_rhythm_travels_and_a_still_figure_does_not() {
+        let mut w = figure(&walker());
+        testing::run(&mut w, 10.0);
+        let travel = w.terms()[term::TRAVEL];
+        let mut still = figure(&genes(0.5, [(0.0, 0.5, 0.0); 4]));
+        testing::run(&mut still, 10.0);
+        assert!(still.terms()[term::TRAVEL] < 1e-3);
+        assert!(travel > 0.5, "the walker went {travel}");
+        assert!(w.tracker().time() > 9.9 && (w.time() - 10.0).abs() < 2.0 * f64::from(SUBSTEP));
+    }
+
+    #[test]
+    fn a_quick_kicking_rhythm_hops_along_upright() {
+        // Found by a random search for upright figures often in the air:
+        // the knees kick at twice the base frequency.
+        let hopper = [
+            0.803, 0.973, 0.737, 0.701, 0.060, 0.828, 0.004, 0.618, 0.884, 0.221, 0.084, 0.226,
+            0.966, 0.0, 0.5,
+        ];
+        let mut f = figure(&hopper);
+        let (mut airborne, mut hops, mut was_up) = (0.0, 0, false);
+        for _ in 0..1200 {
+            f.advance(SUBSTEP);
+            let low = f
+                .body()
+                .nodes()
+                .iter()
+                .map(|n| n.y)
+                .fold(f32::INFINITY, f32::min);
+            let up = low > 0.02;
+            if up {
+                airborne += SUBSTEP;
+            }
+            hops += usize::from(up && !was_up);
+            was_up = up;
+        }
+        let t = f.terms();
+        assert!(
+            airborne > 2.0 && hops >= 10,
+            "{airborne} s in the air, {hops} hops"
+        );
+        assert!(t[term::HEAD_UP] > 0.6 && t[term::HEAD_BUMP] == 0.0, "{t:?}");
+        assert!(t[term::TRAVEL] > 1.0, "{t:?}");
+    }
+
+    #[test]
+    fn the_view_follows_and_the_ground_scrolls() {
+        let mut w = figure(&walker());
+        let ticks = |f: &Figure| {
+            let d = testing::draw(f);
+            d.commands()
+                .iter()
+                .filter_map(|c| d.points_of(c))
+                .filter(|p| p.len() == 2 && p[0].y == 0.0 && p[1].y < 0.0)
+                .map(|p| p[0].x)
+                .collect::<Vec<f32>>()
+        };
+        let before = ticks(&w);
+        testing::run(&mut w, 10.0);
+        let after = ticks(&w);
+        assert!(!before.is_empty() && !after.is_empty());
+        assert_ne!(before, after, "the tick marks moved");
+        // The figure stays in the picture however far it went.
+        let out = testing::draw(&w);
+        let h = w.head().unwrap();
+        assert!(BOUNDS.contains(h.x, h.y.min(BOUNDS.max_y)), "{h:?}");
+        for p in out.points() {
+            assert!(
+                p.x >= BOUNDS.min_x - 0.2 && p.x <= BOUNDS.max_x + 0.2,
+                "{p:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn gesture_rewards_a_head_that_follows_the_stroke() {
+        let other = genes(
+            1.2,
+            [
+                (0.9, 0.9, 0.1),
+                (0.2, 0.1, 0.7),
+                (0.8, 0.1, 0.3),
+                (0.0, 0.5, 0.0),
+            ],
+        );
+        assert_eq!(
+            checks::gesture_follows(|| figure(&walker()), || figure(&other)),
+            Ok(())
+        );
+    }
+
+    #[test]
+    fn head_bumps_are_counted() {
+        assert_eq!(checks::head_bumps_count(|| figure(&walker())), Ok(()));
+    }
+
+    #[test]
+    fn flip_grows_for_a_tumbling_figure() {
+        assert_eq!(
+            checks::flip_grows_when_tumbling(|| figure(&walker())),
+            Ok(())
+        );
+    }
+
+    #[test]
+    fn extreme_genomes_stay_finite_and_above_ground() {
+        // Extreme genomes for a long time: finite, on or above the ground.
+        for g in [vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]] {
+            let mut f = figure(&g);
+            testing::run(&mut f, 30.0);
+            assert!(f.terms().iter().all(|t| t.is_finite()));
+            assert!(f
+                .body()
+                .nodes()
+                .iter()
+                .all(|n| n.is_finite() && n.y > -1e-4));
+        }
+    }
+}

@@ -1,0 +1,731 @@
+//! # Vertebrates
+//!
+//! The most complex articulated species of the thesis (section 4, figures 9
+//! and 10; appendices A and B): 3D stick animals built on a segmented,
+//! bilaterally symmetric scheme, a "constrained embryology" in which a few
+//! genes control powerful features.
+//!
+//! Morphology (appendix A). A backbone of one to four segments runs back from
+//! the head; opposing pairs of limbs (one to three pairs) branch from it, one
+//! pair at the rear end of each body segment; every limb has one to four
+//! segments; all segments have the same length. Ten genes set, in the
+//! appendix's order: the number of body segments, the pitch of the joints
+//! between body segments, the number of limb pairs, the pitch and the yaw
+//! (veer) at the branch point of each pair, how that pitch and that veer
+//! change from one pair to the next, the number of segments in a limb, and
+//! the pitch and veer of the joints between limb segments. A right limb is
+//! its left twin mirrored. The quirk is kept: when there are fewer body
+//! segments than limb pairs, the extra pairs grow out of the left limb of an
+//! earlier pair (at the end of its first segment), which breaks the symmetry
+//! and sometimes helps a gait.
+//!
+//! Motion (appendix B). The joints are numbered along the whole figure (the
+//! backbone's joints, then each pair's, segment by segment, left then right)
+//! and appendix B's periodic series generator, run six times with five genes
+//! each, gives every joint its pitch amplitude, veer amplitude, pitch phase,
+//! veer phase, and the on/off switches of its pitch and veer motions. A base
+//! frequency gene and a veer frequency ratio complete the motor program. With
+//! the two motion scanning genes: 44 genes.
+
+#![warn(missing_docs)]
+
+use std::f32::consts::{FRAC_PI_2, PI, TAU};
+
+use articulated::{
+    declare_fitness, declare_scan_genes, declare_series, Dim, Figure, Limb, Plan, Ratio, Scan,
+    Series, Sine, Style,
+};
+use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
+
+/// The ground region (x by z) the camera frames at the start, and the size
+/// of the ground grid drawn around the figure.
+pub const GROUND: Bounds = Bounds::new(-2.5, -2.5, 2.5, 2.5);
+
+/// Every segment's length, body and limb alike (appendix A: "All segment
+/// lengths are set to be equal").
+pub const SEGMENT: f32 = 0.3;
+
+/// Body segments: 1 to 4.
+pub const MAX_BODY_SEGMENTS: usize = 4;
+/// Limb pairs: 1 to 3.
+pub const MAX_LIMB_PAIRS: usize = 3;
+/// Segments per limb: 1 to 4.
+pub const MAX_LIMB_SEGMENTS: usize = 4;
+
+/// The largest swing of a joint angle, radians either side of rest (60
+/// degrees).
+pub const MAX_AMPLITUDE: f32 = PI / 3.0;
+
+/// The base frequency's range, Hz.
+pub const FREQUENCY: (f32, f32) = (0.2, 1.0);
+
+/// Degrees to radians.
+const DEG: f32 = PI / 180.0;
+
+/// Gene indices, in genome order.
+pub mod gene {
+    /// Number of body segments.
+    pub const BODY_SEGMENTS: usize = 0;
+    /// Pitch of the joints between body segments.
+    pub const BODY_PITCH: usize = 1;
+    /// Number of opposing limb pairs.
+    pub const LIMB_PAIRS: usize = 2;
+    /// Pitch at the branch point of each limb pair.
+    pub const BRANCH_PITCH: usize = 3;
+    /// Veer (yaw) at the branch point of each limb pair.
+    pub const BRANCH_VEER: usize = 4;
+    /// Change of the branch pitch from one pair to the next.
+    pub const PAIR_PITCH_CHANGE: usize = 5;
+    /// Change of the branch veer from one pair to the next.
+    pub const PAIR_VEER_CHANGE: usize = 6;
+    /// Number of segments in a limb.
+    pub const LIMB_SEGMENTS: usize = 7;
+    /// Pitch of the joints between limb segments.
+    pub const LIMB_PITCH: usize = 8;
+    /// Veer of the joints between limb segments.
+    pub const LIMB_VEER: usize = 9;
+    /// Base frequency of the motor program (the pitch motions').
+    pub const FREQUENCY: usize = 10;
+    /// Frequency of the veer motions relative to the pitch motions'.
+    pub const VEER_RATIO: usize = 11;
+    /// Series: pitch amplitude (five genes).
+    pub const PITCH_AMPLITUDE: usize = 12;
+    /// Series: veer amplitude.
+    pub const VEER_AMPLITUDE: usize = 17;
+    /// Series: pitch phase.
+    pub const PITCH_PHASE: usize = 22;
+    /// Series: veer phase.
+    pub const VEER_PHASE: usize = 27;
+    /// Series: pitch on/off switch.
+    pub const PITCH_SWITCH: usize = 32;
+    /// Series: veer on/off switch.
+    pub const VEER_SWITCH: usize = 37;
+    /// Motion scanning genes: delay, then rate.
+    pub const SCAN: usize = 42;
+    /// Number of genes.
+    pub const COUNT: usize = 44;
+}
+
+/// The side of a limb.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The left limb of a pair (the one extra pairs grow from).
+    Left,
+    /// Its mirror image.
+    Right,
+}
+
+/// What a limb of the plan is, in the vertebrate's anatomy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Backbone segment `i`, from the head back.
+    Body(usize),
+    /// Segment `segment` (0 at the branch point) of a limb of pair `pair`.
+    Limb {
+        /// Which pair, 0 first.
+        pair: usize,
+        /// Which side.
+        side: Side,
+        /// Segment along the limb, 0 at the branch.
+        segment: usize,
+    },
+}
+
+/// A grown vertebrate: its plan and what each limb of the plan is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vertebrate {
+    /// The body plan.
+    pub plan: Plan,
+    /// Per limb of the plan, in order.
+    pub roles: Vec<Role>,
+    /// Body segments, 1 to 4.
+    pub body_segments: usize,
+    /// Limb pairs, 1 to 3.
+    pub limb_pairs: usize,
+    /// Segments per limb, 1 to 4.
+    pub limb_segments: usize,
+}
+
+/// The motor program's six series and two frequency genes.
+struct Motor {
+    pitch_amp: Series,
+    veer_amp: Series,
+    pitch_phase: Series,
+    veer_phase: Series,
+    pitch_on: Series,
+    veer_on: Series,
+    veer_ratio: Ratio,
+}
+
+impl Motor {
+    fn from_genes(genes: &Genes<'_>) -> Self {
+        Self {
+            pitch_amp: Series::from_genes(genes, gene::PITCH_AMPLITUDE, 0.0, MAX_AMPLITUDE),
+            veer_amp: Series::from_genes(genes, gene::VEER_AMPLITUDE, 0.0, MAX_AMPLITUDE),
+            pitch_phase: Series::from_genes(genes, gene::PITCH_PHASE, 0.0, TAU),
+            veer_phase: Series::from_genes(genes, gene::VEER_PHASE, 0.0, TAU),
+            pitch_on: Series::from_genes(genes, gene::PITCH_SWITCH, 0.0, 1.0),
+            veer_on: Series::from_genes(genes, gene::VEER_SWITCH, 0.0, 1.0),
+            veer_ratio: Ratio::from_unit(genes.unit(gene::VEER_RATIO)),
+        }
+    }
+
+    /// Joint `j`'s (counting from 1) pitch and veer motions.
+    fn joint(&self, j: usize) -> (Sine, Sine) {
+        let switch = |s: &Series| if s.value(j) >= 0.5 { 1.0 } else { 0.0 };
+        let pitch = Sine::new(
+            self.pitch_amp.value(j) * switch(&self.pitch_on),
+            Ratio::One,
+            self.pitch_phase.value(j),
+        );
+        let veer = Sine::new(
+            self.veer_amp.value(j) * switch(&self.veer_on),
+            self.veer_ratio,
+            self.veer_phase.value(j),
+        );
+        (pitch, veer)
+    }
+}
+
+/// Grows the vertebrate the genes describe.
+pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
+    let body_segments = genes.int(gene::BODY_SEGMENTS, 1, MAX_BODY_SEGMENTS as i32) as usize;
+    let limb_pairs = genes.int(gene::LIMB_PAIRS, 1, MAX_LIMB_PAIRS as i32) as usize;
+    let limb_segments = genes.int(gene::LIMB_SEGMENTS, 1, MAX_LIMB_SEGMENTS as i32) as usize;
+    let body_pitch = genes.range(gene::BODY_PITCH, -45.0 * DEG, 45.0 * DEG);
+    let branch_pitch = genes.range(gene::BRANCH_PITCH, -90.0 * DEG, 45.0 * DEG);
+    let branch_veer = genes.range(gene::BRANCH_VEER, -60.0 * DEG, 60.0 * DEG);
+    let pitch_change = genes.range(gene::PAIR_PITCH_CHANGE, -30.0 * DEG, 30.0 * DEG);
+    let veer_change = genes.range(gene::PAIR_VEER_CHANGE, -45.0 * DEG, 45.0 * DEG);
+    let limb_pitch = genes.range(gene::LIMB_PITCH, -90.0 * DEG, 90.0 * DEG);
+    let limb_veer = genes.range(gene::LIMB_VEER, -60.0 * DEG, 60.0 * DEG);
+    let motor = Motor::from_genes(genes);
+
+    let mut plan = Plan::new(
+        Dim::Spatial,
+        genes.range(gene::FREQUENCY, FREQUENCY.0, FREQUENCY.1),
+    );
+    let mut roles = Vec::new();
+    let mut joint = 0;
+    // The backbone, from the head (the root) backwards along -x: the first
+    // segment is the body frame itself; each later one bends at a joint.
+    let mut spine = Vec::with_capacity(body_segments);
+    for i in 0..body_segments {
+        let limb = if i == 0 {
+            Limb::new(None, SEGMENT, PI, 0.0)
+        } else {
+            joint += 1;
+            let (pitch, veer) = motor.joint(joint);
+            Limb::new(spine.last().copied(), SEGMENT, 0.0, body_pitch)
+                .pitching(pitch)
+                .yawing(veer)
+        };
+        spine.push(plan.add(limb)?);
+        roles.push(Role::Body(i));
+    }
+    // The limb pairs: pair k on the rear end of body segment k, or, when the
+    // body is too short, on the left limb of pair k - body_segments.
+    let mut first_left = Vec::with_capacity(limb_pairs);
+    for k in 0..limb_pairs {
+        let host = if k < body_segments {
+            spine[k]
+        } else {
+            first_left[k - body_segments]
+        };
+        // Sideways (a quarter turn from the host's direction), then the
+        // branch veer and pitch, changing pair by pair.
+        let yaw = FRAC_PI_2 + branch_veer + k as f32 * veer_change;
+        let pitch = branch_pitch + k as f32 * pitch_change;
+        let mut parents = [host, host];
+        for s in 0..limb_segments {
+            for (side, parent) in [Side::Left, Side::Right]
+                .into_iter()
+                .zip(parents.iter_mut())
+            {
+                joint += 1;
+                let (pitch_motion, veer_motion) = motor.joint(joint);
+                let (y, p) = if s == 0 {
+                    (yaw, pitch)
+                } else {
+                    (limb_veer, limb_pitch)
+                };
+                let left = Limb::new(Some(*parent), SEGMENT, y, p)
+                    .pitching(pitch_motion)
+                    .yawing(veer_motion);
+                let limb = match side {
+                    Side::Left => left,
+                    Side::Right => left.mirrored(),
+                };
+                *parent = plan.add(limb)?;
+                roles.push(Role::Limb {
+                    pair: k,
+                    side,
+                    segment: s,
+                });
+                if s == 0 && side == Side::Left {
+                    first_left.push(*parent);
+                }
+            }
+        }
+    }
+    // The head: the front end of the backbone.
+    plan.set_head(0)?;
+    Ok(Vertebrate {
+        plan,
+        roles,
+        body_segments,
+        limb_pairs,
+        limb_segments,
+    })
+}
+
+/// The Vertebrates species.
+pub struct Vertebrates;
+
+impl Species for Vertebrates {
+    type Phenotype = Figure;
+
+    fn manifest() -> Manifest {
+        let m = Manifest::new("vertebrates", "Vertebrates", "1.0.0")
+            .explanation(&format!(
+                "3D animals built on a segmented, bilaterally symmetric plan, the most complex \
+                 articulated figures of the Character Evolution Tool. A backbone of one to four \
+                 segments runs back from the head; one to three opposing pairs of limbs branch \
+                 from it, one pair behind each body segment; each limb has one to four \
+                 segments, and every segment has the same length. A few genes control a lot: \
+                 how the backbone bends, at what pitch and veer (sideways turn) each pair \
+                 branches off and how that changes from pair to pair, and how the limbs bend \
+                 at their joints. A right limb mirrors its left twin, so the animals come out \
+                 like spiders, birds, four-legged mammals, upright people and many monsters. \
+                 When there are more limb pairs than body segments, the extra pairs grow out \
+                 of other limbs, an embryological quirk that breaks the symmetry and sometimes \
+                 finds a gait. Motion: the joints, counted along the whole body, get their \
+                 pitch amplitude, veer amplitude, pitch phase, veer phase and the on/off \
+                 switches of both motions from six periodic series (five genes each: size, \
+                 start, step, low and high), so the joints can move in synchrony, in waves, \
+                 alternately or in irregular rhythms. Pitch swings at the base frequency, veer \
+                 at half, the same or twice it. The ground grid and the shadow show where the \
+                 animal is and where its feet touch; the red cross marks where it started. {}",
+                articulated::fitness::EXPLANATION
+            ))
+            .gene(
+                "body-segments",
+                "Body segments",
+                "Segments in the backbone, 1 to 4",
+            )
+            .gene(
+                "body-pitch",
+                "Body pitch",
+                "Pitch of the joints between body segments: -45 (down) to 45 (up) degrees",
+            )
+            .gene(
+                "limb-pairs",
+                "Limb pairs",
+                "Opposing pairs of limbs, 1 to 3",
+            )
+            .gene(
+                "branch-pitch",
+                "Branch pitch",
+                "Pitch at which a limb pair branches off: -90 (straight down) to 45 degrees",
+            )
+            .gene(
+                "branch-veer",
+                "Branch veer",
+                "Veer at which a limb pair branches off, -60 (forward) to 60 (back) degrees \
+                 from sideways",
+            )
+            .gene(
+                "pair-pitch-change",
+                "Pair pitch change",
+                "How the branch pitch changes from one limb pair to the next, -30 to 30 degrees",
+            )
+            .gene(
+                "pair-veer-change",
+                "Pair veer change",
+                "How the branch veer changes from one limb pair to the next, -45 to 45 degrees",
+            )
+            .gene(
+                "limb-segments",
+                "Limb segments",
+                "Segments in every limb, 1 to 4",
+            )
+            .gene(
+                "limb-pitch",
+                "Limb pitch",
+                "Pitch of the joints between limb segments, -90 to 90 degrees",
+            )
+            .gene(
+                "limb-veer",
+                "Limb veer",
+                "Veer of the joints between limb segments, -60 to 60 degrees",
+            )
+            .gene(
+                "frequency",
+                "Frequency",
+                "Base rhythm of the pitch motions, 0.2 to 1 swings per second",
+            )
+            .gene(
+                "veer-frequency",
+                "Veer frequency",
+                "The veer motions' rhythm: half (low third), equal to (middle) or twice (top \
+                 third) the base frequency",
+            );
+        let series = [
+            (
+                "pitch-amplitude",
+                "Pitch amplitude",
+                "pitch swing",
+                "0 to 60 degrees",
+            ),
+            (
+                "veer-amplitude",
+                "Veer amplitude",
+                "veer swing",
+                "0 to 60 degrees",
+            ),
+            (
+                "pitch-phase",
+                "Pitch phase",
+                "pitch phase",
+                "0 to 360 degrees",
+            ),
+            ("veer-phase", "Veer phase", "veer phase", "0 to 360 degrees"),
+            (
+                "pitch-switch",
+                "Pitch switch",
+                "pitch on/off switch",
+                "0 to 1, on from 0.5",
+            ),
+            (
+                "veer-switch",
+                "Veer switch",
+                "veer on/off switch",
+                "0 to 1, on from 0.5",
+            ),
+        ];
+        let m = series.iter().fold(m, |m, (id, label, what, range)| {
+            declare_series(m, id, label, what, range)
+        });
+        declare_fitness(declare_scan_genes(m))
+            .duration(10.0)
+            .view(View::space(GROUND))
+    }
+
+    fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
+        // Nothing about this figure is random: the seed is not needed.
+        let style = Style::new(Rgba::rgb(120, 60, 150), GROUND);
+        Figure::new(
+            grow(genes)?.plan,
+            Scan::from_genes(genes, gene::SCAN),
+            style,
+        )
+    }
+}
+
+export_species!(Vertebrates);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use articulated::{checks, term, Pose};
+    use phenotype_api::{testing, Rng};
+
+    fn figure(g: &[f32]) -> Figure {
+        testing::build::<Vertebrates>(g, 2)
+    }
+
+    fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
+        g[gene::SCAN] = 0.0;
+        g[gene::SCAN + 1] = 0.5;
+        g
+    }
+
+    fn random(seed: u64) -> Vec<f32> {
+        with_plain_scan(testing::random_genes(&mut Rng::new(seed), gene::COUNT))
+    }
+
+    /// The gene value in the middle of integer `v`'s bucket of `lo..=hi`.
+    fn count(v: usize, lo: usize, hi: usize) -> f32 {
+        (v - lo) as f32 / (hi - lo + 1) as f32 + 0.5 / (hi - lo + 1) as f32
+    }
+
+    /// A four-legged walker: two body segments, two pairs of one-segment
+    /// legs pointing down; each leg swings forward and back in veer and
+    /// lifts in pitch a quarter cycle ahead, so it is raised while it swings
+    /// forward; the four legs step a quarter cycle apart. The backbone's
+    /// joint is switched off.
+    fn quadruped() -> Vec<f32> {
+        let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
+        let mut g = vec![0.5; gene::COUNT];
+        g[gene::BODY_SEGMENTS] = count(2, 1, 4);
+        g[gene::LIMB_PAIRS] = count(2, 1, 3);
+        g[gene::BRANCH_PITCH] = unit(-70.0, -90.0, 45.0);
+        g[gene::LIMB_SEGMENTS] = count(1, 1, 4);
+        g[gene::FREQUENCY] = 0.6;
+        let set = |g: &mut Vec<f32>, at: usize, v: [f32; 5]| g[at..at + 5].copy_from_slice(&v);
+        // Amplitudes: pitch 15 degrees, veer 30 (size 1: all at low).
+        set(&mut g, gene::PITCH_AMPLITUDE, [0.0, 0.0, 0.0, 0.25, 0.25]);
+        set(&mut g, gene::VEER_AMPLITUDE, [0.0, 0.0, 0.0, 0.5, 0.5]);
+        // Phases: size 4, step 1: joint j at j quarter turns; veer three
+        // quarters further on (start 3), i.e. a quarter behind the lift.
+        let (four, one, three) = (count(4, 1, 8), count(1, 0, 7), count(3, 0, 7));
+        set(&mut g, gene::PITCH_PHASE, [four, 0.0, one, 0.0, 1.0]);
+        set(&mut g, gene::VEER_PHASE, [four, three, one, 0.0, 1.0]);
+        // Switches: size 8, start 2, step 1: joint 1 counts 3/8 (off), the
+        // legs 4/8 to 7/8 (on).
+        let switch = [count(8, 1, 8), count(2, 0, 7), one, 0.0, 1.0];
+        set(&mut g, gene::PITCH_SWITCH, switch);
+        set(&mut g, gene::VEER_SWITCH, switch);
+        with_plain_scan(g)
+    }
+
+    #[test]
+    fn manifest_is_valid_and_as_specified() {
+        let m = Vertebrates::manifest();
+        assert_eq!(m.validate(), Ok(()));
+        assert_eq!(m.id.as_str(), "vertebrates");
+        assert_eq!(m.genes.len(), gene::COUNT);
+        assert!((40..=phenotype_api::MAX_GENES).contains(&m.genes.len()));
+        for (id, at) in [
+            ("body-segments", gene::BODY_SEGMENTS),
+            ("limb-veer", gene::LIMB_VEER),
+            ("pitch-amplitude-size", gene::PITCH_AMPLITUDE),
+            ("veer-amplitude-size", gene::VEER_AMPLITUDE),
+            ("pitch-phase-size", gene::PITCH_PHASE),
+            ("veer-phase-size", gene::VEER_PHASE),
+            ("pitch-switch-size", gene::PITCH_SWITCH),
+            ("veer-switch-high", gene::SCAN - 1),
+            ("scan-delay", gene::SCAN),
+        ] {
+            assert_eq!(m.gene_index(id), Some(at), "{id}");
+        }
+        let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+        assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        assert_eq!(m.view.kind, phenotype_api::ViewKind::SPACE);
+    }
+
+    #[test]
+    fn passes_the_sdk_checks_and_is_deterministic() {
+        assert_eq!(testing::check_species::<Vertebrates>(30, 10.0), Ok(()));
+    }
+
+    /// Appendix A's rules, over many random genomes.
+    #[test]
+    fn appendix_a_holds_for_random_genomes() {
+        let mut rng = Rng::new(21);
+        let mut seen_extra = 0;
+        let mut seen = [[false; 5]; 3];
+        for _ in 0..1000 {
+            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let v = grow(&Genes::new(&g)).unwrap();
+            let p = &v.plan;
+            assert!((1..=MAX_BODY_SEGMENTS).contains(&v.body_segments));
+            assert!((1..=MAX_LIMB_PAIRS).contains(&v.limb_pairs));
+            assert!((1..=MAX_LIMB_SEGMENTS).contains(&v.limb_segments));
+            seen[0][v.body_segments] = true;
+            seen[1][v.limb_pairs] = true;
+            seen[2][v.limb_segments] = true;
+            assert_eq!(
+                p.limbs().len(),
+                v.body_segments + 2 * v.limb_pairs * v.limb_segments
+            );
+            assert_eq!(v.roles.len(), p.limbs().len());
+            // Tree: every parent comes first, so there is no loop.
+            for (i, l) in p.limbs().iter().enumerate() {
+                assert!(l.parent.is_none_or(|q| q < i));
+                // Equal segment lengths.
+                assert_eq!(l.length, SEGMENT);
+            }
+            // One root limb: the first body segment.
+            assert_eq!(p.limbs().iter().filter(|l| l.parent.is_none()).count(), 1);
+            for (i, role) in v.roles.iter().enumerate() {
+                let parent = p.limbs()[i].parent;
+                match *role {
+                    Role::Body(0) => assert_eq!(parent, None),
+                    Role::Body(s) => {
+                        assert_eq!(parent.map(|q| v.roles[q]), Some(Role::Body(s - 1)))
+                    }
+                    Role::Limb {
+                        pair,
+                        side,
+                        segment,
+                    } => {
+                        let host = parent.map(|q| v.roles[q]);
+                        if segment > 0 {
+                            assert_eq!(
+                                host,
+                                Some(Role::Limb {
+                                    pair,
+                                    side,
+                                    segment: segment - 1
+                                })
+                            );
+                        } else if pair < v.body_segments {
+                            // A pair on the backbone, behind its segment.
+                            assert_eq!(host, Some(Role::Body(pair)));
+                        } else {
+                            // The quirk: an extra pair grows from a limb.
+                            seen_extra += 1;
+                            assert_eq!(
+                                host,
+                                Some(Role::Limb {
+                                    pair: pair - v.body_segments,
+                                    side: Side::Left,
+                                    segment: 0
+                                })
+                            );
+                        }
+                    }
+                }
+            }
+            // Each limb has limb_segments segments on each side of each pair.
+            for pair in 0..v.limb_pairs {
+                for side in [Side::Left, Side::Right] {
+                    let n = v
+                        .roles
+                        .iter()
+                        .filter(|r| matches!(r, Role::Limb { pair: p, side: s, .. } if *p == pair && *s == side))
+                        .count();
+                    assert_eq!(n, v.limb_segments);
+                }
+            }
+            // Bilateral symmetry at rest for the pairs on the backbone.
+            let still = Pose::new(&p.still());
+            let root = still.root();
+            for (i, role) in v.roles.iter().enumerate() {
+                if let Role::Limb {
+                    pair,
+                    side: Side::Left,
+                    segment,
+                } = *role
+                {
+                    if pair >= v.body_segments {
+                        continue;
+                    }
+                    let twin = v
+                        .roles
+                        .iter()
+                        .position(|r| {
+                            *r == Role::Limb {
+                                pair,
+                                side: Side::Right,
+                                segment,
+                            }
+                        })
+                        .unwrap();
+                    let a = still.nodes()[p.end_node(i)] - root;
+                    let b = still.nodes()[p.end_node(twin)] - root;
+                    assert!((a.x - b.x).abs() < 1e-4 && (a.y - b.y).abs() < 1e-4);
+                    assert!((a.z + b.z).abs() < 1e-4, "{a:?} mirrors {b:?}");
+                }
+            }
+        }
+        assert!(seen_extra > 0, "the extra-pairs quirk happens");
+        for (what, s) in seen.iter().enumerate() {
+            let lo = if what == 1 { 1..=3 } else { 1..=4 };
+            assert!(lo.clone().all(|k| s[k]), "{what}: {s:?}");
+        }
+    }
+
+    #[test]
+    fn the_series_number_every_joint_along_the_body() {
+        let v = grow(&Genes::new(&quadruped())).unwrap();
+        assert_eq!((v.body_segments, v.limb_pairs, v.limb_segments), (2, 2, 1));
+        // 1 backbone joint + 2 pairs x 2 sides = 5 joints, numbered along
+        // the body: the backbone's, then pair 0 left and right, then pair 1.
+        let joints: Vec<&Limb> = v.plan.limbs().iter().skip(1).collect();
+        assert_eq!(joints.len(), 5);
+        let leg = |pair, side| Role::Limb {
+            pair,
+            side,
+            segment: 0,
+        };
+        assert_eq!(v.roles[2], leg(0, Side::Left));
+        assert_eq!(v.roles[5], leg(1, Side::Right));
+        // Joint 1 is switched off in both angles.
+        assert_eq!(joints[0].pitch_motion.amplitude, 0.0);
+        assert_eq!(joints[0].yaw_motion.amplitude, 0.0);
+        let quarter = |k: usize| (k % 4) as f32 * FRAC_PI_2;
+        for (i, l) in joints.iter().enumerate().skip(1) {
+            let j = i + 1;
+            assert!(
+                (l.pitch_motion.phase - quarter(j)).abs() < 1e-5,
+                "joint {j}"
+            );
+            assert!(
+                (l.yaw_motion.phase - quarter(j + 3)).abs() < 1e-5,
+                "joint {j}"
+            );
+            assert!((l.pitch_motion.amplitude - MAX_AMPLITUDE / 4.0).abs() < 1e-5);
+            assert!((l.yaw_motion.amplitude.abs() - MAX_AMPLITUDE / 2.0).abs() < 1e-5);
+        }
+        // A right limb's veer moves opposite to its left twin's: mirrored.
+        let (left, right) = (joints[1], joints[2]);
+        assert!(left.yaw_motion.amplitude > 0.0 && right.yaw_motion.amplitude < 0.0);
+        assert_eq!(left.yaw, -right.yaw);
+        assert_eq!(left.pitch, right.pitch);
+        // Switching the pitch series off stills every pitch motion only.
+        let mut off = quadruped();
+        off[gene::PITCH_SWITCH + 3] = 0.0;
+        off[gene::PITCH_SWITCH + 4] = 0.0;
+        let v = grow(&Genes::new(&off)).unwrap();
+        assert!(v
+            .plan
+            .limbs()
+            .iter()
+            .all(|l| l.pitch_motion.amplitude == 0.0));
+        assert!(v
+            .plan
+            .limbs()
+            .iter()
+            .skip(2)
+            .all(|l| l.yaw_motion.amplitude != 0.0));
+    }
+
+    #[test]
+    fn the_walker_walks_upright_and_a_still_one_does_not_move() {
+        let mut q = figure(&quadruped());
+        let mut lowest_up = 1.0f32;
+        for _ in 0..100 {
+            q.advance(0.1);
+            lowest_up = lowest_up.min((q.body().orientation() * glam::Vec3::Y).y);
+        }
+        assert!(q.terms()[term::TRAVEL] > 0.4, "{:?}", q.terms());
+        assert!(lowest_up > 0.8, "it stays on its feet: {lowest_up}");
+        assert_eq!(q.terms()[term::HEAD_BUMP], 0.0);
+        let mut still = quadruped();
+        for s in [gene::PITCH_SWITCH, gene::VEER_SWITCH] {
+            still[s + 3] = 0.0;
+            still[s + 4] = 0.0;
+        }
+        let mut s = figure(&still);
+        testing::run(&mut s, 10.0);
+        assert!(s.terms()[term::TRAVEL] < 0.01, "{:?}", s.terms());
+        assert!(s.terms()[term::HEAD_UP] > 0.1, "{:?}", s.terms());
+    }
+
+    #[test]
+    fn gesture_rewards_a_head_that_follows_the_stroke() {
+        assert_eq!(
+            checks::gesture_follows(|| figure(&quadruped()), || figure(&random(4))),
+            Ok(())
+        );
+    }
+
+    #[test]
+    fn head_bumps_are_counted() {
+        assert_eq!(checks::head_bumps_count(|| figure(&quadruped())), Ok(()));
+    }
+
+    #[test]
+    fn flip_grows_for_a_tumbling_figure() {
+        assert_eq!(
+            checks::flip_grows_when_tumbling(|| figure(&quadruped())),
+            Ok(())
+        );
+        assert_eq!(
+            checks::flip_grows_when_tumbling(|| figure(&random(6))),
+            Ok(())
+        );
+    }
+}

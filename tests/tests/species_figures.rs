@@ -1,0 +1,122 @@
+//! The four articulated figure species (stick figure 2D, 2D and 3D variable
+//! morphology, Vertebrates) as the real `cet` binary sees them: each plugin
+//! passes `cet check-plugin`, and a short headless evolution with the
+//! default weights (travel first) clearly raises the population's mean
+//! travel.
+
+use std::{fs, path::Path};
+
+use cet_e2e::{arg, cet_ok, plugin};
+
+/// The species: package, id, and the evolution run that shows progress
+/// (population, generations; the profile optimises a little even in debug
+/// builds, so each run takes seconds).
+const FIGURES: [(&str, &str, &str, &str); 4] = [
+    ("species-figure2d", "figure2d", "40", "20"),
+    ("species-figure2d-morph", "figure2d-morph", "40", "20"),
+    ("species-figure3d-morph", "figure3d-morph", "40", "20"),
+    ("species-vertebrates", "vertebrates", "40", "20"),
+];
+
+/// Parses an evolve log into its header and rows.
+fn read_log(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = fs::read_to_string(path).expect("the log exists");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("the log has a header")
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().expect("a number")).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn every_figure_plugin_passes_check_plugin() {
+    for (package, id, _, _) in FIGURES {
+        let lib = plugin(package);
+        let report = cet_ok(&["check-plugin", arg(&lib)]);
+        assert!(report.contains("ok:"), "{id}: {report}");
+        assert!(report.contains(id), "{id}: {report}");
+    }
+}
+
+/// Evolves species `FIGURES[i]` with a fixed seed and asserts that the mean
+/// travel of the last three generations is well above generation 0's.
+fn evolution_raises_mean_travel(i: usize) {
+    let (package, id, population, generations) = FIGURES[i];
+    let lib = plugin(package);
+    let dir = lib.parent().expect("the plugin lives in a folder");
+    let tmp = tempfile::tempdir().expect("a scratch folder");
+    let log = tmp.path().join(format!("{id}.csv"));
+    cet_ok(&[
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        id,
+        "--population",
+        population,
+        "--generations",
+        generations,
+        "--seed",
+        "2",
+        "--log",
+        arg(&log),
+    ]);
+    let (header, rows) = read_log(&log);
+    let generations: usize = generations.parse().expect("a number");
+    assert_eq!(rows.len(), generations + 1, "{id}");
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("{id}: no column {name} in {header:?}"))
+    };
+    let travel = col("mean_travel");
+    for term in ["head-up", "gesture", "flip", "head-bump"] {
+        col(&format!("mean_{term}"));
+    }
+    // No gesture was drawn: the gesture term is 0 throughout.
+    assert!(rows.iter().all(|r| r[col("mean_gesture")] == 0.0), "{id}");
+    for r in &rows {
+        assert!(
+            r[col("best")] >= r[col("mean")],
+            "{id}: best below mean in {r:?}"
+        );
+    }
+    let first = rows[0][travel];
+    let last = rows[generations - 2..]
+        .iter()
+        .map(|r| r[travel])
+        .sum::<f64>()
+        / 3.0;
+    assert!(
+        last > 1.3 * first,
+        "{id}: mean travel {first:.3} -> {last:.3} (last three generations)"
+    );
+}
+
+#[test]
+fn evolution_raises_the_mean_travel_of_stick_figures_2d() {
+    evolution_raises_mean_travel(0);
+}
+
+#[test]
+fn evolution_raises_the_mean_travel_of_variable_2d_figures() {
+    evolution_raises_mean_travel(1);
+}
+
+#[test]
+fn evolution_raises_the_mean_travel_of_variable_3d_figures() {
+    evolution_raises_mean_travel(2);
+}
+
+#[test]
+fn evolution_raises_the_mean_travel_of_vertebrates() {
+    evolution_raises_mean_travel(3);
+}
