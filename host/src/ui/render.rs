@@ -30,7 +30,7 @@ impl Camera {
         Self {
             yaw: 0.6,
             pitch: 0.45,
-            distance: extent * 1.1,
+            distance: extent * 0.65,
         }
     }
 
