@@ -170,7 +170,10 @@ macro_rules! export_species {
     ($species:ty) => {
         /// The root module of this crate's species, for static linking.
         pub fn species_module() -> $crate::abi::SpeciesModuleRef {
-            $crate::module_of::<$species>()
+            // Built once: the module table lives for the whole process.
+            static MODULE: ::std::sync::OnceLock<$crate::abi::SpeciesModuleRef> =
+                ::std::sync::OnceLock::new();
+            *MODULE.get_or_init($crate::module_of::<$species>)
         }
 
         // The symbol name is the one `abi_stable` looks up

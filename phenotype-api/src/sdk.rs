@@ -185,8 +185,9 @@ extern "C" fn build_entry<S: Species>(
     }
 }
 
-/// The root module of species `S`. Called by [`crate::export_species!`]; also
-/// useful to link a species statically (benchmarks, tests).
+/// The root module of species `S`, newly allocated (and never freed: a module
+/// table lives as long as the process). [`crate::export_species!`] calls it
+/// once and keeps the result.
 pub fn module_of<S: Species>() -> SpeciesModuleRef {
     SpeciesModule {
         manifest: manifest_entry::<S>,
