@@ -276,3 +276,97 @@ fn copy_dir(from: &Path, to: &Path) {
         }
     }
 }
+
+/// Parses a `cet evolve --log` CSV into its header and rows.
+pub fn read_log(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = fs::read_to_string(path).expect("the log exists");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("the log has a header")
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().expect("a number")).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Which way a fitness term should move under evolution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sense {
+    /// It should rise.
+    Reward,
+    /// It should fall.
+    Penalty,
+}
+
+/// Checks the plugin of `package` with `cet check-plugin`, evolves species
+/// `id` for 20 generations of 40 (with `duration` seconds per evaluation, or
+/// the species' default) and asserts that the mean score rose and each of
+/// `terms` moved its way between generation 0 and 20 by a clear margin.
+/// Returns the first and last rows of the log.
+pub fn check_and_evolve(
+    package: &str,
+    id: &str,
+    duration: Option<&str>,
+    terms: &[(&str, Sense)],
+) -> (Vec<f64>, Vec<f64>) {
+    let lib = plugin(package);
+    let report = cet_ok(&["check-plugin", arg(&lib)]);
+    assert!(report.contains("ok:"), "{report}");
+    let dir = lib.parent().expect("the plugin lives in a folder");
+    let tmp = tempfile::tempdir().expect("a scratch folder");
+    let log = tmp.path().join(format!("{id}.csv"));
+    let mut args = vec![
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        id,
+        "--population",
+        "40",
+        "--generations",
+        "20",
+        "--log",
+        arg(&log),
+    ];
+    if let Some(d) = duration {
+        args.extend(["--duration", d]);
+    }
+    cet_ok(&args);
+    let (header, rows) = read_log(&log);
+    let mut expected: Vec<String> = ["generation", "mean", "best"]
+        .into_iter()
+        .map(str::to_owned)
+        .collect();
+    expected.extend(terms.iter().map(|(t, _)| format!("mean_{t}")));
+    assert_eq!(header, expected);
+    assert_eq!(rows.len(), 21);
+    let (first, last) = (rows[0].clone(), rows[20].clone());
+    assert!(
+        last[1] > first[1],
+        "{id}: mean score {} -> {}",
+        first[1],
+        last[1]
+    );
+    for (k, (term, sense)) in terms.iter().enumerate() {
+        let (a, b) = (first[3 + k], last[3 + k]);
+        match sense {
+            Sense::Reward => assert!(
+                b > a * 1.15 && b > a + 0.05,
+                "{id}: mean {term} {a} -> {b} should rise"
+            ),
+            Sense::Penalty => assert!(
+                b < a * 0.8 && b < a - 0.05,
+                "{id}: mean {term} {a} -> {b} should fall"
+            ),
+        }
+    }
+    for r in &rows {
+        assert!(r[2] >= r[1], "{id}: best below mean in {r:?}");
+    }
+    (first, last)
+}

@@ -2,23 +2,7 @@
 
 use std::fs;
 
-use cet_e2e::{arg, cet_ok};
-
-/// Parses an evolve log into its header and rows.
-fn read_log(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
+use cet_e2e::{arg, cet_ok, read_log};
 
 #[test]
 fn evolution_raises_the_mean_space_filling_of_trees() {

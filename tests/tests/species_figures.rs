@@ -4,9 +4,7 @@
 //! default weights (travel first) clearly raises the population's mean
 //! travel.
 
-use std::{fs, path::Path};
-
-use cet_e2e::{arg, cet_ok, plugin};
+use cet_e2e::{arg, cet_ok, plugin, read_log};
 
 /// The species: package, id, and the evolution run that shows progress
 /// (population, generations; the profile optimises a little even in debug
@@ -17,22 +15,6 @@ const FIGURES: [(&str, &str, &str, &str); 4] = [
     ("species-figure3d-morph", "figure3d-morph", "40", "20"),
     ("species-vertebrates", "vertebrates", "40", "20"),
 ];
-
-/// Parses an evolve log into its header and rows.
-fn read_log(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = fs::read_to_string(path).expect("the log exists");
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .expect("the log has a header")
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().expect("a number")).collect())
-        .collect();
-    (header, rows)
-}
 
 #[test]
 fn every_figure_plugin_passes_check_plugin() {
