@@ -1,6 +1,6 @@
 //! The interface: the whole Character Evolution Tool in an egui/eframe window.
 //!
-//! [`session`] holds the state and every action (no egui), [`app`] draws it,
+//! [`mod@session`] holds the state and every action (no egui), [`app`] draws it,
 //! [`render`] turns draw lists into pixels, [`file_dialog`] picks files.
 
 pub mod app;
