@@ -46,6 +46,25 @@ impl Rgba {
         Self::rgb(byte(r), byte(g), byte(b))
     }
 
+    /// An opaque colour from hue, saturation and value, each in `[0, 1]`
+    /// (hue wraps around: 0 and 1 are both red), handy for colour genes.
+    pub fn from_hsv(hue: f32, saturation: f32, value: f32) -> Self {
+        let h = hue.rem_euclid(1.0) * 6.0;
+        let (s, v) = (saturation.clamp(0.0, 1.0), value.clamp(0.0, 1.0));
+        let c = v * s;
+        let x = c * (1.0 - (h % 2.0 - 1.0).abs());
+        let (r, g, b) = match h as u32 {
+            0 => (c, x, 0.0),
+            1 => (x, c, 0.0),
+            2 => (0.0, c, x),
+            3 => (0.0, x, c),
+            4 => (x, 0.0, c),
+            _ => (c, 0.0, x),
+        };
+        let m = v - c;
+        Self::from_unit(r + m, g + m, b + m)
+    }
+
     /// Opaque black.
     pub const BLACK: Self = Self::rgb(0, 0, 0);
     /// Opaque white.
@@ -431,6 +450,15 @@ mod tests {
         );
         list.clear();
         assert!(list.is_empty() && list.points().is_empty() && list.text().is_empty());
+    }
+
+    #[test]
+    fn hsv_covers_the_colour_wheel() {
+        assert_eq!(Rgba::from_hsv(0.0, 1.0, 1.0), Rgba::rgb(255, 0, 0));
+        assert_eq!(Rgba::from_hsv(1.0 / 3.0, 1.0, 1.0), Rgba::rgb(0, 255, 0));
+        assert_eq!(Rgba::from_hsv(2.0 / 3.0, 1.0, 1.0), Rgba::rgb(0, 0, 255));
+        assert_eq!(Rgba::from_hsv(1.0, 1.0, 1.0), Rgba::from_hsv(0.0, 1.0, 1.0));
+        assert_eq!(Rgba::from_hsv(0.3, 0.0, 0.5), Rgba::rgb(128, 128, 128));
     }
 
     #[test]

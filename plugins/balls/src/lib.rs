@@ -287,23 +287,6 @@ pub struct BallsPhenotype {
     background: Rgba,
 }
 
-/// A colour from hue (wrapping), saturation and value, all in `[0, 1]`.
-fn hsv(h: f32, s: f32, v: f32) -> Rgba {
-    let h = h.rem_euclid(1.0) * 6.0;
-    let c = v * s;
-    let x = c * (1.0 - (h % 2.0 - 1.0).abs());
-    let (r, g, b) = match h as u32 {
-        0 => (c, x, 0.0),
-        1 => (x, c, 0.0),
-        2 => (0.0, c, x),
-        3 => (0.0, x, c),
-        4 => (x, 0.0, c),
-        _ => (c, 0.0, x),
-    };
-    let m = v - c;
-    Rgba::from_unit(r + m, g + m, b + m)
-}
-
 /// Keeps a drawn point inside the picture: a safety net for the squash of a
 /// big ball against a wall, never reached by the simulation itself.
 fn in_view(p: [f32; 2]) -> [f32; 2] {
@@ -340,8 +323,8 @@ impl BallsPhenotype {
             b.pos = [x.clamp(-lane, lane), y.max(b.radius + 0.05)];
             b.vel = [rng.range(-0.3, 0.3), 0.0];
             let hue = params.hue + params.hue_spread * i as f32;
-            b.color = hsv(hue, 0.75, 0.9);
-            b.light = hsv(hue, 0.25, 1.0);
+            b.color = Rgba::from_hsv(hue, 0.75, 0.9);
+            b.light = Rgba::from_hsv(hue, 0.25, 1.0);
             b.side = if rng.unit() < 0.5 { -1.0 } else { 1.0 };
             b.timer = 0.15 + params.period * params.stagger * i as f32 / n as f32;
             if params.trigger == trigger::RANDOM {
@@ -357,7 +340,7 @@ impl BallsPhenotype {
             trail_tick: 0,
             height_integral: 0.0,
             travel: 0.0,
-            background: hsv(params.hue + 0.5, 0.12, 0.97),
+            background: Rgba::from_hsv(params.hue + 0.5, 0.12, 0.97),
         }
     }
 

@@ -282,23 +282,6 @@ fn anywhere(rng: &mut Rng) -> [f32; 2] {
     [rng.range(-HALF, HALF), rng.range(-HALF, HALF)]
 }
 
-/// A colour from hue (wrapping), saturation and value, all in `[0, 1]`.
-fn hsv(h: f32, s: f32, v: f32) -> Rgba {
-    let h = h.rem_euclid(1.0) * 6.0;
-    let c = v * s;
-    let x = c * (1.0 - (h % 2.0 - 1.0).abs());
-    let (r, g, b) = match h as u32 {
-        0 => (c, x, 0.0),
-        1 => (x, c, 0.0),
-        2 => (0.0, c, x),
-        3 => (0.0, x, c),
-        4 => (x, 0.0, c),
-        _ => (c, 0.0, x),
-    };
-    let m = v - c;
-    Rgba::from_unit(r + m, g + m, b + m)
-}
-
 impl MicroworldPhenotype {
     /// Builds the turtle for `params` in the world of `seed`.
     pub fn new(params: TurtleParams, seed: u64) -> Self {
@@ -534,9 +517,9 @@ impl MicroworldPhenotype {
         let at = |f: f32, l: f32| [c[0] + f * hc - l * hs, c[1] + f * hs + l * hc];
         // A caught turtle goes grey in the jaws.
         let sat = if self.held > 0.0 { 0.15 } else { 1.0 };
-        let skin = hsv(p.hue + 0.08, 0.45 * sat, 0.55);
-        let shell = hsv(p.hue, 0.7 * sat, 0.75);
-        let mark = hsv(p.hue + 0.5, 0.6 * sat, 0.35);
+        let skin = Rgba::from_hsv(p.hue + 0.08, 0.45 * sat, 0.55);
+        let shell = Rgba::from_hsv(p.hue, 0.7 * sat, 0.75);
+        let mark = Rgba::from_hsv(p.hue + 0.5, 0.6 * sat, 0.35);
         // Antennae: length from the smell range, spread from the field of view.
         let reach = s * (0.4 + 1.0 * p.smell);
         let spread = p.vision.min(PI * 0.9) * 0.5;
@@ -760,7 +743,7 @@ impl Phenotype for MicroworldPhenotype {
         let len = self.pen_len.min(p.pen);
         if len >= 2 {
             let start = self.pen_head + MAX_PEN + 1 - len;
-            let ink = hsv(p.pen_hue, 0.8, 0.6);
+            let ink = Rgba::from_hsv(p.pen_hue, 0.8, 0.6);
             for k in 1..len {
                 let a = self.pen[(start + k - 1) % MAX_PEN];
                 let b = self.pen[(start + k) % MAX_PEN];

@@ -430,16 +430,6 @@ pub fn symmetry(points: &[[f32; 2]], field: &DistanceField) -> f32 {
     (-best / SYMMETRY_SCALE).exp()
 }
 
-/// An opaque colour from hue (turns), saturation and value in `[0, 1]`.
-fn hsv(hue: f32, s: f32, v: f32) -> Rgba {
-    let h = hue.rem_euclid(1.0) * 6.0;
-    let f = |n: f32| {
-        let k = (n + h).rem_euclid(6.0);
-        v - v * s * k.min(4.0 - k).clamp(0.0, 1.0)
-    };
-    Rgba::from_unit(f(5.0), f(3.0), f(1.0))
-}
-
 /// The sine biomorph species.
 pub struct Sine;
 
@@ -639,7 +629,7 @@ impl Phenotype for SinePhenotype {
         let p = &self.params;
         for s in 0..SEGMENTS {
             let hue = p.hue + p.hue_spread * s as f32 / SEGMENTS as f32;
-            let color = hsv(hue, 0.8, 0.85);
+            let color = Rgba::from_hsv(hue, 0.8, 0.85);
             let points = (s * per..=(s + 1) * per).map(|i| p.sample(i, self.time));
             out.polyline(points, color, p.width);
         }

@@ -297,23 +297,6 @@ fn in_view(p: [f32; 2]) -> [f32; 2] {
     ]
 }
 
-/// A colour from hue (wrapping), saturation and value, all in `[0, 1]`.
-fn hsv(h: f32, s: f32, v: f32) -> Rgba {
-    let h = h.rem_euclid(1.0) * 6.0;
-    let c = v * s;
-    let x = c * (1.0 - (h % 2.0 - 1.0).abs());
-    let (r, g, b) = match h as u32 {
-        0 => (c, x, 0.0),
-        1 => (x, c, 0.0),
-        2 => (0.0, c, x),
-        3 => (0.0, x, c),
-        4 => (x, 0.0, c),
-        _ => (c, 0.0, x),
-    };
-    let m = v - c;
-    Rgba::from_unit(r + m, g + m, b + m)
-}
-
 impl SwarmPhenotype {
     /// Builds the swarm for `params`, scattering the bits with `seed`: a disc
     /// of radius 0.5 round the middle, headings at random.
@@ -346,7 +329,7 @@ impl SwarmPhenotype {
             coherence_samples: 0,
             compactness_sum: 0.0,
             compactness_samples: 0,
-            background: hsv(params.hue + 0.5, 0.35, 0.16),
+            background: Rgba::from_hsv(params.hue + 0.5, 0.35, 0.16),
         };
         swarm.attractor = swarm.attractor_at(0.0);
         swarm
@@ -567,7 +550,7 @@ impl SwarmPhenotype {
         };
         let n = [-h[1], h[0]];
         let k = i as f32 / self.count() as f32 - 0.5;
-        let color = hsv(p.hue + p.palette * k, 0.7, 0.95);
+        let color = Rgba::from_hsv(p.hue + p.palette * k, 0.7, 0.95);
         let size = p.size;
         let len = size * p.tail;
         match p.shape {

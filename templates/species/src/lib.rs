@@ -95,7 +95,7 @@ impl Species for Firefly {
             speed: genes.range(gene::SPEED, 0.05, 0.6),
             epicycle,
             ratio: genes.int(gene::RATIO, 2, 7) as f32,
-            color: hue(genes.unit(gene::HUE)),
+            color: Rgba::from_hsv(genes.unit(gene::HUE), 0.8, 1.0),
             size: genes.range(gene::SIZE, 0.02, 0.08),
             phase,
             time: 0.0,
@@ -153,15 +153,6 @@ impl Phenotype for FireflyPhenotype {
         let [x, y] = self.position(self.time);
         Some(phenotype_api::Point3::new(x, y, 0.0))
     }
-}
-
-/// A bright colour around the colour wheel.
-fn hue(h: f32) -> Rgba {
-    let f = |n: f32| {
-        let k = (n + h * 6.0) % 6.0;
-        1.0 - (k.min(4.0 - k).clamp(0.0, 1.0))
-    };
-    Rgba::from_unit(f(5.0), f(3.0), f(1.0))
 }
 
 export_species!(Firefly);
