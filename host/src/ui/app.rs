@@ -653,13 +653,16 @@ impl CetApp {
             Stroke::new(1.0, border),
             egui::StrokeKind::Inside,
         );
-        painter.text(
-            picture.left_top() + Vec2::new(4.0, 2.0),
-            egui::Align2::LEFT_TOP,
+        // The id on a dark tag, legible over any picture.
+        let galley = painter.layout_no_wrap(
             format!("#{id}"),
             egui::FontId::proportional(10.0),
-            Color32::GRAY,
+            Color32::from_gray(210),
         );
+        let at = picture.left_top() + Vec2::new(4.0, 3.0);
+        let tag = Rect::from_min_size(at, galley.size()).expand2(Vec2::new(3.0, 1.0));
+        painter.rect_filled(tag, 3.0, Color32::from_black_alpha(150));
+        painter.galley(at, galley, Color32::from_gray(210));
         let fault = fault.or_else(|| self.cells.get(i).and_then(|c| c.warning.clone()));
         if let Some(f) = fault {
             // A label, not paint: screen readers (and tests) see it.
