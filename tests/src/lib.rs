@@ -370,3 +370,30 @@ pub fn check_and_evolve(
     }
     (first, last)
 }
+
+/// The real interface over the plugins in `dir`, driven by egui_kittest at
+/// 60 steps a second in a 1280x800 window, showing `species` (or the first),
+/// after `setup` has changed the session; two frames already run.
+pub fn app(
+    dir: &Path,
+    species: Option<&str>,
+    seed: u64,
+    setup: impl FnOnce(&mut cet::ui::Session),
+) -> egui_kittest::Harness<'static, cet::ui::CetApp> {
+    let path = cet::plugin::PluginPath::only(&[dir.to_path_buf()]);
+    let catalog = cet::plugin::Catalog::load(&path);
+    let options = cet::ui::GuiOptions {
+        seed,
+        species: species.map(str::to_owned),
+        ..cet::ui::GuiOptions::default()
+    };
+    let mut session = cet::ui::session(catalog, path, &options).expect("the session opens");
+    setup(&mut session);
+    let app = cet::ui::CetApp::new(session);
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(eframe::egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_eframe(move |_cc| app);
+    h.run_steps(2);
+    h
+}

@@ -5,11 +5,10 @@ use std::fs;
 
 use cet::{
     plugin::{Catalog, PluginPath},
-    ui::{CetApp, GuiOptions},
+    ui::GuiOptions,
 };
 use cet_e2e::{artifacts, build_faulty_plugin, library_file_name, ApiChange};
-use eframe::egui;
-use egui_kittest::{kittest::Queryable, Harness};
+use egui_kittest::kittest::Queryable;
 
 #[test]
 fn a_rescan_loads_new_plugins_and_fresh_copies_of_rebuilt_ones() {
@@ -72,23 +71,13 @@ fn a_rescan_loads_new_plugins_and_fresh_copies_of_rebuilt_ones() {
 #[test]
 fn a_plugin_copied_into_the_watched_folder_appears_in_the_running_tool() {
     let dir = tempfile::tempdir().unwrap();
-    let path = PluginPath::only(&[dir.path().to_path_buf()]);
     fs::copy(
         artifacts().plugin("species_tree"),
         dir.path().join(library_file_name("species_tree")),
     )
     .unwrap();
-    let catalog = Catalog::load(&path);
-    let options = GuiOptions {
-        species: Some("tree".into()),
-        ..GuiOptions::default()
-    };
-    let app = CetApp::new(cet::ui::session(catalog, path, &options).unwrap());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .build_eframe(move |_cc| app);
-    h.run_steps(5);
+    let mut h = cet_e2e::app(dir.path(), Some("tree"), 0, |_| {});
+    h.run_steps(3);
     h.state_mut().session.set_rating(2, 0.5);
     let before = h.state().session.population().unwrap().clone();
     assert!(h.query_by_label("Homage to the Square").is_none());

@@ -1,10 +1,7 @@
 //! The real interface (egui_kittest driving the eframe app) with the real
 //! plugins: every test below clicks, holds and drags as a user would.
 
-use cet::{
-    plugin::{Catalog, PluginPath},
-    ui::{CetApp, GuiOptions},
-};
+use cet::ui::CetApp;
 use cet_e2e::{copy_shipped_plugins, SHIPPED};
 use eframe::egui;
 use egui_kittest::{kittest::Queryable, Harness};
@@ -13,21 +10,8 @@ use egui_kittest::{kittest::Queryable, Harness};
 fn harness() -> (Harness<'static, CetApp>, tempfile::TempDir) {
     let dir = tempfile::tempdir().unwrap();
     copy_shipped_plugins(dir.path());
-    let path = PluginPath::only(&[dir.path().to_path_buf()]);
-    let catalog = Catalog::load(&path);
-    assert_eq!(catalog.species().len(), SHIPPED.len());
-    let options = GuiOptions {
-        seed: 3,
-        species: Some("tree".into()),
-        ..GuiOptions::default()
-    };
-    let session = cet::ui::session(catalog, path, &options).unwrap();
-    let app = CetApp::new(session);
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .build_eframe(move |_cc| app);
-    h.run_steps(2);
+    let h = cet_e2e::app(dir.path(), Some("tree"), 3, |_| {});
+    assert_eq!(h.state().session.catalog().species().len(), SHIPPED.len());
     (h, dir)
 }
 
@@ -248,17 +232,7 @@ fn a_faulty_plugin_shows_its_fault_and_the_rest_goes_on() {
     let faulty =
         cet_e2e::build_faulty_plugin("ui-panic-step", "panic-step", cet_e2e::ApiChange::None);
     std::fs::copy(&faulty, dir.path().join(faulty.file_name().unwrap())).unwrap();
-    let path = PluginPath::only(&[dir.path().to_path_buf()]);
-    let catalog = Catalog::load(&path);
-    let options = GuiOptions {
-        species: Some("faulty".into()),
-        ..GuiOptions::default()
-    };
-    let app = CetApp::new(cet::ui::session(catalog, path, &options).unwrap());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .build_eframe(move |_cc| app);
+    let mut h = cet_e2e::app(dir.path(), Some("faulty"), 0, |_| {});
     // The dots panic in step after half a second.
     h.run_steps(45);
     let live = h.state().session.live();
@@ -296,17 +270,7 @@ fn faulty_plugins_are_listed_or_quarantined_and_the_tool_goes_on() {
         std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
     }
     cet_e2e::build_not_a_species(dir.path());
-    let path = PluginPath::only(&[dir.path().to_path_buf()]);
-    let catalog = Catalog::load(&path);
-    let options = GuiOptions {
-        species: Some("faulty".into()),
-        ..GuiOptions::default()
-    };
-    let app = CetApp::new(cet::ui::session(catalog, path, &options).unwrap());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .build_eframe(move |_cc| app);
+    let mut h = cet_e2e::app(dir.path(), Some("faulty"), 0, |_| {});
     h.run_steps(3);
     // NaN coordinates never reach the renderer: each window shows the fault.
     assert!(
@@ -343,15 +307,9 @@ fn a_runaway_drawing_is_capped_with_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     let lib = cet_e2e::build_faulty_plugin("ui-flood", "flood-draw", cet_e2e::ApiChange::None);
     std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
-    let path = PluginPath::only(&[dir.path().to_path_buf()]);
-    let catalog = Catalog::load(&path);
-    let mut session = cet::ui::session(catalog, path, &GuiOptions::default()).unwrap();
-    session.update_settings(|s| s.population_size = 2);
-    let app = CetApp::new(session);
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .build_eframe(move |_cc| app);
+    let mut h = cet_e2e::app(dir.path(), None, 0, |s| {
+        s.update_settings(|s| s.population_size = 2)
+    });
     h.run_steps(3);
     assert!(h.query_all_by_label_contains("drawing capped").count() >= 1);
     // Capped, not broken: the phenotypes go on.
