@@ -46,6 +46,12 @@ pub struct CetApp {
 /// How often the plugin folders are looked at, in seconds.
 const RESCAN_SECONDS: f64 = 2.0;
 
+/// What the controls panel needs of the species' state each frame.
+struct Controls {
+    settings: crate::engine::Settings,
+    running: bool,
+}
+
 /// A gesture being drawn into window `cell`, on its view plane.
 struct StrokeInProgress {
     cell: usize,
@@ -208,8 +214,7 @@ impl CetApp {
                 ui.weak("right-drag a window to orbit, scroll to zoom");
             }
         });
-        let notices = self.session.notices().to_vec();
-        if let Some(last) = notices.last() {
+        if let Some(last) = self.session.notices().last().cloned() {
             ui.horizontal(|ui| {
                 let color = if last.error {
                     Color32::from_rgb(255, 120, 110)
@@ -307,7 +312,12 @@ impl CetApp {
             ui.label("Load a species plugin to begin.");
             return;
         };
-        let Some(state) = self.session.state().cloned() else {
+        // Settings and flags only: the history can be long, and this runs
+        // every frame.
+        let Some(state) = self.session.state().map(|st| Controls {
+            settings: st.settings.clone(),
+            running: st.running,
+        }) else {
             return;
         };
         let m = species.manifest();
@@ -376,8 +386,8 @@ impl CetApp {
             self.genomes.clear();
             self.session.reset_population();
         }
-        if !state.history.is_empty() {
-            fitness_plot(ui, &state.history, 120.0);
+        if let Some(st) = self.session.state().filter(|st| !st.history.is_empty()) {
+            fitness_plot(ui, &st.history, 120.0);
         }
 
         ui.separator();
@@ -887,14 +897,14 @@ impl CetApp {
             ui.label("Drawing is off and every core evaluates. Click anywhere to stop and see the population.");
         });
         if let Some(state) = self.session.state() {
-            let history = state.history.clone();
-            if let Some(last) = history.last() {
+            if let Some(last) = state.history.last() {
                 ui.label(format!(
                     "generation {}: mean {:.4}, best {:.4}",
                     last.generation, last.mean, last.best
                 ));
             }
-            fitness_plot(ui, &history, ui.available_height() - 10.0);
+            let height = ui.available_height() - 10.0;
+            fitness_plot(ui, &state.history, height);
         }
     }
 
