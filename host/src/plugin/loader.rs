@@ -265,15 +265,6 @@ impl Catalog {
         }
     }
 
-    /// Adds an already-made species (a statically linked one), refusing a
-    /// duplicate id.
-    pub fn add(&mut self, species: Species) -> Result<Arc<Species>, LoadError> {
-        let path = PathBuf::from(species.origin().to_string());
-        let species = Arc::new(self.check_unique(&path, species)?);
-        self.species.push(Arc::clone(&species));
-        Ok(species)
-    }
-
     fn check_unique(&self, file: &Path, species: Species) -> Result<Species, LoadError> {
         match self.get(species.id()) {
             Some(first) => Err(LoadError::new(

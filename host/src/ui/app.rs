@@ -125,11 +125,6 @@ impl CetApp {
         }
     }
 
-    /// Whether the asexual-parent tool is armed.
-    pub fn asexual_tool(&self) -> bool {
-        self.asexual_tool
-    }
-
     /// The whole frame.
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();

@@ -103,12 +103,6 @@ impl Projection {
         }
     }
 
-    /// Pixels per plane unit (plane views), or an estimate at the target
-    /// (space views) used for widths and radii.
-    pub fn scale(&self) -> f32 {
-        self.scale
-    }
-
     /// A plane point on screen.
     pub fn plane(&self, x: f32, y: f32) -> Pos2 {
         Pos2::new(
