@@ -1,8 +1,9 @@
 //! The four articulated figure species (stick figure 2D, 2D and 3D variable
 //! morphology, Vertebrates) as the real `cet` binary sees them: each plugin
 //! passes `cet check-plugin`, and a short headless evolution with the
-//! default weights (travel first) clearly raises the population's mean
-//! travel.
+//! default weights breeds figures that stay on their feet: the population's
+//! mean flip (turns of the whole body) falls well below a turn while its
+//! mean score rises.
 
 use cet_e2e::{arg, cet_ok, plugin, read_log};
 
@@ -26,9 +27,10 @@ fn every_figure_plugin_passes_check_plugin() {
     }
 }
 
-/// Evolves species `FIGURES[i]` with a fixed seed and asserts that the mean
-/// travel of the last three generations is well above generation 0's.
-fn evolution_raises_mean_travel(i: usize) {
+/// Evolves species `FIGURES[i]` with a fixed seed and asserts that the last
+/// three generations tumble far less than generation 0 (random figures roll
+/// over two to seven turns in 10 s) and score higher.
+fn evolution_breeds_upright_figures(i: usize) {
     let (package, id, population, generations) = FIGURES[i];
     let lib = plugin(package);
     let dir = lib.parent().expect("the plugin lives in a folder");
@@ -71,34 +73,39 @@ fn evolution_raises_mean_travel(i: usize) {
             "{id}: best below mean in {r:?}"
         );
     }
-    let first = rows[0][travel];
-    let last = rows[generations - 2..]
-        .iter()
-        .map(|r| r[travel])
-        .sum::<f64>()
-        / 3.0;
+    let last3 = |c: usize| rows[generations - 2..].iter().map(|r| r[c]).sum::<f64>() / 3.0;
+    let flip = col("mean_flip");
+    let (first, last) = (rows[0][flip], last3(flip));
     assert!(
-        last > 1.3 * first,
-        "{id}: mean travel {first:.3} -> {last:.3} (last three generations)"
+        first > 1.5 && last < 1.0 && last < 0.4 * first,
+        "{id}: mean flip {first:.3} -> {last:.3} turns (last three generations)"
     );
+    let mean = col("mean");
+    assert!(
+        last3(mean) > rows[0][mean] + 0.5,
+        "{id}: mean score {:.3} -> {:.3}",
+        rows[0][mean],
+        last3(mean)
+    );
+    assert!(rows.iter().all(|r| r[travel] >= 0.0), "{id}");
 }
 
 #[test]
-fn evolution_raises_the_mean_travel_of_stick_figures_2d() {
-    evolution_raises_mean_travel(0);
+fn evolution_breeds_upright_stick_figures_2d() {
+    evolution_breeds_upright_figures(0);
 }
 
 #[test]
-fn evolution_raises_the_mean_travel_of_variable_2d_figures() {
-    evolution_raises_mean_travel(1);
+fn evolution_breeds_upright_variable_2d_figures() {
+    evolution_breeds_upright_figures(1);
 }
 
 #[test]
-fn evolution_raises_the_mean_travel_of_variable_3d_figures() {
-    evolution_raises_mean_travel(2);
+fn evolution_breeds_upright_variable_3d_figures() {
+    evolution_breeds_upright_figures(2);
 }
 
 #[test]
-fn evolution_raises_the_mean_travel_of_vertebrates() {
-    evolution_raises_mean_travel(3);
+fn evolution_breeds_upright_vertebrates() {
+    evolution_breeds_upright_figures(3);
 }

@@ -26,10 +26,17 @@ pub mod term {
 /// The terms' stable ids, in manifest order.
 pub const IDS: [&str; term::COUNT] = ["travel", "head-up", "gesture", "flip", "head-bump"];
 
-/// The default weights: travel dominates so that plain `cet evolve` evolves
-/// locomotion; a drawn gesture counts as much; small penalties discourage
-/// tumbling and head-first crawling without forbidding them.
-pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 0.05, 0.05];
+/// The default weights: travel drives plain `cet evolve` towards locomotion
+/// and a drawn gesture counts as much; a turn of the whole body costs as
+/// much as a unit of travel, so walkers beat wheels (a walker's rocking
+/// costs a little, a roller's rolling a lot) while the user can still breed
+/// tumblers by lowering it; head bumps cost a little.
+pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05];
+
+/// The defaults for an upright biped: as [`DEFAULT_WEIGHTS`], and a raised
+/// head counts too (for figures whose reach runs along a horizontal body,
+/// head-up says little, so the others leave it at 0).
+pub const BIPED_WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 1.0, 0.05];
 
 /// The head counts as touching the ground below this height.
 pub const HEAD_TOUCH: f32 = 0.02;
@@ -57,9 +64,9 @@ pub const EXPLANATION: &str = "Five fitness functions can drive automatic evolut
     match. The physics is qualitative: gravity, momentum, friction and damping act on a body that \
     only its own joints can bend; the ground changes only its overall velocity and spin.";
 
-/// Appends the five fitness functions, with [`DEFAULT_WEIGHTS`].
-pub fn declare_fitness(manifest: Manifest) -> Manifest {
-    let w = DEFAULT_WEIGHTS;
+/// Appends the five fitness functions with these default weights (usually
+/// [`DEFAULT_WEIGHTS`]).
+pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
     manifest
         .fitness(FitnessInfo::reward(
             IDS[term::TRAVEL],
@@ -238,6 +245,7 @@ mod tests {
     fn manifest_entries_have_the_agreed_ids() {
         let m = declare_scan_genes(declare_fitness(
             phenotype_api::Manifest::new("x", "X", "1.0.0").gene("a", "A", "a"),
+            DEFAULT_WEIGHTS,
         ));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, IDS);

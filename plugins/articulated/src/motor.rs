@@ -11,6 +11,10 @@ use std::f32::consts::TAU;
 
 use phenotype_api::{Genes, Manifest};
 
+/// The range of every articulated species' base frequency gene, Hz: from a
+/// slow stroll to a brisk trot for a figure about a unit tall.
+pub const FREQUENCY: (f32, f32) = (0.3, 1.5);
+
 /// A joint's frequency relative to the figure's base frequency: the thesis
 /// allows only equal frequencies and ratios of 2 and 0.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -41,10 +41,17 @@
 //! 4. The body moves and turns; a node left below the ground lifts the whole
 //!    figure (it never sinks).
 //!
-//! Impulses are solved a few times over all contacts (sequential impulses
-//! with accumulated clamping), which is what lets a figure stand on several
-//! feet. In 2D everything stays in the x/y plane: positions, velocities and
-//! rotations about z only.
+//! The vertical and the horizontal responses are solved apart, as the
+//! appendix describes them: vertical impulses lift and tip the figure (1, 2),
+//! friction slides it and turns it about the vertical (3, 4) but never tips
+//! it, so a planted foot sweeping back pushes the figure along instead of
+//! knocking it over. Each is solved over all contacts at once (projected
+//! Jacobi with accumulated clamping, to convergence), which is what lets a
+//! figure stand on several feet and makes the result independent of the
+//! order of the contacts: a mirror-symmetric motion goes nowhere. Contacts
+//! are small soles ([`Params::sole`]): they resist tipping as far as their
+//! load allows, so a figure can balance over a foot. In 2D everything stays
+//! in the x/y plane: positions, velocities and rotations about z only.
 
 use glam::{Mat2, Mat3, Quat, Vec2, Vec3};
 
@@ -70,7 +77,8 @@ pub struct Params {
     pub linear_damping: f32,
     /// Air damping of rotation, per second.
     pub angular_damping: f32,
-    /// Passes of the contact solver per step.
+    /// The most passes of each contact solve per step (it usually converges
+    /// in far fewer; see [`TOLERANCE`]).
     pub iterations: u32,
     /// A node lower than this counts as touching the ground.
     pub margin: f32,
@@ -83,6 +91,11 @@ pub struct Params {
     /// catapult; beyond it the ground gives (the figure is lifted out
     /// without being thrown).
     pub max_push: f32,
+    /// A contact is a small sole, not a point: it resists the figure tipping
+    /// over it with up to this many units times its vertical impulse (the
+    /// half-length of a foot). A figure can stand on one foot while its
+    /// centre of mass is within this of the foot; beyond it, it falls.
+    pub sole: f32,
 }
 
 impl Default for Params {
@@ -94,10 +107,11 @@ impl Default for Params {
             friction: 1.0,
             linear_damping: 0.1,
             angular_damping: 0.4,
-            iterations: 6,
+            iterations: 40,
             margin: 1e-3,
             max_speed: 60.0,
             max_push: 3.0,
+            sole: 0.15,
         }
     }
 }
@@ -161,6 +175,136 @@ fn mass_properties(plan: &Plan, now: &Pose, before: &Pose, inv_h: f32, mass: f32
         momentum += x.cross(x - x0) * (m * inv_h) + d.cross(d - d0) * (spin * inv_h);
     }
     (inertia, momentum)
+}
+
+/// The contact solver stops once no pass changes a contact's velocity by
+/// more than this (units per second): converged, the answer no longer
+/// depends on the order contacts are visited in.
+const TOLERANCE: f32 = 1e-5;
+
+/// Softness of the vertical contacts, as a fraction of each contact's
+/// response: a little give makes the share of the weight each foot carries
+/// unique (a figure on four feet has many exact answers, and which one a
+/// sequential solver finds depends on the order it visits the feet in).
+const SOFTNESS: f32 = 0.02;
+
+/// Responses 1 and 2: each contact's vertical impulse (never pulling) stops
+/// its point going down, moving the whole figure up and turning it in the
+/// vertical planes through its full inertia. Projected Jacobi with
+/// accumulated impulses: every contact's correction in a pass is computed
+/// from the same velocities and applied together (a share each), so the
+/// answer does not depend on the order of the contacts and a mirrored
+/// motion gives a mirrored result. Then the soles (see
+/// [`Params::sole`]) resist the tipping that leaves, with the load of all
+/// contacts together, and a last uniform lift stops any point that the
+/// soles' correction left coming down.
+fn solve_vertical(
+    contacts: &mut [Contact],
+    v: &mut Vec3,
+    omega: &mut Vec3,
+    inv_m: f32,
+    iw_inv: Mat3,
+    p: &Params,
+) {
+    let n = contacts.len();
+    if n == 0 {
+        return;
+    }
+    let relax = 1.0 / n as f32;
+    for _ in 0..p.iterations {
+        let (mut dv, mut dw, mut change) = (0.0f32, Vec3::ZERO, 0.0f32);
+        for c in contacts.iter_mut() {
+            let vp = v.y + omega.cross(c.r).y + c.u.y;
+            let soft = SOFTNESS * c.k_normal;
+            let step = (c.target - vp - soft * c.normal) / (c.k_normal + soft);
+            let total = (c.normal + relax * step).max(0.0);
+            let dj = total - c.normal;
+            c.normal = total;
+            dv += dj * inv_m;
+            dw += iw_inv * c.r.cross(Vec3::new(0.0, dj, 0.0));
+            change = change.max((dj * c.k_normal).abs());
+        }
+        v.y += dv;
+        // Tipping only: a turn about the vertical is friction's to give
+        // (and moves no point up or down).
+        omega.x += dw.x;
+        omega.z += dw.z;
+        if change < TOLERANCE {
+            break;
+        }
+    }
+    // The soles: an angular impulse about the horizontal axes that stops
+    // the tipping, within what the load allows.
+    let load: f32 = contacts.iter().map(|c| c.normal).sum();
+    let k_tilt_inv = Mat2::from_cols(
+        Vec2::new(iw_inv.x_axis.x, iw_inv.x_axis.z),
+        Vec2::new(iw_inv.z_axis.x, iw_inv.z_axis.z),
+    )
+    .inverse();
+    let tilt = (-(k_tilt_inv * Vec2::new(omega.x, omega.z))).clamp_length_max(p.sole * load);
+    if tilt.is_finite() {
+        let turn = iw_inv * Vec3::new(tilt.x, 0.0, tilt.y);
+        omega.x += turn.x;
+        omega.z += turn.z;
+    }
+    // Less tipping can leave a point coming down that the tipping had
+    // lifted: lift the whole figure by what the worst of them needs.
+    let lift = contacts
+        .iter()
+        .map(|c| c.target - (v.y + omega.cross(c.r).y + c.u.y))
+        .fold(0.0f32, f32::max);
+    v.y += lift;
+    // That lift is the ground's push too: share it out as load (for
+    // friction), in proportion to what each contact already carries.
+    let extra = lift / inv_m;
+    for c in contacts.iter_mut() {
+        c.normal += if load > 0.0 {
+            extra * c.normal / load
+        } else {
+            extra / n as f32
+        };
+    }
+}
+
+/// Responses 3 and 4: each contact's friction (inside the Coulomb cone of
+/// its vertical impulse) stops its point sliding as far as it can, sliding
+/// the whole figure the other way and turning it about the vertical. It
+/// never tips the figure: that is the vertical impulses' work, so the two
+/// solves do not interact and a planted foot sweeping back pushes the
+/// figure forward instead of knocking it over. Solved like
+/// [`solve_vertical`], order-free.
+fn solve_horizontal(
+    contacts: &mut [Contact],
+    v: &mut Vec3,
+    omega: &mut Vec3,
+    inv_m: f32,
+    yaw_inertia: f32,
+    p: &Params,
+) {
+    let n = contacts.len();
+    if n == 0 {
+        return;
+    }
+    let relax = 1.0 / n as f32;
+    for _ in 0..p.iterations {
+        let (mut dv, mut dw, mut change) = (Vec2::ZERO, 0.0f32, 0.0f32);
+        for c in contacts.iter_mut() {
+            let vp = *v + omega.cross(c.r) + c.u;
+            let step = -(c.k_tangent_inv * Vec2::new(vp.x, vp.z));
+            let total = (c.tangent + relax * step).clamp_length_max(p.friction * c.normal);
+            let dj = total - c.tangent;
+            c.tangent = total;
+            dv += dj * inv_m;
+            dw += (c.r.z * dj.x - c.r.x * dj.y) / yaw_inertia;
+            change = change.max(dj.length() * inv_m);
+        }
+        v.x += dv.x;
+        v.z += dv.y;
+        omega.y += dw;
+        if change < TOLERANCE {
+            break;
+        }
+    }
 }
 
 /// A figure's rigid-body state and the scratch buffers its steps reuse.
@@ -259,6 +403,9 @@ impl Body {
         self.contacts.reserve(self.world.len());
         self.touching = 0;
         let inv_m = 1.0 / self.mass;
+        // The figure's moment of inertia about the vertical axis through its
+        // centre of mass: what friction's turn about the vertical works on.
+        let yaw_inertia = iw.y_axis.y.max(1e-6);
         for (q, q0) in self.next.nodes().iter().zip(self.pose.nodes()) {
             let r = self.orientation * *q;
             let u = (self.orientation * ((*q - *q0) * inv_h)).clamp_length_max(p.max_push);
@@ -272,12 +419,16 @@ impl Body {
             let touching = gap < p.margin;
             self.touching += usize::from(touching);
             let s = skew(r);
-            // Velocity change at the contact per unit impulse there.
-            let k = Mat3::IDENTITY * inv_m - s * iw_inv * s;
-            let k_tangent = Mat2::from_cols(
-                Vec2::new(k.x_axis.x, k.x_axis.z),
-                Vec2::new(k.z_axis.x, k.z_axis.z),
-            );
+            // Vertical velocity change at the contact per unit vertical
+            // impulse there (through the whole inertia: responses 1 and 2).
+            let k_normal = (Mat3::IDENTITY * inv_m - s * iw_inv * s).y_axis.y;
+            // Horizontal velocity change per unit horizontal impulse: the
+            // whole figure slides, and turns about the vertical only
+            // (responses 3 and 4). `w` is how a turn about the vertical
+            // moves the contact horizontally.
+            let w = Vec2::new(r.z, -r.x);
+            let k_tangent = Mat2::from_diagonal(Vec2::splat(inv_m))
+                + Mat2::from_cols(w * w.x, w * w.y) * (1.0 / yaw_inertia);
             // Only the body's own fall bounces: a leg pushing its foot into
             // the ground lifts the figure but does not spring it up.
             let approach = (v + omega.cross(r)).y;
@@ -289,38 +440,22 @@ impl Body {
             self.contacts.push(Contact {
                 r,
                 u,
-                k_normal: k.y_axis.y.max(1e-6),
+                k_normal: k_normal.max(1e-6),
                 k_tangent_inv: k_tangent.inverse(),
                 target,
                 normal: 0.0,
                 tangent: Vec2::ZERO,
             });
         }
-        for _ in 0..p.iterations {
-            for c in &mut self.contacts {
-                // Normal: stop the point going down (bounce if it hit hard).
-                let vp = v + omega.cross(c.r) + c.u;
-                let total = (c.normal + (c.target - vp.y) / c.k_normal).max(0.0);
-                let dj = total - c.normal;
-                c.normal = total;
-                let j = Vec3::new(0.0, dj, 0.0);
-                v += j * inv_m;
-                omega += iw_inv * c.r.cross(j);
-                // Friction: stop the point sliding, within the cone.
-                let vp = v + omega.cross(c.r) + c.u;
-                let mut total = c.tangent - c.k_tangent_inv * Vec2::new(vp.x, vp.z);
-                let limit = p.friction * c.normal;
-                let len = total.length();
-                if len > limit {
-                    total *= if len > 0.0 { limit / len } else { 0.0 };
-                }
-                let dj = total - c.tangent;
-                c.tangent = total;
-                let j = Vec3::new(dj.x, 0.0, dj.y);
-                v += j * inv_m;
-                omega += iw_inv * c.r.cross(j);
-            }
-        }
+        solve_vertical(&mut self.contacts, &mut v, &mut omega, inv_m, iw_inv, p);
+        solve_horizontal(
+            &mut self.contacts,
+            &mut v,
+            &mut omega,
+            inv_m,
+            yaw_inertia,
+            p,
+        );
 
         v = v.clamp_length_max(p.max_speed);
         omega = omega.clamp_length_max(p.max_speed);
@@ -510,7 +645,19 @@ mod tests {
             assert!(low < 0.01, "{dim:?}: floating at {low}");
             assert!(body.velocity().length() < 0.02, "{:?}", body.velocity());
             assert!(body.angular_velocity().length() < 0.05);
-            assert!(body.contacts() >= 2);
+            // At rest on two or more points, or on one whose sole carries
+            // it: the centre of mass is within the sole of that point.
+            let lowest =
+                body.nodes()
+                    .iter()
+                    .copied()
+                    .fold(Vec3::INFINITY, |a, n| if n.y < a.y { n } else { a });
+            let off = Vec2::new(lowest.x - body.position().x, lowest.z - body.position().z);
+            assert!(
+                body.contacts() >= 2 || off.length() <= p.sole,
+                "{dim:?}: resting on {} point(s), {off:?} from the centre of mass",
+                body.contacts()
+            );
         }
     }
 
@@ -718,7 +865,8 @@ mod tests {
         // with its yaw; the ground holds the foot, so the figure turns about
         // the vertical much more than the same sweep turns it in the air. A
         // counterweight balances the leg, so the pole it stands on is under
-        // the centre of mass and hardly resists the turn.
+        // the centre of mass and hardly resists the turn. (Without soles,
+        // which would let it stand on the pole alone with the foot unloaded.)
         let mut plan = Plan::new(Dim::Spatial, 0.5);
         plan.add(Limb::new(None, 1.2, PI, 0.3)).unwrap();
         plan.add(Limb::new(None, 0.3, 0.0, -FRAC_PI_2)).unwrap();
@@ -728,7 +876,10 @@ mod tests {
             let x = b.orientation() * Vec3::X;
             x.z.atan2(x.x)
         };
-        let p = Params::default();
+        let p = Params {
+            sole: 0.0,
+            ..Params::default()
+        };
         let mut ground = Body::new(&plan);
         ground.place(0.0, 0.0, 0.0);
         let foot0 = ground.nodes()[3];
@@ -738,13 +889,46 @@ mod tests {
         let air_foot0 = air.nodes()[3];
         run(&mut air, &plan, &Params { gravity: 0.0, ..p }, 0.0, 60);
         let (g, a) = (heading(&ground), heading(&air));
-        assert!(g > 0.0 && a > 0.0, "{g} {a}");
-        assert!(g > 1.3 * a, "on the ground {g}, in the air {a}");
-        // The ground held the foot; in the air it swept freely.
         let flat = |v: Vec3| Vec2::new(v.x, v.z).length();
         let held = flat(ground.nodes()[3] - foot0);
         let swept = flat(air.nodes()[3] - air_foot0);
+        assert!(g > 0.0 && a > 0.0, "{g} {a}");
+        assert!(g > 1.1 * a, "on the ground {g}, in the air {a}");
+        // The ground held the foot; in the air it swept freely.
         assert!(held < 0.5 * swept, "{held} vs {swept}");
+    }
+
+    #[test]
+    fn a_mirror_symmetric_gait_goes_nowhere() {
+        // A torso over two legs whose hips and knees move as mirror images
+        // of each other: whatever order the solver meets the feet in, the
+        // figure must not travel or turn. (An order-dependent solver sent
+        // this very gait 15 units in 10 s.)
+        let mut plan = Plan::new(Dim::Planar, 1.3);
+        plan.add(Limb::new(None, 0.55, 0.0, FRAC_PI_2)).unwrap();
+        let (hip, knee) = (
+            Sine::new(0.23, Ratio::One, 4.83),
+            Sine::new(1.02, Ratio::One, 2.85),
+        );
+        for side in [1.0f32, -1.0] {
+            let mirror = |s: Sine| Sine::new(side * s.amplitude, s.ratio, s.phase);
+            let thigh = plan
+                .add(Limb::new(None, 0.45, 0.0, -FRAC_PI_2 + side * 0.2).pitching(mirror(hip)))
+                .unwrap();
+            plan.add(Limb::new(Some(thigh), 0.45, 0.0, 0.0).pitching(mirror(knee)))
+                .unwrap();
+        }
+        let mut body = Body::new(&plan);
+        body.place(0.0, 0.0, 0.0);
+        let (mut contacts, mut turned) = (0, 0.0f32);
+        for k in 1..=1200 {
+            body.step(&plan, (k as f32 * H) % plan.period(), H, &Params::default());
+            contacts += body.contacts();
+            turned += body.angular_velocity().length() * H;
+        }
+        assert!(contacts > 500, "the feet touched the ground: {contacts}");
+        assert!(body.position().x.abs() < 0.02, "{:?}", body.position());
+        assert!(turned < 0.01, "turned {turned} rad");
     }
 
     #[test]

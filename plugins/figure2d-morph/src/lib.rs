@@ -38,9 +38,6 @@ pub const LENGTH: (f32, f32) = (0.2, 0.7);
 /// The largest joint swing, radians either side of rest (60 degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
-/// The base frequency's range, Hz.
-pub const FREQUENCY: (f32, f32) = (0.2, 1.0);
-
 /// Gene indices, in genome order.
 pub mod gene {
     use super::MAX_LIMBS;
@@ -75,7 +72,11 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
     let n = genes.int(gene::LIMBS, MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
     let mut p = Plan::new(
         Dim::Planar,
-        genes.range(gene::FREQUENCY, FREQUENCY.0, FREQUENCY.1),
+        genes.range(
+            gene::FREQUENCY,
+            articulated::FREQUENCY.0,
+            articulated::FREQUENCY.1,
+        ),
     );
     let amplitude = Series::from_genes(genes, gene::AMPLITUDE, 0.0, MAX_AMPLITUDE);
     let phase = Series::from_genes(genes, gene::PHASE, 0.0, TAU);
@@ -138,7 +139,7 @@ impl Species for Figure2dMorph {
         .gene(
             "frequency",
             "Frequency",
-            "Base rhythm of every joint, 0.2 to 1 swings per second",
+            "Base rhythm of every joint, 0.3 to 1.5 swings per second",
         )
         .gene(
             "limb0-length",
@@ -185,7 +186,7 @@ impl Species for Figure2dMorph {
             "0 to 1: the lower third half the base frequency, the middle equal, the top third \
              twice",
         );
-        declare_fitness(declare_scan_genes(m))
+        declare_fitness(declare_scan_genes(m), articulated::fitness::DEFAULT_WEIGHTS)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }

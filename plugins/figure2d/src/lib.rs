@@ -39,9 +39,6 @@ pub const HIP_SPREAD: f32 = 0.2;
 /// The largest joint swing, radians either side of rest (60 degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
-/// The base frequency's range, Hz.
-pub const FREQUENCY: (f32, f32) = (0.2, 1.0);
-
 /// Gene indices, in genome order.
 pub mod gene {
     /// Base frequency of the motor program.
@@ -83,7 +80,11 @@ fn joint_sine(genes: &Genes<'_>, j: usize) -> Sine {
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
     let mut p = Plan::new(
         Dim::Planar,
-        genes.range(gene::FREQUENCY, FREQUENCY.0, FREQUENCY.1),
+        genes.range(
+            gene::FREQUENCY,
+            articulated::FREQUENCY.0,
+            articulated::FREQUENCY.1,
+        ),
     );
     let torso = p.add(Limb::new(None, TORSO, 0.0, FRAC_PI_2))?;
     for (side, spread) in [(0, HIP_SPREAD), (1, -HIP_SPREAD)] {
@@ -139,7 +140,7 @@ impl Species for Figure2d {
                     "Where in its swing the joint starts, 0 to 360 degrees",
                 );
         }
-        declare_fitness(declare_scan_genes(m))
+        declare_fitness(declare_scan_genes(m), articulated::fitness::BIPED_WEIGHTS)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }
@@ -233,15 +234,57 @@ mod tests {
         }
     }
 
+    /// A hand-built alternating gait (found by a search over hips in
+    /// antiphase, knees free): the legs take turns, each foot planted while
+    /// it sweeps back and lifted while it swings forward.
+    fn stepper() -> Vec<f32> {
+        vec![
+            0.655, 0.507, 0.5, 0.846, 0.689, 0.5, 0.280, 0.507, 0.5, 0.346, 0.647, 0.5, 0.903, 0.0,
+            0.5,
+        ]
+    }
+
     #[test]
-    fn a_walking_rhythm_travels_and_a_still_figure_does_not() {
-        let mut w = figure(&walker());
-        testing::run(&mut w, 10.0);
-        let travel = w.terms()[term::TRAVEL];
+    fn alternating_legs_walk_upright_and_a_still_figure_does_not_move() {
+        let mut w = figure(&stepper());
+        // Per foot (nodes 3 and 5): time on the ground, how far it slid
+        // there, and how often it lifted off.
+        let (mut down, mut slid, mut lifts) = ([0.0f32; 2], [0.0f32; 2], [0u32; 2]);
+        let mut last = [None::<f32>; 2];
+        for _ in 0..1200 {
+            w.advance(SUBSTEP);
+            for (k, node) in [3, 5].into_iter().enumerate() {
+                let p = w.body().nodes()[node];
+                if p.y < 0.003 {
+                    down[k] += SUBSTEP;
+                    slid[k] += last[k].map_or(0.0, |x| (p.x - x).abs());
+                    last[k] = Some(p.x);
+                } else {
+                    lifts[k] += u32::from(last[k].is_some());
+                    last[k] = None;
+                }
+            }
+        }
+        let t = w.terms();
+        assert!(t[term::TRAVEL] > 3.0, "{t:?}");
+        assert!(t[term::FLIP] < 0.25, "{t:?}");
+        assert!(t[term::HEAD_UP] > 0.9 && t[term::HEAD_BUMP] == 0.0, "{t:?}");
+        // It steps: both feet lift off again and again, each carries the
+        // figure for a good part of the time, and they hold, not skate.
+        for k in 0..2 {
+            assert!(
+                lifts[k] >= 8 && down[k] > 2.0,
+                "foot {k}: {lifts:?} {down:?}"
+            );
+        }
+        assert!(
+            slid[0] + slid[1] < 0.5 * t[term::TRAVEL],
+            "slid {slid:?} {t:?}"
+        );
+
         let mut still = figure(&genes(0.5, [(0.0, 0.5, 0.0); 4]));
         testing::run(&mut still, 10.0);
         assert!(still.terms()[term::TRAVEL] < 1e-3);
-        assert!(travel > 0.5, "the walker went {travel}");
         assert!(w.tracker().time() > 9.9 && (w.time() - 10.0).abs() < 2.0 * f64::from(SUBSTEP));
     }
 

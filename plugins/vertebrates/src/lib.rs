@@ -56,9 +56,6 @@ pub const MAX_LIMB_SEGMENTS: usize = 4;
 /// degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
-/// The base frequency's range, Hz.
-pub const FREQUENCY: (f32, f32) = (0.2, 1.0);
-
 /// Degrees to radians.
 const DEG: f32 = PI / 180.0;
 
@@ -203,7 +200,11 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
 
     let mut plan = Plan::new(
         Dim::Spatial,
-        genes.range(gene::FREQUENCY, FREQUENCY.0, FREQUENCY.1),
+        genes.range(
+            gene::FREQUENCY,
+            articulated::FREQUENCY.0,
+            articulated::FREQUENCY.1,
+        ),
     );
     let mut roles = Vec::new();
     let mut joint = 0;
@@ -362,7 +363,7 @@ impl Species for Vertebrates {
             .gene(
                 "frequency",
                 "Frequency",
-                "Base rhythm of the pitch motions, 0.2 to 1 swings per second",
+                "Base rhythm of the pitch motions, 0.3 to 1.5 swings per second",
             )
             .gene(
                 "veer-frequency",
@@ -406,7 +407,7 @@ impl Species for Vertebrates {
         let m = series.iter().fold(m, |m, (id, label, what, range)| {
             declare_series(m, id, label, what, range)
         });
-        declare_fitness(declare_scan_genes(m))
+        declare_fitness(declare_scan_genes(m), articulated::fitness::DEFAULT_WEIGHTS)
             .duration(10.0)
             .view(View::space(GROUND))
     }
