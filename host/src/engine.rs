@@ -41,11 +41,12 @@ pub struct Settings {
 
 impl Settings {
     /// The defaults for a species: its default duration and weights, 12
-    /// individuals (the interface's grid), mutation rate 0.1.
+    /// individuals (the interface's grid), the default mutation rate for its
+    /// genome ([`crate::ga::default_mutation_rate`]).
     pub fn for_species(manifest: &Manifest) -> Self {
         Self {
             population_size: 12,
-            mutation_rate: 0.1,
+            mutation_rate: crate::ga::default_mutation_rate(manifest.genes.len()),
             duration: manifest.default_duration,
             weights: manifest.fitness.iter().map(|f| f.default_weight).collect(),
             user_weight: 0.0,

@@ -35,6 +35,14 @@ impl GaParams {
     }
 }
 
+/// The default per-gene mutation rate for a genome of `gene_count` genes:
+/// one mutated gene per offspring on average (the classic 1/L), at most
+/// 0.1. A fixed rate breaks long genomes: at 0.1, four of a Vertebrate's 44
+/// genes change in every child, and an evolved gait rarely survives that.
+pub fn default_mutation_rate(gene_count: usize) -> f32 {
+    (1.0 / gene_count.max(1) as f32).min(0.1)
+}
+
 /// Wraps a value into `[0, 1)`: 1.2 becomes 0.2, -0.3 becomes 0.7.
 pub fn wrap_unit(v: f32) -> f32 {
     let w = v.rem_euclid(1.0);
@@ -238,6 +246,16 @@ pub fn rank_weights(scores: &[Option<f32>]) -> Vec<f32> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_default_mutation_rate_changes_one_gene_per_child() {
+        assert_eq!(default_mutation_rate(8), 0.1);
+        assert_eq!(default_mutation_rate(10), 0.1);
+        assert_eq!(default_mutation_rate(20), 0.05);
+        assert!((default_mutation_rate(44) * 44.0 - 1.0).abs() < 1e-6);
+        assert_eq!(default_mutation_rate(0), 0.1);
+    }
+
     use super::*;
     use phenotype_api::Manifest;
     use rand::SeedableRng;

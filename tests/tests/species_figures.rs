@@ -8,13 +8,13 @@
 use cet_e2e::{arg, cet_ok, plugin, read_log};
 
 /// The species: package, id, and the evolution run that shows progress
-/// (population, generations; the profile optimises a little even in debug
-/// builds, so each run takes seconds).
+/// (population, generations: the standard run; the profile
+/// optimises a little even in debug builds, so each run takes seconds).
 const FIGURES: [(&str, &str, &str, &str); 4] = [
-    ("species-figure2d", "figure2d", "40", "20"),
-    ("species-figure2d-morph", "figure2d-morph", "40", "20"),
-    ("species-figure3d-morph", "figure3d-morph", "40", "20"),
-    ("species-vertebrates", "vertebrates", "40", "20"),
+    ("species-figure2d", "figure2d", "100", "30"),
+    ("species-figure2d-morph", "figure2d-morph", "100", "30"),
+    ("species-figure3d-morph", "figure3d-morph", "100", "30"),
+    ("species-vertebrates", "vertebrates", "100", "30"),
 ];
 
 #[test]

@@ -107,7 +107,7 @@ impl Default for Params {
             friction: 1.0,
             linear_damping: 0.1,
             angular_damping: 0.4,
-            iterations: 40,
+            iterations: 16,
             margin: 1e-3,
             max_speed: 60.0,
             max_push: 3.0,
@@ -285,9 +285,16 @@ fn solve_horizontal(
     if n == 0 {
         return;
     }
-    let relax = 1.0 / n as f32;
+    // The soles also resist twisting, as far as friction over their size
+    // allows: one more constraint, solved with the contacts.
+    let twist_limit = p.friction * p.sole * contacts.iter().map(|c| c.normal).sum::<f32>();
+    let mut twist = 0.0f32;
+    let relax = 1.0 / (n + 1) as f32;
     for _ in 0..p.iterations {
         let (mut dv, mut dw, mut change) = (Vec2::ZERO, 0.0f32, 0.0f32);
+        let total = (twist - relax * yaw_inertia * omega.y).clamp(-twist_limit, twist_limit);
+        dw += (total - twist) / yaw_inertia;
+        twist = total;
         for c in contacts.iter_mut() {
             let vp = *v + omega.cross(c.r) + c.u;
             let step = -(c.k_tangent_inv * Vec2::new(vp.x, vp.z));
