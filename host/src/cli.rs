@@ -11,6 +11,7 @@ use std::{
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use phenotype_api::Manifest;
 
 use crate::{
     check,
@@ -73,6 +74,10 @@ pub struct GuiArgs {
     /// The species to show first.
     #[arg(long)]
     pub species: Option<String>,
+    /// Start with this genotype file as the population of the --species
+    /// shown first (a bad file is refused with its error, as in the window).
+    #[arg(long, value_name = "FILE")]
+    pub init: Option<PathBuf>,
     /// Render some frames, write a PNG of the window here, and exit.
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
@@ -96,9 +101,10 @@ pub struct EvolveArgs {
     /// Seconds of simulated time per evaluation [default: the species'].
     #[arg(long)]
     pub duration: Option<f32>,
-    /// Per-gene mutation probability.
-    #[arg(long, default_value_t = 0.1)]
-    pub mutation_rate: f32,
+    /// Per-gene mutation probability [default: 1 / the number of genes, at
+    /// most 0.1: one changed gene per offspring].
+    #[arg(long)]
+    pub mutation_rate: Option<f32>,
     /// Weight of a fitness function, as ID=W (repeatable); others keep their
     /// default weights.
     #[arg(long = "weight", value_name = "FITNESS_ID=W")]
@@ -113,6 +119,19 @@ pub struct EvolveArgs {
     /// Start from this genotype file instead of a random population.
     #[arg(long, value_name = "FILE")]
     pub init: Option<PathBuf>,
+    /// A gesture file (TOML: `points = [[x, y, seconds], ...]`, as the
+    /// window's "Save gesture…" writes it) handed to every phenotype, for
+    /// species with a `gesture` fitness.
+    #[arg(long, value_name = "FILE")]
+    pub gesture: Option<PathBuf>,
+    /// How the gesture is compared: `direction-speed` or `distance`
+    /// [default: the file's, else direction-speed].
+    #[arg(long, value_name = "ALGORITHM", requires = "gesture")]
+    pub gesture_algorithm: Option<String>,
+    /// Hold a gene at a value in [0, 1] for the whole run, as ID=VALUE
+    /// (repeatable): every individual gets it, before each evaluation.
+    #[arg(long = "freeze-gene", value_name = "GENE_ID=VALUE")]
+    pub freeze_genes: Vec<String>,
     /// Save the final population to this genotype file.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -157,6 +176,7 @@ fn gui(path: PluginPath, args: &GuiArgs) -> Result<ExitCode, String> {
     let options = crate::ui::GuiOptions {
         seed: args.seed,
         species: args.species.clone(),
+        init: args.init.clone(),
         screenshot: args.screenshot.clone(),
         frames: args.frames,
     };
@@ -277,6 +297,32 @@ fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
     }
 }
 
+/// `--freeze-gene ID=VALUE` flags as (gene index, value) pairs.
+fn parse_frozen(manifest: &Manifest, given: &[String]) -> Result<Vec<(usize, f32)>, String> {
+    given
+        .iter()
+        .map(|arg| {
+            let (id, value) = arg
+                .split_once('=')
+                .ok_or_else(|| format!("--freeze-gene {arg}: expected GENE_ID=VALUE"))?;
+            let gene = manifest.gene_index(id).ok_or_else(|| {
+                let ids: Vec<&str> = manifest.genes.iter().map(|g| g.id.as_str()).collect();
+                format!(
+                    "--freeze-gene {arg}: `{}` has no gene `{id}`; its genes are: {}",
+                    manifest.id,
+                    ids.join(", ")
+                )
+            })?;
+            match value.parse::<f32>() {
+                Ok(v) if (0.0..=1.0).contains(&v) => Ok((gene, v)),
+                _ => Err(format!(
+                    "--freeze-gene {arg}: the value must be a number in [0, 1]"
+                )),
+            }
+        })
+        .collect()
+}
+
 fn parse_weights(species: &Species, given: &[String]) -> Result<Vec<f32>, String> {
     let m = species.manifest();
     let mut weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
@@ -330,11 +376,10 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         }
     };
     let manifest = species.manifest();
-    if !(0.0..=1.0).contains(&args.mutation_rate) {
-        return Err(format!(
-            "--mutation-rate {} is outside [0, 1]",
-            args.mutation_rate
-        ));
+    if let Some(rate) = args.mutation_rate {
+        if !(0.0..=1.0).contains(&rate) {
+            return Err(format!("--mutation-rate {rate} is outside [0, 1]"));
+        }
     }
     let population = match &args.init {
         Some(file) => Population::load(file, manifest).map_err(|e| e.to_string())?,
@@ -351,7 +396,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     }
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
-    settings.mutation_rate = args.mutation_rate;
+    if let Some(rate) = args.mutation_rate {
+        settings.mutation_rate = rate;
+    }
     settings.weights = parse_weights(&species, &args.weights)?;
     if let Some(d) = args.duration {
         if !(d.is_finite() && d > 0.0) {
@@ -364,6 +411,14 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     if args.threads == Some(0) {
         return Err("--threads must be at least 1".into());
     }
+    if let Some(file) = &args.gesture {
+        let mut gesture = crate::gesture_file::load(file)?;
+        if let Some(name) = &args.gesture_algorithm {
+            gesture.algorithm = crate::gesture_file::parse_algorithm(name)?;
+        }
+        settings.gesture = Some(gesture);
+    }
+    let frozen = parse_frozen(manifest, &args.freeze_genes)?;
     let mut log = match &args.log {
         Some(path) => {
             let f = fs::File::create(path)
@@ -390,6 +445,13 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     let mut first = None;
     let mut last = None;
     for g in 0..=args.generations {
+        for ind in &mut population.individuals {
+            for &(gene, value) in &frozen {
+                if let Some(v) = ind.genes.get_mut(gene) {
+                    *v = value;
+                }
+            }
+        }
         let evaluated = engine.evaluate(&species, &mut population, &settings);
         let stats = evaluated.stats(species.fitness_count());
         if let Some((path, w)) = &mut log {

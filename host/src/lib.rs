@@ -9,6 +9,7 @@ pub mod cli;
 pub mod engine;
 pub mod ga;
 pub mod genotype;
+pub mod gesture_file;
 pub mod plugin;
 pub mod seed;
 #[cfg(feature = "gui")]

@@ -134,7 +134,7 @@ fn a_run_continues_from_its_saved_population() {
 
 #[test]
 fn bad_options_are_refused_with_the_reason() {
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["evolve", "--species", "dragon"],
             "no species `dragon` is loaded",
@@ -157,6 +157,24 @@ fn bad_options_are_refused_with_the_reason() {
             &["evolve", "--species", "tree", "--mutation-rate", "3"],
             "outside [0, 1]",
         ),
+        (
+            &["evolve", "--species", "tree", "--freeze-gene", "wings=0.5"],
+            "`tree` has no gene `wings`; its genes are: x, y,",
+        ),
+        (
+            &["evolve", "--species", "tree", "--freeze-gene", "levels=2"],
+            "the value must be a number in [0, 1]",
+        ),
+        (
+            &[
+                "evolve",
+                "--species",
+                "tree",
+                "--gesture",
+                "/no/such/stroke.toml",
+            ],
+            "/no/such/stroke.toml: cannot read it",
+        ),
     ];
     for (args, phrase) in cases {
         let out = cet_e2e::cet(args);
@@ -164,4 +182,67 @@ fn bad_options_are_refused_with_the_reason() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(phrase), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn frozen_genes_hold_and_a_gesture_file_drives_the_gesture_term() {
+    let tmp = tempfile::tempdir().expect("a scratch folder");
+    let (out, log) = (tmp.path().join("pop.toml"), tmp.path().join("log.csv"));
+    let stroke = tmp.path().join("stroke.toml");
+    // A head bobbing a little above a standing figure2d's, once a second.
+    let points: Vec<String> = (0..=40)
+        .map(|k| {
+            let t = k as f32 * 0.05;
+            let y = 1.25 + 0.12 * (std::f32::consts::TAU * t).sin();
+            format!("[0.0, {y}, {t}]")
+        })
+        .collect();
+    fs::write(&stroke, format!("points = [{}]\n", points.join(", "))).expect("written");
+    cet_ok(&[
+        "evolve",
+        "--species",
+        "figure2d",
+        "--population",
+        "12",
+        "--generations",
+        "3",
+        "--gesture",
+        arg(&stroke),
+        "--gesture-algorithm",
+        "distance",
+        "--freeze-gene",
+        "scan-delay=0",
+        "--freeze-gene",
+        "scan-rate=0.5",
+        "--out",
+        arg(&out),
+        "--log",
+        arg(&log),
+    ]);
+    let saved = fs::read_to_string(&out).expect("saved");
+    let genes: Vec<Vec<f64>> = saved
+        .lines()
+        .filter_map(|l| l.strip_prefix("genes = ["))
+        // The header's gene ids are strings; individuals' genes are numbers.
+        .filter(|l| !l.starts_with('"'))
+        .map(|l| {
+            l.trim_end_matches(']')
+                .split(',')
+                .map(|v| v.trim().parse().expect("a number"))
+                .collect()
+        })
+        .collect();
+    assert_eq!(genes.len(), 12);
+    // scan-delay and scan-rate are figure2d's last two genes.
+    assert!(
+        genes.iter().all(|g| g[13] == 0.0 && g[14] == 0.5),
+        "{genes:?}"
+    );
+    // Every individual was scored against the stroke.
+    let (header, rows) = read_log(&log);
+    let col = header
+        .iter()
+        .position(|h| h == "mean_gesture")
+        .expect("a gesture column");
+    assert!(rows.iter().all(|r| r[col] > 0.05), "{rows:?}");
 }

@@ -22,6 +22,8 @@ pub struct GuiOptions {
     pub seed: u64,
     /// The species to show first (its id); the first loaded otherwise.
     pub species: Option<String>,
+    /// A genotype file to load as that species' population at the start.
+    pub init: Option<PathBuf>,
     /// Write a PNG of the window after `frames` frames, then exit.
     pub screenshot: Option<PathBuf>,
     /// Frames to render before the screenshot.
@@ -38,6 +40,15 @@ pub fn session(
     if let Some(id) = &options.species {
         if !session.select_id(id) {
             return Err(format!("no species `{id}` is loaded"));
+        }
+    }
+    if let Some(file) = &options.init {
+        if options.species.is_none() {
+            return Err("--init needs --species: the species the file is for".into());
+        }
+        if !session.load(file) {
+            let why = session.notices().last().map(|n| n.text.clone());
+            return Err(why.unwrap_or_else(|| format!("cannot load {}", file.display())));
         }
     }
     Ok(session)
