@@ -1,0 +1,75 @@
+//! `cargo bench -p species-vertebrates`: how many figure-steps per second one
+//! core simulates (a figure-step is one host step of 1/60 s: two physics
+//! substeps, the fitness bookkeeping and the gesture scorer), for the
+//! largest morphology the genes allow and for random ones. Prints figures;
+//! asserts nothing about time.
+
+use std::{
+    hint::black_box,
+    time::{Duration, Instant},
+};
+
+use phenotype_api::{testing, Genes, Phenotype, Rng, Species};
+use species_vertebrates::{gene, grow, Vertebrates};
+
+/// Host steps per evaluation: the species' 10 s clock at 60 Hz.
+const STEPS: usize = 600;
+
+/// Evaluations of `genomes` (round robin) for about three seconds: returns
+/// figure-steps per second.
+fn steps_per_second(genomes: &[Vec<f32>]) -> f64 {
+    let run = |g: &[f32]| {
+        let mut f = testing::build::<Vertebrates>(g, 1);
+        for _ in 0..STEPS {
+            f.step(1.0 / 60.0);
+        }
+        black_box(f.head());
+    };
+    run(&genomes[0]); // warm-up
+    let start = Instant::now();
+    let mut n = 0usize;
+    while start.elapsed() < Duration::from_secs(3) {
+        run(&genomes[n % genomes.len()]);
+        n += 1;
+    }
+    (n * STEPS) as f64 / start.elapsed().as_secs_f64()
+}
+
+/// Four body segments, three limb pairs of four segments each, every joint
+/// moving in pitch and veer: 28 limbs, the most the genes can grow.
+fn largest() -> Vec<f32> {
+    let mut rng = Rng::new(3);
+    let mut g = testing::random_genes(&mut rng, gene::COUNT);
+    for i in [gene::BODY_SEGMENTS, gene::LIMB_PAIRS, gene::LIMB_SEGMENTS] {
+        g[i] = 0.99;
+    }
+    // Switch series: low = high = 1, so every joint is on.
+    for s in [gene::PITCH_SWITCH, gene::VEER_SWITCH] {
+        g[s + 3] = 1.0;
+        g[s + 4] = 1.0;
+    }
+    g
+}
+
+fn main() {
+    let worst = largest();
+    let v = grow(&Genes::new(&worst)).expect("it grows");
+    assert_eq!(v.plan.limbs().len(), 28, "the largest vertebrate");
+    let mut rng = Rng::new(11);
+    let random: Vec<Vec<f32>> = (0..64)
+        .map(|_| testing::random_genes(&mut rng, gene::COUNT))
+        .collect();
+    let limbs: usize = random
+        .iter()
+        .map(|g| grow(&Genes::new(g)).map_or(0, |v| v.plan.limbs().len()))
+        .sum();
+    let w = steps_per_second(&[worst]);
+    let r = steps_per_second(&random);
+    println!("vertebrates, one core, figure-steps per second (1/60 s each, 2 substeps):");
+    println!("  largest (28 limbs):             {w:>10.0}");
+    println!(
+        "  random genomes (mean {:.1} limbs): {r:>10.0}",
+        limbs as f64 / random.len() as f64
+    );
+    let _ = Vertebrates::manifest();
+}
