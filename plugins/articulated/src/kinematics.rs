@@ -8,15 +8,17 @@
 
 use glam::{Quat, Vec3};
 
+use crate::motor::Clock;
 use crate::plan::{Dim, Limb, Plan};
 
-/// A limb's joint angles (yaw, pitch) at `t` seconds, rest angle plus motion.
-/// Yaw is always 0 in 2D.
-pub fn joint_angles(limb: &Limb, dim: Dim, frequency: f32, t: f32) -> (f32, f32) {
-    let pitch = limb.pitch + limb.pitch_motion.at(frequency, t);
+/// A limb's joint angles (yaw, pitch) at the instant of `clock`, rest angle
+/// plus motion; `phases` are its (yaw, pitch) motions' phase sines and
+/// cosines. Yaw is always 0 in 2D.
+pub fn joint_angles(limb: &Limb, dim: Dim, clock: &Clock, phases: [(f32, f32); 2]) -> (f32, f32) {
+    let pitch = limb.pitch + limb.pitch_motion.at_clock(clock, phases[1]);
     let yaw = match dim {
         Dim::Planar => 0.0,
-        Dim::Spatial => limb.yaw + limb.yaw_motion.at(frequency, t),
+        Dim::Spatial => limb.yaw + limb.yaw_motion.at_clock(clock, phases[0]),
     };
     (yaw, pitch)
 }
@@ -27,6 +29,8 @@ pub struct Pose {
     nodes: Vec<Vec3>,
     frames: Vec<Quat>,
     root: Vec3,
+    /// Per limb, the (yaw, pitch) motions' phase sines and cosines.
+    phases: Vec<[(f32, f32); 2]>,
 }
 
 impl Pose {
@@ -37,6 +41,11 @@ impl Pose {
             nodes: vec![Vec3::ZERO; plan.node_count()],
             frames: vec![Quat::IDENTITY; plan.limbs().len()],
             root: Vec3::ZERO,
+            phases: plan
+                .limbs()
+                .iter()
+                .map(|l| [l.yaw_motion.phase_sin_cos(), l.pitch_motion.phase_sin_cos()])
+                .collect(),
         };
         pose.solve(plan, 0.0);
         pose
@@ -46,12 +55,13 @@ impl Pose {
     /// `plan` must be the plan this pose was made for.
     pub fn solve(&mut self, plan: &Plan, t: f32) {
         let dim = plan.dim();
-        let f = plan.frequency();
+        let clock = Clock::new(plan.frequency(), t);
         if let Some(root) = self.nodes.first_mut() {
             *root = Vec3::ZERO;
         }
         for (i, limb) in plan.limbs().iter().enumerate() {
-            let (yaw, pitch) = joint_angles(limb, dim, f, t);
+            let phases = self.phases.get(i).copied().unwrap_or_default();
+            let (yaw, pitch) = joint_angles(limb, dim, &clock, phases);
             let parent = limb
                 .parent
                 .and_then(|p| self.frames.get(p).copied())

@@ -89,6 +89,45 @@ impl Sine {
         }
         self.amplitude * (TAU * frequency * self.ratio.factor() * t + self.phase).sin()
     }
+
+    /// The sine and cosine of the phase, for [`Sine::at_clock`].
+    pub fn phase_sin_cos(&self) -> (f32, f32) {
+        self.phase.sin_cos()
+    }
+
+    /// The same as [`Sine::at`] at the instant `clock` was made for, with
+    /// `phase` from [`Sine::phase_sin_cos`]: no trigonometry per joint.
+    pub fn at_clock(&self, clock: &Clock, phase: (f32, f32)) -> f32 {
+        let (s, c) = clock.sin_cos(self.ratio);
+        self.amplitude * (s * phase.1 + c * phase.0)
+    }
+}
+
+/// The three joint rhythms of a figure at one instant: the sine and cosine of
+/// `2π F r t` for each ratio `r`. Every joint runs on one of them, so a step
+/// computes them once and each joint's motion is `A (sin a cos φ + cos a
+/// sin φ)`: the trigonometry was most of a step's cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    sin_cos: [(f32, f32); 3],
+}
+
+impl Clock {
+    /// The rhythms for base frequency `frequency` (Hz) at `t` seconds.
+    pub fn new(frequency: f32, t: f32) -> Self {
+        Self {
+            sin_cos: Ratio::ALL.map(|r| (TAU * frequency * r.factor() * t).sin_cos()),
+        }
+    }
+
+    /// The sine and cosine of the rhythm at `ratio`.
+    pub fn sin_cos(&self, ratio: Ratio) -> (f32, f32) {
+        self.sin_cos[match ratio {
+            Ratio::Half => 0,
+            Ratio::One => 1,
+            Ratio::Double => 2,
+        }]
+    }
 }
 
 /// Appendix B's periodic series generator: five genes give a value for each
@@ -308,5 +347,14 @@ mod tests {
             }
         }
         assert_eq!(Sine::STILL.at(3.0, 0.4), 0.0);
+        // The clock gives the same motion without per-joint trigonometry.
+        for (i, r) in Ratio::ALL.into_iter().enumerate() {
+            let s = Sine::new(0.6, r, 0.9 + i as f32);
+            for k in 0..50 {
+                let t = k as f32 * 0.037;
+                let by_clock = s.at_clock(&Clock::new(1.3, t), s.phase_sin_cos());
+                assert!((by_clock - s.at(1.3, t)).abs() < 1e-5, "{r:?} {t}");
+            }
+        }
     }
 }

@@ -414,8 +414,8 @@ impl Body {
         // centre of mass: what friction's turn about the vertical works on.
         let yaw_inertia = iw.y_axis.y.max(1e-6);
         for (q, q0) in self.next.nodes().iter().zip(self.pose.nodes()) {
-            let r = self.orientation * *q;
-            let u = (self.orientation * ((*q - *q0) * inv_h)).clamp_length_max(p.max_push);
+            let r = rot * *q;
+            let u = (rot * ((*q - *q0) * inv_h)).clamp_length_max(p.max_push);
             let gap = self.position.y + r.y;
             // Speculative: a node that would go below the ground during this
             // step is a contact too, allowed to come down by its gap only.
@@ -500,8 +500,10 @@ impl Body {
     }
 
     fn update_world(&mut self) {
+        // One matrix for all nodes: cheaper than turning each by the quaternion.
+        let rot = Mat3::from_quat(self.orientation);
         for (w, q) in self.world.iter_mut().zip(self.pose.nodes()) {
-            *w = self.position + self.orientation * *q;
+            *w = self.position + rot * *q;
         }
     }
 
