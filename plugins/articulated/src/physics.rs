@@ -809,6 +809,13 @@ mod tests {
             assert!(vx < 1.7 && vx > 0.0, "{:?}", b.velocity());
             // The contact is under the centre of mass: no spin about y.
             assert_eq!(b.angular_velocity().y, 0.0);
+            // And friction, half a unit below the centre of mass, does not
+            // tip the pole over (the push at its foot only slides it).
+            assert!(
+                b.angular_velocity().length() < 1e-4,
+                "{:?}",
+                b.angular_velocity()
+            );
         }
         // Sliding along the line to the centre of mass, the same: pushed back.
         let b = impact(&side_foot(), Vec3::new(2.0, -1.0, 0.0));
