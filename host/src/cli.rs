@@ -119,9 +119,9 @@ pub struct EvolveArgs {
     /// Start from this genotype file instead of a random population.
     #[arg(long, value_name = "FILE")]
     pub init: Option<PathBuf>,
-    /// A gesture file (TOML: `points = [[x, y, seconds], ...]`, as the
-    /// window's "Save gesture…" writes it) handed to every phenotype, for
-    /// species with a `gesture` fitness.
+    /// A gesture file (TOML: `points = [[x, y, seconds], ...]` in the
+    /// species' view coordinates) handed to every phenotype, for species
+    /// with a `gesture` fitness.
     #[arg(long, value_name = "FILE")]
     pub gesture: Option<PathBuf>,
     /// How the gesture is compared: `direction-speed` or `distance`

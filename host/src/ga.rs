@@ -246,6 +246,10 @@ pub fn rank_weights(scores: &[Option<f32>]) -> Vec<f32> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+    use phenotype_api::Manifest;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn the_default_mutation_rate_changes_one_gene_per_child() {
@@ -255,11 +259,6 @@ mod tests {
         assert!((default_mutation_rate(44) * 44.0 - 1.0).abs() < 1e-6);
         assert_eq!(default_mutation_rate(0), 0.1);
     }
-
-    use super::*;
-    use phenotype_api::Manifest;
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
 
     fn rng() -> ChaCha8Rng {
         ChaCha8Rng::seed_from_u64(12345)

@@ -1,6 +1,6 @@
-//! The gesture file: a stroke saved from the window's gesture tool or
-//! written by hand, for `cet evolve --gesture` and the window's "Save
-//! gesture…" / "Load gesture…".
+//! The gesture file: a stroke written by hand or by [`save`], for
+//! `cet evolve --gesture`. (The window's gesture tool does not save or load
+//! these yet; [`save`] is the format it is to write.)
 //!
 //! ```toml
 //! algorithm = "direction-speed"   # or "distance"; optional

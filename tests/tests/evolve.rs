@@ -246,3 +246,24 @@ fn frozen_genes_hold_and_a_gesture_file_drives_the_gesture_term() {
         .expect("a gesture column");
     assert!(rows.iter().all(|r| r[col] > 0.05), "{rows:?}");
 }
+
+#[test]
+fn the_window_refuses_a_bad_init_file_before_it_opens() {
+    // `cet gui --init` checks the file before any window exists, so this
+    // runs without a display.
+    let tmp = tempfile::tempdir().expect("a scratch folder");
+    let bad = tmp.path().join("broken.toml");
+    fs::write(&bad, "format = 1\nspecies = \"tree\"\n").expect("written");
+    for (args, phrase) in [
+        (
+            vec!["gui", "--species", "tree", "--init", arg(&bad)],
+            "broken.toml",
+        ),
+        (vec!["gui", "--init", arg(&bad)], "--init needs --species"),
+    ] {
+        let out = cet_e2e::cet(&args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(phrase), "{args:?}: {err}");
+    }
+}

@@ -62,7 +62,9 @@ pub use figure::{Figure, Style, SUBSTEP};
 pub use fitness::{declare_fitness, declare_scan_genes, term, Tracker};
 pub use gesture::{GestureScorer, Scan};
 pub use kinematics::Pose;
-pub use motor::{declare_series, Clock, Ratio, Series, Sine, FREQUENCY};
+pub use motor::{
+    base_frequency, base_frequency_doc, declare_series, Clock, Ratio, Series, Sine, FREQUENCY,
+};
 pub use physics::{Body, Params};
 pub use plan::{Dim, Limb, Plan};
 

@@ -15,6 +15,20 @@ use phenotype_api::{Genes, Manifest};
 /// slow stroll to a brisk trot for a figure about a unit tall.
 pub const FREQUENCY: (f32, f32) = (0.3, 1.5);
 
+/// The base frequency (Hz) that gene `index` stands for, in [`FREQUENCY`].
+pub fn base_frequency(genes: &Genes<'_>, index: usize) -> f32 {
+    genes.range(index, FREQUENCY.0, FREQUENCY.1)
+}
+
+/// The doc of a base frequency gene: what `drives` (for example "every
+/// joint") and the range, from [`FREQUENCY`].
+pub fn base_frequency_doc(drives: &str) -> String {
+    format!(
+        "Base rhythm of {drives}, {} to {} swings per second",
+        FREQUENCY.0, FREQUENCY.1
+    )
+}
+
 /// A joint's frequency relative to the figure's base frequency: the thesis
 /// allows only equal frequencies and ratios of 2 and 0.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -91,10 +91,12 @@ pub struct Params {
     /// catapult; beyond it the ground gives (the figure is lifted out
     /// without being thrown).
     pub max_push: f32,
-    /// A contact is a small sole, not a point: it resists the figure tipping
-    /// over it with up to this many units times its vertical impulse (the
-    /// half-length of a foot). A figure can stand on one foot while its
-    /// centre of mass is within this of the foot; beyond it, it falls.
+    /// Contacts are small soles, not points: together they resist the
+    /// figure tipping with up to this many units times their total vertical
+    /// impulse (the half-length of a foot), and twisting about the vertical
+    /// with up to `friction` times that. A figure can stand on one foot
+    /// while its centre of mass is within this of the foot; beyond it, it
+    /// falls.
     pub sole: f32,
 }
 

@@ -72,11 +72,7 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
     let n = genes.int(gene::LIMBS, MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
     let mut p = Plan::new(
         Dim::Planar,
-        genes.range(
-            gene::FREQUENCY,
-            articulated::FREQUENCY.0,
-            articulated::FREQUENCY.1,
-        ),
+        articulated::base_frequency(genes, gene::FREQUENCY),
     );
     let amplitude = Series::from_genes(genes, gene::AMPLITUDE, 0.0, MAX_AMPLITUDE);
     let phase = Series::from_genes(genes, gene::PHASE, 0.0, TAU);
@@ -139,7 +135,7 @@ impl Species for Figure2dMorph {
         .gene(
             "frequency",
             "Frequency",
-            "Base rhythm of every joint, 0.3 to 1.5 swings per second",
+            &articulated::base_frequency_doc("every joint"),
         )
         .gene(
             "limb0-length",

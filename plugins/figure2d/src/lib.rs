@@ -80,11 +80,7 @@ fn joint_sine(genes: &Genes<'_>, j: usize) -> Sine {
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
     let mut p = Plan::new(
         Dim::Planar,
-        genes.range(
-            gene::FREQUENCY,
-            articulated::FREQUENCY.0,
-            articulated::FREQUENCY.1,
-        ),
+        articulated::base_frequency(genes, gene::FREQUENCY),
     );
     let torso = p.add(Limb::new(None, TORSO, 0.0, FRAC_PI_2))?;
     for (side, spread) in [(0, HIP_SPREAD), (1, -HIP_SPREAD)] {
@@ -119,7 +115,7 @@ impl Species for Figure2d {
             .gene(
                 "frequency",
                 "Frequency",
-                "Base rhythm of every joint, 0.3 to 1.5 swings per second",
+                &articulated::base_frequency_doc("every joint"),
             );
         for (id, label) in JOINTS {
             m = m

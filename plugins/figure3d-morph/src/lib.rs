@@ -79,11 +79,7 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
     let n = genes.int(gene::LIMBS, MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
     let mut p = Plan::new(
         Dim::Spatial,
-        genes.range(
-            gene::FREQUENCY,
-            articulated::FREQUENCY.0,
-            articulated::FREQUENCY.1,
-        ),
+        articulated::base_frequency(genes, gene::FREQUENCY),
     );
     let yaw_ratio = Ratio::from_unit(genes.unit(gene::YAW_RATIO));
     let pitch_amp = Series::from_genes(genes, gene::PITCH_AMPLITUDE, 0.0, MAX_AMPLITUDE);
@@ -149,7 +145,7 @@ impl Species for Figure3dMorph {
         .gene(
             "frequency",
             "Frequency",
-            "Base rhythm of the pitch motions, 0.3 to 1.5 swings per second",
+            &articulated::base_frequency_doc("the pitch motions"),
         )
         .gene(
             "yaw-frequency",

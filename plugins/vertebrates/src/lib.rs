@@ -200,11 +200,7 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
 
     let mut plan = Plan::new(
         Dim::Spatial,
-        genes.range(
-            gene::FREQUENCY,
-            articulated::FREQUENCY.0,
-            articulated::FREQUENCY.1,
-        ),
+        articulated::base_frequency(genes, gene::FREQUENCY),
     );
     let mut roles = Vec::new();
     let mut joint = 0;
@@ -363,7 +359,7 @@ impl Species for Vertebrates {
             .gene(
                 "frequency",
                 "Frequency",
-                "Base rhythm of the pitch motions, 0.3 to 1.5 swings per second",
+                &articulated::base_frequency_doc("the pitch motions"),
             )
             .gene(
                 "veer-frequency",
