@@ -198,6 +198,10 @@ fn frozen_genes_hold_and_a_gesture_file_drives_the_gesture_term() {
         })
         .collect();
     fs::write(&stroke, format!("points = [{}]\n", points.join(", "))).expect("written");
+    // figure2d is not among the plugins every test builds: build it here (into
+    // the cet binary's folder, where cet finds it), so the test does not
+    // depend on which tests ran before it.
+    cet_e2e::plugin("species-figure2d");
     cet_ok(&[
         "evolve",
         "--species",
