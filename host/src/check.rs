@@ -1,8 +1,12 @@
 //! `cet check-plugin`: the phenotype programmer's checker. Loads one plugin,
 //! builds phenotypes from random and extreme genomes, runs each through its
-//! default duration and checks every output.
+//! default duration and checks every output, then runs each genome a second
+//! time with the same seed and compares every frame bit for bit.
 
-use std::path::Path;
+use std::{
+    hash::{DefaultHasher, Hash, Hasher},
+    path::Path,
+};
 
 use phenotype_api::{DrawList, Gesture, GestureAlgorithm, GesturePoint};
 
@@ -23,6 +27,12 @@ pub struct Trial {
     pub label: String,
     /// The raw fitness terms at the end, or the fault that stopped it.
     pub result: Result<Vec<f32>, Fault>,
+    /// The behaviour descriptors at the end (empty without the capability).
+    pub descriptors: Vec<f32>,
+    /// The first frame at which a second run with the same genes and seed
+    /// differed from the first, if any (frame `k` is the state after `k`
+    /// steps: its picture, fitness terms, head, pose).
+    pub nondeterministic_frame: Option<usize>,
 }
 
 /// The outcome of checking a plugin.
@@ -74,8 +84,26 @@ pub fn check_species(species: &Species, run_seed: u64) -> Vec<Trial> {
         .enumerate()
         .map(|(i, (label, genes))| {
             let seed = seed::derive(run_seed, Stream::Phenotype, 0, i as u64);
-            let result = run_one(species, &genes, seed, steps, &mut list);
-            Trial { label, result }
+            let first = run_one(species, &genes, seed, steps, &mut list);
+            let (result, descriptors, nondeterministic_frame) = match first {
+                Err(fault) => (Err(fault), Vec::new(), None),
+                Ok(first) => {
+                    let second = run_one(species, &genes, seed, steps, &mut list);
+                    let differs = match &second {
+                        Ok(second) => first_difference(&first.frames, &second.frames),
+                        // A fault on the second run only: nondeterministic
+                        // from the frame it stopped at.
+                        Err(_) => Some(first.frames.len()),
+                    };
+                    (Ok(first.terms), first.descriptors, differs)
+                }
+            };
+            Trial {
+                label,
+                result,
+                descriptors,
+                nondeterministic_frame,
+            }
         })
         .collect()
 }
@@ -105,29 +133,95 @@ fn draw_checked(p: &Phenotype, list: &mut DrawList, limits: &DrawLimits) -> Resu
     }
 }
 
+/// What one run of a genome produced.
+struct Run {
+    /// The fitness terms at the end.
+    terms: Vec<f32>,
+    /// The descriptors at the end.
+    descriptors: Vec<f32>,
+    /// One digest per frame of everything observable (picture, and on drawn
+    /// frames fitness, head and pose), compared between two runs.
+    frames: Vec<u64>,
+}
+
 fn run_one(
     species: &Species,
     genes: &[f32],
     seed: u64,
     steps: usize,
     list: &mut DrawList,
-) -> Result<Vec<f32>, Fault> {
+) -> Result<Run, Fault> {
     let limits = DrawLimits::default();
     let mut p = species.build(genes, seed)?;
     p.set_gesture(&sample_gesture())?;
+    let joints = p.skeleton()?.map_or(0, |j| j.len());
     let mut terms = vec![0.0; species.fitness_count()];
-    draw_checked(&p, list, &limits)?;
-    // Draw about once a simulated second, and check fitness along the way:
-    // an interface may show it at any time.
+    let mut frames = Vec::with_capacity(steps + 1);
+    // Every frame is drawn and digested (the window draws every frame); the
+    // fitness, head and pose are also read about once a simulated second, as
+    // an interface may show them at any time.
     let every = (1.0 / STEP_DT) as usize;
-    for s in 1..=steps {
-        p.step(STEP_DT)?;
-        if s % every == 0 || s == steps {
-            draw_checked(&p, list, &limits)?;
-            p.fitness(&mut terms)?;
-            p.head()?;
+    for s in 0..=steps {
+        if s > 0 {
+            p.step(STEP_DT)?;
         }
+        draw_checked(&p, list, &limits)?;
+        let mut digest = DefaultHasher::new();
+        digest_picture(list, &mut digest);
+        if s % every == 0 || s == steps {
+            p.fitness(&mut terms)?;
+            bits(&terms, &mut digest);
+            if let Some(h) = p.head()? {
+                bits(&[h.x, h.y, h.z], &mut digest);
+            }
+            if joints > 0 {
+                let (root, rotations) = p.pose(joints)?;
+                bits(&[root.x, root.y, root.z], &mut digest);
+                for r in rotations {
+                    bits(&[r.x, r.y, r.z, r.w], &mut digest);
+                }
+            }
+        }
+        frames.push(digest.finish());
     }
     p.fitness(&mut terms)?;
-    Ok(terms)
+    let descriptors = p.descriptor()?;
+    Ok(Run {
+        terms,
+        descriptors,
+        frames,
+    })
+}
+
+/// Feeds the exact bits of `values` to `h` (so -0.0 and 0.0 differ, as they
+/// may for a renderer).
+fn bits(values: &[f32], h: &mut impl Hasher) {
+    for v in values {
+        v.to_bits().hash(h);
+    }
+}
+
+/// Feeds everything in a draw list to `h`.
+fn digest_picture(list: &DrawList, h: &mut impl Hasher) {
+    for c in list.commands() {
+        (
+            c.shape.0, c.space.0, c.color.r, c.color.g, c.color.b, c.color.a,
+        )
+            .hash(h);
+        bits(&[c.width, c.size], h);
+        (c.first, c.count, c.text_start, c.text_len).hash(h);
+    }
+    for p in list.points() {
+        bits(&[p.x, p.y, p.z], h);
+    }
+    list.text().hash(h);
+}
+
+/// The first frame at which two runs differ (a shorter run differs where it
+/// ends).
+fn first_difference(a: &[u64], b: &[u64]) -> Option<usize> {
+    let common = a.len().min(b.len());
+    (0..common)
+        .find(|&i| a[i] != b[i])
+        .or((a.len() != b.len()).then_some(common))
 }

@@ -196,8 +196,15 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
                     "id": m.id.as_str(),
                     "name": m.name.as_str(),
                     "version": m.version.as_str(),
-                    "genes": m.genes.len(),
+                    "genes": m.genes.iter().map(gene_json).collect::<Vec<_>>(),
                     "fitness": m.fitness.iter().map(|f| f.id.as_str()).collect::<Vec<_>>(),
+                    "capabilities": capability_names(s),
+                    "descriptors": m.descriptors.iter().map(|d| serde_json::json!({
+                        "id": d.id.as_str(),
+                        "label": d.label.as_str(),
+                        "doc": d.doc.as_str(),
+                    })).collect::<Vec<_>>(),
+                    "notes": s.notes(),
                     "path": s.origin().to_string(),
                 })
             })
@@ -236,6 +243,11 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
         if catalog.species().is_empty() {
             out.push_str("no species loaded\n");
         }
+        for s in catalog.species() {
+            for n in s.notes() {
+                let _ = writeln!(out, "note: {}: {n}", s.id());
+            }
+        }
         for e in catalog.errors() {
             let _ = writeln!(out, "{}: {e}", if e.is_note() { "note" } else { "error" });
         }
@@ -246,6 +258,40 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// A gene as `cet species --json` lists it.
+fn gene_json(g: &phenotype_api::GeneInfo) -> serde_json::Value {
+    // The shortest decimal that reads back as the declared f32 (0.8, not the
+    // f64 widening 0.800000011920929).
+    let number = |v: f32| v.to_string().parse::<f64>().unwrap_or(f64::from(v));
+    let mut v = serde_json::json!({
+        "id": g.id.as_str(),
+        "label": g.label.as_str(),
+        "doc": g.doc.as_str(),
+        "kind": g.known_kind().name().unwrap_or("continuous"),
+        "min": number(g.min),
+        "max": number(g.max),
+        "unit": g.unit.as_str(),
+    });
+    if !g.choices.is_empty() {
+        v["choices"] = g.choices.iter().map(|c| c.as_str()).collect();
+    }
+    v
+}
+
+/// The capabilities a species declares, as lowercase words.
+fn capability_names(s: &Species) -> Vec<&'static str> {
+    use phenotype_api::Capabilities;
+    [
+        (Capabilities::HEAD, "head"),
+        (Capabilities::SKELETON, "skeleton"),
+        (Capabilities::DESCRIPTORS, "descriptors"),
+    ]
+    .into_iter()
+    .filter(|(c, _)| s.has(*c))
+    .map(|(_, name)| name)
+    .collect()
 }
 
 fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
@@ -261,13 +307,23 @@ fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
         m.fitness.len(),
         m.default_duration
     );
-    let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+    let caps = capability_names(&report.species);
+    if !caps.is_empty() {
+        println!("capabilities: {}", caps.join(", "));
+    }
+    for n in report.species.notes() {
+        println!("note: {n}");
+    }
+    let mut ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+    let terms = ids.len();
+    ids.extend(m.descriptors.iter().map(|d| d.id.as_str()));
     println!("{:<18} {}", "genome", ids.join("  "));
     for t in &report.trials {
         match &t.result {
-            Ok(terms) => {
-                let cells: Vec<String> = terms
+            Ok(values) => {
+                let cells: Vec<String> = values
                     .iter()
+                    .chain(&t.descriptors)
                     .zip(&ids)
                     .map(|(v, id)| format!("{v:>width$.4}", width = id.len().max(8)))
                     .collect();
@@ -276,7 +332,23 @@ fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
             Err(f) => println!("{:<18} FAULT: {f}", t.label),
         }
     }
+    if !m.descriptors.is_empty() {
+        println!("(the first {terms} columns are fitness terms, the rest behaviour descriptors)");
+    }
     let faults = report.faults().count();
+    if let Some((label, frame)) = report
+        .trials
+        .iter()
+        .find_map(|t| t.nondeterministic_frame.map(|f| (&t.label, f)))
+    {
+        return Err(format!(
+            "{}: species `{}` is not deterministic: frame {frame} differs between two runs \
+             with the same genes and seed ({label}); every random choice must come from \
+             build's seed, with no global state or clocks",
+            path.display(),
+            m.id
+        ));
+    }
     if faults == 0 {
         println!(
             "ok: {} phenotypes built, run and checked",
@@ -413,6 +485,14 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     }
     if let Some(file) = &args.gesture {
         let mut gesture = crate::gesture_file::load(file)?;
+        if !species.has(phenotype_api::Capabilities::HEAD) {
+            return Err(format!(
+                "--gesture {}: species `{}` tracks no head, so there is nothing to follow a \
+                 gesture",
+                file.display(),
+                species.id()
+            ));
+        }
         if let Some(name) = &args.gesture_algorithm {
             gesture.algorithm = crate::gesture_file::parse_algorithm(name)?;
         }

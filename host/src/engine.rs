@@ -269,7 +269,7 @@ impl Engine {
     ) {
         let blended = blend(&evaluated.scores(), user, settings.user_weight);
         let weights = ga::rank_weights(&blended);
-        let params = GaParams::for_genome(species.gene_count(), settings.mutation_rate);
+        let params = GaParams::for_genes(&species.manifest().genes, settings.mutation_rate);
         let mut rng = seed::rng(self.run_seed, Stream::Breed, population.generation as u64);
         let offspring = ga::breed(
             population,
@@ -320,7 +320,7 @@ mod tests {
     fn penalties_subtract() {
         use phenotype_api::FitnessInfo;
         let m = Manifest::new("s", "S", "1")
-            .gene("a", "A", "")
+            .gene(phenotype_api::GeneInfo::real("a", "A", 0.0, 1.0))
             .fitness(FitnessInfo::reward("r", "R", 1.0, ""))
             .fitness(FitnessInfo::penalty("p", "P", 1.0, ""));
         assert_eq!(weighted_score(&m, &[2.0, 3.0], &[1.0, 1.0]), -1.0);

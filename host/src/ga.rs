@@ -1,7 +1,10 @@
 //! The genetic algorithm's operators, as the thesis (section 4) defines them:
 //! fitness-proportional selection, crossover that switches between parents,
-//! mutation by a wrapped delta concentrated near 0, and asexual reproduction.
+//! mutation by a delta concentrated near 0 (wrapped for cyclic genes, as the
+//! seed does for all, reflected for bounded ones, a flip for toggles), and
+//! asexual reproduction.
 
+use phenotype_api::{GeneInfo, GeneKind};
 use rand::Rng;
 
 use crate::genotype::{Individual, Population};
@@ -17,20 +20,31 @@ pub fn crossover_rate(gene_count: usize) -> f32 {
 }
 
 /// Settings of the operators.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct GaParams {
     /// Probability that each gene of an offspring mutates.
     pub mutation_rate: f32,
     /// Probability of switching parent between two genes (see [`crossover_rate`]).
     pub crossover_rate: f32,
+    /// Each gene's kind, which says how it mutates (see [`mutate`]).
+    pub kinds: Vec<GeneKind>,
 }
 
 impl GaParams {
-    /// The thesis' defaults for a genome of `gene_count` genes.
-    pub fn for_genome(gene_count: usize, mutation_rate: f32) -> Self {
+    /// The thesis' defaults for a genome declared by `genes`.
+    pub fn for_genes(genes: &[GeneInfo], mutation_rate: f32) -> Self {
+        Self::for_kinds(
+            genes.iter().map(GeneInfo::known_kind).collect(),
+            mutation_rate,
+        )
+    }
+
+    /// The thesis' defaults for a genome of genes of these kinds.
+    pub fn for_kinds(kinds: Vec<GeneKind>, mutation_rate: f32) -> Self {
         Self {
             mutation_rate: mutation_rate.clamp(0.0, 1.0),
-            crossover_rate: crossover_rate(gene_count),
+            crossover_rate: crossover_rate(kinds.len()),
+            kinds,
         }
     }
 }
@@ -65,11 +79,47 @@ pub fn mutation_delta(rng: &mut impl Rng) -> f32 {
     }
 }
 
-/// Mutates each gene with probability `rate`, by a [`mutation_delta`], wrapped.
-pub fn mutate(genes: &mut [f32], rate: f32, rng: &mut impl Rng) {
-    for g in genes {
+/// Reflects a value into `[0, 1]` at the nearer end: 1.2 becomes 0.8, -0.3
+/// becomes 0.3 (for the deltas of [`mutation_delta`], within `[-1, 2]`).
+pub fn reflect_unit(v: f32) -> f32 {
+    let r = if v < 0.0 {
+        -v
+    } else if v > 1.0 {
+        2.0 - v
+    } else {
+        v
+    };
+    r.clamp(0.0, 1.0)
+}
+
+/// Mutates each gene with probability `rate`, by its kind (`kinds[i]`;
+/// continuous where missing):
+///
+/// - angles and other cyclic genes: a [`mutation_delta`], wrapped around, as
+///   the seed mutates every gene (0 and 1 are the same direction);
+/// - continuous, integer and choice genes: a delta, reflected at the ends.
+///   Reflect rather than clamp: clamping would put every overshoot exactly on
+///   the end value, so a population would pile up on its ranges' limits;
+///   reflection keeps the step's size and leaves a uniform population uniform.
+///   Wrapping, the seed's rule, made a leg's 0 and 135 degrees neighbours and
+///   a tree's 1 and 8 levels;
+/// - toggles: a flip.
+pub fn mutate(genes: &mut [f32], kinds: &[GeneKind], rate: f32, rng: &mut impl Rng) {
+    for (i, g) in genes.iter_mut().enumerate() {
         if rng.random::<f32>() < rate {
-            *g = wrap_unit(*g + mutation_delta(rng));
+            let kind = kinds.get(i).copied().unwrap_or(GeneKind::CONTINUOUS);
+            *g = if kind == GeneKind::TOGGLE {
+                // The middle of the other half (0.5 itself reads as on).
+                if *g >= 0.5 {
+                    0.25
+                } else {
+                    0.75
+                }
+            } else if kind.is_cyclic() {
+                wrap_unit(*g + mutation_delta(rng))
+            } else {
+                reflect_unit(*g + mutation_delta(rng))
+            };
         }
     }
 }
@@ -199,7 +249,7 @@ pub fn breed(
             }
             None => (pa.genes.clone(), vec![pa.id]),
         };
-        mutate(&mut genes, params.mutation_rate, rng);
+        mutate(&mut genes, &params.kinds, params.mutation_rate, rng);
         offspring.push(Individual {
             id: population.fresh_id(),
             genes,
@@ -267,7 +317,7 @@ mod tests {
     fn population(n_genes: usize, size: usize) -> Population {
         let mut m = Manifest::new("s", "S", "1");
         for i in 0..n_genes {
-            m = m.gene(&format!("g{i}"), "G", "");
+            m = m.gene(GeneInfo::real(&format!("g{i}"), "G", 0.0, 1.0));
         }
         Population::random(&m, size, &mut rng())
     }
@@ -316,18 +366,50 @@ mod tests {
         assert!((wrap_unit(1.25) - 0.25).abs() < 1e-6);
         assert!((wrap_unit(-0.25) - 0.75).abs() < 1e-6);
         assert_eq!(wrap_unit(-1e-12), 0.0);
+        let angles = vec![GeneKind::ANGLE; 1000];
         let mut genes = vec![0.99f32; 1000];
-        mutate(&mut genes, 1.0, &mut r);
+        mutate(&mut genes, &angles, 1.0, &mut r);
         assert!(genes.iter().all(|g| (0.0..1.0).contains(g)));
-        // Some mutations crossed 1.0 and wrapped to just above 0.
+        // Some mutations of an angle crossed 1.0 and wrapped to just above 0.
         assert!(genes.iter().any(|&g| g < 0.5));
+    }
+
+    #[test]
+    fn bounded_genes_reflect_at_their_ends_and_toggles_flip() {
+        let mut r = rng();
+        for kind in [GeneKind::CONTINUOUS, GeneKind::INTEGER, GeneKind::CHOICE] {
+            let kinds = vec![kind; 10_000];
+            let mut genes = vec![0.99f32; 10_000];
+            mutate(&mut genes, &kinds, 1.0, &mut r);
+            assert!(genes.iter().all(|g| (0.0..=1.0).contains(g)));
+            // Reflected, a small upward step from 0.99 comes back just below
+            // 1; only the rare deltas near ±1 reach the other end (about
+            // 3.5%). Wrapped, as an angle, every upward step from 0.01 to 0.11
+            // lands there (about 13%).
+            let jumped = genes.iter().filter(|&&g| g < 0.1).count();
+            assert!(jumped < 500, "{kind:?}: {jumped} jumped to the other end");
+            // And it does not pile up on the end either (clamping would put
+            // about half of them exactly on 1).
+            let on_end = genes.iter().filter(|&&g| g == 1.0).count();
+            assert!(on_end < 10, "{kind:?}: {on_end} stuck on the end");
+        }
+        let angles = vec![GeneKind::ANGLE; 10_000];
+        let mut genes = vec![0.99f32; 10_000];
+        mutate(&mut genes, &angles, 1.0, &mut r);
+        assert!(genes.iter().filter(|&&g| g < 0.1).count() > 1000);
+        assert_eq!(reflect_unit(1.25), 0.75);
+        assert_eq!(reflect_unit(-0.25), 0.25);
+        let toggles = vec![GeneKind::TOGGLE; 3];
+        let mut genes = vec![0.1, 0.5, 0.9];
+        mutate(&mut genes, &toggles, 1.0, &mut r);
+        assert_eq!(genes, vec![0.75, 0.25, 0.25]);
     }
 
     #[test]
     fn mutation_rate_sets_how_many_genes_change() {
         let mut r = rng();
         let mut genes = vec![0.5f32; 10_000];
-        mutate(&mut genes, 0.1, &mut r);
+        mutate(&mut genes, &[], 0.1, &mut r);
         let changed = genes.iter().filter(|&&g| g != 0.5).count();
         assert!((900..1100).contains(&changed), "{changed}");
     }
@@ -366,7 +448,7 @@ mod tests {
         let mut weights = vec![0.0; 6];
         weights[3] = 0.7;
         let parent_id = p.individuals[3].id;
-        let params = GaParams::for_genome(8, 0.0);
+        let params = GaParams::for_kinds(vec![GeneKind::CONTINUOUS; 8], 0.0);
         let kids = breed(&mut p, &weights, 10, &params, &mut rng());
         assert_eq!(kids.len(), 10);
         for k in &kids {
@@ -384,7 +466,7 @@ mod tests {
         let mut p = population(8, 6);
         let weights = [0.0, 1.0, 0.0, 1.0, 0.0, 0.0];
         let (a, b) = (p.individuals[1].clone(), p.individuals[3].clone());
-        let params = GaParams::for_genome(8, 0.0);
+        let params = GaParams::for_kinds(vec![GeneKind::CONTINUOUS; 8], 0.0);
         let kids = breed(&mut p, &weights, 20, &params, &mut rng());
         for k in &kids {
             let mut parents = k.parents.clone();
@@ -399,7 +481,7 @@ mod tests {
     #[test]
     fn asexual_tool_copies_the_chosen_parent_with_mutation() {
         let mut p = population(10, 4);
-        let params = GaParams::for_genome(10, 0.2);
+        let params = GaParams::for_kinds(vec![GeneKind::CONTINUOUS; 10], 0.2);
         let parent = p.individuals[2].clone();
         let kids = asexual(&mut p, 2, 12, &params, &mut rng());
         assert_eq!(kids.len(), 12);

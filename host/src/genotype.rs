@@ -476,9 +476,9 @@ mod tests {
 
     fn manifest() -> Manifest {
         Manifest::new("s", "S", "1.0.0")
-            .gene("a", "A", "")
-            .gene("b", "B", "")
-            .gene("c", "C", "")
+            .gene(phenotype_api::GeneInfo::real("a", "A", 0.0, 1.0))
+            .gene(phenotype_api::GeneInfo::real("b", "B", 0.0, 1.0))
+            .gene(phenotype_api::GeneInfo::real("c", "C", 0.0, 1.0))
     }
 
     fn population() -> Population {
@@ -521,7 +521,8 @@ mod tests {
     #[test]
     fn the_library_keeps_each_species_population_independent_of_order() {
         let a = manifest();
-        let b = Manifest::new("t", "T", "1").gene("x", "X", "");
+        let b =
+            Manifest::new("t", "T", "1").gene(phenotype_api::GeneInfo::real("x", "X", 0.0, 1.0));
         let mut one = Library::new(4);
         let pa = one.population(&a, 5).clone();
         one.population(&b, 3);

@@ -9,8 +9,8 @@
 //!
 //! ```
 //! use phenotype_api::{
-//!     export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Species,
-//!     View,
+//!     export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
+//!     Species, View,
 //! };
 //!
 //! pub struct Pulse;
@@ -28,8 +28,8 @@
 //!     fn manifest() -> Manifest {
 //!         Manifest::new("pulse", "Pulse", "1.0.0")
 //!             .explanation("A disc that breathes. Genes set its size and its rate.")
-//!             .gene("radius", "Radius", "Size of the disc")
-//!             .gene("rate", "Rate", "Breaths per second, 0.2 to 2")
+//!             .gene(GeneInfo::real("radius", "Radius", 0.1, 0.9).doc("Size of the disc"))
+//!             .gene(GeneInfo::real("rate", "Rate", 0.2, 2.0).unit("Hz").doc("Breaths per second"))
 //!             .fitness(FitnessInfo::reward("growth", "Growth", 1.0, "Mean radius over time"))
 //!             .duration(3.0)
 //!             .view(View::plane(Bounds::new(-1.0, -1.0, 1.0, 1.0)))
@@ -37,8 +37,8 @@
 //!
 //!     fn build(genes: &Genes<'_>, _seed: u64) -> Result<PulsePhenotype, String> {
 //!         Ok(PulsePhenotype {
-//!             radius: genes.range(0, 0.1, 0.9),
-//!             rate: genes.range(1, 0.2, 2.0),
+//!             radius: genes.value(0),
+//!             rate: genes.value(1),
 //!             time: 0.0,
 //!             grown: 0.0,
 //!         })
@@ -77,11 +77,15 @@
 //!
 //! ## Genes
 //!
-//! A genome is 1 to [`MAX_GENES`] genes, each an `f32` in `[0, 1]`, declared in
-//! the manifest with a stable id, a label and a one-line doc. The phenotype
-//! scales each to what it means; [`Genes`] has helpers (`range`, `int`,
-//! `choice`, `byte`). The GA mutates genes by wrapping around the unit range,
-//! so a gene's 0 and 1 are neighbours: prefer meanings where that is harmless.
+//! A genome is 1 to [`MAX_GENES`] genes, each stored as an `f32` in `[0, 1]`
+//! and declared in the manifest with a [`GeneInfo`]: a stable id, a label, a
+//! kind ([`GeneKind`]: continuous, logarithmic, integer, choice, angle, other
+//! cyclic quantity, toggle), a range in real units, a unit and a one-line doc. That
+//! declaration is the gene table: the phenotype reads each gene in its real
+//! units through [`Genes`] (`value`, `radians`, `int`, `choice`, `toggle`),
+//! and the host's sliders show the same values, so no range is written
+//! twice. The GA mutates by kind: angles and cyclic genes wrap around,
+//! bounded genes reflect at their ends, toggles flip.
 //!
 //! ## Drawing
 //!
@@ -103,10 +107,23 @@
 //! gesture tool draws it and hands each phenotype the user's stroke through
 //! [`Phenotype::set_gesture`] (a [`Gesture`]: timed points on a view plane).
 //!
+//! ## Capabilities: heads, skeletons, descriptors
+//!
+//! A species declares what its phenotypes can do beyond stepping, drawing and
+//! scoring with [`Manifest::capability`] ([`Capabilities`]): a tracked
+//! [`Capabilities::HEAD`] (the gesture tool), a [`Capabilities::SKELETON`]
+//! ([`Phenotype::skeleton`] and [`Phenotype::pose`], for animation export) and
+//! behaviour descriptors ([`Manifest::descriptor`] and
+//! [`Phenotype::descriptor`], for quality-diversity search).
+//!
 //! ## Determinism
 //!
 //! The same genes and seed must give the same phenotype, step for step, on any
-//! thread: use [`Rng`] seeded from `build`'s seed, no global state, no clocks.
+//! thread and any machine: use [`Rng`] seeded from `build`'s seed, no global
+//! state, no clocks. `cet check-plugin` runs every genome it checks twice and
+//! reports the first frame that differs. For results that match across
+//! machines, compute transcendental functions with a portable implementation
+//! such as the `libm` crate rather than the platform's `sin`/`cos`.
 //!
 //! ## Trust
 //!
@@ -121,9 +138,10 @@
 //!
 //! The ABI is described, entry point by entry point, in [`abi`]: which calls
 //! the host makes, when, on which thread, and who owns what, and how the ABI
-//! may evolve. A plugin built against any `0.1.x` of this crate loads in any
-//! host built against `0.1.y`; a `0.2` host refuses it with a message naming
-//! both versions.
+//! may evolve. The ABI has its own version, [`abi::ABI_VERSION`] (0.2.0),
+//! apart from this crate's: a plugin built for any `0.2.x` ABI loads in any
+//! host of the `0.2` series, in both directions; a host refuses a `0.1`
+//! plugin with a message naming both versions.
 
 #![deny(missing_docs)]
 
@@ -133,16 +151,18 @@ mod gesture;
 mod manifest;
 mod rng;
 mod sdk;
+mod skeleton;
 pub mod testing;
 
 pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
 pub use gesture::{Gesture, GestureAlgorithm, GesturePoint};
 pub use manifest::{
-    Bounds, FitnessInfo, FitnessSense, GeneInfo, Manifest, View, ViewKind, MAX_DEFAULT_DURATION,
-    MAX_GENES,
+    Bounds, Capabilities, DescriptorInfo, FitnessInfo, FitnessSense, GeneInfo, GeneKind, Manifest,
+    View, ViewKind, MAX_DEFAULT_DURATION, MAX_DESCRIPTORS, MAX_GENES,
 };
 pub use rng::Rng;
 pub use sdk::{module_of, Genes, Phenotype, Species};
+pub use skeleton::{validate_skeleton, Joint, Rotation, NO_PARENT};
 
 /// Items the export macro's expansion needs; not part of the public API.
 #[doc(hidden)]

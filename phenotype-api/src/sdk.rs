@@ -1,19 +1,24 @@
 //! The safe side: the traits a phenotype programmer implements, and the glue that
 //! turns them into the [`crate::abi`] entry points.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::{
+    any::TypeId,
+    panic::{catch_unwind, AssertUnwindSafe},
+    sync::RwLock,
+};
 
 use abi_stable::{
     prefix_type::PrefixTypeTrait,
     sabi_trait::TD_Opaque,
-    std_types::{ROption, RResult, RSlice, RSliceMut, RString},
+    std_types::{ROption, RResult, RSlice, RSliceMut, RString, RVec},
 };
 
 use crate::{
     abi::{PhenotypeBox, PhenotypeObject, PhenotypeObject_TO, SpeciesModule, SpeciesModuleRef},
     draw::{DrawList, Point3},
     gesture::Gesture,
-    manifest::Manifest,
+    manifest::{GeneInfo, GeneKind, Manifest},
+    skeleton::{Joint, Rotation},
 };
 
 /// A species: its manifest, and how to build a phenotype from genes.
@@ -69,63 +74,158 @@ pub trait Phenotype: Send + 'static {
     fn set_gesture(&mut self, gesture: &Gesture) {
         let _ = gesture;
     }
-}
 
-/// A read-only view of a genome with helpers that scale genes to what they mean.
-///
-/// Every gene is an `f32` in `[0, 1]`; these helpers map that range linearly.
-#[derive(Debug, Clone, Copy)]
-pub struct Genes<'a>(&'a [f32]);
-
-impl<'a> Genes<'a> {
-    /// Wraps a gene slice (the host guarantees its length and range; in tests,
-    /// values outside `[0, 1]` are clamped by the helpers).
-    pub fn new(values: &'a [f32]) -> Self {
-        Self(values)
+    /// Writes the behaviour descriptors declared with
+    /// [`Manifest::descriptor`] (one slot each, in order, zeroed), each in
+    /// `[0, 1]`, for what the phenotype did so far. Called at the end of an
+    /// evaluation; the default leaves them at 0.
+    fn descriptor(&self, out: &mut [f32]) {
+        let _ = out;
     }
 
-    /// The raw values.
+    /// The joint hierarchy, for species that declare
+    /// [`crate::Capabilities::SKELETON`]: joint 0 the root, each parent
+    /// before its children (see [`crate::Joint`]). Called once per
+    /// phenotype; the default has no joints.
+    fn skeleton(&self) -> Vec<Joint> {
+        Vec::new()
+    }
+
+    /// The current pose: the root joint's position, and each joint's rotation
+    /// relative to its parent (`rotations` has one identity slot per joint of
+    /// [`Phenotype::skeleton`]). The default leaves the rest pose.
+    fn pose(&self, root: &mut Point3, rotations: &mut [Rotation]) {
+        let _ = (root, rotations);
+    }
+}
+
+/// A read-only view of a genome, with each gene read as what it means.
+///
+/// The genome stores every gene as an `f32` in `[0, 1]`; the manifest's
+/// [`GeneInfo`] for each gene says what that stands for, and these readers
+/// apply it, so ranges are declared once, in the manifest:
+///
+/// ```
+/// use phenotype_api::{GeneInfo, Genes};
+///
+/// let table = [
+///     GeneInfo::real("size", "Size", 0.0, 2.0).unit("m"),
+///     GeneInfo::integer("legs", "Legs", 1, 4),
+///     GeneInfo::angle("bend", "Bend", 0.0, 90.0),
+/// ];
+/// let genes = Genes::new(&table, &[0.5, 1.0, 0.5]);
+/// assert_eq!(genes.value(0), 1.0);
+/// assert_eq!(genes.int(1), 4);
+/// assert!((genes.radians(2) - std::f32::consts::FRAC_PI_4).abs() < 1e-6);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Genes<'a> {
+    table: &'a [GeneInfo],
+    values: &'a [f32],
+}
+
+impl<'a> Genes<'a> {
+    /// Wraps a genome and the declarations it follows (the host guarantees
+    /// as many values as declarations, each in `[0, 1]`; in tests, values
+    /// outside `[0, 1]` are clamped by the readers).
+    pub fn new(table: &'a [GeneInfo], values: &'a [f32]) -> Self {
+        Self { table, values }
+    }
+
+    /// The stored values, each in `[0, 1]`.
     pub fn values(&self) -> &'a [f32] {
-        self.0
+        self.values
+    }
+
+    /// The declarations, one per gene.
+    pub fn table(&self) -> &'a [GeneInfo] {
+        self.table
     }
 
     /// Number of genes.
     pub fn len(&self) -> usize {
-        self.0.len()
+        self.values.len()
     }
 
     /// True when there are no genes (never, for a loaded species).
     pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
+        self.values.is_empty()
     }
 
-    /// Gene `i` in `[0, 1]`; 0.5 if `i` is out of range.
+    /// Gene `i`'s stored value in `[0, 1]`; 0.5 if `i` is out of range.
     pub fn unit(&self, i: usize) -> f32 {
-        self.0.get(i).copied().unwrap_or(0.5).clamp(0.0, 1.0)
+        self.values.get(i).copied().unwrap_or(0.5).clamp(0.0, 1.0)
     }
 
-    /// Gene `i` mapped linearly onto `[lo, hi]`.
-    pub fn range(&self, i: usize, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit(i)
+    fn info(&self, i: usize) -> &'a GeneInfo {
+        match self.table.get(i) {
+            Some(info) => info,
+            None => panic!(
+                "gene {i} is not declared (the manifest declares {} genes)",
+                self.table.len()
+            ),
+        }
     }
 
-    /// Gene `i` mapped onto the integers `lo..=hi`, each equally likely for a
-    /// uniform gene.
-    pub fn int(&self, i: usize, lo: i32, hi: i32) -> i32 {
-        let span = (hi - lo + 1).max(1) as f32;
-        let k = (self.unit(i) * span).floor() as i32;
-        lo + k.min(hi - lo)
+    /// Gene `i` in its declared units ([`GeneInfo::value`]): a real number in
+    /// `[min, max]`, or a whole number for integer, choice and toggle genes.
+    /// Panics (an error for this build, shown to the user) if gene `i` is not
+    /// declared.
+    pub fn value(&self, i: usize) -> f32 {
+        self.info(i).value(self.unit(i))
     }
 
-    /// Gene `i` as one of `n` choices, `0..n`.
-    pub fn choice(&self, i: usize, n: usize) -> usize {
-        self.int(i, 0, n.saturating_sub(1) as i32) as usize
+    /// A gene declared in degrees (an angle, or a real number with unit
+    /// `°`) in radians. The stored value is mapped straight onto the declared
+    /// range converted to radians, rounding once: converting the value in
+    /// degrees would round twice, and an ulp is enough to change the gait of
+    /// a physically simulated figure.
+    pub fn radians(&self, i: usize) -> f32 {
+        let info = self.info(i);
+        match info.known_kind() {
+            GeneKind::CONTINUOUS | GeneKind::ANGLE | GeneKind::CYCLIC => {
+                let (lo, hi) = (info.min.to_radians(), info.max.to_radians());
+                lo + (hi - lo) * self.unit(i)
+            }
+            _ => self.value(i).to_radians(),
+        }
     }
 
-    /// Gene `i` as a colour byte, 0 to 255.
-    pub fn byte(&self, i: usize) -> u8 {
-        (self.unit(i) * 255.0).round() as u8
+    /// An integer gene as an `i32`.
+    pub fn int(&self, i: usize) -> i32 {
+        self.value(i) as i32
     }
+
+    /// A choice gene's index, `0..choices.len()`.
+    pub fn choice(&self, i: usize) -> usize {
+        self.value(i).max(0.0) as usize
+    }
+
+    /// A toggle gene: on or off.
+    pub fn toggle(&self, i: usize) -> bool {
+        self.value(i) > 0.5
+    }
+}
+
+/// The manifest's gene declarations of species `S`, read once per process
+/// and kept, so that building a phenotype does not rebuild the manifest.
+pub(crate) fn gene_table<S: Species>() -> &'static [GeneInfo] {
+    // One entry per species type linked into this binary (one, in a plugin).
+    static TABLES: RwLock<Vec<(TypeId, &'static [GeneInfo])>> = RwLock::new(Vec::new());
+    let key = TypeId::of::<S>();
+    let found = |tables: &[(TypeId, &'static [GeneInfo])]| {
+        tables.iter().find(|(k, _)| *k == key).map(|(_, t)| *t)
+    };
+    if let Some(t) = found(&TABLES.read().unwrap_or_else(|e| e.into_inner())) {
+        return t;
+    }
+    let mut tables = TABLES.write().unwrap_or_else(|e| e.into_inner());
+    if let Some(t) = found(&tables) {
+        return t;
+    }
+    let table: &'static [GeneInfo] = Vec::leak(S::manifest().genes.into_vec());
+    tables.push((key, table));
+    table
 }
 
 /// Runs `f`, turning a panic into an error message. Every generated entry point
@@ -167,6 +267,22 @@ impl<P: Phenotype> PhenotypeObject for Guarded<P> {
     fn set_gesture(&mut self, gesture: &Gesture) -> RResult<(), RString> {
         guard("set_gesture", || self.0.set_gesture(gesture))
     }
+
+    fn descriptor(&self, mut out: RSliceMut<'_, f32>) -> RResult<(), RString> {
+        guard("descriptor", || self.0.descriptor(out.as_mut_slice()))
+    }
+
+    fn skeleton(&self) -> RResult<RVec<Joint>, RString> {
+        guard("skeleton", || self.0.skeleton().into())
+    }
+
+    fn pose(
+        &self,
+        root: &mut Point3,
+        mut rotations: RSliceMut<'_, Rotation>,
+    ) -> RResult<(), RString> {
+        guard("pose", || self.0.pose(root, rotations.as_mut_slice()))
+    }
 }
 
 extern "C" fn manifest_entry<S: Species>() -> RResult<Manifest, RString> {
@@ -177,7 +293,9 @@ extern "C" fn build_entry<S: Species>(
     genes: RSlice<'_, f32>,
     seed: u64,
 ) -> RResult<PhenotypeBox, RString> {
-    let built = guard("build", || S::build(&Genes::new(genes.as_slice()), seed));
+    let built = guard("build", || {
+        S::build(&Genes::new(gene_table::<S>(), genes.as_slice()), seed)
+    });
     match built {
         RResult::ROk(Ok(p)) => RResult::ROk(PhenotypeObject_TO::from_value(Guarded(p), TD_Opaque)),
         RResult::ROk(Err(msg)) => RResult::RErr(format!("build failed: {msg}").into()),
@@ -199,18 +317,55 @@ pub fn module_of<S: Species>() -> SpeciesModuleRef {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f32::consts::{FRAC_PI_2, PI, TAU};
 
     #[test]
-    fn gene_helpers_scale_and_clamp() {
-        let g = Genes::new(&[0.0, 0.5, 1.0, 1.7]);
-        assert_eq!(g.range(1, 10.0, 20.0), 15.0);
-        assert_eq!(g.int(0, 1, 4), 1);
-        assert_eq!(g.int(2, 1, 4), 4);
-        assert_eq!(g.int(1, 1, 4), 3);
-        assert_eq!(g.choice(2, 3), 2);
-        assert_eq!(g.byte(2), 255);
-        assert_eq!(g.unit(3), 1.0);
+    fn genes_read_their_declared_meaning() {
+        let table = [
+            GeneInfo::real("r", "R", 10.0, 20.0),
+            GeneInfo::integer("n", "N", 1, 4),
+            GeneInfo::integer("m", "M", 1, 4),
+            GeneInfo::choice("c", "C", &["a", "b", "c"]),
+            GeneInfo::toggle("t", "T"),
+            GeneInfo::real("x", "X", 0.0, 1.0),
+        ];
+        let g = Genes::new(&table, &[0.5, 0.0, 1.0, 1.0, 0.6, 1.7]);
+        assert_eq!(g.value(0), 15.0);
+        assert_eq!(g.int(1), 1);
+        assert_eq!(g.int(2), 4);
+        assert_eq!(g.choice(3), 2);
+        assert!(g.toggle(4));
+        assert_eq!(g.unit(5), 1.0);
         assert_eq!(g.unit(99), 0.5);
+        // Equal shares: 0.3 of 1..=4 is the second number.
+        assert_eq!(Genes::new(&table, &[0.0, 0.3]).int(1), 2);
+    }
+
+    #[test]
+    fn degrees_read_in_radians_rounding_once() {
+        let table = [
+            GeneInfo::real("a", "A", 0.0, 60.0).unit("°"),
+            GeneInfo::angle("p", "P", 0.0, 360.0),
+            GeneInfo::angle("d", "D", -180.0, 180.0),
+            GeneInfo::real("e", "E", -90.0, 90.0).unit("°"),
+            GeneInfo::real("b", "B", -45.0, 45.0).unit("°"),
+        ];
+        let deg = PI / 180.0;
+        let old: [(f32, f32); 5] = [
+            (0.0, PI / 3.0),
+            (0.0, TAU),
+            (-PI, PI),
+            (-FRAC_PI_2, FRAC_PI_2),
+            (-45.0 * deg, 45.0 * deg),
+        ];
+        for k in 0..=20_000 {
+            let u = k as f32 / 20_000.0;
+            let values = [u; 5];
+            let genes = Genes::new(&table, &values);
+            for (i, (lo, hi)) in old.iter().enumerate() {
+                assert_eq!(genes.radians(i).to_bits(), (lo + (hi - lo) * u).to_bits());
+            }
+        }
     }
 
     #[test]

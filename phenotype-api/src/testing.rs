@@ -2,16 +2,16 @@
 //! without a host, and one call that checks the rules the host enforces.
 //!
 //! ```
-//! # use phenotype_api::{Bounds, DrawList, Genes, Manifest, Phenotype, Rgba, Species, View};
+//! # use phenotype_api::{Bounds, DrawList, GeneInfo, Genes, Manifest, Phenotype, Rgba, Species, View};
 //! # struct Dot;
 //! # struct DotPhenotype(f32);
 //! # impl Species for Dot {
 //! #     type Phenotype = DotPhenotype;
 //! #     fn manifest() -> Manifest {
-//! #         Manifest::new("dot", "Dot", "1.0.0").gene("r", "Radius", "Size of the dot")
+//! #         Manifest::new("dot", "Dot", "1.0.0").gene(GeneInfo::real("r", "Radius", 0.1, 0.9))
 //! #     }
 //! #     fn build(genes: &Genes<'_>, _seed: u64) -> Result<DotPhenotype, String> {
-//! #         Ok(DotPhenotype(genes.range(0, 0.1, 0.9)))
+//! #         Ok(DotPhenotype(genes.value(0)))
 //! #     }
 //! # }
 //! # impl Phenotype for DotPhenotype {
@@ -28,7 +28,9 @@
 //! assert_eq!(testing::draw(&dot).commands().len(), 1);
 //! ```
 
-use crate::{DrawList, Genes, Phenotype, Rng, Species};
+use crate::{
+    validate_skeleton, Capabilities, DrawList, Genes, Phenotype, Point3, Rng, Rotation, Species,
+};
 
 /// The time step the checks use, the host's (1/60 s).
 pub const DT: f32 = 1.0 / 60.0;
@@ -36,7 +38,8 @@ pub const DT: f32 = 1.0 / 60.0;
 /// Builds a phenotype of `S`, panicking with the species' message if it fails
 /// (this is for tests).
 pub fn build<S: Species>(genes: &[f32], seed: u64) -> S::Phenotype {
-    match S::build(&Genes::new(genes), seed) {
+    let manifest = S::manifest();
+    match S::build(&Genes::new(&manifest.genes, genes), seed) {
         Ok(p) => p,
         Err(e) => panic!("build failed for genes {genes:?}: {e}"),
     }
@@ -71,8 +74,10 @@ pub fn random_genes(rng: &mut Rng, n: usize) -> Vec<f32> {
 /// Checks what the host will check, and determinism: the manifest validates;
 /// for genes all 0, all 1 and `random` random genomes, the phenotype builds,
 /// runs `seconds`, and every frame (drawn each simulated second) and every
-/// fitness term is finite with in-range draw data; a second phenotype from
-/// the same genes and seed draws the same frames and reports the same terms.
+/// fitness term is finite with in-range draw data, every declared descriptor
+/// is in `[0, 1]`, a declared skeleton is valid and its pose finite; a second
+/// phenotype from the same genes and seed draws the same frames and reports
+/// the same terms.
 pub fn check_species<S: Species>(random: usize, seconds: f32) -> Result<(), String> {
     let manifest = S::manifest();
     manifest.validate()?;
@@ -98,6 +103,29 @@ pub fn check_species<S: Species>(random: usize, seconds: f32) -> Result<(), Stri
                         "genes {genes:?}, frame {f}: fitness term {i} is {}",
                         values[i]
                     ));
+                }
+                if manifest.capabilities.contains(Capabilities::DESCRIPTORS) {
+                    let mut d = vec![0.0; manifest.descriptors.len()];
+                    p.descriptor(&mut d);
+                    if let Some(i) = d.iter().position(|v| !(0.0..=1.0).contains(v)) {
+                        return Err(format!(
+                            "genes {genes:?}, frame {f}: descriptor `{}` is {} (outside [0, 1])",
+                            manifest.descriptors[i].id, d[i]
+                        ));
+                    }
+                }
+                if manifest.capabilities.contains(Capabilities::SKELETON) {
+                    let joints = p.skeleton();
+                    validate_skeleton(&joints)
+                        .map_err(|e| format!("genes {genes:?}: skeleton: {e}"))?;
+                    let mut root = Point3::default();
+                    let mut rotations = vec![Rotation::IDENTITY; joints.len()];
+                    p.pose(&mut root, &mut rotations);
+                    if !root.is_finite() || rotations.iter().any(|r| !r.is_finite()) {
+                        return Err(format!(
+                            "genes {genes:?}, frame {f}: the pose is not finite"
+                        ));
+                    }
                 }
                 if let Some(h) = p.head() {
                     if !h.is_finite() {

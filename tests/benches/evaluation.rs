@@ -89,10 +89,15 @@ fn main() {
     println!("GA operators (population 100, 50 genes)");
     let mut m = phenotype_api::Manifest::new("bench", "Bench", "1");
     for g in 0..50 {
-        m = m.gene(&format!("g{g}"), "G", "");
+        m = m.gene(phenotype_api::GeneInfo::real(
+            &format!("g{g}"),
+            "G",
+            0.0,
+            1.0,
+        ));
     }
     let mut pop = Population::random(&m, 100, &mut seed::rng(2, Stream::Init, 0));
-    let params = GaParams::for_genome(50, 0.1);
+    let params = GaParams::for_kinds(vec![phenotype_api::GeneKind::CONTINUOUS; 50], 0.1);
     let mut rng = seed::rng(3, Stream::Breed, 0);
     let (a, b) = (
         pop.individuals[0].genes.clone(),
@@ -112,7 +117,7 @@ fn main() {
     report(
         "mutate (50 genes, rate 0.1)",
         measure(Duration::from_millis(500), || {
-            ga::mutate(&mut genes, params.mutation_rate, &mut rng);
+            ga::mutate(&mut genes, &params.kinds, params.mutation_rate, &mut rng);
         }),
         1.0,
     );

@@ -183,11 +183,152 @@ pub fn arg(p: &Path) -> &str {
 pub enum ApiChange {
     /// The real phenotype-api, unchanged.
     None,
-    /// Its version bumped to 0.2.0: an incompatible ABI series.
+    /// Its ABI version set to 0.3.0: the next, incompatible ABI series.
     NextSeries,
+    /// Its ABI version set to 0.1.0: the previous series, as a plugin that
+    /// was never rebuilt for 0.2 declares it.
+    PreviousSeries,
     /// Same version, but `FitnessSense` widened from u8 to u16: a layout the
     /// host must refuse.
     Layout,
+    /// A later 0.2.x: one more module field appended after `build`
+    /// (`extra_info`, returning 42) and one more phenotype method with a
+    /// default body appended after `pose` (`wobble`, 7 by default, 42 in this
+    /// SDK's wrapper). Both directions must load: see [`build_newer_host`].
+    Appended,
+}
+
+/// Applies `api` to the copy of phenotype-api in `api_dir`.
+fn alter_api(api_dir: &Path, api: ApiChange) {
+    let edit = |file: &str, pairs: &[(&str, &str)]| {
+        let path = api_dir.join(file);
+        let mut src = fs::read_to_string(&path).expect("phenotype-api source");
+        for (from, to) in pairs {
+            assert!(src.contains(from), "{file} no longer contains {from:?}");
+            src = src.replace(from, to);
+        }
+        fs::write(path, src).expect("write phenotype-api source");
+    };
+    const VERSION: &str = "pub const ABI_VERSION: &str = \"0.2.0\";";
+    match api {
+        ApiChange::None => {}
+        ApiChange::NextSeries => edit(
+            "src/abi.rs",
+            &[(VERSION, "pub const ABI_VERSION: &str = \"0.3.0\";")],
+        ),
+        ApiChange::PreviousSeries => edit(
+            "src/abi.rs",
+            &[(VERSION, "pub const ABI_VERSION: &str = \"0.1.0\";")],
+        ),
+        ApiChange::Layout => edit(
+            "src/manifest.rs",
+            &[(
+                "pub struct FitnessSense(pub u8);",
+                "pub struct FitnessSense(pub u16);",
+            )],
+        ),
+        ApiChange::Appended => {
+            edit(
+                "src/abi.rs",
+                &[
+                    (
+                        "RResult<PhenotypeBox, RString>,\n}",
+                        "RResult<PhenotypeBox, RString>,\n\n    /// Appended in a later 0.2.x.\n    \
+                         pub extra_info: extern \"C\" fn() -> u32,\n}",
+                    ),
+                    (
+                        "rotations: RSliceMut<'_, Rotation>) -> RResult<(), RString>;\n}",
+                        "rotations: RSliceMut<'_, Rotation>) -> RResult<(), RString>;\n\n    \
+                         /// Appended in a later 0.2.x.\n    \
+                         fn wobble(&self) -> u32 {\n        7\n    }\n}",
+                    ),
+                ],
+            );
+            edit(
+                "src/sdk.rs",
+                &[
+                    (
+                        "        build: build_entry::<S>,\n",
+                        "        build: build_entry::<S>,\n        extra_info: extra_info_entry,\n",
+                    ),
+                    (
+                        "extern \"C\" fn manifest_entry",
+                        "extern \"C\" fn extra_info_entry() -> u32 {\n    42\n}\n\n\
+                         extern \"C\" fn manifest_entry",
+                    ),
+                    (
+                        "        guard(\"pose\", || self.0.pose(root, rotations.as_mut_slice()))\n    }\n",
+                        "        guard(\"pose\", || self.0.pose(root, rotations.as_mut_slice()))\n    }\n\n    \
+                         fn wobble(&self) -> u32 {\n        42\n    }\n",
+                    ),
+                ],
+            );
+        }
+    }
+}
+
+/// Copies phenotype-api into `api_dir` as a stand-alone crate, altered by `api`.
+fn scratch_api(api_dir: &Path, api: ApiChange) {
+    copy_dir(&workspace_root().join("phenotype-api"), api_dir);
+    let manifest = fs::read_to_string(api_dir.join("Cargo.toml")).expect("api manifest");
+    let manifest = manifest
+        .replace("edition.workspace = true", "edition = \"2021\"")
+        .replace("license.workspace = true", "")
+        .replace("abi_stable.workspace = true", "abi_stable = \"0.11.3\"");
+    fs::write(api_dir.join("Cargo.toml"), manifest).expect("write api manifest");
+    alter_api(api_dir, api);
+}
+
+/// Builds the scratch crate at `crate_dir` in the fixtures' shared target
+/// folder and returns that folder's `debug` directory.
+fn build_scratch(crate_dir: &Path, what: &str) -> PathBuf {
+    let target = artifacts().dir.parent().expect("target/").join("fixtures");
+    // Same dependency versions as the workspace: no new downloads.
+    fs::copy(
+        workspace_root().join("Cargo.lock"),
+        crate_dir.join("Cargo.lock"),
+    )
+    .expect("copy lock");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(cargo)
+        .arg("build")
+        .arg("--quiet")
+        .arg("--manifest-path")
+        .arg(crate_dir.join("Cargo.toml"))
+        .arg("--target-dir")
+        .arg(target.join("target"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "building fixture {what} failed");
+    target.join("target/debug")
+}
+
+/// Builds `tests/fixtures/newer_host` (a minimal host that loads one plugin
+/// with abi_stable, reads the appended module field and calls the appended
+/// method) against phenotype-api altered by [`ApiChange::Appended`], and
+/// returns the program's path. It prints `extra_info=<Some(42)|None>` and
+/// `wobble=<n>` and the fitness after one simulated second.
+pub fn build_newer_host() -> PathBuf {
+    let target = artifacts().dir.parent().expect("target/").join("fixtures");
+    let root = target.join("newer-host");
+    let _ = fs::remove_dir_all(&root);
+    scratch_api(&root.join("phenotype-api"), ApiChange::Appended);
+    let crate_dir = root.join("host");
+    fs::create_dir_all(crate_dir.join("src")).expect("scratch crate");
+    fs::write(
+        crate_dir.join("Cargo.toml"),
+        "[package]\nname = \"newer_host\"\nversion = \"0.0.1\"\nedition = \"2021\"\n\n\
+         [dependencies]\nphenotype-api = { path = \"../phenotype-api\" }\n\
+         abi_stable = \"0.11.3\"\n\n[workspace]\n",
+    )
+    .expect("write host manifest");
+    fs::copy(
+        workspace_root().join("tests/fixtures/newer_host.rs"),
+        crate_dir.join("src/main.rs"),
+    )
+    .expect("copy host source");
+    let debug = build_scratch(&crate_dir, "newer-host");
+    debug.join(format!("newer_host{}", std::env::consts::EXE_SUFFIX))
 }
 
 /// Builds `tests/fixtures/faulty/lib.rs` with `FAULT = fault` against
@@ -197,30 +338,9 @@ pub enum ApiChange {
 pub fn build_faulty_plugin(name: &str, fault: &str, api: ApiChange) -> PathBuf {
     let target = artifacts().dir.parent().expect("target/").join("fixtures");
     let root = target.join(name);
-    let api_dir = root.join("phenotype-api");
     let crate_dir = root.join("plugin");
     let _ = fs::remove_dir_all(&root);
-    copy_dir(&workspace_root().join("phenotype-api"), &api_dir);
-    let manifest = fs::read_to_string(api_dir.join("Cargo.toml")).expect("api manifest");
-    let manifest = manifest
-        .replace("edition.workspace = true", "edition = \"2021\"")
-        .replace("license.workspace = true", "")
-        .replace("abi_stable.workspace = true", "abi_stable = \"0.11.3\"");
-    let manifest = match api {
-        ApiChange::NextSeries => manifest.replace("version = \"0.1.0\"", "version = \"0.2.0\""),
-        _ => manifest,
-    };
-    fs::write(api_dir.join("Cargo.toml"), manifest).expect("write api manifest");
-    if api == ApiChange::Layout {
-        let path = api_dir.join("src/manifest.rs");
-        let src = fs::read_to_string(&path).expect("manifest.rs");
-        let changed = src.replace(
-            "pub struct FitnessSense(pub u8);",
-            "pub struct FitnessSense(pub u16);",
-        );
-        assert_ne!(src, changed, "the layout change must apply");
-        fs::write(path, changed).expect("write manifest.rs");
-    }
+    scratch_api(&root.join("phenotype-api"), api);
     fs::create_dir_all(crate_dir.join("src")).expect("scratch crate");
     let package = format!("faulty_{}", name.replace('-', "_"));
     fs::write(
@@ -239,26 +359,7 @@ pub fn build_faulty_plugin(name: &str, fault: &str, api: ApiChange) -> PathBuf {
         &format!("const FAULT: &str = {fault:?};"),
     );
     fs::write(crate_dir.join("src/lib.rs"), src).expect("write plugin source");
-    // Same dependency versions as the workspace: no new downloads.
-    fs::copy(
-        workspace_root().join("Cargo.lock"),
-        crate_dir.join("Cargo.lock"),
-    )
-    .expect("copy lock");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .arg("build")
-        .arg("--quiet")
-        .arg("--manifest-path")
-        .arg(crate_dir.join("Cargo.toml"))
-        .arg("--target-dir")
-        .arg(target.join("target"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "building fixture {name} failed");
-    let built = target
-        .join("target/debug")
-        .join(library_file_name(&package));
+    let built = build_scratch(&crate_dir, name).join(library_file_name(&package));
     let out = root.join(library_file_name(&package));
     fs::copy(&built, &out).expect("copy the fixture library");
     out

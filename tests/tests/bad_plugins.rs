@@ -28,7 +28,7 @@ fn plugins_built_against_another_abi_are_refused_naming_both_versions() {
     let e = error(&next);
     assert_eq!(e.kind, LoadErrorKind::IncompatibleAbi);
     assert!(
-        e.reason.contains("phenotype ABI 0.2.0") && e.reason.contains("speaks 0.1.0"),
+        e.reason.contains("phenotype ABI 0.3.0") && e.reason.contains("speaks 0.2.0"),
         "{}",
         e.reason
     );
@@ -36,7 +36,7 @@ fn plugins_built_against_another_abi_are_refused_naming_both_versions() {
     let e = error(&layout);
     assert_eq!(e.kind, LoadErrorKind::IncompatibleAbi);
     assert!(
-        e.reason.contains("ABI 0.1.0") && e.reason.contains("different layout"),
+        e.reason.contains("ABI 0.2.0") && e.reason.contains("different layout"),
         "{}",
         e.reason
     );
@@ -50,7 +50,7 @@ fn plugins_built_against_another_abi_are_refused_naming_both_versions() {
     let out = cet(&["check-plugin", arg(&next)]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(arg(&next)) && err.contains("0.2.0"), "{err}");
+    assert!(err.contains(arg(&next)) && err.contains("0.3.0"), "{err}");
 }
 
 #[test]

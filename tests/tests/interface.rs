@@ -175,9 +175,91 @@ fn loading_a_bad_genotype_file_shows_the_error_and_changes_nothing() {
     assert!(h.query_by_label_contains("missing field").is_some());
 }
 
+/// The app over the stick figure (a species with a tracked head, which the
+/// gesture tool needs) and the shipped plugins, the figure shown.
+fn figure_harness() -> (Harness<'static, CetApp>, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(dir.path());
+    let lib = cet_e2e::plugin("species-figure2d");
+    let name = lib.file_name().unwrap();
+    std::fs::copy(&lib, dir.path().join(name)).unwrap();
+    let h = cet_e2e::app(dir.path(), Some("figure2d"), 3, |_| {});
+    (h, dir)
+}
+
+#[test]
+fn the_gesture_tool_is_offered_only_for_species_with_a_head() {
+    let (h, _dir) = harness();
+    // The tree tracks no head.
+    use egui_kittest::kittest::NodeT;
+    assert!(h
+        .get_by_label("Draw gesture")
+        .accesskit_node()
+        .is_disabled());
+}
+
+#[test]
+fn a_gesture_saved_from_the_window_loads_back_and_cet_evolve_reads_it() {
+    let (mut h, dir) = figure_harness();
+    let points = (0..=20).map(|k| phenotype_api::GesturePoint {
+        x: k as f32 * 0.05,
+        y: 1.2 + 0.1 * (k as f32 * 0.3).sin(),
+        t: k as f32 * 0.05,
+    });
+    let drawn =
+        phenotype_api::Gesture::on_plane(points, phenotype_api::GestureAlgorithm::DIRECTION_SPEED);
+    h.state_mut().session.set_gesture(Some(drawn.clone()));
+    h.run_steps(2);
+    let file = dir.path().join("stroke.toml");
+    h.get_by_label("Save gesture…").click();
+    h.run_steps(2);
+    h.get_all_by_role(egui::Role::TextInput)
+        .next()
+        .unwrap()
+        .set_text_value_accesskit(file.to_str().unwrap());
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    assert!(file.exists(), "{:?}", h.state().session.notices());
+    h.get_by_label("Clear gesture").click();
+    h.run_steps(2);
+    h.get_by_label("Load gesture…").click();
+    h.run_steps(2);
+    h.get_all_by_role(egui::Role::TextInput)
+        .next()
+        .unwrap()
+        .set_text_value_accesskit(file.to_str().unwrap());
+    h.run_steps(2);
+    h.get_by_label("Load").click();
+    h.run_steps(3);
+    let loaded = h.state().session.state().unwrap().settings.gesture.clone();
+    let loaded = loaded.expect("the file became the gesture again");
+    assert_eq!(loaded.points.len(), drawn.points.len());
+    assert_eq!(loaded.algorithm, drawn.algorithm);
+    for (a, b) in loaded.points.iter().zip(drawn.points.iter()) {
+        assert!((a.x - b.x).abs() < 1e-5 && (a.y - b.y).abs() < 1e-5 && (a.t - b.t).abs() < 1e-5);
+    }
+    // The same file drives `cet evolve --gesture`.
+    let plugins = dir.path().to_str().unwrap();
+    cet_e2e::cet_ok(&[
+        "--plugins-only",
+        "--plugins",
+        plugins,
+        "evolve",
+        "--species",
+        "figure2d",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--gesture",
+        file.to_str().unwrap(),
+    ]);
+}
+
 #[test]
 fn a_gesture_drawn_into_a_window_is_kept_with_its_timing() {
-    let (mut h, _dir) = harness();
+    let (mut h, _dir) = figure_harness();
     h.get_by_label("Draw gesture").click();
     h.run_steps(2);
     let rect = h.get_by_label("individual 3").rect();
@@ -287,7 +369,7 @@ fn faulty_plugins_are_listed_or_quarantined_and_the_tool_goes_on() {
     // The refused and skipped files are listed with their reasons (the
     // Plugins panel opens by itself when a plugin failed).
     assert!(h
-        .query_by_label_contains("built against phenotype ABI 0.2.0")
+        .query_by_label_contains("built against phenotype ABI 0.3.0")
         .is_some());
     assert!(h
         .query_by_label_contains("without a cet species root module")

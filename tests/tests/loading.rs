@@ -56,7 +56,25 @@ fn the_executable_folder_is_searched_with_no_set_up() {
         .iter()
         .find(|s| s["id"] == "tree")
         .unwrap();
-    assert_eq!(tree["genes"], 8);
+    // Each gene with its meaning: kind, range in real units, unit.
+    let genes = tree["genes"].as_array().unwrap();
+    assert_eq!(genes.len(), 8);
+    let angle = genes.iter().find(|g| g["id"] == "angle1").unwrap();
+    assert_eq!(angle["label"], "Angle 1");
+    assert_eq!(
+        (angle["min"].as_f64(), angle["max"].as_f64()),
+        (Some(0.0), Some(135.0))
+    );
+    assert_eq!(angle["unit"], "°");
+    assert!(!angle["doc"].as_str().unwrap().is_empty());
+    let levels = genes.iter().find(|g| g["id"] == "levels").unwrap();
+    assert_eq!(levels["kind"], "integer");
+    // Written as the declared f32, not its f64 widening (0.8, not 0.80000001).
+    let x = genes.iter().find(|g| g["id"] == "x").unwrap();
+    assert_eq!(
+        (x["kind"].as_str(), x["max"].as_f64()),
+        (Some("continuous"), Some(0.8))
+    );
     assert_eq!(tree["fitness"][0], "space-filling");
 }
 

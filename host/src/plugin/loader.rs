@@ -14,7 +14,7 @@ use std::{
 };
 
 use abi_stable::library::{lib_header_from_path, LibraryError, RootModule};
-use phenotype_api::abi::{abi_version, SpeciesModuleRef};
+use phenotype_api::abi::{abi_version, init_species_module, SpeciesModuleRef};
 
 use super::{
     path::{is_shared_library, PluginPath},
@@ -380,15 +380,15 @@ fn open_file(file: &Path) -> Result<SpeciesModuleRef, LoadError> {
                 LoadErrorKind::IncompatibleAbi,
                 format!(
                     "built against phenotype ABI {theirs}, but this cet speaks {ours}: rebuild \
-                     the plugin against phenotype-api {}.{}",
+                     the plugin against a phenotype-api of ABI {}.{}",
                     ours.major, ours.minor
                 ),
             ));
         }
     }
-    header
-        .init_root_module::<SpeciesModuleRef>()
-        .map_err(|e| library_error(file, e, Some(&plugin_version)))
+    // Both directions of the series: a newer plugin by abi_stable's own
+    // check, an older one by the reversed check in phenotype-api.
+    init_species_module(header).map_err(|e| library_error(file, e, Some(&plugin_version)))
 }
 
 /// Turns abi_stable's error into one line a user can act on. `plugin_version`
@@ -414,7 +414,8 @@ fn library_error(file: &Path, e: LibraryError, plugin_version: Option<&str>) -> 
             IncompatibleAbi,
             format!(
                 "built against phenotype ABI {actual_version}, but this cet speaks \
-                 {expected_version}: rebuild the plugin against phenotype-api {expected_version}"
+                 {expected_version}: rebuild the plugin against a phenotype-api of ABI \
+                 {expected_version}"
             ),
         ),
         LibraryError::AbiInstability(err) => (

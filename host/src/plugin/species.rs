@@ -5,7 +5,8 @@ use std::{fmt, path::PathBuf};
 
 use abi_stable::std_types::{RResult, RSlice, RSliceMut};
 use phenotype_api::{
-    abi::PhenotypeBox, abi::SpeciesModuleRef, DrawList, Gesture, Manifest, Point3,
+    abi::PhenotypeBox, abi::SpeciesModuleRef, validate_skeleton, Capabilities, DrawList, Gesture,
+    Joint, Manifest, Point3, Rotation, ViewKind,
 };
 
 use super::output::{cap_draw_list, check_draw_list, DrawLimits};
@@ -78,6 +79,7 @@ pub struct Species {
     manifest: Manifest,
     module: SpeciesModuleRef,
     origin: Origin,
+    notes: Vec<String>,
 }
 
 impl fmt::Debug for Species {
@@ -100,11 +102,25 @@ impl Species {
         manifest
             .validate()
             .map_err(|e| format!("invalid manifest: {e}"))?;
+        let (manifest, notes) = degrade_unknown(manifest);
         Ok(Self {
             manifest,
             module,
             origin,
+            notes,
         })
+    }
+
+    /// What this host could not honour in the manifest (constants a newer
+    /// plugin uses that this host does not know) and how it degraded, one
+    /// sentence each; empty for a species built for this host.
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// Whether the species declares `capability`.
+    pub fn has(&self, capability: Capabilities) -> bool {
+        self.manifest.capabilities.contains(capability)
     }
 
     /// The species' validated manifest.
@@ -159,6 +175,12 @@ impl Species {
         Ok(Phenotype {
             inner,
             fitness_count: self.fitness_count(),
+            descriptor_count: if self.has(Capabilities::DESCRIPTORS) {
+                self.manifest.descriptors.len()
+            } else {
+                0
+            },
+            skeleton: self.has(Capabilities::SKELETON),
         })
     }
 }
@@ -167,6 +189,8 @@ impl Species {
 pub struct Phenotype {
     inner: PhenotypeBox,
     fitness_count: usize,
+    descriptor_count: usize,
+    skeleton: bool,
 }
 
 impl Phenotype {
@@ -231,5 +255,143 @@ impl Phenotype {
             }),
             other => Ok(other),
         }
+    }
+
+    /// The behaviour descriptors (one per declared descriptor, none for a
+    /// species without the capability), checked finite and clamped into
+    /// `[0, 1]`.
+    pub fn descriptor(&self) -> Result<Vec<f32>, Fault> {
+        let mut out = vec![0.0; self.descriptor_count];
+        if out.is_empty() {
+            return Ok(out);
+        }
+        plugin_result(
+            "descriptor",
+            self.inner.descriptor(RSliceMut::from_mut_slice(&mut out)),
+        )?;
+        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+            return Err(Fault::BadOutput {
+                call: "descriptor",
+                problem: format!("descriptor {i} is {}", out[i]),
+            });
+        }
+        for v in &mut out {
+            *v = v.clamp(0.0, 1.0);
+        }
+        Ok(out)
+    }
+
+    /// The joint hierarchy of a species with a skeleton (`None` without the
+    /// capability), checked with [`validate_skeleton`].
+    pub fn skeleton(&self) -> Result<Option<Vec<Joint>>, Fault> {
+        if !self.skeleton {
+            return Ok(None);
+        }
+        let joints = plugin_result("skeleton", self.inner.skeleton())?.into_vec();
+        validate_skeleton(&joints).map_err(|problem| Fault::BadOutput {
+            call: "skeleton",
+            problem,
+        })?;
+        Ok(Some(joints))
+    }
+
+    /// The current pose for a skeleton of `joints` joints: the root's position
+    /// and each joint's rotation relative to its parent, checked finite and
+    /// normalised.
+    pub fn pose(&self, joints: usize) -> Result<(Point3, Vec<Rotation>), Fault> {
+        let mut root = Point3::default();
+        let mut rotations = vec![Rotation::IDENTITY; joints];
+        plugin_result(
+            "pose",
+            self.inner
+                .pose(&mut root, RSliceMut::from_mut_slice(&mut rotations)),
+        )?;
+        if !root.is_finite() {
+            return Err(Fault::BadOutput {
+                call: "pose",
+                problem: format!("the root position {root:?} is not finite"),
+            });
+        }
+        if let Some(i) = rotations.iter().position(|r| !r.is_finite()) {
+            return Err(Fault::BadOutput {
+                call: "pose",
+                problem: format!("joint {i}'s rotation {:?} is not finite", rotations[i]),
+            });
+        }
+        for r in &mut rotations {
+            *r = Rotation::new(r.x, r.y, r.z, r.w);
+        }
+        Ok((root, rotations))
+    }
+}
+
+/// Replaces what this host does not know in a valid manifest by what it
+/// does, the way the ABI's version policy promises (unknown fitness sense:
+/// weight 0; unknown view: a plane; unknown gene kind: continuous; unknown
+/// capability flags: ignored), and says so, one sentence each.
+fn degrade_unknown(mut manifest: Manifest) -> (Manifest, Vec<String>) {
+    let mut notes = Vec::new();
+    for f in manifest.fitness.iter_mut() {
+        if f.sense.sign().is_none() {
+            notes.push(format!(
+                "fitness `{}` has a sense this host does not know ({}): it counts with weight 0",
+                f.id, f.sense.0
+            ));
+            f.default_weight = 0.0;
+        }
+    }
+    if !manifest.view.kind.is_known() {
+        notes.push(format!(
+            "the view kind {} is unknown to this host: drawn as a plane",
+            manifest.view.kind.0
+        ));
+        manifest.view.kind = ViewKind::PLANE;
+    }
+    for g in manifest.genes.iter() {
+        if g.kind.name().is_none() {
+            notes.push(format!(
+                "gene `{}` has a kind this host does not know ({}): treated as continuous",
+                g.id, g.kind.0
+            ));
+        }
+    }
+    let known = Capabilities::HEAD
+        .with(Capabilities::SKELETON)
+        .with(Capabilities::DESCRIPTORS);
+    let unknown = manifest.capabilities.0 & !known.0;
+    if unknown != 0 {
+        notes.push(format!(
+            "capability flags {unknown:#x} are unknown to this host: ignored"
+        ));
+        manifest.capabilities = Capabilities(manifest.capabilities.0 & known.0);
+    }
+    (manifest, notes)
+}
+
+#[cfg(test)]
+mod tests {
+    use phenotype_api::{FitnessInfo, FitnessSense, GeneInfo, GeneKind};
+
+    use super::*;
+
+    #[test]
+    fn unknown_constants_degrade_with_a_note() {
+        let mut m = Manifest::new("s", "S", "1")
+            .gene(GeneInfo::real("a", "A", 0.0, 1.0))
+            .fitness(FitnessInfo::reward("good", "Good", 1.0, ""))
+            .fitness(FitnessInfo::reward("odd", "Odd", 2.0, ""));
+        m.fitness[1].sense = FitnessSense(7);
+        m.view.kind = ViewKind(9);
+        m.genes[0].kind = GeneKind(200);
+        m.capabilities = Capabilities(Capabilities::HEAD.0 | 1 << 30);
+        let (m, notes) = degrade_unknown(m);
+        assert_eq!(m.fitness[0].default_weight, 1.0);
+        assert_eq!(m.fitness[1].default_weight, 0.0);
+        assert_eq!(m.view.kind, ViewKind::PLANE);
+        assert_eq!(m.capabilities, Capabilities::HEAD);
+        assert_eq!(notes.len(), 4, "{notes:?}");
+        assert!(notes[0].contains("`odd`") && notes[0].contains("weight 0"));
+        assert!(notes[1].contains("plane"));
+        assert!(notes[2].contains("continuous"));
     }
 }

@@ -11,7 +11,7 @@ use std::{
 use eframe::egui::{self, Color32, PointerButton, Rect, RichText, Sense, Stroke, Vec2};
 use glam::Vec3;
 use phenotype_api::{
-    DrawList, FitnessSense, Gesture, GestureAlgorithm, GesturePoint, Point3, ViewKind,
+    Capabilities, DrawList, FitnessSense, Gesture, GestureAlgorithm, GesturePoint, Point3, ViewKind,
 };
 
 use super::{
@@ -283,6 +283,10 @@ impl CetApp {
                 for s in catalog.species() {
                     ui.label(s.id().to_owned())
                         .on_hover_text(s.origin().to_string());
+                    // What this host could not honour in a newer plugin.
+                    for n in s.notes() {
+                        ui.label(RichText::new(n).color(Color32::GRAY).small());
+                    }
                 }
                 for e in catalog.errors() {
                     let color = if e.is_note() {
@@ -411,8 +415,14 @@ impl CetApp {
             }
         });
 
+        // The gesture tool needs a tracked head; the species says whether it
+        // has one.
+        let tracks_head = species.has(Capabilities::HEAD);
         let has_gesture_term = m.fitness.iter().any(|f| f.id.as_str() == "gesture");
-        ui.horizontal(|ui| {
+        if !tracks_head {
+            self.gesture_tool = false;
+        }
+        ui.add_enabled_ui(tracks_head, |ui| ui.horizontal(|ui| {
             let draw = ui
                 .selectable_label(self.gesture_tool, "Draw gesture")
                 .on_hover_text("Then drag in any window: the characters learn to move like your stroke (its timing counts)");
@@ -423,7 +433,42 @@ impl CetApp {
             if state.settings.gesture.is_some() && ui.button("Clear gesture").clicked() {
                 self.session.set_gesture(None);
             }
-        });
+        }))
+        .response
+        .on_disabled_hover_text("This species tracks no head: there is nothing to follow a gesture");
+        ui.add_enabled_ui(tracks_head, |ui| {
+            ui.horizontal(|ui| {
+                let folder = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+                let name = format!("{}-gesture.toml", species.id());
+                if ui
+                    .add_enabled(
+                        state.settings.gesture.is_some(),
+                        egui::Button::new("Save gesture…"),
+                    )
+                    .on_hover_text(
+                        "Write the stroke to a file that `cet evolve --gesture` reads too",
+                    )
+                    .clicked()
+                {
+                    self.dialog = Some(FileDialog::new(
+                        Purpose::SaveGesture,
+                        folder.clone(),
+                        name.clone(),
+                    ));
+                }
+                if ui
+                    .button("Load gesture…")
+                    .on_hover_text("Read a stroke saved from here or written by hand")
+                    .clicked()
+                {
+                    self.dialog = Some(FileDialog::new(Purpose::LoadGesture, folder, name));
+                }
+            })
+        })
+        .response
+        .on_disabled_hover_text(
+            "This species tracks no head: there is nothing to follow a gesture",
+        );
         ui.horizontal(|ui| {
             ui.label("Compare by");
             let before = self.gesture_algorithm;
@@ -846,11 +891,8 @@ impl CetApp {
                             for (g, info) in m.genes.iter().enumerate() {
                                 let mut v = ind.genes.get(g).copied().unwrap_or(0.0);
                                 let changed = ui
-                                    .add(
-                                        egui::Slider::new(&mut v, 0.0..=1.0)
-                                            .text(info.label.as_str()),
-                                    )
-                                    .on_hover_text(info.doc.as_str())
+                                    .add(gene_slider(&mut v, info))
+                                    .on_hover_text(gene_tooltip(info))
                                     .changed();
                                 if changed {
                                     self.session.set_gene(i, g, v);
@@ -879,6 +921,14 @@ impl CetApp {
                     Purpose::Load => {
                         if self.session.load(&path) {
                             self.genomes.clear();
+                        }
+                    }
+                    Purpose::SaveGesture => {
+                        self.session.save_gesture(&path);
+                    }
+                    Purpose::LoadGesture => {
+                        if self.session.load_gesture(&path) {
+                            self.gesture_tool = false;
                         }
                     }
                 }
@@ -990,4 +1040,40 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
     buffer
         .save(path)
         .map_err(|e| format!("{}: cannot write the screenshot: {e}", path.display()))
+}
+
+/// A gene's slider: it edits the stored value in `[0, 1]` but shows and
+/// accepts the gene's meaning (`67.5°`, `3`, `square`, `on`), from the
+/// species' declaration.
+fn gene_slider<'a>(value: &'a mut f32, info: &'a phenotype_api::GeneInfo) -> egui::Slider<'a> {
+    let parse_info = info.clone();
+    egui::Slider::new(value, 0.0..=1.0)
+        .text(info.label.as_str())
+        .custom_formatter(move |v, _| info.display(v as f32))
+        .custom_parser(move |text| {
+            let text = text.trim();
+            if let Some(k) = parse_info.choices.iter().position(|c| c.as_str() == text) {
+                return Some(parse_info.unit_of(k as f32) as f64);
+            }
+            match text {
+                "on" => return Some(parse_info.unit_of(1.0) as f64),
+                "off" => return Some(parse_info.unit_of(0.0) as f64),
+                _ => {}
+            }
+            let number = text.trim_end_matches(parse_info.unit.as_str()).trim();
+            number
+                .parse::<f32>()
+                .ok()
+                .map(|v| parse_info.unit_of(v) as f64)
+        })
+}
+
+/// A gene's tooltip: its doc, then its range and unit.
+fn gene_tooltip(info: &phenotype_api::GeneInfo) -> String {
+    let range = info.range_text();
+    if info.doc.is_empty() {
+        range
+    } else {
+        format!("{}\n{range}", info.doc)
+    }
 }

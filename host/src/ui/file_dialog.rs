@@ -1,6 +1,7 @@
 //! A small file dialog drawn with egui: a folder listing, a file name field,
 //! and OK/Cancel. It runs inside the window (so it works the same everywhere,
-//! under test too) and shows genotype files (`.toml`) and folders.
+//! under test too) and shows TOML files (genotype and gesture files) and
+//! folders.
 
 use std::{
     fs,
@@ -16,6 +17,10 @@ pub enum Purpose {
     Load,
     /// Choose where to save a genotype file.
     Save,
+    /// Choose a gesture file to load.
+    LoadGesture,
+    /// Choose where to save the gesture.
+    SaveGesture,
 }
 
 /// An open file dialog.
@@ -75,6 +80,8 @@ impl FileDialog {
         let title = match self.purpose {
             Purpose::Load => "Load genotype file",
             Purpose::Save => "Save genotype file",
+            Purpose::LoadGesture => "Load gesture file",
+            Purpose::SaveGesture => "Save gesture file",
         };
         let mut result = None;
         egui::Window::new(title)
@@ -132,8 +139,8 @@ impl FileDialog {
                 });
                 ui.horizontal(|ui| {
                     let ok = match self.purpose {
-                        Purpose::Load => "Load",
-                        Purpose::Save => "Save",
+                        Purpose::Load | Purpose::LoadGesture => "Load",
+                        Purpose::Save | Purpose::SaveGesture => "Save",
                     };
                     if ui
                         .add_enabled(!self.name.trim().is_empty(), egui::Button::new(ok))

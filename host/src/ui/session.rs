@@ -626,7 +626,7 @@ impl Session {
         let Some(pop) = self.library.get_mut(&id) else {
             return;
         };
-        let params = GaParams::for_genome(species.gene_count(), state.settings.mutation_rate);
+        let params = GaParams::for_genes(&species.manifest().genes, state.settings.mutation_rate);
         let mut rng = seed::rng(self.engine.run_seed(), Stream::Breed, counter);
         let size = state.settings.population_size;
         let offspring = match parents {
@@ -766,6 +766,50 @@ impl Session {
             }
             Err(e) => {
                 self.notify(true, e.to_string());
+                false
+            }
+        }
+    }
+
+    /// Saves the current species' gesture to a gesture file (the format of
+    /// `cet evolve --gesture`).
+    pub fn save_gesture(&mut self, path: &Path) -> bool {
+        let Some(gesture) = self.state().and_then(|s| s.settings.gesture.clone()) else {
+            self.notify(true, "there is no gesture to save: draw one first");
+            return false;
+        };
+        match crate::gesture_file::save(path, &gesture) {
+            Ok(()) => {
+                let text = format!(
+                    "saved the gesture ({} points) to {}",
+                    gesture.points.len(),
+                    path.display()
+                );
+                self.notify(false, text);
+                true
+            }
+            Err(e) => {
+                self.notify(true, e);
+                false
+            }
+        }
+    }
+
+    /// Loads a gesture file as the current species' gesture; on any error
+    /// the gesture stays as it was and the error is shown.
+    pub fn load_gesture(&mut self, path: &Path) -> bool {
+        match crate::gesture_file::load(path) {
+            Ok(gesture) => {
+                let n = gesture.points.len();
+                self.set_gesture(Some(gesture));
+                self.notify(
+                    false,
+                    format!("loaded a gesture of {n} points from {}", path.display()),
+                );
+                true
+            }
+            Err(e) => {
+                self.notify(true, e);
                 false
             }
         }

@@ -17,7 +17,8 @@
 #![warn(missing_docs)]
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Species, View,
+    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
+    Species, View,
 };
 
 /// The picture space, a square; the outermost square fills it.
@@ -48,9 +49,37 @@ pub mod gene {
 }
 
 /// Smallest and largest inner-square side, as a fraction of the panel:
-/// 0.4 (Albers' 4 tenths) sits at gene value 0.5.
+/// 0.4 (Albers' 4 tenths) sits in the middle of the range.
 const INNER_MIN: f32 = 0.15;
 const INNER_MAX: f32 = 0.65;
+
+/// The gene table, in genome order (see [`gene`]): the one place each
+/// gene's range is written.
+pub fn gene_table() -> Vec<GeneInfo> {
+    let mut genes = Vec::with_capacity(gene::COUNT);
+    for (id, label, doc) in REGIONS {
+        for (channel, name) in [("r", "red"), ("g", "green"), ("b", "blue")] {
+            genes.push(
+                GeneInfo::integer(
+                    &format!("{id}-{channel}"),
+                    &format!("{label} {name}"),
+                    0,
+                    255,
+                )
+                .doc(&format!("Amount of {name} in the {doc}")),
+            );
+        }
+    }
+    genes.push(
+        GeneInfo::real("scale", "Scale", INNER_MIN, INNER_MAX)
+            .doc("Side of the innermost square over the panel's (Albers' is 0.4)"),
+    );
+    genes.push(GeneInfo::real("offset", "Offset", 0.0, 1.0).doc(
+        "How far each square drops inside the one around it: 0 centred, 0.5 Albers', 1 \
+         resting on its bottom edge",
+    ));
+    genes
+}
 
 /// The Homage to the Square species.
 pub struct Albers;
@@ -72,15 +101,17 @@ pub struct AlbersPhenotype {
     squares: [Square; SQUARES],
     /// The contrast fitness, computed once at build.
     contrast: f32,
+    /// The behaviour descriptors (see [`descriptor`]), computed once at build.
+    descriptors: [f32; descriptor::COUNT],
 }
 
 impl AlbersPhenotype {
     /// Paints the picture the genes describe.
     pub fn paint(genes: &Genes<'_>) -> Self {
-        let inner = genes.range(gene::SCALE, INNER_MIN, INNER_MAX);
+        let inner = genes.value(gene::SCALE);
         // Drop 0 centres each square in its parent, 0.5 is Albers' (bottom
         // margin half the side margin), 1 rests it on its parent's bottom edge.
-        let drop = genes.unit(gene::OFFSET);
+        let drop = genes.value(gene::OFFSET);
         let panel = BOUNDS.max_x - BOUNDS.min_x;
         // Sides shrink by equal steps, as in Albers' tenths.
         let step = panel * (1.0 - inner) / (SQUARES - 1) as f32;
@@ -94,15 +125,22 @@ impl AlbersPhenotype {
                 // The side margin is step / 2; the square drops by drop * margin.
                 center[1] -= drop * step / 2.0;
             }
-            let c = gene::COLORS + 3 * k;
+            // Channels are declared 0 to 255; the clamp only keeps a
+            // mis-declared table from wrapping.
+            let byte = |i: usize| genes.int(gene::COLORS + 3 * k + i).clamp(0, 255) as u8;
             Square {
                 min: [center[0] - side / 2.0, center[1] - side / 2.0],
                 max: [center[0] + side / 2.0, center[1] + side / 2.0],
-                color: Rgba::from_unit(genes.unit(c), genes.unit(c + 1), genes.unit(c + 2)),
+                color: Rgba::rgb(byte(0), byte(1), byte(2)),
             }
         });
         let contrast = contrast(&squares);
-        Self { squares, contrast }
+        let descriptors = describe(&squares);
+        Self {
+            squares,
+            contrast,
+            descriptors,
+        }
     }
 
     /// The squares, outermost first.
@@ -137,6 +175,65 @@ pub fn contrast(squares: &[Square]) -> f32 {
     sum / n as f32 / 100.0
 }
 
+/// The behaviour descriptors' slots, in the order the manifest declares them.
+///
+/// A painting does not move, so its behaviour is how it looks. Its shape
+/// hardly varies (four nested squares), so these describe its colour in the
+/// three ways a viewer of Albers' series tells paintings apart: dark or
+/// light, greyish or vivid, and whether the centre glows out of a dark
+/// surround or sinks into a light one. Hue is left out: it is cyclic, and a
+/// map axis needs ends.
+pub mod descriptor {
+    /// Area-weighted mean CIELAB lightness.
+    pub const LIGHTNESS: usize = 0;
+    /// Area-weighted mean CIELAB chroma.
+    pub const COLOURFULNESS: usize = 1;
+    /// Innermost square's lightness against the outer panel's.
+    pub const GLOW: usize = 2;
+    /// Number of descriptors.
+    pub const COUNT: usize = 3;
+}
+
+/// The chroma that counts as fully vivid: about the largest an sRGB colour
+/// reaches (pure blue, 133.8).
+const MAX_CHROMA: f32 = 134.0;
+
+/// The descriptors of a painting whose squares are `squares`, outermost
+/// first, each nested in the one before, each in `[0, 1]`: lightness
+/// (L* / 100) and colourfulness (chroma / [`MAX_CHROMA`]) averaged over the
+/// visible area of each region (a square minus the one inside it), and glow,
+/// `0.5 + (L*_inner - L*_outer) / 200`.
+pub fn describe(squares: &[Square]) -> [f32; descriptor::COUNT] {
+    let area = |s: &Square| (s.max[0] - s.min[0]) * (s.max[1] - s.min[1]);
+    let (mut total, mut light, mut chroma) = (0.0f32, 0.0f32, 0.0f32);
+    for (k, s) in squares.iter().enumerate() {
+        let visible = (area(s) - squares.get(k + 1).map_or(0.0, area)).max(0.0);
+        let [l, a, b] = lab(s.color);
+        total += visible;
+        light += visible * l;
+        chroma += visible * a.hypot(b);
+    }
+    let ends = (squares.first(), squares.last());
+    let glow = match ends {
+        (Some(outer), Some(inner)) => 0.5 + (lab(inner.color)[0] - lab(outer.color)[0]) / 200.0,
+        _ => 0.5,
+    };
+    let mean = |sum: f32, scale: f32| {
+        if total > 0.0 {
+            sum / total / scale
+        } else {
+            0.0
+        }
+    };
+    [mean(light, 100.0), mean(chroma, MAX_CHROMA), glow].map(|d| {
+        if d.is_finite() {
+            d.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    })
+}
+
 /// An sRGB colour in CIELAB (D65 white).
 fn lab(c: Rgba) -> [f32; 3] {
     let linear = |v: u8| {
@@ -167,7 +264,7 @@ impl Species for Albers {
     type Phenotype = AlbersPhenotype;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new("albers", "Homage to the Square", "1.0.0").explanation(
+        Manifest::new("albers", "Homage to the Square", "1.0.0").explanation(
             "Josef Albers painted hundreds of variations of one picture, Homage to the Square: \
              nested squares of flat colour, the inner ones sitting lower than centre, to show \
              how colours change each other. Here four squares evolve. Twelve genes set the red, \
@@ -176,32 +273,31 @@ impl Species for Albers {
              Offset how far each square drops inside the one around it (both at the middle give \
              Albers' own proportions). The contrast fitness rewards neighbouring squares whose \
              colours differ strongly, as the eye sees them.",
-        );
-        for (id, label, doc) in REGIONS {
-            for (channel, name) in [("r", "red"), ("g", "green"), ("b", "blue")] {
-                m = m.gene(
-                    &format!("{id}-{channel}"),
-                    &format!("{label} {name}"),
-                    &format!("Amount of {name} in the {doc}, 0 to 255"),
-                );
-            }
-        }
-        m.gene(
-            "scale",
-            "Scale",
-            "Side of the innermost square, 0.15 to 0.65 of the panel (0.5 gives Albers' 0.4)",
         )
-        .gene(
-            "offset",
-            "Offset",
-            "How far each square drops in its parent: 0 centred, 0.5 Albers', 1 on the bottom",
-        )
+        .genes(gene_table())
         .fitness(FitnessInfo::reward(
             "contrast",
             "Contrast",
             1.0,
             "Mean CIELAB difference between adjacent squares / 100 (black against white is 1)",
         ))
+        .descriptor(
+            "lightness",
+            "Lightness",
+            "How light the painting looks, by area: 0 all black, 1 all white (CIELAB L*)",
+        )
+        .descriptor(
+            "colourfulness",
+            "Colourfulness",
+            "How vivid its colours are, by area: 0 greys, 1 the most saturated sRGB colours \
+             (CIELAB chroma over 134)",
+        )
+        .descriptor(
+            "glow",
+            "Glow",
+            "Innermost square against the outer panel: 0 a black centre on white, 0.5 equally \
+             light, 1 a white centre on black",
+        )
         .duration(1.0)
         .view(View::plane(BOUNDS))
     }
@@ -227,6 +323,12 @@ impl Phenotype for AlbersPhenotype {
     fn fitness(&self, terms: &mut [f32]) {
         if let Some(t) = terms.first_mut() {
             *t = self.contrast;
+        }
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (o, d) in out.iter_mut().zip(self.descriptors) {
+            *o = d;
         }
     }
 }
@@ -389,6 +491,111 @@ mod tests {
         let mut terms = [0.0f32];
         p.fitness(&mut terms);
         assert_eq!(terms[0], p.contrast());
+    }
+
+    fn descriptors_of(p: &AlbersPhenotype) -> [f32; descriptor::COUNT] {
+        let mut d = [0.0; descriptor::COUNT];
+        p.descriptor(&mut d);
+        d
+    }
+
+    #[test]
+    fn the_gene_table_reads_genes_as_before() {
+        // The ranges moved from `paint` into the table: placement genes read
+        // exactly as before, colour channels as whole numbers 0 to 255 in
+        // equal shares of the gene (the old rounding put at most one level
+        // of 255 elsewhere for some values).
+        let m = Albers::manifest();
+        assert!(m.genes[..12]
+            .iter()
+            .all(|g| g.kind == phenotype_api::GeneKind::INTEGER && g.max == 255.0));
+        let mut rng = Rng::new(21);
+        for _ in 0..200 {
+            let u = random_genes(&mut rng);
+            let p = build(&u);
+            let side = |s: &Square| s.max[0] - s.min[0];
+            let inner = 0.15 + (0.65 - 0.15) * u[gene::SCALE];
+            assert!((side(&p.squares()[SQUARES - 1]) / 2.0 - inner).abs() < 1e-6);
+            let drop = u[gene::OFFSET] * (2.0 - 2.0 * inner) / 3.0 / 2.0;
+            let centre = |s: &Square| (s.min[1] + s.max[1]) / 2.0;
+            assert!((centre(&p.squares()[1]) + drop).abs() < 1e-6);
+            for (k, s) in p.squares().iter().enumerate() {
+                let byte = |i: usize| {
+                    let v = u[gene::COLORS + 3 * k + i];
+                    let old = (v * 255.0).round();
+                    let new = ((v * 256.0).floor()).min(255.0);
+                    assert!((new - old).abs() <= 1.0);
+                    new as u8
+                };
+                assert_eq!(s.color, Rgba::rgb(byte(0), byte(1), byte(2)));
+            }
+        }
+    }
+
+    #[test]
+    fn descriptors_are_in_range_and_tell_random_paintings_apart() {
+        let m = Albers::manifest();
+        let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+        assert_eq!(ids, ["lightness", "colourfulness", "glow"]);
+        let mut rng = Rng::new(23);
+        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+        genomes.extend((0..300).map(|_| random_genes(&mut rng)));
+        let all: Vec<[f32; descriptor::COUNT]> = genomes
+            .iter()
+            .map(|g| {
+                let mut p = build(g);
+                testing::run(&mut p, 1.0);
+                descriptors_of(&p)
+            })
+            .collect();
+        for (d, g) in all.iter().zip(&genomes) {
+            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
+        }
+        // Ten random paintings already spread over a good part of each axis.
+        for k in 0..descriptor::COUNT {
+            let few = all[2..12].iter().map(|d| d[k]);
+            let (lo, hi) = few.fold((1.0f32, 0.0f32), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            assert!(hi - lo > 0.1, "descriptor {k}: {lo} to {hi}");
+        }
+    }
+
+    #[test]
+    fn descriptors_read_the_paintings_colours() {
+        let (k, w) = ([0, 0, 0], [255, 255, 255]);
+        let d = |colors, scale| descriptors_of(&build(&with_colors(colors, scale, 0.5)));
+        let close = |a: [f32; 3], b: [f32; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-3);
+        assert!(close(d([k; SQUARES], 0.5), [0.0, 0.0, 0.5]));
+        assert!(close(d([w; SQUARES], 0.5), [1.0, 0.0, 0.5]));
+        // A white centre glows out of black; the outer panel is most of the area.
+        let glowing = d([k, k, k, w], 0.5);
+        assert!((glowing[descriptor::GLOW] - 1.0).abs() < 1e-3);
+        assert!(glowing[descriptor::LIGHTNESS] < 0.2);
+        assert!(d([w, w, w, k], 0.5)[descriptor::GLOW] < 1e-3);
+        // A bigger inner square shows more of its colour.
+        assert!(d([k, k, k, w], 1.0)[descriptor::LIGHTNESS] > glowing[descriptor::LIGHTNESS]);
+        // Saturated colours are vivid, greys are not, whatever their lightness.
+        let vivid = d([[255, 0, 0], [0, 0, 255], [0, 255, 0], [255, 0, 255]], 0.5);
+        assert!(vivid[descriptor::COLOURFULNESS] > 0.6, "{vivid:?}");
+        assert!(d([[128; 3], w, k, [60; 3]], 0.5)[descriptor::COLOURFULNESS] < 1e-3);
+    }
+
+    /// Prints the spread of each descriptor over random paintings (run with
+    /// `--ignored --nocapture`): quantiles 0, 5, 25, 50, 75, 95 and 100%.
+    #[test]
+    #[ignore]
+    fn print_descriptor_distribution() {
+        let mut rng = Rng::new(1);
+        let mut d: Vec<[f32; descriptor::COUNT]> = (0..2000)
+            .map(|_| descriptors_of(&build(&random_genes(&mut rng))))
+            .collect();
+        for k in 0..descriptor::COUNT {
+            d.sort_by(|a, b| a[k].total_cmp(&b[k]));
+            let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
+                .iter()
+                .map(|q| format!("{:.3}", d[((d.len() - 1) as f32 * q) as usize][k]))
+                .collect();
+            println!("descriptor {k}: {}", q.join(" "));
+        }
     }
 
     #[test]

@@ -1,13 +1,24 @@
 //! Checks each articulated species runs in its own tests on figures it
 //! builds: the gesture, head-bump and flip terms respond to what they
-//! measure. Each returns `Err` with what went wrong.
+//! measure, the skeleton's pose reproduces the figure, and the behaviour
+//! descriptors stay in range and tell genomes apart. Each returns `Err` with
+//! what went wrong.
 
 use glam::{Quat, Vec3};
-use phenotype_api::{Gesture, GestureAlgorithm, GesturePoint, Phenotype};
+use phenotype_api::{
+    testing, Gesture, GestureAlgorithm, GesturePoint, Phenotype, Point3, Rng, Rotation, Species,
+    NO_PARENT,
+};
 
+use crate::behaviour::index;
 use crate::figure::{Figure, SUBSTEP};
 use crate::fitness::term;
 use crate::plan::Dim;
+use crate::skeleton::forward_kinematics;
+
+/// How far (units) a joint placed by forward kinematics may be from the
+/// node it stands for.
+pub const SKELETON_TOLERANCE: f32 = 1e-3;
 
 /// Seconds between the points of a recorded stroke.
 const STROKE_DT: f32 = 0.05;
@@ -197,6 +208,140 @@ pub fn flip_grows_when_tumbling(make: impl Fn() -> Figure) -> Result<(), String>
     // A second in the air at 9 rad/s is over a turn; standing is nearly none.
     if last < calm_flip + 0.5 {
         return Err(format!("tumbling flip {last} vs still {calm_flip}"));
+    }
+    Ok(())
+}
+
+/// The skeleton is well formed (joint 0 the only root, parents first,
+/// names unique; 2D figures in the x/y plane), and at several times over
+/// `seconds` forward kinematics of its pose puts every joint within
+/// [`SKELETON_TOLERANCE`] of the figure node it stands for, every node of
+/// the figure being one of them.
+pub fn skeleton_follows(figure: &mut Figure, seconds: f32) -> Result<(), String> {
+    let joints = figure.skeleton();
+    let nodes_of = figure.rig().nodes_of_joints(figure.plan());
+    if joints.len() != nodes_of.len() {
+        return Err(format!(
+            "{} joints for {} joint nodes",
+            joints.len(),
+            nodes_of.len()
+        ));
+    }
+    for (j, joint) in joints.iter().enumerate() {
+        let root = joint.parent == NO_PARENT;
+        if root != (j == 0) || (!root && joint.parent as usize >= j) {
+            return Err(format!(
+                "joint {j} `{}` has parent {}",
+                joint.name, joint.parent
+            ));
+        }
+        if joints[..j].iter().any(|o| o.name == joint.name) {
+            return Err(format!("joint name `{}` is used twice", joint.name));
+        }
+        if !joint.offset.is_finite() {
+            return Err(format!(
+                "joint `{}` has offset {:?}",
+                joint.name, joint.offset
+            ));
+        }
+    }
+    if (0..figure.plan().node_count()).any(|n| !nodes_of.contains(&n)) {
+        return Err("a node of the figure is no joint of the skeleton".into());
+    }
+    let planar = figure.plan().dim() == Dim::Planar;
+    if planar && joints.iter().any(|j| j.offset.z != 0.0) {
+        return Err("a 2D skeleton has an offset off the x/y plane".into());
+    }
+    let samples = 8;
+    for k in 0..=samples {
+        if k > 0 {
+            figure.advance(seconds / samples as f32);
+        }
+        let mut root = Point3::new(f32::NAN, f32::NAN, f32::NAN);
+        let mut rotations = vec![Rotation::IDENTITY; joints.len()];
+        figure.pose(&mut root, &mut rotations);
+        for (j, r) in rotations.iter().enumerate() {
+            let norm = (r.x * r.x + r.y * r.y + r.z * r.z + r.w * r.w).sqrt();
+            if !r.is_finite() || (norm - 1.0).abs() > 1e-4 {
+                return Err(format!("joint `{}` has rotation {r:?}", joints[j].name));
+            }
+            if planar && (r.x.abs() > 1e-6 || r.y.abs() > 1e-6) {
+                return Err(format!(
+                    "joint `{}` of a 2D figure turns off the plane: {r:?}",
+                    joints[j].name
+                ));
+            }
+        }
+        let placed = forward_kinematics(&joints, root, &rotations);
+        let nodes = figure.body().nodes();
+        for (j, p) in placed.iter().enumerate() {
+            let want = nodes[nodes_of[j]];
+            if (*p - want).length() > SKELETON_TOLERANCE || !p.is_finite() {
+                return Err(format!(
+                    "at {:.2} s joint `{}` is at {p:?}, its node {} at {want:?}",
+                    figure.time(),
+                    joints[j].name,
+                    nodes_of[j]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`skeleton_follows`] for species `S` over `seconds`, for genes all 0,
+/// all 1 and `random` random genomes.
+pub fn skeletons_follow<S: Species<Phenotype = Figure>>(
+    random: usize,
+    seconds: f32,
+) -> Result<(), String> {
+    let n = S::manifest().genes.len();
+    let mut rng = Rng::new(0x5e1e);
+    let mut genomes = vec![vec![0.0; n], vec![1.0; n]];
+    genomes.extend((0..random).map(|_| testing::random_genes(&mut rng, n)));
+    for (k, genes) in genomes.iter().enumerate() {
+        let mut f = testing::build::<S>(genes, k as u64);
+        skeleton_follows(&mut f, seconds).map_err(|e| format!("genes {genes:?}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// For `count` random genomes of species `S` (at least two) run `seconds`:
+/// the declared descriptors are the four of [`crate::behaviour`], each in
+/// `[0, 1]`; no two genomes give the same four; and the front feet and the
+/// head height each take more than one value.
+pub fn descriptors_vary<S: Species<Phenotype = Figure>>(
+    count: usize,
+    seconds: f32,
+) -> Result<(), String> {
+    let manifest = S::manifest();
+    let ids: Vec<&str> = manifest.descriptors.iter().map(|d| d.id.as_str()).collect();
+    if ids != crate::behaviour::IDS {
+        return Err(format!("descriptors {ids:?}"));
+    }
+    let mut rng = Rng::new(0xd1ff);
+    let mut seen: Vec<Vec<f32>> = Vec::with_capacity(count);
+    for k in 0..count.max(2) {
+        let genes = testing::random_genes(&mut rng, manifest.genes.len());
+        let mut f = testing::build::<S>(&genes, k as u64);
+        testing::run(&mut f, seconds);
+        let mut d = vec![0.0; ids.len()];
+        f.descriptor(&mut d);
+        if let Some(v) = d.iter().find(|v| !(0.0..=1.0).contains(*v)) {
+            return Err(format!("genes {genes:?}: descriptor {v} in {d:?}"));
+        }
+        if seen.contains(&d) {
+            return Err(format!("two genomes gave the same descriptors {d:?}"));
+        }
+        seen.push(d);
+    }
+    for i in [index::FRONT_FEET, index::HEAD_HEIGHT] {
+        if seen.iter().all(|d| d[i] == seen[0][i]) {
+            return Err(format!(
+                "descriptor `{}` is {} for every genome",
+                ids[i], seen[0][i]
+            ));
+        }
     }
     Ok(())
 }

@@ -99,7 +99,7 @@ pub fn space(figure: &Figure, out: &mut DrawList) {
     out.polygon3(
         (0..8).map(|k| {
             let a = k as f32 * std::f32::consts::TAU / 8.0;
-            [h.x + r * a.cos(), 0.002, h.z + r * a.sin()]
+            [h.x + r * libm::cosf(a), 0.002, h.z + r * libm::sinf(a)]
         }),
         SHADOW,
     );

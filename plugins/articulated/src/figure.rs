@@ -7,12 +7,16 @@
 //! [`Plan`], a [`Scan`] and a [`Style`].
 
 use glam::{Quat, Vec3};
-use phenotype_api::{Bounds, DrawList, Gesture, Phenotype, Point3, Rgba};
+use phenotype_api::{
+    Bounds, Capabilities, DrawList, Gesture, Joint, Manifest, Phenotype, Point3, Rgba, Rotation,
+};
 
-use crate::fitness::{term, Tracker};
+use crate::behaviour::{self, Behaviour};
+use crate::fitness::{self, term, Tracker};
 use crate::gesture::{GestureScorer, Scan};
 use crate::physics::{Body, Params};
 use crate::plan::{Dim, Plan};
+use crate::skeleton::Rig;
 
 /// The physics time step, seconds: two per host frame at 60 Hz.
 pub const SUBSTEP: f32 = 1.0 / 120.0;
@@ -61,6 +65,18 @@ impl Style {
     }
 }
 
+/// Appends what every articulated species declares after its own genes:
+/// the two motion scanning genes, the five fitness functions with weights
+/// `w` (see [`fitness::declare_fitness`]), the four behaviour descriptors
+/// ([`behaviour::declare_descriptors`]), and the capabilities a [`Figure`]
+/// has: a head for the gesture tool and a skeleton.
+pub fn declare_figure(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
+    let m = fitness::declare_fitness(fitness::declare_scan_genes(manifest), w);
+    behaviour::declare_descriptors(m)
+        .capability(Capabilities::HEAD)
+        .capability(Capabilities::SKELETON)
+}
+
 /// A living articulated figure.
 #[derive(Debug, Clone)]
 pub struct Figure {
@@ -70,6 +86,8 @@ pub struct Figure {
     steps: u64,
     pending: f32,
     tracker: Tracker,
+    behaviour: Behaviour,
+    rig: Rig,
     scorer: GestureScorer,
     camera: f32,
     camera_gain: f32,
@@ -103,9 +121,11 @@ impl Figure {
             steps: 0,
             pending: 0.0,
             tracker,
+            behaviour: Behaviour::new(&plan),
+            rig: Rig::new(&plan),
             scorer: GestureScorer::new(scan, GESTURE_SCALE),
             camera: start.x,
-            camera_gain: 1.0 - (-SUBSTEP / CAMERA_LAG).exp(),
+            camera_gain: 1.0 - libm::expf(-SUBSTEP / CAMERA_LAG),
             start,
             style,
             plan,
@@ -152,6 +172,7 @@ impl Figure {
             self.head_world(),
             self.plan.reach(self.plan.head()),
         );
+        self.behaviour.restart();
     }
 
     /// The body plan.
@@ -172,6 +193,16 @@ impl Figure {
     /// The fitness measures.
     pub fn tracker(&self) -> &Tracker {
         &self.tracker
+    }
+
+    /// The behaviour descriptors' bookkeeping.
+    pub fn behaviour(&self) -> &Behaviour {
+        &self.behaviour
+    }
+
+    /// The skeleton's rest shape.
+    pub fn rig(&self) -> &Rig {
+        &self.rig
     }
 
     /// The look.
@@ -224,6 +255,7 @@ impl Figure {
             head,
             SUBSTEP,
         );
+        self.behaviour.observe(self.body.nodes(), SUBSTEP);
         let view = self.to_view(head);
         self.scorer.observe(point(view), SUBSTEP);
     }
@@ -264,6 +296,11 @@ impl Figure {
         t.map(|v| if v.is_finite() { v } else { 0.0 })
     }
 
+    /// The four behaviour descriptors, in [`behaviour::index`] order.
+    pub fn descriptors(&self) -> [f32; behaviour::index::COUNT] {
+        self.behaviour.values(&self.tracker)
+    }
+
     /// The gesture scorer.
     pub fn gesture(&self) -> &GestureScorer {
         &self.scorer
@@ -299,5 +336,45 @@ impl Phenotype for Figure {
 
     fn set_gesture(&mut self, gesture: &Gesture) {
         self.scorer.set(gesture);
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (slot, v) in out.iter_mut().zip(self.descriptors()) {
+            *slot = v;
+        }
+    }
+
+    fn skeleton(&self) -> Vec<Joint> {
+        self.rig.joints(&self.plan)
+    }
+
+    fn pose(&self, root: &mut Point3, rotations: &mut [Rotation]) {
+        self.rig.pose(&self.plan, &self.body, root, rotations);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use phenotype_api::GeneInfo;
+
+    #[test]
+    fn the_shared_declaration_has_the_capabilities_a_figure_has() {
+        let m = declare_figure(
+            Manifest::new("x", "X", "1.0.0").gene(GeneInfo::real("a", "A", 0.0, 1.0)),
+            fitness::DEFAULT_WEIGHTS,
+        );
+        assert_eq!(m.validate(), Ok(()));
+        for c in [
+            Capabilities::HEAD,
+            Capabilities::SKELETON,
+            Capabilities::DESCRIPTORS,
+        ] {
+            assert!(m.capabilities.contains(c), "{c:?}");
+        }
+        assert_eq!(m.descriptors.len(), behaviour::index::COUNT);
+        assert_eq!(m.fitness.len(), term::COUNT);
+        assert_eq!(m.genes.len(), 3);
+        assert!(m.genes.iter().skip(1).all(|g| !g.doc.is_empty()));
     }
 }

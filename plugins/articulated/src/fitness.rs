@@ -46,7 +46,7 @@ pub const HEAD_TOUCH: f32 = 0.02;
 pub const HEAD_REARM: f32 = 0.1;
 
 /// The two motion scanning genes' ids.
-pub const SCAN_GENE_IDS: [&str; 2] = ["scan-delay", "scan-rate"];
+pub const SCAN_GENE_IDS: [&str; 2] = crate::gesture::Scan::GENE_IDS;
 
 /// The paragraph about fitness and scanning that every species' explanation
 /// ends with.
@@ -104,17 +104,7 @@ pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
 /// Appends the two motion scanning genes (read them with
 /// [`crate::Scan::from_genes`]).
 pub fn declare_scan_genes(manifest: Manifest) -> Manifest {
-    manifest
-        .gene(
-            SCAN_GENE_IDS[0],
-            "Scan delay",
-            "When the gesture starts being read: 0 to 4 seconds after it is set",
-        )
-        .gene(
-            SCAN_GENE_IDS[1],
-            "Scan rate",
-            "How fast the gesture is read: half to twice the pace it was drawn at",
-        )
+    manifest.genes(crate::gesture::Scan::genes())
 }
 
 /// Measures travel, head height, rotation and head bumps while a figure
@@ -244,7 +234,8 @@ mod tests {
     #[test]
     fn manifest_entries_have_the_agreed_ids() {
         let m = declare_scan_genes(declare_fitness(
-            phenotype_api::Manifest::new("x", "X", "1.0.0").gene("a", "A", "a"),
+            phenotype_api::Manifest::new("x", "X", "1.0.0")
+                .gene(phenotype_api::GeneInfo::real("a", "A", 0.0, 1.0).doc("a")),
             DEFAULT_WEIGHTS,
         ));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();

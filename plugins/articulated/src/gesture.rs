@@ -22,7 +22,7 @@
 //! of the gesture read. With no gesture the reward is 0.
 
 use glam::Vec2;
-use phenotype_api::{Genes, Gesture, GestureAlgorithm, Point3};
+use phenotype_api::{GeneInfo, Genes, Gesture, GestureAlgorithm, Point3};
 
 /// Seconds between the velocity samples of the direction/speed comparison:
 /// long enough to smooth out the jolt of a single ground contact.
@@ -57,13 +57,33 @@ impl Default for Scan {
 }
 
 impl Scan {
-    /// Reads the scan-delay gene at `first` (0 to [`MAX_DELAY`] seconds) and
-    /// the scan-rate gene after it (`MAX_RATE^(2u - 1)`: 0.5 to 2, 1 in the
-    /// middle).
+    /// The two motion scanning genes' ids.
+    pub const GENE_IDS: [&'static str; 2] = ["scan-delay", "scan-rate"];
+
+    /// The two motion scanning genes, delay then rate (read them with
+    /// [`Scan::from_genes`]).
+    ///
+    /// The rate is on a log scale: half the pace at one end, twice at the
+    /// other, the pace it was drawn at in the middle.
+    pub fn genes() -> [GeneInfo; 2] {
+        [
+            GeneInfo::real(Self::GENE_IDS[0], "Scan delay", 0.0, MAX_DELAY)
+                .unit("s")
+                .doc("When the gesture starts being read, after it is set"),
+            GeneInfo::logarithmic(Self::GENE_IDS[1], "Scan rate", 1.0 / MAX_RATE, MAX_RATE)
+                .unit("×")
+                .doc(
+                    "How fast the gesture is read, relative to the pace it was drawn at (the \
+                     middle of the slider is the same pace)",
+                ),
+        ]
+    }
+
+    /// Reads the scan-delay gene at `first` and the scan-rate gene after it.
     pub fn from_genes(genes: &Genes<'_>, first: usize) -> Self {
         Self {
-            delay: genes.range(first, 0.0, MAX_DELAY),
-            rate: MAX_RATE.powf(genes.range(first + 1, -1.0, 1.0)),
+            delay: genes.value(first),
+            rate: genes.value(first + 1),
         }
     }
 }
@@ -202,7 +222,9 @@ fn difference(head: Vec2, stroke: Vec2, scale: f32) -> f32 {
     };
     let still = STILL * scale;
     let direction = match (a > still, b > still) {
-        (true, true) => head.perp_dot(stroke).atan2(head.dot(stroke)).abs() / std::f32::consts::PI,
+        (true, true) => {
+            libm::atan2f(head.perp_dot(stroke), head.dot(stroke)).abs() / std::f32::consts::PI
+        }
         (false, false) => 0.0,
         _ => 1.0,
     };
@@ -307,13 +329,16 @@ mod tests {
         assert!(scanned > 0.98, "{scanned}");
         assert!(plain < 0.9, "{plain}");
         // Genes: delay 0..4 s, rate 0.5..2 with 1 in the middle.
-        let s = Scan::from_genes(&Genes::new(&[0.25, 0.5]), 0);
+        let table = Scan::genes();
+        let s = Scan::from_genes(&Genes::new(&table, &[0.25, 0.5]), 0);
         assert_eq!(s.delay, 1.0);
         assert!((s.rate - 1.0).abs() < 1e-6);
-        let s = Scan::from_genes(&Genes::new(&[1.0, 0.0]), 0);
+        let s = Scan::from_genes(&Genes::new(&table, &[1.0, 0.0]), 0);
         assert_eq!(s.delay, MAX_DELAY);
         assert!((s.rate - 0.5).abs() < 1e-6);
-        assert!((Scan::from_genes(&Genes::new(&[0.0, 1.0]), 0).rate - 2.0).abs() < 1e-6);
+        assert!((Scan::from_genes(&Genes::new(&table, &[0.0, 1.0]), 0).rate - 2.0).abs() < 1e-6);
+        // The declared ends are the rates the ends of the gene give.
+        assert_eq!((table[1].min, table[1].max), (0.5, 2.0));
     }
 
     #[test]

@@ -17,12 +17,20 @@
 //!   scanning genes;
 //! - [`fitness`]: the five shared fitness functions and their manifest
 //!   entries;
+//! - [`behaviour`]: the four behaviour descriptors (feet on the ground, head
+//!   height, time in the air) accumulated as the figure moves;
+//! - [`skeleton`]: the figure as a skeleton and its pose, for animation
+//!   export;
 //! - [`figure`]: [`Figure`], the phenotype every articulated species builds,
 //!   stepping at a fixed substep; [`draw`]: how it draws itself;
 //! - [`checks`]: checks each species runs in its own tests.
 //!
-//! A species turns genes into a [`Plan`], a [`Scan`] and a [`Style`], and
-//! builds a [`Figure`]:
+//! A species declares its own genes (the helpers here declare the shared
+//! kinds: [`frequency_gene`], [`ratio_gene`], [`amplitude_gene`],
+//! [`phase_gene`], [`declare_series`]; angles in
+//! degrees, read in radians with `Genes::radians`), then
+//! everything shared with [`declare_figure`]; it turns genes into a
+//! [`Plan`], a [`Scan`] and a [`Style`], and builds a [`Figure`]:
 //!
 //! ```
 //! use articulated::{Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style};
@@ -44,10 +52,14 @@
 //!
 //! Units: figures are about one unit tall; gravity is 9.8 units/s².
 //! Everything is deterministic: no randomness at all once the plan is built,
-//! and no allocation per step.
+//! and no allocation per step. Transcendental functions (here and inside
+//! glam, through its `libm` feature) come from the `libm` crate rather than
+//! the platform's maths library, so the same genes move the same way on
+//! every machine.
 
 #![warn(missing_docs)]
 
+pub mod behaviour;
 pub mod checks;
 pub mod draw;
 pub mod figure;
@@ -57,15 +69,19 @@ pub mod kinematics;
 pub mod motor;
 pub mod physics;
 pub mod plan;
+pub mod skeleton;
 
-pub use figure::{Figure, Style, SUBSTEP};
+pub use behaviour::Behaviour;
+pub use figure::{declare_figure, Figure, Style, SUBSTEP};
 pub use fitness::{declare_fitness, declare_scan_genes, term, Tracker};
 pub use gesture::{GestureScorer, Scan};
 pub use kinematics::Pose;
 pub use motor::{
-    base_frequency, base_frequency_doc, declare_series, Clock, Ratio, Series, Sine, FREQUENCY,
+    amplitude_gene, declare_series, frequency_gene, phase_gene, ratio_gene, Clock, Ratio, Series,
+    Sine, FREQUENCY,
 };
 pub use physics::{Body, Params};
 pub use plan::{Dim, Limb, Plan};
+pub use skeleton::Rig;
 
 pub use glam;

@@ -6,27 +6,55 @@
 //! or at `2 F` ([`Ratio`]), so the whole motion repeats every `2 / F`
 //! seconds: "every gesture the figure makes is certain to be repeated over and
 //! over again".
+//!
+//! The gene declarations ([`frequency_gene`], [`ratio_gene`],
+//! [`declare_series`]) are written here once for the four species; the
+//! readers ([`Ratio::from_gene`], [`Series::from_genes`]) take every range
+//! from them. The trigonometry uses the `libm` crate, not the platform's
+//! maths library, so a figure moves the same on every machine.
 
 use std::f32::consts::TAU;
 
-use phenotype_api::{Genes, Manifest};
+use phenotype_api::{GeneInfo, Genes};
 
 /// The range of every articulated species' base frequency gene, Hz: from a
 /// slow stroll to a brisk trot for a figure about a unit tall.
 pub const FREQUENCY: (f32, f32) = (0.3, 1.5);
 
-/// The base frequency (Hz) that gene `index` stands for, in [`FREQUENCY`].
-pub fn base_frequency(genes: &Genes<'_>, index: usize) -> f32 {
-    genes.range(index, FREQUENCY.0, FREQUENCY.1)
+/// The base frequency gene (id `frequency`, in Hz over [`FREQUENCY`]);
+/// `drives` says what it drives, for example "every joint". Read it with
+/// `genes.value(i)`.
+pub fn frequency_gene(drives: &str) -> GeneInfo {
+    GeneInfo::real("frequency", "Frequency", FREQUENCY.0, FREQUENCY.1)
+        .unit("Hz")
+        .doc(&format!("Base rhythm of {drives}: swings per second"))
 }
 
-/// The doc of a base frequency gene: what `drives` (for example "every
-/// joint") and the range, from [`FREQUENCY`].
-pub fn base_frequency_doc(drives: &str) -> String {
-    format!(
-        "Base rhythm of {drives}, {} to {} swings per second",
-        FREQUENCY.0, FREQUENCY.1
-    )
+/// The largest joint swing of every articulated species, degrees either
+/// side of rest.
+pub const MAX_AMPLITUDE_DEGREES: f32 = 60.0;
+
+/// A swing amplitude gene, 0 to [`MAX_AMPLITUDE_DEGREES`]: a bounded real
+/// number in degrees (no swing and the widest swing are far apart, so it
+/// does not wrap). Read it with [`Genes::radians`].
+pub fn amplitude_gene(id: &str, label: &str) -> GeneInfo {
+    GeneInfo::real(id, label, 0.0, MAX_AMPLITUDE_DEGREES).unit("°")
+}
+
+/// A phase gene: a full turn, 0 to 360 degrees, cyclic. Read it with
+/// [`Genes::radians`].
+pub fn phase_gene(id: &str, label: &str) -> GeneInfo {
+    GeneInfo::angle(id, label, 0.0, 360.0)
+}
+
+/// A joint rhythm gene: a choice of [`Ratio`]s (half, equal, twice), each a
+/// third of the stored range as the thesis' genes had it. `what` names the
+/// motions it sets, for example "The joint's"; read it with
+/// [`Ratio::from_gene`].
+pub fn ratio_gene(id: &str, label: &str, what: &str) -> GeneInfo {
+    GeneInfo::choice(id, label, &Ratio::LABELS).doc(&format!(
+        "{what} rhythm: half, equal to or twice the base frequency"
+    ))
 }
 
 /// A joint's frequency relative to the figure's base frequency: the thesis
@@ -46,6 +74,9 @@ impl Ratio {
     /// The three ratios, slowest first.
     pub const ALL: [Ratio; 3] = [Ratio::Half, Ratio::One, Ratio::Double];
 
+    /// The choice labels of a [`ratio_gene`], in [`Ratio::ALL`] order.
+    pub const LABELS: [&'static str; 3] = ["half", "equal", "twice"];
+
     /// The multiplier: 0.5, 1 or 2.
     pub fn factor(self) -> f32 {
         match self {
@@ -64,6 +95,12 @@ impl Ratio {
             0.5
         };
         Ratio::ALL[((u * 3.0) as usize).min(2)]
+    }
+
+    /// The ratio a [`ratio_gene`] at `index` chooses (the same thirds as
+    /// [`Ratio::from_unit`]).
+    pub fn from_gene(genes: &Genes<'_>, index: usize) -> Self {
+        Ratio::ALL[genes.choice(index).min(2)]
     }
 }
 
@@ -101,12 +138,12 @@ impl Sine {
         if self.amplitude == 0.0 {
             return 0.0;
         }
-        self.amplitude * (TAU * frequency * self.ratio.factor() * t + self.phase).sin()
+        self.amplitude * libm::sinf(TAU * frequency * self.ratio.factor() * t + self.phase)
     }
 
     /// The sine and cosine of the phase, for [`Sine::at_clock`].
     pub fn phase_sin_cos(&self) -> (f32, f32) {
-        self.phase.sin_cos()
+        libm::sincosf(self.phase)
     }
 
     /// The same as [`Sine::at`] at the instant `clock` was made for, with
@@ -130,7 +167,7 @@ impl Clock {
     /// The rhythms for base frequency `frequency` (Hz) at `t` seconds.
     pub fn new(frequency: f32, t: f32) -> Self {
         Self {
-            sin_cos: Ratio::ALL.map(|r| (TAU * frequency * r.factor() * t).sin_cos()),
+            sin_cos: Ratio::ALL.map(|r| libm::sincosf(TAU * frequency * r.factor() * t)),
         }
     }
 
@@ -181,16 +218,27 @@ impl Series {
     /// over `0..SIZE_MAX`.
     pub const SIZE_MAX: i32 = 8;
 
-    /// Reads the five genes from index `first`: `size` an integer 1 to 8,
-    /// `start` and `step` integers 0 to 7, `low` and `high` scaled onto
-    /// `[lo, hi]` (low may exceed high: the series then descends).
-    pub fn from_genes(genes: &Genes<'_>, first: usize, lo: f32, hi: f32) -> Self {
+    /// Reads the five genes a [`declare_series`] declared from index
+    /// `first`: `size`, `start` and `step` as whole numbers, `low` and
+    /// `high` in their declared units (low may exceed high: the series then
+    /// descends).
+    pub fn from_genes(genes: &Genes<'_>, first: usize) -> Self {
         Self {
-            size: genes.int(first, 1, Self::SIZE_MAX) as u32,
-            start: genes.int(first + 1, 0, Self::SIZE_MAX - 1) as u32,
-            step: genes.int(first + 2, 0, Self::SIZE_MAX - 1) as u32,
-            low: genes.range(first + 3, lo, hi),
-            high: genes.range(first + 4, lo, hi),
+            size: genes.int(first).max(1) as u32,
+            start: genes.int(first + 1).max(0) as u32,
+            step: genes.int(first + 2).max(0) as u32,
+            low: genes.value(first + 3),
+            high: genes.value(first + 4),
+        }
+    }
+
+    /// The same for a series whose low and high genes are declared in
+    /// degrees: its values in radians (read with [`Genes::radians`]).
+    pub fn radians(genes: &Genes<'_>, first: usize) -> Self {
+        Self {
+            low: genes.radians(first + 3),
+            high: genes.radians(first + 4),
+            ..Self::from_genes(genes, first)
         }
     }
 
@@ -210,52 +258,54 @@ impl Series {
     }
 }
 
-/// Appends the five genes of one [`Series`] to a manifest: ids
-/// `{id}-size`, `{id}-start`, `{id}-step`, `{id}-low`, `{id}-high`, labels
-/// starting with `label`; `what` names the attribute the series sets and
-/// `range` says what low and high span, for the sliders' tooltips.
+/// The five genes of one [`Series`]: ids `{id}-size`, `{id}-start`,
+/// `{id}-step`, `{id}-low`, `{id}-high`, labels starting with `label`;
+/// `what` names the attribute the series sets, for the sliders' tooltips.
+/// `value(id, label)` declares the low and high genes (their kind, range and
+/// unit: what the series' values are); size is a whole number from 1 to
+/// [`Series::SIZE_MAX`], start and step from 0 to one less.
 pub fn declare_series(
-    manifest: Manifest,
     id: &str,
     label: &str,
     what: &str,
-    range: &str,
-) -> Manifest {
-    manifest
-        .gene(
-            &format!("{id}-size"),
-            &format!("{label} size"),
+    value: impl Fn(&str, &str) -> GeneInfo,
+) -> [GeneInfo; Series::GENES] {
+    let counter = |part: &str, lo: i32, hi: i32, doc: &str| {
+        GeneInfo::integer(&format!("{id}-{part}"), &format!("{label} {part}"), lo, hi).doc(doc)
+    };
+    let max = Series::SIZE_MAX;
+    [
+        counter(
+            "size",
+            1,
+            max,
             &format!(
                 "Periodic series for the {what} of every joint: how many joints before the \
-                 pattern repeats, 1 to 8"
+                 pattern repeats"
             ),
-        )
-        .gene(
-            &format!("{id}-start"),
-            &format!("{label} start"),
-            &format!("Periodic series for the {what}: where the counter starts, 0 to 7"),
-        )
-        .gene(
-            &format!("{id}-step"),
-            &format!("{label} step"),
+        ),
+        counter(
+            "start",
+            0,
+            max - 1,
+            &format!("Periodic series for the {what}: where the counter starts"),
+        ),
+        counter(
+            "step",
+            0,
+            max - 1,
             &format!(
-                "Periodic series for the {what}: what the counter adds per joint, 0 to 7 \
-                 (0: every joint alike)"
+                "Periodic series for the {what}: what the counter adds per joint (0: every \
+                 joint alike)"
             ),
-        )
-        .gene(
-            &format!("{id}-low"),
-            &format!("{label} low"),
-            &format!("Periodic series for the {what}: the value at a count of 0, {range}"),
-        )
-        .gene(
-            &format!("{id}-high"),
-            &format!("{label} high"),
-            &format!(
-                "Periodic series for the {what}: the value the count approaches at its top, \
-                 {range}"
-            ),
-        )
+        ),
+        value(&format!("{id}-low"), &format!("{label} low")).doc(&format!(
+            "Periodic series for the {what}: the value at a count of 0"
+        )),
+        value(&format!("{id}-high"), &format!("{label} high")).doc(&format!(
+            "Periodic series for the {what}: the value the count approaches at its top"
+        )),
+    ]
 }
 
 #[cfg(test)]
@@ -326,10 +376,13 @@ mod tests {
 
     #[test]
     fn random_parameters_match_the_pseudo_code_and_are_periodic() {
+        let table = declare_series("s", "S", "test", |id, label| {
+            GeneInfo::real(id, label, -2.0, 2.0)
+        });
         let mut rng = Rng::new(3);
         for _ in 0..500 {
             let genes: Vec<f32> = (0..5).map(|_| rng.unit()).collect();
-            let s = Series::from_genes(&Genes::new(&genes), 0, -2.0, 2.0);
+            let s = Series::from_genes(&Genes::new(&table, &genes), 0);
             assert!((1..=8).contains(&s.size) && s.start < 8 && s.step < 8);
             let n = 30;
             let ours = series(s.size, s.start, s.step, s.low, s.high, n);
@@ -342,6 +395,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_declared_genes_read_as_the_thirds_and_counts_they_always_were() {
+        // The gene tables moved into the declarations; the same stored genes
+        // must still give the same ratios and counters.
+        let table: Vec<GeneInfo> = std::iter::once(ratio_gene("r", "R", "The"))
+            .chain(declare_series("s", "S", "test", phase_gene))
+            .collect();
+        let mut rng = Rng::new(8);
+        for _ in 0..2000 {
+            let values: Vec<f32> = (0..6).map(|_| rng.unit()).collect();
+            let genes = Genes::new(&table, &values);
+            assert_eq!(Ratio::from_gene(&genes, 0), Ratio::from_unit(values[0]));
+            let s = Series::radians(&genes, 1);
+            let old_int = |u: f32, lo: u32, hi: u32| {
+                let span = (hi - lo + 1) as f32;
+                lo + ((u * span).floor() as u32).min(hi - lo)
+            };
+            assert_eq!(s.size, old_int(values[1], 1, 8));
+            assert_eq!(s.start, old_int(values[2], 0, 7));
+            assert_eq!(s.step, old_int(values[3], 0, 7));
+            assert_eq!(s.low, TAU * values[4]);
+            assert_eq!(s.high, TAU * values[5]);
+        }
+        assert_eq!(table[0].choices.len(), 3);
+        let f = frequency_gene("every joint");
+        assert_eq!((f.min, f.max, f.unit.as_str()), (0.3, 1.5, "Hz"));
     }
 
     #[test]

@@ -78,7 +78,7 @@ pub struct Params {
     /// Air damping of rotation, per second.
     pub angular_damping: f32,
     /// The most passes of each contact solve per step (it usually converges
-    /// in far fewer; see [`TOLERANCE`]).
+    /// in far fewer: see the solver's `TOLERANCE`).
     pub iterations: u32,
     /// A node lower than this counts as touching the ground.
     pub margin: f32,

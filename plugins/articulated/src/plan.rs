@@ -82,7 +82,16 @@ pub struct Plan {
     frequency: f32,
     limbs: Vec<Limb>,
     head: usize,
+    /// Per limb, the name of its joint in the skeleton (see
+    /// [`crate::skeleton`]).
+    names: Vec<String>,
+    /// The skeleton's root joint's name.
+    root_name: String,
 }
+
+/// The suffix of the joint at the free end of a limb nothing grows from
+/// (see [`crate::skeleton`]); no limb's own name may end with it.
+pub const END_SUFFIX: &str = "_end";
 
 /// The most limbs a plan may have: enough for every species (the
 /// Vertebrates need 28), few enough that a step stays cheap.
@@ -97,13 +106,24 @@ impl Plan {
             frequency,
             limbs: Vec::new(),
             head: 0,
+            names: Vec::new(),
+            root_name: "root".into(),
         }
     }
 
     /// Appends a limb and returns its index. Refused if its parent is not an
     /// earlier limb (which is what keeps the body a tree), if its length is
-    /// not a positive finite number, or if an angle is not finite.
+    /// not a positive finite number, or if an angle is not finite. Its joint
+    /// is named `limb_{index}`.
     pub fn add(&mut self, limb: Limb) -> Result<usize, String> {
+        let name = format!("limb_{}", self.limbs.len());
+        self.add_named(&name, limb)
+    }
+
+    /// [`Plan::add`], naming the limb's joint in the skeleton (`[A-Za-z0-9_]`,
+    /// unique, not ending in [`END_SUFFIX`]), e.g. `"leg_l0_1"`.
+    pub fn add_named(&mut self, name: &str, limb: Limb) -> Result<usize, String> {
+        self.check_name(name)?;
         let i = self.limbs.len();
         if i >= MAX_LIMBS {
             return Err(format!("a figure has at most {MAX_LIMBS} limbs"));
@@ -130,7 +150,47 @@ impl Plan {
             return Err(format!("limb {i} has an angle that is not finite"));
         }
         self.limbs.push(limb);
+        self.names.push(name.to_owned());
         Ok(i)
+    }
+
+    /// Names the skeleton's root joint (the root node); `"root"` unless set.
+    pub fn set_root_name(&mut self, name: &str) -> Result<(), String> {
+        self.check_name(name)?;
+        self.root_name = name.to_owned();
+        Ok(())
+    }
+
+    /// Refuses a joint name that is empty, has other characters than ASCII
+    /// letters, digits and `_`, ends in [`END_SUFFIX`], or is taken.
+    fn check_name(&self, name: &str) -> Result<(), String> {
+        let well_formed = !name.is_empty()
+            && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_')
+            && !name.ends_with(END_SUFFIX);
+        if !well_formed {
+            return Err(format!(
+                "joint name `{name}` must be letters, digits and `_`, not ending in `{END_SUFFIX}`"
+            ));
+        }
+        if self.root_name == name || self.names.iter().any(|n| n == name) {
+            return Err(format!("joint name `{name}` is used twice"));
+        }
+        Ok(())
+    }
+
+    /// Limb `i`'s joint name.
+    pub fn name(&self, i: usize) -> &str {
+        self.names.get(i).map_or("", String::as_str)
+    }
+
+    /// The root joint's name.
+    pub fn root_name(&self) -> &str {
+        &self.root_name
+    }
+
+    /// Whether no limb grows from the far end of limb `i`.
+    pub fn is_leaf(&self, i: usize) -> bool {
+        !self.limbs.iter().any(|l| l.parent == Some(i))
     }
 
     /// Makes `node` the head (the point the head-up, head-bump and gesture
@@ -274,6 +334,21 @@ mod tests {
         assert!(p.validate().is_ok());
         assert!(Plan::new(Dim::Planar, 1.0).validate().is_err());
         assert!(Plan::new(Dim::Planar, 0.0).validate().is_err());
+        // Joint names: defaults, chosen ones, and the ones refused.
+        assert_eq!((p.root_name(), p.name(1)), ("root", "limb_1"));
+        assert!(p.is_leaf(1) && !p.is_leaf(0) && p.is_leaf(2));
+        let mut q = Plan::new(Dim::Planar, 1.0);
+        q.set_root_name("pelvis").unwrap();
+        q.add_named("torso", Limb::new(None, 1.0, 0.0, 0.0))
+            .unwrap();
+        assert_eq!(q.name(0), "torso");
+        for bad in ["torso", "pelvis", "", "a-b", "tip_end"] {
+            assert!(
+                q.add_named(bad, Limb::new(None, 1.0, 0.0, 0.0)).is_err(),
+                "{bad}"
+            );
+        }
+        assert_eq!(q.limbs().len(), 1);
     }
 
     #[test]

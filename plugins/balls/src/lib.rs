@@ -24,8 +24,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Point3, Rgba, Rng,
-    Species, View,
+    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
+    Phenotype, Point3, Rgba, Rng, Species, View,
 };
 
 /// The picture space, in metres, y up: the floor is y = 0, the walls'
@@ -61,6 +61,15 @@ pub const HEIGHT_SCALE: f32 = 1.5;
 /// top speed a jump gives (5 m/s) scores about 1.2, a random room about 0.2.
 pub const SPEED_SCALE: f32 = 4.0;
 
+/// A ball whose bottom is more than this over the floor (metres) counts as
+/// airborne for the `airborne` descriptor: above the floor's own jitter.
+pub const AIRBORNE: f32 = 0.01;
+
+/// The `tempo` descriptor is `r / (r + TEMPO_HALF)`, `r` the landings per
+/// ball per second: a ball landing one and a half times a second, about the
+/// median random room, scores 1/2.
+pub const TEMPO_HALF: f32 = 1.5;
+
 /// Fastest horizontal speed a jump or a collision leaves a ball with, m/s.
 const MAX_VX: f32 = 5.0;
 
@@ -79,7 +88,7 @@ const ELLIPSE_POINTS: usize = 20;
 
 /// Gene indices, in genome order.
 pub mod gene {
-    /// Number of balls, 1 to 6.
+    /// Number of balls.
     pub const BALLS: usize = 0;
     /// Ball radius.
     pub const SIZE: usize = 1;
@@ -145,6 +154,61 @@ pub mod side {
     pub const COUNT: usize = 4;
 }
 
+/// The gene declarations, in genome order: the one place each gene's range
+/// and unit are written ([`BallParams::from_genes`] reads them back).
+pub fn gene_table() -> [GeneInfo; gene::COUNT] {
+    [
+        GeneInfo::integer("balls", "Balls", 1, MAX_BALLS as i32).doc("How many balls"),
+        GeneInfo::real("size", "Size", 0.06, 0.2)
+            .unit("m")
+            .doc("Mean ball radius"),
+        GeneInfo::real("size-spread", "Size spread", 0.0, 0.5).doc(
+            "How much the balls' radii differ, as a fraction of the mean either way (0: all alike)",
+        ),
+        GeneInfo::cyclic("hue", "Hue", 0.0, 1.0)
+            .doc("Colour of the first ball, as a share of the way round the colour wheel"),
+        GeneInfo::real("hue-spread", "Hue spread", 0.0, 0.3).doc(
+            "Hue step from each ball to the next, as a share of the colour wheel (0: all alike)",
+        ),
+        GeneInfo::real("elasticity", "Elasticity", 0.2, 0.92)
+            .doc("Fraction of its speed a ball keeps at a bounce: low is dead, high a superball"),
+        GeneInfo::real("friction", "Friction", 0.0, 1.0)
+            .doc("Floor friction, from ice (0) to sticky (1): brakes sideways motion on the floor"),
+        GeneInfo::real("gravity", "Gravity", 0.4, 1.6)
+            .unit("g")
+            .doc("Strength of gravity: low is floaty and slow, high heavy and quick"),
+        GeneInfo::choice(
+            "trigger",
+            "Trigger",
+            &["timer", "landing", "apex", "settled", "random"],
+        )
+        .doc(
+            "When a ball jumps: on a timer, on every landing, at the top of each hop, once \
+             settled, or at random",
+        ),
+        GeneInfo::real("power", "Power", 0.05, 1.6)
+            .unit("m")
+            .doc("How high a jump from rest rises, whatever the gravity"),
+        GeneInfo::real("period", "Period", 0.3, 3.0)
+            .unit("s")
+            .doc("Seconds between timed jumps (the mean, for random ones)"),
+        // Not an angle gene: -10 and 60 degrees are far apart in meaning,
+        // so mutation must not wrap from one to the other.
+        GeneInfo::real("angle", "Angle", -10.0, 60.0).unit("°").doc(
+            "Jump angle from straight up; below 0° a jump is vertical, so vertical jumpers \
+                 are common",
+        ),
+        GeneInfo::choice("side", "Side", &["onward", "alternate", "random", "centre"])
+            .doc("Which way angled jumps go: onward, alternating, at random or back to the middle"),
+        GeneInfo::real("stagger", "Stagger", 0.0, 1.0)
+            .doc("0: the balls start and jump together; 1: evenly out of step"),
+        GeneInfo::real("squash", "Squash", 0.0, 1.0)
+            .doc("Squash on impact and stretch in flight, from rigid (0) to rubbery (1)"),
+        GeneInfo::integer("trail", "Trail", 0, MAX_TRAIL as i32)
+            .doc("Length of the trail each ball leaves, in samples (0: none)"),
+    ]
+}
+
 /// The bouncing balls species.
 pub struct Balls;
 
@@ -155,15 +219,15 @@ pub struct BallParams {
     pub count: usize,
     /// Mean radius, metres.
     pub radius: f32,
-    /// Relative spread of the radii, 0 (all equal) to 0.5.
+    /// Relative spread of the radii either way (0: all equal).
     pub size_spread: f32,
-    /// Hue of the first ball, 0 to 1 around the colour wheel.
+    /// Hue of the first ball, in turns of the colour wheel.
     pub hue: f32,
     /// Hue step from one ball to the next.
     pub hue_spread: f32,
     /// Coefficient of restitution at the floor, walls, ceiling and between balls.
     pub elasticity: f32,
-    /// Floor friction, 0 (ice) to 1 (sticky).
+    /// Floor friction, from 0 (ice) up to 1 (sticky).
     pub friction: f32,
     /// Gravity, m/s².
     pub gravity: f32,
@@ -179,35 +243,37 @@ pub struct BallParams {
     pub side: usize,
     /// 0: the balls start and jump together; 1: evenly out of step.
     pub stagger: f32,
-    /// Squash and stretch of the drawing, 0 (rigid) to 1 (rubbery).
+    /// Squash and stretch of the drawing, from 0 (rigid) up to 1 (rubbery).
     pub squash: f32,
-    /// Trail length in samples, 0 to [`MAX_TRAIL`].
+    /// Trail length in samples, at most [`MAX_TRAIL`].
     pub trail: usize,
 }
 
 impl BallParams {
-    /// Scales a genome.
+    /// Reads a genome, each gene in the units [`Balls::manifest`] declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
-        // The lowest seventh of the angle gene is exactly vertical, so
-        // straight-up jumpers are common, not a measure-zero accident.
-        let angle = (genes.range(gene::ANGLE, -10.0, 60.0)).max(0.0) * PI / 180.0;
+        // The angle gene spans -10 to 60 degrees and everything below 0 is
+        // exactly vertical, so straight-up jumpers are common, not a
+        // measure-zero accident. Degrees to radians as `* PI / 180`, the
+        // arithmetic of the 0.1 API, so stored genes jump exactly as before.
+        let angle = genes.value(gene::ANGLE).max(0.0) * PI / 180.0;
         Self {
-            count: genes.int(gene::BALLS, 1, MAX_BALLS as i32) as usize,
-            radius: genes.range(gene::SIZE, 0.06, 0.2),
-            size_spread: genes.range(gene::SIZE_SPREAD, 0.0, 0.5),
-            hue: genes.unit(gene::HUE),
-            hue_spread: genes.range(gene::HUE_SPREAD, 0.0, 0.3),
-            elasticity: genes.range(gene::ELASTICITY, 0.2, 0.92),
-            friction: genes.unit(gene::FRICTION),
-            gravity: EARTH_GRAVITY * genes.range(gene::GRAVITY, 0.4, 1.6),
-            trigger: genes.choice(gene::TRIGGER, trigger::COUNT),
-            jump_height: genes.range(gene::POWER, 0.05, 1.6),
-            period: genes.range(gene::PERIOD, 0.3, 3.0),
+            count: genes.int(gene::BALLS) as usize,
+            radius: genes.value(gene::SIZE),
+            size_spread: genes.value(gene::SIZE_SPREAD),
+            hue: genes.value(gene::HUE),
+            hue_spread: genes.value(gene::HUE_SPREAD),
+            elasticity: genes.value(gene::ELASTICITY),
+            friction: genes.value(gene::FRICTION),
+            gravity: EARTH_GRAVITY * genes.value(gene::GRAVITY),
+            trigger: genes.choice(gene::TRIGGER),
+            jump_height: genes.value(gene::POWER),
+            period: genes.value(gene::PERIOD),
             angle,
-            side: genes.choice(gene::SIDE, side::COUNT),
-            stagger: genes.unit(gene::STAGGER),
-            squash: genes.unit(gene::SQUASH),
-            trail: genes.int(gene::TRAIL, 0, MAX_TRAIL as i32) as usize,
+            side: genes.choice(gene::SIDE),
+            stagger: genes.value(gene::STAGGER),
+            squash: genes.value(gene::SQUASH),
+            trail: genes.int(gene::TRAIL) as usize,
         }
     }
 
@@ -284,6 +350,14 @@ pub struct BallsPhenotype {
     height_integral: f64,
     /// Σ |Δx| over every step, summed over balls, metres.
     travel: f64,
+    /// Σ |Δy| over every step, summed over balls, metres (the `sideways`
+    /// descriptor weighs it against `travel`).
+    rise: f64,
+    /// ∫ share of the balls off the floor dt, seconds (the `airborne`
+    /// descriptor).
+    air_time: f64,
+    /// Landings so far, summed over balls (the `tempo` descriptor).
+    landings: u32,
     background: Rgba,
 }
 
@@ -340,6 +414,9 @@ impl BallsPhenotype {
             trail_tick: 0,
             height_integral: 0.0,
             travel: 0.0,
+            rise: 0.0,
+            air_time: 0.0,
+            landings: 0,
             background: Rgba::from_hsv(params.hue + 0.5, 0.12, 0.97),
         }
     }
@@ -381,6 +458,37 @@ impl BallsPhenotype {
         }
         let n = self.count() as f64;
         (self.travel / n / f64::from(self.time) / f64::from(SPEED_SCALE)) as f32
+    }
+
+    /// The `airborne` descriptor: the share of the time so far the balls
+    /// spent off the floor, 0 (resting or rolling) to 1 (always in flight).
+    pub fn airborne(&self) -> f32 {
+        if self.time <= 0.0 {
+            return 0.0;
+        }
+        (self.air_time / f64::from(self.time)).clamp(0.0, 1.0) as f32
+    }
+
+    /// The `sideways` descriptor: the share of the balls' movement that was
+    /// horizontal, `Σ|Δx| / (Σ|Δx| + Σ|Δy|)`: 0 for pure vertical bouncing,
+    /// 1 for pure rolling or sliding; 0 before anything moved.
+    pub fn sideways(&self) -> f32 {
+        let total = self.travel + self.rise;
+        if total <= 0.0 {
+            return 0.0;
+        }
+        (self.travel / total).clamp(0.0, 1.0) as f32
+    }
+
+    /// The `tempo` descriptor: landings per ball per second `r`, as
+    /// `r / (r + TEMPO_HALF)`: 0 for balls that never come down (or never
+    /// leave the floor), towards 1 for a rapid patter of little hops.
+    pub fn tempo(&self) -> f32 {
+        if self.time <= 0.0 {
+            return 0.0;
+        }
+        let r = self.landings as f32 / self.count() as f32 / self.time;
+        (r / (r + TEMPO_HALF)).clamp(0.0, 1.0)
     }
 
     /// Pushes ball `b` off: vertical speed at least the jump's, horizontal
@@ -445,8 +553,10 @@ impl BallsPhenotype {
         }
     }
 
-    /// Floor, walls and ceiling; a landing may trigger a jump.
-    fn constrain(b: &mut Ball, p: &BallParams, rng: &mut Rng, dt: f32) {
+    /// Floor, walls and ceiling; a landing may trigger a jump. Returns
+    /// whether the ball landed (came down onto the floor from the air).
+    fn constrain(b: &mut Ball, p: &BallParams, rng: &mut Rng, dt: f32) -> bool {
+        let mut landed = false;
         let e = p.elasticity;
         let r = b.radius;
         if b.pos[0] < -WALL + r {
@@ -473,6 +583,7 @@ impl BallsPhenotype {
                 }
                 if !was_grounded {
                     // A real landing, not the floor holding up a resting ball.
+                    landed = true;
                     b.air_jump = true;
                     b.vel[0] *= 1.0 - 0.6 * p.friction;
                     b.squash = (impact / 6.0).min(1.0);
@@ -487,6 +598,7 @@ impl BallsPhenotype {
             // Rolling friction: a sticky floor stops a ball within a second.
             b.vel[0] *= (-4.0 * p.friction * dt).exp();
         }
+        landed
     }
 
     /// Elastic collisions between balls, by mass, with positional correction.
@@ -576,11 +688,11 @@ impl Species for Balls {
             .explanation(
                 "Balls bouncing in a room under gravity, with a will of their own: they jump. \
                  Physics sets the bounce (Elasticity is the fraction of speed a bounce keeps), \
-                 the slide (Friction brakes them on the floor) and the tempo (Gravity, from a \
-                 floaty 0.4 g to a heavy 1.6 g); the balls also knock each other about. Autonomy \
+                 the slide (Friction brakes them on the floor) and the tempo (Gravity, from \
+                 floaty to heavy); the balls also knock each other about. Autonomy \
                  sets the jumps: Trigger says when (on a timer, on every landing, at the top of \
                  each hop, once the bounces have died out, or at random moments), Power how high \
-                 (5 cm to 1.6 m, the same under any gravity), Period how often, Angle how far \
+                 (the same under any gravity), Period how often, Angle how far \
                  from straight up, and Side which way an angled jump goes (onward, alternating, \
                  random, or back to the middle). Balls, Size, Size spread, Hue, Hue spread, \
                  Stagger (jumping together or out of step), Squash (rubbery squash and stretch) \
@@ -591,77 +703,26 @@ impl Species for Balls {
                  up every horizontal movement, either way, so running back and forth between the \
                  walls counts as travel.",
             )
-            .gene("balls", "Balls", "How many balls, 1 to 6")
-            .gene("size", "Size", "Ball radius, 6 to 20 cm")
-            .gene(
-                "size-spread",
-                "Size spread",
-                "How much the balls' sizes differ, 0 (all alike) to ±50%",
+            .genes(gene_table())
+            // The first ball is the tracked point for the gesture tool.
+            .capability(Capabilities::HEAD)
+            .descriptor(
+                "airborne",
+                "Airborne",
+                "Share of the time the balls spent off the floor: 0 resting or rolling, 1 always \
+                 in flight",
             )
-            .gene(
-                "hue",
-                "Hue",
-                "Colour of the first ball, around the colour wheel",
+            .descriptor(
+                "sideways",
+                "Sideways",
+                "Share of the balls' movement that was horizontal: 0 straight up and down, 1 \
+                 rolling or sliding",
             )
-            .gene(
-                "hue-spread",
-                "Hue spread",
-                "Hue step from each ball to the next, 0 (all alike) to 0.3 of the wheel",
-            )
-            .gene(
-                "elasticity",
-                "Elasticity",
-                "Fraction of speed kept at a bounce, 0.2 (dead) to 0.92 (superball)",
-            )
-            .gene(
-                "friction",
-                "Friction",
-                "Floor friction, 0 (ice) to 1 (sticky): brakes sideways motion on landing",
-            )
-            .gene(
-                "gravity",
-                "Gravity",
-                "Gravity, 0.4 g (floaty, slow) to 1.6 g (heavy, quick)",
-            )
-            .gene(
-                "trigger",
-                "Trigger",
-                "When a ball jumps: timer, landing, apex, settled or random",
-            )
-            .gene(
-                "power",
-                "Power",
-                "How high a jump rises, 5 cm to 1.6 m (whatever the gravity)",
-            )
-            .gene(
-                "period",
-                "Period",
-                "Seconds between timed jumps (mean for random ones), 0.3 to 3",
-            )
-            .gene(
-                "angle",
-                "Angle",
-                "Jump angle from straight up: the lowest seventh vertical, then up to 60 degrees",
-            )
-            .gene(
-                "side",
-                "Side",
-                "Which way angled jumps go: onward, alternating, random or to the middle",
-            )
-            .gene(
-                "stagger",
-                "Stagger",
-                "0: the balls start and jump together; 1: out of step",
-            )
-            .gene(
-                "squash",
-                "Squash",
-                "Squash on impact and stretch in flight, 0 (rigid) to 1 (rubbery)",
-            )
-            .gene(
-                "trail",
-                "Trail",
-                "Length of the trail each ball leaves, 0 to 40",
+            .descriptor(
+                "tempo",
+                "Tempo",
+                "How often the balls land: 0 never, 1/2 one and a half times a second, towards 1 \
+                 a rapid patter of hops",
             )
             .fitness(FitnessInfo::reward(
                 "height",
@@ -695,8 +756,16 @@ impl Phenotype for BallsPhenotype {
         let n = self.count();
         let p = self.params;
         let mut x_before = [0.0f32; MAX_BALLS];
-        for (b, x0) in self.balls.iter_mut().zip(&mut x_before).take(n) {
+        let mut y_before = [0.0f32; MAX_BALLS];
+        for ((b, x0), y0) in self
+            .balls
+            .iter_mut()
+            .zip(&mut x_before)
+            .zip(&mut y_before)
+            .take(n)
+        {
             *x0 = b.pos[0];
+            *y0 = b.pos[1];
             Self::autonomy(b, &p, &mut self.rng, dt);
             let vy_before = b.vel[1];
             if !b.grounded {
@@ -725,10 +794,19 @@ impl Phenotype for BallsPhenotype {
         }
         let mut height = 0.0f64;
         let mut travel = 0.0f64;
-        for (b, x0) in self.balls.iter_mut().zip(&x_before).take(n) {
-            Self::constrain(b, &p, &mut self.rng, dt);
-            height += f64::from((b.pos[1] - b.radius).max(0.0));
+        let mut rise = 0.0f64;
+        let mut aloft = 0usize;
+        for ((b, x0), y0) in self.balls.iter_mut().zip(&x_before).zip(&y_before).take(n) {
+            if Self::constrain(b, &p, &mut self.rng, dt) {
+                self.landings += 1;
+            }
+            let bottom = b.pos[1] - b.radius;
+            height += f64::from(bottom.max(0.0));
             travel += f64::from((b.pos[0] - x0).abs());
+            rise += f64::from((b.pos[1] - y0).abs());
+            if bottom > AIRBORNE {
+                aloft += 1;
+            }
             if sample {
                 b.trail_head = (b.trail_head + 1) % MAX_TRAIL;
                 b.trail[b.trail_head] = b.pos;
@@ -737,6 +815,9 @@ impl Phenotype for BallsPhenotype {
         }
         self.height_integral += height / n as f64 * f64::from(dt);
         self.travel += travel;
+        self.rise += rise;
+
+        self.air_time += aloft as f64 / n as f64 * f64::from(dt);
         self.time += dt;
     }
 
@@ -797,6 +878,15 @@ impl Phenotype for BallsPhenotype {
         }
     }
 
+    fn descriptor(&self, out: &mut [f32]) {
+        for (slot, v) in out
+            .iter_mut()
+            .zip([self.airborne(), self.sideways(), self.tempo()])
+        {
+            *slot = v;
+        }
+    }
+
     fn head(&self) -> Option<Point3> {
         let b = &self.balls[0];
         Some(Point3::new(b.pos[0], b.pos[1], 0.0))
@@ -851,6 +941,8 @@ mod tests {
         assert_eq!(m.gene_index("trigger"), Some(gene::TRIGGER));
         assert_eq!(m.gene_index("power"), Some(gene::POWER));
         assert_eq!(m.gene_index("trail"), Some(gene::TRAIL));
+        assert_eq!(m.genes[gene::TRIGGER].choices.len(), trigger::COUNT);
+        assert_eq!(m.genes[gene::SIDE].choices.len(), side::COUNT);
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, ["height", "distance"]);
@@ -1002,6 +1094,64 @@ mod tests {
         let vertical = mean_terms(&genes(0.0), 10.0)[1];
         let angled = mean_terms(&genes(1.0), 10.0)[1];
         assert!(angled > 3.0 * vertical + 0.1, "{vertical} vs {angled}");
+    }
+
+    #[test]
+    fn descriptors_are_in_range_differ_and_mean_what_they_say() {
+        let m = Balls::manifest();
+        let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+        assert_eq!(ids, ["airborne", "sideways", "tempo"]);
+        assert!(m.capabilities.contains(Capabilities::DESCRIPTORS));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        let describe = |g: &[f32], seed: u64| {
+            let mut p = testing::build::<Balls>(g, seed);
+            testing::run(&mut p, 8.0);
+            let mut out = [0.0; 3];
+            p.descriptor(&mut out);
+            out
+        };
+        let mut rng = Rng::new(23);
+        let found: Vec<[f32; 3]> = (0..6)
+            .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
+            .collect();
+        for d in &found {
+            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?}");
+        }
+        // Every descriptor tells random rooms apart.
+        for i in 0..3 {
+            let (lo, hi) = found
+                .iter()
+                .fold((1.0f32, 0.0f32), |(lo, hi), d| (lo.min(d[i]), hi.max(d[i])));
+            assert!(hi - lo > 0.1, "descriptor {i}: {found:?}");
+        }
+        // Straight-up jumpers move vertically, slippery angled ones sideways.
+        let jumper = |angle: f32| {
+            genes_with(&[
+                (gene::ANGLE, angle),
+                (gene::FRICTION, 0.1),
+                (gene::TRIGGER, choice(trigger::TIMER, trigger::COUNT)),
+                (gene::PERIOD, 0.2),
+            ])
+        };
+        let [_, vertical, _] = describe(&jumper(0.0), 1);
+        let [_, angled, _] = describe(&jumper(1.0), 1);
+        assert!(
+            vertical < 0.2 && angled > vertical + 0.4,
+            "{vertical} vs {angled}"
+        );
+        // A dead ball with the weakest jump, once every three seconds (the
+        // longest period): seldom aloft, a slow tempo.
+        let dead = genes_with(&[
+            (gene::BALLS, 0.0),
+            (gene::ELASTICITY, 0.0),
+            (gene::POWER, 0.0),
+            (gene::TRIGGER, choice(trigger::TIMER, trigger::COUNT)),
+            (gene::PERIOD, 1.0),
+        ]);
+        let mut p = testing::build::<Balls>(&dead, 1);
+        testing::run(&mut p, 60.0);
+        assert!(p.airborne() < 0.2, "{}", p.airborne());
+        assert!(p.tempo() < 0.3, "{}", p.tempo());
     }
 
     #[test]

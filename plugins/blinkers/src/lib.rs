@@ -40,8 +40,8 @@
 use std::f32::consts::TAU;
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Rng, Species,
-    View,
+    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba, Rng,
+    Species, View,
 };
 
 /// The picture space (y up): an interface panel.
@@ -152,29 +152,84 @@ pub struct BlinkerParams {
 }
 
 impl BlinkerParams {
-    /// Scales a genome.
+    /// Reads a genome, each gene in the units [`gene_table`] declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
-        let size = genes.range(gene::SIZE, 0.06, 0.42);
-        // Width over height from 1/3 to 3, logarithmically, so square sits
-        // in the middle; the area depends on size alone.
-        let aspect = 3f32.powf(genes.range(gene::ASPECT, -1.0, 1.0));
-        let rgb = |i: usize| Rgba::rgb(genes.byte(i), genes.byte(i + 1), genes.byte(i + 2));
+        let size = genes.value(gene::SIZE);
+        // The aspect gene is a power of 3, so square sits in the middle and
+        // 1/3 and 3 are as far from it; the area depends on size alone.
+        let aspect = 3f32.powf(genes.value(gene::ASPECT));
+        // Channels are declared 0 to 255; the clamp only keeps a
+        // mis-declared table from wrapping.
+        let byte = |i: usize| genes.int(i).clamp(0, 255) as u8;
+        let rgb = |i: usize| Rgba::rgb(byte(i), byte(i + 1), byte(i + 2));
         Self {
-            rects: genes.int(gene::RECTS, 1, MAX_RECTS as i32) as usize,
+            rects: genes.int(gene::RECTS).clamp(1, MAX_RECTS as i32) as usize,
             half: [size * aspect.sqrt(), size / aspect.sqrt()],
             on: rgb(gene::ON),
             off: rgb(gene::OFF),
-            rate: MIN_RATE * (MAX_RATE / MIN_RATE).powf(genes.unit(gene::RATE)),
-            duty: genes.range(gene::DUTY, 0.1, 0.9),
-            stagger: genes.unit(gene::STAGGER),
-            motion: [Motion::Still, Motion::Drift, Motion::Jitter, Motion::Orbit]
-                [genes.choice(gene::MOTION, 4)],
-            speed: genes.unit(gene::SPEED),
-            extent: genes.range(gene::EXTENT, 0.0, 0.4),
-            spread: genes.range(gene::SPREAD, 0.0, 0.6),
-            turn: genes.range(gene::TURN, 0.0, TAU),
+            rate: genes.value(gene::RATE),
+            duty: genes.value(gene::DUTY),
+            stagger: genes.value(gene::STAGGER),
+            motion: MOTIONS[genes.choice(gene::MOTION).min(MOTIONS.len() - 1)],
+            speed: genes.value(gene::SPEED),
+            extent: genes.value(gene::EXTENT),
+            spread: genes.value(gene::SPREAD),
+            turn: genes.radians(gene::TURN),
         }
     }
+}
+
+/// The motions, in the order of the motion gene's choices.
+const MOTIONS: [Motion; 4] = [Motion::Still, Motion::Drift, Motion::Jitter, Motion::Orbit];
+
+/// The gene table, in genome order (see [`gene`]): the one place each
+/// gene's range is written. Lengths are in view units, the panel being 2
+/// wide.
+pub fn gene_table() -> Vec<GeneInfo> {
+    let mut genes = vec![
+        GeneInfo::integer("rects", "Rectangles", 1, MAX_RECTS as i32)
+            .doc("How many rectangles blink"),
+        GeneInfo::real("size", "Size", 0.06, 0.42)
+            .doc("Size of each rectangle, in panel half-widths"),
+        GeneInfo::real("aspect", "Aspect", -1.0, 1.0).doc(
+            "Width over height as a power of 3: -1 three times as tall as wide, 0 square, 1 \
+             three times as wide",
+        ),
+    ];
+    for (state, label) in [("on", "On"), ("off", "Off")] {
+        for (channel, name, amount) in [
+            ("r", "red", "Red"),
+            ("g", "green", "Green"),
+            ("b", "blue", "Blue"),
+        ] {
+            genes.push(
+                GeneInfo::integer(
+                    &format!("{state}-{channel}"),
+                    &format!("{label} {name}"),
+                    0,
+                    255,
+                )
+                .doc(&format!("{amount} of the {state} colour")),
+            );
+        }
+    }
+    genes.extend([
+        GeneInfo::logarithmic("rate", "Blink rate", MIN_RATE, MAX_RATE)
+            .unit("Hz")
+            .doc("Flashes a second; each octave gets an equal share of the gene"),
+        GeneInfo::real("duty", "Duty cycle", 0.1, 0.9).doc("Share of each cycle spent on"),
+        GeneInfo::real("stagger", "Stagger", 0.0, 1.0)
+            .doc("How far out of step the rectangles blink: 0 together, 1 evenly out of step"),
+        GeneInfo::choice("motion", "Motion", &["still", "drift", "jitter", "orbit"])
+            .doc("How the rectangles move around their homes"),
+        GeneInfo::real("speed", "Speed", 0.0, 1.0)
+            .doc("How fast they drift, jitter or orbit: 0 slowest, 1 fastest"),
+        GeneInfo::real("extent", "Extent", 0.0, 0.4).doc("How far they move from home"),
+        GeneInfo::real("spread", "Spread", 0.0, 0.6)
+            .doc("How far the homes are from the centre, on a ring"),
+        GeneInfo::angle("turn", "Turn", 0.0, 360.0).doc("Angle of the first home on the ring"),
+    ]);
+    genes
 }
 
 /// WCAG relative luminance of an sRGB colour, 0 (black) to 1 (white).
@@ -271,6 +326,8 @@ struct Blinker {
     on: bool,
     changes: u32,
     window: Window,
+    /// Where the centre was after the last step, for the motion descriptor.
+    at: [f32; 2],
 }
 
 /// The blinkers species.
@@ -289,6 +346,11 @@ pub struct BlinkerPhenotype {
     /// Orbit direction: +1 or -1, from the seed.
     spin: f32,
     worst_flashes: u32,
+    /// Visible on/off switches of all rectangles so far (any colour change,
+    /// flash or not), for the blink-rate descriptor.
+    switches: u32,
+    /// Distance all rectangles' centres have moved so far, view units.
+    travelled: f32,
 }
 
 /// A triangle wave of period 1 in `[-1, 1]`.
@@ -312,12 +374,13 @@ impl BlinkerPhenotype {
                 on: false,
                 changes: 0,
                 window: Window::EMPTY,
+                at: [0.0; 2],
             };
             b.on = is_on(&params, b.phase, 0.0);
             b
         });
         let spin = if rng.unit() < 0.5 { 1.0 } else { -1.0 };
-        Self {
+        let mut p = Self {
             qualifies: qualifies_as_flash(params.on, params.off),
             contrast: contrast(params.on, params.off),
             params,
@@ -327,7 +390,13 @@ impl BlinkerPhenotype {
             next_jolt: 0.0,
             spin,
             worst_flashes: 0,
+            switches: 0,
+            travelled: 0.0,
+        };
+        for i in 0..n {
+            p.blinkers[i].at = p.centre(&p.blinkers[i]);
         }
+        p
     }
 
     /// The parameters.
@@ -368,6 +437,36 @@ impl BlinkerPhenotype {
         flash_penalty(self.worst_flashes)
     }
 
+    /// The behaviour descriptors so far: see [`descriptor`].
+    pub fn descriptors(&self) -> [f32; descriptor::COUNT] {
+        let n = self.active().len() as f32;
+        let (rate, speed) = if self.time > 0.0 {
+            (
+                self.switches as f32 / 2.0 / n / self.time,
+                self.travelled / n / self.time,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        // Log scale over the gene's rates, like the rate gene; 0 for none.
+        let blink = if rate > 0.0 {
+            (rate / MIN_RATE).ln() / (MAX_RATE / MIN_RATE).ln()
+        } else {
+            0.0
+        };
+        let motion = speed / (speed + HALF_MOTION);
+        let [hw, hh] = self.params.half;
+        let panel = (BOUNDS.max_x - BOUNDS.min_x) * (BOUNDS.max_y - BOUNDS.min_y);
+        let coverage = (n * 4.0 * hw * hh / panel).sqrt();
+        [blink, motion, coverage].map(|d| {
+            if d.is_finite() {
+                d.clamp(0.0, 1.0)
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// Centre of rectangle `i` now, kept so the rectangle stays inside the
     /// picture.
     fn centre(&self, b: &Blinker) -> [f32; 2] {
@@ -406,6 +505,27 @@ impl BlinkerPhenotype {
     }
 }
 
+/// The behaviour descriptors' slots, in the order the manifest declares them:
+/// how fast the rectangles are seen to blink, how much they move, and how
+/// much of the panel they cover, the three things that make one attention
+/// grabber look unlike another.
+pub mod descriptor {
+    /// Blink rate as shown.
+    pub const BLINK: usize = 0;
+    /// Mean speed of the rectangles.
+    pub const MOTION: usize = 1;
+    /// Share of the panel the rectangles cover.
+    pub const COVERAGE: usize = 2;
+    /// Number of descriptors.
+    pub const COUNT: usize = 3;
+}
+
+/// The mean speed (view units a second) at which the motion descriptor is
+/// one half: roughly the median speed of random blinkers that move, so that
+/// drifts, orbits and jitters spread over the axis instead of crowding its
+/// top.
+const HALF_MOTION: f32 = 0.3;
+
 /// Whether a rectangle with blink phase `phase` is on at time `t`.
 fn is_on(p: &BlinkerParams, phase: f32, t: f32) -> bool {
     (p.rate * t + phase).rem_euclid(1.0) < p.duty
@@ -436,47 +556,7 @@ impl Species for Blinkers {
                  3, over 3, so 4 flashes cost 0.33 and 12 flashes 3. Colour changes too faint \
                  to be flashes count for neither.",
             )
-            .gene("rects", "Rectangles", "How many rectangles, 1 to 4")
-            .gene(
-                "size",
-                "Size",
-                "Size of each rectangle, 0.06 to 0.42 of the panel's half-width",
-            )
-            .gene(
-                "aspect",
-                "Aspect",
-                "Width over height, 1/3 to 3 (square in the middle)",
-            )
-            .gene("on-r", "On red", "Red of the on colour, 0 to 255")
-            .gene("on-g", "On green", "Green of the on colour, 0 to 255")
-            .gene("on-b", "On blue", "Blue of the on colour, 0 to 255")
-            .gene("off-r", "Off red", "Red of the off colour, 0 to 255")
-            .gene("off-g", "Off green", "Green of the off colour, 0 to 255")
-            .gene("off-b", "Off blue", "Blue of the off colour, 0 to 255")
-            .gene(
-                "rate",
-                "Blink rate",
-                "Flashes a second, 0.25 to 12 on a logarithmic scale",
-            )
-            .gene(
-                "duty",
-                "Duty cycle",
-                "Share of each cycle spent on, 0.1 to 0.9",
-            )
-            .gene(
-                "stagger",
-                "Stagger",
-                "0 all blink together, 1 evenly out of step",
-            )
-            .gene("motion", "Motion", "Quarters: still, drift, jitter, orbit")
-            .gene("speed", "Speed", "How fast they drift, jitter or orbit")
-            .gene("extent", "Extent", "How far they move from home, up to 0.4")
-            .gene(
-                "spread",
-                "Spread",
-                "How far the homes are from the centre, up to 0.6",
-            )
-            .gene("turn", "Turn", "Angle of the ring the homes sit on")
+            .genes(gene_table())
             .fitness(FitnessInfo::reward(
                 "attention",
                 "Attention",
@@ -491,6 +571,24 @@ impl Species for Blinkers {
                 "WCAG 2.3.1: flashes in the worst one-second window above 3, over 3 (4 flashes \
                  0.33, 6 flashes 1, 12 flashes 3)",
             ))
+            .descriptor(
+                "blink",
+                "Blink rate",
+                "Flashes a second as shown, on the rate gene's log scale: 0 no visible blinking \
+                 (or 0.25 a second), 0.5 about 1.7, 1 twelve",
+            )
+            .descriptor(
+                "motion",
+                "Motion",
+                "Mean speed of the rectangles: 0 still, 0.5 about 0.3 view units a second, \
+                 nearing 1 for frantic jitter",
+            )
+            .descriptor(
+                "coverage",
+                "Coverage",
+                "Square root of the rectangles' total area over the panel's (overlaps counted \
+                 twice): 0.06 one of the smallest, 0.84 four of the largest",
+            )
             .duration(5.0)
             .view(View::plane(BOUNDS))
     }
@@ -516,6 +614,7 @@ impl Phenotype for BlinkerPhenotype {
                 b.jolt = [self.rng.range(-e, e), self.rng.range(-e, e)];
             }
         }
+        let visible = self.params.on != self.params.off;
         for b in &mut self.blinkers[..n] {
             let on = is_on(&self.params, b.phase, t);
             if on != b.on {
@@ -524,10 +623,19 @@ impl Phenotype for BlinkerPhenotype {
                     b.changes += 1;
                     b.window.push(t);
                 }
+                if visible {
+                    self.switches += 1;
+                }
             }
             b.window.expire(t);
             // Complete flashes: pairs of opposing changes in the last second.
             self.worst_flashes = self.worst_flashes.max(b.window.len as u32 / 2);
+        }
+        for i in 0..n {
+            let c = self.centre(&self.blinkers[i]);
+            let b = &mut self.blinkers[i];
+            self.travelled += (c[0] - b.at[0]).hypot(c[1] - b.at[1]);
+            b.at = c;
         }
     }
 
@@ -553,6 +661,12 @@ impl Phenotype for BlinkerPhenotype {
         if let [attention, flash_rate, ..] = terms {
             *attention = self.attention();
             *flash_rate = self.flash_rate();
+        }
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (o, d) in out.iter_mut().zip(self.descriptors()) {
+            *o = d;
         }
     }
 }

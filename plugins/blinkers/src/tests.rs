@@ -260,3 +260,156 @@ fn the_one_second_window_forgets_old_changes() {
     w.expire(10.0);
     assert_eq!(w.len, 0);
 }
+
+/// Prints the spread of each descriptor over random blinkers after the
+/// default 5 s (run with `--ignored --nocapture`): quantiles 0, 5, 25, 50,
+/// 75, 95 and 100%.
+#[test]
+#[ignore]
+fn print_descriptor_distribution() {
+    let mut rng = Rng::new(1);
+    let mut d: Vec<[f32; descriptor::COUNT]> = (0..1000)
+        .map(|k| {
+            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let mut p = testing::build::<Blinkers>(&g, k);
+            testing::run(&mut p, 5.0);
+            p.descriptors()
+        })
+        .collect();
+    for k in 0..descriptor::COUNT {
+        d.sort_by(|a, b| a[k].total_cmp(&b[k]));
+        let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
+            .iter()
+            .map(|q| format!("{:.3}", d[((d.len() - 1) as f32 * q) as usize][k]))
+            .collect();
+        println!("descriptor {k}: {}", q.join(" "));
+    }
+}
+
+#[test]
+fn the_gene_table_reads_genes_as_before() {
+    // The ranges moved from `from_genes` into the table; a stored genome
+    // must still make the same blinkers (the turn up to rounding, as it is
+    // now declared in degrees; colour channels as whole numbers 0 to 255 in
+    // equal shares of the gene, where the old rounding put at most one level
+    // of 255 elsewhere for some values).
+    let m = Blinkers::manifest();
+    assert_eq!(m.genes[gene::TURN].kind, phenotype_api::GeneKind::ANGLE);
+    assert_eq!(m.genes[gene::MOTION].kind, phenotype_api::GeneKind::CHOICE);
+    let mut rng = Rng::new(31);
+    for _ in 0..300 {
+        let u = testing::random_genes(&mut rng, gene::COUNT);
+        let p = BlinkerParams::from_genes(&Genes::new(&m.genes, &u));
+        let range = |i: usize, lo: f32, hi: f32| lo + (hi - lo) * u[i];
+        let share = |i: usize, n: usize| ((u[i] * n as f32).floor() as usize).min(n - 1);
+        assert_eq!(p.rects, 1 + share(gene::RECTS, MAX_RECTS));
+        let size = range(gene::SIZE, 0.06, 0.42);
+        let aspect = 3f32.powf(range(gene::ASPECT, -1.0, 1.0));
+        assert_eq!(p.half, [size * aspect.sqrt(), size / aspect.sqrt()]);
+        let rgb = |i: usize| {
+            let byte = |v: f32| {
+                let new = (v * 256.0).floor().min(255.0);
+                assert!((new - (v * 255.0).round()).abs() <= 1.0);
+                new as u8
+            };
+            Rgba::rgb(byte(u[i]), byte(u[i + 1]), byte(u[i + 2]))
+        };
+        assert_eq!((p.on, p.off), (rgb(gene::ON), rgb(gene::OFF)));
+        // The log scale is computed with libm now: equal up to rounding.
+        let rate = MIN_RATE * (MAX_RATE / MIN_RATE).powf(u[gene::RATE]);
+        assert!((p.rate - rate).abs() <= 1e-6 * rate, "{} vs {rate}", p.rate);
+        assert_eq!(p.duty, range(gene::DUTY, 0.1, 0.9));
+        assert_eq!(p.stagger, u[gene::STAGGER]);
+        let motions = [Motion::Still, Motion::Drift, Motion::Jitter, Motion::Orbit];
+        assert_eq!(p.motion, motions[share(gene::MOTION, 4)]);
+        assert_eq!(p.speed, u[gene::SPEED]);
+        assert_eq!(p.extent, range(gene::EXTENT, 0.0, 0.4));
+        assert_eq!(p.spread, range(gene::SPREAD, 0.0, 0.6));
+        assert!((p.turn - range(gene::TURN, 0.0, std::f32::consts::TAU)).abs() < 1e-5);
+    }
+}
+
+#[test]
+fn descriptors_are_in_range_and_tell_random_blinkers_apart() {
+    let m = Blinkers::manifest();
+    let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+    assert_eq!(ids, ["blink", "motion", "coverage"]);
+    let mut rng = Rng::new(12);
+    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+    genomes.extend((0..200).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+    let all: Vec<[f32; descriptor::COUNT]> = genomes
+        .iter()
+        .enumerate()
+        .map(|(k, g)| {
+            let mut p = testing::build::<Blinkers>(g, k as u64);
+            let mut d = [0.0; descriptor::COUNT];
+            // Before any step, and after the default evaluation.
+            p.descriptor(&mut d);
+            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
+            testing::run(&mut p, 5.0);
+            p.descriptor(&mut d);
+            d
+        })
+        .collect();
+    for (d, g) in all.iter().zip(&genomes) {
+        assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
+    }
+    // Ten random blinkers already spread over a good part of each axis.
+    for k in 0..descriptor::COUNT {
+        let few = all[2..12].iter().map(|d| d[k]);
+        let (lo, hi) = few.fold((1.0f32, 0.0f32), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        assert!(hi - lo > 0.1, "descriptor {k}: {lo} to {hi}");
+    }
+}
+
+#[test]
+fn descriptors_measure_blinking_motion_and_size_as_shown() {
+    let d = |g: &[f32]| run(g, 5.0).descriptors();
+    // Blink rate on the gene's log scale, as measured.
+    let slow = d(&blinker(1, 0.5, 0.5, WHITE, BLACK))[descriptor::BLINK];
+    let fast = d(&blinker(1, 8.0, 0.5, WHITE, BLACK))[descriptor::BLINK];
+    for (got, hz) in [(slow, 0.5f32), (fast, 8.0)] {
+        let want = (hz / MIN_RATE).ln() / (MAX_RATE / MIN_RATE).ln();
+        assert!((got - want).abs() < 0.06, "{hz} Hz: {got} vs {want}");
+    }
+    // A faint blink still shows; two equal colours never do.
+    let faint = d(&blinker(1, 8.0, 0.5, [130; 3], [120; 3]))[descriptor::BLINK];
+    assert!((faint - fast).abs() < 1e-6);
+    assert_eq!(
+        d(&blinker(2, 8.0, 0.5, WHITE, WHITE))[descriptor::BLINK],
+        0.0
+    );
+    // Still rectangles do not move; an orbit of radius 0.4 turning at
+    // 0.3 + 2.7 × speed radians a second moves at 0.4 times that.
+    let mut g = blinker(1, 1.0, 0.5, WHITE, BLACK);
+    g[gene::SIZE] = 0.0;
+    g[gene::SPREAD] = 0.0;
+    g[gene::EXTENT] = 1.0;
+    assert_eq!(d(&g)[descriptor::MOTION], 0.0);
+    g[gene::MOTION] = 3.5 / 4.0;
+    g[gene::SPEED] = 0.5;
+    let speed = 0.4 * (0.3 + 2.7 * 0.5);
+    let orbit = d(&g)[descriptor::MOTION];
+    assert!(
+        (orbit - speed / (speed + HALF_MOTION)).abs() < 0.01,
+        "{orbit}"
+    );
+    // Jitter at full speed is the most motion.
+    g[gene::MOTION] = 2.5 / 4.0;
+    g[gene::SPEED] = 1.0;
+    assert!(d(&g)[descriptor::MOTION] > orbit);
+    // More and bigger rectangles cover more of the panel.
+    let mut small = blinker(1, 1.0, 0.5, WHITE, BLACK);
+    small[gene::SIZE] = 0.0;
+    small[gene::ASPECT] = 0.5;
+    let mut big = blinker(4, 1.0, 0.5, WHITE, BLACK);
+    big[gene::SIZE] = 1.0;
+    let (small, big) = (
+        d(&small)[descriptor::COVERAGE],
+        d(&big)[descriptor::COVERAGE],
+    );
+    assert!(
+        (small - 0.06).abs() < 1e-4 && (big - 0.84).abs() < 1e-4,
+        "{small} {big}"
+    );
+}

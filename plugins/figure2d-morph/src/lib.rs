@@ -15,13 +15,13 @@
 
 #![warn(missing_docs)]
 
-use std::f32::consts::{PI, TAU};
+use std::f32::consts::PI;
 
 use articulated::{
-    declare_fitness, declare_scan_genes, declare_series, Dim, Figure, Limb, Plan, Ratio, Scan,
-    Series, Sine, Style,
+    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
+    Scan, Series, Sine, Style,
 };
-use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
 /// The picture space; the view follows the figure as it travels.
 pub const BOUNDS: Bounds = Bounds::new(-1.6, -0.4, 1.6, 2.8);
@@ -69,40 +69,61 @@ pub struct Figure2dMorph;
 
 /// The body plan the genes describe.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let n = genes.int(gene::LIMBS, MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
-    let mut p = Plan::new(
-        Dim::Planar,
-        articulated::base_frequency(genes, gene::FREQUENCY),
-    );
-    let amplitude = Series::from_genes(genes, gene::AMPLITUDE, 0.0, MAX_AMPLITUDE);
-    let phase = Series::from_genes(genes, gene::PHASE, 0.0, TAU);
-    let ratio = Series::from_genes(genes, gene::RATIO, 0.0, 1.0);
+    let n = genes
+        .int(gene::LIMBS)
+        .clamp(MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
+    let mut p = Plan::new(Dim::Planar, genes.value(gene::FREQUENCY));
+    let amplitude = Series::radians(genes, gene::AMPLITUDE);
+    let phase = Series::radians(genes, gene::PHASE);
+    let ratio = Series::from_genes(genes, gene::RATIO);
     for k in 0..n {
         let (parent, length, angle) = if k == 0 {
             (
                 None,
-                genes.range(gene::HEAD_LIMB, LENGTH.0, LENGTH.1),
-                genes.range(gene::HEAD_LIMB + 1, -PI, PI),
+                genes.value(gene::HEAD_LIMB),
+                genes.radians(gene::HEAD_LIMB + 1),
             )
         } else {
             let g = gene::LIMB + gene::PER_LIMB * (k - 1);
-            // 0: the root; j: the end of limb j - 1. Always an earlier limb.
-            let at = genes.choice(g, k + 1);
-            (
-                at.checked_sub(1),
-                genes.range(g + 1, LENGTH.0, LENGTH.1),
-                genes.range(g + 2, -PI, PI),
-            )
+            // 0: the root; j: the end of limb j - 1. Always an earlier limb
+            // (the choice has k + 1 entries; clamped in case of a bad table).
+            let at = genes.choice(g).min(k);
+            (at.checked_sub(1), genes.value(g + 1), genes.radians(g + 2))
         };
         let motion = Sine::new(
             amplitude.value(k + 1),
             Ratio::from_unit(ratio.value(k + 1)),
             phase.value(k + 1),
         );
-        p.add(Limb::new(parent, length, 0.0, angle).pitching(motion))?;
+        p.add_named(
+            &format!("limb_{k}"),
+            Limb::new(parent, length, 0.0, angle).pitching(motion),
+        )?;
     }
     p.set_head(p.end_node(0))?;
     Ok(p)
+}
+
+/// Limb `k`'s attach gene: the root or the end of one of the `k` limbs
+/// before it.
+fn attach_gene(k: usize) -> GeneInfo {
+    let places: Vec<String> = std::iter::once("root".to_owned())
+        .chain((1..=k).map(|j| format!("end of limb {j}")))
+        .collect();
+    let places: Vec<&str> = places.iter().map(String::as_str).collect();
+    GeneInfo::choice(
+        &format!("limb{k}-attach"),
+        &format!("Limb {} attach", k + 1),
+        &places,
+    )
+    .doc("Where the limb grows: the root point or the end of one of the limbs before it")
+}
+
+/// A limb length gene over [`LENGTH`].
+fn length_gene(id: &str, label: &str, doc: &str) -> GeneInfo {
+    GeneInfo::real(id, label, LENGTH.0, LENGTH.1)
+        .unit("m")
+        .doc(doc)
 }
 
 impl Species for Figure2dMorph {
@@ -131,58 +152,54 @@ impl Species for Figure2dMorph {
                  started. {}",
             articulated::fitness::EXPLANATION
         ))
-        .gene("limbs", "Limbs", "How many limbs grow, 2 to 8")
         .gene(
-            "frequency",
-            "Frequency",
-            &articulated::base_frequency_doc("every joint"),
+            GeneInfo::integer("limbs", "Limbs", MIN_LIMBS as i32, MAX_LIMBS as i32)
+                .doc("How many limbs grow"),
         )
-        .gene(
+        .gene(articulated::frequency_gene("every joint"))
+        .gene(length_gene(
             "limb0-length",
             "Limb 1 length",
-            "Length of the head's limb, 0.2 to 0.7",
-        )
+            "Length of the head's limb",
+        ))
         .gene(
-            "limb0-angle",
-            "Limb 1 angle",
-            "Rest direction of the head's limb, -180 to 180 degrees from the body's x axis",
+            GeneInfo::angle("limb0-angle", "Limb 1 angle", -180.0, 180.0)
+                .doc("Rest direction of the head's limb from the body's x axis"),
         );
         for k in 1..MAX_LIMBS {
             m = m
-                .gene(
-                    &format!("limb{k}-attach"),
-                    &format!("Limb {} attach", k + 1),
-                    "Where the limb grows: the root point (low values) or the end of one of \
-                     the limbs before it",
-                )
-                .gene(
+                .gene(attach_gene(k))
+                .gene(length_gene(
                     &format!("limb{k}-length"),
                     &format!("Limb {} length", k + 1),
-                    "Length, 0.2 to 0.7",
-                )
+                    "Length",
+                ))
                 .gene(
-                    &format!("limb{k}-angle"),
-                    &format!("Limb {} angle", k + 1),
-                    "Rest angle from the limb it grows on, -180 to 180 degrees",
+                    GeneInfo::angle(
+                        &format!("limb{k}-angle"),
+                        &format!("Limb {} angle", k + 1),
+                        -180.0,
+                        180.0,
+                    )
+                    .doc("Rest angle from the limb it grows on"),
                 );
         }
-        m = declare_series(
-            m,
-            "amplitude",
-            "Amplitude",
-            "swing amplitude",
-            "0 to 60 degrees",
-        );
-        m = declare_series(m, "phase", "Phase", "phase", "0 to 360 degrees");
-        m = declare_series(
-            m,
-            "ratio",
-            "Frequency ratio",
-            "frequency ratio",
-            "0 to 1: the lower third half the base frequency, the middle equal, the top third \
-             twice",
-        );
-        declare_fitness(declare_scan_genes(m), articulated::fitness::DEFAULT_WEIGHTS)
+        m = m
+            .genes(declare_series(
+                "amplitude",
+                "Amplitude",
+                "swing amplitude",
+                amplitude_gene,
+            ))
+            .genes(declare_series("phase", "Phase", "phase", phase_gene))
+            .genes(declare_series(
+                "ratio",
+                "Frequency ratio",
+                "frequency ratio (the lower third half the base frequency, the middle equal, \
+                 the top third twice)",
+                |id, label| GeneInfo::real(id, label, 0.0, 1.0),
+            ));
+        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }
@@ -200,10 +217,14 @@ export_species!(Figure2dMorph);
 mod tests {
     use super::*;
     use articulated::{checks, term};
-    use phenotype_api::{testing, Rng};
+    use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng};
 
     fn figure(g: &[f32]) -> Figure {
         testing::build::<Figure2dMorph>(g, 3)
+    }
+
+    fn plan_of(g: &[f32]) -> Plan {
+        plan(&Genes::new(&Figure2dMorph::manifest().genes, g)).unwrap()
     }
 
     /// A genome with the scanning genes at delay 0, rate 1.
@@ -264,13 +285,59 @@ mod tests {
     }
 
     #[test]
+    fn genes_are_declared_with_their_kinds_and_ranges() {
+        let m = Figure2dMorph::manifest();
+        let info = |id: &str| &m.genes[m.gene_index(id).unwrap()];
+        assert_eq!(info("limbs").kind, GeneKind::INTEGER);
+        assert_eq!((info("limbs").min, info("limbs").max), (2.0, 8.0));
+        assert_eq!(info("limb0-angle").kind, GeneKind::ANGLE);
+        assert_eq!(info("limb3-attach").kind, GeneKind::CHOICE);
+        assert_eq!(info("limb3-attach").choices.len(), 4);
+        assert_eq!(info("limb7-length").kind, GeneKind::CONTINUOUS);
+        assert_eq!(info("amplitude-size").kind, GeneKind::INTEGER);
+        assert_eq!(info("phase-low").kind, GeneKind::ANGLE);
+        assert_eq!(info("amplitude-high").max, 60.0);
+        assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        assert!(m.capabilities.contains(Capabilities::SKELETON));
+    }
+
+    #[test]
+    fn the_skeleton_has_a_joint_per_limb_and_its_pose_follows_the_figure() {
+        let f = figure(&walker());
+        let names: Vec<String> = f.skeleton().iter().map(|j| j.name.to_string()).collect();
+        assert_eq!(
+            names,
+            [
+                "root",
+                "limb_0",
+                "limb_1",
+                "limb_2",
+                "limb_0_end",
+                "limb_1_end",
+                "limb_2_end"
+            ]
+        );
+        assert_eq!(
+            checks::skeleton_follows(&mut figure(&walker()), 5.0),
+            Ok(())
+        );
+        assert_eq!(checks::skeletons_follow::<Figure2dMorph>(10, 5.0), Ok(()));
+    }
+
+    #[test]
+    fn descriptors_are_in_range_and_tell_genomes_apart() {
+        assert_eq!(checks::descriptors_vary::<Figure2dMorph>(6, 10.0), Ok(()));
+    }
+
+    #[test]
     fn morphology_varies_and_is_always_a_tree() {
         let mut rng = Rng::new(11);
         let mut counts = [0usize; MAX_LIMBS + 1];
         let mut from_limbs = 0;
         for _ in 0..500 {
             let g = testing::random_genes(&mut rng, gene::COUNT);
-            let p = plan(&Genes::new(&g)).unwrap();
+            let p = plan_of(&g);
             let n = p.limbs().len();
             assert!((MIN_LIMBS..=MAX_LIMBS).contains(&n));
             counts[n] += 1;
@@ -290,7 +357,7 @@ mod tests {
 
     #[test]
     fn the_series_give_the_joints_their_motion() {
-        let p = plan(&Genes::new(&walker())).unwrap();
+        let p = plan_of(&walker());
         assert_eq!(p.limbs().len(), 3);
         let phases: Vec<f32> = p.limbs().iter().map(|l| l.pitch_motion.phase).collect();
         // size 2, start 0, step 1: joints 1, 2, 3 count 1, 2, 3 -> 1, 0, 1.

@@ -14,11 +14,9 @@
 
 #![warn(missing_docs)]
 
-use std::f32::consts::{FRAC_PI_2, PI, TAU};
+use std::f32::consts::{FRAC_PI_2, PI};
 
-use articulated::{
-    declare_fitness, declare_scan_genes, Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style,
-};
+use articulated::{declare_figure, Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style};
 use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
 
 /// The picture space: the figure stands at x = 0 on the ground line y = 0;
@@ -62,6 +60,10 @@ pub const JOINTS: [(&str, &str); 4] = [
     ("right-knee", "Right knee"),
 ];
 
+/// The skeleton's joint names: the root (the pelvis), then the limbs in
+/// plan order (torso, then each leg's thigh and shin, left first).
+pub const JOINT_NAMES: [&str; 6] = ["pelvis", "torso", "thigh_l", "shin_l", "thigh_r", "shin_r"];
+
 /// The stick figure 2D species.
 pub struct Figure2d;
 
@@ -69,26 +71,29 @@ pub struct Figure2d;
 fn joint_sine(genes: &Genes<'_>, j: usize) -> Sine {
     let g = gene::JOINT + gene::PER_JOINT * j;
     Sine::new(
-        genes.range(g, 0.0, MAX_AMPLITUDE),
-        Ratio::from_unit(genes.unit(g + 1)),
-        genes.range(g + 2, 0.0, TAU),
+        genes.radians(g),
+        Ratio::from_gene(genes, g + 1),
+        genes.radians(g + 2),
     )
 }
 
 /// The body plan the genes describe: pelvis at the root, torso up, two
 /// two-segment legs down, head at the torso's top.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let mut p = Plan::new(
-        Dim::Planar,
-        articulated::base_frequency(genes, gene::FREQUENCY),
-    );
-    let torso = p.add(Limb::new(None, TORSO, 0.0, FRAC_PI_2))?;
+    let mut p = Plan::new(Dim::Planar, genes.value(gene::FREQUENCY));
+    let names = JOINT_NAMES;
+    p.set_root_name(names[0])?;
+    let torso = p.add_named(names[1], Limb::new(None, TORSO, 0.0, FRAC_PI_2))?;
     for (side, spread) in [(0, HIP_SPREAD), (1, -HIP_SPREAD)] {
         // Positive x is forward: the left thigh rests a little forward.
-        let thigh = p.add(
+        let thigh = p.add_named(
+            names[2 + 2 * side],
             Limb::new(None, THIGH, 0.0, -FRAC_PI_2 + spread).pitching(joint_sine(genes, 2 * side)),
         )?;
-        p.add(Limb::new(Some(thigh), SHIN, 0.0, 0.0).pitching(joint_sine(genes, 2 * side + 1)))?;
+        p.add_named(
+            names[3 + 2 * side],
+            Limb::new(Some(thigh), SHIN, 0.0, 0.0).pitching(joint_sine(genes, 2 * side + 1)),
+        )?;
     }
     p.set_head(p.end_node(torso))?;
     Ok(p)
@@ -112,31 +117,27 @@ impl Species for Figure2d {
                  marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
-            .gene(
-                "frequency",
-                "Frequency",
-                &articulated::base_frequency_doc("every joint"),
-            );
+            .gene(articulated::frequency_gene("every joint"));
         for (id, label) in JOINTS {
             m = m
                 .gene(
-                    &format!("{id}-amplitude"),
-                    &format!("{label} amplitude"),
-                    "How far the joint swings either side of rest, 0 to 60 degrees",
+                    articulated::amplitude_gene(
+                        &format!("{id}-amplitude"),
+                        &format!("{label} amplitude"),
+                    )
+                    .doc("How far the joint swings either side of rest"),
                 )
-                .gene(
+                .gene(articulated::ratio_gene(
                     &format!("{id}-frequency"),
                     &format!("{label} frequency"),
-                    "The joint's rhythm: half (low third), equal to (middle) or twice (top third) \
-                     the base frequency",
-                )
+                    "The joint's",
+                ))
                 .gene(
-                    &format!("{id}-phase"),
-                    &format!("{label} phase"),
-                    "Where in its swing the joint starts, 0 to 360 degrees",
+                    articulated::phase_gene(&format!("{id}-phase"), &format!("{label} phase"))
+                        .doc("Where in its swing the joint starts"),
                 );
         }
-        declare_fitness(declare_scan_genes(m), articulated::fitness::BIPED_WEIGHTS)
+        declare_figure(m, articulated::fitness::BIPED_WEIGHTS)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }
@@ -154,7 +155,7 @@ export_species!(Figure2d);
 mod tests {
     use super::*;
     use articulated::{checks, term, SUBSTEP};
-    use phenotype_api::{testing, Phenotype, Rng};
+    use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng};
 
     /// Genes for given sines (amplitude as a fraction of the maximum,
     /// ratio gene, phase gene), frequency gene, scan delay 0 and rate 1.
@@ -169,6 +170,10 @@ mod tests {
 
     fn figure(g: &[f32]) -> Figure {
         testing::build::<Figure2d>(g, 1)
+    }
+
+    fn plan_of(g: &[f32]) -> Plan {
+        plan(&Genes::new(&Figure2d::manifest().genes, g)).unwrap()
     }
 
     /// A hand-built walking rhythm: hips in antiphase, knees leading them.
@@ -206,8 +211,68 @@ mod tests {
     }
 
     #[test]
+    fn genes_are_declared_with_their_kinds_and_ranges() {
+        let m = Figure2d::manifest();
+        let kind = |id: &str| m.genes[m.gene_index(id).unwrap()].kind;
+        assert_eq!(kind("frequency"), GeneKind::CONTINUOUS);
+        assert_eq!(kind("left-hip-amplitude"), GeneKind::CONTINUOUS);
+        assert_eq!(kind("left-hip-frequency"), GeneKind::CHOICE);
+        assert_eq!(kind("right-knee-phase"), GeneKind::ANGLE);
+        let amplitude = &m.genes[m.gene_index("left-knee-amplitude").unwrap()];
+        assert_eq!((amplitude.min, amplitude.max), (0.0, 60.0));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        assert!(m.capabilities.contains(Capabilities::SKELETON));
+        // The walker's joints read as they did before the gene table.
+        let p = plan_of(&walker());
+        let hip = p.limbs()[1].pitch_motion;
+        assert_eq!(hip.amplitude, 0.5 * MAX_AMPLITUDE);
+        assert_eq!(hip.ratio, Ratio::One);
+        assert_eq!(
+            p.limbs()[2].pitch_motion.phase,
+            0.25 * std::f32::consts::TAU
+        );
+    }
+
+    #[test]
+    fn the_skeleton_is_the_stick_figure_and_its_pose_follows_it() {
+        let f = figure(&walker());
+        let names: Vec<String> = f.skeleton().iter().map(|j| j.name.to_string()).collect();
+        assert_eq!(
+            names,
+            [
+                "pelvis",
+                "torso",
+                "thigh_l",
+                "shin_l",
+                "thigh_r",
+                "shin_r",
+                "torso_end",
+                "shin_l_end",
+                "shin_r_end"
+            ]
+        );
+        assert_eq!(
+            checks::skeleton_follows(&mut figure(&stepper()), 5.0),
+            Ok(())
+        );
+        assert_eq!(checks::skeletons_follow::<Figure2d>(6, 5.0), Ok(()));
+    }
+
+    #[test]
+    fn descriptors_are_in_range_and_tell_genomes_apart() {
+        assert_eq!(checks::descriptors_vary::<Figure2d>(6, 10.0), Ok(()));
+        // The stepper walks on alternate feet, upright, mostly grounded.
+        let mut w = figure(&stepper());
+        testing::run(&mut w, 10.0);
+        let d = w.descriptors();
+        assert!(d[0] > 0.2 && d[1] > 0.2, "{d:?}");
+        assert!(d[2] > 0.9, "{d:?}");
+        assert_eq!(w.behaviour().feet(), (&[3][..], &[5][..]));
+    }
+
+    #[test]
     fn five_limbs_four_moving_joints() {
-        let p = plan(&Genes::new(&walker())).unwrap();
+        let p = plan_of(&walker());
         assert_eq!(p.limbs().len(), 5);
         let moving = p
             .limbs()
@@ -223,7 +288,7 @@ mod tests {
         let mut rng = Rng::new(5);
         for _ in 0..200 {
             let g = testing::random_genes(&mut rng, gene::COUNT);
-            let p = plan(&Genes::new(&g)).unwrap();
+            let p = plan_of(&g);
             for l in p.limbs() {
                 assert!([0.5, 1.0, 2.0].contains(&l.pitch_motion.ratio.factor()));
             }

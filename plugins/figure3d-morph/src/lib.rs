@@ -16,13 +16,13 @@
 
 #![warn(missing_docs)]
 
-use std::f32::consts::{FRAC_PI_2, PI, TAU};
+use std::f32::consts::PI;
 
 use articulated::{
-    declare_fitness, declare_scan_genes, declare_series, Dim, Figure, Limb, Plan, Ratio, Scan,
-    Series, Sine, Style,
+    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
+    Scan, Series, Sine, Style,
 };
-use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
 /// The ground region (x by z) the camera frames at the start, and the size
 /// of the ground grid drawn around the figure.
@@ -76,29 +76,29 @@ pub struct Figure3dMorph;
 
 /// The body plan the genes describe.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let n = genes.int(gene::LIMBS, MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
-    let mut p = Plan::new(
-        Dim::Spatial,
-        articulated::base_frequency(genes, gene::FREQUENCY),
-    );
-    let yaw_ratio = Ratio::from_unit(genes.unit(gene::YAW_RATIO));
-    let pitch_amp = Series::from_genes(genes, gene::PITCH_AMPLITUDE, 0.0, MAX_AMPLITUDE);
-    let yaw_amp = Series::from_genes(genes, gene::YAW_AMPLITUDE, 0.0, MAX_AMPLITUDE);
-    let pitch_phase = Series::from_genes(genes, gene::PITCH_PHASE, 0.0, TAU);
-    let yaw_phase = Series::from_genes(genes, gene::YAW_PHASE, 0.0, TAU);
+    let n = genes
+        .int(gene::LIMBS)
+        .clamp(MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
+    let mut p = Plan::new(Dim::Spatial, genes.value(gene::FREQUENCY));
+    let yaw_ratio = Ratio::from_gene(genes, gene::YAW_RATIO);
+    let pitch_amp = Series::radians(genes, gene::PITCH_AMPLITUDE);
+    let yaw_amp = Series::radians(genes, gene::YAW_AMPLITUDE);
+    let pitch_phase = Series::radians(genes, gene::PITCH_PHASE);
+    let yaw_phase = Series::radians(genes, gene::YAW_PHASE);
     for k in 0..n {
         let (parent, g) = if k == 0 {
             (None, gene::HEAD_LIMB)
         } else {
             let g = gene::LIMB + gene::PER_LIMB * (k - 1);
-            // 0: the root; j: the end of limb j - 1. Always an earlier limb.
-            (genes.choice(g, k + 1).checked_sub(1), g + 1)
+            // 0: the root; j: the end of limb j - 1. Always an earlier limb
+            // (the choice has k + 1 entries; clamped in case of a bad table).
+            (genes.choice(g).min(k).checked_sub(1), g + 1)
         };
         let limb = Limb::new(
             parent,
-            genes.range(g, LENGTH.0, LENGTH.1),
-            genes.range(g + 1, -PI, PI),
-            genes.range(g + 2, -FRAC_PI_2, FRAC_PI_2),
+            genes.value(g),
+            genes.radians(g + 1),
+            genes.radians(g + 2),
         )
         .pitching(Sine::new(
             pitch_amp.value(k + 1),
@@ -110,10 +110,58 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
             yaw_ratio,
             yaw_phase.value(k + 1),
         ));
-        p.add(limb)?;
+        p.add_named(&format!("limb_{k}"), limb)?;
     }
     p.set_head(p.end_node(0))?;
     Ok(p)
+}
+
+/// Limb `k`'s attach gene: the root or the end of one of the `k` limbs
+/// before it.
+fn attach_gene(k: usize) -> GeneInfo {
+    let places: Vec<String> = std::iter::once("root".to_owned())
+        .chain((1..=k).map(|j| format!("end of limb {j}")))
+        .collect();
+    let places: Vec<&str> = places.iter().map(String::as_str).collect();
+    GeneInfo::choice(
+        &format!("limb{k}-attach"),
+        &format!("Limb {} attach", k + 1),
+        &places,
+    )
+    .doc("Where the limb grows: the root point or the end of one of the limbs before it")
+}
+
+/// Limb `k`'s length, yaw and pitch genes (`k` 0 is the head's limb).
+fn limb_genes(k: usize, whose: &str, yaw_doc: &str, pitch_doc: &str) -> [GeneInfo; 3] {
+    let n = k + 1;
+    [
+        GeneInfo::real(
+            &format!("limb{k}-length"),
+            &format!("Limb {n} length"),
+            LENGTH.0,
+            LENGTH.1,
+        )
+        .unit("m")
+        .doc(&format!("Length of {whose}")),
+        // A heading: -180 and 180 degrees are the same direction.
+        GeneInfo::angle(
+            &format!("limb{k}-yaw"),
+            &format!("Limb {n} yaw"),
+            -180.0,
+            180.0,
+        )
+        .doc(yaw_doc),
+        // An elevation from straight down to straight up: the ends are
+        // opposite, so a bounded number, not a cyclic angle.
+        GeneInfo::real(
+            &format!("limb{k}-pitch"),
+            &format!("Limb {n} pitch"),
+            -90.0,
+            90.0,
+        )
+        .unit("°")
+        .doc(pitch_doc),
+    ]
 }
 
 impl Species for Figure3dMorph {
@@ -141,81 +189,56 @@ impl Species for Figure3dMorph {
                  its feet touch; the red cross marks where it started. {}",
             articulated::fitness::EXPLANATION
         ))
-        .gene("limbs", "Limbs", "How many limbs grow, 2 to 6")
         .gene(
-            "frequency",
-            "Frequency",
-            &articulated::base_frequency_doc("the pitch motions"),
+            GeneInfo::integer("limbs", "Limbs", MIN_LIMBS as i32, MAX_LIMBS as i32)
+                .doc("How many limbs grow"),
         )
-        .gene(
+        .gene(articulated::frequency_gene("the pitch motions"))
+        .gene(articulated::ratio_gene(
             "yaw-frequency",
             "Yaw frequency",
-            "The yaw motions' rhythm: half (low third), equal to (middle) or twice (top \
-                 third) the base frequency",
-        )
-        .gene(
-            "limb0-length",
-            "Limb 1 length",
-            "Length of the head's limb, 0.2 to 0.8",
-        )
-        .gene(
-            "limb0-yaw",
-            "Limb 1 yaw",
-            "Rest heading of the head's limb, -180 to 180 degrees",
-        )
-        .gene(
-            "limb0-pitch",
-            "Limb 1 pitch",
-            "Rest elevation of the head's limb, -90 (down) to 90 (up) degrees",
-        );
+            "The yaw motions'",
+        ))
+        .genes(limb_genes(
+            0,
+            "the head's limb",
+            "Rest heading of the head's limb",
+            "Rest elevation of the head's limb: -90 straight down, 90 straight up",
+        ));
         for k in 1..MAX_LIMBS {
-            let n = k + 1;
-            m = m
-                .gene(
-                    &format!("limb{k}-attach"),
-                    &format!("Limb {n} attach"),
-                    "Where the limb grows: the root point (low values) or the end of one of \
-                     the limbs before it",
-                )
-                .gene(
-                    &format!("limb{k}-length"),
-                    &format!("Limb {n} length"),
-                    "Length, 0.2 to 0.8",
-                )
-                .gene(
-                    &format!("limb{k}-yaw"),
-                    &format!("Limb {n} yaw"),
-                    "Rest turn from the limb it grows on, -180 to 180 degrees",
-                )
-                .gene(
-                    &format!("limb{k}-pitch"),
-                    &format!("Limb {n} pitch"),
-                    "Rest bend up or down from the limb it grows on, -90 to 90 degrees",
-                );
+            m = m.gene(attach_gene(k)).genes(limb_genes(
+                k,
+                "the limb",
+                "Rest turn from the limb it grows on",
+                "Rest bend up or down from the limb it grows on",
+            ));
         }
-        m = declare_series(
-            m,
-            "pitch-amplitude",
-            "Pitch amplitude",
-            "pitch swing amplitude",
-            "0 to 60 degrees",
-        );
-        m = declare_series(
-            m,
-            "yaw-amplitude",
-            "Yaw amplitude",
-            "yaw swing amplitude",
-            "0 to 60 degrees",
-        );
-        m = declare_series(
-            m,
-            "pitch-phase",
-            "Pitch phase",
-            "pitch phase",
-            "0 to 360 degrees",
-        );
-        m = declare_series(m, "yaw-phase", "Yaw phase", "yaw phase", "0 to 360 degrees");
-        declare_fitness(declare_scan_genes(m), articulated::fitness::DEFAULT_WEIGHTS)
+        m = m
+            .genes(declare_series(
+                "pitch-amplitude",
+                "Pitch amplitude",
+                "pitch swing amplitude",
+                amplitude_gene,
+            ))
+            .genes(declare_series(
+                "yaw-amplitude",
+                "Yaw amplitude",
+                "yaw swing amplitude",
+                amplitude_gene,
+            ))
+            .genes(declare_series(
+                "pitch-phase",
+                "Pitch phase",
+                "pitch phase",
+                phase_gene,
+            ))
+            .genes(declare_series(
+                "yaw-phase",
+                "Yaw phase",
+                "yaw phase",
+                phase_gene,
+            ));
+        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -233,10 +256,15 @@ export_species!(Figure3dMorph);
 mod tests {
     use super::*;
     use articulated::{checks, term};
-    use phenotype_api::{testing, Phenotype, Rng, Space};
+    use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng, Space};
+    use std::f32::consts::FRAC_PI_2;
 
     fn figure(g: &[f32]) -> Figure {
         testing::build::<Figure3dMorph>(g, 5)
+    }
+
+    fn plan_of(g: &[f32]) -> Plan {
+        plan(&Genes::new(&Figure3dMorph::manifest().genes, g)).unwrap()
     }
 
     fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
@@ -303,12 +331,55 @@ mod tests {
     }
 
     #[test]
+    fn genes_are_declared_with_their_kinds_and_ranges() {
+        let m = Figure3dMorph::manifest();
+        let info = |id: &str| &m.genes[m.gene_index(id).unwrap()];
+        assert_eq!(info("limbs").kind, GeneKind::INTEGER);
+        assert_eq!(info("yaw-frequency").kind, GeneKind::CHOICE);
+        assert_eq!(info("limb0-yaw").kind, GeneKind::ANGLE);
+        assert_eq!(info("limb2-pitch").kind, GeneKind::CONTINUOUS);
+        assert_eq!(
+            (info("limb2-pitch").min, info("limb2-pitch").max),
+            (-90.0, 90.0)
+        );
+        assert_eq!(info("limb5-attach").choices.len(), 6);
+        assert_eq!(info("yaw-phase-high").kind, GeneKind::ANGLE);
+        assert_eq!(info("pitch-amplitude-start").kind, GeneKind::INTEGER);
+        assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        assert!(m.capabilities.contains(Capabilities::SKELETON));
+    }
+
+    #[test]
+    fn the_skeleton_has_a_joint_per_limb_and_its_pose_follows_the_figure() {
+        let f = figure(&quadruped());
+        assert_eq!(f.skeleton().len(), 1 + 5 + 5);
+        assert_eq!(
+            checks::skeleton_follows(&mut figure(&quadruped()), 5.0),
+            Ok(())
+        );
+        assert_eq!(checks::skeletons_follow::<Figure3dMorph>(10, 5.0), Ok(()));
+    }
+
+    #[test]
+    fn descriptors_are_in_range_and_tell_genomes_apart() {
+        assert_eq!(checks::descriptors_vary::<Figure3dMorph>(6, 10.0), Ok(()));
+        // The quadruped's four feet: two front, two hind, both pairs down.
+        let mut q = figure(&quadruped());
+        testing::run(&mut q, 10.0);
+        let (front, hind) = q.behaviour().feet();
+        assert_eq!((front.len(), hind.len()), (2, 2));
+        let d = q.descriptors();
+        assert!(d[0] > 0.3 && d[1] > 0.3, "{d:?}");
+    }
+
+    #[test]
     fn morphology_varies_and_every_joint_yaws_and_pitches() {
         let mut rng = Rng::new(12);
         let mut counts = [0usize; MAX_LIMBS + 1];
         for _ in 0..500 {
             let g = testing::random_genes(&mut rng, gene::COUNT);
-            let p = plan(&Genes::new(&g)).unwrap();
+            let p = plan_of(&g);
             let n = p.limbs().len();
             counts[n] += 1;
             assert_eq!(p.dim(), Dim::Spatial);
@@ -322,7 +393,7 @@ mod tests {
         }
         assert!(counts[MIN_LIMBS..].iter().all(|&c| c > 40), "{counts:?}");
         // The quadruped's joints move in both angles.
-        let p = plan(&Genes::new(&quadruped())).unwrap();
+        let p = plan_of(&quadruped());
         assert!(p
             .limbs()
             .iter()

@@ -31,8 +31,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Point3, Rgba, Rng,
-    Species, View,
+    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
+    Phenotype, Point3, Rgba, Rng, Species, View,
 };
 
 /// The arena spans `[-HALF, HALF]` on both axes and wraps around.
@@ -86,6 +86,15 @@ pub const FOOD_RATE_SCALE: f32 = 1.5;
 /// every ten seconds scores 1, about what a random turtle gets.
 pub const CATCH_RATE_SCALE: f32 = 0.1;
 
+/// Cells per side of the grid the `roaming` descriptor counts visits in
+/// (one `u64` bit per cell).
+pub const ROAM_GRID: usize = 8;
+
+/// The `winding` descriptor looks at the turtle's path in windows of this
+/// many seconds of free walking: long enough that the jitter of wandering
+/// averages out, short enough to tell a circling turtle from a straight one.
+pub const WINDING_WINDOW: f32 = 2.0;
+
 /// Pen samples kept (one every [`PEN_EVERY`] steps).
 pub const MAX_PEN: usize = 160;
 
@@ -126,6 +135,47 @@ pub mod gene {
     pub const COUNT: usize = 14;
 }
 
+/// The gene declarations, in genome order: the one place each gene's range
+/// and unit are written ([`TurtleParams::from_genes`] reads them back).
+/// Lengths are in arena half-widths (the arena is 2 across).
+pub fn gene_table() -> [GeneInfo; gene::COUNT] {
+    [
+        GeneInfo::real("speed", "Speed", 0.1, 0.55)
+            .doc("Walking speed, in arena half-widths a second"),
+        GeneInfo::real("turn", "Turning rate", 0.5, 8.0)
+            .unit("rad/s")
+            .doc("Fastest turn"),
+        GeneInfo::real("smell", "Smell", 0.1, 1.2)
+            .doc("How far it smells food, in arena half-widths"),
+        GeneInfo::real("appetite", "Appetite", 0.0, 1.0)
+            .doc("How strongly it turns toward the food it smells (0: ignores it)"),
+        GeneInfo::real("alertness", "Alertness", 0.1, 1.0)
+            .doc("How far away it notices a predator, all round, in arena half-widths"),
+        GeneInfo::real("fear", "Fear", 0.0, 1.0)
+            .doc("How strongly it turns away from a predator it notices (0: not at all)"),
+        GeneInfo::real("wander", "Wander", 0.0, 3.0)
+            .unit("rad/√s")
+            .doc("Random turning (0: straight lines)"),
+        // Not an angle gene: a narrow and an all-round view are far apart
+        // in meaning, so mutation must not wrap from one to the other.
+        GeneInfo::real("vision", "Vision", 20.0, 180.0)
+            .unit("°")
+            .doc("Half-width of the field of view in which it notices food"),
+        GeneInfo::real("panic", "Panic", 1.0, 1.6)
+            .unit("×")
+            .doc("Speed factor while fleeing a predator"),
+        GeneInfo::real("size", "Size", 0.03, 0.06).doc("Body radius, in arena half-widths"),
+        GeneInfo::cyclic("hue", "Hue", 0.0, 1.0)
+            .doc("Shell colour, as a share of the way round the colour wheel"),
+        GeneInfo::integer("pen", "Pen", 0, MAX_PEN as i32)
+            .doc("Length of the trail its pen draws, in samples (0: pen up)"),
+        GeneInfo::cyclic("pen-hue", "Pen colour", 0.0, 1.0)
+            .doc("Colour of the pen, as a share of the way round the colour wheel"),
+        GeneInfo::choice("pattern", "Pattern", &["plain", "spots", "ring", "stripes"])
+            .doc("Shell pattern"),
+    ]
+}
+
 /// The microworld species.
 pub struct Microworld;
 
@@ -163,23 +213,26 @@ pub struct TurtleParams {
 }
 
 impl TurtleParams {
-    /// Scales a genome.
+    /// Reads a genome, each gene in the units [`Microworld::manifest`]
+    /// declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
         Self {
-            speed: genes.range(gene::SPEED, 0.1, 0.55),
-            turn_rate: genes.range(gene::TURN, 0.5, 8.0),
-            smell: genes.range(gene::SMELL, 0.1, 1.2),
-            appetite: genes.unit(gene::APPETITE),
-            alertness: genes.range(gene::ALERTNESS, 0.1, 1.0),
-            fear: genes.unit(gene::FEAR),
-            wander: genes.range(gene::WANDER, 0.0, 3.0),
-            vision: genes.range(gene::VISION, 20.0, 180.0) * PI / 180.0,
-            panic: genes.range(gene::PANIC, 1.0, 1.6),
-            size: genes.range(gene::SIZE, 0.03, 0.06),
-            hue: genes.unit(gene::HUE),
-            pen: genes.int(gene::PEN, 0, MAX_PEN as i32) as usize,
-            pen_hue: genes.unit(gene::PEN_HUE),
-            pattern: genes.choice(gene::PATTERN, 4),
+            speed: genes.value(gene::SPEED),
+            turn_rate: genes.value(gene::TURN),
+            smell: genes.value(gene::SMELL),
+            appetite: genes.value(gene::APPETITE),
+            alertness: genes.value(gene::ALERTNESS),
+            fear: genes.value(gene::FEAR),
+            wander: genes.value(gene::WANDER),
+            // Degrees to radians as `* PI / 180`, the arithmetic of the 0.1
+            // API, so stored genes see exactly as before.
+            vision: genes.value(gene::VISION) * PI / 180.0,
+            panic: genes.value(gene::PANIC),
+            size: genes.value(gene::SIZE),
+            hue: genes.value(gene::HUE),
+            pen: genes.int(gene::PEN) as usize,
+            pen_hue: genes.value(gene::PEN_HUE),
+            pattern: genes.choice(gene::PATTERN),
         }
     }
 }
@@ -234,6 +287,22 @@ pub struct MicroworldPhenotype {
     time: f32,
     eaten_food: u32,
     caught: u32,
+    /// Seconds spent free (not held in a predator's jaws).
+    free_time: f32,
+    /// Seconds spent fleeing (the `fleeing` descriptor).
+    flee_time: f32,
+    /// The current winding window: displacement so far (unwrapped), path
+    /// length so far, seconds so far.
+    window_net: [f32; 2],
+    window_path: f32,
+    window_time: f32,
+    /// Σ straightness (net displacement / path length) over the finished
+    /// windows, and their number (the `winding` descriptor).
+    straightness_sum: f32,
+    windows: u32,
+    /// One bit per cell of a [`ROAM_GRID`]² grid over the arena, set once
+    /// the turtle has walked in it (the `roaming` descriptor).
+    visited: u64,
 }
 
 /// The short way from `a` to `b` on the torus.
@@ -275,6 +344,16 @@ fn angle_to(from: f32, to: f32) -> f32 {
 fn turn_toward(heading: f32, target: f32, max: f32) -> f32 {
     let d = angle_to(heading, target);
     (heading + d.clamp(-max, max)).rem_euclid(TAU)
+}
+
+/// The bit of `pos`'s cell in the [`ROAM_GRID`]² grid over the arena.
+fn roam_cell(pos: [f32; 2]) -> u32 {
+    let c = |v: f32| {
+        let k = ((v + HALF) / (2.0 * HALF) * ROAM_GRID as f32).floor();
+        // NaN, never seen, lands in cell 0 rather than anywhere odd.
+        k.clamp(0.0, (ROAM_GRID - 1) as f32) as u32
+    };
+    c(pos[1]) * ROAM_GRID as u32 + c(pos[0])
 }
 
 /// A uniform point in the arena.
@@ -328,6 +407,14 @@ impl MicroworldPhenotype {
             time: 0.0,
             eaten_food: 0,
             caught: 0,
+            free_time: 0.0,
+            flee_time: 0.0,
+            window_net: [0.0; 2],
+            window_path: 0.0,
+            window_time: 0.0,
+            straightness_sum: 0.0,
+            windows: 0,
+            visited: 0,
         }
     }
 
@@ -375,6 +462,54 @@ impl MicroworldPhenotype {
             return 0.0;
         }
         self.caught as f32 / self.time / CATCH_RATE_SCALE
+    }
+
+    /// The `roaming` descriptor: the share of the cells of a
+    /// [`ROAM_GRID`]² grid over the arena the turtle has walked in, 0 (a
+    /// homebody) to 1 (it has been everywhere).
+    pub fn roaming(&self) -> f32 {
+        self.visited.count_ones() as f32 / (ROAM_GRID * ROAM_GRID) as f32
+    }
+
+    /// The `fleeing` descriptor: the share of its free time the turtle spent
+    /// fleeing a predator, 0 (never) to 1 (always).
+    pub fn fleeing(&self) -> f32 {
+        if self.free_time <= 0.0 {
+            return 0.0;
+        }
+        (self.flee_time / self.free_time).clamp(0.0, 1.0)
+    }
+
+    /// The `winding` descriptor: 1 minus the mean straightness of the
+    /// turtle's path over windows of [`WINDING_WINDOW`] seconds (net
+    /// displacement over path length): 0 for a turtle walking straight
+    /// lines, towards 1 for one circling on the spot; 0 before the first
+    /// window is done.
+    pub fn winding(&self) -> f32 {
+        if self.windows == 0 {
+            return 0.0;
+        }
+        (1.0 - self.straightness_sum / self.windows as f32).clamp(0.0, 1.0)
+    }
+
+    /// Adds this step's walk (at `speed` along the heading) to the winding
+    /// window, closing the window once it is [`WINDING_WINDOW`] long.
+    fn wind(&mut self, speed: f32, dt: f32) {
+        let step = speed * dt;
+        self.window_net[0] += step * self.heading.cos();
+        self.window_net[1] += step * self.heading.sin();
+        self.window_path += step;
+        self.window_time += dt;
+        if self.window_time >= WINDING_WINDOW {
+            if self.window_path > 0.0 {
+                let straight = length(self.window_net) / self.window_path;
+                self.straightness_sum += straight.clamp(0.0, 1.0);
+                self.windows += 1;
+            }
+            self.window_net = [0.0; 2];
+            self.window_path = 0.0;
+            self.window_time = 0.0;
+        }
     }
 
     /// The turtle's senses and steering: the heading it wants and whether it
@@ -584,67 +719,38 @@ impl Species for Microworld {
                  catch); Hue, Pattern, Pen and Pen colour are its looks and the trail it draws, \
                  as a Logo turtle does. Predators patrol slowly and give chase when the turtle \
                  comes within their sight; a caught turtle is held in the jaws for two seconds, \
-                 unable to eat, then set down at a safe spot while the predator rests. Food reappears as soon as it is eaten. The world is the same \
-                 for the same seed, and it wraps around: what leaves one edge comes back at the \
+                 unable to eat, then set down at a safe spot while the predator rests. Food \
+                 reappears as soon as it is eaten. The world is the same for the same seed, and \
+                 it wraps around: what leaves one edge comes back at the \
                  other (a design choice, so no predator can corner a turtle against a wall). The \
                  food fitness rewards bits eaten per second; the eaten fitness penalises catches \
                  per second.",
             )
-            .gene("speed", "Speed", "Walking speed, 0.1 to 0.55 arena half-widths a second")
-            .gene(
-                "turn",
-                "Turning rate",
-                "Fastest turn, 0.5 to 8 radians a second",
+            .genes(gene_table())
+            // The turtle is the tracked point for the gesture tool.
+            .capability(Capabilities::HEAD)
+            .descriptor(
+                "roaming",
+                "Roaming",
+                "Share of the arena (an 8 by 8 grid of cells) the turtle walked in: 0 a \
+                 homebody, 1 everywhere",
             )
-            .gene("smell", "Smell", "How far it smells food, 0.1 to 1.2")
-            .gene(
-                "appetite",
-                "Appetite",
-                "How strongly it turns toward the food it smells, 0 (ignores it) to 1",
+            .descriptor(
+                "winding",
+                "Winding",
+                "How much its path winds: 1 minus the mean ratio of net displacement to path \
+                 length over two-second stretches; 0 straight lines, towards 1 circling",
             )
-            .gene(
-                "alertness",
-                "Alertness",
-                "How far away it notices a predator, 0.1 to 1 (all round)",
-            )
-            .gene(
-                "fear",
-                "Fear",
-                "How strongly it turns away from a predator it notices, 0 (not at all) to 1",
-            )
-            .gene(
-                "wander",
-                "Wander",
-                "Random turning, 0 (straight lines) to 3 radians per root second",
-            )
-            .gene(
-                "vision",
-                "Vision",
-                "Half-width of the field of view in which it notices food, 20 to 180 degrees",
-            )
-            .gene(
-                "panic",
-                "Panic",
-                "Speed factor while fleeing a predator, 1 to 1.6",
-            )
-            .gene("size", "Size", "Body radius, 0.03 to 0.06")
-            .gene("hue", "Hue", "Shell colour, around the colour wheel")
-            .gene(
-                "pen",
-                "Pen",
-                "Length of the trail its pen draws, 0 (pen up) to 160 samples",
-            )
-            .gene("pen-hue", "Pen colour", "Colour of the pen, around the colour wheel")
-            .gene(
-                "pattern",
-                "Pattern",
-                "Shell pattern: plain, spots, ring or stripes",
+            .descriptor(
+                "fleeing",
+                "Fleeing",
+                "Share of its free time spent fleeing a predator: 0 never, 1 always",
             )
             .fitness(FitnessInfo::reward(
                 "food",
                 "Food",
                 1.0,
-                "Bits of food eaten per second, / 0.5 (one bit every two seconds scores 1)",
+                "Bits of food eaten per second, / 1.5 (one and a half bits a second scores 1)",
             ))
             .fitness(FitnessInfo::penalty(
                 "eaten",
@@ -698,6 +804,12 @@ impl Phenotype for MicroworldPhenotype {
             self.pos[1] + speed * self.heading.sin() * dt,
         ]);
         self.gait = (self.gait + speed / p.size * 0.8 * dt).rem_euclid(TAU);
+        self.free_time += dt;
+        if fleeing {
+            self.flee_time += dt;
+        }
+        self.wind(speed, dt);
+        self.visited |= 1 << roam_cell(self.pos);
         // Eating: a touch of bodies; the bit reappears elsewhere at once.
         let reach = p.size + FOOD_RADIUS;
         for i in 0..FOOD_COUNT {
@@ -723,6 +835,10 @@ impl Phenotype for MicroworldPhenotype {
                 self.fleeing = false;
                 self.pos = self.jaws();
                 self.lift_pen();
+                // The walk is broken off: the unfinished window does not count.
+                self.window_net = [0.0; 2];
+                self.window_path = 0.0;
+                self.window_time = 0.0;
                 return;
             }
         }
@@ -795,6 +911,15 @@ impl Phenotype for MicroworldPhenotype {
         }
         if let Some(t) = terms.get_mut(1) {
             *t = self.eaten_score();
+        }
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (slot, v) in out
+            .iter_mut()
+            .zip([self.roaming(), self.winding(), self.fleeing()])
+        {
+            *slot = v;
         }
     }
 
@@ -921,6 +1046,60 @@ mod tests {
         let t = testing::fitness(&p, 2);
         let expected = p.times_caught() as f32 / 30.0 / CATCH_RATE_SCALE;
         assert!((t[1] - expected).abs() < 1e-3 * expected.max(1.0), "{t:?}");
+    }
+
+    #[test]
+    fn descriptors_are_in_range_differ_and_mean_what_they_say() {
+        let m = Microworld::manifest();
+        let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+        assert_eq!(ids, ["roaming", "winding", "fleeing"]);
+        assert!(m.capabilities.contains(Capabilities::DESCRIPTORS));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        let describe = |g: &[f32], seed: u64| {
+            let mut p = testing::build::<Microworld>(g, seed);
+            testing::run(&mut p, 30.0);
+            let mut out = [0.0; 3];
+            p.descriptor(&mut out);
+            out
+        };
+        let mut rng = Rng::new(29);
+        let found: Vec<[f32; 3]> = (0..6)
+            .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
+            .collect();
+        for d in &found {
+            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?}");
+        }
+        // Every descriptor tells random turtles apart.
+        for i in 0..3 {
+            let (lo, hi) = found
+                .iter()
+                .fold((1.0f32, 0.0f32), |(lo, hi), d| (lo.min(d[i]), hi.max(d[i])));
+            assert!(hi - lo > 0.1, "descriptor {i}: {found:?}");
+        }
+        // A fast straight walker roams further and winds less than a slow
+        // wanderer; a fearful, alert turtle flees, a fearless one never.
+        let straight = genes_with(&[
+            (gene::SPEED, 1.0),
+            (gene::WANDER, 0.0),
+            (gene::APPETITE, 0.0),
+            (gene::FEAR, 0.0),
+        ]);
+        let wanderer = genes_with(&[
+            (gene::SPEED, 0.0),
+            (gene::WANDER, 1.0),
+            (gene::APPETITE, 0.0),
+            (gene::FEAR, 0.0),
+        ]);
+        let [roam_s, wind_s, flee_s] = describe(&straight, 3);
+        let [roam_w, wind_w, _] = describe(&wanderer, 3);
+        assert!(roam_s > roam_w + 0.2, "{roam_s} vs {roam_w}");
+        assert!(
+            wind_s < 0.05 && wind_w > wind_s + 0.2,
+            "{wind_s} vs {wind_w}"
+        );
+        assert_eq!(flee_s, 0.0);
+        let wary = genes_with(&[(gene::FEAR, 1.0), (gene::ALERTNESS, 1.0)]);
+        assert!(describe(&wary, 3)[2] > 0.3);
     }
 
     #[test]

@@ -27,8 +27,8 @@
 #![warn(missing_docs)]
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Rng, Species,
-    View,
+    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba, Rng,
+    Species, View,
 };
 
 pub mod lexicon;
@@ -145,175 +145,159 @@ pub mod gene {
     pub const COUNT: usize = 38;
 }
 
-/// Id, label and doc of every gene, in genome order.
-const GENES: [(&str, &str, &str); gene::COUNT] = [
-    (
-        "kind",
-        "Kind",
-        "Statement (.), question (?) or exclamation (!)",
-    ),
-    ("tense", "Tense", "Past, present or future"),
-    (
-        "aspect",
-        "Aspect",
-        "Simple, progressive (is singing) or perfect (has sung)",
-    ),
-    (
-        "negation",
-        "Negation",
-        "Lower half affirmative, upper half negative (does not sing)",
-    ),
-    (
-        "time",
-        "Time adverb",
-        "Lower half none, upper half one matching the tense (yesterday, soon)",
-    ),
-    (
-        "subject-form",
-        "Subject form",
-        "Pronoun, name or noun phrase (the noun phrase takes half the range)",
-    ),
-    (
-        "subject-number",
-        "Subject number",
-        "Singular or plural subject",
-    ),
-    (
-        "pronoun",
-        "Pronoun",
-        "Which pronoun, when the subject is one (I, you, she, we, they...)",
-    ),
-    ("name", "Name", "Which name, when the subject is one"),
-    (
-        "determiner",
-        "Determiner",
-        "The subject's determiner (the, a, this, every, some, two...)",
-    ),
-    (
-        "opinion",
-        "Opinion adjective",
-        "Lower half none, upper half an opinion adjective (clever, strange)",
-    ),
-    (
-        "size",
-        "Size adjective",
-        "Lower half none, upper half a size adjective (tiny, enormous)",
-    ),
-    (
-        "colour",
-        "Colour adjective",
-        "Lower half none, upper half a colour (red, silver)",
-    ),
-    ("noun", "Noun", "The subject's noun (fox, sailor, child...)"),
-    (
-        "modifier",
-        "Modifier",
-        "Thirds: none, a phrase (with a kite), a relative clause (that sings)",
-    ),
-    (
-        "modifier-preposition",
-        "Modifier preposition",
-        "Preposition of the subject's phrase",
-    ),
-    (
-        "modifier-noun",
-        "Modifier noun",
-        "Noun of the subject's phrase",
-    ),
-    (
-        "relative-verb",
-        "Relative verb",
-        "Verb of the subject's relative clause",
-    ),
-    (
-        "frame",
-        "Verb frame",
-        "Lower half intransitive (sleeps), upper half transitive (chases a kite)",
-    ),
-    ("verb", "Verb", "The main verb"),
-    (
-        "object-number",
-        "Object number",
-        "Singular or plural object",
-    ),
-    (
-        "object-determiner",
-        "Object determiner",
-        "The object's determiner",
-    ),
-    (
-        "object-adjective",
-        "Object adjective",
-        "Lower half none, upper half an adjective for the object",
-    ),
-    ("object-noun", "Object noun", "The object's noun"),
-    (
-        "adverb",
-        "Adverb",
-        "Lower half none, upper half a manner adverb (quietly)",
-    ),
-    (
-        "place",
-        "Place",
-        "Lower half none, upper half a place preposition (in, under, beyond...)",
-    ),
-    (
-        "place-determiner",
-        "Place determiner",
-        "The place's determiner",
-    ),
-    (
-        "place-noun",
-        "Place noun",
-        "The place (forest, harbour, attic...)",
-    ),
-    (
-        "conjunction",
-        "Conjunction",
-        "Lower half none, upper half a second clause (and, but, because, while...)",
-    ),
-    (
-        "clause-subject",
-        "Clause subject",
-        "Second clause's subject: pronoun or noun phrase",
-    ),
-    (
-        "clause-number",
-        "Clause number",
-        "Second clause's subject singular or plural",
-    ),
-    (
-        "clause-noun",
-        "Clause noun",
-        "Second clause's pronoun or noun",
-    ),
-    (
-        "clause-determiner",
-        "Clause determiner",
-        "Second clause's determiner",
-    ),
-    (
-        "clause-aspect",
-        "Clause aspect",
-        "Second clause's aspect (time clauses stay simple)",
-    ),
-    (
-        "clause-frame",
-        "Clause frame",
-        "Second clause's verb intransitive or transitive",
-    ),
-    ("clause-verb", "Clause verb", "Second clause's verb"),
-    (
-        "clause-object-number",
-        "Clause object number",
-        "Second clause's object singular or plural",
-    ),
-    (
-        "clause-object-noun",
-        "Clause object noun",
-        "Second clause's object noun",
-    ),
-];
+/// The sentence kinds, in the order of the kind gene's choices.
+const KINDS: [Kind; 3] = [Kind::Statement, Kind::Question, Kind::Exclamation];
+/// The tenses, in the order of the tense gene's choices.
+const TENSES: [Tense; 3] = [Tense::Past, Tense::Present, Tense::Future];
+/// The aspects, in the order of both aspect genes' choices.
+const ASPECTS: [Aspect; 3] = [Aspect::Simple, Aspect::Progressive, Aspect::Perfect];
+/// The aspect genes' choice labels, in the order of [`ASPECTS`].
+const ASPECT_NAMES: [&str; 3] = ["simple", "progressive", "perfect"];
+/// The choices of every singular-or-plural gene (index 1 is plural).
+const NUMBERS: [&str; 2] = ["singular", "plural"];
+/// The choices of both verb-frame genes (index 1 is transitive).
+const FRAMES: [&str; 2] = ["intransitive", "transitive"];
+
+// The verb genes are one choice over both verb lists (the frame gene says
+// which list), so the lists must be as long as each other.
+const _: () = assert!(lexicon::INTRANSITIVE.len() == lexicon::TRANSITIVE.len());
+
+/// The gene table, in genome order (see [`gene`]): the one place each
+/// gene's meaning and range is written.
+///
+/// Genes that pick from one fixed list are choices labelled with that
+/// list's words. Two kinds of gene are not, because no declared kind says
+/// what they do, so they are real numbers from 0 to 1 read raw:
+///
+/// - optional parts (an adjective, an adverb, a second clause): the lower
+///   half means none, the upper half picks a word in equal shares;
+/// - picks from a list that depends on other genes (a pronoun from the
+///   singular or the plural ones, a determiner for the noun's number): the
+///   value is a position along whichever list applies.
+pub fn gene_table() -> Vec<GeneInfo> {
+    use lexicon as lx;
+    let nouns = |list: &[lexicon::Noun]| list.iter().map(|n| n.singular).collect::<Vec<_>>();
+    let verbs = |list: &[lexicon::Verb]| list.iter().map(|v| v.base).collect::<Vec<_>>();
+    // "sleep / chase": the intransitive and the transitive verb of one choice.
+    let paired: Vec<String> = lx::INTRANSITIVE
+        .iter()
+        .zip(lx::TRANSITIVE)
+        .map(|(i, t)| format!("{} / {}", i.base, t.base))
+        .collect();
+    let paired: Vec<&str> = paired.iter().map(String::as_str).collect();
+    let determiners: Vec<&str> = lx::SINGULAR_DETERMINERS
+        .iter()
+        .map(|&d| if d == lx::ARTICLE { "a/an" } else { d })
+        .collect();
+    let prepositions: Vec<&str> = lx::MODIFIER_PREPOSITIONS.iter().map(|p| p.0).collect();
+    let choice = GeneInfo::choice;
+    let share = |id: &str, label: &str| GeneInfo::real(id, label, 0.0, 1.0);
+    vec![
+        choice("kind", "Kind", &["statement", "question", "exclamation"])
+            .doc("Ends with a full stop, a question mark (and inverts) or an exclamation mark"),
+        choice("tense", "Tense", &["past", "present", "future"])
+            .doc("When the main clause happens"),
+        choice("aspect", "Aspect", &ASPECT_NAMES)
+            .doc("Simple (sings), progressive (is singing) or perfect (has sung)"),
+        GeneInfo::toggle("negation", "Negation").doc("A negative main clause (does not sing)"),
+        share("time", "Time adverb")
+            .doc("Lower half none, upper half an adverb matching the tense (yesterday, now, soon)"),
+        choice(
+            "subject-form",
+            "Subject form",
+            &["pronoun", "name", "noun phrase", "noun phrase"],
+        )
+        .doc("What the subject is (a noun phrase half the time)"),
+        choice("subject-number", "Subject number", &NUMBERS)
+            .doc("Number of a pronoun or noun phrase subject"),
+        share("pronoun", "Pronoun").doc(
+            "Which pronoun, when the subject is one: a position along I, you, he, she, it, or \
+             along we, you, they when plural",
+        ),
+        choice("name", "Name", lx::NAMES).doc("Which name, when the subject is one"),
+        share("determiner", "Determiner").doc(
+            "The subject's determiner: a position along the singular ones (the, a, this...) or \
+             the plural ones (the, some, these...)",
+        ),
+        share("opinion", "Opinion adjective")
+            .doc("Lower half none, upper half an opinion adjective (clever, strange)"),
+        share("size", "Size adjective")
+            .doc("Lower half none, upper half a size adjective (tiny, enormous)"),
+        share("colour", "Colour adjective")
+            .doc("Lower half none, upper half a colour (red, silver)"),
+        choice("noun", "Noun", &nouns(lx::CREATURES)).doc("The subject's noun"),
+        choice(
+            "modifier",
+            "Modifier",
+            &["none", "phrase", "relative clause"],
+        )
+        .doc("What follows the subject's noun: a phrase (with a kite) or a clause (that sings)"),
+        choice(
+            "modifier-preposition",
+            "Modifier preposition",
+            &prepositions,
+        )
+        .doc(
+            "Preposition of the subject's phrase (with and without take a thing, the rest a place)",
+        ),
+        share("modifier-noun", "Modifier noun").doc(
+            "Noun of the subject's phrase: a position along the things or the places, as the \
+             preposition wants",
+        ),
+        choice("relative-verb", "Relative verb", &verbs(lx::INTRANSITIVE))
+            .doc("Verb of the subject's relative clause (the next one if it is the main verb)"),
+        choice("frame", "Verb frame", &FRAMES)
+            .doc("Whether the main verb takes an object (sleeps, chases a kite)"),
+        choice("verb", "Verb", &paired).doc(
+            "The main verb: the first of the pair when intransitive, the second when transitive",
+        ),
+        choice("object-number", "Object number", &NUMBERS).doc("Number of the object"),
+        share("object-determiner", "Object determiner")
+            .doc("The object's determiner: a position along the ones for its number"),
+        share("object-adjective", "Object adjective")
+            .doc("Lower half none, upper half an adjective for the object (old, shiny)"),
+        choice("object-noun", "Object noun", &nouns(lx::THINGS)).doc("The object's noun"),
+        share("adverb", "Adverb").doc("Lower half none, upper half a manner adverb (quietly)"),
+        share("place", "Place")
+            .doc("Lower half none, upper half a place preposition (in, under, beyond...)"),
+        choice("place-determiner", "Place determiner", &determiners).doc("The place's determiner"),
+        choice("place-noun", "Place noun", &nouns(lx::PLACES)).doc("The place"),
+        share("conjunction", "Conjunction").doc(
+            "Lower half none, upper half a second clause (and, but, because, while...); a \
+             question or a present perfect swaps one that does not fit for one that does",
+        ),
+        choice(
+            "clause-subject",
+            "Clause subject",
+            &["pronoun", "noun phrase"],
+        )
+        .doc("Second clause's subject"),
+        choice("clause-number", "Clause number", &NUMBERS)
+            .doc("Number of the second clause's subject"),
+        share("clause-noun", "Clause noun").doc(
+            "Second clause's subject word: a position along the pronouns of its number, or the \
+             creatures",
+        ),
+        share("clause-determiner", "Clause determiner")
+            .doc("Second clause's determiner: a position along the ones for its number"),
+        choice("clause-aspect", "Clause aspect", &ASPECT_NAMES)
+            .doc("Second clause's aspect (time clauses stay simple)"),
+        choice("clause-frame", "Clause frame", &FRAMES)
+            .doc("Whether the second clause's verb takes an object"),
+        choice("clause-verb", "Clause verb", &paired).doc(
+            "Second clause's verb: the first of the pair when intransitive, the second when \
+             transitive",
+        ),
+        choice("clause-object-number", "Clause object number", &NUMBERS)
+            .doc("Number of the second clause's object"),
+        choice(
+            "clause-object-noun",
+            "Clause object noun",
+            &nouns(lx::THINGS),
+        )
+        .doc("Second clause's object noun"),
+    ]
+}
 
 /// Statement, question or exclamation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -497,8 +481,8 @@ pub fn starts_with_vowel_sound(word: &str) -> bool {
     w.starts_with(['a', 'e', 'i', 'o', 'u'])
 }
 
-/// Gene `i` as an item of `list`, or `None` over the lower [`NONE_SHARE`]
-/// of its range.
+/// Gene `i` (declared as a real number from 0 to 1) as an item of `list`,
+/// or `None` over the lower [`NONE_SHARE`] of its range.
 fn optional<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> Option<T> {
     let u = genes.unit(i);
     if u < NONE_SHARE || list.is_empty() {
@@ -508,9 +492,19 @@ fn optional<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> Option<T> {
     list.get(k.min(list.len() - 1)).copied()
 }
 
-/// Gene `i` as an item of `list` (never empty: the lexicon's lists are consts).
+/// Choice gene `i` as an item of `list`, the list its choices were
+/// declared from (never empty: the lexicon's lists are consts).
 fn pick<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> T {
-    list[genes.choice(i, list.len())]
+    list[genes.choice(i).min(list.len() - 1)]
+}
+
+/// Gene `i` (declared as a real number from 0 to 1) as an item of `list`,
+/// each item an equal share: for genes whose list depends on other genes,
+/// which no single declared choice can name.
+fn share<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> T {
+    let n = list.len();
+    let k = (genes.unit(i) * n as f32).floor() as usize;
+    list[k.min(n - 1)]
 }
 
 /// The finite and non-finite words of a verb phrase, finite first.
@@ -637,14 +631,20 @@ impl Composer {
     }
 }
 
-/// A determiner token for a noun of this number, from gene `i`.
+/// A determiner token for a noun of this number, from gene `i` (a share
+/// of the singular or the plural determiners).
 fn determiner(genes: &Genes<'_>, i: usize, plural: bool) -> Token {
     let list = if plural {
         lexicon::PLURAL_DETERMINERS
     } else {
         lexicon::SINGULAR_DETERMINERS
     };
-    let text = pick(genes, i, list);
+    determiner_token(share(genes, i, list))
+}
+
+/// The token of a determiner (the article's `a` or `an` is settled later,
+/// by `resolve_articles`, once the next word is known).
+fn determiner_token(text: &'static str) -> Token {
     let tag = if text == lexicon::ARTICLE {
         Tag::Article
     } else {
@@ -656,11 +656,10 @@ fn determiner(genes: &Genes<'_>, i: usize, plural: bool) -> Token {
 /// Composes the sentence the genes describe. Everything comes from the
 /// genes: the same genes always give the same sentence.
 pub fn compose(genes: &Genes<'_>) -> Sentence {
-    let kind = [Kind::Statement, Kind::Question, Kind::Exclamation][genes.choice(gene::KIND, 3)];
-    let tense = [Tense::Past, Tense::Present, Tense::Future][genes.choice(gene::TENSE, 3)];
-    let aspect =
-        [Aspect::Simple, Aspect::Progressive, Aspect::Perfect][genes.choice(gene::ASPECT, 3)];
-    let negated = genes.choice(gene::NEGATION, 2) == 1;
+    let kind = pick(genes, gene::KIND, &KINDS);
+    let tense = pick(genes, gene::TENSE, &TENSES);
+    let aspect = pick(genes, gene::ASPECT, &ASPECTS);
+    let negated = genes.toggle(gene::NEGATION);
     let inverted = kind == Kind::Question;
     let time = optional(genes, gene::TIME, lexicon::time_adverbs(tense));
 
@@ -677,14 +676,14 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
     }
 
     // The main clause's subject and verb.
-    let verb_frame = genes.choice(gene::FRAME, 2);
+    let verb_frame = genes.choice(gene::FRAME);
     let verb = if verb_frame == 0 {
         pick(genes, gene::VERB, lexicon::INTRANSITIVE)
     } else {
         pick(genes, gene::VERB, lexicon::TRANSITIVE)
     };
-    let plural = genes.choice(gene::SUBJECT_NUMBER, 2) == 1;
-    let form = genes.choice(gene::SUBJECT_FORM, 4);
+    let plural = genes.choice(gene::SUBJECT_NUMBER) == 1;
+    let form = genes.choice(gene::SUBJECT_FORM);
     let subject = match form {
         0 => {
             let list = if plural {
@@ -692,7 +691,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
             } else {
                 lexicon::SINGULAR_PRONOUNS
             };
-            let (text, agr) = pick(genes, gene::PRONOUN, list);
+            let (text, agr) = share(genes, gene::PRONOUN, list);
             Subject::Pronoun(text, agr)
         }
         1 => Subject::Name(pick(genes, gene::NAME, lexicon::NAMES)),
@@ -721,7 +720,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
             .collect();
             let noun = pick(genes, gene::NOUN, lexicon::CREATURES);
             let head = c.noun_phrase(det, &adjectives, noun, plural);
-            match genes.choice(gene::MODIFIER, 3) {
+            match genes.choice(gene::MODIFIER) {
                 1 => {
                     // "with a kite", "from the harbour": companions take an
                     // article, places "the".
@@ -732,14 +731,14 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
                     );
                     c.push(prep, Tag::Preposition);
                     if companion {
-                        let noun = pick(genes, gene::MODIFIER_NOUN, lexicon::THINGS);
+                        let noun = share(genes, gene::MODIFIER_NOUN, lexicon::THINGS);
                         let article = Token {
                             text: lexicon::ARTICLE,
                             tag: Tag::Article,
                         };
                         c.noun_phrase(article, &[], noun, false);
                     } else {
-                        let noun = pick(genes, gene::MODIFIER_NOUN, lexicon::PLACES);
+                        let noun = share(genes, gene::MODIFIER_NOUN, lexicon::PLACES);
                         let the = Token {
                             text: "the",
                             tag: Tag::Determiner,
@@ -752,7 +751,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
                     c.push("that", Tag::Relative);
                     // Never the main verb itself ("the owls that sing sing").
                     let list = lexicon::INTRANSITIVE;
-                    let mut k = genes.choice(gene::RELATIVE_VERB, list.len());
+                    let mut k = genes.choice(gene::RELATIVE_VERB).min(list.len() - 1);
                     if list[k].base == verb.base {
                         k = (k + 1) % list.len();
                     }
@@ -802,7 +801,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
 
     // The rest of the verb phrase.
     if verb_frame == 1 {
-        let plural = genes.choice(gene::OBJECT_NUMBER, 2) == 1;
+        let plural = genes.choice(gene::OBJECT_NUMBER) == 1;
         let det = determiner(genes, gene::OBJECT_DETERMINER, plural);
         let adjective = optional(genes, gene::OBJECT_ADJECTIVE, lexicon::OBJECT_ADJECTIVES);
         let noun = pick(genes, gene::OBJECT_NOUN, lexicon::THINGS);
@@ -813,7 +812,11 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
     }
     if let Some(prep) = optional(genes, gene::PLACE, lexicon::PLACE_PREPOSITIONS) {
         c.push(prep, Tag::Preposition);
-        let det = determiner(genes, gene::PLACE_DETERMINER, false);
+        let det = determiner_token(pick(
+            genes,
+            gene::PLACE_DETERMINER,
+            lexicon::SINGULAR_DETERMINERS,
+        ));
         let noun = pick(genes, gene::PLACE_NOUN, lexicon::PLACES);
         c.noun_phrase(det, &[], noun, false);
     }
@@ -835,10 +838,10 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
         };
         let conj = match conj {
             lexicon::Conjunction::Coordinating(_) if inverted => {
-                lexicon::Conjunction::Subordinating(pick(genes, gene::CONJUNCTION, allowed))
+                lexicon::Conjunction::Subordinating(share(genes, gene::CONJUNCTION, allowed))
             }
             lexicon::Conjunction::Subordinating((_, true)) if present_perfect => {
-                lexicon::Conjunction::Subordinating(pick(genes, gene::CONJUNCTION, allowed))
+                lexicon::Conjunction::Subordinating(share(genes, gene::CONJUNCTION, allowed))
             }
             _ => conj,
         };
@@ -865,22 +868,22 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
                 }
             }
         };
-        let plural = genes.choice(gene::CLAUSE_NUMBER, 2) == 1;
-        let (head, agr) = if genes.choice(gene::CLAUSE_SUBJECT, 2) == 0 {
+        let plural = genes.choice(gene::CLAUSE_NUMBER) == 1;
+        let (head, agr) = if genes.choice(gene::CLAUSE_SUBJECT) == 0 {
             let list = if plural {
                 lexicon::PLURAL_PRONOUNS
             } else {
                 lexicon::SINGULAR_PRONOUNS
             };
-            let (text, agr) = pick(genes, gene::CLAUSE_NOUN, list);
+            let (text, agr) = share(genes, gene::CLAUSE_NOUN, list);
             (c.push(text, Tag::Pronoun(agr)), agr)
         } else {
             let det = determiner(genes, gene::CLAUSE_DETERMINER, plural);
-            let noun = pick(genes, gene::CLAUSE_NOUN, lexicon::CREATURES);
+            let noun = share(genes, gene::CLAUSE_NOUN, lexicon::CREATURES);
             let head = c.noun_phrase(det, &[], noun, plural);
             (head, Agreement { person: 3, plural })
         };
-        let transitive = genes.choice(gene::CLAUSE_FRAME, 2) == 1;
+        let transitive = genes.choice(gene::CLAUSE_FRAME) == 1;
         let verb = if transitive {
             pick(genes, gene::CLAUSE_VERB, lexicon::TRANSITIVE)
         } else {
@@ -901,7 +904,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
             verb,
         });
         if transitive {
-            let plural = genes.choice(gene::CLAUSE_OBJECT_NUMBER, 2) == 1;
+            let plural = genes.choice(gene::CLAUSE_OBJECT_NUMBER) == 1;
             let noun = pick(genes, gene::CLAUSE_OBJECT_NOUN, lexicon::THINGS);
             let the = Token {
                 text: "the",
@@ -927,7 +930,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
 
 /// The second clause's aspect gene.
 fn pick_aspect(genes: &Genes<'_>) -> Aspect {
-    [Aspect::Simple, Aspect::Progressive, Aspect::Perfect][genes.choice(gene::CLAUSE_ASPECT, 3)]
+    pick(genes, gene::CLAUSE_ASPECT, &ASPECTS)
 }
 
 /// The main clause's subject before it is written out.
@@ -948,6 +951,57 @@ impl Subject {
     }
 }
 
+/// The behaviour descriptors' slots, in the order the manifest declares them.
+///
+/// The sentence is the behaviour (the typing rhythm is only how it is
+/// shown), so these describe the whole sentence, whatever has appeared so
+/// far: when it happens, how richly it describes, and how it is built, the
+/// differences a reader notices first. None is its length, which the
+/// fitness already rewards.
+pub mod descriptor {
+    /// The main clause's tense.
+    pub const TENSE: usize = 0;
+    /// Share of the describing words the grammar allows.
+    pub const DESCRIPTION: usize = 1;
+    /// Number of clauses.
+    pub const CLAUSES: usize = 2;
+    /// Number of descriptors.
+    pub const COUNT: usize = 3;
+}
+
+/// The most describing words (adjectives and adverbs) a sentence can have:
+/// opinion, size and colour adjectives on the subject, one on the object, a
+/// manner adverb and a time adverb. A test checks the longest sentence
+/// reaches it.
+pub const MAX_DESCRIBING: usize = 6;
+
+/// The most clauses: the main one, a relative clause and a second clause.
+pub const MAX_CLAUSES: usize = 3;
+
+/// The descriptors of `sentence`, each in `[0, 1]`: the main clause's tense
+/// (past 0, present 0.5, future 1), its adjectives and adverbs over
+/// [`MAX_DESCRIBING`], and its clauses beyond the first over the most
+/// there can be beyond it (0 simple, 1 a relative and a second clause).
+pub fn describe(sentence: &Sentence) -> [f32; descriptor::COUNT] {
+    let tense = match sentence.clauses.first().map(|c| c.tense) {
+        Some(Tense::Past) => 0.0,
+        Some(Tense::Present) | None => 0.5,
+        Some(Tense::Future) => 1.0,
+    };
+    let describing = sentence
+        .tokens
+        .iter()
+        .filter(|t| matches!(t.tag, Tag::Adjective | Tag::Adverb))
+        .count();
+    let clauses = sentence.clauses.len().saturating_sub(1);
+    [
+        tense,
+        describing as f32 / MAX_DESCRIBING as f32,
+        clauses as f32 / (MAX_CLAUSES - 1) as f32,
+    ]
+    .map(|d| d.clamp(0.0, 1.0))
+}
+
 /// The sentences species.
 pub struct Sentences;
 
@@ -964,6 +1018,8 @@ pub struct SentencePhenotype {
     shown: usize,
     time: f32,
     length: f32,
+    /// The behaviour descriptors (see [`descriptor`]), computed once at build.
+    descriptors: [f32; descriptor::COUNT],
 }
 
 impl SentencePhenotype {
@@ -991,7 +1047,9 @@ impl SentencePhenotype {
             })
             .collect();
         let words = word_ends.len();
+        let descriptors = describe(&sentence);
         Self {
+            descriptors,
             sentence,
             text,
             word_ends,
@@ -1042,7 +1100,7 @@ impl Species for Sentences {
     type Phenotype = SentencePhenotype;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new("sentences", "Sentences", "1.0.0").explanation(
+        Manifest::new("sentences", "Sentences", "1.0.0").explanation(
             "Random English sentences that are always grammatical: the only behavior objects \
              made of words instead of pictures. The genes choose the structure and every word: \
              statement, question or exclamation; past, present or future; simple, progressive \
@@ -1059,16 +1117,30 @@ impl Species for Sentences {
              seed only sets the typing rhythm with which its words appear. The length fitness \
              rewards longer, more elaborate sentences: the number of words over the most this \
              grammar can make (29), so two-word sentences score 0.07 and the longest 1.",
-        );
-        for (id, label, doc) in GENES {
-            m = m.gene(id, label, doc);
-        }
-        m.fitness(FitnessInfo::reward(
+        )
+        .genes(gene_table())
+        .fitness(FitnessInfo::reward(
             "length",
             "Length",
             1.0,
             "Words in the sentence over 29, the most this grammar makes (2 words 0.07, 29 words 1)",
         ))
+        .descriptor(
+            "tense",
+            "Tense",
+            "When the main clause happens: 0 past, 0.5 present, 1 future",
+        )
+        .descriptor(
+            "description",
+            "Description",
+            "Adjectives and adverbs over the most the grammar allows (6): 0 bare, 1 every one",
+        )
+        .descriptor(
+            "clauses",
+            "Clauses",
+            "Clauses beyond the main one: 0 a simple sentence, 0.5 one more (a relative or a \
+             second clause), 1 both",
+        )
         .duration(1.0)
         .view(View::text(BOUNDS))
     }
@@ -1094,6 +1166,12 @@ impl Phenotype for SentencePhenotype {
     fn fitness(&self, terms: &mut [f32]) {
         if let Some(t) = terms.first_mut() {
             *t = self.length;
+        }
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (o, d) in out.iter_mut().zip(self.descriptors) {
+            *o = d;
         }
     }
 }

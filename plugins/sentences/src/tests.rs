@@ -49,8 +49,14 @@ fn plain() -> Vec<f32> {
     g
 }
 
+/// The gene table, built once for all the tests' compositions.
+fn table() -> &'static [GeneInfo] {
+    static TABLE: std::sync::OnceLock<Vec<GeneInfo>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(gene_table)
+}
+
 fn say(genes: &[f32]) -> String {
-    compose(&Genes::new(genes)).render()
+    compose(&Genes::new(table(), genes)).render()
 }
 
 fn index_of(list: &[&str], item: &str) -> usize {
@@ -232,7 +238,7 @@ fn takes_an(word: &str) -> bool {
 
 /// Every grammatical property the tests check, on one sentence.
 fn check_grammar(genes: &[f32]) -> Result<(), String> {
-    let s = compose(&Genes::new(genes));
+    let s = compose(&Genes::new(table(), genes));
     let text = s.render();
     let fail = |why: &str| Err(format!("{why}: {text:?} from {genes:?}"));
 
@@ -497,7 +503,7 @@ fn thousands_of_random_genomes_are_all_grammatical() {
         if let Err(e) = check_grammar(g) {
             panic!("{e}");
         }
-        let s = compose(&Genes::new(g));
+        let s = compose(&Genes::new(table(), g));
         kinds[s.kind as usize] += 1;
         longest = longest.max(s.render().split(' ').count());
     }
@@ -665,6 +671,151 @@ fn every_genome_draws_one_finite_text_inside_the_picture() {
         let f = testing::fitness(&p, 1)[0];
         assert!(f > 0.0 && f <= 1.0, "{f}");
     }
+}
+
+#[test]
+fn the_gene_table_reads_genes_as_before() {
+    // Composition now reads genes through the table. Each choice gene must
+    // split its gene into as many equal shares as the list composition
+    // picks from, exactly as the old `choice(i, n)` did, and every other
+    // gene must read raw as before (from 0 to 1).
+    use phenotype_api::GeneKind;
+    let m = Sentences::manifest();
+    let choices = [
+        (gene::KIND, 3),
+        (gene::TENSE, 3),
+        (gene::ASPECT, 3),
+        (gene::SUBJECT_FORM, 4),
+        (gene::SUBJECT_NUMBER, 2),
+        (gene::NAME, lexicon::NAMES.len()),
+        (gene::NOUN, lexicon::CREATURES.len()),
+        (gene::MODIFIER, 3),
+        (
+            gene::MODIFIER_PREPOSITION,
+            lexicon::MODIFIER_PREPOSITIONS.len(),
+        ),
+        (gene::RELATIVE_VERB, lexicon::INTRANSITIVE.len()),
+        (gene::FRAME, 2),
+        (gene::VERB, lexicon::INTRANSITIVE.len()),
+        (gene::VERB, lexicon::TRANSITIVE.len()),
+        (gene::OBJECT_NUMBER, 2),
+        (gene::OBJECT_NOUN, lexicon::THINGS.len()),
+        (gene::PLACE_DETERMINER, lexicon::SINGULAR_DETERMINERS.len()),
+        (gene::PLACE_NOUN, lexicon::PLACES.len()),
+        (gene::CLAUSE_SUBJECT, 2),
+        (gene::CLAUSE_NUMBER, 2),
+        (gene::CLAUSE_ASPECT, 3),
+        (gene::CLAUSE_FRAME, 2),
+        (gene::CLAUSE_VERB, lexicon::INTRANSITIVE.len()),
+        (gene::CLAUSE_VERB, lexicon::TRANSITIVE.len()),
+        (gene::CLAUSE_OBJECT_NUMBER, 2),
+        (gene::CLAUSE_OBJECT_NOUN, lexicon::THINGS.len()),
+    ];
+    let old = |u: f32, n: usize| ((u * n as f32).floor() as usize).min(n - 1);
+    let mut rng = Rng::new(41);
+    let mut genomes: Vec<Vec<f32>> = (0..500)
+        .map(|_| testing::random_genes(&mut rng, gene::COUNT))
+        .collect();
+    for edge in [0.0, 0.333_333, 0.499_999, 0.5, 0.666_667, 0.999_999, 1.0] {
+        genomes.push(vec![edge; gene::COUNT]);
+    }
+    for (i, n) in choices {
+        let g = &m.genes[i];
+        assert_eq!((g.kind, g.choices.len()), (GeneKind::CHOICE, n), "{}", g.id);
+        for u in &genomes {
+            assert_eq!(Genes::new(&m.genes, u).choice(i), old(u[i], n), "{}", g.id);
+        }
+    }
+    assert_eq!(m.genes[gene::NEGATION].kind, GeneKind::TOGGLE);
+    for u in &genomes {
+        let negated = Genes::new(&m.genes, u).toggle(gene::NEGATION);
+        assert_eq!(negated, old(u[gene::NEGATION], 2) == 1);
+    }
+    for (i, g) in m.genes.iter().enumerate() {
+        if i == gene::NEGATION || choices.iter().any(|&(k, _)| k == i) {
+            continue;
+        }
+        assert_eq!(
+            (g.kind, g.min, g.max),
+            (GeneKind::CONTINUOUS, 0.0, 1.0),
+            "{}",
+            g.id
+        );
+        for u in &genomes {
+            assert_eq!(Genes::new(&m.genes, u).value(i), u[i], "{}", g.id);
+        }
+    }
+    // Choice labels name the words they pick.
+    let verb = &m.genes[gene::VERB];
+    assert_eq!(verb.display(0.0), "sleep / chase");
+    assert_eq!(m.genes[gene::NOUN].display(0.0), "fox");
+    assert_eq!(m.genes[gene::PLACE_DETERMINER].display(0.2), "a/an");
+}
+
+fn descriptors_of(genes: &[f32]) -> [f32; descriptor::COUNT] {
+    let mut p = testing::build::<Sentences>(genes, 3);
+    testing::run(&mut p, 1.0);
+    let mut d = [0.0; descriptor::COUNT];
+    p.descriptor(&mut d);
+    d
+}
+
+#[test]
+fn descriptors_are_in_range_and_tell_random_sentences_apart() {
+    let m = Sentences::manifest();
+    let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+    assert_eq!(ids, ["tense", "description", "clauses"]);
+    let mut rng = Rng::new(6);
+    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+    genomes.extend((0..500).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+    let all: Vec<[f32; descriptor::COUNT]> = genomes.iter().map(|g| descriptors_of(g)).collect();
+    for (d, g) in all.iter().zip(&genomes) {
+        assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
+    }
+    // Ten random sentences already spread over a good part of each axis.
+    for k in 0..descriptor::COUNT {
+        let few = all[2..12].iter().map(|d| d[k]);
+        let (lo, hi) = few.fold((1.0f32, 0.0f32), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        assert!(hi - lo > 0.1, "descriptor {k}: {lo} to {hi}");
+    }
+    // Over many, every value each descriptor can take turns up.
+    for (k, steps) in [
+        (descriptor::TENSE, 2),
+        (descriptor::DESCRIPTION, MAX_DESCRIBING),
+        (descriptor::CLAUSES, MAX_CLAUSES - 1),
+    ] {
+        for step in 0..=steps {
+            let v = step as f32 / steps as f32;
+            assert!(
+                all.iter().any(|d| (d[k] - v).abs() < 1e-6),
+                "descriptor {k} never {v}"
+            );
+        }
+    }
+}
+
+#[test]
+fn descriptors_read_the_sentence() {
+    // "She sleeps.": present, bare, simple.
+    assert_eq!(descriptors_of(&plain()), [0.5, 0.0, 0.0]);
+    // The longest sentence: future, every describing word, a phrase (not a
+    // relative clause) and a second clause.
+    let long = descriptors_of(&longest());
+    assert_eq!(long, [1.0, 1.0, 0.5]);
+    let mut g = plain();
+    g[gene::TENSE] = choose(0, 3);
+    g[gene::ADVERB] = 0.9;
+    g[gene::SUBJECT_FORM] = choose(2, 4);
+    g[gene::MODIFIER] = choose(2, 3);
+    g[gene::CONJUNCTION] = 0.9;
+    let d = descriptors_of(&g);
+    assert_eq!(d, [0.0, 1.0 / MAX_DESCRIBING as f32, 1.0], "{}", say(&g));
+    // The seed changes nothing but the rhythm, and the descriptors describe
+    // the whole sentence from the start.
+    let first = testing::build::<Sentences>(&g, 99);
+    let mut at_once = [0.0; descriptor::COUNT];
+    first.descriptor(&mut at_once);
+    assert_eq!(at_once, d);
 }
 
 /// Prints some random sentences (run with `--ignored --nocapture`).

@@ -33,7 +33,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Species, View,
+    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
+    Species, View,
 };
 
 /// The picture space (y up).
@@ -167,24 +168,33 @@ pub struct SineParams {
 }
 
 impl SineParams {
-    /// Scales a genome to a curve.
+    /// Reads a genome as a curve, each gene in the units [`Sine::manifest`]
+    /// declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
         let terms = std::array::from_fn(|axis| {
             std::array::from_fn(|k| Term {
-                frequency: genes.int(gene::term(axis, k, 0), 1, MAX_FREQUENCY) as f32,
-                amplitude: genes.unit(gene::term(axis, k, 1)),
-                phase: genes.range(gene::term(axis, k, 2), 0.0, TAU),
+                frequency: genes.int(gene::term(axis, k, 0)) as f32,
+                amplitude: genes.value(gene::term(axis, k, 1)),
+                phase: genes.value(gene::term(axis, k, 2)),
             })
         });
+        // `get` rather than indexing: a choice index comes from the genes.
+        let combine = [Combine::Sum, Combine::Product, Combine::Nested]
+            .get(genes.choice(gene::COMBINE))
+            .copied()
+            .unwrap_or(Combine::Sum);
+        let frame = [Frame::Cartesian, Frame::Polar]
+            .get(genes.choice(gene::FRAME))
+            .copied()
+            .unwrap_or(Frame::Cartesian);
         Self {
-            combine: [Combine::Sum, Combine::Product, Combine::Nested]
-                [genes.choice(gene::COMBINE, 3)],
-            frame: [Frame::Cartesian, Frame::Polar][genes.choice(gene::FRAME, 2)],
+            combine,
+            frame,
             terms,
-            drift: genes.range(gene::DRIFT, 0.0, 0.5),
-            hue: genes.unit(gene::HUE),
-            hue_spread: genes.unit(gene::HUE_SPREAD),
-            width: genes.range(gene::WIDTH, 0.004, 0.03),
+            drift: genes.value(gene::DRIFT),
+            hue: genes.value(gene::HUE),
+            hue_spread: genes.value(gene::HUE_SPREAD),
+            width: genes.value(gene::WIDTH),
         }
     }
 
@@ -430,6 +440,160 @@ pub fn symmetry(points: &[[f32; 2]], field: &DistanceField) -> f32 {
     (-best / SYMMETRY_SCALE).exp()
 }
 
+/// The gene declarations, in genome order: the one place each gene's range
+/// and unit are written ([`SineParams::from_genes`] reads them back).
+pub fn gene_table() -> Vec<GeneInfo> {
+    let mut genes = vec![
+        GeneInfo::choice("combine", "Combine", &["sum", "product", "nested"]).doc(
+            "How each axis' sines combine: a sum, a product (amplitude modulation) or nested \
+             (phase modulation)",
+        ),
+        GeneInfo::choice("frame", "Frame", &["cartesian", "polar"])
+            .doc("Cartesian (x and y) or polar (radius and bent angle)"),
+    ];
+    for (axis, name) in [("x", "x / radius"), ("y", "y / angle")] {
+        let upper = axis.to_uppercase();
+        for k in 1..=TERMS {
+            let role = if k == 1 {
+                "sets the axis' extent (polar angle: how much it bends)"
+            } else {
+                "says how strongly this sine acts"
+            };
+            genes.push(
+                GeneInfo::integer(
+                    &format!("{axis}{k}-frequency"),
+                    &format!("{upper} frequency {k}"),
+                    1,
+                    MAX_FREQUENCY,
+                )
+                .doc(&format!(
+                    "Sine {k} of the {name} axis: whole turns per turn of the curve"
+                )),
+            );
+            genes.push(
+                GeneInfo::real(
+                    &format!("{axis}{k}-amplitude"),
+                    &format!("{upper} amplitude {k}"),
+                    0.0,
+                    1.0,
+                )
+                .doc(&format!(
+                    "Sine {k} of the {name} axis: its amplitude {role}"
+                )),
+            );
+            // Radians, as the curve uses them: 0 and a full turn are the
+            // same phase, so the gene wraps.
+            genes.push(
+                GeneInfo::cyclic(
+                    &format!("{axis}{k}-phase"),
+                    &format!("{upper} phase {k}"),
+                    0.0,
+                    TAU,
+                )
+                .unit("rad")
+                .doc(&format!("Sine {k} of the {name} axis: its phase")),
+            );
+        }
+    }
+    genes.extend([
+        GeneInfo::real("drift", "Drift", 0.0, 0.5)
+            .unit("rad/s")
+            .doc("Speed of the phases' slow drift (0: the curve stands still)"),
+        GeneInfo::cyclic("hue", "Hue", 0.0, 1.0).doc(
+            "Colour of the line at the curve's start, as a share of the way round the colour wheel",
+        ),
+        // Not cyclic: no change and a full rainbow are far apart in meaning.
+        GeneInfo::real("hue-spread", "Hue spread", 0.0, 1.0).doc(
+            "Hue change along the curve, in turns of the colour wheel: none to a full rainbow",
+        ),
+        GeneInfo::real("width", "Width", 0.004, 0.03)
+            .doc("Line width, in the picture's half-widths"),
+    ]);
+    genes
+}
+
+/// How elongated the points are: 1 minus the ratio of the smaller to the
+/// larger principal axis variance (the eigenvalues of their covariance). 0
+/// for a circle or any shape as wide one way as the other, towards 1 for a
+/// line; 0 for points all in one place.
+pub fn elongation(points: &[[f32; 2]]) -> f32 {
+    let n = points.len().max(1) as f32;
+    let (mut mx, mut my) = (0.0f32, 0.0f32);
+    for p in points {
+        mx += p[0];
+        my += p[1];
+    }
+    let (mx, my) = (mx / n, my / n);
+    let (mut sxx, mut syy, mut sxy) = (0.0f32, 0.0f32, 0.0f32);
+    for p in points {
+        let (dx, dy) = (p[0] - mx, p[1] - my);
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    let half_trace = 0.5 * (sxx + syy);
+    if half_trace <= 1e-12 {
+        return 0.0;
+    }
+    // The eigenvalues of [[sxx, sxy], [sxy, syy]]: half_trace ± root.
+    let root = (0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy).sqrt();
+    let (large, small) = (half_trace + root, (half_trace - root).max(0.0));
+    (1.0 - small / large).clamp(0.0, 1.0)
+}
+
+/// How many whole turns the direction of the polyline through `points`
+/// makes in all, counting left and right turns alike: 1 for a circle, many
+/// for a curly knot. Repeated points are skipped.
+pub fn turns(points: &[[f32; 2]]) -> f32 {
+    let mut total = 0.0f32;
+    let mut last: Option<[f32; 2]> = None;
+    for w in points.windows(2) {
+        let d = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
+        if d[0] * d[0] + d[1] * d[1] < 1e-12 {
+            continue;
+        }
+        if let Some(q) = last {
+            total += (q[0] * d[1] - q[1] * d[0])
+                .atan2(q[0] * d[0] + q[1] * d[1])
+                .abs();
+        }
+        last = Some(d);
+    }
+    total / TAU
+}
+
+/// The `curl` descriptor of a curve that turns `turns` times:
+/// `log2(turns) / CURL_OCTAVES`, clamped to `[0, 1]`: 0 for a single loop
+/// (a circle), 1 for [`2^CURL_OCTAVES`](CURL_OCTAVES) turns or more.
+pub fn curl(turns: f32) -> f32 {
+    (turns.max(1.0).log2() / CURL_OCTAVES).clamp(0.0, 1.0)
+}
+
+/// The `curl` descriptor spans this many doublings of the number of turns
+/// a curve makes: 1 turn scores 0, 32 turns 1 (random curves make 2 to 20).
+pub const CURL_OCTAVES: f32 = 5.0;
+
+/// The share of the ink two rasterised curves have in common (cells in
+/// both over cells in either): 1 for the same ink, 0 for none shared; 1
+/// for two empty grids.
+pub fn overlap(a: &Grid, b: &Grid) -> f32 {
+    let both: u32 =
+        a.0.iter()
+            .zip(&b.0)
+            .map(|(x, y)| (x & y).count_ones())
+            .sum();
+    let any: u32 =
+        a.0.iter()
+            .zip(&b.0)
+            .map(|(x, y)| (x | y).count_ones())
+            .sum();
+    if any == 0 {
+        1.0
+    } else {
+        both as f32 / any as f32
+    }
+}
+
 /// The sine biomorph species.
 pub struct Sine;
 
@@ -448,6 +612,15 @@ pub struct SinePhenotype {
     measurements: u32,
     intricacy_sum: f32,
     symmetry_sum: f32,
+    /// Σ over the measurements of the curve's elongation and curl (the
+    /// `elongation` and `curl` descriptors).
+    elongation_sum: f32,
+    curl_sum: f32,
+    /// The last measurement's ink, to see how much the next one changed.
+    last_grid: Grid,
+    /// Σ over pairs of successive measurements of the share of ink that
+    /// changed (the `morph` descriptor).
+    morph_sum: f32,
 }
 
 impl SinePhenotype {
@@ -463,6 +636,10 @@ impl SinePhenotype {
             measurements: 0,
             intricacy_sum: 0.0,
             symmetry_sum: 0.0,
+            elongation_sum: 0.0,
+            curl_sum: 0.0,
+            last_grid: Grid::EMPTY,
+            morph_sum: 0.0,
         };
         p.measure();
         p
@@ -482,6 +659,12 @@ impl SinePhenotype {
         }
         let grid = Grid::rasterise(&self.points);
         self.intricacy_sum += intricacy(&grid);
+        self.elongation_sum += elongation(&self.points[..SAMPLES]);
+        self.curl_sum += curl(turns(&self.points));
+        if self.measurements > 0 {
+            self.morph_sum += 1.0 - overlap(&grid, &self.last_grid);
+        }
+        self.last_grid = grid;
         let every_few = self.points[..SAMPLES].iter().step_by(SYMMETRY_STRIDE);
         for (slot, p) in self.sparse.iter_mut().zip(every_few) {
             *slot = *p;
@@ -501,6 +684,31 @@ impl SinePhenotype {
         self.symmetry_sum / self.measurements.max(1) as f32
     }
 
+    /// The `elongation` descriptor: the mean elongation of the curve over
+    /// the measurements (see [`elongation`]): 0 as wide every way, towards
+    /// 1 long and thin.
+    pub fn elongation(&self) -> f32 {
+        self.elongation_sum / self.measurements.max(1) as f32
+    }
+
+    /// The `curl` descriptor: the mean curl of the curve over the
+    /// measurements (see [`curl`]): 0 a single smooth loop, 1 a knot of
+    /// tight curls.
+    pub fn curl(&self) -> f32 {
+        self.curl_sum / self.measurements.max(1) as f32
+    }
+
+    /// The `morph` descriptor: the mean share of the ink that changed from
+    /// one measurement to the next (1 minus their [`overlap`]): 0 for a
+    /// curve that stands still, towards 1 for one that changes its shape
+    /// all the time; 0 before the second measurement.
+    pub fn morph(&self) -> f32 {
+        if self.measurements < 2 {
+            return 0.0;
+        }
+        (self.morph_sum / (self.measurements - 1) as f32).clamp(0.0, 1.0)
+    }
+
     /// Measurements taken so far (one at build, then one per
     /// [`MEASURE_EVERY`] seconds).
     pub fn measurements(&self) -> u32 {
@@ -512,96 +720,66 @@ impl Species for Sine {
     type Phenotype = SinePhenotype;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new("sine", "Sine biomorph", "1.0.0").explanation(
-            "Closed curves made of sine waves. Each of the two axes adds up three sines, each \
-             with a whole-number frequency (1 to 7 turns), an amplitude and a phase, combined \
-             one of three ways: a sum (harmonograph and Lissajous figures), a product (the \
-             first sine's amplitude swelling and pinching with the others: beads and lobes) or \
-             nested (each sine shifting the phase of the one before: curls and knots). In the \
-             Cartesian frame the axes are x and y, and the first amplitude of each sets its \
-             extent; in the polar frame the first axis is the radius and the second bends the \
-             angle (by as much as its first amplitude says), giving roses and spirals. The \
-             second and third amplitudes say how strongly those sines act. Whole-number \
-             frequencies make every curve close on itself. The phases drift slowly at unequal \
-             rates, so the curve morphs while it keeps its character; Drift sets how fast, Hue \
-             the colour, Hue spread the rainbow along the curve, Width the line. Nothing is \
-             random: the same genes always draw the same curve. Fitness, measured every \
-             quarter second on the moving curve and averaged: intricacy rewards curves whose \
-             ink passes through much of the picture (the share of a 64 by 64 grid's cells it \
-             touches, times 5: a circle about 0.3, a dense knot 2; retracing a path adds \
-             nothing); symmetry rewards curves that match their own mirror image across some \
-             line through the centre, or their half turn: the mean distance d between the \
-             image and the curve becomes exp(-d / 0.025), so a perfect match scores 1, a \
-             mismatch of half a percent of the picture 0.67, a lopsided curve under 0.2.",
-        );
-        m = m
-            .gene(
-                "combine",
-                "Combine",
-                "Sum, product (amplitude modulation) or nested (phase modulation)",
+        Manifest::new("sine", "Sine biomorph", "1.0.0")
+            .explanation(
+                "Closed curves made of sine waves. Each of the two axes adds up three sines, each \
+                 with a whole-number frequency (turns per turn of the curve), an amplitude and a \
+                 phase, combined one of three ways: a sum (harmonograph and Lissajous figures), a \
+                 product (the first sine's amplitude swelling and pinching with the others: beads \
+                 and lobes) or nested (each sine shifting the phase of the one before: curls and \
+                 knots). In the Cartesian frame the axes are x and y, and the first amplitude of \
+                 each sets its extent; in the polar frame the first axis is the radius and the \
+                 second bends the angle (by as much as its first amplitude says), giving roses and \
+                 spirals. The second and third amplitudes say how strongly those sines act. \
+                 Whole-number frequencies make every curve close on itself. The phases drift \
+                 slowly at unequal rates, so the curve morphs while it keeps its character; Drift \
+                 sets how fast, Hue the colour, Hue spread the rainbow along the curve, Width the \
+                 line. Nothing is random: the same genes always draw the same curve. Fitness, \
+                 measured every quarter second on the moving curve and averaged: intricacy rewards \
+                 curves whose ink passes through much of the picture (the share of a 64 by 64 \
+                 grid's cells it touches, times 5: a circle about 0.3, a dense knot 2; retracing a \
+                 path adds nothing); symmetry rewards curves that match their own mirror image \
+                 across some line through the centre, or their half turn: the mean distance d \
+                 between the image and the curve becomes exp(-d / 0.025), so a perfect match \
+                 scores 1, a mismatch of half a percent of the picture 0.67, a lopsided curve \
+                 under 0.2.",
             )
-            .gene(
-                "frame",
-                "Frame",
-                "Cartesian (x and y) or polar (radius and bent angle)",
-            );
-        for (axis, name) in [("x", "x / radius"), ("y", "y / angle")] {
-            for k in 1..=TERMS {
-                let role = if k == 1 {
-                    "the axis' extent (polar angle: how much it bends)"
-                } else {
-                    "how strongly this sine acts"
-                };
-                m = m
-                    .gene(
-                        &format!("{axis}{k}-frequency"),
-                        &format!("{} frequency {k}", axis.to_uppercase()),
-                        &format!("Sine {k} of the {name} axis: whole turns per curve, 1 to 7"),
-                    )
-                    .gene(
-                        &format!("{axis}{k}-amplitude"),
-                        &format!("{} amplitude {k}", axis.to_uppercase()),
-                        &format!("Sine {k} of the {name} axis: amplitude, {role}"),
-                    )
-                    .gene(
-                        &format!("{axis}{k}-phase"),
-                        &format!("{} phase {k}", axis.to_uppercase()),
-                        &format!("Sine {k} of the {name} axis: phase, 0 to 360 degrees"),
-                    );
-            }
-        }
-        m.gene(
-            "drift",
-            "Drift",
-            "Speed of the phases' slow drift, 0 to 0.5 radians a second",
-        )
-        .gene("hue", "Hue", "Colour of the line at the curve's start")
-        .gene(
-            "hue-spread",
-            "Hue spread",
-            "Hue change along the curve, none to a full rainbow",
-        )
-        .gene(
-            "width",
-            "Width",
-            "Line width, 0.004 to 0.03 of the picture's half-width",
-        )
-        .fitness(FitnessInfo::reward(
-            "intricacy",
-            "Intricacy",
-            1.0,
-            "Share of a 64x64 grid's cells the curve passes through, times 5, averaged over \
-             time (a circle about 0.3, a dense knot 2)",
-        ))
-        .fitness(FitnessInfo::reward(
-            "symmetry",
-            "Symmetry",
-            1.0,
-            "exp(-d / 0.025), d the mean distance from the curve's best mirror image (90 axes \
-             through the centre, or the half turn) to the curve, averaged over time (1 perfect)",
-        ))
-        .duration(3.0)
-        .view(View::plane(BOUNDS))
+            .genes(gene_table())
+            .descriptor(
+                "elongation",
+                "Elongation",
+                "How long and thin the curve is (1 minus the ratio of its narrowest to its widest \
+                 spread): 0 as wide every way, towards 1 a line",
+            )
+            .descriptor(
+                "curl",
+                "Curl",
+                "How much the curve turns along its length, log2 of its turns / 5: 0 a single \
+                 loop, 1 thirty-two turns or more",
+            )
+            .descriptor(
+                "morph",
+                "Morph",
+                "Share of the ink that changes from one quarter-second measurement to the next: 0 \
+                 standing still, towards 1 always changing shape",
+            )
+            .fitness(FitnessInfo::reward(
+                "intricacy",
+                "Intricacy",
+                1.0,
+                "Share of a 64x64 grid's cells the curve passes through, times 5, averaged over \
+                 time (a circle about 0.3, a dense knot 2)",
+            ))
+            .fitness(FitnessInfo::reward(
+                "symmetry",
+                "Symmetry",
+                1.0,
+                "exp(-d / 0.025), d the mean distance from the curve's best mirror image (90 \
+                 axes through the centre, or the half turn) to the curve, averaged over time (1 \
+                 perfect)",
+            ))
+            .duration(3.0)
+            .view(View::plane(BOUNDS))
     }
 
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<SinePhenotype, String> {
@@ -632,6 +810,15 @@ impl Phenotype for SinePhenotype {
             let color = Rgba::from_hsv(hue, 0.8, 0.85);
             let points = (s * per..=(s + 1) * per).map(|i| p.sample(i, self.time));
             out.polyline(points, color, p.width);
+        }
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (slot, v) in out
+            .iter_mut()
+            .zip([self.elongation(), self.curl(), self.morph()])
+        {
+            *slot = v;
         }
     }
 

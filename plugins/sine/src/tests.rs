@@ -2,7 +2,7 @@
 //! functions measure what they say on hand-built curves, random curves vary.
 
 use super::*;
-use phenotype_api::{testing, Rng, Shape};
+use phenotype_api::{testing, Capabilities, Rng, Shape};
 
 /// Genes for one axis' three sines, as (frequency, amplitude, phase in turns).
 type AxisGenes = [(i32, f32, f32); TERMS];
@@ -279,13 +279,78 @@ fn four_random_individuals_look_clearly_different() {
         "{similar} of {pairs} pairs look alike"
     );
     // Every combination and frame turns up, with many different widths.
+    let table = gene_table();
     let params: Vec<SineParams> = genomes
         .iter()
-        .map(|g| SineParams::from_genes(&Genes::new(g)))
+        .map(|g| SineParams::from_genes(&Genes::new(&table, g)))
         .collect();
     for c in [Combine::Sum, Combine::Product, Combine::Nested] {
         for f in [Frame::Cartesian, Frame::Polar] {
             assert!(params.iter().any(|p| p.combine == c && p.frame == f));
         }
     }
+}
+
+#[test]
+fn descriptors_are_in_range_differ_and_mean_what_they_say() {
+    let m = Sine::manifest();
+    let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+    assert_eq!(ids, ["elongation", "curl", "morph"]);
+    assert!(m.capabilities.contains(Capabilities::DESCRIPTORS));
+    // No tracked point: the gesture tool has nothing to follow.
+    assert!(!m.capabilities.contains(Capabilities::HEAD));
+    let describe = |g: &[f32]| {
+        let mut p = build(g);
+        testing::run(&mut p, 3.0);
+        let mut out = [0.0; 3];
+        p.descriptor(&mut out);
+        out
+    };
+    let found: Vec<[f32; 3]> = random_genomes(4, 13).iter().map(|g| describe(g)).collect();
+    for d in &found {
+        assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?}");
+    }
+    // Every descriptor tells random curves apart.
+    for i in 0..3 {
+        let (lo, hi) = found
+            .iter()
+            .fold((1.0f32, 0.0f32), |(lo, hi), d| (lo.min(d[i]), hi.max(d[i])));
+        assert!(hi - lo > 0.1, "descriptor {i}: {found:?}");
+    }
+    // A still circle: round, one smooth loop, unchanging.
+    let [round, loop_curl, still] = describe(&circle());
+    assert!(
+        round < 0.01 && loop_curl < 0.01 && still == 0.0,
+        "{round} {loop_curl} {still}"
+    );
+    // A line drawn back and forth is as long and thin as it gets.
+    let x = [(1, 1.0, 0.0), (1, 0.0, 0.0), (1, 0.0, 0.0)];
+    assert!(describe(&genes_for(0, 0, [x, x], 0.0))[0] > 0.99);
+    // A knot curls far more than a circle; a drifting curve morphs.
+    assert!(describe(&knot())[1] > 0.5);
+    let drifting = genes_for(
+        0,
+        0,
+        [
+            [(3, 1.0, 0.1), (2, 0.5, 0.0), (1, 0.0, 0.0)],
+            [(2, 1.0, 0.0), (1, 0.5, 0.0), (1, 0.0, 0.0)],
+        ],
+        0.4,
+    );
+    assert!(describe(&drifting)[2] > 0.1);
+    // The helpers on hand-built points.
+    let square = [
+        [0.5, 0.5],
+        [-0.5, 0.5],
+        [-0.5, -0.5],
+        [0.5, -0.5],
+        [0.5, 0.5],
+    ];
+    assert!((turns(&square) - 0.75).abs() < 1e-5, "{}", turns(&square));
+    assert!(elongation(&square[..4]) < 1e-5);
+    assert_eq!(curl(1.0), 0.0);
+    assert_eq!(curl(2f32.powf(CURL_OCTAVES)), 1.0);
+    let g = Grid::rasterise(&square);
+    assert_eq!(overlap(&g, &g), 1.0);
+    assert_eq!(overlap(&g, &Grid::EMPTY), 0.0);
 }

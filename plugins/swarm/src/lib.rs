@@ -6,7 +6,8 @@
 //! a boid in Reynolds' sense: it steers toward its neighbours' centre
 //! (cohesion), away from those too close (separation) and along their mean
 //! heading (alignment), plus a random wander and the pull of a moving
-//! attractor. The genes set the number of bits (20 to 300), every force's
+//! attractor. The genes set the number of bits ([`MIN_BITS`] to
+//! [`MAX_BITS`]), every force's
 //! weight, the ranges, speed and agility, so one population holds loose
 //! swarms, tight schools, streaming flocks and milling tori.
 //!
@@ -26,8 +27,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Point3, Rgba, Rng,
-    Species, View,
+    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
+    Phenotype, Point3, Rgba, Rng, Species, View,
 };
 
 /// The world spans `[-HALF, HALF]` on both axes and wraps around.
@@ -56,6 +57,19 @@ pub const UNIFORM_SPREAD: f32 = 0.765_196;
 /// Compactness is sampled every this many steps (it costs four
 /// trigonometric calls a bit); coherence every step.
 pub const COMPACTNESS_EVERY: u32 = 4;
+
+/// The strongest pull of the attractor (the top of the `attractor` gene;
+/// the attractor's mark is drawn the brighter the nearer it comes).
+pub const MAX_ATTRACTOR: f32 = 1.5;
+
+/// The attractor's fastest angular rate, radians per second (the top of the
+/// `orbit` gene; its path loops the wider the faster it goes, up to this).
+pub const MAX_ORBIT: f32 = 0.8;
+
+/// The `turning` descriptor is `r / (r + TURNING_HALF)`, `r` a bit's mean
+/// turning rate in radians a second: about the median random swarm turns
+/// 2 radians a second and scores 1/2.
+pub const TURNING_HALF: f32 = 2.0;
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -95,6 +109,47 @@ pub mod gene {
     pub const COUNT: usize = 16;
 }
 
+/// The gene declarations, in genome order: the one place each gene's range
+/// and unit are written ([`SwarmParams::from_genes`] reads them back).
+/// Lengths are in world units (the world is 2 across); the force weights
+/// are in units of the cruising speed.
+pub fn gene_table() -> [GeneInfo; gene::COUNT] {
+    [
+        GeneInfo::integer("bits", "Bits", MIN_BITS as i32, MAX_BITS as i32).doc("How many bits"),
+        GeneInfo::real("cohesion", "Cohesion", 0.0, 2.5)
+            .doc("Pull toward the centre of the neighbours in range"),
+        GeneInfo::real("separation", "Separation", 0.0, 2.5)
+            .doc("Push away from neighbours inside the personal space"),
+        GeneInfo::real("alignment", "Alignment", 0.0, 2.5)
+            .doc("Turn toward the neighbours' mean heading"),
+        GeneInfo::real("range", "Range", 0.06, 0.4)
+            .doc("How far a bit sees its neighbours, in world units (the world is 2 across)"),
+        GeneInfo::real("space", "Personal space", 0.15, 0.7)
+            .unit("× range")
+            .doc("Radius inside which separation acts, as a fraction of the range"),
+        GeneInfo::real("speed", "Speed", 0.15, 0.6).doc("Cruising speed, in world units a second"),
+        GeneInfo::real("agility", "Agility", 0.5, 6.0)
+            .unit("/s")
+            .doc("How quickly a bit answers the forces"),
+        GeneInfo::real("noise", "Noise", 0.0, 1.5).doc("Random wander"),
+        GeneInfo::real("attractor", "Attractor", 0.0, MAX_ATTRACTOR)
+            .doc("Pull toward the moving attractor"),
+        GeneInfo::real("orbit", "Orbit", 0.0, MAX_ORBIT)
+            .unit("rad/s")
+            .doc("How fast the attractor moves along its looping path (0: it stands still)"),
+        GeneInfo::cyclic("hue", "Hue", 0.0, 1.0)
+            .doc("Base colour of the bits, as a share of the way round the colour wheel"),
+        GeneInfo::real("palette", "Palette", 0.0, 0.5).doc(
+            "How much the bits' colours differ, as a share of the colour wheel (0: one colour)",
+        ),
+        GeneInfo::real("size", "Size", 0.006, 0.02).doc("Size of a bit, in world units"),
+        GeneInfo::choice("shape", "Shape", &["dots", "darts", "streaks"]).doc("Shape of a bit"),
+        GeneInfo::real("tail", "Tail", 1.5, 4.0)
+            .unit("×")
+            .doc("Length of a dart or streak, in multiples of its size"),
+    ]
+}
+
 /// The swarm species.
 pub struct Swarm;
 
@@ -103,11 +158,11 @@ pub struct Swarm;
 pub struct SwarmParams {
     /// Number of bits, [`MIN_BITS`] to [`MAX_BITS`].
     pub count: usize,
-    /// Cohesion weight, 0 to 2.5.
+    /// Cohesion weight.
     pub cohesion: f32,
-    /// Separation weight, 0 to 2.5.
+    /// Separation weight.
     pub separation: f32,
-    /// Alignment weight, 0 to 2.5.
+    /// Alignment weight.
     pub alignment: f32,
     /// Neighbour range.
     pub range: f32,
@@ -117,15 +172,15 @@ pub struct SwarmParams {
     pub speed: f32,
     /// Steering gain, per second.
     pub agility: f32,
-    /// Random wander weight, 0 to 1.5.
+    /// Random wander weight.
     pub noise: f32,
-    /// Attractor weight, 0 to 1.5.
+    /// Attractor weight.
     pub attractor: f32,
     /// Attractor's angular rate along its path, radians per second.
     pub orbit: f32,
-    /// Base hue, 0 to 1.
+    /// Base hue, in turns of the colour wheel.
     pub hue: f32,
-    /// Hue spread across the bits, 0 to 0.5.
+    /// Hue spread across the bits, in turns of the colour wheel.
     pub palette: f32,
     /// Bit size (radius of a dot, half-width of a dart or streak).
     pub size: f32,
@@ -136,26 +191,28 @@ pub struct SwarmParams {
 }
 
 impl SwarmParams {
-    /// Scales a genome.
+    /// Reads a genome, each gene in the units [`Swarm::manifest`] declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
-        let range = genes.range(gene::RANGE, 0.06, 0.4);
+        let range = genes.value(gene::RANGE);
         Self {
-            count: genes.int(gene::BITS, MIN_BITS as i32, MAX_BITS as i32) as usize,
-            cohesion: genes.range(gene::COHESION, 0.0, 2.5),
-            separation: genes.range(gene::SEPARATION, 0.0, 2.5),
-            alignment: genes.range(gene::ALIGNMENT, 0.0, 2.5),
+            count: genes.int(gene::BITS) as usize,
+            cohesion: genes.value(gene::COHESION),
+            separation: genes.value(gene::SEPARATION),
+            alignment: genes.value(gene::ALIGNMENT),
             range,
-            space: range * genes.range(gene::SPACE, 0.15, 0.7),
-            speed: genes.range(gene::SPEED, 0.15, 0.6),
-            agility: genes.range(gene::AGILITY, 0.5, 6.0),
-            noise: genes.range(gene::NOISE, 0.0, 1.5),
-            attractor: genes.range(gene::ATTRACTOR, 0.0, 1.5),
-            orbit: genes.range(gene::ORBIT, 0.0, 0.8),
-            hue: genes.unit(gene::HUE),
-            palette: genes.range(gene::PALETTE, 0.0, 0.5),
-            size: genes.range(gene::SIZE, 0.006, 0.02),
-            shape: genes.choice(gene::SHAPE, 3),
-            tail: genes.range(gene::TAIL, 1.5, 4.0),
+            // The gene is a fraction of the range, so personal space scales
+            // with it.
+            space: range * genes.value(gene::SPACE),
+            speed: genes.value(gene::SPEED),
+            agility: genes.value(gene::AGILITY),
+            noise: genes.value(gene::NOISE),
+            attractor: genes.value(gene::ATTRACTOR),
+            orbit: genes.value(gene::ORBIT),
+            hue: genes.value(gene::HUE),
+            palette: genes.value(gene::PALETTE),
+            size: genes.value(gene::SIZE),
+            shape: genes.choice(gene::SHAPE),
+            tail: genes.value(gene::TAIL),
         }
     }
 }
@@ -241,6 +298,21 @@ pub struct SwarmPhenotype {
     coherence_samples: u32,
     compactness_sum: f64,
     compactness_samples: u32,
+    /// Σ over the compactness samples of the milling order parameter (the
+    /// `milling` descriptor; same samples as compactness).
+    milling_sum: f64,
+    /// Neighbours the bits took into account this step, and Σ of their
+    /// squared distances over the range squared.
+    neighbours: u32,
+    closeness: f32,
+    /// Σ over the steps with any neighbours of the mean squared neighbour
+    /// distance over the range squared, and the number of such steps (the
+    /// `spacing` descriptor).
+    spacing_sum: f64,
+    spacing_samples: u32,
+    /// Σ over steps and bits of |sin| of the heading change, radians for
+    /// small turns (the `turning` descriptor).
+    turned: f64,
     background: Rgba,
 }
 
@@ -329,6 +401,12 @@ impl SwarmPhenotype {
             coherence_samples: 0,
             compactness_sum: 0.0,
             compactness_samples: 0,
+            milling_sum: 0.0,
+            neighbours: 0,
+            closeness: 0.0,
+            spacing_sum: 0.0,
+            spacing_samples: 0,
+            turned: 0.0,
             background: Rgba::from_hsv(params.hue + 0.5, 0.35, 0.16),
         };
         swarm.attractor = swarm.attractor_at(0.0);
@@ -366,7 +444,7 @@ impl SwarmPhenotype {
         let w = self.params.orbit;
         let a = w * t + self.phase;
         // A still attractor sits in the middle; a faster one loops wider.
-        let amp = 0.55 * (w / 0.8).min(1.0);
+        let amp = 0.55 * (w / MAX_ORBIT).min(1.0);
         [amp * a.sin(), amp * (1.5 * a + 0.7).sin()]
     }
 
@@ -405,7 +483,11 @@ impl SwarmPhenotype {
 
     /// Mean distance from the bits to the centroid, the short way round.
     pub fn spread(&self) -> f32 {
-        let c = self.centroid();
+        self.spread_about(self.centroid())
+    }
+
+    /// Mean distance from the bits to `c`, the short way round.
+    fn spread_about(&self, c: [f32; 2]) -> f32 {
         let sum: f32 = self.pos.iter().map(|p| length(offset(c, *p))).sum();
         sum / self.count().max(1) as f32
     }
@@ -413,7 +495,67 @@ impl SwarmPhenotype {
     /// Compactness now: `1 - spread / UNIFORM_SPREAD`, clamped to `[0, 1]`:
     /// 1 for bits all in one spot, 0 for bits scattered over the world.
     pub fn compactness_now(&self) -> f32 {
-        (1.0 - self.spread() / UNIFORM_SPREAD).clamp(0.0, 1.0)
+        self.compactness_about(self.centroid())
+    }
+
+    /// Compactness about a centroid `c` already computed.
+    fn compactness_about(&self, c: [f32; 2]) -> f32 {
+        (1.0 - self.spread_about(c) / UNIFORM_SPREAD).clamp(0.0, 1.0)
+    }
+
+    /// The milling order parameter now: the length of the mean over the
+    /// bits of their angular momentum about the centroid, each from a unit
+    /// offset and a unit velocity. 1 when every bit circles the centre the
+    /// same way (a mill, a torus), near 0 for a flock or a buzzing swarm.
+    pub fn milling_now(&self) -> f32 {
+        self.milling_about(self.centroid())
+    }
+
+    /// Milling about a centroid `c` already computed.
+    fn milling_about(&self, c: [f32; 2]) -> f32 {
+        let mut sum = 0.0f32;
+        for (p, v) in self.pos.iter().zip(&self.vel) {
+            let r = offset(c, *p);
+            let dist = length(r);
+            if dist > 1e-6 {
+                let h = unit(*v);
+                sum += (r[0] * h[1] - r[1] * h[0]) / dist;
+            }
+        }
+        (sum.abs() / self.count().max(1) as f32).clamp(0.0, 1.0)
+    }
+
+    /// The `milling` descriptor: mean milling order parameter (see
+    /// [`SwarmPhenotype::milling_now`]) over the samples so far.
+    pub fn milling(&self) -> f32 {
+        if self.compactness_samples == 0 {
+            return 0.0;
+        }
+        (self.milling_sum / f64::from(self.compactness_samples)) as f32
+    }
+
+    /// The `spacing` descriptor: how spread out a bit's neighbours are
+    /// within its range, as twice the mean squared distance to them over the
+    /// range squared, clamped to 1, averaged over the steps: 0 for bits
+    /// piled on top of each other, about 1 for neighbours scattered at
+    /// random over the disc of the range (or kept apart by separation);
+    /// 0 while no bit has had a neighbour.
+    pub fn spacing(&self) -> f32 {
+        if self.spacing_samples == 0 {
+            return 0.0;
+        }
+        (2.0 * self.spacing_sum / f64::from(self.spacing_samples)).clamp(0.0, 1.0) as f32
+    }
+
+    /// The `turning` descriptor: each bit's mean turning rate `r`, radians a
+    /// second, as `r / (r + TURNING_HALF)`: 0 for bits gliding straight on,
+    /// towards 1 for jittery, zigzagging ones.
+    pub fn turning(&self) -> f32 {
+        if self.time <= 0.0 {
+            return 0.0;
+        }
+        let r = (self.turned / self.count().max(1) as f64 / f64::from(self.time)) as f32;
+        (r / (r + TURNING_HALF)).clamp(0.0, 1.0)
     }
 
     /// The `coherence` fitness: mean polarisation over the samples so far.
@@ -449,6 +591,8 @@ impl SwarmPhenotype {
         let mut centre = [0.0f32; 2];
         let mut heading = [0.0f32; 2];
         let mut push = [0.0f32; 2];
+        // Σ squared distance to the neighbours, for the spacing descriptor.
+        let mut near2 = 0.0f32;
         let side = grid.side;
         let (cx, cy) = (grid.coord(me[0]), grid.coord(me[1]));
         'cells: for dy in [0, 1, side - 1] {
@@ -477,6 +621,7 @@ impl SwarmPhenotype {
                     }
                     centre[0] += d[0];
                     centre[1] += d[1];
+                    near2 += d2;
                     let w = self.heads[j];
                     heading[0] += w[0];
                     heading[1] += w[1];
@@ -534,6 +679,8 @@ impl SwarmPhenotype {
         let target =
             (ns + (p.speed - ns) * (2.0 * dt).min(1.0)).clamp(0.5 * p.speed, 2.0 * p.speed);
         nv = [dir[0] * target, dir[1] * target];
+        self.neighbours += count as u32;
+        self.closeness += near2 / r2;
         nv
     }
 
@@ -591,7 +738,7 @@ impl Species for Swarm {
         Manifest::new("swarm", "Swarm", "1.0.0")
             .explanation(
                 "Swarming, schooling, flocking bits: each bit steers by its neighbours alone, and \
-                 the group's shape emerges. Bits sets how many (20 to 300). Each bit sees the \
+                 the group's shape emerges. Bits sets how many. Each bit sees the \
                  neighbours within its Range and steers toward their centre (Cohesion), away \
                  from any inside its Personal space (Separation) and along their mean heading \
                  (Alignment); Noise makes it wander and the Attractor pulls it toward a point \
@@ -606,65 +753,26 @@ impl Species for Swarm {
                  fitness rewards a tight group (1 minus the mean distance to the swarm's centre \
                  over that of bits scattered evenly, averaged over the evaluation).",
             )
-            .gene("bits", "Bits", "How many bits, 20 to 300")
-            .gene(
-                "cohesion",
-                "Cohesion",
-                "Pull toward the centre of the neighbours in range, 0 to 2.5",
+            .genes(gene_table())
+            // The swarm's centroid is the tracked point for the gesture tool.
+            .capability(Capabilities::HEAD)
+            .descriptor(
+                "milling",
+                "Milling",
+                "How much the bits circle their centre, all the same way (their mean angular \
+                 momentum about the centroid): 0 none, 1 a perfect mill",
             )
-            .gene(
-                "separation",
-                "Separation",
-                "Push away from neighbours inside the personal space, 0 to 2.5",
+            .descriptor(
+                "spacing",
+                "Spacing",
+                "How spread out each bit's neighbours are within its range: 0 piled on top of \
+                 each other, 1 as far apart as if scattered at random",
             )
-            .gene(
-                "alignment",
-                "Alignment",
-                "Turn toward the neighbours' mean heading, 0 to 2.5",
-            )
-            .gene(
-                "range",
-                "Range",
-                "How far a bit sees its neighbours, 0.06 to 0.4 (the world is 2 wide)",
-            )
-            .gene(
-                "space",
-                "Personal space",
-                "Radius inside which separation acts, 0.15 to 0.7 of the range",
-            )
-            .gene("speed", "Speed", "Cruising speed, 0.15 to 0.6 a second")
-            .gene(
-                "agility",
-                "Agility",
-                "How quickly a bit answers the forces, 0.5 to 6 per second",
-            )
-            .gene("noise", "Noise", "Random wander, 0 to 1.5")
-            .gene(
-                "attractor",
-                "Attractor",
-                "Pull toward the moving attractor, 0 to 1.5",
-            )
-            .gene(
-                "orbit",
-                "Orbit",
-                "How fast the attractor moves along its looping path, 0 (still) to 0.8 rad/s",
-            )
-            .gene(
-                "hue",
-                "Hue",
-                "Base colour of the bits, around the colour wheel",
-            )
-            .gene(
-                "palette",
-                "Palette",
-                "How much the bits' colours differ, 0 (one colour) to half the wheel",
-            )
-            .gene("size", "Size", "Size of a bit, 0.006 to 0.02")
-            .gene("shape", "Shape", "Dots, darts or streaks")
-            .gene(
-                "tail",
-                "Tail",
-                "Length of a dart or streak, 1.5 to 4 times its size",
+            .descriptor(
+                "turning",
+                "Turning",
+                "How much the bits turn: 0 gliding straight on, 1/2 two radians a second, \
+                 towards 1 jittery zigzags",
             )
             .fitness(FitnessInfo::reward(
                 "coherence",
@@ -696,9 +804,16 @@ impl Phenotype for SwarmPhenotype {
         }
         let dt = dt.min(0.05);
         self.grid.rebuild(&self.pos);
+        let mut turned = 0.0f32;
         for (h, v) in self.heads.iter_mut().zip(&self.vel) {
-            *h = unit(*v);
+            let now = unit(*v);
+            // The last step's heading against this one's: |sin| of the turn.
+            turned += (h[0] * now[1] - h[1] * now[0]).abs();
+            *h = now;
         }
+        self.turned += f64::from(turned);
+        self.neighbours = 0;
+        self.closeness = 0.0;
         for i in 0..self.pos.len() {
             let v = self.steer(i, dt);
             self.next[i] = v;
@@ -712,8 +827,15 @@ impl Phenotype for SwarmPhenotype {
         self.steps = self.steps.wrapping_add(1);
         self.coherence_sum += f64::from(self.polarisation());
         self.coherence_samples += 1;
+        if self.neighbours > 0 {
+            self.spacing_sum += f64::from(self.closeness / self.neighbours as f32);
+            self.spacing_samples += 1;
+        }
         if self.steps % COMPACTNESS_EVERY == 1 {
-            self.compactness_sum += f64::from(self.compactness_now());
+            // One centroid (four trigonometric calls a bit) for both measures.
+            let c = self.centroid();
+            self.compactness_sum += f64::from(self.compactness_about(c));
+            self.milling_sum += f64::from(self.milling_about(c));
             self.compactness_samples += 1;
         }
     }
@@ -721,7 +843,7 @@ impl Phenotype for SwarmPhenotype {
     fn draw(&self, out: &mut DrawList) {
         out.rect([-HALF, -HALF], [HALF, HALF], self.background);
         if self.params.attractor > 0.05 {
-            let a = (40.0 + 100.0 * self.params.attractor / 1.5) as u8;
+            let a = (40.0 + 100.0 * self.params.attractor / MAX_ATTRACTOR) as u8;
             out.circle(self.attractor, 0.03, Rgba::new(255, 255, 255, a), 0.006);
         }
         for i in 0..self.count() {
@@ -735,6 +857,15 @@ impl Phenotype for SwarmPhenotype {
         }
         if let Some(t) = terms.get_mut(1) {
             *t = self.compactness();
+        }
+    }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (slot, v) in out
+            .iter_mut()
+            .zip([self.milling(), self.spacing(), self.turning()])
+        {
+            *slot = v;
         }
     }
 
@@ -905,6 +1036,77 @@ mod tests {
         let t = testing::fitness(&r, 2);
         assert!((t[0] - (pol / 120.0) as f32).abs() < 1e-4, "{t:?}");
         assert!(t[1] > 0.0 && t[1] <= 1.0);
+    }
+
+    #[test]
+    fn descriptors_are_in_range_differ_and_mean_what_they_say() {
+        let m = Swarm::manifest();
+        let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+        assert_eq!(ids, ["milling", "spacing", "turning"]);
+        assert!(m.capabilities.contains(Capabilities::DESCRIPTORS));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        // A whole default evaluation: mills take a few seconds to form.
+        let describe = |g: &[f32], seed: u64| {
+            let mut p = testing::build::<Swarm>(g, seed);
+            testing::run(&mut p, 8.0);
+            let mut out = [0.0; 3];
+            p.descriptor(&mut out);
+            out
+        };
+        let mut rng = Rng::new(31);
+        let found: Vec<[f32; 3]> = (0..6)
+            .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
+            .collect();
+        for d in &found {
+            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?}");
+        }
+        // Every descriptor tells random swarms apart.
+        for i in 0..3 {
+            let (lo, hi) = found
+                .iter()
+                .fold((1.0f32, 0.0f32), |(lo, hi), d| (lo.min(d[i]), hi.max(d[i])));
+            assert!(hi - lo > 0.1, "descriptor {i}: {found:?}");
+        }
+        // Milling: a ring circling its centre is a mill, the same ring
+        // flying one way is not.
+        let mut p = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 0.0)]), 1);
+        let n = p.count();
+        for i in 0..n {
+            let a = TAU * i as f32 / n as f32;
+            p.pos[i] = [0.4 * a.cos(), 0.4 * a.sin()];
+            p.vel[i] = [-0.3 * a.sin(), 0.3 * a.cos()];
+        }
+        assert!(p.milling_now() > 0.99, "{}", p.milling_now());
+        p.vel.iter_mut().for_each(|v| *v = [0.3, 0.1]);
+        assert!(p.milling_now() < 0.01, "{}", p.milling_now());
+        // Spacing: bits piled into one spot against bits scattered evenly.
+        let spacing = |spread: f32| {
+            let mut p = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 1.0)]), 1);
+            let mut rng = Rng::new(5);
+            for q in p.pos.iter_mut() {
+                *q = [rng.range(-spread, spread), rng.range(-spread, spread)];
+            }
+            p.step(testing::DT);
+            p.spacing()
+        };
+        let (piled, scattered) = (spacing(0.005), spacing(HALF));
+        assert!(piled < 0.05 && scattered > 0.7, "{piled} vs {scattered}");
+        // Turning: noisy bits zigzag, quiet ones with nothing to answer glide.
+        let quiet = [
+            (gene::COHESION, 0.0),
+            (gene::SEPARATION, 0.0),
+            (gene::ALIGNMENT, 0.0),
+            (gene::ATTRACTOR, 0.0),
+        ];
+        let glide = describe(
+            &genes_with(&[&quiet[..], &[(gene::NOISE, 0.0)]].concat()),
+            2,
+        )[2];
+        let zigzag = describe(
+            &genes_with(&[&quiet[..], &[(gene::NOISE, 1.0)]].concat()),
+            2,
+        )[2];
+        assert!(glide < 0.01 && zigzag > 0.3, "{glide} vs {zigzag}");
     }
 
     #[test]

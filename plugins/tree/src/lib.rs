@@ -14,10 +14,11 @@
 
 #![warn(missing_docs)]
 
-use std::f32::consts::{FRAC_PI_2, PI};
+use std::f32::consts::FRAC_PI_2;
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Species, View,
+    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
+    Species, View,
 };
 
 /// The picture space (y up). The space-filling fitness only counts vertices
@@ -66,9 +67,9 @@ pub mod gene {
     pub const COUNT: usize = 8;
 }
 
-/// The largest branching angle, 135 degrees: beyond it branches fold back
+/// The largest branching angle, in degrees: beyond it branches fold back
 /// onto their parents and the tree stops reading as a tree.
-const MAX_ANGLE: f32 = 0.75 * PI;
+const MAX_ANGLE_DEGREES: f32 = 135.0;
 
 /// Trunk colour (bark brown) and tip colour (leaf green).
 const TRUNK: [f32; 3] = [110.0, 72.0, 40.0];
@@ -100,21 +101,47 @@ pub struct TreeParams {
 }
 
 impl TreeParams {
-    /// Scales a genome to a shape.
+    /// Reads a genome as a shape, each gene in the units [`gene_table`]
+    /// declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
         Self {
-            base: [
-                genes.range(gene::X, -0.8, 0.8),
-                genes.range(gene::Y, -1.0, 0.5),
-            ],
-            angle1: genes.range(gene::ANGLE1, 0.0, MAX_ANGLE),
-            angle2: genes.range(gene::ANGLE2, 0.0, MAX_ANGLE),
-            size: genes.range(gene::SIZE, 0.05, 0.6),
-            levels: genes.int(gene::LEVELS, 1, MAX_LEVELS) as u32,
-            length_ratio: genes.range(gene::LENGTH_RATIO, 0.5, 0.9),
-            thickness: genes.range(gene::THICKNESS, 0.004, 0.05),
+            base: [genes.value(gene::X), genes.value(gene::Y)],
+            // Declared in degrees (a bounded range, not a full turn), used in radians.
+            angle1: genes.value(gene::ANGLE1).to_radians(),
+            angle2: genes.value(gene::ANGLE2).to_radians(),
+            size: genes.value(gene::SIZE),
+            levels: genes.int(gene::LEVELS) as u32,
+            length_ratio: genes.value(gene::LENGTH_RATIO),
+            thickness: genes.value(gene::THICKNESS),
         }
     }
+}
+
+/// The gene table, in genome order (see [`gene`]): the one place each
+/// gene's range is written. Lengths are in view units, the picture being 2
+/// wide.
+pub fn gene_table() -> [GeneInfo; gene::COUNT] {
+    [
+        GeneInfo::real("x", "X", -0.8, 0.8).doc("Horizontal position of the trunk's base"),
+        GeneInfo::real("y", "Y", -1.0, 0.5)
+            .doc("Vertical position of the trunk's base (-1 is the bottom edge)"),
+        // Bounded, not cyclic: 0 and 135 degrees are opposite shapes, so
+        // mutation must reflect at the ends rather than wrap.
+        GeneInfo::real("angle1", "Angle 1", 0.0, MAX_ANGLE_DEGREES)
+            .unit("°")
+            .doc("Counter-clockwise turn of every left branch from its parent"),
+        GeneInfo::real("angle2", "Angle 2", 0.0, MAX_ANGLE_DEGREES)
+            .unit("°")
+            .doc("Clockwise turn of every right branch from its parent"),
+        GeneInfo::real("size", "Size", 0.05, 0.6)
+            .doc("Length of the trunk, in picture half-widths"),
+        GeneInfo::integer("levels", "Levels", 1, MAX_LEVELS)
+            .doc("How many times the tree forks (1 is a bare trunk)"),
+        GeneInfo::real("length-ratio", "Length ratio", 0.5, 0.9)
+            .doc("Each level's branch length over its parent's"),
+        GeneInfo::real("thickness", "Thickness", 0.004, 0.05)
+            .doc("Width of the trunk's line, in picture half-widths; branches taper from it"),
+    ]
 }
 
 /// One branch: a segment and the generation it belongs to (0 = trunk).
@@ -140,6 +167,8 @@ pub struct TreePhenotype {
     raw: f64,
     /// Its normalised value, see [`normalise_space_filling`].
     space_filling: f32,
+    /// The behaviour descriptors (see [`descriptor`]), computed once at build.
+    descriptors: [f32; descriptor::COUNT],
 }
 
 impl TreePhenotype {
@@ -187,6 +216,7 @@ impl TreePhenotype {
         vertices.push(params.base);
         vertices.extend(segments.iter().map(|s| s.b));
         let raw = space_filling_raw(&vertices, &BOUNDS);
+        let descriptors = describe(&vertices);
         Self {
             segments,
             vertices,
@@ -194,6 +224,7 @@ impl TreePhenotype {
             thickness: params.thickness,
             raw,
             space_filling: normalise_space_filling(raw),
+            descriptors,
         }
     }
 
@@ -211,6 +242,77 @@ impl TreePhenotype {
     pub fn space_filling(&self) -> f32 {
         self.space_filling
     }
+}
+
+/// The behaviour descriptors' slots, in the order the manifest declares them.
+///
+/// A tree does not move, so its behaviour is its form: these say how it
+/// spreads, in ways a user would call different shapes (a tall spire
+/// against a flat umbrella, a crown that rises against one that weeps or
+/// curls back down, a tree blown to the left against one blown to the
+/// right). None of them measures size, which the fitness already rewards,
+/// and none depends on where the trunk stands (genes X and Y).
+pub mod descriptor {
+    /// Width of the whole tree over its width plus its height.
+    pub const WIDTH: usize = 0;
+    /// Whether the crown rises or hangs.
+    pub const RISE: usize = 1;
+    /// Which side the crown leans to.
+    pub const LEAN: usize = 2;
+    /// Number of descriptors.
+    pub const COUNT: usize = 3;
+}
+
+/// The descriptors of the tree whose vertices are `vertices` (the root,
+/// the trunk's tip, then the crown's branch points), each in `[0, 1]`.
+///
+/// Width is the bounding box's width over width plus height (0 a bare
+/// trunk, 0.5 as wide as tall, 1 flat; random trees reach about 0.65, the
+/// upright trunk keeping them from being much wider than tall). Rise and
+/// lean are the crown's mean vertical and horizontal offset from the
+/// trunk's tip over its mean distance from it,
+/// mapped from `[-1, 1]` to `[0, 1]` (rise 0 hanging straight down, 1
+/// straight up; lean 0 all to the left, 1 all to the right). They are
+/// measured from the trunk's tip rather than the root because the trunk,
+/// the longest line, would otherwise make every tree rise. A bare trunk has
+/// no crown: it counts as rising straight up, leaning nowhere.
+pub fn describe(vertices: &[[f32; 2]]) -> [f32; descriptor::COUNT] {
+    let mut out = [0.0, 1.0, 0.5];
+    let Some(&root) = vertices.first() else {
+        return out;
+    };
+    let (mut lo, mut hi) = (root, root);
+    for v in vertices {
+        for k in 0..2 {
+            lo[k] = lo[k].min(v[k]);
+            hi[k] = hi[k].max(v[k]);
+        }
+    }
+    let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+    if w + h > 0.0 {
+        out[descriptor::WIDTH] = w / (w + h);
+    }
+    if let [_, tip, crown @ ..] = vertices {
+        // f64 sums: a 10-level crown has a thousand points.
+        let (mut dx, mut dy, mut dist) = (0.0f64, 0.0f64, 0.0f64);
+        for v in crown {
+            let (x, y) = (f64::from(v[0] - tip[0]), f64::from(v[1] - tip[1]));
+            dx += x;
+            dy += y;
+            dist += x.hypot(y);
+        }
+        if dist > 0.0 {
+            out[descriptor::RISE] = (0.5 + 0.5 * dy / dist) as f32;
+            out[descriptor::LEAN] = (0.5 + 0.5 * dx / dist) as f32;
+        }
+    }
+    out.map(|d| {
+        if d.is_finite() {
+            d.clamp(0.0, 1.0)
+        } else {
+            0.5
+        }
+    })
 }
 
 /// Maps the raw sum to the reported scale, `log10(1 + raw) / 5` (see
@@ -289,46 +391,7 @@ impl Species for Tree {
                  fitness adds up the distances between every pair of branch points inside the \
                  picture, so it rewards big, bushy trees that spread out to fill the frame.",
             )
-            .gene(
-                "x",
-                "X",
-                "Horizontal position of the trunk's base, -0.8 to 0.8",
-            )
-            .gene(
-                "y",
-                "Y",
-                "Vertical position of the trunk's base, -1 (bottom) to 0.5",
-            )
-            .gene(
-                "angle1",
-                "Angle 1",
-                "Turn of every left branch, 0 to 135 degrees",
-            )
-            .gene(
-                "angle2",
-                "Angle 2",
-                "Turn of every right branch, 0 to 135 degrees",
-            )
-            .gene(
-                "size",
-                "Size",
-                "Length of the trunk, 0.05 to 0.6 of the picture's half-width",
-            )
-            .gene(
-                "levels",
-                "Levels",
-                "How many times the tree forks: 1 (bare trunk) to 10 levels",
-            )
-            .gene(
-                "length-ratio",
-                "Length ratio",
-                "Each level's length over its parent's, 0.5 to 0.9",
-            )
-            .gene(
-                "thickness",
-                "Thickness",
-                "Width of the trunk's line; branches taper from it",
-            )
+            .genes(gene_table())
             .fitness(FitnessInfo::reward(
                 "space-filling",
                 "Space filling",
@@ -337,6 +400,24 @@ impl Species for Tree {
                  reported as log10(1 + S) / 5: a bare trunk under 0.05, a middling random tree \
                  0.15 to 0.75, a bushy tree filling the frame 1 or a little more",
             ))
+            .descriptor(
+                "width",
+                "Width",
+                "The tree's width over its width plus height: 0 a bare upright trunk, 0.5 as \
+                 wide as tall, 1 flat",
+            )
+            .descriptor(
+                "rise",
+                "Rise",
+                "Where the crown grows from the trunk's tip: 0 hanging straight down, 0.5 level, \
+                 1 straight up",
+            )
+            .descriptor(
+                "lean",
+                "Lean",
+                "Which side of the trunk's tip the crown grows: 0 all left, 0.5 balanced, 1 all \
+                 right",
+            )
             .duration(1.0)
             .view(View::plane(BOUNDS))
     }
@@ -372,6 +453,12 @@ impl Phenotype for TreePhenotype {
             *t = self.space_filling;
         }
     }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        for (o, d) in out.iter_mut().zip(self.descriptors) {
+            *o = d;
+        }
+    }
 }
 
 export_species!(Tree);
@@ -389,20 +476,27 @@ mod tests {
         testing::random_genes(rng, gene::COUNT)
     }
 
-    /// Genes as the scaled values they stand for (the inverse of `from_genes`).
+    /// Genes as the values they stand for (angles in radians): the inverse
+    /// of `from_genes`, through the declared gene table.
     fn genes_for(x: f32, y: f32, a1: f32, a2: f32, size: f32, levels: u32, ratio: f32) -> Vec<f32> {
-        let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        vec![
-            unit(x, -0.8, 0.8),
-            unit(y, -1.0, 0.5),
-            unit(a1, 0.0, MAX_ANGLE),
-            unit(a2, 0.0, MAX_ANGLE),
-            unit(size, 0.05, 0.6),
-            // The middle of the level's bucket, safe from rounding.
-            (levels as f32 - 0.5) / MAX_LEVELS as f32,
-            unit(ratio, 0.5, 0.9),
-            0.5,
-        ]
+        let table = gene_table();
+        let values = [
+            x,
+            y,
+            a1.to_degrees(),
+            a2.to_degrees(),
+            size,
+            // The middle of the level's share, safe from rounding.
+            levels as f32,
+            ratio,
+        ];
+        let mut g: Vec<f32> = table
+            .iter()
+            .zip(values)
+            .map(|(t, v)| t.unit_of(v))
+            .collect();
+        g.push(0.5);
+        g
     }
 
     #[test]
@@ -431,6 +525,37 @@ mod tests {
         assert_eq!(m.fitness[0].id.as_str(), "space-filling");
         assert_eq!(m.fitness[0].sense.sign(), Some(1.0));
         assert_eq!(m.view.bounds, BOUNDS);
+    }
+
+    #[test]
+    fn the_gene_table_reads_genes_as_before() {
+        // The ranges moved from `from_genes` into the table; a stored genome
+        // must still grow the same tree (the angles up to rounding, as they
+        // are now declared in degrees).
+        let m = Tree::manifest();
+        assert_eq!(m.genes[gene::LEVELS].kind, phenotype_api::GeneKind::INTEGER);
+        for i in [gene::ANGLE1, gene::ANGLE2] {
+            assert_eq!(m.genes[i].kind, phenotype_api::GeneKind::CONTINUOUS);
+            assert_eq!(m.genes[i].unit.as_str(), "°");
+        }
+        let mut rng = Rng::new(99);
+        for _ in 0..200 {
+            let u = random_genes(&mut rng);
+            let p = TreeParams::from_genes(&Genes::new(&m.genes, &u));
+            let range = |i: usize, lo: f32, hi: f32| lo + (hi - lo) * u[i];
+            assert_eq!(
+                p.base,
+                [range(gene::X, -0.8, 0.8), range(gene::Y, -1.0, 0.5)]
+            );
+            for (got, i) in [(p.angle1, gene::ANGLE1), (p.angle2, gene::ANGLE2)] {
+                assert!((got - range(i, 0.0, 0.75 * std::f32::consts::PI)).abs() < 1e-6);
+            }
+            assert_eq!(p.size, range(gene::SIZE, 0.05, 0.6));
+            let levels = 1 + ((u[gene::LEVELS] * 10.0).floor() as u32).min(9);
+            assert_eq!(p.levels, levels);
+            assert_eq!(p.length_ratio, range(gene::LENGTH_RATIO, 0.5, 0.9));
+            assert_eq!(p.thickness, range(gene::THICKNESS, 0.004, 0.05));
+        }
     }
 
     #[test]
@@ -583,6 +708,89 @@ mod tests {
             clip([-2.0, 0.0], [2.0, 0.0], &r),
             Some(([-1.0, 0.0], [1.0, 0.0]))
         );
+    }
+
+    fn descriptors_of(p: &TreePhenotype) -> [f32; descriptor::COUNT] {
+        let mut d = [0.0; descriptor::COUNT];
+        p.descriptor(&mut d);
+        d
+    }
+
+    #[test]
+    fn descriptors_are_in_range_and_tell_random_trees_apart() {
+        let m = Tree::manifest();
+        let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
+        assert_eq!(ids, ["width", "rise", "lean"]);
+        assert!(m
+            .capabilities
+            .contains(phenotype_api::Capabilities::DESCRIPTORS));
+        let mut rng = Rng::new(17);
+        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+        genomes.extend((0..300).map(|_| random_genes(&mut rng)));
+        let all: Vec<[f32; descriptor::COUNT]> = genomes
+            .iter()
+            .map(|g| {
+                let mut p = build(g);
+                testing::run(&mut p, 1.0);
+                descriptors_of(&p)
+            })
+            .collect();
+        for (d, g) in all.iter().zip(&genomes) {
+            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
+        }
+        // Ten random trees already spread over a good part of each axis.
+        for k in 0..descriptor::COUNT {
+            let few = all[2..12].iter().map(|d| d[k]);
+            let (lo, hi) = few.fold((1.0f32, 0.0f32), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            assert!(hi - lo > 0.1, "descriptor {k}: {lo} to {hi}");
+        }
+    }
+
+    #[test]
+    fn descriptors_read_the_trees_form() {
+        // A bare trunk: no width, rising, balanced.
+        let trunk = build(&genes_for(0.0, -0.5, 0.3, 0.3, 0.4, 1, 0.7));
+        assert_eq!(descriptors_of(&trunk), [0.0, 1.0, 0.5]);
+        // Mirror-image angles: balanced. Wider angles: wider and lower.
+        let narrow = descriptors_of(&build(&genes_for(0.0, -0.8, 0.3, 0.3, 0.3, 6, 0.7)));
+        let wide = descriptors_of(&build(&genes_for(0.0, -0.8, 1.2, 1.2, 0.3, 6, 0.7)));
+        for d in [narrow, wide] {
+            assert!((d[descriptor::LEAN] - 0.5).abs() < 1e-4, "{d:?}");
+        }
+        assert!(wide[descriptor::WIDTH] > narrow[descriptor::WIDTH] + 0.1);
+        assert!(wide[descriptor::RISE] < narrow[descriptor::RISE] - 0.1);
+        // Branches hanging down past the horizontal on both sides.
+        let weeping = descriptors_of(&build(&genes_for(0.0, 0.0, 2.2, 2.2, 0.3, 2, 0.7)));
+        assert!(weeping[descriptor::RISE] < 0.3, "{weeping:?}");
+        // Left branches turning further than right ones lean the crown left.
+        let left = descriptors_of(&build(&genes_for(0.0, -0.8, 1.2, 0.1, 0.3, 6, 0.7)));
+        let right = descriptors_of(&build(&genes_for(0.0, -0.8, 0.1, 1.2, 0.3, 6, 0.7)));
+        assert!(left[descriptor::LEAN] < 0.4 && right[descriptor::LEAN] > 0.6);
+        assert!((left[descriptor::LEAN] + right[descriptor::LEAN] - 1.0).abs() < 1e-3);
+        // Where the trunk stands is not form.
+        let moved = descriptors_of(&build(&genes_for(0.5, -0.2, 1.2, 0.1, 0.3, 6, 0.7)));
+        for (a, b) in moved.iter().zip(left) {
+            assert!((a - b).abs() < 1e-4, "{moved:?} {left:?}");
+        }
+    }
+
+    /// Prints the spread of each descriptor over random trees (run with
+    /// `--ignored --nocapture`): quantiles 0, 5, 25, 50, 75, 95 and 100%.
+    #[test]
+    #[ignore]
+    fn print_descriptor_distribution() {
+        let mut rng = Rng::new(1);
+        let mut d: Vec<[f32; descriptor::COUNT]> = (0..2000)
+            .map(|_| descriptors_of(&build(&random_genes(&mut rng))))
+            .collect();
+        for k in 0..descriptor::COUNT {
+            d.sort_by(|a, b| a[k].total_cmp(&b[k]));
+            let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
+                .iter()
+                .map(|q| format!("{:.3}", d[((d.len() - 1) as f32 * q) as usize][k]))
+                .collect();
+            println!("descriptor {k}: {}", q.join(" "));
+        }
     }
 
     /// Prints the score distribution of random trees (run with `--ignored --nocapture`),

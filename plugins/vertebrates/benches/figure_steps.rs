@@ -52,8 +52,9 @@ fn largest() -> Vec<f32> {
 }
 
 fn main() {
+    let manifest = Vertebrates::manifest();
     let worst = largest();
-    let v = grow(&Genes::new(&worst)).expect("it grows");
+    let v = grow(&Genes::new(&manifest.genes, &worst)).expect("it grows");
     assert_eq!(v.plan.limbs().len(), 28, "the largest vertebrate");
     let mut rng = Rng::new(11);
     let random: Vec<Vec<f32>> = (0..64)
@@ -61,7 +62,7 @@ fn main() {
         .collect();
     let limbs: usize = random
         .iter()
-        .map(|g| grow(&Genes::new(g)).map_or(0, |v| v.plan.limbs().len()))
+        .map(|g| grow(&Genes::new(&manifest.genes, g)).map_or(0, |v| v.plan.limbs().len()))
         .sum();
     let w = steps_per_second(&[worst]);
     let r = steps_per_second(&random);
@@ -71,5 +72,4 @@ fn main() {
         "  random genomes (mean {:.1} limbs): {r:>10.0}",
         limbs as f64 / random.len() as f64
     );
-    let _ = Vertebrates::manifest();
 }

@@ -29,13 +29,13 @@
 
 #![warn(missing_docs)]
 
-use std::f32::consts::{FRAC_PI_2, PI, TAU};
+use std::f32::consts::{FRAC_PI_2, PI};
 
 use articulated::{
-    declare_fitness, declare_scan_genes, declare_series, Dim, Figure, Limb, Plan, Ratio, Scan,
-    Series, Sine, Style,
+    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
+    Scan, Series, Sine, Style,
 };
-use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
 /// The ground region (x by z) the camera frames at the start, and the size
 /// of the ground grid drawn around the figure.
@@ -55,9 +55,6 @@ pub const MAX_LIMB_SEGMENTS: usize = 4;
 /// The largest swing of a joint angle, radians either side of rest (60
 /// degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
-
-/// Degrees to radians.
-const DEG: f32 = PI / 180.0;
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -128,6 +125,28 @@ pub enum Role {
     },
 }
 
+impl Role {
+    /// The name of this limb's joint in the skeleton: `body_{i}` along the
+    /// backbone, `leg_l{pair}_{segment}` and `leg_r{pair}_{segment}` in the
+    /// limbs.
+    pub fn joint_name(&self) -> String {
+        match *self {
+            Role::Body(i) => format!("body_{i}"),
+            Role::Limb {
+                pair,
+                side,
+                segment,
+            } => {
+                let s = match side {
+                    Side::Left => 'l',
+                    Side::Right => 'r',
+                };
+                format!("leg_{s}{pair}_{segment}")
+            }
+        }
+    }
+}
+
 /// A grown vertebrate: its plan and what each limb of the plan is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vertebrate {
@@ -157,13 +176,13 @@ struct Motor {
 impl Motor {
     fn from_genes(genes: &Genes<'_>) -> Self {
         Self {
-            pitch_amp: Series::from_genes(genes, gene::PITCH_AMPLITUDE, 0.0, MAX_AMPLITUDE),
-            veer_amp: Series::from_genes(genes, gene::VEER_AMPLITUDE, 0.0, MAX_AMPLITUDE),
-            pitch_phase: Series::from_genes(genes, gene::PITCH_PHASE, 0.0, TAU),
-            veer_phase: Series::from_genes(genes, gene::VEER_PHASE, 0.0, TAU),
-            pitch_on: Series::from_genes(genes, gene::PITCH_SWITCH, 0.0, 1.0),
-            veer_on: Series::from_genes(genes, gene::VEER_SWITCH, 0.0, 1.0),
-            veer_ratio: Ratio::from_unit(genes.unit(gene::VEER_RATIO)),
+            pitch_amp: Series::radians(genes, gene::PITCH_AMPLITUDE),
+            veer_amp: Series::radians(genes, gene::VEER_AMPLITUDE),
+            pitch_phase: Series::radians(genes, gene::PITCH_PHASE),
+            veer_phase: Series::radians(genes, gene::VEER_PHASE),
+            pitch_on: Series::from_genes(genes, gene::PITCH_SWITCH),
+            veer_on: Series::from_genes(genes, gene::VEER_SWITCH),
+            veer_ratio: Ratio::from_gene(genes, gene::VEER_RATIO),
         }
     }
 
@@ -186,22 +205,20 @@ impl Motor {
 
 /// Grows the vertebrate the genes describe.
 pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
-    let body_segments = genes.int(gene::BODY_SEGMENTS, 1, MAX_BODY_SEGMENTS as i32) as usize;
-    let limb_pairs = genes.int(gene::LIMB_PAIRS, 1, MAX_LIMB_PAIRS as i32) as usize;
-    let limb_segments = genes.int(gene::LIMB_SEGMENTS, 1, MAX_LIMB_SEGMENTS as i32) as usize;
-    let body_pitch = genes.range(gene::BODY_PITCH, -45.0 * DEG, 45.0 * DEG);
-    let branch_pitch = genes.range(gene::BRANCH_PITCH, -90.0 * DEG, 45.0 * DEG);
-    let branch_veer = genes.range(gene::BRANCH_VEER, -60.0 * DEG, 60.0 * DEG);
-    let pitch_change = genes.range(gene::PAIR_PITCH_CHANGE, -30.0 * DEG, 30.0 * DEG);
-    let veer_change = genes.range(gene::PAIR_VEER_CHANGE, -45.0 * DEG, 45.0 * DEG);
-    let limb_pitch = genes.range(gene::LIMB_PITCH, -90.0 * DEG, 90.0 * DEG);
-    let limb_veer = genes.range(gene::LIMB_VEER, -60.0 * DEG, 60.0 * DEG);
+    let count = |i: usize, max: usize| genes.int(i).clamp(1, max as i32) as usize;
+    let body_segments = count(gene::BODY_SEGMENTS, MAX_BODY_SEGMENTS);
+    let limb_pairs = count(gene::LIMB_PAIRS, MAX_LIMB_PAIRS);
+    let limb_segments = count(gene::LIMB_SEGMENTS, MAX_LIMB_SEGMENTS);
+    let body_pitch = genes.radians(gene::BODY_PITCH);
+    let branch_pitch = genes.radians(gene::BRANCH_PITCH);
+    let branch_veer = genes.radians(gene::BRANCH_VEER);
+    let pitch_change = genes.radians(gene::PAIR_PITCH_CHANGE);
+    let veer_change = genes.radians(gene::PAIR_VEER_CHANGE);
+    let limb_pitch = genes.radians(gene::LIMB_PITCH);
+    let limb_veer = genes.radians(gene::LIMB_VEER);
     let motor = Motor::from_genes(genes);
 
-    let mut plan = Plan::new(
-        Dim::Spatial,
-        articulated::base_frequency(genes, gene::FREQUENCY),
-    );
+    let mut plan = Plan::new(Dim::Spatial, genes.value(gene::FREQUENCY));
     let mut roles = Vec::new();
     let mut joint = 0;
     // The backbone, from the head (the root) backwards along -x: the first
@@ -217,7 +234,7 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
                 .pitching(pitch)
                 .yawing(veer)
         };
-        spine.push(plan.add(limb)?);
+        spine.push(plan.add_named(&Role::Body(i).joint_name(), limb)?);
         roles.push(Role::Body(i));
     }
     // The limb pairs: pair k on the rear end of body segment k, or, when the
@@ -253,12 +270,13 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
                     Side::Left => left,
                     Side::Right => left.mirrored(),
                 };
-                *parent = plan.add(limb)?;
-                roles.push(Role::Limb {
+                let role = Role::Limb {
                     pair: k,
                     side,
                     segment: s,
-                });
+                };
+                *parent = plan.add_named(&role.joint_name(), limb)?;
+                roles.push(role);
                 if s == 0 && side == Side::Left {
                     first_left.push(*parent);
                 }
@@ -274,6 +292,88 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
         limb_pairs,
         limb_segments,
     })
+}
+
+/// The ten morphology genes of appendix A, in its order. The joint
+/// angles are bounded (their ends are far apart in meaning), so they are
+/// real numbers in degrees, not cyclic angles.
+fn morphology_genes() -> [GeneInfo; 10] {
+    let count = |id: &str, label: &str, max: usize, doc: &str| {
+        GeneInfo::integer(id, label, 1, max as i32).doc(doc)
+    };
+    let degrees = |id: &str, label: &str, lo: f32, hi: f32, doc: &str| {
+        GeneInfo::real(id, label, lo, hi).unit("°").doc(doc)
+    };
+    [
+        count(
+            "body-segments",
+            "Body segments",
+            MAX_BODY_SEGMENTS,
+            "Segments in the backbone",
+        ),
+        degrees(
+            "body-pitch",
+            "Body pitch",
+            -45.0,
+            45.0,
+            "Pitch of the joints between body segments: negative down, positive up",
+        ),
+        count(
+            "limb-pairs",
+            "Limb pairs",
+            MAX_LIMB_PAIRS,
+            "Opposing pairs of limbs",
+        ),
+        degrees(
+            "branch-pitch",
+            "Branch pitch",
+            -90.0,
+            45.0,
+            "Pitch at which a limb pair branches off: -90 is straight down",
+        ),
+        degrees(
+            "branch-veer",
+            "Branch veer",
+            -60.0,
+            60.0,
+            "Veer at which a limb pair branches off, from sideways: negative forward, positive \
+             back",
+        ),
+        degrees(
+            "pair-pitch-change",
+            "Pair pitch change",
+            -30.0,
+            30.0,
+            "How the branch pitch changes from one limb pair to the next",
+        ),
+        degrees(
+            "pair-veer-change",
+            "Pair veer change",
+            -45.0,
+            45.0,
+            "How the branch veer changes from one limb pair to the next",
+        ),
+        count(
+            "limb-segments",
+            "Limb segments",
+            MAX_LIMB_SEGMENTS,
+            "Segments in every limb",
+        ),
+        degrees(
+            "limb-pitch",
+            "Limb pitch",
+            -90.0,
+            90.0,
+            "Pitch of the joints between limb segments",
+        ),
+        degrees(
+            "limb-veer",
+            "Limb veer",
+            -60.0,
+            60.0,
+            "Veer of the joints between limb segments",
+        ),
+    ]
 }
 
 /// The Vertebrates species.
@@ -305,105 +405,53 @@ impl Species for Vertebrates {
                  animal is and where its feet touch; the red cross marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
-            .gene(
-                "body-segments",
-                "Body segments",
-                "Segments in the backbone, 1 to 4",
-            )
-            .gene(
-                "body-pitch",
-                "Body pitch",
-                "Pitch of the joints between body segments: -45 (down) to 45 (up) degrees",
-            )
-            .gene(
-                "limb-pairs",
-                "Limb pairs",
-                "Opposing pairs of limbs, 1 to 3",
-            )
-            .gene(
-                "branch-pitch",
-                "Branch pitch",
-                "Pitch at which a limb pair branches off: -90 (straight down) to 45 degrees",
-            )
-            .gene(
-                "branch-veer",
-                "Branch veer",
-                "Veer at which a limb pair branches off, -60 (forward) to 60 (back) degrees \
-                 from sideways",
-            )
-            .gene(
-                "pair-pitch-change",
-                "Pair pitch change",
-                "How the branch pitch changes from one limb pair to the next, -30 to 30 degrees",
-            )
-            .gene(
-                "pair-veer-change",
-                "Pair veer change",
-                "How the branch veer changes from one limb pair to the next, -45 to 45 degrees",
-            )
-            .gene(
-                "limb-segments",
-                "Limb segments",
-                "Segments in every limb, 1 to 4",
-            )
-            .gene(
-                "limb-pitch",
-                "Limb pitch",
-                "Pitch of the joints between limb segments, -90 to 90 degrees",
-            )
-            .gene(
-                "limb-veer",
-                "Limb veer",
-                "Veer of the joints between limb segments, -60 to 60 degrees",
-            )
-            .gene(
-                "frequency",
-                "Frequency",
-                &articulated::base_frequency_doc("the pitch motions"),
-            )
-            .gene(
+            .genes(morphology_genes())
+            .gene(articulated::frequency_gene("the pitch motions"))
+            .gene(articulated::ratio_gene(
                 "veer-frequency",
                 "Veer frequency",
-                "The veer motions' rhythm: half (low third), equal to (middle) or twice (top \
-                 third) the base frequency",
-            );
-        let series = [
-            (
+                "The veer motions'",
+            ));
+        // A joint's motion is on where the switch series is at 0.5 or more.
+        let switch = |id: &str, label: &str| GeneInfo::real(id, label, 0.0, 1.0);
+        let m = m
+            .genes(declare_series(
                 "pitch-amplitude",
                 "Pitch amplitude",
                 "pitch swing",
-                "0 to 60 degrees",
-            ),
-            (
+                amplitude_gene,
+            ))
+            .genes(declare_series(
                 "veer-amplitude",
                 "Veer amplitude",
                 "veer swing",
-                "0 to 60 degrees",
-            ),
-            (
+                amplitude_gene,
+            ))
+            .genes(declare_series(
                 "pitch-phase",
                 "Pitch phase",
                 "pitch phase",
-                "0 to 360 degrees",
-            ),
-            ("veer-phase", "Veer phase", "veer phase", "0 to 360 degrees"),
-            (
+                phase_gene,
+            ))
+            .genes(declare_series(
+                "veer-phase",
+                "Veer phase",
+                "veer phase",
+                phase_gene,
+            ))
+            .genes(declare_series(
                 "pitch-switch",
                 "Pitch switch",
-                "pitch on/off switch",
-                "0 to 1, on from 0.5",
-            ),
-            (
+                "pitch on/off switch (on from 0.5)",
+                switch,
+            ))
+            .genes(declare_series(
                 "veer-switch",
                 "Veer switch",
-                "veer on/off switch",
-                "0 to 1, on from 0.5",
-            ),
-        ];
-        let m = series.iter().fold(m, |m, (id, label, what, range)| {
-            declare_series(m, id, label, what, range)
-        });
-        declare_fitness(declare_scan_genes(m), articulated::fitness::DEFAULT_WEIGHTS)
+                "veer on/off switch (on from 0.5)",
+                switch,
+            ));
+        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -425,10 +473,14 @@ export_species!(Vertebrates);
 mod tests {
     use super::*;
     use articulated::{checks, term, Pose};
-    use phenotype_api::{testing, Rng};
+    use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng};
 
     fn figure(g: &[f32]) -> Figure {
         testing::build::<Vertebrates>(g, 2)
+    }
+
+    fn grow_from(g: &[f32]) -> Vertebrate {
+        grow(&Genes::new(&Vertebrates::manifest().genes, g)).unwrap()
     }
 
     fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
@@ -506,6 +558,76 @@ mod tests {
         assert_eq!(testing::check_species::<Vertebrates>(30, 10.0), Ok(()));
     }
 
+    #[test]
+    fn genes_are_declared_with_their_kinds_and_ranges() {
+        let m = Vertebrates::manifest();
+        let info = |id: &str| &m.genes[m.gene_index(id).unwrap()];
+        for id in [
+            "body-segments",
+            "limb-pairs",
+            "limb-segments",
+            "pitch-phase-size",
+        ] {
+            assert_eq!(info(id).kind, GeneKind::INTEGER, "{id}");
+        }
+        assert_eq!((info("limb-pairs").min, info("limb-pairs").max), (1.0, 3.0));
+        let branch = info("branch-pitch");
+        assert_eq!(
+            (branch.kind, branch.min, branch.max),
+            (GeneKind::CONTINUOUS, -90.0, 45.0)
+        );
+        assert_eq!(branch.unit.as_str(), "°");
+        assert_eq!(info("veer-frequency").kind, GeneKind::CHOICE);
+        assert_eq!(info("veer-phase-low").kind, GeneKind::ANGLE);
+        assert_eq!(info("pitch-switch-high").max, 1.0);
+        assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
+        assert!(m.capabilities.contains(Capabilities::HEAD));
+        assert!(m.capabilities.contains(Capabilities::SKELETON));
+    }
+
+    #[test]
+    fn the_skeleton_names_the_backbone_and_the_legs_and_its_pose_follows_the_figure() {
+        let f = figure(&quadruped());
+        let names: Vec<String> = f.skeleton().iter().map(|j| j.name.to_string()).collect();
+        assert_eq!(
+            names,
+            [
+                "root",
+                "body_0",
+                "body_1",
+                "leg_l0_0",
+                "leg_r0_0",
+                "leg_l1_0",
+                "leg_r1_0",
+                "leg_l0_0_end",
+                "leg_r0_0_end",
+                "leg_l1_0_end",
+                "leg_r1_0_end"
+            ]
+        );
+        assert_eq!(
+            checks::skeleton_follows(&mut figure(&quadruped()), 5.0),
+            Ok(())
+        );
+        assert_eq!(checks::skeletons_follow::<Vertebrates>(10, 5.0), Ok(()));
+    }
+
+    #[test]
+    fn descriptors_are_in_range_and_tell_genomes_apart() {
+        assert_eq!(checks::descriptors_vary::<Vertebrates>(6, 10.0), Ok(()));
+        // The walker's front feet are its first pair's, its hind feet the
+        // second's: it leans on the front pair and steps with both; its head
+        // stays off the ground.
+        let mut q = figure(&quadruped());
+        // Limbs 2 and 3 are the first pair, 4 and 5 the second: their ends
+        // are nodes 3 to 6.
+        assert_eq!(q.behaviour().feet(), (&[3, 4][..], &[5, 6][..]));
+        testing::run(&mut q, 10.0);
+        let d = q.descriptors();
+        assert!(d[0] > 0.5 && d[1] > 0.1, "{d:?}");
+        assert!(d[2] > 0.05 && d[3] < 0.1, "{d:?}");
+    }
+
     /// Appendix A's rules, over many random genomes.
     #[test]
     fn appendix_a_holds_for_random_genomes() {
@@ -514,7 +636,7 @@ mod tests {
         let mut seen = [[false; 5]; 3];
         for _ in 0..1000 {
             let g = testing::random_genes(&mut rng, gene::COUNT);
-            let v = grow(&Genes::new(&g)).unwrap();
+            let v = grow_from(&g);
             let p = &v.plan;
             assert!((1..=MAX_BODY_SEGMENTS).contains(&v.body_segments));
             assert!((1..=MAX_LIMB_PAIRS).contains(&v.limb_pairs));
@@ -626,7 +748,7 @@ mod tests {
 
     #[test]
     fn the_series_number_every_joint_along_the_body() {
-        let v = grow(&Genes::new(&quadruped())).unwrap();
+        let v = grow_from(&quadruped());
         assert_eq!((v.body_segments, v.limb_pairs, v.limb_segments), (2, 2, 1));
         // 1 backbone joint + 2 pairs x 2 sides = 5 joints, numbered along
         // the body: the backbone's, then pair 0 left and right, then pair 1.
@@ -665,7 +787,7 @@ mod tests {
         let mut off = quadruped();
         off[gene::PITCH_SWITCH + 3] = 0.0;
         off[gene::PITCH_SWITCH + 4] = 0.0;
-        let v = grow(&Genes::new(&off)).unwrap();
+        let v = grow_from(&off);
         assert!(v
             .plan
             .limbs()

@@ -4,20 +4,23 @@
 //! firefly circling on an epicycle (a circle riding on a circle), leaving a
 //! trail. Change it into your own. The parts:
 //!
-//! 1. the genes: what the GA evolves (each an `f32` in `[0, 1]`);
+//! 1. the genes: what the GA evolves, each declared once in the manifest
+//!    with its kind, range and unit (the gene table);
 //! 2. [`Species::manifest`]: what the tool shows users about the species;
 //! 3. [`Species::build`]: genes + seed -> a phenotype;
 //! 4. [`Phenotype`]: `step` (animate), `draw` (primitives), `fitness`
-//!    (raw terms; the tool weights and sums them), `head` (for gestures);
+//!    (raw terms; the tool weights and sums them), `head` (for gestures),
+//!    `descriptor` (what kind of behaviour it showed, for exploration);
 //! 5. `export_species!`: the one line that makes this a plugin.
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, Genes, Manifest, Phenotype, Rgba, Rng, Species,
-    View,
+    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
+    Phenotype, Rgba, Rng, Species, View,
 };
 
-/// The gene indices, in genome order. Keep ids in the manifest stable once
-/// people have saved genotype files: files refer to genes by id.
+/// The gene indices, in genome order (the order of `.gene(...)` in the
+/// manifest). Keep ids in the manifest stable once people have saved genotype
+/// files: files refer to genes by id.
 mod gene {
     pub const RADIUS: usize = 0;
     pub const SPEED: usize = 1;
@@ -66,37 +69,57 @@ impl Species for Firefly {
                  its size. The coverage fitness rewards fireflies whose trail visits \
                  much of the picture.",
             )
-            .gene("radius", "Radius", "Size of the big circle")
-            .gene("speed", "Speed", "Turns per second of the big circle")
-            .gene("epicycle", "Epicycle", "Size of the small circle riding on it")
-            .gene("ratio", "Ratio", "How many times faster the small circle turns")
-            .gene("hue", "Hue", "Colour of the firefly")
-            .gene("size", "Size", "Size of the firefly itself")
+            // The gene table: one declaration per gene, with its kind, range
+            // and unit. The tool's sliders show these values, the GA mutates
+            // by kind (angles and hues wrap around, bounded genes do not),
+            // and `build` reads them back with `genes.value(i)`.
+            .gene(GeneInfo::real("radius", "Radius", 0.1, 0.7).doc("Size of the big circle"))
+            .gene(
+                GeneInfo::real("speed", "Speed", 0.05, 0.6)
+                    .unit("turns/s")
+                    .doc("How fast the big circle turns"),
+            )
+            .gene(
+                GeneInfo::real("epicycle", "Epicycle", 0.0, 0.3)
+                    .doc("Size of the small circle riding on it"),
+            )
+            .gene(
+                GeneInfo::integer("ratio", "Ratio", 2, 7)
+                    .doc("How many times faster the small circle turns"),
+            )
+            .gene(GeneInfo::cyclic("hue", "Hue", 0.0, 360.0).unit("°").doc("Colour of the firefly"))
+            .gene(GeneInfo::real("size", "Size", 0.02, 0.08).doc("Size of the firefly itself"))
             .fitness(FitnessInfo::reward(
                 "coverage",
                 "Coverage",
                 1.0,
                 "Fraction of the picture the trail has visited (0 to 1)",
             ))
+            // Behaviour descriptors: numbers in [0, 1] saying what kind of
+            // firefly this was, so exploration keeps one of every kind.
+            .descriptor("reach", "Reach", "0: stays at the centre, 1: reaches the edge")
+            .descriptor("loopiness", "Loopiness", "0: plain circle, 1: big loops")
+            // It tracks a point: the gesture tool can make it follow a stroke.
+            .capability(Capabilities::HEAD)
             .duration(6.0)
             .view(View::plane(BOUNDS))
     }
 
     fn build(genes: &Genes<'_>, seed: u64) -> Result<FireflyPhenotype, String> {
-        // Scale each gene to what it means. `int`, `choice` and `byte` help
-        // with counts, options and colour channels.
-        let radius = genes.range(gene::RADIUS, 0.1, 0.7);
-        let epicycle = genes.range(gene::EPICYCLE, 0.0, 0.3);
+        // Each gene in its declared units: `value` for numbers, `int`,
+        // `choice`, `toggle` and `radians` for the other kinds.
+        let radius = genes.value(gene::RADIUS);
+        let epicycle = genes.value(gene::EPICYCLE);
         // Everything random comes from the seed, so the same genes and seed
         // always give the same firefly.
         let phase = Rng::new(seed).range(0.0, std::f32::consts::TAU);
         Ok(FireflyPhenotype {
             radius,
-            speed: genes.range(gene::SPEED, 0.05, 0.6),
+            speed: genes.value(gene::SPEED),
             epicycle,
-            ratio: genes.int(gene::RATIO, 2, 7) as f32,
-            color: Rgba::from_hsv(genes.unit(gene::HUE), 0.8, 1.0),
-            size: genes.range(gene::SIZE, 0.02, 0.08),
+            ratio: genes.int(gene::RATIO) as f32,
+            color: Rgba::from_hsv(genes.value(gene::HUE) / 360.0, 0.8, 1.0),
+            size: genes.value(gene::SIZE),
             phase,
             time: 0.0,
             trail: vec![[0.0, 0.0]; TRAIL],
@@ -153,6 +176,14 @@ impl Phenotype for FireflyPhenotype {
         let [x, y] = self.position(self.time);
         Some(phenotype_api::Point3::new(x, y, 0.0))
     }
+
+    fn descriptor(&self, out: &mut [f32]) {
+        // One slot per `.descriptor(...)` in the manifest, each in [0, 1].
+        // These two follow from the genes; a species whose behaviour emerges
+        // (a walker, a swarm) would measure them while stepping.
+        out[0] = ((self.radius + self.epicycle) / 1.0).min(1.0);
+        out[1] = (self.epicycle / (self.radius + self.epicycle).max(1e-6)).min(1.0);
+    }
 }
 
 export_species!(Firefly);
@@ -177,5 +208,11 @@ mod tests {
         testing::run(&mut wide, 6.0);
         let (s, w) = (testing::fitness(&small, 1)[0], testing::fitness(&wide, 1)[0]);
         assert!(w > s, "wide {w} should beat small {s}");
+    }
+
+    #[test]
+    fn genes_read_in_their_declared_units() {
+        let f = testing::build::<Firefly>(&[1.0, 0.0, 0.5, 1.0, 0.5, 0.0], 1);
+        assert_eq!((f.radius, f.speed, f.ratio, f.size), (0.7, 0.05, 7.0, 0.02));
     }
 }
