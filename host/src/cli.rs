@@ -128,8 +128,10 @@ pub struct EvolveArgs {
     /// [default: the file's, else direction-speed].
     #[arg(long, value_name = "ALGORITHM", requires = "gesture")]
     pub gesture_algorithm: Option<String>,
-    /// Hold a gene at a value in [0, 1] for the whole run, as ID=VALUE
-    /// (repeatable): every individual gets it, before each evaluation.
+    /// Hold a gene at a value for the whole run, as ID=VALUE (repeatable),
+    /// VALUE in the gene's own units (`levels=3`, `angle1=45`, `shape=square`,
+    /// see `cet species --json`): every individual gets it, before each
+    /// evaluation.
     #[arg(long = "freeze-gene", value_name = "GENE_ID=VALUE")]
     pub freeze_genes: Vec<String>,
     /// Save the final population to this genotype file.
@@ -369,7 +371,8 @@ fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
     }
 }
 
-/// `--freeze-gene ID=VALUE` flags as (gene index, value) pairs.
+/// `--freeze-gene ID=VALUE` flags as (gene index, stored value) pairs, VALUE
+/// read in the gene's declared units.
 fn parse_frozen(manifest: &Manifest, given: &[String]) -> Result<Vec<(usize, f32)>, String> {
     given
         .iter()
@@ -385,12 +388,11 @@ fn parse_frozen(manifest: &Manifest, given: &[String]) -> Result<Vec<(usize, f32
                     ids.join(", ")
                 )
             })?;
-            match value.parse::<f32>() {
-                Ok(v) if (0.0..=1.0).contains(&v) => Ok((gene, v)),
-                _ => Err(format!(
-                    "--freeze-gene {arg}: the value must be a number in [0, 1]"
-                )),
-            }
+            let info = &manifest.genes[gene];
+            let stored = info
+                .parse(value)
+                .map_err(|e| format!("--freeze-gene {arg}: {e}"))?;
+            Ok((gene, stored))
         })
         .collect()
 }

@@ -293,6 +293,46 @@ impl GeneInfo {
         }
     }
 
+    /// Reads a value as a user writes it (`"67.5"`, `"67.5°"`, `"3"`,
+    /// `"square"`, `"on"`) and returns the stored value in `[0, 1]` that
+    /// means it, or a sentence saying what is wrong (a value outside the
+    /// declared range is refused, not clamped).
+    pub fn parse(&self, text: &str) -> Result<f32, String> {
+        let text = text.trim();
+        let kind = self.known_kind();
+        if kind == GeneKind::CHOICE {
+            if let Some(k) = self.choices.iter().position(|c| c.as_str() == text) {
+                return Ok(self.unit_of(k as f32));
+            }
+        }
+        if kind == GeneKind::TOGGLE {
+            match text {
+                "on" | "true" | "1" => return Ok(self.unit_of(1.0)),
+                "off" | "false" | "0" => return Ok(self.unit_of(0.0)),
+                _ => {}
+            }
+        }
+        let number = text
+            .strip_suffix(self.unit.as_str())
+            .filter(|_| !self.unit.is_empty())
+            .unwrap_or(text)
+            .trim();
+        let expected = || match kind {
+            GeneKind::CHOICE => format!("one of {} (or its index)", self.range_text()),
+            GeneKind::TOGGLE => "on or off".to_owned(),
+            _ => format!("a number from {}", self.range_text()),
+        };
+        let v: f32 = number
+            .parse()
+            .map_err(|_| format!("`{text}` is not {}", expected()))?;
+        let (lo, hi) = (self.min.min(self.max), self.min.max(self.max));
+        let whole = matches!(kind, GeneKind::INTEGER | GeneKind::CHOICE);
+        if !v.is_finite() || v < lo || v > hi || (whole && v.fract() != 0.0) {
+            return Err(format!("`{text}` is not {}", expected()));
+        }
+        Ok(self.unit_of(v))
+    }
+
     /// The declared range as a user reads it: `"0 to 135°"`, `"1 to 8"`,
     /// `"disc, square"`, `"off or on"`.
     pub fn range_text(&self) -> String {
@@ -890,7 +930,18 @@ mod tests {
         let rate = GeneInfo::logarithmic("r", "R", 0.25, 16.0).unit("Hz");
         assert!((rate.value(0.5) - 2.0).abs() < 1e-5);
         assert!((rate.unit_of(rate.value(0.3)) - 0.3).abs() < 1e-5);
+        assert_eq!(size.parse("13 cm"), Ok(0.5));
+        assert!(size
+            .parse("30")
+            .unwrap_err()
+            .contains("from 6.0 to 20.0 cm"));
+        assert_eq!(levels.parse("8"), Ok(levels.unit_of(8.0)));
+        assert!(levels.parse("2.5").is_err());
+        let shape = GeneInfo::choice("c", "C", &["disc", "square"]);
+        assert_eq!(shape.value(shape.parse("square").unwrap()), 1.0);
+        assert_eq!(shape.value(shape.parse("0").unwrap()), 0.0);
         let on = GeneInfo::toggle("t", "T");
+        assert_eq!(on.value(on.parse("on").unwrap()), 1.0);
         assert_eq!(
             (on.display(0.2).as_str(), on.display(0.9).as_str()),
             ("off", "on")

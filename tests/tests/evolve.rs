@@ -162,8 +162,8 @@ fn bad_options_are_refused_with_the_reason() {
             "`tree` has no gene `wings`; its genes are: x, y,",
         ),
         (
-            &["evolve", "--species", "tree", "--freeze-gene", "levels=2"],
-            "the value must be a number in [0, 1]",
+            &["evolve", "--species", "tree", "--freeze-gene", "levels=20"],
+            "--freeze-gene levels=20: `20` is not a number from 1 to 10",
         ),
         (
             &[
@@ -216,8 +216,9 @@ fn frozen_genes_hold_and_a_gesture_file_drives_the_gesture_term() {
         "distance",
         "--freeze-gene",
         "scan-delay=0",
+        // In the gene's units: read the stroke at the pace it was drawn.
         "--freeze-gene",
-        "scan-rate=0.5",
+        "scan-rate=1",
         "--out",
         arg(&out),
         "--log",
@@ -237,9 +238,12 @@ fn frozen_genes_hold_and_a_gesture_file_drives_the_gesture_term() {
         })
         .collect();
     assert_eq!(genes.len(), 12);
-    // scan-delay and scan-rate are figure2d's last two genes.
+    // scan-delay and scan-rate are figure2d's last two genes; a rate of 1
+    // is the middle of its log scale.
     assert!(
-        genes.iter().all(|g| g[13] == 0.0 && g[14] == 0.5),
+        genes
+            .iter()
+            .all(|g| g[13] == 0.0 && g[14] == genes[0][14] && (g[14] - 0.5).abs() < 1e-6),
         "{genes:?}"
     );
     // Every individual was scored against the stroke.

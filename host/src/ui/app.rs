@@ -1050,22 +1050,7 @@ fn gene_slider<'a>(value: &'a mut f32, info: &'a phenotype_api::GeneInfo) -> egu
     egui::Slider::new(value, 0.0..=1.0)
         .text(info.label.as_str())
         .custom_formatter(move |v, _| info.display(v as f32))
-        .custom_parser(move |text| {
-            let text = text.trim();
-            if let Some(k) = parse_info.choices.iter().position(|c| c.as_str() == text) {
-                return Some(parse_info.unit_of(k as f32) as f64);
-            }
-            match text {
-                "on" => return Some(parse_info.unit_of(1.0) as f64),
-                "off" => return Some(parse_info.unit_of(0.0) as f64),
-                _ => {}
-            }
-            let number = text.trim_end_matches(parse_info.unit.as_str()).trim();
-            number
-                .parse::<f32>()
-                .ok()
-                .map(|v| parse_info.unit_of(v) as f64)
-        })
+        .custom_parser(move |text| parse_info.parse(text).ok().map(f64::from))
 }
 
 /// A gene's tooltip: its doc, then its range and unit.
