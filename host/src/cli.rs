@@ -422,12 +422,19 @@ fn parse_weights(species: &Species, given: &[String]) -> Result<Vec<f32>, String
             .trim()
             .parse()
             .ok()
-            .filter(|v: &f32| v.is_finite() && *v >= 0.0)
-            .ok_or_else(|| format!("--weight `{w}`: the weight must be a number >= 0"))?;
+            .filter(|v: &f32| (0.0..=MAX_WEIGHT).contains(v))
+            .ok_or_else(|| {
+                format!("--weight `{w}`: the weight must be a number from 0 to {MAX_WEIGHT}")
+            })?;
         weights[i] = v;
     }
     Ok(weights)
 }
+
+/// The largest weight `--weight` accepts: far beyond any useful mix (the
+/// window's sliders stop at 5), and small enough that weighted scores of
+/// sensible terms stay finite.
+pub const MAX_WEIGHT: f32 = 1000.0;
 
 fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     let species: Arc<Species> = match catalog.get(&args.species) {
@@ -455,6 +462,15 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
             return Err(format!("--mutation-rate {rate} is outside [0, 1]"));
         }
     }
+    // Checked before anything is built: a huge --population must be an
+    // error, not an allocation.
+    if let Some(size) = args.population {
+        if size == 0 || size > MAX_POPULATION {
+            return Err(format!(
+                "--population {size} is outside 1 to {MAX_POPULATION}"
+            ));
+        }
+    }
     let population = match &args.init {
         Some(file) => Population::load(file, manifest).map_err(|e| e.to_string())?,
         None => {
@@ -463,11 +479,6 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         }
     };
     let size = args.population.unwrap_or(population.len());
-    if size == 0 || size > MAX_POPULATION {
-        return Err(format!(
-            "--population {size} is outside 1 to {MAX_POPULATION}"
-        ));
-    }
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
     if let Some(rate) = args.mutation_rate {
@@ -537,26 +548,48 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         let evaluated = engine.evaluate(&species, &mut population, &settings);
         let stats = evaluated.stats(species.fitness_count());
         if let Some((path, w)) = &mut log {
-            let mut row = format!("{},{},{}", stats.generation, stats.mean, stats.best);
+            // A statistic of no individual (every evaluation faulted) is an
+            // empty cell, never NaN.
+            let cell = |v: f32| {
+                if v.is_finite() {
+                    v.to_string()
+                } else {
+                    String::new()
+                }
+            };
+            let mut row = format!(
+                "{},{},{}",
+                stats.generation,
+                cell(stats.mean),
+                cell(stats.best)
+            );
             for t in &stats.mean_terms {
-                let _ = write!(row, ",{t}");
+                let _ = write!(row, ",{}", cell(*t));
             }
             writeln!(w, "{row}").map_err(|e| format!("{}: {e}", path.display()))?;
         }
         bar.set_message(format!("mean {:.4}  best {:.4}", stats.mean, stats.best));
         bar.inc(1);
         if stats.faults > 0 {
+            let first_fault = evaluated
+                .outcomes
+                .iter()
+                .find_map(|o| o.as_ref().err())
+                .map(|f| format!("; first: {f}"))
+                .unwrap_or_default();
             bar.suspend(|| {
                 eprintln!(
-                    "warning: generation {}: {} of {} evaluations faulted",
+                    "warning: generation {}: {} of {} evaluations faulted{first_fault}",
                     stats.generation,
                     stats.faults,
                     evaluated.outcomes.len()
                 );
             });
         }
-        first.get_or_insert(stats.mean);
-        last = Some(stats.mean);
+        if stats.mean.is_finite() {
+            first.get_or_insert(stats.mean);
+            last = Some(stats.mean);
+        }
         if g < args.generations {
             engine.breed(&species, &mut population, &settings, &evaluated, &[]);
         }
@@ -568,13 +601,19 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     if let Some(out) = &args.out {
         population.save(out).map_err(|e| e.to_string())?;
     }
-    eprintln!(
-        "{}: {} generations of {}: mean fitness {:.4} -> {:.4}",
-        species.id(),
-        args.generations,
-        size,
-        first.unwrap_or(f32::NAN),
-        last.unwrap_or(f32::NAN)
-    );
+    match (first, last) {
+        (Some(first), Some(last)) => eprintln!(
+            "{}: {} generations of {}: mean fitness {first:.4} -> {last:.4}",
+            species.id(),
+            args.generations,
+            size,
+        ),
+        _ => eprintln!(
+            "{}: {} generations of {}: no individual evaluated without a fault",
+            species.id(),
+            args.generations,
+            size,
+        ),
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -61,15 +61,33 @@ impl Settings {
 }
 
 /// The weighted sum of raw terms: rewards add `weight * value`, penalties
-/// subtract it.
-pub fn weighted_score(manifest: &Manifest, weights: &[f32], terms: &[f32]) -> f32 {
-    manifest
+/// subtract it. Summed in f64; a score that does not fit a finite f32 (a
+/// huge term times its weight) is a fault of the individual, so that no
+/// infinity or NaN ever reaches the ranking, the statistics or the log.
+pub fn weighted_score(manifest: &Manifest, weights: &[f32], terms: &[f32]) -> Result<f32, Fault> {
+    let sum: f64 = manifest
         .fitness
         .iter()
         .zip(weights)
         .zip(terms)
-        .map(|((info, w), v)| info.sense.sign().unwrap_or(0.0) * w * v)
-        .sum()
+        .map(|((info, w), v)| f64::from(info.sense.sign().unwrap_or(0.0) * w) * f64::from(*v))
+        .sum();
+    let score = sum as f32;
+    if score.is_finite() {
+        Ok(score)
+    } else {
+        let largest = manifest
+            .fitness
+            .iter()
+            .zip(terms)
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map(|(info, v)| format!(" (term `{}` is {v:e})", info.id))
+            .unwrap_or_default();
+        Err(Fault::BadOutput {
+            call: "fitness",
+            problem: format!("the weighted score {sum:e} is too large to rank{largest}"),
+        })
+    }
 }
 
 /// Builds a phenotype, hands it the gesture (if any), steps it `steps` times
@@ -241,7 +259,7 @@ impl Engine {
                 .map(|(i, ind)| {
                     let seed = self.phenotype_seed(generation, i);
                     let terms = evaluate(species, &ind.genes, seed, steps, gesture)?;
-                    let score = weighted_score(manifest, weights, &terms);
+                    let score = weighted_score(manifest, weights, &terms)?;
                     Ok((terms, score))
                 })
                 .collect()
@@ -323,6 +341,9 @@ mod tests {
             .gene(phenotype_api::GeneInfo::real("a", "A", 0.0, 1.0))
             .fitness(FitnessInfo::reward("r", "R", 1.0, ""))
             .fitness(FitnessInfo::penalty("p", "P", 1.0, ""));
-        assert_eq!(weighted_score(&m, &[2.0, 3.0], &[1.0, 1.0]), -1.0);
+        assert_eq!(weighted_score(&m, &[2.0, 3.0], &[1.0, 1.0]), Ok(-1.0));
+        // A huge but finite term times its weight overflows f32: a fault.
+        let err = weighted_score(&m, &[10.0, 0.0], &[3e38, 0.0]).unwrap_err();
+        assert!(err.to_string().contains("too large to rank"), "{err}");
     }
 }

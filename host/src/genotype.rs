@@ -39,6 +39,12 @@ pub const FORMAT_VERSION: u32 = 1;
 /// The largest population the host keeps for one species.
 pub const MAX_POPULATION: usize = 10_000;
 
+/// Individual ids stay below this (2^53, the largest range of whole numbers
+/// every reader of a file represents exactly): a file may not use ids above
+/// it, so that a population always has room for fresh ids and ids never
+/// wrap around or repeat.
+pub const MAX_ID: u64 = 1 << 53;
+
 /// One genome and its history.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Individual {
@@ -108,7 +114,8 @@ impl Population {
     /// Hands out a fresh individual id.
     pub fn fresh_id(&mut self) -> u64 {
         let id = self.next_id;
-        self.next_id += 1;
+        // Files keep ids below MAX_ID, and no run makes 2^53 individuals.
+        self.next_id = self.next_id.saturating_add(1);
         id
     }
 
@@ -246,6 +253,11 @@ impl Population {
         let mut ids = HashMap::new();
         for (k, ind) in file.individual.iter().enumerate() {
             let at = format!("individual {} (id {})", k + 1, ind.id);
+            if ind.id >= MAX_ID {
+                return Err(format!(
+                    "{at}: ids must be below {MAX_ID}, so that fresh ones never run out"
+                ));
+            }
             if let Some(first) = ids.insert(ind.id, k) {
                 return Err(format!(
                     "{at}: id {} is also used by individual {}",
@@ -289,7 +301,10 @@ impl Population {
             });
         }
         let max_id = individuals.iter().map(|i| i.id).max().unwrap_or(0);
-        let next_id = file.next_id.unwrap_or(0).max(max_id.saturating_add(1));
+        let next_id = file.next_id.unwrap_or(0).max(max_id + 1);
+        if next_id >= MAX_ID {
+            return Err(format!("next_id {next_id} must be below {MAX_ID}"));
+        }
         Ok(Self {
             species: file.species,
             species_version: manifest.version.to_string(),
@@ -549,6 +564,10 @@ mod tests {
             ),
             (&good.replace("\"c\"]", "\"d\"]"), "gene `d`"),
             (&good.replace("\"b\", \"c\"]", "\"b\"]"), "lists 2 genes"),
+            (
+                &good.replacen("id = 0", "id = 9223372036854775807", 1),
+                "ids must be below 9007199254740992",
+            ),
         ];
         for (text, expected) in cases {
             let e = Population::from_toml(text, &manifest()).unwrap_err();

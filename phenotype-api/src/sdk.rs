@@ -3,6 +3,7 @@
 
 use std::{
     any::TypeId,
+    mem::ManuallyDrop,
     panic::{catch_unwind, AssertUnwindSafe},
     sync::RwLock,
 };
@@ -234,18 +235,50 @@ fn guard<T>(what: &str, f: impl FnOnce() -> T) -> RResult<T, RString> {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(v) => RResult::ROk(v),
         Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_owned())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "a panic with a non-text payload".to_owned());
-            RResult::RErr(format!("{what} panicked: {msg}").into())
+            RResult::RErr(format!("{what} panicked: {}", panic_message(payload.as_ref())).into())
         }
     }
 }
 
+/// A panic's message, when it has one.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic with a non-text payload".to_owned())
+}
+
 /// Adapts a safe [`Phenotype`] to the ABI trait object.
-struct Guarded<P>(P);
+///
+/// The phenotype is held in a `ManuallyDrop` so that its destructor runs
+/// inside a panic guard too: the host drops the trait object through the
+/// plugin's drop glue, and a panic unwinding out of it would abort the
+/// whole tool.
+struct Guarded<P>(ManuallyDrop<P>);
+
+impl<P> Guarded<P> {
+    fn new(p: P) -> Self {
+        Self(ManuallyDrop::new(p))
+    }
+}
+
+impl<P> Drop for Guarded<P> {
+    fn drop(&mut self) {
+        let inner = &mut self.0;
+        // SAFETY: `inner` is dropped exactly once, here, and never used
+        // again: this is the wrapper's own destructor.
+        let dropped = catch_unwind(AssertUnwindSafe(|| unsafe { ManuallyDrop::drop(inner) }));
+        if let Err(payload) = dropped {
+            // Nothing can return an error from a destructor: say it on
+            // stderr, where the tool's log goes, and carry on.
+            eprintln!(
+                "a phenotype's drop panicked (its resources may leak): {}",
+                panic_message(payload.as_ref())
+            );
+        }
+    }
+}
 
 impl<P: Phenotype> PhenotypeObject for Guarded<P> {
     fn step(&mut self, dt: f32) -> RResult<(), RString> {
@@ -297,7 +330,9 @@ extern "C" fn build_entry<S: Species>(
         S::build(&Genes::new(gene_table::<S>(), genes.as_slice()), seed)
     });
     match built {
-        RResult::ROk(Ok(p)) => RResult::ROk(PhenotypeObject_TO::from_value(Guarded(p), TD_Opaque)),
+        RResult::ROk(Ok(p)) => {
+            RResult::ROk(PhenotypeObject_TO::from_value(Guarded::new(p), TD_Opaque))
+        }
         RResult::ROk(Err(msg)) => RResult::RErr(format!("build failed: {msg}").into()),
         RResult::RErr(e) => RResult::RErr(e),
     }

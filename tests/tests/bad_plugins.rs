@@ -125,3 +125,84 @@ fn a_faulty_species_does_not_stop_evolution_of_itself_or_others() {
     .concat());
     assert!(out.status.success());
 }
+
+#[test]
+fn a_panic_in_a_phenotypes_drop_does_not_abort_the_tool() {
+    let lib = build_faulty_plugin("panic-drop", "panic-drop", ApiChange::None);
+    // Every checked phenotype is dropped: the tool goes on and says so.
+    let out = cet(&["check-plugin", arg(&lib)]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("a phenotype's drop panicked"), "{err}");
+    let dir = lib.parent().expect("a folder");
+    let out = cet(&[
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        "faulty",
+        "--population",
+        "6",
+        "--generations",
+        "2",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_huge_finite_term_is_a_fault_not_an_infinite_score() {
+    let lib = build_faulty_plugin("huge-fitness", "huge-fitness", ApiChange::None);
+    let dir = lib.parent().expect("a folder");
+    let tmp = tempfile::tempdir().unwrap();
+    let log = tmp.path().join("log.csv");
+    // 3e38 x 10 does not fit an f32: every individual faults and the run
+    // says so instead of ranking infinities.
+    let out = cet(&[
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        "faulty",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--weight",
+        "distance=10",
+        "--log",
+        arg(&log),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("too large to rank"), "{err}");
+    if let Ok(text) = std::fs::read_to_string(&log) {
+        assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
+    }
+    // With weight 1 the same term is finite and ranks.
+    let out = cet(&[
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        "faulty",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--log",
+        arg(&log),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
+}

@@ -134,7 +134,7 @@ fn a_run_continues_from_its_saved_population() {
 
 #[test]
 fn bad_options_are_refused_with_the_reason() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 9] = [
         (
             &["evolve", "--species", "dragon"],
             "no species `dragon` is loaded",
@@ -151,7 +151,28 @@ fn bad_options_are_refused_with_the_reason() {
                 "--weight",
                 "space-filling=-1",
             ],
-            "must be a number >= 0",
+            "must be a number from 0 to 1000",
+        ),
+        (
+            &[
+                "evolve",
+                "--species",
+                "tree",
+                "--weight",
+                "space-filling=1e30",
+            ],
+            "must be a number from 0 to 1000",
+        ),
+        (
+            // Refused before a population of that size is built.
+            &[
+                "evolve",
+                "--species",
+                "tree",
+                "--population",
+                "1000000000000",
+            ],
+            "--population 1000000000000 is outside 1 to 10000",
         ),
         (
             &["evolve", "--species", "tree", "--mutation-rate", "3"],

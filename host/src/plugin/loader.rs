@@ -316,10 +316,12 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
         ));
     }
     let opened = match private_copy(file) {
-        Ok(copy) => {
+        Ok((folder, copy)) => {
             let r = open_file(&copy);
-            // The copy stays mapped while loaded; its name is not needed.
+            // The copy stays mapped while loaded; its name is not needed, and
+            // neither is its folder (removed as `folder` drops).
             let _ = fs::remove_file(&copy);
+            drop(folder);
             match r {
                 // A temporary folder mounted noexec refuses to map code:
                 // fall back to the file itself.
@@ -337,20 +339,19 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
         .map_err(|reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason))
 }
 
-/// Copies a plugin file to a unique name in this process' temporary folder.
-fn private_copy(file: &Path) -> std::io::Result<PathBuf> {
-    use std::sync::atomic::{AtomicU64, Ordering};
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = std::env::temp_dir().join(format!("cet-plugins-{}", std::process::id()));
-    fs::create_dir_all(&dir)?;
-    let stem = file
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let copy = dir.join(format!("{stem}-{n}.{}", std::env::consts::DLL_EXTENSION));
+/// Copies a plugin file into a fresh private folder (created by `tempfile`:
+/// an unpredictable name, readable by this user only, so nobody else can
+/// pre-create it or swap the copy before it is mapped). Returns the folder,
+/// which removes itself when dropped, and the copy.
+fn private_copy(file: &Path) -> std::io::Result<(tempfile::TempDir, PathBuf)> {
+    let folder = tempfile::Builder::new().prefix("cet-plugin-").tempdir()?;
+    let name = file
+        .file_name()
+        .map(|s| s.to_owned())
+        .unwrap_or_else(|| "plugin".into());
+    let copy = folder.path().join(name);
     fs::copy(file, &copy)?;
-    Ok(copy)
+    Ok((folder, copy))
 }
 
 /// Opens one library and initialises its root module, with every check.
