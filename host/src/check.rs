@@ -17,6 +17,14 @@ use crate::{
     seed::{self, Stream},
 };
 
+/// When this environment variable is set, the checker writes a line
+/// `PROGRESS_PREFIX<genome>` to standard error as it starts each genome (for
+/// the watching parent of an isolated check).
+pub const PROGRESS_VAR: &str = "CET_CHECK_PROGRESS";
+
+/// The prefix of a progress line.
+pub const PROGRESS_PREFIX: &str = "cet-check-progress: ";
+
 /// How many random genomes the checker tries (besides all-0 and all-1).
 pub const RANDOM_GENOMES: usize = 20;
 
@@ -79,11 +87,15 @@ pub fn check_species(species: &Species, run_seed: u64) -> Vec<Trial> {
     genomes.push(("all genes 1".into(), vec![1.0; n]));
     let steps = (manifest.default_duration / STEP_DT).round() as usize;
     let mut list = DrawList::new();
+    let progress = std::env::var_os(PROGRESS_VAR).is_some();
     genomes
         .into_iter()
         .enumerate()
         .map(|(i, (label, genes))| {
             let seed = seed::derive(run_seed, Stream::Phenotype, 0, i as u64);
+            if progress {
+                eprintln!("{PROGRESS_PREFIX}{label}");
+            }
             let first = run_one(species, &genes, seed, steps, &mut list);
             let (result, descriptors, nondeterministic_frame) = match first {
                 Err(fault) => (Err(fault), Vec::new(), None),

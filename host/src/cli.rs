@@ -17,7 +17,7 @@ use crate::{
     check,
     engine::{Engine, Settings},
     genotype::{Population, MAX_POPULATION},
-    plugin::{Catalog, PluginPath, Species},
+    plugin::{Catalog, Origin, PluginPath, Sandbox, Species},
     seed::{self, Stream},
 };
 
@@ -35,6 +35,20 @@ pub struct Cli {
     /// executable's folder.
     #[arg(long, global = true)]
     pub plugins_only: bool,
+
+    /// Run plugins inside this process instead of each in its own (to debug
+    /// a plugin in a debugger; a crashing plugin then takes cet down).
+    #[arg(long, global = true)]
+    pub in_process: bool,
+
+    /// The memory limit of each plugin's process, in MiB.
+    #[arg(
+        long,
+        global = true,
+        value_name = "MIB",
+        default_value_t = crate::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB
+    )]
+    pub plugin_memory_mb: u64,
 
     /// The command; none opens the interface.
     #[command(subcommand)]
@@ -58,11 +72,29 @@ pub enum Command {
         /// Seed for the random genomes.
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Seconds a genome's check may run without finishing before the
+        /// plugin is stopped as hung [default: 5 + twice the evaluation
+        /// duration].
+        #[arg(long, value_name = "SECONDS")]
+        deadline: Option<f32>,
     },
     /// Evolve a species headless, as fast as the machine allows.
     Evolve(EvolveArgs),
     /// Open the interface (the default when no command is given).
     Gui(GuiArgs),
+    /// Internal: host one plugin file for a cet process (see
+    /// `plugin::isolation`).
+    #[command(hide = true)]
+    PluginHost {
+        /// The plugin's shared library.
+        file: PathBuf,
+        /// Report the manifest and exit.
+        #[arg(long)]
+        probe: bool,
+        /// Address-space limit, in MiB.
+        #[arg(long, default_value_t = crate::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB)]
+        memory_limit_mb: u64,
+    },
 }
 
 /// Options of `cet gui`.
@@ -140,10 +172,29 @@ pub struct EvolveArgs {
     /// Write a CSV log here: `generation,mean,best,mean_<fitness id>...`.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
+    /// Seconds one evaluation may run without finishing before the plugin's
+    /// process is stopped as hung and the individual faulted [default: 5 +
+    /// twice the evaluation duration].
+    #[arg(long, value_name = "SECONDS")]
+    pub deadline: Option<f32>,
 }
 
 /// Runs the command line; the error text is printed by `main`.
 pub fn run(cli: Cli) -> Result<ExitCode, String> {
+    if let Some(Command::PluginHost {
+        file,
+        probe,
+        memory_limit_mb,
+    }) = &cli.command
+    {
+        let code = crate::plugin::isolation::serve(file, *probe, *memory_limit_mb);
+        return Ok(ExitCode::from(u8::try_from(code).unwrap_or(1)));
+    }
+    if !cli.in_process {
+        let binary = std::env::current_exe()
+            .map_err(|e| format!("cannot find this cet binary to run plugins with: {e}"))?;
+        crate::plugin::isolation::enable(binary, cli.plugin_memory_mb);
+    }
     let path = if cli.plugins_only {
         PluginPath::only(&cli.plugins)
     } else {
@@ -159,8 +210,16 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         ),
         Some(Command::Gui(args)) => gui(path, &args),
         Some(Command::Species { json }) => list_species(&Catalog::load(&path), json),
-        Some(Command::CheckPlugin { path, seed }) => check_plugin(&path, seed),
+        Some(Command::CheckPlugin {
+            path,
+            seed,
+            deadline,
+        }) => match crate::plugin::isolation::isolation() {
+            Some(isolation) => check_plugin_isolated(isolation, &path, seed, deadline),
+            None => check_plugin(&path, seed),
+        },
         Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
+        Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
     }
 }
 
@@ -294,6 +353,93 @@ fn capability_names(s: &Species) -> Vec<&'static str> {
     .filter(|(c, _)| s.has(*c))
     .map(|(_, name)| name)
     .collect()
+}
+
+/// `cet check-plugin` with isolation: the checks run in a child `cet
+/// check-plugin --in-process`, watched. It reports each genome as it starts;
+/// a child that crashes, exits or hangs on one is stopped and the fault is
+/// reported with the genome it was checking.
+fn check_plugin_isolated(
+    isolation: &crate::plugin::isolation::Isolation,
+    path: &Path,
+    seed: u64,
+    deadline: Option<f32>,
+) -> Result<ExitCode, String> {
+    use std::io::BufRead;
+    // Loading is checked first, in a probe with its own deadline.
+    let manifest = crate::plugin::isolation::probe(isolation, path).map_err(|e| e.to_string())?;
+    let deadline = match deadline {
+        Some(d) if d.is_finite() && d > 0.0 => d,
+        Some(d) => {
+            return Err(format!(
+                "--deadline {d} must be a positive number of seconds"
+            ))
+        }
+        None => 5.0 + 2.0 * manifest.default_duration,
+    };
+    let mut child = std::process::Command::new(&isolation.binary)
+        .args(["--in-process", "check-plugin"])
+        .arg(path)
+        .args(["--seed", &seed.to_string()])
+        .env(check::PROGRESS_VAR, "1")
+        .stdout(std::process::Stdio::inherit())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot start the checker: {e}"))?;
+    let Some(stderr) = child.stderr.take() else {
+        let _ = child.kill();
+        return Err("no pipe to the checker".into());
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let mut checking = "loading".to_owned();
+    let mut last_error = None;
+    let limit = std::time::Duration::from_secs_f32(deadline);
+    loop {
+        match rx.recv_timeout(limit) {
+            Ok(line) => match line.strip_prefix(check::PROGRESS_PREFIX) {
+                Some(genome) => checking = genome.to_owned(),
+                None => {
+                    // The checker's own verdict: keep it for the end.
+                    match line.strip_prefix("cet: error: ") {
+                        Some(error) => last_error = Some(error.to_owned()),
+                        None => eprintln!("{line}"),
+                    }
+                }
+            },
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(format!(
+                    "{}: did not finish checking {checking} within {deadline} s (an endless \
+                     loop?): stopped",
+                    path.display()
+                ));
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+    }
+    let status = child.wait().map_err(|e| format!("the checker: {e}"))?;
+    if status.success() {
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(error) = last_error {
+        return Err(error);
+    }
+    Err(format!(
+        "{}: the plugin {} while checking {checking}",
+        path.display(),
+        crate::plugin::isolation::describe_exit(status)
+    ))
 }
 
 fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
@@ -527,7 +673,28 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         None => None,
     };
     Engine::check_settings(&species, &settings)?;
-    let engine = Engine::new(args.seed, args.threads)?;
+    let mut engine = Engine::new(args.seed, args.threads)?;
+    if let (Some(isolation), Origin::File(file)) =
+        (crate::plugin::isolation::isolation(), species.origin())
+    {
+        // Each evaluation may run this long without news before the
+        // plugin's process is stopped as hung.
+        let deadline = match args.deadline {
+            Some(d) if d.is_finite() && d > 0.0 => d,
+            Some(d) => {
+                return Err(format!(
+                    "--deadline {d} must be a positive number of seconds"
+                ))
+            }
+            None => 5.0 + 2.0 * settings.duration,
+        };
+        let sandbox = Sandbox::new(
+            isolation,
+            file,
+            std::time::Duration::from_secs_f32(deadline),
+        );
+        engine = engine.with_sandbox(Arc::new(sandbox));
+    }
     let mut population = population;
 
     let bar = ProgressBar::new(args.generations as u64 + 1);

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use crate::{
     ga::{self, GaParams},
     genotype::Population,
-    plugin::{Fault, Species},
+    plugin::{isolation::Job, Fault, Sandbox, Species},
     seed::{self, Stream},
 };
 
@@ -206,6 +206,7 @@ pub fn blend(auto: &[Option<f32>], user: &[f32], user_weight: f32) -> Vec<Option
 pub struct Engine {
     run_seed: u64,
     pool: Arc<rayon::ThreadPool>,
+    sandbox: Option<Arc<Sandbox>>,
 }
 
 impl Engine {
@@ -219,7 +220,15 @@ impl Engine {
         Ok(Self {
             run_seed,
             pool: Arc::new(pool),
+            sandbox: None,
         })
+    }
+
+    /// The same engine evaluating in `sandbox` (the species' plugin in its
+    /// own process) instead of in this process.
+    pub fn with_sandbox(mut self, sandbox: Arc<Sandbox>) -> Self {
+        self.sandbox = Some(sandbox);
+        self
     }
 
     /// The run seed.
@@ -252,18 +261,40 @@ impl Engine {
         let gesture = settings.gesture.as_ref();
         let generation = population.generation;
         let individuals = &population.individuals;
-        let outcomes: Vec<Outcome> = self.pool.install(|| {
-            individuals
-                .par_iter()
+        let outcomes: Vec<Outcome> = if let Some(sandbox) = &self.sandbox {
+            let jobs: Vec<Job> = individuals
+                .iter()
                 .enumerate()
-                .map(|(i, ind)| {
-                    let seed = self.phenotype_seed(generation, i);
-                    let terms = evaluate(species, &ind.genes, seed, steps, gesture)?;
+                .map(|(i, ind)| Job {
+                    genes: ind.genes.clone(),
+                    seed: self.phenotype_seed(generation, i),
+                    steps,
+                    gesture: gesture.cloned(),
+                })
+                .collect();
+            sandbox
+                .evaluate(&jobs, self.pool.current_num_threads())
+                .into_iter()
+                .map(|r| {
+                    let terms = r?;
                     let score = weighted_score(manifest, weights, &terms)?;
                     Ok((terms, score))
                 })
                 .collect()
-        });
+        } else {
+            self.pool.install(|| {
+                individuals
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, ind)| {
+                        let seed = self.phenotype_seed(generation, i);
+                        let terms = evaluate(species, &ind.genes, seed, steps, gesture)?;
+                        let score = weighted_score(manifest, weights, &terms)?;
+                        Ok((terms, score))
+                    })
+                    .collect()
+            })
+        };
         for (ind, o) in population.individuals.iter_mut().zip(&outcomes) {
             ind.fitness = o.as_ref().ok().map(|(_, s)| *s);
         }

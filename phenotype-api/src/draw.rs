@@ -18,6 +18,7 @@ use abi_stable::{
 /// A colour, 8 bits per channel, not premultiplied.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Rgba {
     /// Red.
     pub r: u8,
@@ -74,6 +75,7 @@ impl Rgba {
 /// A point; plane primitives leave `z` at 0.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Point3 {
     /// x
     pub x: f32,
@@ -138,6 +140,7 @@ impl Plane for (f32, f32) {
 /// host skips (and counts) shapes it does not know.
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Shape(pub u8);
 
 impl Shape {
@@ -161,6 +164,7 @@ impl Shape {
 /// Whether a command's points are plane or world coordinates.
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Space(pub u8);
 
 impl Space {
@@ -176,6 +180,7 @@ impl Space {
 /// a new draw-list type, never here.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DrawCommand {
     /// What to draw.
     pub shape: Shape,
@@ -201,6 +206,7 @@ pub struct DrawCommand {
 /// `draw`, appended to by the phenotype.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DrawList {
     commands: RVec<DrawCommand>,
     points: RVec<Point3>,

@@ -18,6 +18,7 @@ use crate::Point3;
 /// One sample of the stroke.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GesturePoint {
     /// Horizontal position on the view plane.
     pub x: f32,
@@ -30,6 +31,7 @@ pub struct GesturePoint {
 /// Which comparison the user chose. A newtype so more can be added.
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GestureAlgorithm(pub u8);
 
 impl GestureAlgorithm {
@@ -44,6 +46,7 @@ impl GestureAlgorithm {
 /// A gesture: the stroke, its view plane and the chosen comparison.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gesture {
     /// The samples, in drawing order (at least two when set by the host).
     pub points: RVec<GesturePoint>,

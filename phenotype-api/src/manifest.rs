@@ -31,6 +31,7 @@ pub const MAX_DEFAULT_DURATION: f32 = 600.0;
 /// [`GeneKind::CONTINUOUS`].
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GeneKind(pub u8);
 
 impl GeneKind {
@@ -102,6 +103,7 @@ impl GeneKind {
 /// ```
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GeneInfo {
     /// Stable id (`[a-z0-9_-]+`), used in genotype files.
     pub id: RString,
@@ -421,6 +423,7 @@ impl GeneInfo {
 /// add kinds without breaking plugins built earlier.
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FitnessSense(pub u8);
 
 impl FitnessSense {
@@ -448,6 +451,7 @@ impl FitnessSense {
 /// (roughly 0 to 1 for a typical individual) so the default weights mix well.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FitnessInfo {
     /// Stable id (`[a-z0-9_-]+`), used by `cet evolve --weight ID=W` and in logs.
     pub id: RString,
@@ -486,6 +490,7 @@ impl FitnessInfo {
 /// How the host shows a phenotype. A newtype for the same reason as [`FitnessSense`].
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ViewKind(pub u8);
 
 impl ViewKind {
@@ -506,6 +511,7 @@ impl ViewKind {
 /// An axis-aligned rectangle in plane coordinates.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bounds {
     /// Left edge.
     pub min_x: f32,
@@ -544,6 +550,7 @@ impl Bounds {
 /// How a species is viewed.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct View {
     /// Plane, space or text.
     pub kind: ViewKind,
@@ -586,6 +593,7 @@ impl View {
 /// host ignores flags it does not know.
 #[repr(transparent)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Capabilities(pub u32);
 
 impl Capabilities {
@@ -623,6 +631,7 @@ impl Capabilities {
 /// individuals and that a user would call different behaviours.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DescriptorInfo {
     /// Stable id (`[a-z0-9_-]+`).
     pub id: RString,
@@ -650,6 +659,7 @@ pub struct DescriptorInfo {
 /// ```
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Manifest {
     /// Stable species id (`[a-z0-9_-]+`), e.g. `"tree"`. Unique among loaded species.
     pub id: RString,

@@ -18,6 +18,7 @@ pub const NO_PARENT: u32 = u32::MAX;
 /// One joint of a skeleton.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Joint {
     /// A name unique in the skeleton (`[A-Za-z0-9_]+` reads well in every
     /// animation tool), e.g. `"hip_l"`.
@@ -44,6 +45,7 @@ impl Joint {
 /// A rotation as a unit quaternion `(x, y, z, w)`.
 #[repr(C)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Rotation {
     /// i component.
     pub x: f32,

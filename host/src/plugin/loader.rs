@@ -36,6 +36,29 @@ pub enum LoadErrorKind {
     InvalidManifest,
     /// A species with the same id is already loaded.
     DuplicateId,
+    /// The plugin crashed, exited or hung while loading (in its own
+    /// process, see `plugin::isolation`).
+    Crashed,
+}
+
+impl LoadErrorKind {
+    /// The kind named by its `Debug` text (how it crosses from a plugin
+    /// host); an unknown name is [`LoadErrorKind::InvalidManifest`].
+    pub fn from_name(name: &str) -> Self {
+        use LoadErrorKind::*;
+        [
+            Unreadable,
+            NotALibrary,
+            NotASpecies,
+            IncompatibleAbi,
+            InvalidManifest,
+            DuplicateId,
+            Crashed,
+        ]
+        .into_iter()
+        .find(|k| format!("{k:?}") == name)
+        .unwrap_or(InvalidManifest)
+    }
 }
 
 /// One file that gave no species, and why.
@@ -127,10 +150,17 @@ impl Catalog {
     /// folder, by file name).
     pub fn load(path: &PluginPath) -> Self {
         let mut catalog = Self::new();
+        let mut files = Vec::new();
         for (entry, explicit) in path.entries() {
-            for f in catalog.candidates(entry, explicit) {
-                catalog.load_file(&f);
-            }
+            files.extend(catalog.candidates(entry, explicit));
+        }
+        // With isolation, every file is first probed in its own process, all
+        // at once.
+        if let Some(isolation) = super::isolation::isolation() {
+            super::isolation::probe_all(isolation, &files);
+        }
+        for f in files {
+            catalog.load_file(&f);
         }
         catalog
     }
@@ -308,6 +338,19 @@ fn canonical(path: &Path) -> PathBuf {
 /// otherwise crash the tool. A unique name also makes the system load a new
 /// build rather than hand back the library already open.
 pub fn open_species(file: &Path) -> Result<Species, LoadError> {
+    // With isolation on, the file is first loaded in a child process: a
+    // plugin that crashes or hangs while loading fails there, not here.
+    if let Some(isolation) = super::isolation::isolation() {
+        if file.exists() {
+            super::isolation::probe(isolation, file)?;
+        }
+    }
+    open_in_process(file)
+}
+
+/// Opens a plugin file in this process (what a plugin host does, and what
+/// [`open_species`] does after the probe).
+pub fn open_in_process(file: &Path) -> Result<Species, LoadError> {
     if !file.exists() {
         return Err(LoadError::new(
             file,

@@ -49,6 +49,13 @@ pub enum Fault {
         /// What was wrong.
         problem: String,
     },
+    /// The plugin's process (see `plugin::isolation`) crashed, exited or
+    /// hung and was stopped.
+    #[error("{what}")]
+    Process {
+        /// What happened, as a sentence.
+        what: String,
+    },
 }
 
 /// The SDK's messages already start with the call ("step panicked: ...");

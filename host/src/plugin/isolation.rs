@@ -1,0 +1,667 @@
+//! Plugins in their own processes, so that no fault of a plugin (an abort, a
+//! segmentation fault, a stack overflow, `process::exit`, an endless loop, a
+//! runaway allocation) can take the tool down or hang it.
+//!
+//! The `cet` binary re-executes itself in a hidden mode, `cet plugin-host
+//! FILE`, which loads one plugin file the usual way and serves requests on
+//! its standard input and output, one JSON message per line (the plugin's
+//! own prints go to standard error). The parent never waits for it without a
+//! deadline: a child that crashes, exits or falls silent is killed, and what
+//! it was doing becomes a [`Fault`] naming what happened ("crashed with
+//! SIGSEGV", "did not answer within 5 s"). Each child has a memory limit.
+//!
+//! Two uses today: every plugin file is first *probed* in a child (load it,
+//! read its manifest, exit), so a plugin that crashes or hangs while loading
+//! is a load error and every other species loads; and `cet evolve` evaluates
+//! whole generations in a [`Sandbox`], one long-lived child per species,
+//! restarted after a fault. Where the child reports each evaluation as it
+//! starts and ends, a crash or a hang is pinned on the individuals in
+//! flight; the others keep their results.
+//!
+//! Isolation is on when the binary enables it ([`enable`], which `cet`'s
+//! `main` does unless `--in-process` is given); a program that links the
+//! host library (the tests, the benchmarks) runs plugins in-process unless
+//! it enables isolation with the path of a `cet` binary.
+
+use std::{
+    io::{BufRead, BufReader, Write},
+    path::{Path, PathBuf},
+    process::{Child, ChildStdin, Command, ExitStatus, Stdio},
+    sync::{mpsc, Mutex, OnceLock},
+    thread,
+    time::{Duration, Instant},
+};
+
+use phenotype_api::{Gesture, Manifest};
+use serde::{Deserialize, Serialize};
+
+use super::{Fault, LoadError, LoadErrorKind};
+
+/// How long a plugin may take to load and declare its manifest.
+pub const LOAD_DEADLINE: Duration = Duration::from_secs(10);
+
+/// The default memory limit of a plugin's process, in MiB (address space).
+pub const DEFAULT_MEMORY_LIMIT_MB: u64 = 4096;
+
+/// The hidden subcommand the child runs.
+pub const HOST_COMMAND: &str = "plugin-host";
+
+/// How isolation is configured for this process.
+#[derive(Debug, Clone)]
+pub struct Isolation {
+    /// The `cet` binary to run plugin hosts with.
+    pub binary: PathBuf,
+    /// Each child's memory limit, in MiB.
+    pub memory_limit_mb: u64,
+}
+
+static ISOLATION: OnceLock<Isolation> = OnceLock::new();
+
+/// Turns isolation on for this process: plugin files are probed, and
+/// evolution runs, in children started from `binary`. Called once, by `main`
+/// (or a test); later calls are ignored.
+pub fn enable(binary: PathBuf, memory_limit_mb: u64) {
+    let _ = ISOLATION.set(Isolation {
+        binary,
+        memory_limit_mb,
+    });
+}
+
+/// The isolation settings, if isolation is on.
+pub fn isolation() -> Option<&'static Isolation> {
+    ISOLATION.get()
+}
+
+/// One evaluation a sandbox runs: exactly what `engine::evaluate` takes.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Job {
+    /// The genome.
+    pub genes: Vec<f32>,
+    /// The phenotype's seed.
+    pub seed: u64,
+    /// How many fixed steps.
+    pub steps: usize,
+    /// The gesture, if any.
+    pub gesture: Option<Gesture>,
+}
+
+/// A fault as it crosses the process boundary.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct WireFault {
+    call: String,
+    bad_output: bool,
+    message: String,
+}
+
+impl From<&Fault> for WireFault {
+    fn from(f: &Fault) -> Self {
+        match f {
+            Fault::Plugin { call, message } => Self {
+                call: (*call).to_owned(),
+                bad_output: false,
+                message: message.clone(),
+            },
+            Fault::BadOutput { call, problem } => Self {
+                call: (*call).to_owned(),
+                bad_output: true,
+                message: problem.clone(),
+            },
+            Fault::Process { what } => Self {
+                call: "process".to_owned(),
+                bad_output: false,
+                message: what.clone(),
+            },
+        }
+    }
+}
+
+impl WireFault {
+    fn into_fault(self) -> Fault {
+        // `Fault` names calls with static strings: map back to them.
+        const CALLS: [&str; 10] = [
+            "build",
+            "step",
+            "draw",
+            "fitness",
+            "head",
+            "set_gesture",
+            "descriptor",
+            "skeleton",
+            "pose",
+            "manifest",
+        ];
+        let call = CALLS
+            .iter()
+            .find(|c| **c == self.call)
+            .copied()
+            .unwrap_or("plugin");
+        if self.bad_output {
+            Fault::BadOutput {
+                call,
+                problem: self.message,
+            }
+        } else {
+            Fault::Plugin {
+                call,
+                message: self.message,
+            }
+        }
+    }
+}
+
+/// A request to a plugin host.
+#[derive(Debug, Serialize, Deserialize)]
+enum Request {
+    /// Run these evaluations (in parallel on `threads` threads).
+    Evaluate { jobs: Vec<Job>, threads: usize },
+}
+
+/// A message from a plugin host.
+#[derive(Debug, Serialize, Deserialize)]
+enum Reply {
+    /// The plugin loaded; its manifest.
+    Loaded(Box<Manifest>),
+    /// The plugin did not load, for this reason.
+    LoadFailed { kind: String, reason: String },
+    /// Evaluation `index` of the current batch started.
+    Started(usize),
+    /// Evaluation `index` ended with these raw terms or this fault.
+    Finished(usize, Result<Vec<f32>, WireFault>),
+    /// Every evaluation of the batch was reported.
+    Done,
+}
+
+// ---- the child ---------------------------------------------------------------
+
+/// The child's side: loads `file`, reports the manifest (or why it did not
+/// load) and, unless `probe`, serves requests until its input ends. Returns
+/// the process exit code.
+pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
+    limit_memory(memory_limit_mb);
+    let mut out = protocol_output();
+    let species = match super::loader::open_in_process(file) {
+        Ok(s) => s,
+        Err(e) => {
+            let reply = Reply::LoadFailed {
+                kind: format!("{:?}", e.kind),
+                reason: e.reason,
+            };
+            return i32::from(send(&mut out, &reply).is_err());
+        }
+    };
+    if send(
+        &mut out,
+        &Reply::Loaded(Box::new(species.manifest().clone())),
+    )
+    .is_err()
+    {
+        return 1;
+    }
+    if probe {
+        return 0;
+    }
+    let stdin = std::io::stdin();
+    for line in stdin.lock().lines() {
+        let Ok(line) = line else { return 1 };
+        let Ok(Request::Evaluate { jobs, threads }) = serde_json::from_str(&line) else {
+            eprintln!("plugin host: a request it cannot read: {line}");
+            return 1;
+        };
+        let out = Mutex::new(&mut out);
+        let report = |reply: Reply| {
+            let mut out = out.lock().unwrap_or_else(|e| e.into_inner());
+            let _ = send(&mut **out, &reply);
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.max(1))
+            .build();
+        let run = || {
+            use rayon::prelude::*;
+            jobs.par_iter().enumerate().for_each(|(i, job)| {
+                report(Reply::Started(i));
+                let result = crate::engine::evaluate(
+                    &species,
+                    &job.genes,
+                    job.seed,
+                    job.steps,
+                    job.gesture.as_ref(),
+                )
+                .map_err(|f| WireFault::from(&f));
+                report(Reply::Finished(i, result));
+            });
+        };
+        match pool {
+            Ok(pool) => pool.install(run),
+            Err(_) => run(),
+        }
+        report(Reply::Done);
+    }
+    0
+}
+
+fn send(out: &mut impl Write, reply: &Reply) -> std::io::Result<()> {
+    let mut line = serde_json::to_string(reply).map_err(std::io::Error::other)?;
+    line.push('\n');
+    out.write_all(line.as_bytes())?;
+    out.flush()
+}
+
+/// The protocol's output: the process' original standard output, with file
+/// descriptor 1 then pointed at standard error, so that whatever the plugin
+/// prints cannot garble the protocol.
+#[cfg(unix)]
+fn protocol_output() -> Box<dyn Write + Send> {
+    use std::os::fd::FromRawFd;
+    // SAFETY: plain descriptor calls on descriptors this process owns; the
+    // duplicate is owned by the returned File from here on.
+    unsafe {
+        let protocol = libc::dup(1);
+        if protocol >= 0 && libc::dup2(2, 1) >= 0 {
+            return Box::new(std::fs::File::from_raw_fd(protocol));
+        }
+    }
+    Box::new(std::io::stdout())
+}
+
+#[cfg(not(unix))]
+fn protocol_output() -> Box<dyn Write + Send> {
+    Box::new(std::io::stdout())
+}
+
+/// Caps the address space of this process (the plugin host), so that a
+/// runaway allocation fails inside it instead of taking the machine.
+#[cfg(unix)]
+fn limit_memory(mb: u64) {
+    let bytes = mb.saturating_mul(1 << 20) as libc::rlim_t;
+    let limit = libc::rlimit {
+        rlim_cur: bytes,
+        rlim_max: bytes,
+    };
+    // SAFETY: setrlimit only reads the struct passed by reference.
+    unsafe {
+        libc::setrlimit(libc::RLIMIT_AS, &limit);
+    }
+}
+
+#[cfg(not(unix))]
+fn limit_memory(_mb: u64) {}
+
+// ---- the parent ----------------------------------------------------------
+
+/// How a child ended, in words: "crashed with SIGSEGV (invalid memory
+/// access)", "exited with code 3".
+pub fn describe_exit(status: ExitStatus) -> String {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(signal) = status.signal() {
+            let name = match signal {
+                libc::SIGSEGV => "SIGSEGV (invalid memory access)",
+                libc::SIGABRT => {
+                    "SIGABRT (abort: a failed allocation, a stack overflow or \
+                                  process::abort)"
+                }
+                libc::SIGBUS => "SIGBUS (bad memory access)",
+                libc::SIGFPE => "SIGFPE (arithmetic fault)",
+                libc::SIGILL => "SIGILL (illegal instruction)",
+                libc::SIGKILL => "SIGKILL (killed)",
+                _ => return format!("crashed with signal {signal}"),
+            };
+            return format!("crashed with {name}");
+        }
+    }
+    match status.code() {
+        Some(code) => format!("exited with code {code}"),
+        None => "ended".to_owned(),
+    }
+}
+
+/// A running plugin host.
+struct HostProcess {
+    child: Child,
+    stdin: ChildStdin,
+    replies: mpsc::Receiver<String>,
+}
+
+/// Why a host stopped answering.
+enum Silence {
+    /// It ended (crashed, exited): how.
+    Ended(String),
+    /// It did not answer within the deadline.
+    TimedOut(Duration),
+    /// It wrote something that is not the protocol.
+    Garbled(String),
+}
+
+impl Silence {
+    fn describe(&self) -> String {
+        match self {
+            Silence::Ended(how) => how.clone(),
+            Silence::TimedOut(d) => format!("did not answer within {} s, stopped", d.as_secs_f32()),
+            Silence::Garbled(line) => format!("broke the protocol (wrote {line:?}), stopped"),
+        }
+    }
+}
+
+impl HostProcess {
+    fn start(isolation: &Isolation, file: &Path, probe: bool) -> std::io::Result<Self> {
+        let mut cmd = Command::new(&isolation.binary);
+        cmd.arg(HOST_COMMAND)
+            .arg(file)
+            .arg("--memory-limit-mb")
+            .arg(isolation.memory_limit_mb.to_string());
+        if probe {
+            cmd.arg("--probe");
+        }
+        let mut child = cmd
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()?;
+        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+            let _ = child.kill();
+            return Err(std::io::Error::other("no pipes to the plugin host"));
+        };
+        let (tx, replies) = mpsc::channel();
+        // A reader thread, so that every wait has a deadline.
+        thread::spawn(move || {
+            for line in BufReader::new(stdout).lines() {
+                let Ok(line) = line else { break };
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Ok(Self {
+            child,
+            stdin,
+            replies,
+        })
+    }
+
+    /// The next message, within `deadline`.
+    fn next(&mut self, deadline: Duration) -> Result<Reply, Silence> {
+        match self.replies.recv_timeout(deadline) {
+            Ok(line) => serde_json::from_str(&line).map_err(|_| Silence::Garbled(line)),
+            Err(mpsc::RecvTimeoutError::Timeout) => Err(Silence::TimedOut(deadline)),
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                // The output closed: wait (briefly) for how it ended.
+                let until = Instant::now() + Duration::from_secs(2);
+                loop {
+                    match self.child.try_wait() {
+                        Ok(Some(status)) => return Err(Silence::Ended(describe_exit(status))),
+                        Ok(None) if Instant::now() < until => {
+                            thread::sleep(Duration::from_millis(10))
+                        }
+                        _ => return Err(Silence::Ended("closed its output".to_owned())),
+                    }
+                }
+            }
+        }
+    }
+
+    fn request(&mut self, request: &Request) -> Result<(), Silence> {
+        let mut line = serde_json::to_string(request)
+            .map_err(|e| Silence::Garbled(format!("unserialisable request: {e}")))?;
+        line.push('\n');
+        if self.stdin.write_all(line.as_bytes()).is_err() || self.stdin.flush().is_err() {
+            return Err(self.ended());
+        }
+        Ok(())
+    }
+
+    fn ended(&mut self) -> Silence {
+        match self.child.wait() {
+            Ok(status) => Silence::Ended(describe_exit(status)),
+            Err(e) => Silence::Ended(format!("ended ({e})")),
+        }
+    }
+
+    fn kill(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Drop for HostProcess {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Waits for a host's first message: the manifest, or why the plugin did
+/// not load.
+fn handshake(host: &mut HostProcess, file: &Path) -> Result<Manifest, LoadError> {
+    match host.next(LOAD_DEADLINE) {
+        Ok(Reply::Loaded(manifest)) => Ok(*manifest),
+        Ok(Reply::LoadFailed { kind, reason }) => Err(LoadError {
+            path: file.to_path_buf(),
+            kind: LoadErrorKind::from_name(&kind),
+            reason,
+        }),
+        Ok(other) => Err(crashed(
+            file,
+            format!("its host answered {other:?} instead of a manifest"),
+        )),
+        Err(silence) => Err(crashed(
+            file,
+            format!("{} while loading", silence.describe()),
+        )),
+    }
+}
+
+fn crashed(file: &Path, reason: String) -> LoadError {
+    LoadError {
+        path: file.to_path_buf(),
+        kind: LoadErrorKind::Crashed,
+        reason,
+    }
+}
+
+/// Probes many files at once, each in its own child, in parallel, and keeps
+/// the results for the [`probe`] of each that follows (until the file
+/// changes). Loading a folder of plugins then costs one probe's time.
+pub fn probe_all(isolation: &Isolation, files: &[PathBuf]) {
+    let results: Vec<(PathBuf, Option<Stamp>, Result<Manifest, LoadError>)> =
+        thread::scope(|scope| {
+            let running: Vec<_> = files
+                .iter()
+                .map(|f| (f, scope.spawn(|| probe_now(isolation, f))))
+                .collect();
+            running
+                .into_iter()
+                .filter_map(|(f, h)| h.join().ok().map(|r| (f.clone(), Stamp::of(f), r)))
+                .collect()
+        });
+    let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
+    for (file, stamp, result) in results {
+        if let Some(stamp) = stamp {
+            cache.retain(|(f, _, _)| f != &file);
+            cache.push((file, stamp, result));
+        }
+    }
+}
+
+/// What identifies a version of a file: its length and modification time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Stamp(u64, Option<std::time::SystemTime>);
+
+impl Stamp {
+    fn of(file: &Path) -> Option<Self> {
+        let m = std::fs::metadata(file).ok()?;
+        Some(Self(m.len(), m.modified().ok()))
+    }
+}
+
+/// Results of [`probe_all`], by file and version.
+#[allow(clippy::type_complexity)]
+static PROBED: Mutex<Vec<(PathBuf, Stamp, Result<Manifest, LoadError>)>> = Mutex::new(Vec::new());
+
+/// Loads `file` in a child process and returns its manifest, or the load
+/// error (the plugin's own, or how the child crashed or hung), within
+/// [`LOAD_DEADLINE`]. A result [`probe_all`] found for this version of the
+/// file is used once instead.
+pub fn probe(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> {
+    let stamp = Stamp::of(file);
+    {
+        let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = cache
+            .iter()
+            .position(|(f, s, _)| f == file && Some(*s) == stamp)
+        {
+            return cache.swap_remove(k).2;
+        }
+    }
+    probe_now(isolation, file)
+}
+
+fn probe_now(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> {
+    let mut host = HostProcess::start(isolation, file, true)
+        .map_err(|e| crashed(file, format!("cannot start a process for it: {e}")))?;
+    let result = handshake(&mut host, file);
+    host.kill();
+    result
+}
+
+/// A plugin in its own long-lived process, for evaluations: started on
+/// first use, restarted after every fault that ended it.
+pub struct Sandbox {
+    isolation: Isolation,
+    file: PathBuf,
+    host: Mutex<Option<HostProcess>>,
+    deadline: Duration,
+}
+
+impl std::fmt::Debug for Sandbox {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Sandbox").field("file", &self.file).finish()
+    }
+}
+
+impl Sandbox {
+    /// A sandbox for `file`; `deadline` is how long one evaluation may run
+    /// without any news from the child before it is stopped.
+    pub fn new(isolation: &Isolation, file: &Path, deadline: Duration) -> Self {
+        Self {
+            isolation: isolation.clone(),
+            file: file.to_path_buf(),
+            host: Mutex::new(None),
+            deadline,
+        }
+    }
+
+    /// Runs `jobs` in the child on `threads` threads and returns, per job,
+    /// its raw terms or its fault. A child that crashes or hangs is killed
+    /// and restarted; the evaluations that were running when it did are
+    /// retried one at a time, so that the fault lands on the individual that
+    /// caused it, and every other evaluation keeps its result.
+    pub fn evaluate(&self, jobs: &[Job], threads: usize) -> Vec<Result<Vec<f32>, Fault>> {
+        let mut results: Vec<Option<Result<Vec<f32>, Fault>>> = vec![None; jobs.len()];
+        let mut pending: Vec<usize> = (0..jobs.len()).collect();
+        // Retried alone after a fault: only these can be blamed.
+        let mut suspects: Vec<usize> = Vec::new();
+        while !pending.is_empty() || !suspects.is_empty() {
+            let (batch, alone) = match suspects.pop() {
+                Some(s) => (vec![s], true),
+                None => (std::mem::take(&mut pending), false),
+            };
+            match self.run_batch(jobs, &batch, if alone { 1 } else { threads }, &mut results) {
+                Ok(()) => {}
+                Err((silence, in_flight)) => {
+                    if alone {
+                        results[batch[0]] = Some(Err(Fault::Process {
+                            what: format!(
+                                "the plugin's process {} while evaluating this individual",
+                                silence.describe()
+                            ),
+                        }));
+                    } else {
+                        suspects.extend(in_flight.iter().copied());
+                        pending = batch
+                            .iter()
+                            .copied()
+                            .filter(|i| results[*i].is_none() && !in_flight.contains(i))
+                            .collect();
+                    }
+                }
+            }
+        }
+        results
+            .into_iter()
+            .map(|r| {
+                r.unwrap_or_else(|| {
+                    Err(Fault::Process {
+                        what: "the plugin's process never reported this evaluation".into(),
+                    })
+                })
+            })
+            .collect()
+    }
+
+    /// Runs one batch; on a fault, kills the child and returns how it went
+    /// silent and which jobs were in flight.
+    #[allow(clippy::type_complexity)]
+    fn run_batch(
+        &self,
+        jobs: &[Job],
+        batch: &[usize],
+        threads: usize,
+        results: &mut [Option<Result<Vec<f32>, Fault>>],
+    ) -> Result<(), (Silence, Vec<usize>)> {
+        let mut guard = self.host.lock().unwrap_or_else(|e| e.into_inner());
+        if guard.is_none() {
+            let mut host = HostProcess::start(&self.isolation, &self.file, false).map_err(|e| {
+                (
+                    Silence::Ended(format!("could not start ({e})")),
+                    batch.to_vec(),
+                )
+            })?;
+            handshake(&mut host, &self.file)
+                .map_err(|e| (Silence::Ended(e.reason), batch.to_vec()))?;
+            *guard = Some(host);
+        }
+        let Some(host) = guard.as_mut() else {
+            return Err((Silence::Ended("did not start".into()), batch.to_vec()));
+        };
+        let request = Request::Evaluate {
+            jobs: batch.iter().map(|&i| jobs[i].clone()).collect(),
+            threads,
+        };
+        let mut in_flight: Vec<usize> = Vec::new();
+        let outcome = host.request(&request).and_then(|()| loop {
+            match host.next(self.deadline)? {
+                Reply::Started(k) => {
+                    if let Some(&i) = batch.get(k) {
+                        in_flight.push(i);
+                    }
+                }
+                Reply::Finished(k, r) => {
+                    if let Some(&i) = batch.get(k) {
+                        in_flight.retain(|&j| j != i);
+                        results[i] = Some(r.map_err(WireFault::into_fault));
+                    }
+                }
+                Reply::Done => break Ok(()),
+                other => break Err(Silence::Garbled(format!("{other:?}"))),
+            }
+        });
+        match outcome {
+            Ok(()) => Ok(()),
+            Err(silence) => {
+                if let Some(host) = guard.take() {
+                    host.kill();
+                }
+                // Nothing had started: the whole batch is suspect.
+                if in_flight.is_empty() {
+                    in_flight = batch
+                        .iter()
+                        .copied()
+                        .filter(|i| results[*i].is_none())
+                        .collect();
+                }
+                Err((silence, in_flight))
+            }
+        }
+    }
+}
