@@ -201,6 +201,8 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
         return 0;
     }
     let stdin = std::io::stdin();
+    // Built once per thread count, not once per request.
+    let mut pools: Vec<(usize, rayon::ThreadPool)> = Vec::new();
     for line in stdin.lock().lines() {
         let Ok(line) = line else { return 1 };
         let Ok(Request::Evaluate { jobs, threads }) = serde_json::from_str(&line) else {
@@ -212,9 +214,13 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
             let mut out = out.lock().unwrap_or_else(|e| e.into_inner());
             let _ = send(&mut **out, &reply);
         };
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.max(1))
-            .build();
+        let threads = threads.max(1);
+        if !pools.iter().any(|(n, _)| *n == threads) {
+            if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                pools.push((threads, pool));
+            }
+        }
+        let pool = pools.iter().find(|(n, _)| *n == threads).map(|(_, p)| p);
         let run = || {
             use rayon::prelude::*;
             jobs.par_iter().enumerate().for_each(|(i, job)| {
@@ -231,8 +237,8 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
             });
         };
         match pool {
-            Ok(pool) => pool.install(run),
-            Err(_) => run(),
+            Some(pool) => pool.install(run),
+            None => run(),
         }
         report(Reply::Done);
     }
