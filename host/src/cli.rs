@@ -116,6 +116,14 @@ pub struct GuiArgs {
     /// Frames to render before the screenshot.
     #[arg(long, default_value_t = 30)]
     pub frames: u64,
+    /// Start afresh instead of restoring the last session (which is then
+    /// saved over).
+    #[arg(long)]
+    pub fresh: bool,
+    /// Where the session is saved continually and restored from
+    /// [default: $XDG_DATA_HOME/cet/session, i.e. ~/.local/share/cet/session].
+    #[arg(long, value_name = "DIR")]
+    pub session_folder: Option<PathBuf>,
 }
 
 /// Options of `cet evolve`.
@@ -240,6 +248,11 @@ fn gui(path: PluginPath, args: &GuiArgs) -> Result<ExitCode, String> {
         init: args.init.clone(),
         screenshot: args.screenshot.clone(),
         frames: args.frames,
+        autosave: args
+            .session_folder
+            .clone()
+            .or_else(crate::ui::autosave::default_folder),
+        fresh: args.fresh,
     };
     crate::ui::run(catalog, path, options)?;
     Ok(ExitCode::SUCCESS)

@@ -369,7 +369,7 @@ fn short_f64(v: f32) -> f64 {
 
 /// Writes `bytes` to a temporary file in `path`'s folder, syncs it, and
 /// renames it over `path`.
-fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),

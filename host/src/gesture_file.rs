@@ -130,9 +130,8 @@ pub fn load(path: &Path) -> Result<Gesture, String> {
     Ok(gesture)
 }
 
-/// Writes `gesture` to `path` (through a temporary file and a rename, so a
-/// failed save leaves any earlier file intact).
-pub fn save(path: &Path, gesture: &Gesture) -> Result<(), String> {
+/// The file's text for `gesture`.
+pub fn to_toml(gesture: &Gesture) -> Result<String, String> {
     let file = GestureToml {
         algorithm: Some(algorithm_name(gesture.algorithm).to_owned()),
         points: gesture.points.iter().map(|p| [p.x, p.y, p.t]).collect(),
@@ -140,7 +139,13 @@ pub fn save(path: &Path, gesture: &Gesture) -> Result<(), String> {
         right: Some(array(gesture.right)),
         up: Some(array(gesture.up)),
     };
-    let text = toml::to_string(&file).map_err(|e| format!("{}: {e}", path.display()))?;
+    toml::to_string(&file).map_err(|e| e.to_string())
+}
+
+/// Writes `gesture` to `path` (through a temporary file and a rename, so a
+/// failed save leaves any earlier file intact).
+pub fn save(path: &Path, gesture: &Gesture) -> Result<(), String> {
+    let text = to_toml(gesture).map_err(|e| format!("{}: {e}", path.display()))?;
     let tmp = path.with_extension("toml.tmp");
     fs::write(&tmp, text)
         .and_then(|()| fs::rename(&tmp, path))

@@ -153,8 +153,12 @@ pub fn copy_shipped_plugins(dir: &Path) -> Vec<PathBuf> {
 
 /// Runs `cet` with these arguments and returns its output.
 pub fn cet(args: &[&str]) -> Output {
+    // A data folder of the tests' own: a window opened here never restores
+    // (or overwrites) the user's saved session.
+    let data = artifacts().dir.join("test-data-home");
     Command::new(&artifacts().cet)
         .args(args)
+        .env("XDG_DATA_HOME", data)
         .env_remove("CET_PLUGIN_PATH")
         .output()
         .expect("cet runs")

@@ -402,3 +402,49 @@ fn a_runaway_drawing_is_capped_with_a_warning() {
         .iter()
         .all(|l| l.phenotype.is_some()));
 }
+
+#[test]
+fn the_session_is_saved_and_a_new_window_restores_it() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(dir.path());
+    let folder = dir.path().join("session");
+    let saved = {
+        let f = folder.clone();
+        let mut h = cet_e2e::app(dir.path(), Some("tree"), 3, move |s| {
+            s.enable_autosave(f, true)
+        });
+        let s = &mut h.state_mut().session;
+        s.set_rating(2, 0.75);
+        s.update_settings(|st| {
+            st.weights[0] = 2.5;
+            st.mutation_rate = 0.2;
+            st.duration = 4.0;
+        });
+        s.new_generation();
+        s.set_rating(1, 0.5);
+        s.set_gene(0, 0, 0.123);
+        let tree = s.population().unwrap().clone();
+        let tree_state = s.state().unwrap().settings.clone();
+        assert!(s.select_id("albers"));
+        h.run_steps(2);
+        (tree, tree_state)
+        // Dropping the app quits: the session is saved.
+    };
+    assert!(folder.join("session.toml").exists() && folder.join("tree.toml").exists());
+    // Another run seed: only a restore can give the same genes back.
+    let f = folder.clone();
+    let mut h = cet_e2e::app(dir.path(), None, 99, move |s| s.enable_autosave(f, true));
+    let s = &mut h.state_mut().session;
+    assert_eq!(
+        s.species().unwrap().id(),
+        "albers",
+        "the species shown comes back"
+    );
+    assert!(s.select_id("tree"));
+    assert_eq!(s.population().unwrap(), &saved.0);
+    let state = s.state().unwrap();
+    assert_eq!(state.settings.weights, saved.1.weights);
+    assert_eq!(state.settings.mutation_rate, 0.2);
+    assert_eq!(state.settings.duration, 4.0);
+    assert_eq!(s.rating(1), 0.5);
+}

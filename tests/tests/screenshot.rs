@@ -4,6 +4,55 @@ use std::process::Command;
 
 use cet_e2e::{arg, artifacts};
 
+/// Runs the real window under Xvfb for a few frames with these arguments
+/// after `gui` and returns its screenshot's path (in `dir`).
+fn run_window(dir: &std::path::Path, name: &str, args: &[&str]) -> std::path::PathBuf {
+    let shot = dir.join(format!("{name}.png"));
+    let runtime = dir.join("xdg");
+    std::fs::create_dir_all(&runtime).unwrap();
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1400x900x24"])
+        .arg(&artifacts().cet)
+        .args(["--plugins-only", "--plugins", arg(&artifacts().dir)])
+        .arg("gui")
+        .args(args)
+        .args(["--frames", "20", "--screenshot", arg(&shot)])
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .env("XDG_DATA_HOME", dir.join("data"))
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("xvfb-run runs");
+    assert!(
+        out.status.success(),
+        "cet gui failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    shot
+}
+
+#[test]
+fn the_real_window_saves_its_session_and_finds_it_after_a_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    // The default folder, under XDG_DATA_HOME.
+    let folder = dir.path().join("data/cet/session");
+    run_window(dir.path(), "first", &["--species", "tree", "--seed", "1"]);
+    let first = std::fs::read_to_string(folder.join("tree.toml")).expect("tree saved on quit");
+    // Restarted with another seed: the population is restored, not new.
+    run_window(dir.path(), "second", &["--seed", "2"]);
+    let second = std::fs::read_to_string(folder.join("tree.toml")).unwrap();
+    assert_eq!(first, second);
+    let session = std::fs::read_to_string(folder.join("session.toml")).unwrap();
+    assert!(session.contains("shown = \"tree\""), "{session}");
+    // --fresh starts anew (and saves over it).
+    run_window(
+        dir.path(),
+        "third",
+        &["--seed", "2", "--fresh", "--species", "tree"],
+    );
+    let third = std::fs::read_to_string(folder.join("tree.toml")).unwrap();
+    assert_ne!(first, third);
+}
+
 #[test]
 fn the_window_renders_a_non_blank_screenshot() {
     let xvfb = Command::new("xvfb-run").arg("--help").output();
@@ -29,6 +78,7 @@ fn the_window_renders_a_non_blank_screenshot() {
             arg(&shot),
         ])
         .env("XDG_RUNTIME_DIR", &runtime)
+        .env("XDG_DATA_HOME", dir.path().join("data"))
         .env_remove("WAYLAND_DISPLAY")
         .output()
         .expect("xvfb-run runs");

@@ -4,6 +4,7 @@
 //! [`render`] turns draw lists into pixels, [`file_dialog`] picks files.
 
 pub mod app;
+pub mod autosave;
 pub mod file_dialog;
 pub mod render;
 pub mod session;
@@ -28,6 +29,11 @@ pub struct GuiOptions {
     pub screenshot: Option<PathBuf>,
     /// Frames to render before the screenshot.
     pub frames: u64,
+    /// Where the session is saved and restored from; `None`: not saved.
+    pub autosave: Option<PathBuf>,
+    /// Start afresh instead of restoring the saved session (it is still
+    /// saved, over the old one).
+    pub fresh: bool,
 }
 
 /// Builds the session for a catalog loaded from `path`, and options.
@@ -37,6 +43,9 @@ pub fn session(
     options: &GuiOptions,
 ) -> Result<Session, String> {
     let mut session = Session::new(catalog, path, options.seed)?;
+    if let Some(folder) = &options.autosave {
+        session.enable_autosave(folder.clone(), !options.fresh);
+    }
     if let Some(id) = &options.species {
         if !session.select_id(id) {
             return Err(format!("no species `{id}` is loaded"));

@@ -6,7 +6,7 @@
 
 use std::{
     collections::HashMap,
-    path::Path,
+    path::{Path, PathBuf},
     sync::{
         atomic::{AtomicBool, Ordering},
         mpsc, Arc,
@@ -16,6 +16,7 @@ use std::{
 
 use phenotype_api::Gesture;
 
+use super::autosave::{self, HistoryRow, Snapshot, SpeciesEntry, Store};
 use crate::{
     engine::{Engine, Settings, Stats, STEP_DT},
     ga::{self, GaParams},
@@ -33,6 +34,9 @@ pub const RATING_PER_SECOND: f32 = 0.5;
 /// At most this many simulation steps per frame, so a slow frame does not
 /// snowball into slower ones.
 const MAX_STEPS_PER_FRAME: usize = 8;
+
+/// How often the session is saved while it runs, in seconds of real time.
+pub const AUTOSAVE_INTERVAL: f32 = 2.0;
 
 /// A phenotype faulting this many times in one species quarantines the species
 /// until the user resets or loads a population.
@@ -94,6 +98,10 @@ pub struct Session {
     background: Option<Background>,
     notices: Vec<Notice>,
     generation_counter: u64,
+    store: Option<Store>,
+    since_save: f32,
+    /// Saved species that are not loaded now: kept as they were.
+    unloaded: std::collections::BTreeMap<String, SpeciesEntry>,
 }
 
 impl Session {
@@ -113,6 +121,9 @@ impl Session {
             background: None,
             notices: Vec::new(),
             generation_counter: 0,
+            store: None,
+            since_save: 0.0,
+            unloaded: Default::default(),
         };
         if !session.catalog.species().is_empty() {
             session.select(0);
@@ -366,6 +377,10 @@ impl Session {
     /// Advances the live phenotypes by `dt` seconds of real time (in fixed
     /// steps) and runs the engine's biological clock.
     pub fn tick(&mut self, dt: f32) {
+        self.since_save += dt.max(0.0);
+        if self.since_save >= AUTOSAVE_INTERVAL {
+            self.autosave_now();
+        }
         if self.background.is_some() {
             self.poll_background();
             return;
@@ -847,9 +862,172 @@ impl Session {
 
 impl Drop for Session {
     fn drop(&mut self) {
-        if let Some(bg) = self.background.take() {
-            bg.stop.store(true, Ordering::Relaxed);
-            let _ = bg.handle.join();
+        // Quitting saves the session, background evolution's latest
+        // generation included.
+        if self.background.is_some() {
+            self.stop_background();
+        }
+        self.autosave_now();
+    }
+}
+
+impl Session {
+    // ---- autosave -----------------------------------------------------------
+
+    /// Saves the session into `folder` from now on, every
+    /// [`AUTOSAVE_INTERVAL`] seconds when something changed and on quit;
+    /// with `restore`, first brings back the session saved there (each
+    /// species' population, settings, ratings, gesture and graph, and the
+    /// species shown). A saved species whose file is bad is named in a
+    /// notice and starts afresh; the rest is restored.
+    pub fn enable_autosave(&mut self, folder: PathBuf, restore: bool) {
+        let store = Store::new(folder);
+        if restore {
+            match store.read() {
+                Ok(Some(file)) => self.restore(&store, file),
+                Ok(None) => {}
+                Err(e) => self.notify(true, format!("the saved session was not restored: {e}")),
+            }
+        }
+        self.store = Some(store);
+    }
+
+    /// Where the session is saved, if it is.
+    pub fn autosave_folder(&self) -> Option<&Path> {
+        self.store.as_ref().map(Store::folder)
+    }
+
+    fn restore(&mut self, store: &Store, file: autosave::SessionFile) {
+        for (id, entry) in file.species {
+            let Some(species) = self.catalog.get(&id).cloned() else {
+                self.unloaded.insert(id, entry);
+                continue;
+            };
+            let manifest = species.manifest();
+            let path = store.path(&format!("{id}.toml"));
+            if let Err(e) = self.library.load_file(&path, manifest) {
+                self.notify(true, format!("{e}; `{id}` starts with a new population"));
+            }
+            let mut settings = Settings::for_species(manifest);
+            settings.population_size = entry.population_size.clamp(1, MAX_INTERFACE_POPULATION);
+            if (0.0..=1.0).contains(&entry.mutation_rate) {
+                settings.mutation_rate = entry.mutation_rate;
+            }
+            if entry.duration.is_finite() && entry.duration > 0.0 {
+                settings.duration = entry.duration;
+            }
+            settings.user_weight = entry.user_weight.clamp(0.0, 1.0);
+            for (f, w) in manifest.fitness.iter().zip(settings.weights.iter_mut()) {
+                if let Some(v) = entry.weights.get(f.id.as_str()).filter(|v| v.is_finite()) {
+                    *w = v.max(0.0);
+                }
+            }
+            let gesture_path = store.path(&format!("{id}-gesture.toml"));
+            if gesture_path.exists() {
+                match crate::gesture_file::load(&gesture_path) {
+                    Ok(g) => settings.gesture = Some(g),
+                    Err(e) => self.notify(true, format!("the saved gesture was not restored: {e}")),
+                }
+            }
+            let mut ratings = entry.ratings.clone();
+            let n = self.library.get(&id).map_or(0, Population::len);
+            ratings.resize(n, 0.0);
+            for r in &mut ratings {
+                *r = if r.is_finite() {
+                    r.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+            }
+            self.states.insert(
+                id.clone(),
+                SpeciesState {
+                    settings,
+                    user_fitness: ratings,
+                    running: false,
+                    clock: 0.0,
+                    history: entry.history.iter().map(Stats::from).collect(),
+                    faults: 0,
+                },
+            );
+        }
+        let shown = file
+            .shown
+            .and_then(|id| self.catalog.species().iter().position(|s| s.id() == id));
+        if let Some(i) = shown.or(self.current) {
+            self.select(i);
+        }
+        self.notify(false, "restored the last session");
+    }
+
+    /// Everything the session would write now.
+    fn snapshot(&self) -> Result<Snapshot, String> {
+        let mut snapshot = Snapshot::new();
+        let mut file = autosave::SessionFile {
+            format: autosave::FORMAT,
+            shown: self.species().map(|s| s.id().to_owned()),
+            species: self.unloaded.clone(),
+        };
+        for (id, state) in &self.states {
+            let Some(species) = self.catalog.get(id) else {
+                continue;
+            };
+            // During background evolution its latest generation is what
+            // there is to keep.
+            let population = match &self.background {
+                Some(bg) if &bg.species == id => bg.latest.as_ref().or(self.library.get(id)),
+                _ => self.library.get(id),
+            };
+            let Some(population) = population else {
+                continue;
+            };
+            snapshot.insert(format!("{id}.toml"), Some(population.to_toml()));
+            let s = &state.settings;
+            let gesture = match &s.gesture {
+                Some(g) => Some(crate::gesture_file::to_toml(g)?),
+                None => None,
+            };
+            snapshot.insert(format!("{id}-gesture.toml"), gesture);
+            file.species.insert(
+                id.clone(),
+                SpeciesEntry {
+                    population_size: s.population_size,
+                    mutation_rate: s.mutation_rate,
+                    duration: s.duration,
+                    user_weight: s.user_weight,
+                    weights: species
+                        .manifest()
+                        .fitness
+                        .iter()
+                        .zip(&s.weights)
+                        .map(|(f, w)| (f.id.to_string(), *w))
+                        .collect(),
+                    ratings: state.user_fitness.clone(),
+                    history: state.history.iter().map(HistoryRow::from).collect(),
+                },
+            );
+        }
+        let text = toml::to_string(&file).map_err(|e| e.to_string())?;
+        snapshot.insert("session.toml".to_owned(), Some(text));
+        Ok(snapshot)
+    }
+
+    /// Saves what changed since the last save, now (the timer and quitting
+    /// call this). A failure is shown once as a notice and tried again later.
+    pub fn autosave_now(&mut self) {
+        self.since_save = 0.0;
+        if self.store.is_none() {
+            return;
+        }
+        let result = self.snapshot().and_then(|snap| match &mut self.store {
+            Some(store) => store.write(&snap),
+            None => Ok(0),
+        });
+        if let Err(e) = result {
+            let text = format!("autosave failed: {e}");
+            if self.notices.last().map(|n| &n.text) != Some(&text) {
+                self.notify(true, text);
+            }
         }
     }
 }

@@ -1,0 +1,236 @@
+//! The session on disk: every species' population, settings, ratings,
+//! gesture and fitness history, and the species shown, saved continually so
+//! that quitting (or a crash, or `kill -9`) loses at most the last seconds.
+//!
+//! The folder (by default `$XDG_DATA_HOME/cet/session`, that is
+//! `~/.local/share/cet/session`) holds one genotype file per species
+//! (`<id>.toml`, the format `cet evolve --init` reads), a gesture file per
+//! species that has one (`<id>-gesture.toml`, the format of `cet evolve
+//! --gesture`), and `session.toml` with the rest. Every file is written
+//! atomically, and only when its text changed.
+
+use std::{
+    collections::{BTreeMap, HashMap},
+    fs,
+    path::{Path, PathBuf},
+};
+
+use serde::{Deserialize, Serialize};
+
+use crate::{engine::Stats, genotype::write_atomically};
+
+/// The session file's format version.
+pub const FORMAT: u32 = 1;
+
+/// The default folder: `$XDG_DATA_HOME/cet/session`, else
+/// `~/.local/share/cet/session`; `None` when neither variable is set.
+pub fn default_folder() -> Option<PathBuf> {
+    let data = std::env::var_os("XDG_DATA_HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")))?;
+    Some(data.join("cet").join("session"))
+}
+
+/// `session.toml`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SessionFile {
+    /// [`FORMAT`].
+    pub format: u32,
+    /// The species shown.
+    pub shown: Option<String>,
+    /// Per species visited, by id.
+    #[serde(default)]
+    pub species: BTreeMap<String, SpeciesEntry>,
+}
+
+/// What a session keeps of one species besides its population and gesture.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SpeciesEntry {
+    /// Individuals per generation.
+    pub population_size: usize,
+    /// Per-gene mutation probability.
+    pub mutation_rate: f32,
+    /// The biological clock, seconds.
+    pub duration: f32,
+    /// Weight of interactive fitness.
+    pub user_weight: f32,
+    /// Fitness weights by fitness id.
+    #[serde(default)]
+    pub weights: BTreeMap<String, f32>,
+    /// Interactive fitness per individual, in population order.
+    #[serde(default)]
+    pub ratings: Vec<f32>,
+    /// The fitness graph.
+    #[serde(default)]
+    pub history: Vec<HistoryRow>,
+}
+
+/// One generation's statistics, as the graph shows them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HistoryRow {
+    /// Generation number.
+    pub generation: u32,
+    /// Mean weighted score.
+    pub mean: f32,
+    /// Best weighted score.
+    pub best: f32,
+    /// Mean raw value of each term.
+    #[serde(default)]
+    pub mean_terms: Vec<f32>,
+    /// Individuals whose evaluation failed.
+    #[serde(default)]
+    pub faults: usize,
+}
+
+impl From<&Stats> for HistoryRow {
+    fn from(s: &Stats) -> Self {
+        Self {
+            generation: s.generation,
+            mean: s.mean,
+            best: s.best,
+            mean_terms: s.mean_terms.clone(),
+            faults: s.faults,
+        }
+    }
+}
+
+impl From<&HistoryRow> for Stats {
+    fn from(r: &HistoryRow) -> Self {
+        Self {
+            generation: r.generation,
+            mean: r.mean,
+            best: r.best,
+            mean_terms: r.mean_terms.clone(),
+            faults: r.faults,
+        }
+    }
+}
+
+/// Everything one save writes: file name (in the folder) to its text, or to
+/// `None` for a file that must not exist (a gesture the user cleared).
+pub type Snapshot = BTreeMap<String, Option<String>>;
+
+/// The session folder and what was last written to it.
+#[derive(Debug)]
+pub struct Store {
+    folder: PathBuf,
+    written: HashMap<String, String>,
+}
+
+impl Store {
+    /// A store writing into `folder` (created on the first save).
+    pub fn new(folder: PathBuf) -> Self {
+        Self {
+            folder,
+            written: HashMap::new(),
+        }
+    }
+
+    /// The folder.
+    pub fn folder(&self) -> &Path {
+        &self.folder
+    }
+
+    /// Where the file `name` lives.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.folder.join(name)
+    }
+
+    /// Reads `session.toml`; `Ok(None)` when there is none yet.
+    pub fn read(&self) -> Result<Option<SessionFile>, String> {
+        let path = self.path("session.toml");
+        let text = match fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(format!("{}: cannot read it: {e}", path.display())),
+        };
+        let file: SessionFile =
+            toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?;
+        if file.format != FORMAT {
+            return Err(format!(
+                "{}: session format {} is not the {FORMAT} this cet reads",
+                path.display(),
+                file.format
+            ));
+        }
+        Ok(Some(file))
+    }
+
+    /// Writes every file of `snapshot` whose text changed since the last
+    /// write, atomically, and removes the files it says must not exist.
+    /// Returns how many files were written or removed.
+    pub fn write(&mut self, snapshot: &Snapshot) -> Result<usize, String> {
+        let mut count = 0;
+        let changed: Vec<(&String, &String)> = snapshot
+            .iter()
+            .filter_map(|(name, text)| text.as_ref().map(|t| (name, t)))
+            .filter(|(name, text)| self.written.get(*name) != Some(*text))
+            .collect();
+        if !changed.is_empty() {
+            fs::create_dir_all(&self.folder)
+                .map_err(|e| format!("{}: cannot create it: {e}", self.folder.display()))?;
+        }
+        // Populations first, the session file last: a crash in between
+        // leaves a session file that names only files already written.
+        let (session, files): (Vec<_>, Vec<_>) = changed
+            .into_iter()
+            .partition(|(n, _)| n.as_str() == "session.toml");
+        for (name, text) in files.into_iter().chain(session) {
+            let path = self.path(name);
+            write_atomically(&path, text.as_bytes())
+                .map_err(|e| format!("{}: cannot write it: {e}", path.display()))?;
+            self.written.insert(name.clone(), text.clone());
+            count += 1;
+        }
+        for (name, _) in snapshot.iter().filter(|(_, t)| t.is_none()) {
+            let path = self.path(name);
+            if path.exists() && fs::remove_file(&path).is_ok() {
+                count += 1;
+            }
+            self.written.remove(name);
+        }
+        Ok(count)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_changed_files_are_written_and_cleared_ones_removed() {
+        let dir = tempfile::tempdir().expect("a scratch folder");
+        let mut store = Store::new(dir.path().join("session"));
+        let mut snap = Snapshot::new();
+        snap.insert("a.toml".into(), Some("one".into()));
+        snap.insert("a-gesture.toml".into(), Some("stroke".into()));
+        snap.insert("session.toml".into(), Some("format = 1\n".into()));
+        assert_eq!(store.write(&snap), Ok(3));
+        assert_eq!(store.write(&snap), Ok(0), "nothing changed");
+        snap.insert("a.toml".into(), Some("two".into()));
+        snap.insert("a-gesture.toml".into(), None);
+        assert_eq!(store.write(&snap), Ok(2));
+        assert_eq!(
+            fs::read_to_string(store.path("a.toml")).ok().as_deref(),
+            Some("two")
+        );
+        assert!(!store.path("a-gesture.toml").exists());
+        assert_eq!(
+            store.read(),
+            Ok(Some(SessionFile {
+                format: 1,
+                ..Default::default()
+            }))
+        );
+    }
+
+    #[test]
+    fn a_session_file_of_another_format_is_refused_by_name() {
+        let dir = tempfile::tempdir().expect("a scratch folder");
+        let store = Store::new(dir.path().to_path_buf());
+        fs::write(store.path("session.toml"), "format = 7\n").expect("written");
+        let e = store.read().unwrap_err();
+        assert!(e.contains("session.toml") && e.contains("format 7"), "{e}");
+    }
+}
