@@ -157,7 +157,7 @@ impl Evaluated {
 }
 
 /// Summary of one generation, as the log and the graph show it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     /// Generation number.
     pub generation: u32,

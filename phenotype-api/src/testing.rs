@@ -59,6 +59,35 @@ pub fn fitness<P: Phenotype>(phenotype: &P, count: usize) -> Vec<f32> {
     terms
 }
 
+/// The phenotype's current behaviour descriptors (`count` of them).
+pub fn descriptor<P: Phenotype>(phenotype: &P, count: usize) -> Vec<f32> {
+    let mut out = vec![0.0; count];
+    phenotype.descriptor(&mut out);
+    out
+}
+
+/// How far a set of descriptor vectors spreads on each axis (per
+/// descriptor, largest minus smallest value), after checking that every
+/// value is in `[0, 1]`: for tests that descriptors tell individuals apart.
+pub fn descriptor_spread<D: AsRef<[f32]>>(all: &[D]) -> Result<Vec<f32>, String> {
+    let count = all.first().map_or(0, |d| d.as_ref().len());
+    let mut lo = vec![1.0f32; count];
+    let mut hi = vec![0.0f32; count];
+    for d in all {
+        let d = d.as_ref();
+        if d.len() != count || d.iter().any(|v| !(0.0..=1.0).contains(v)) {
+            return Err(format!(
+                "descriptors {d:?} are not {count} values in [0, 1]"
+            ));
+        }
+        for (k, v) in d.iter().enumerate() {
+            lo[k] = lo[k].min(*v);
+            hi[k] = hi[k].max(*v);
+        }
+    }
+    Ok(hi.iter().zip(&lo).map(|(h, l)| h - l).collect())
+}
+
 /// Steps the phenotype for `seconds` at the host's time step.
 pub fn run<P: Phenotype>(phenotype: &mut P, seconds: f32) {
     for _ in 0..(seconds / DT).round() as usize {

@@ -422,13 +422,9 @@ impl HostProcess {
             Err(e) => Silence::Ended(format!("ended ({e})")),
         }
     }
-
-    fn kill(mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
 }
 
+/// Dropping a host kills it: no child outlives what it was started for.
 impl Drop for HostProcess {
     fn drop(&mut self) {
         let _ = self.child.kill();
@@ -525,9 +521,8 @@ pub fn probe(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> 
 fn probe_now(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> {
     let mut host = HostProcess::start(isolation, file, true)
         .map_err(|e| crashed(file, format!("cannot start a process for it: {e}")))?;
-    let result = handshake(&mut host, file);
-    host.kill();
-    result
+    // The host is killed as it drops.
+    handshake(&mut host, file)
 }
 
 /// A plugin in its own long-lived process, for evaluations: started on
@@ -655,9 +650,8 @@ impl Sandbox {
         match outcome {
             Ok(()) => Ok(()),
             Err(silence) => {
-                if let Some(host) = guard.take() {
-                    host.kill();
-                }
+                // Dropping it kills it; the next batch starts a fresh one.
+                drop(guard.take());
                 // Nothing had started: the whole batch is suspect.
                 if in_flight.is_empty() {
                     in_flight = batch

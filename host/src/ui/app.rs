@@ -1046,11 +1046,10 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
 /// accepts the gene's meaning (`67.5°`, `3`, `square`, `on`), from the
 /// species' declaration.
 fn gene_slider<'a>(value: &'a mut f32, info: &'a phenotype_api::GeneInfo) -> egui::Slider<'a> {
-    let parse_info = info.clone();
     egui::Slider::new(value, 0.0..=1.0)
         .text(info.label.as_str())
         .custom_formatter(move |v, _| info.display(v as f32))
-        .custom_parser(move |text| parse_info.parse(text).ok().map(f64::from))
+        .custom_parser(move |text| info.parse(text).ok().map(f64::from))
 }
 
 /// A gene's tooltip: its doc, then its range and unit.

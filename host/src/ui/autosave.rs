@@ -63,48 +63,7 @@ pub struct SpeciesEntry {
     pub ratings: Vec<f32>,
     /// The fitness graph.
     #[serde(default)]
-    pub history: Vec<HistoryRow>,
-}
-
-/// One generation's statistics, as the graph shows them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct HistoryRow {
-    /// Generation number.
-    pub generation: u32,
-    /// Mean weighted score.
-    pub mean: f32,
-    /// Best weighted score.
-    pub best: f32,
-    /// Mean raw value of each term.
-    #[serde(default)]
-    pub mean_terms: Vec<f32>,
-    /// Individuals whose evaluation failed.
-    #[serde(default)]
-    pub faults: usize,
-}
-
-impl From<&Stats> for HistoryRow {
-    fn from(s: &Stats) -> Self {
-        Self {
-            generation: s.generation,
-            mean: s.mean,
-            best: s.best,
-            mean_terms: s.mean_terms.clone(),
-            faults: s.faults,
-        }
-    }
-}
-
-impl From<&HistoryRow> for Stats {
-    fn from(r: &HistoryRow) -> Self {
-        Self {
-            generation: r.generation,
-            mean: r.mean,
-            best: r.best,
-            mean_terms: r.mean_terms.clone(),
-            faults: r.faults,
-        }
-    }
+    pub history: Vec<Stats>,
 }
 
 /// Everything one save writes: file name (in the folder) to its text, or to

@@ -16,7 +16,7 @@ use std::{
 
 use phenotype_api::Gesture;
 
-use super::autosave::{self, HistoryRow, Snapshot, SpeciesEntry, Store};
+use super::autosave::{self, Snapshot, SpeciesEntry, Store};
 use crate::{
     engine::{Engine, Settings, Stats, STEP_DT},
     ga::{self, GaParams},
@@ -946,7 +946,7 @@ impl Session {
                     user_fitness: ratings,
                     running: false,
                     clock: 0.0,
-                    history: entry.history.iter().map(Stats::from).collect(),
+                    history: entry.history.clone(),
                     faults: 0,
                 },
             );
@@ -1003,7 +1003,7 @@ impl Session {
                         .map(|(f, w)| (f.id.to_string(), *w))
                         .collect(),
                     ratings: state.user_fitness.clone(),
-                    history: state.history.iter().map(HistoryRow::from).collect(),
+                    history: state.history.clone(),
                 },
             );
         }

@@ -325,8 +325,7 @@ pub fn descriptors_vary<S: Species<Phenotype = Figure>>(
         let genes = testing::random_genes(&mut rng, manifest.genes.len());
         let mut f = testing::build::<S>(&genes, k as u64);
         testing::run(&mut f, seconds);
-        let mut d = vec![0.0; ids.len()];
-        f.descriptor(&mut d);
+        let d = testing::descriptor(&f, ids.len());
         if let Some(v) = d.iter().find(|v| !(0.0..=1.0).contains(*v)) {
             return Err(format!("genes {genes:?}: descriptor {v} in {d:?}"));
         }

@@ -1114,15 +1114,10 @@ mod tests {
         let found: Vec<[f32; 3]> = (0..6)
             .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
             .collect();
-        for d in &found {
-            assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?}");
-        }
         // Every descriptor tells random rooms apart.
-        for i in 0..3 {
-            let (lo, hi) = found
-                .iter()
-                .fold((1.0f32, 0.0f32), |(lo, hi), d| (lo.min(d[i]), hi.max(d[i])));
-            assert!(hi - lo > 0.1, "descriptor {i}: {found:?}");
+        let spread = testing::descriptor_spread(&found).unwrap_or_else(|e| panic!("{e}"));
+        for (i, s) in spread.iter().enumerate() {
+            assert!(*s > 0.1, "descriptor {i}: {found:?}");
         }
         // Straight-up jumpers move vertically, slippery angled ones sideways.
         let jumper = |angle: f32| {

@@ -307,15 +307,10 @@ fn descriptors_are_in_range_differ_and_mean_what_they_say() {
         out
     };
     let found: Vec<[f32; 3]> = random_genomes(4, 13).iter().map(|g| describe(g)).collect();
-    for d in &found {
-        assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?}");
-    }
     // Every descriptor tells random curves apart.
-    for i in 0..3 {
-        let (lo, hi) = found
-            .iter()
-            .fold((1.0f32, 0.0f32), |(lo, hi), d| (lo.min(d[i]), hi.max(d[i])));
-        assert!(hi - lo > 0.1, "descriptor {i}: {found:?}");
+    let spread = testing::descriptor_spread(&found).unwrap_or_else(|e| panic!("{e}"));
+    for (i, s) in spread.iter().enumerate() {
+        assert!(*s > 0.1, "descriptor {i}: {found:?}");
     }
     // A still circle: round, one smooth loop, unchanging.
     let [round, loop_curl, still] = describe(&circle());

@@ -739,10 +739,9 @@ mod tests {
             assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
         }
         // Ten random trees already spread over a good part of each axis.
-        for k in 0..descriptor::COUNT {
-            let few = all[2..12].iter().map(|d| d[k]);
-            let (lo, hi) = few.fold((1.0f32, 0.0f32), |(lo, hi), v| (lo.min(v), hi.max(v)));
-            assert!(hi - lo > 0.1, "descriptor {k}: {lo} to {hi}");
+        let spread = testing::descriptor_spread(&all[2..12]).unwrap_or_else(|e| panic!("{e}"));
+        for (k, s) in spread.iter().enumerate() {
+            assert!(*s > 0.1, "descriptor {k}: spread {s}");
         }
     }
 
