@@ -80,6 +80,9 @@ pub enum Command {
     },
     /// Evolve a species headless, as fast as the machine allows.
     Evolve(EvolveArgs),
+    /// Export an individual as pictures (gif, apng, png, svg) or skeletal
+    /// animation (bvh, gltf) for use in other tools.
+    Export(ExportArgs),
     /// Open the interface (the default when no command is given).
     Gui(GuiArgs),
     /// Internal: host one plugin file for a cet process (see
@@ -124,6 +127,47 @@ pub struct GuiArgs {
     /// [default: $XDG_DATA_HOME/cet/session, i.e. ~/.local/share/cet/session].
     #[arg(long, value_name = "DIR")]
     pub session_folder: Option<PathBuf>,
+}
+
+/// Options of `cet export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The species id (see `cet species`).
+    #[arg(long)]
+    pub species: String,
+    /// Take the individual from this genotype file (else from the random
+    /// population of --seed, exactly as `cet evolve --seed` starts).
+    #[arg(long, value_name = "FILE")]
+    pub init: Option<PathBuf>,
+    /// The run's seed: it picks the random population (without --init) and
+    /// the phenotype's own seed, as in `cet evolve`.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Which individual, counting from 0.
+    #[arg(long, default_value_t = 0)]
+    pub individual: usize,
+    /// Seconds of animation (stills show the moment this many seconds in).
+    #[arg(long, default_value_t = 5.0)]
+    pub seconds: f32,
+    /// Frames per second.
+    #[arg(long, default_value_t = 25.0)]
+    pub fps: f32,
+    /// Picture size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "480x360", value_name = "WxH")]
+    pub size: String,
+    /// gif, apng, png, svg, bvh or gltf [default: from --out's extension;
+    /// .png is a still, .glb and .gltf are glTF].
+    #[arg(long)]
+    pub format: Option<String>,
+    /// Paint on the window's light theme instead of its dark one.
+    #[arg(long)]
+    pub light: bool,
+    /// A gesture file to hand the phenotype (as `cet evolve --gesture`).
+    #[arg(long, value_name = "FILE")]
+    pub gesture: Option<PathBuf>,
+    /// The file to write.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
 }
 
 /// Options of `cet evolve`.
@@ -227,6 +271,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             None => check_plugin(&path, seed),
         },
         Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
+        Some(Command::Export(args)) => export(&Catalog::load(&path), &args),
         Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
     }
 }
@@ -595,26 +640,151 @@ fn parse_weights(species: &Species, given: &[String]) -> Result<Vec<f32>, String
 /// sensible terms stay finite.
 pub const MAX_WEIGHT: f32 = 1000.0;
 
-fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
-    let species: Arc<Species> = match catalog.get(&args.species) {
-        Some(s) => Arc::clone(s),
+/// The loaded species `id`, or an error listing what is loaded and what
+/// failed to.
+fn find_species(catalog: &Catalog, id: &str) -> Result<Arc<Species>, String> {
+    if let Some(s) = catalog.get(id) {
+        return Ok(Arc::clone(s));
+    }
+    let ids: Vec<&str> = catalog.species().iter().map(|s| s.id()).collect();
+    let mut msg = format!(
+        "no species `{id}` is loaded (loaded: {})",
+        if ids.is_empty() {
+            "none".to_owned()
+        } else {
+            ids.join(", ")
+        }
+    );
+    for e in catalog.errors() {
+        let _ = write!(msg, "\n  {e}");
+    }
+    Err(msg)
+}
+
+/// The random population `cet evolve --seed` starts from.
+fn initial_population(manifest: &Manifest, size: usize, run_seed: u64) -> Population {
+    Population::random(manifest, size, &mut seed::rng(run_seed, Stream::Init, 0))
+}
+
+fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
+    use crate::export::{Format, Options, Phase, Timing};
+    let species = find_species(catalog, &args.species)?;
+    let manifest = species.manifest();
+    let format = match &args.format {
+        Some(name) => name
+            .parse::<Format>()
+            .map_err(|e| format!("--format: {e}"))?,
         None => {
-            let ids: Vec<&str> = catalog.species().iter().map(|s| s.id()).collect();
-            let mut msg = format!(
-                "no species `{}` is loaded (loaded: {})",
-                args.species,
-                if ids.is_empty() {
-                    "none".to_owned()
-                } else {
-                    ids.join(", ")
-                }
-            );
-            for e in catalog.errors() {
-                let _ = write!(msg, "\n  {e}");
+            let ext = args
+                .out
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("")
+                .to_ascii_lowercase();
+            match ext.as_str() {
+                "glb" | "gltf" => Format::Gltf,
+                other => other.parse::<Format>().map_err(|_| {
+                    format!(
+                        "--out {}: cannot tell the format from the extension; give --format \
+                         (gif, apng, png, svg, bvh or gltf)",
+                        args.out.display()
+                    )
+                })?,
             }
-            return Err(msg);
         }
     };
+    let size = parse_size(&args.size)?;
+    let (population, generation) = match &args.init {
+        Some(file) => {
+            let p = Population::load(file, manifest).map_err(|e| e.to_string())?;
+            let g = p.generation;
+            (p, g)
+        }
+        None => (
+            initial_population(
+                manifest,
+                args.individual.saturating_add(1).min(MAX_POPULATION),
+                args.seed,
+            ),
+            0,
+        ),
+    };
+    let Some(individual) = population.individuals.get(args.individual) else {
+        return Err(format!(
+            "--individual {}: {} has {} individuals (0 to {})",
+            args.individual,
+            args.init.as_ref().map_or_else(
+                || "the random population".to_owned(),
+                |f| f.display().to_string()
+            ),
+            population.len(),
+            population.len().saturating_sub(1)
+        ));
+    };
+    let gesture = match &args.gesture {
+        Some(file) => Some(crate::gesture_file::load(file)?),
+        None => None,
+    };
+    let options = Options {
+        format,
+        timing: Timing {
+            seconds: args.seconds,
+            fps: args.fps,
+        },
+        size,
+        camera: None,
+        dark: !args.light,
+    };
+    options.check(&species)?;
+    let seed = crate::engine::phenotype_seed(args.seed, generation, args.individual);
+    let bar = ProgressBar::new(options.timing.frames() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:10} {bar:30} {pos}/{len} frames")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let started = std::time::Instant::now();
+    let summary = crate::export::export(
+        &species,
+        &individual.genes,
+        seed,
+        gesture.as_ref(),
+        &options,
+        &args.out,
+        |phase, done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            bar.set_message(match phase {
+                Phase::Recording => "recording",
+                Phase::Encoding => "encoding",
+            });
+        },
+    )?;
+    bar.finish_and_clear();
+    eprintln!(
+        "{}: {} frame{} of {} individual {} as {}, {} bytes in {:.2} s",
+        args.out.display(),
+        summary.frames,
+        if summary.frames == 1 { "" } else { "s" },
+        species.id(),
+        args.individual,
+        format,
+        summary.bytes,
+        started.elapsed().as_secs_f32()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `WIDTHxHEIGHT` in pixels.
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("--size `{text}`: expected WIDTHxHEIGHT in pixels, e.g. 480x360");
+    let (w, h) = text.trim().split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    Ok((w, h))
+}
+
+fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
+    let species = find_species(catalog, &args.species)?;
     let manifest = species.manifest();
     if let Some(rate) = args.mutation_rate {
         if !(0.0..=1.0).contains(&rate) {
@@ -632,10 +802,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     }
     let population = match &args.init {
         Some(file) => Population::load(file, manifest).map_err(|e| e.to_string())?,
-        None => {
-            let n = args.population.unwrap_or(24);
-            Population::random(manifest, n, &mut seed::rng(args.seed, Stream::Init, 0))
-        }
+        None => initial_population(manifest, args.population.unwrap_or(24), args.seed),
     };
     let size = args.population.unwrap_or(population.len());
     let mut settings = Settings::for_species(manifest);

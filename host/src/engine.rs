@@ -90,6 +90,12 @@ pub fn weighted_score(manifest: &Manifest, weights: &[f32], terms: &[f32]) -> Re
     }
 }
 
+/// The seed the phenotype of individual `index` in `generation` of a run
+/// seeded `run_seed` is built with: in evaluation, on screen and in exports.
+pub fn phenotype_seed(run_seed: u64, generation: u32, index: usize) -> u64 {
+    seed::derive(run_seed, Stream::Phenotype, generation as u64, index as u64)
+}
+
 /// Builds a phenotype, hands it the gesture (if any), steps it `steps` times
 /// and returns its raw terms.
 pub fn evaluate(
@@ -239,12 +245,7 @@ impl Engine {
     /// The seed the phenotype of individual `index` in `generation` is built
     /// with, in evaluation and on screen alike.
     pub fn phenotype_seed(&self, generation: u32, index: usize) -> u64 {
-        seed::derive(
-            self.run_seed,
-            Stream::Phenotype,
-            generation as u64,
-            index as u64,
-        )
+        phenotype_seed(self.run_seed, generation, index)
     }
 
     /// Evaluates every individual of `population` in parallel and records each

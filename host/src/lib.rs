@@ -7,6 +7,7 @@
 pub mod check;
 pub mod cli;
 pub mod engine;
+pub mod export;
 pub mod ga;
 pub mod genotype;
 pub mod gesture_file;
@@ -14,3 +15,4 @@ pub mod plugin;
 pub mod seed;
 #[cfg(feature = "gui")]
 pub mod ui;
+pub mod view;

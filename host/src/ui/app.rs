@@ -19,7 +19,7 @@ use super::{
     render::{self, Camera, Projection},
     session::{Session, MAX_INTERFACE_POPULATION},
 };
-use crate::plugin::DrawLimits;
+use crate::{plugin::DrawLimits, view};
 
 /// Width of the fitness thermometer at each window's left, in points.
 const THERMOMETER: f32 = 9.0;
@@ -65,6 +65,8 @@ struct StrokeInProgress {
 /// A window's reused draw buffer and the point its 3D camera follows.
 struct Cell {
     list: DrawList,
+    /// Projected points, reused from frame to frame.
+    scratch: Vec<glam::Vec2>,
     target: Option<Vec3>,
     /// Set when the last frame had to be capped.
     warning: Option<String>,
@@ -534,6 +536,7 @@ impl CetApp {
         if self.cells.len() != n {
             self.cells.resize_with(n, || Cell {
                 list: DrawList::new(),
+                scratch: Vec::new(),
                 target: None,
                 warning: None,
             });
@@ -587,14 +590,14 @@ impl CetApp {
             .get(i)
             .and_then(|c| c.target)
             .unwrap_or(Vec3::ZERO);
-        let projection = Projection::new(view, picture, camera, target);
+        let projection = Projection::new(view, render::viewport(picture), camera, target);
         match view.kind {
             ViewKind::PLANE => {
                 // Show the picture space itself, so letterboxing reads as margin.
                 let b = view.bounds;
                 let space = Rect::from_two_pos(
-                    projection.plane(b.min_x, b.min_y),
-                    projection.plane(b.max_x, b.max_y),
+                    render::pos(projection.plane(b.min_x, b.min_y)),
+                    render::pos(projection.plane(b.max_x, b.max_y)),
                 );
                 let paper = if dark {
                     Color32::from_gray(32)
@@ -634,7 +637,8 @@ impl CetApp {
         }
         if view.kind == ViewKind::SPACE {
             if response.dragged_by(PointerButton::Secondary) {
-                camera.orbit(response.drag_delta());
+                let d = response.drag_delta();
+                camera.orbit(d.x, d.y);
             }
             if response.hovered() {
                 let scroll = ui.input(|inp| inp.smooth_scroll_delta.y);
@@ -653,15 +657,17 @@ impl CetApp {
                     Ok(warning) => {
                         cell.warning = warning;
                         if view.kind == ViewKind::SPACE {
-                            let head = p.head().ok().flatten().map(|h| Vec3::new(h.x, 0.0, h.z));
-                            let seen = head.or_else(|| render::world_center(&cell.list));
-                            if let Some(t) = seen {
-                                // Follow smoothly, so a walker stays in view.
-                                let prev = cell.target.unwrap_or(t);
-                                cell.target = Some(prev.lerp(t, 0.05));
+                            let head = p.head().ok().flatten();
+                            if let Some(seen) = view::camera_subject(head, &cell.list) {
+                                cell.target = Some(view::follow(cell.target, seen, dt));
                             }
                         }
-                        render::paint(&painter.with_clip_rect(picture), &projection, &cell.list);
+                        render::paint(
+                            &painter.with_clip_rect(picture),
+                            &projection,
+                            &cell.list,
+                            &mut cell.scratch,
+                        );
                     }
                     Err(f) => new_fault = Some(f.to_string()),
                 }
@@ -776,9 +782,9 @@ impl CetApp {
         };
         if let Some(pos) = response.interact_pointer_pos() {
             let on_plane = if projection.is_space() {
-                projection.screen_to_plane(pos, stroke.origin, stroke.right, stroke.up)
+                projection.screen_to_plane(render::vec(pos), stroke.origin, stroke.right, stroke.up)
             } else {
-                Some(projection.unplane(pos))
+                Some(projection.unplane(render::vec(pos)))
             };
             if let Some((x, y)) = on_plane {
                 let t = (now - stroke.started) as f32;
@@ -810,9 +816,11 @@ impl CetApp {
         let to_screen = |origin: Vec3, right: Vec3, up: Vec3, x: f32, y: f32| {
             if projection.is_space() {
                 let w = origin + right * x + up * y;
-                projection.world(Point3::new(w.x, w.y, w.z)).map(|(p, _)| p)
+                projection
+                    .world(Point3::new(w.x, w.y, w.z))
+                    .map(|(p, _)| render::pos(p))
             } else {
-                Some(projection.plane(x, y))
+                Some(render::pos(projection.plane(x, y)))
             }
         };
         let draw =

@@ -1,0 +1,260 @@
+//! Frames as pixels, on the CPU: the marks the window paints
+//! ([`crate::view::marks`]) filled and stroked anti-aliased by tiny-skia,
+//! text traced from the window's font, over the window's backdrop.
+
+use glam::{Vec2, Vec3};
+use phenotype_api::{DrawList, Rgba, View, ViewKind};
+use tiny_skia::{
+    Color, FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform,
+};
+
+use super::font::{Font, Pen};
+use crate::view::{for_each_mark, marks, Backdrop, Camera, Mark, Projection, Viewport};
+
+/// Paints frames of one view at one size.
+pub struct Painter {
+    view: View,
+    width: u32,
+    height: u32,
+    camera: Camera,
+    backdrop: Backdrop,
+    font: Option<Font>,
+    scratch: Vec<Vec2>,
+    blank: Pixmap,
+}
+
+impl Painter {
+    /// A painter of `width` x `height` pictures of `view`, seen by `camera`
+    /// (3D views), over `backdrop`. `None` when the size is zero or too big
+    /// for one picture.
+    pub fn new(
+        view: View,
+        width: u32,
+        height: u32,
+        camera: Camera,
+        backdrop: Backdrop,
+    ) -> Option<Self> {
+        let blank = Pixmap::new(width, height)?;
+        Some(Self {
+            blank,
+            view,
+            width,
+            height,
+            camera,
+            backdrop,
+            font: Font::window(),
+            scratch: Vec::new(),
+        })
+    }
+
+    /// The projection of a frame whose camera looks at `target`.
+    pub fn projection(&self, target: Vec3) -> Projection {
+        Projection::new(
+            &self.view,
+            Viewport::sized(self.width as f32, self.height as f32),
+            &self.camera,
+            target,
+        )
+    }
+
+    /// Paints one frame: `list` as the phenotype drew it, the camera looking
+    /// at `target`.
+    pub fn paint(&mut self, list: &DrawList, target: Vec3) -> Pixmap {
+        let projection = self.projection(target);
+        let mut pixmap = self.blank.clone();
+        pixmap.fill(opaque(self.backdrop.background));
+        match self.view.kind {
+            ViewKind::PLANE => {
+                let b = self.view.bounds;
+                let a = projection.plane(b.min_x, b.min_y);
+                let c = projection.plane(b.max_x, b.max_y);
+                fill_rect(&mut pixmap, a, c, opaque(self.backdrop.paper));
+            }
+            ViewKind::TEXT => {
+                let vp = projection.viewport();
+                let m = Vec2::splat(3.0);
+                fill_rect(
+                    &mut pixmap,
+                    vp.min + m,
+                    vp.max - m,
+                    opaque(Backdrop::TEXT_PAPER),
+                );
+            }
+            _ => {}
+        }
+        let vp = projection.viewport();
+        let text_left = vp.min.x + marks::PARAGRAPH_MARGIN;
+        let text_width = vp.width() - 2.0 * marks::PARAGRAPH_MARGIN;
+        let text_bottom = vp.max.y - marks::PARAGRAPH_MARGIN;
+        let mut y = vp.min.y + marks::PARAGRAPH_MARGIN + marks::PARAGRAPH_TOP;
+        let font = self.font.as_ref();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        for_each_mark(&projection, list, &mut scratch, |mark| match mark {
+            Mark::Stroke {
+                points,
+                width,
+                color,
+            } => {
+                let mut pb = PathBuilder::new();
+                pb.move_to(points[0].x, points[0].y);
+                for p in &points[1..] {
+                    pb.line_to(p.x, p.y);
+                }
+                if let Some(path) = pb.finish() {
+                    let stroke = Stroke {
+                        width,
+                        line_cap: LineCap::Butt,
+                        line_join: LineJoin::Round,
+                        ..Stroke::default()
+                    };
+                    pixmap.stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);
+                }
+            }
+            Mark::Fill { points, color } => {
+                let mut pb = PathBuilder::new();
+                pb.move_to(points[0].x, points[0].y);
+                for p in &points[1..] {
+                    pb.line_to(p.x, p.y);
+                }
+                pb.close();
+                if let Some(path) = pb.finish() {
+                    pixmap.fill_path(
+                        &path,
+                        &paint(color),
+                        FillRule::Winding,
+                        Transform::identity(),
+                        None,
+                    );
+                }
+            }
+            Mark::Rect { a, b, color } => fill_rect(&mut pixmap, a, b, rgba(color)),
+            Mark::Circle {
+                center,
+                radius,
+                width,
+                color,
+            } => {
+                if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
+                    let stroke = Stroke {
+                        width,
+                        ..Stroke::default()
+                    };
+                    pixmap.stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);
+                }
+            }
+            Mark::Disc {
+                center,
+                radius,
+                color,
+            } => {
+                if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
+                    pixmap.fill_path(
+                        &path,
+                        &paint(color),
+                        FillRule::Winding,
+                        Transform::identity(),
+                        None,
+                    );
+                }
+            }
+            Mark::Text {
+                anchor,
+                size,
+                color,
+                text,
+            } => {
+                if let Some(font) = font {
+                    let baseline = anchor.y + font.ascent(size);
+                    text_line(&mut pixmap, font, text, size, anchor.x, baseline, color);
+                }
+            }
+            Mark::Paragraph { size, color, text } => {
+                let Some(font) = font else {
+                    return;
+                };
+                let line_height = font.line_height(size);
+                for line in font.wrap(text, size, text_width) {
+                    if y > text_bottom {
+                        return;
+                    }
+                    let baseline = y + font.ascent(size);
+                    text_line(&mut pixmap, font, &line, size, text_left, baseline, color);
+                    y += line_height;
+                }
+                y += size * marks::PARAGRAPH_GAP;
+            }
+        });
+        self.scratch = scratch;
+        pixmap
+    }
+}
+
+fn opaque([r, g, b]: [u8; 3]) -> Color {
+    Color::from_rgba8(r, g, b, 255)
+}
+
+fn rgba(c: Rgba) -> Color {
+    Color::from_rgba8(c.r, c.g, c.b, c.a)
+}
+
+fn paint(c: Rgba) -> Paint<'static> {
+    let mut p = Paint::default();
+    p.set_color(rgba(c));
+    p.anti_alias = true;
+    p
+}
+
+fn fill_rect(pixmap: &mut Pixmap, a: Vec2, b: Vec2, color: Color) {
+    let (min, max) = (a.min(b), a.max(b));
+    if let Some(rect) = Rect::from_ltrb(min.x, min.y, max.x, max.y) {
+        let mut p = Paint::default();
+        p.set_color(color);
+        pixmap.fill_rect(rect, &p, Transform::identity(), None);
+    }
+}
+
+/// Glyph outlines straight into a tiny-skia path.
+struct PathPen(PathBuilder);
+
+impl Pen for PathPen {
+    fn move_to(&mut self, x: f32, y: f32) {
+        self.0.move_to(x, y);
+    }
+    fn line_to(&mut self, x: f32, y: f32) {
+        self.0.line_to(x, y);
+    }
+    fn quad_to(&mut self, cx: f32, cy: f32, x: f32, y: f32) {
+        self.0.quad_to(cx, cy, x, y);
+    }
+    fn cubic_to(&mut self, c1x: f32, c1y: f32, c2x: f32, c2y: f32, x: f32, y: f32) {
+        self.0.cubic_to(c1x, c1y, c2x, c2y, x, y);
+    }
+    fn close(&mut self) {
+        self.0.close();
+    }
+}
+
+fn text_line(
+    pixmap: &mut Pixmap,
+    font: &Font,
+    text: &str,
+    size: f32,
+    left: f32,
+    baseline: f32,
+    color: Rgba,
+) {
+    let (glyphs, _) = font.layout(text, size);
+    let mut pen = PathPen(PathBuilder::new());
+    for g in glyphs {
+        font.outline(g.glyph, size, left + g.x, baseline, &mut pen);
+    }
+    if let Some(path) = pen.0.finish() {
+        pixmap.fill_path(
+            &path,
+            &paint(color),
+            FillRule::Winding,
+            Transform::identity(),
+            None,
+        );
+    }
+}
