@@ -143,9 +143,10 @@ pub struct ExportArgs {
     /// the phenotype's own seed, as in `cet evolve`.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Which individual, counting from 0.
-    #[arg(long, default_value_t = 0)]
-    pub individual: usize,
+    /// Which individual: its place counting from 0, or `best`, the fittest
+    /// the --init file records.
+    #[arg(long, default_value = "0", value_name = "N|best")]
+    pub individual: String,
     /// Seconds of animation (stills show the moment this many seconds in).
     #[arg(long, default_value_t = 5.0)]
     pub seconds: f32,
@@ -694,6 +695,22 @@ fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
         }
     };
     let size = parse_size(&args.size)?;
+    let best = args.individual.trim().eq_ignore_ascii_case("best");
+    let wanted: usize = if best {
+        0
+    } else {
+        args.individual.trim().parse().map_err(|_| {
+            format!(
+                "--individual `{}`: expected a number from 0 or `best`",
+                args.individual
+            )
+        })?
+    };
+    if best && args.init.is_none() {
+        return Err(
+            "--individual best needs --init FILE: a random population has no fitness yet".into(),
+        );
+    }
     let (population, generation) = match &args.init {
         Some(file) => {
             let p = Population::load(file, manifest).map_err(|e| e.to_string())?;
@@ -703,16 +720,35 @@ fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
         None => (
             initial_population(
                 manifest,
-                args.individual.saturating_add(1).min(MAX_POPULATION),
+                wanted.saturating_add(1).min(MAX_POPULATION),
                 args.seed,
             ),
             0,
         ),
     };
-    let Some(individual) = population.individuals.get(args.individual) else {
+    let index = if best {
+        population
+            .individuals
+            .iter()
+            .enumerate()
+            .filter_map(|(i, ind)| ind.fitness.filter(|f| f.is_finite()).map(|f| (i, f)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+            .ok_or_else(|| {
+                format!(
+                    "--individual best: {} records no fitness",
+                    args.init
+                        .as_ref()
+                        .map_or_else(String::new, |f| f.display().to_string())
+                )
+            })?
+    } else {
+        wanted
+    };
+    let Some(individual) = population.individuals.get(index) else {
         return Err(format!(
             "--individual {}: {} has {} individuals (0 to {})",
-            args.individual,
+            index,
             args.init.as_ref().map_or_else(
                 || "the random population".to_owned(),
                 |f| f.display().to_string()
@@ -736,7 +772,7 @@ fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
         dark: !args.light,
     };
     options.check(&species)?;
-    let seed = crate::engine::phenotype_seed(args.seed, generation, args.individual);
+    let seed = crate::engine::phenotype_seed(args.seed, generation, index);
     let bar = ProgressBar::new(options.timing.frames() as u64);
     bar.set_style(
         ProgressStyle::with_template("{msg:10} {bar:30} {pos}/{len} frames")
@@ -766,7 +802,7 @@ fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
         summary.frames,
         if summary.frames == 1 { "" } else { "s" },
         species.id(),
-        args.individual,
+        index,
         format,
         summary.bytes,
         started.elapsed().as_secs_f32()

@@ -448,3 +448,39 @@ fn the_session_is_saved_and_a_new_window_restores_it() {
     assert_eq!(state.settings.duration, 4.0);
     assert_eq!(s.rating(1), 0.5);
 }
+
+#[test]
+fn export_from_a_genome_window_writes_the_individual_as_a_gif() {
+    let (mut h, dir) = harness();
+    h.get_all_by_label("genes").nth(1).unwrap().click();
+    h.run_steps(3);
+    h.get_by_label("Export…").click();
+    h.run_steps(2);
+    let file = dir.path().join("tree-1.gif");
+    h.get_all_by_role(egui::Role::TextInput)
+        .next()
+        .unwrap()
+        .set_text_value_accesskit(file.to_str().unwrap());
+    h.run_steps(2);
+    h.get_by_role_and_label(egui::Role::Button, "Export")
+        .click();
+    // The export runs on its own thread while the window goes on.
+    for _ in 0..600 {
+        h.run_steps(1);
+        if !h.state().session.exporting() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let notices = h.state().session.notices();
+    assert!(
+        notices.iter().any(|n| n.text.contains("exported #1")),
+        "{notices:?}"
+    );
+    let decoder = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(&file).unwrap())
+        .unwrap();
+    assert_eq!((decoder.width(), decoder.height()), (480, 360));
+    let frames = decoder.into_iter().count();
+    assert_eq!(frames, 125, "5 s at 25 fps");
+}

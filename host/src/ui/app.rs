@@ -19,7 +19,11 @@ use super::{
     render::{self, Camera, Projection},
     session::{Session, MAX_INTERFACE_POPULATION},
 };
-use crate::{plugin::DrawLimits, view};
+use crate::{
+    export::{Format, Options, Timing},
+    plugin::DrawLimits,
+    view,
+};
 
 /// Width of the fitness thermometer at each window's left, in points.
 const THERMOMETER: f32 = 9.0;
@@ -37,11 +41,38 @@ pub struct CetApp {
     gesture_algorithm: GestureAlgorithm,
     stroke: Option<StrokeInProgress>,
     dialog: Option<FileDialog>,
+    /// The export settings of the genome windows, and the individual the
+    /// open Export dialog is for.
+    export: ExportChoice,
+    export_index: Option<usize>,
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
     last_rescan: f64,
 }
+
+/// What the genome windows' Export... writes.
+#[derive(Debug, Clone, Copy)]
+struct ExportChoice {
+    format: Format,
+    seconds: f32,
+    width: u32,
+    height: u32,
+}
+
+impl Default for ExportChoice {
+    fn default() -> Self {
+        Self {
+            format: Format::Gif,
+            seconds: 5.0,
+            width: 480,
+            height: 360,
+        }
+    }
+}
+
+/// Frames per second of exports from the window.
+const EXPORT_FPS: f32 = 25.0;
 
 /// How often the plugin folders are looked at, in seconds.
 const RESCAN_SECONDS: f64 = 2.0;
@@ -94,6 +125,8 @@ impl CetApp {
             gesture_algorithm: GestureAlgorithm::DIRECTION_SPEED,
             stroke: None,
             dialog: None,
+            export: ExportChoice::default(),
+            export_index: None,
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
@@ -893,6 +926,7 @@ impl CetApp {
                         ),
                     };
                     ui.weak(format!("generation {} · {parents}", ind.generation));
+                    self.export_row(ui, i, &species);
                     egui::ScrollArea::vertical()
                         .max_height(420.0)
                         .show(ui, |ui| {
@@ -912,6 +946,56 @@ impl CetApp {
                 self.genomes.remove(&i);
             }
         }
+    }
+
+    /// The Export row of individual `i`'s genome window: format, seconds,
+    /// size and the button that asks where to write.
+    fn export_row(&mut self, ui: &mut egui::Ui, i: usize, species: &crate::plugin::Species) {
+        let skeletal = species.has(phenotype_api::Capabilities::SKELETON);
+        if self.export.format.is_skeletal() && !skeletal {
+            self.export.format = Format::Gif;
+        }
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_id_salt(("export format", i))
+                .selected_text(self.export.format.name())
+                .width(60.0)
+                .show_ui(ui, |ui| {
+                    for f in Format::ALL {
+                        if f.is_skeletal() && !skeletal {
+                            continue;
+                        }
+                        ui.selectable_value(&mut self.export.format, f, f.name());
+                    }
+                });
+            ui.add(
+                egui::DragValue::new(&mut self.export.seconds)
+                    .range(0.2..=crate::export::MAX_SECONDS)
+                    .speed(0.1)
+                    .suffix(" s"),
+            )
+            .on_hover_text("Seconds of animation (a still shows this moment)");
+            if !self.export.format.is_skeletal() {
+                ui.add(
+                    egui::DragValue::new(&mut self.export.width)
+                        .range(16..=crate::export::MAX_SIDE),
+                );
+                ui.label("×");
+                ui.add(
+                    egui::DragValue::new(&mut self.export.height)
+                        .range(16..=crate::export::MAX_SIDE),
+                );
+            }
+            if ui
+                .add_enabled(!self.session.exporting(), egui::Button::new("Export…"))
+                .on_hover_text("Write this individual as a picture, an animation or a skeleton")
+                .clicked()
+            {
+                let folder = std::env::current_dir().unwrap_or_default();
+                let name = format!("{}-{i}.{}", species.id(), self.export.format.extension());
+                self.export_index = Some(i);
+                self.dialog = Some(FileDialog::new(Purpose::Export, folder, name));
+            }
+        });
     }
 
     fn file_dialog(&mut self, ctx: &egui::Context) {
@@ -937,6 +1021,26 @@ impl CetApp {
                     Purpose::LoadGesture => {
                         if self.session.load_gesture(&path) {
                             self.gesture_tool = false;
+                        }
+                    }
+                    Purpose::Export => {
+                        if let Some(i) = self.export_index.take() {
+                            let camera = self
+                                .session
+                                .species()
+                                .and_then(|s| self.cameras.get(s.id()))
+                                .copied();
+                            let options = Options {
+                                format: self.export.format,
+                                timing: Timing {
+                                    seconds: self.export.seconds,
+                                    fps: EXPORT_FPS,
+                                },
+                                size: (self.export.width, self.export.height),
+                                camera,
+                                dark: ctx.global_style().visuals.dark_mode,
+                            };
+                            self.session.export(i, &path, options);
                         }
                     }
                 }

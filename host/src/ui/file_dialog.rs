@@ -1,7 +1,7 @@
 //! A small file dialog drawn with egui: a folder listing, a file name field,
 //! and OK/Cancel. It runs inside the window (so it works the same everywhere,
-//! under test too) and shows TOML files (genotype and gesture files) and
-//! folders.
+//! under test too) and shows folders and the files it is for: TOML files
+//! (genotype and gesture files), or pictures and animations when exporting.
 
 use std::{
     fs,
@@ -21,7 +21,12 @@ pub enum Purpose {
     LoadGesture,
     /// Choose where to save the gesture.
     SaveGesture,
+    /// Choose where to export an individual (pictures or animation).
+    Export,
 }
+
+/// Files an export can write, listed by the Export dialog.
+const EXPORT_EXTENSIONS: [&str; 6] = ["gif", "png", "svg", "bvh", "glb", "gltf"];
 
 /// An open file dialog.
 #[derive(Debug, Clone)]
@@ -63,7 +68,13 @@ impl FileDialog {
                     if name.starts_with('.') {
                         continue;
                     }
-                    if dir || Path::new(&name).extension().is_some_and(|x| x == "toml") {
+                    let wanted = |x: &std::ffi::OsStr| match self.purpose {
+                        Purpose::Export => {
+                            EXPORT_EXTENSIONS.iter().any(|e| x.eq_ignore_ascii_case(e))
+                        }
+                        _ => x == "toml",
+                    };
+                    if dir || Path::new(&name).extension().is_some_and(wanted) {
                         self.entries.push((name, dir));
                     }
                 }
@@ -82,6 +93,7 @@ impl FileDialog {
             Purpose::Save => "Save genotype file",
             Purpose::LoadGesture => "Load gesture file",
             Purpose::SaveGesture => "Save gesture file",
+            Purpose::Export => "Export",
         };
         let mut result = None;
         egui::Window::new(title)
@@ -122,7 +134,10 @@ impl FileDialog {
                             }
                         }
                         if self.entries.is_empty() {
-                            ui.weak("no genotype files here");
+                            ui.weak(match self.purpose {
+                                Purpose::Export => "no pictures or animations here",
+                                _ => "no genotype files here",
+                            });
                         }
                         if let Some(dir) = enter {
                             self.folder.push(dir);
@@ -141,6 +156,7 @@ impl FileDialog {
                     let ok = match self.purpose {
                         Purpose::Load | Purpose::LoadGesture => "Load",
                         Purpose::Save | Purpose::SaveGesture => "Save",
+                        Purpose::Export => "Export",
                     };
                     if ui
                         .add_enabled(!self.name.trim().is_empty(), egui::Button::new(ok))

@@ -102,6 +102,8 @@ pub struct Session {
     since_save: f32,
     /// Saved species that are not loaded now: kept as they were.
     unloaded: std::collections::BTreeMap<String, SpeciesEntry>,
+    /// Exports running on their own threads: each reports its notice.
+    exports: Vec<std::sync::mpsc::Receiver<Result<String, String>>>,
 }
 
 impl Session {
@@ -124,6 +126,7 @@ impl Session {
             store: None,
             since_save: 0.0,
             unloaded: Default::default(),
+            exports: Vec::new(),
         };
         if !session.catalog.species().is_empty() {
             session.select(0);
@@ -377,6 +380,7 @@ impl Session {
     /// Advances the live phenotypes by `dt` seconds of real time (in fixed
     /// steps) and runs the engine's biological clock.
     pub fn tick(&mut self, dt: f32) {
+        self.poll_exports();
         self.since_save += dt.max(0.0);
         if self.since_save >= AUTOSAVE_INTERVAL {
             self.autosave_now();
@@ -806,6 +810,93 @@ impl Session {
             Err(e) => {
                 self.notify(true, e);
                 false
+            }
+        }
+    }
+
+    /// Exports individual `index` of the current species to `path` as
+    /// `options` say, through the same code as `cet export`, on a thread of
+    /// its own (the window keeps running); a notice says when it is done or
+    /// why it failed. Returns whether it started.
+    pub fn export(&mut self, index: usize, path: &Path, options: crate::export::Options) -> bool {
+        let (Some(species), Some(pop)) = (self.species().cloned(), self.population()) else {
+            self.notify(true, "there is no species to export");
+            return false;
+        };
+        let Some(ind) = pop.individuals.get(index) else {
+            self.notify(true, format!("there is no individual {index} to export"));
+            return false;
+        };
+        if let Err(e) = options.check(&species) {
+            self.notify(true, format!("cannot export: {e}"));
+            return false;
+        }
+        let genes = ind.genes.clone();
+        let id = ind.id;
+        let seed = self.engine.phenotype_seed(pop.generation, index);
+        let gesture = self.state().and_then(|s| s.settings.gesture.clone());
+        let path = path.to_path_buf();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let spawned = std::thread::Builder::new()
+            .name("cet-export".into())
+            .spawn(move || {
+                let result = crate::export::export(
+                    &species,
+                    &genes,
+                    seed,
+                    gesture.as_ref(),
+                    &options,
+                    &path,
+                    |_, _, _| {},
+                )
+                .map(|summary| {
+                    format!(
+                        "exported #{id} to {} ({} as {}, {} frames, {} KiB)",
+                        path.display(),
+                        species.id(),
+                        options.format,
+                        summary.frames,
+                        summary.bytes.div_ceil(1024)
+                    )
+                })
+                .map_err(|e| format!("export of #{id} to {} failed: {e}", path.display()));
+                let _ = tx.send(result);
+            });
+        match spawned {
+            Ok(_) => {
+                self.exports.push(rx);
+                true
+            }
+            Err(e) => {
+                self.notify(true, format!("cannot start the export: {e}"));
+                false
+            }
+        }
+    }
+
+    /// Whether an export is still running.
+    pub fn exporting(&self) -> bool {
+        !self.exports.is_empty()
+    }
+
+    /// Posts the notices of finished exports.
+    fn poll_exports(&mut self) {
+        let mut done = Vec::new();
+        self.exports.retain(|rx| match rx.try_recv() {
+            Ok(result) => {
+                done.push(result);
+                false
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) => true,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                done.push(Err("an export stopped without a word".into()));
+                false
+            }
+        });
+        for result in done {
+            match result {
+                Ok(text) => self.notify(false, text),
+                Err(text) => self.notify(true, text),
             }
         }
     }
