@@ -113,7 +113,8 @@ pub struct GuiArgs {
     /// shown first (a bad file is refused with its error, as in the window).
     #[arg(long, value_name = "FILE")]
     pub init: Option<PathBuf>,
-    /// Render some frames, write a PNG of the window here, and exit.
+    /// Render some frames, write a PNG of the window here (and beside it,
+    /// NAME.cells.json: where each individual's picture is), and exit.
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
     /// Frames to render before the screenshot.

@@ -113,3 +113,107 @@ fn the_window_renders_a_non_blank_screenshot() {
         .count();
     assert!(green > 500, "only {green} green pixels: no trees drawn?");
 }
+
+/// The picture `cet export` paints for an individual matches the real
+/// window's picture of it: the same population file in both, the window's
+/// picture cut out of its screenshot where the window says it painted it.
+#[test]
+fn an_exported_picture_looks_like_the_window() {
+    let dir = tempfile::tempdir().unwrap();
+    let plugins = arg(&artifacts().dir);
+    let pop = dir.path().join("pop.toml");
+    cet_e2e::cet_ok(&[
+        "--plugins-only",
+        "--plugins",
+        plugins,
+        "evolve",
+        "--species",
+        "tree",
+        "--population",
+        "12",
+        "--generations",
+        "0",
+        "--seed",
+        "0",
+        "--out",
+        arg(&pop),
+    ]);
+    let shot = run_window(
+        dir.path(),
+        "trees",
+        &["--species", "tree", "--init", arg(&pop)],
+    );
+    let cells: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shot.with_extension("cells.json")).unwrap())
+            .unwrap();
+    let window = image::open(&shot).unwrap().to_rgb8();
+    let mut compared = 0;
+    for index in [1usize, 4, 7] {
+        let rect: Vec<f64> = cells["pictures"][index]
+            .as_array()
+            .expect("the window painted this individual")
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let (x0, y0) = (rect[0].ceil() as u32, rect[1].ceil() as u32);
+        let (x1, y1) = (rect[2].floor() as u32, rect[3].floor() as u32);
+        let (w, h) = (x1 - x0, y1 - y0);
+        let out = dir.path().join(format!("tree-{index}.png"));
+        cet_e2e::cet_ok(&[
+            "--plugins-only",
+            "--plugins",
+            plugins,
+            "export",
+            "--species",
+            "tree",
+            "--init",
+            arg(&pop),
+            "--individual",
+            &index.to_string(),
+            "--seconds",
+            "0.5",
+            "--size",
+            &format!("{w}x{h}"),
+            "--out",
+            arg(&out),
+        ]);
+        let exported = image::open(&out).unwrap().to_rgb8();
+        assert_eq!(exported.dimensions(), (w, h));
+        // Leave out the window's own marks over the picture: the id tag and
+        // the genes button along the top, the border at the edges.
+        let (mut diff, mut n) = (0u64, 0u64);
+        let (mut ink_window, mut ink_export, mut ink_both) = (0u32, 0u32, 0u32);
+        let backdrop = exported.get_pixel(w / 2, h - 6).0;
+        let inked = |p: [u8; 3]| p.iter().zip(backdrop).any(|(a, b)| a.abs_diff(b) > 40);
+        for y in 24..h - 4 {
+            for x in 4..w - 4 {
+                let a = window.get_pixel(x0 + x, y0 + y).0;
+                let b = exported.get_pixel(x, y).0;
+                diff += a
+                    .iter()
+                    .zip(b)
+                    .map(|(p, q)| u64::from(p.abs_diff(q)))
+                    .sum::<u64>();
+                n += 3;
+                let (ia, ib) = (inked(a), inked(b));
+                ink_window += u32::from(ia);
+                ink_export += u32::from(ib);
+                ink_both += u32::from(ia && ib);
+            }
+        }
+        let mean = diff as f64 / n as f64;
+        assert!(
+            mean < 4.0,
+            "#{index}: mean channel difference {mean:.2} of 255"
+        );
+        if ink_window > 50 {
+            let overlap = f64::from(ink_both) / f64::from(ink_window.max(ink_export));
+            assert!(
+                overlap > 0.6,
+                "#{index}: the drawings overlap {overlap:.2} ({ink_window} vs {ink_export} pixels)"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 2, "too few trees had ink to compare");
+}

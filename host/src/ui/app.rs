@@ -98,6 +98,8 @@ struct Cell {
     list: DrawList,
     /// Projected points, reused from frame to frame.
     scratch: Vec<glam::Vec2>,
+    /// Where the picture was painted last, in points.
+    picture: Option<Rect>,
     target: Option<Vec3>,
     /// Set when the last frame had to be capped.
     warning: Option<String>,
@@ -570,6 +572,7 @@ impl CetApp {
             self.cells.resize_with(n, || Cell {
                 list: DrawList::new(),
                 scratch: Vec::new(),
+                picture: None,
                 target: None,
                 warning: None,
             });
@@ -623,6 +626,9 @@ impl CetApp {
             .get(i)
             .and_then(|c| c.target)
             .unwrap_or(Vec3::ZERO);
+        if let Some(cell) = self.cells.get_mut(i) {
+            cell.picture = Some(picture);
+        }
         let projection = Projection::new(view, render::viewport(picture), camera, target);
         match view.kind {
             ViewKind::PLANE => {
@@ -1083,7 +1089,16 @@ impl CetApp {
         }
         let image = shot.image.lock().ok().and_then(|mut s| s.take());
         if let Some(image) = image {
-            let result = save_png(&shot.path, &image);
+            let pixels_per_point = ctx.pixels_per_point();
+            let cells: Vec<_> = self
+                .cells
+                .iter()
+                .map(|c| {
+                    c.picture
+                        .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v * pixels_per_point))
+                })
+                .collect();
+            let result = save_png(&shot.path, &image).and_then(|()| save_cells(&shot.path, &cells));
             if let Err(e) = &result {
                 eprintln!("cet: error: {e}");
             }
@@ -1152,6 +1167,16 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
     buffer
         .save(path)
         .map_err(|e| format!("{}: cannot write the screenshot: {e}", path.display()))
+}
+
+/// Beside a screenshot `NAME.png`, `NAME.cells.json`: where each window's
+/// picture is in it, in pixels (`[left, top, right, bottom]`, null for a
+/// window not shown), so scripts and tests can cut out an individual.
+fn save_cells(path: &std::path::Path, cells: &[Option<[f32; 4]>]) -> Result<(), String> {
+    let file = path.with_extension("cells.json");
+    let json = serde_json::json!({ "pictures": cells });
+    std::fs::write(&file, json.to_string() + "\n")
+        .map_err(|e| format!("{}: cannot write: {e}", file.display()))
 }
 
 /// A gene's slider: it edits the stored value in `[0, 1]` but shows and
