@@ -66,10 +66,23 @@ fn gif_and_apng_have_the_frames_size_and_delays_asked_for_and_they_move() {
         .read_info(std::fs::File::open(&gif_path).unwrap())
         .unwrap();
     assert_eq!((decoder.width(), decoder.height()), (160, 120));
+    // Frames after the first hold only what changed: paint each over the
+    // picture so far, as a viewer does.
+    let (w, h) = (160usize, 120usize);
+    let mut canvas = vec![0u8; w * h * 4];
     let mut frames = Vec::new();
     while let Some(frame) = decoder.read_next_frame().unwrap() {
         assert_eq!(frame.delay, 10, "1/10 s per frame at 10 fps");
-        frames.push(frame.buffer.to_vec());
+        let (fw, left, top) = (
+            usize::from(frame.width),
+            usize::from(frame.left),
+            usize::from(frame.top),
+        );
+        for (row, line) in frame.buffer.chunks(fw * 4).enumerate() {
+            let start = ((top + row) * w + left) * 4;
+            canvas[start..start + fw * 4].copy_from_slice(line);
+        }
+        frames.push(canvas.clone());
     }
     assert_eq!(frames.len(), 20);
     assert!(
@@ -117,15 +130,17 @@ fn gif_and_apng_have_the_frames_size_and_delays_asked_for_and_they_move() {
         apng_frames.push(buf);
     }
     assert!(apng_frames.iter().any(|f| f != &apng_frames[0]));
-    // Same pictures in both formats: the APNG's first frame against the
-    // GIF's, within the GIF palette's error.
-    let diff: f64 = apng_frames[0]
-        .iter()
-        .zip(&frames[0])
-        .map(|(a, b)| f64::from((*a as i16 - *b as i16).unsigned_abs()))
-        .sum::<f64>()
-        / frames[0].len() as f64;
-    assert!(diff < 6.0, "mean channel difference {diff}");
+    // Same pictures in both formats, frame by frame (the GIF's composed
+    // from its changed rectangles), within the GIF palette's error.
+    for (k, (a, g)) in apng_frames.iter().zip(&frames).enumerate() {
+        let diff: f64 = a
+            .iter()
+            .zip(g)
+            .map(|(p, q)| f64::from(p.abs_diff(*q)))
+            .sum::<f64>()
+            / g.len() as f64;
+        assert!(diff < 6.0, "frame {k}: mean channel difference {diff}");
+    }
 }
 
 #[test]

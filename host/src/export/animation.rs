@@ -35,14 +35,73 @@ pub fn write_gif(out: impl Write, frames: &[Pixmap], fps: f32) -> Result<(), Str
     encoder
         .set_repeat(gif::Repeat::Infinite)
         .map_err(|e| e.to_string())?;
+    let mut previous: Option<Vec<u8>> = None;
     for (k, pixmap) in frames.iter().enumerate() {
-        let mut bytes = rgba(pixmap);
+        let bytes = rgba(pixmap);
+        // After the first frame only the rectangle that changed is stored,
+        // over the frame before it: a still background costs nothing.
+        let (x, y, cw, ch) = match &previous {
+            Some(prev) => changed(prev, &bytes, w, h),
+            None => (0, 0, w, h),
+        };
+        let mut part = crop(&bytes, w, x, y, cw, ch);
         // Speed 10: NeuQuant's usual balance of palette quality and time.
-        let mut frame = gif::Frame::from_rgba_speed(w, h, &mut bytes, 10);
+        let mut frame = gif::Frame::from_rgba_speed(cw, ch, &mut part, 10);
+        frame.left = x;
+        frame.top = y;
+        frame.dispose = gif::DisposalMethod::Keep;
         frame.delay = gif_delay(k, fps);
         encoder.write_frame(&frame).map_err(|e| e.to_string())?;
+        previous = Some(bytes);
     }
     Ok(())
+}
+
+/// The smallest rectangle `(x, y, width, height)` holding every pixel that
+/// differs between two `w` x `h` RGBA pictures (one pixel when none does).
+fn changed(a: &[u8], b: &[u8], w: u16, h: u16) -> (u16, u16, u16, u16) {
+    let (w, h) = (usize::from(w), usize::from(h));
+    let (mut x0, mut y0, mut x1, mut y1) = (w, h, 0, 0);
+    for y in 0..h {
+        let row = y * w * 4..(y + 1) * w * 4;
+        let (ra, rb) = (&a[row.clone()], &b[row]);
+        if ra == rb {
+            continue;
+        }
+        let first = (0..w).find(|&x| ra[x * 4..x * 4 + 4] != rb[x * 4..x * 4 + 4]);
+        let last = (0..w)
+            .rev()
+            .find(|&x| ra[x * 4..x * 4 + 4] != rb[x * 4..x * 4 + 4]);
+        if let (Some(f), Some(l)) = (first, last) {
+            x0 = x0.min(f);
+            x1 = x1.max(l + 1);
+            y0 = y0.min(y);
+            y1 = y + 1;
+        }
+    }
+    if x0 >= x1 {
+        return (0, 0, 1, 1);
+    }
+    // Within u16: the picture's own sides are.
+    let n = |v: usize| v as u16;
+    (n(x0), n(y0), n(x1 - x0), n(y1 - y0))
+}
+
+/// The `cw` x `ch` rectangle at `(x, y)` of a `w`-wide RGBA picture.
+fn crop(bytes: &[u8], w: u16, x: u16, y: u16, cw: u16, ch: u16) -> Vec<u8> {
+    let (w, x, y, cw, ch) = (
+        usize::from(w),
+        usize::from(x),
+        usize::from(y),
+        usize::from(cw),
+        usize::from(ch),
+    );
+    let mut out = Vec::with_capacity(cw * ch * 4);
+    for row in y..y + ch {
+        let start = (row * w + x) * 4;
+        out.extend_from_slice(&bytes[start..start + cw * 4]);
+    }
+    out
 }
 
 fn dimension(v: u32) -> Result<u16, String> {
