@@ -80,6 +80,9 @@ pub enum Command {
     },
     /// Evolve a species headless, as fast as the machine allows.
     Evolve(EvolveArgs),
+    /// Explore a species' behaviours: MAP-Elites over its behaviour
+    /// descriptors, keeping the best individual of every kind of behaviour.
+    Explore(ExploreArgs),
     /// Export an individual as pictures (gif, apng, png, svg) or skeletal
     /// animation (bvh, gltf) for use in other tools.
     Export(ExportArgs),
@@ -128,6 +131,57 @@ pub struct GuiArgs {
     /// [default: $XDG_DATA_HOME/cet/session, i.e. ~/.local/share/cet/session].
     #[arg(long, value_name = "DIR")]
     pub session_folder: Option<PathBuf>,
+}
+
+/// Options of `cet explore`.
+#[derive(Debug, Args)]
+pub struct ExploreArgs {
+    /// The species id (see `cet species --json` for its descriptors).
+    #[arg(long)]
+    pub species: String,
+    /// Evaluations in all.
+    #[arg(long, default_value_t = 6000)]
+    pub evaluations: usize,
+    /// About how many cells the archive's grid has (the same number along
+    /// each descriptor's axis, at least two).
+    #[arg(long, default_value_t = 1296)]
+    pub cells: usize,
+    /// Candidates bred and evaluated together (in parallel).
+    #[arg(long, default_value_t = 100)]
+    pub batch: usize,
+    /// Weight of a fitness function, as ID=W (repeatable), as in `cet evolve`.
+    #[arg(long = "weight", value_name = "FITNESS_ID=W")]
+    pub weights: Vec<String>,
+    /// Seconds of simulated time per evaluation [default: the species'].
+    #[arg(long)]
+    pub duration: Option<f32>,
+    /// Per-gene mutation probability [default: as `cet evolve`].
+    #[arg(long)]
+    pub mutation_rate: Option<f32>,
+    /// The run's seed: the same seed and options give the same archive.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Evaluation threads [default: one per core]; the archive does not
+    /// depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Start from this genotype file (or archive): its individuals are the
+    /// first batch.
+    #[arg(long, value_name = "FILE")]
+    pub init: Option<PathBuf>,
+    /// Where to save the archive: a genotype file of the elites, best first,
+    /// each with its behaviour descriptor (`--init` of evolve, explore and
+    /// export read it).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Write a CSV log here: `evaluations,filled,coverage,qd_score,best`,
+    /// one row per batch.
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
+    /// Seconds one evaluation may run before the plugin's process is
+    /// stopped as hung [default: 5 + twice the evaluation duration].
+    #[arg(long, value_name = "SECONDS")]
+    pub deadline: Option<f32>,
 }
 
 /// Options of `cet export`.
@@ -202,7 +256,8 @@ pub struct EvolveArgs {
     /// on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Start from this genotype file instead of a random population.
+    /// Start from this genotype file instead of a random population (its
+    /// fittest, when it holds more than --population: e.g. an explore archive).
     #[arg(long, value_name = "FILE")]
     pub init: Option<PathBuf>,
     /// A gesture file (TOML: `points = [[x, y, seconds], ...]` in the
@@ -274,6 +329,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         },
         Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
         Some(Command::Export(args)) => export(&Catalog::load(&path), &args),
+        Some(Command::Explore(args)) => explore(&Catalog::load(&path), &args),
         Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
     }
 }
@@ -820,14 +876,171 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
-    let species = find_species(catalog, &args.species)?;
-    let manifest = species.manifest();
-    if let Some(rate) = args.mutation_rate {
+/// The engine of a headless run: `threads` evaluation threads and, with
+/// isolation on, the species' plugin in its own process, each evaluation
+/// allowed `deadline` seconds (default 5 + twice the clock) without news.
+fn engine_for(
+    species: &Species,
+    settings: &Settings,
+    run_seed: u64,
+    threads: Option<usize>,
+    deadline: Option<f32>,
+) -> Result<Engine, String> {
+    if threads == Some(0) {
+        return Err("--threads must be at least 1".into());
+    }
+    let mut engine = Engine::new(run_seed, threads)?;
+    if let (Some(isolation), Origin::File(file)) =
+        (crate::plugin::isolation::isolation(), species.origin())
+    {
+        let deadline = match deadline {
+            Some(d) if d.is_finite() && d > 0.0 => d,
+            Some(d) => {
+                return Err(format!(
+                    "--deadline {d} must be a positive number of seconds"
+                ))
+            }
+            None => 5.0 + 2.0 * settings.duration,
+        };
+        let sandbox = Sandbox::new(
+            isolation,
+            file,
+            std::time::Duration::from_secs_f32(deadline),
+        );
+        engine = engine.with_sandbox(Arc::new(sandbox));
+    }
+    Ok(engine)
+}
+
+/// The duration and mutation rate flags shared by evolve and explore,
+/// checked, applied to `settings`.
+fn apply_clock_and_rate(
+    settings: &mut Settings,
+    duration: Option<f32>,
+    mutation_rate: Option<f32>,
+) -> Result<(), String> {
+    if let Some(rate) = mutation_rate {
         if !(0.0..=1.0).contains(&rate) {
             return Err(format!("--mutation-rate {rate} is outside [0, 1]"));
         }
+        settings.mutation_rate = rate;
     }
+    if let Some(d) = duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(format!(
+                "--duration {d} must be a positive number of seconds"
+            ));
+        }
+        settings.duration = d;
+    }
+    Ok(())
+}
+
+fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
+    use crate::explore::{explore, to_population, Budget};
+    let species = find_species(catalog, &args.species)?;
+    let manifest = species.manifest();
+    if manifest.descriptors.is_empty() {
+        return Err(format!(
+            "species `{}` declares no behaviour descriptors, so it cannot be explored",
+            species.id()
+        ));
+    }
+    if args.evaluations == 0 || args.batch == 0 || args.cells == 0 {
+        return Err("--evaluations, --batch and --cells must be at least 1".into());
+    }
+    let mut settings = Settings::for_species(manifest);
+    apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
+    settings.weights = parse_weights(&species, &args.weights)?;
+    let init = match &args.init {
+        Some(file) => Some(Population::load(file, manifest).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let mut log = match &args.log {
+        Some(path) => {
+            let f = fs::File::create(path)
+                .map_err(|e| format!("{}: cannot create the log: {e}", path.display()))?;
+            let mut w = io::BufWriter::new(f);
+            writeln!(w, "evaluations,filled,coverage,qd_score,best")
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            Some((path.clone(), w))
+        }
+        None => None,
+    };
+    Engine::check_settings(&species, &settings)?;
+    let engine = engine_for(&species, &settings, args.seed, args.threads, args.deadline)?;
+    let bar = ProgressBar::new(args.evaluations as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} evaluations  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut log_error = None;
+    let budget = Budget {
+        evaluations: args.evaluations,
+        cells: args.cells,
+        batch: args.batch,
+    };
+    let outcome = explore(&engine, &species, &settings, budget, init, |p| {
+        bar.set_position(p.evaluations as u64);
+        bar.set_message(format!(
+            "{} cells ({:.1}%), QD {:.2}, best {:.4}",
+            p.filled,
+            100.0 * p.coverage,
+            p.qd_score,
+            p.best
+        ));
+        if p.faults > 0 {
+            bar.suspend(|| eprintln!("warning: {} evaluations faulted", p.faults));
+        }
+        if let Some((path, w)) = &mut log {
+            if let Err(e) = writeln!(
+                w,
+                "{},{},{},{},{}",
+                p.evaluations, p.filled, p.coverage, p.qd_score, p.best
+            ) {
+                log_error.get_or_insert(format!("{}: {e}", path.display()));
+            }
+        }
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = log_error {
+        return Err(e);
+    }
+    if let Some((path, mut w)) = log {
+        w.flush().map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let (population, descriptors) = to_population(&species, &outcome);
+    let info = crate::genotype::ArchiveInfo {
+        descriptors: manifest
+            .descriptors
+            .iter()
+            .map(|d| d.id.to_string())
+            .collect(),
+        cells_per_axis: outcome.archive.grid().per_axis as u32,
+        evaluations: outcome.evaluations as u64,
+    };
+    let text = population.to_archive_toml(info, &descriptors);
+    crate::genotype::write_atomically(&args.out, text.as_bytes())
+        .map_err(|e| format!("{}: cannot write the archive: {e}", args.out.display()))?;
+    let grid = outcome.archive.grid();
+    eprintln!(
+        "{}: {} evaluations filled {} of {} cells ({:.1}%), QD-score {:.3}, best {:.4}; \
+         archive in {}",
+        species.id(),
+        outcome.evaluations,
+        outcome.archive.filled(),
+        grid.len(),
+        100.0 * outcome.archive.coverage(),
+        outcome.archive.qd_score(outcome.floor),
+        outcome.archive.best().map_or(f32::NAN, |e| e.score),
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
+    let species = find_species(catalog, &args.species)?;
+    let manifest = species.manifest();
     // Checked before anything is built: a huge --population must be an
     // error, not an allocation.
     if let Some(size) = args.population {
@@ -842,23 +1055,24 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         None => initial_population(manifest, args.population.unwrap_or(24), args.seed),
     };
     let size = args.population.unwrap_or(population.len());
+    let mut population = population;
+    if population.len() > size {
+        // A file larger than the run (an explore archive, a big population):
+        // start from its fittest, in the file's order among equals.
+        population
+            .individuals
+            .sort_by(|a, b| match (a.fitness, b.fitness) {
+                (Some(x), Some(y)) => y.total_cmp(&x),
+                (Some(_), None) => std::cmp::Ordering::Less,
+                (None, Some(_)) => std::cmp::Ordering::Greater,
+                (None, None) => std::cmp::Ordering::Equal,
+            });
+        population.individuals.truncate(size);
+    }
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
-    if let Some(rate) = args.mutation_rate {
-        settings.mutation_rate = rate;
-    }
+    apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
     settings.weights = parse_weights(&species, &args.weights)?;
-    if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(format!(
-                "--duration {d} must be a positive number of seconds"
-            ));
-        }
-        settings.duration = d;
-    }
-    if args.threads == Some(0) {
-        return Err("--threads must be at least 1".into());
-    }
     if let Some(file) = &args.gesture {
         let mut gesture = crate::gesture_file::load(file)?;
         if !species.has(phenotype_api::Capabilities::HEAD) {
@@ -890,29 +1104,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         None => None,
     };
     Engine::check_settings(&species, &settings)?;
-    let mut engine = Engine::new(args.seed, args.threads)?;
-    if let (Some(isolation), Origin::File(file)) =
-        (crate::plugin::isolation::isolation(), species.origin())
-    {
-        // Each evaluation may run this long without news before the
-        // plugin's process is stopped as hung.
-        let deadline = match args.deadline {
-            Some(d) if d.is_finite() && d > 0.0 => d,
-            Some(d) => {
-                return Err(format!(
-                    "--deadline {d} must be a positive number of seconds"
-                ))
-            }
-            None => 5.0 + 2.0 * settings.duration,
-        };
-        let sandbox = Sandbox::new(
-            isolation,
-            file,
-            std::time::Duration::from_secs_f32(deadline),
-        );
-        engine = engine.with_sandbox(Arc::new(sandbox));
-    }
-    let mut population = population;
+    let engine = engine_for(&species, &settings, args.seed, args.threads, args.deadline)?;
 
     let bar = ProgressBar::new(args.generations as u64 + 1);
     bar.set_style(

@@ -96,15 +96,26 @@ pub fn phenotype_seed(run_seed: u64, generation: u32, index: usize) -> u64 {
     seed::derive(run_seed, Stream::Phenotype, generation as u64, index as u64)
 }
 
+/// What one evaluation measured: the raw fitness terms and, for species
+/// that declare behaviour descriptors, where the behaviour lies (each in
+/// `[0, 1]`; empty otherwise).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Measured {
+    /// Raw fitness terms, in manifest order.
+    pub terms: Vec<f32>,
+    /// Behaviour descriptor, in manifest order.
+    pub descriptor: Vec<f32>,
+}
+
 /// Builds a phenotype, hands it the gesture (if any), steps it `steps` times
-/// and returns its raw terms.
+/// and returns its raw terms and descriptor.
 pub fn evaluate(
     species: &Species,
     genes: &[f32],
     seed: u64,
     steps: usize,
     gesture: Option<&Gesture>,
-) -> Result<Vec<f32>, Fault> {
+) -> Result<Measured, Fault> {
     let mut phenotype = species.build(genes, seed)?;
     if let Some(g) = gesture {
         phenotype.set_gesture(g)?;
@@ -114,7 +125,8 @@ pub fn evaluate(
     }
     let mut terms = vec![0.0; species.fitness_count()];
     phenotype.fitness(&mut terms)?;
-    Ok(terms)
+    let descriptor = phenotype.descriptor()?;
+    Ok(Measured { terms, descriptor })
 }
 
 /// One individual's evaluation: its raw terms and weighted score, or the fault.
@@ -127,6 +139,9 @@ pub struct Evaluated {
     pub generation: u32,
     /// Per individual, in population order.
     pub outcomes: Vec<Outcome>,
+    /// Per individual, its behaviour descriptor (empty for a fault or a
+    /// species without descriptors).
+    pub descriptors: Vec<Vec<f32>>,
 }
 
 impl Evaluated {
@@ -262,7 +277,7 @@ impl Engine {
         let gesture = settings.gesture.as_ref();
         let generation = population.generation;
         let individuals = &population.individuals;
-        let outcomes: Vec<Outcome> = if let Some(sandbox) = &self.sandbox {
+        let measured: Vec<Result<Measured, Fault>> = if let Some(sandbox) = &self.sandbox {
             let jobs: Vec<Job> = individuals
                 .iter()
                 .enumerate()
@@ -273,15 +288,7 @@ impl Engine {
                     gesture: gesture.cloned(),
                 })
                 .collect();
-            sandbox
-                .evaluate(&jobs, self.pool.current_num_threads())
-                .into_iter()
-                .map(|r| {
-                    let terms = r?;
-                    let score = weighted_score(manifest, weights, &terms)?;
-                    Ok((terms, score))
-                })
-                .collect()
+            sandbox.evaluate(&jobs, self.pool.current_num_threads())
         } else {
             self.pool.install(|| {
                 individuals
@@ -289,19 +296,36 @@ impl Engine {
                     .enumerate()
                     .map(|(i, ind)| {
                         let seed = self.phenotype_seed(generation, i);
-                        let terms = evaluate(species, &ind.genes, seed, steps, gesture)?;
-                        let score = weighted_score(manifest, weights, &terms)?;
-                        Ok((terms, score))
+                        evaluate(species, &ind.genes, seed, steps, gesture)
                     })
                     .collect()
             })
         };
+        let mut descriptors = Vec::with_capacity(measured.len());
+        let outcomes: Vec<Outcome> = measured
+            .into_iter()
+            .map(|r| {
+                let scored =
+                    r.and_then(|m| weighted_score(manifest, weights, &m.terms).map(|s| (m, s)));
+                match scored {
+                    Ok((m, score)) => {
+                        descriptors.push(m.descriptor);
+                        Ok((m.terms, score))
+                    }
+                    Err(f) => {
+                        descriptors.push(Vec::new());
+                        Err(f)
+                    }
+                }
+            })
+            .collect();
         for (ind, o) in population.individuals.iter_mut().zip(&outcomes) {
             ind.fitness = o.as_ref().ok().map(|(_, s)| *s);
         }
         Evaluated {
             generation,
             outcomes,
+            descriptors,
         }
     }
 

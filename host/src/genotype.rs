@@ -165,7 +165,19 @@ impl Population {
 
     /// The file's text.
     pub fn to_toml(&self) -> String {
+        self.to_toml_with(None, &[])
+    }
+
+    /// The file's text as a quality-diversity archive: `info` in its
+    /// `[archive]` table and `descriptors[i]` beside individual `i`. Any
+    /// reader of genotype files reads it as a population of the elites.
+    pub fn to_archive_toml(&self, info: ArchiveInfo, descriptors: &[Vec<f32>]) -> String {
+        self.to_toml_with(Some(info), descriptors)
+    }
+
+    fn to_toml_with(&self, archive: Option<ArchiveInfo>, descriptors: &[Vec<f32>]) -> String {
         let file = FileRepr {
+            archive,
             format: FORMAT_VERSION,
             species: self.species.clone(),
             species_version: self.species_version.clone(),
@@ -175,12 +187,16 @@ impl Population {
             individual: self
                 .individuals
                 .iter()
-                .map(|i| IndividualRepr {
+                .enumerate()
+                .map(|(k, i)| IndividualRepr {
                     id: i.id,
                     parents: i.parents.clone(),
                     generation: i.generation,
                     fitness: i.fitness.map(short_f64),
                     genes: i.genes.iter().copied().map(short_f64).collect(),
+                    descriptor: descriptors
+                        .get(k)
+                        .map(|d| d.iter().copied().map(short_f64).collect()),
                 })
                 .collect(),
         };
@@ -344,8 +360,24 @@ struct FileRepr {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     next_id: Option<u64>,
     genes: Vec<String>,
+    /// Present in a quality-diversity archive (`cet explore --out`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    archive: Option<ArchiveInfo>,
     #[serde(default)]
     individual: Vec<IndividualRepr>,
+}
+
+/// What a quality-diversity archive adds to a genotype file: its grid. Its
+/// individuals are the elites, best first, each with its `descriptor`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArchiveInfo {
+    /// The behaviour descriptors the grid spans, by id.
+    pub descriptors: Vec<String>,
+    /// Cells along each descriptor's axis.
+    pub cells_per_axis: u32,
+    /// Evaluations the run made.
+    pub evaluations: u64,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -359,6 +391,9 @@ struct IndividualRepr {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     fitness: Option<f64>,
     genes: Vec<f64>,
+    /// An archive elite's behaviour descriptor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    descriptor: Option<Vec<f64>>,
 }
 
 /// The `f64` whose shortest text is the `f32`'s shortest text ("0.1", not

@@ -7,6 +7,7 @@
 pub mod check;
 pub mod cli;
 pub mod engine;
+pub mod explore;
 pub mod export;
 pub mod ga;
 pub mod genotype;

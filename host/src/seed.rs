@@ -17,6 +17,8 @@ pub enum Stream {
     Breed = 2,
     /// The seed handed to a phenotype when it is built.
     Phenotype = 3,
+    /// Parent choice and variation of one batch of `cet explore`.
+    Explore = 4,
 }
 
 /// SplitMix64's finaliser: a strong 64-bit mix.

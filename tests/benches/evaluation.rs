@@ -32,7 +32,9 @@ fn evaluations_per_second(species: &Species, population: &Population, steps: usi
     let mut i = 0usize;
     let (n, secs) = measure(Duration::from_secs(3), || {
         let ind = &population.individuals[i % population.len()];
-        let terms = evaluate(species, &ind.genes, i as u64, steps, None).expect("tree evaluates");
+        let terms = evaluate(species, &ind.genes, i as u64, steps, None)
+            .expect("tree evaluates")
+            .terms;
         black_box(terms);
         i += 1;
     });

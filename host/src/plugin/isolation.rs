@@ -36,6 +36,7 @@ use phenotype_api::{Gesture, Manifest};
 use serde::{Deserialize, Serialize};
 
 use super::{Fault, LoadError, LoadErrorKind};
+use crate::engine::Measured;
 
 /// How long a plugin may take to load and declare its manifest.
 pub const LOAD_DEADLINE: Duration = Duration::from_secs(10);
@@ -165,8 +166,8 @@ enum Reply {
     LoadFailed { kind: String, reason: String },
     /// Evaluation `index` of the current batch started.
     Started(usize),
-    /// Evaluation `index` ended with these raw terms or this fault.
-    Finished(usize, Result<Vec<f32>, WireFault>),
+    /// Evaluation `index` ended with these measurements or this fault.
+    Finished(usize, Result<Measured, WireFault>),
     /// Every evaluation of the batch was reported.
     Done,
 }
@@ -553,12 +554,12 @@ impl Sandbox {
     }
 
     /// Runs `jobs` in the child on `threads` threads and returns, per job,
-    /// its raw terms or its fault. A child that crashes or hangs is killed
+    /// what it measured or its fault. A child that crashes or hangs is killed
     /// and restarted; the evaluations that were running when it did are
     /// retried one at a time, so that the fault lands on the individual that
     /// caused it, and every other evaluation keeps its result.
-    pub fn evaluate(&self, jobs: &[Job], threads: usize) -> Vec<Result<Vec<f32>, Fault>> {
-        let mut results: Vec<Option<Result<Vec<f32>, Fault>>> = vec![None; jobs.len()];
+    pub fn evaluate(&self, jobs: &[Job], threads: usize) -> Vec<Result<Measured, Fault>> {
+        let mut results: Vec<Option<Result<Measured, Fault>>> = vec![None; jobs.len()];
         let mut pending: Vec<usize> = (0..jobs.len()).collect();
         // Retried alone after a fault: only these can be blamed.
         let mut suspects: Vec<usize> = Vec::new();
@@ -608,7 +609,7 @@ impl Sandbox {
         jobs: &[Job],
         batch: &[usize],
         threads: usize,
-        results: &mut [Option<Result<Vec<f32>, Fault>>],
+        results: &mut [Option<Result<Measured, Fault>>],
     ) -> Result<(), (Silence, Vec<usize>)> {
         let mut guard = self.host.lock().unwrap_or_else(|e| e.into_inner());
         if guard.is_none() {

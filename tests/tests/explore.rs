@@ -1,0 +1,216 @@
+//! `cet explore` end to end: MAP-Elites with the real binary and plugins.
+
+use cet_e2e::{arg, cet};
+
+fn plugins(packages: &[&str]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for p in packages {
+        let lib = cet_e2e::plugin(p);
+        std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
+    }
+    dir
+}
+
+/// `cet --plugins-only --plugins DIR` followed by `args`.
+fn run(dir: &std::path::Path, args: &[&str]) -> String {
+    let mut all = vec!["--plugins-only", "--plugins", arg(dir)];
+    all.extend_from_slice(args);
+    let out = cet(&all);
+    assert!(
+        out.status.success(),
+        "cet {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn the_archive_is_the_same_on_any_thread_count_and_its_coverage_grows() {
+    let dir = plugins(&["species-tree"]);
+    let p = dir.path();
+    let (a, b, c) = (p.join("a.toml"), p.join("b.toml"), p.join("c.toml"));
+    let log = p.join("a.csv");
+    let common = [
+        "explore",
+        "--species",
+        "tree",
+        "--evaluations",
+        "600",
+        "--batch",
+        "50",
+    ];
+    let mut first = common.to_vec();
+    first.extend([
+        "--seed",
+        "3",
+        "--threads",
+        "1",
+        "--out",
+        arg(&a),
+        "--log",
+        arg(&log),
+    ]);
+    run(p, &first);
+    let mut second = common.to_vec();
+    second.extend(["--seed", "3", "--threads", "2", "--out", arg(&b)]);
+    run(p, &second);
+    let mut third = common.to_vec();
+    third.extend(["--seed", "4", "--out", arg(&c)]);
+    run(p, &third);
+    let text = std::fs::read_to_string(&a).unwrap();
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&b).unwrap(),
+        "same seed, other threads"
+    );
+    assert_ne!(text, std::fs::read_to_string(&c).unwrap(), "another seed");
+
+    let (header, rows) = cet_e2e::read_log(&log);
+    assert_eq!(
+        header,
+        ["evaluations", "filled", "coverage", "qd_score", "best"]
+    );
+    assert_eq!(rows.len(), 12, "one row per batch of 50");
+    assert_eq!(rows.last().unwrap()[0], 600.0);
+    for w in rows.windows(2) {
+        assert!(w[1][1] >= w[0][1], "filled never shrinks");
+        assert!(w[1][3] >= w[0][3], "the QD-score never shrinks");
+        assert!(w[1][4] >= w[0][4], "the best never gets worse");
+    }
+    assert!(
+        rows.last().unwrap()[1] > rows[0][1] * 1.5,
+        "coverage grows: {rows:?}"
+    );
+
+    // The archive is a genotype file: elites best first, one per cell, each
+    // with its descriptor; evolve and export read it.
+    let doc: toml::Value = toml::from_str(&text).unwrap();
+    let elites = doc["individual"].as_array().unwrap();
+    assert_eq!(elites.len() as f64, rows.last().unwrap()[1]);
+    let fitness: Vec<f64> = elites
+        .iter()
+        .map(|e| e["fitness"].as_float().unwrap())
+        .collect();
+    assert!(fitness.windows(2).all(|w| w[0] >= w[1]), "best first");
+    let per_axis = doc["archive"]["cells_per_axis"].as_integer().unwrap() as f64;
+    let mut cells: Vec<Vec<i64>> = elites
+        .iter()
+        .map(|e| {
+            e["descriptor"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| ((v.as_float().unwrap() * per_axis) as i64).min(per_axis as i64 - 1))
+                .collect()
+        })
+        .collect();
+    let n = cells.len();
+    cells.sort();
+    cells.dedup();
+    assert_eq!(cells.len(), n, "one elite per cell");
+    run(
+        p,
+        &[
+            "evolve",
+            "--species",
+            "tree",
+            "--init",
+            arg(&a),
+            "--population",
+            "8",
+            "--generations",
+            "1",
+        ],
+    );
+    run(
+        p,
+        &[
+            "export",
+            "--species",
+            "tree",
+            "--init",
+            arg(&a),
+            "--individual",
+            "best",
+            "--out",
+            arg(&p.join("best.svg")),
+        ],
+    );
+}
+
+/// Issue 14's measure: at the same budget (6,000 evaluations), MAP-Elites
+/// covers many kinds of vertebrate behaviour and still finds an individual
+/// at least as good as the GA's best.
+#[test]
+fn exploring_vertebrates_fills_cells_and_matches_the_ga() {
+    let dir = plugins(&["species-vertebrates"]);
+    let p = dir.path();
+    let out = p.join("v.toml");
+    let said = run(
+        p,
+        &[
+            "explore",
+            "--species",
+            "vertebrates",
+            "--evaluations",
+            "6000",
+            "--seed",
+            "1",
+            "--out",
+            arg(&out),
+        ],
+    );
+    let doc: toml::Value = toml::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let elites = doc["individual"].as_array().unwrap();
+    assert!(elites.len() >= 150, "{} cells filled: {said}", elites.len());
+    let explore_best = elites[0]["fitness"].as_float().unwrap();
+    let log = p.join("ga.csv");
+    run(
+        p,
+        &[
+            "evolve",
+            "--species",
+            "vertebrates",
+            "--population",
+            "100",
+            "--generations",
+            "59",
+            "--seed",
+            "1",
+            "--log",
+            arg(&log),
+        ],
+    );
+    let (_, rows) = cet_e2e::read_log(&log);
+    let ga_best = rows.iter().map(|r| r[2]).fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        explore_best >= ga_best,
+        "explore's best {explore_best} is below the GA's best {ga_best}"
+    );
+}
+
+#[test]
+fn bad_flags_get_clear_errors() {
+    let dir = plugins(&["species-albers"]);
+    let x = dir.path().join("x.toml");
+    for (args, expected) in [
+        (
+            vec!["--species", "albers", "--evaluations", "0"],
+            "must be at least 1",
+        ),
+        (
+            vec!["--species", "albers", "--weight", "glow=2"],
+            "has no fitness function `glow`",
+        ),
+        (vec!["--species", "nope"], "no species `nope`"),
+    ] {
+        let mut all = vec!["--plugins-only", "--plugins", arg(dir.path()), "explore"];
+        all.extend(args.iter().copied());
+        all.extend(["--out", arg(&x)]);
+        let out = cet(&all);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(!x.exists(), "no archive written on an error");
+    }
+}
