@@ -1,7 +1,8 @@
 //! `cargo bench -p cet-e2e`: evaluation throughput of the tree species loaded
 //! dynamically (the real plugin file through the real loader) against the same
-//! crate linked statically, and the cost of the GA's operators. Prints figures;
-//! asserts nothing about time.
+//! crate linked statically, the cost of the GA's operators, and evaluations
+//! per second of `explore` (MAP-Elites) against `evolve` (the GA) at the same
+//! budget and threads. Prints figures; asserts nothing about time.
 
 use std::{
     hint::black_box,
@@ -9,7 +10,8 @@ use std::{
 };
 
 use cet::{
-    engine::{evaluate, Settings, STEP_DT},
+    engine::{evaluate, Engine, Settings, STEP_DT},
+    explore::{explore, Budget},
     ga::{self, GaParams, Selector},
     genotype::Population,
     plugin::{Catalog, Origin, PluginPath, Species},
@@ -86,6 +88,31 @@ fn main() {
     println!(
         "  step calls     statically linked:  {:>8.2} ns/call",
         1e9 / ss
+    );
+
+    println!("explore vs evolve, tree, 2000 evaluations on every core (in process)");
+    let mut settings = Settings::for_species(manifest);
+    settings.population_size = 100;
+    let engine = Engine::new(1, None).expect("threads start");
+    let start = Instant::now();
+    let budget = Budget {
+        evaluations: 2000,
+        cells: 1296,
+        batch: 100,
+    };
+    explore(&engine, dynamic, &settings, budget, None, |_| {}).expect("tree explores");
+    let explore_rate = 2000.0 / start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let mut pop = Population::random(manifest, 100, &mut seed::rng(1, Stream::Init, 0));
+    for _ in 0..20 {
+        let evaluated = engine.evaluate(dynamic, &mut pop, &settings);
+        engine.breed(dynamic, &mut pop, &settings, &evaluated, &[]);
+    }
+    let evolve_rate = 2000.0 / start.elapsed().as_secs_f64();
+    println!("  evaluations/s  explore: {explore_rate:>10.0}");
+    println!(
+        "  evaluations/s  evolve:  {evolve_rate:>10.0}   (explore/evolve = {:.3})",
+        explore_rate / evolve_rate
     );
 
     println!("GA operators (population 100, 50 genes)");
