@@ -484,3 +484,46 @@ fn export_from_a_genome_window_writes_the_individual_as_a_gif() {
     let frames = decoder.into_iter().count();
     assert_eq!(frames, 125, "5 s at 25 fps");
 }
+
+#[test]
+fn undo_and_redo_take_back_generations_resets_and_gene_drags() {
+    let (mut h, _dir) = harness();
+    let first = h.state().session.population().unwrap().clone();
+    h.get_by_label("New generation").click();
+    h.run_steps(2);
+    let second = h.state().session.population().unwrap().clone();
+    assert_ne!(second, first);
+    h.get_by_label("Reset population").click();
+    h.run_steps(2);
+    assert_ne!(h.state().session.population().unwrap(), &second);
+    // Ctrl+Z takes back the reset, the Undo button the generation.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().session.population().unwrap(), &second);
+    h.get_by_label("Undo").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.population().unwrap(), &first);
+    // Redo brings the generation back.
+    h.get_by_label("Redo").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.population().unwrap(), &second);
+
+    // A slider drag is many edits of one gene, and one undo.
+    for v in [0.1, 0.2, 0.3] {
+        h.state_mut().session.set_gene(2, 2, v);
+    }
+    assert_eq!(
+        h.state().session.population().unwrap().individuals[2].genes[2],
+        0.3
+    );
+    assert_eq!(h.state().session.undo_action(), Some("Gene change"));
+    h.state_mut().session.undo();
+    h.run_steps(2);
+    assert_eq!(h.state().session.population().unwrap(), &second);
+    assert!(h
+        .state()
+        .session
+        .notices()
+        .iter()
+        .any(|n| n.text == "undid Gene change"));
+}

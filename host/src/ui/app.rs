@@ -154,6 +154,28 @@ impl CetApp {
         self.screenshot.as_ref().and_then(|s| s.saved.as_ref())
     }
 
+    /// Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo (unless a text field
+    /// has the keyboard, where they edit text).
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let redo_y = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Y);
+        let redo_z = egui::KeyboardShortcut::new(
+            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+            egui::Key::Z,
+        );
+        let undo = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Z);
+        // The longer shortcut first: Ctrl+Shift+Z also matches Ctrl+Z.
+        let (redo, undo) = ctx.input_mut(|i| {
+            let redo = i.consume_shortcut(&redo_z) || i.consume_shortcut(&redo_y);
+            (redo, i.consume_shortcut(&undo))
+        });
+        if redo && self.session.redo() || undo && self.session.undo() {
+            self.genomes.clear();
+        }
+    }
+
     fn rescan(&mut self) {
         let report = self.session.rescan_plugins();
         if !report.replaced.is_empty() {
@@ -174,6 +196,7 @@ impl CetApp {
             }
         }
         self.session.tick(dt);
+        self.shortcuts(&ctx);
         // Watch the plugin folders: a plugin dropped in (or rebuilt) appears
         // without a restart.
         let now = ctx.input(|i| i.time);
@@ -449,6 +472,31 @@ impl CetApp {
                 .clicked()
             {
                 self.asexual_tool = !self.asexual_tool;
+            }
+        });
+        ui.horizontal(|ui| {
+            let undo = self.session.undo_action();
+            let redo = self.session.redo_action();
+            let idle = !self.session.background_running();
+            if ui
+                .add_enabled(undo.is_some() && idle, egui::Button::new("Undo"))
+                .on_hover_text(undo.map_or("Nothing to undo".to_owned(), |a| {
+                    format!("Undo {a} (Ctrl+Z)")
+                }))
+                .clicked()
+                && self.session.undo()
+            {
+                self.genomes.clear();
+            }
+            if ui
+                .add_enabled(redo.is_some() && idle, egui::Button::new("Redo"))
+                .on_hover_text(redo.map_or("Nothing to redo".to_owned(), |a| {
+                    format!("Redo {a} (Ctrl+Shift+Z)")
+                }))
+                .clicked()
+                && self.session.redo()
+            {
+                self.genomes.clear();
             }
         });
 

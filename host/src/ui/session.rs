@@ -104,6 +104,25 @@ pub struct Session {
     unloaded: std::collections::BTreeMap<String, SpeciesEntry>,
     /// Exports running on their own threads: each reports its notice.
     exports: Vec<std::sync::mpsc::Receiver<Result<String, String>>>,
+    /// What Undo brings back, latest last, and what Redo does again.
+    undo: Vec<Checkpoint>,
+    redo: Vec<Checkpoint>,
+}
+
+/// How many actions Undo can take back.
+pub const UNDO_DEPTH: usize = 100;
+
+/// A species' population and state as they were before an action.
+#[derive(Debug, Clone)]
+struct Checkpoint {
+    /// What the action was ("New generation", "Reset population"...).
+    action: &'static str,
+    species: String,
+    population: Population,
+    state: SpeciesState,
+    /// For a gene edit, which gene of which individual: successive edits of
+    /// the same gene (one slider drag) are one action.
+    gene: Option<(usize, usize)>,
 }
 
 impl Session {
@@ -127,6 +146,8 @@ impl Session {
             since_save: 0.0,
             unloaded: Default::default(),
             exports: Vec::new(),
+            undo: Vec::new(),
+            redo: Vec::new(),
         };
         if !session.catalog.species().is_empty() {
             session.select(0);
@@ -443,6 +464,7 @@ impl Session {
         let Some(id) = self.species().map(|s| s.id().to_owned()) else {
             return;
         };
+        self.checkpoint("Gene change", Some((index, gene)));
         let Some(pop) = self.library.get_mut(&id) else {
             return;
         };
@@ -557,6 +579,7 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return;
         };
+        self.checkpoint("Evolution's generation", None);
         let id = species.id().to_owned();
         let Some(state) = self.states.get(&id).cloned() else {
             return;
@@ -595,6 +618,7 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return;
         };
+        self.checkpoint("Reset population", None);
         let size = self.state().map_or(12, |s| s.settings.population_size);
         self.library.reset(species.manifest(), size);
         if let Some(state) = self.state_mut() {
@@ -637,6 +661,14 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return;
         };
+        self.checkpoint(
+            if parents.is_some() {
+                "Asexual parent"
+            } else {
+                "New generation"
+            },
+            None,
+        );
         let id = species.id().to_owned();
         let Some(state) = self.states.get(&id).cloned() else {
             return;
@@ -696,6 +728,7 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return;
         };
+        self.checkpoint("Background evolution", None);
         let id = species.id().to_owned();
         let (Some(state), Some(pop)) = (self.states.get(&id), self.library.get(&id)) else {
             return;
@@ -927,8 +960,10 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return false;
         };
+        let before = self.checkpoint_now("Load population", None);
         match self.library.load_file(path, species.manifest()) {
             Ok(()) => {
+                self.push_undo(before);
                 let n = self.population().map_or(0, Population::len);
                 if let Some(state) = self.state_mut() {
                     state.user_fitness = vec![0.0; n];
@@ -948,6 +983,111 @@ impl Session {
                 false
             }
         }
+    }
+}
+
+impl Session {
+    // ---- undo -------------------------------------------------------------
+
+    /// The current species as it is now, labelled with `action`.
+    fn checkpoint_now(
+        &self,
+        action: &'static str,
+        gene: Option<(usize, usize)>,
+    ) -> Option<Checkpoint> {
+        let species = self.species()?.id().to_owned();
+        let population = self.library.get(&species)?.clone();
+        let state = self.states.get(&species)?.clone();
+        Some(Checkpoint {
+            action,
+            species,
+            population,
+            state,
+            gene,
+        })
+    }
+
+    fn push_undo(&mut self, checkpoint: Option<Checkpoint>) {
+        let Some(c) = checkpoint else {
+            return;
+        };
+        self.undo.push(c);
+        if self.undo.len() > UNDO_DEPTH {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+    }
+
+    /// Remembers the current species before `action` changes it. Successive
+    /// edits of the same gene are one action.
+    fn checkpoint(&mut self, action: &'static str, gene: Option<(usize, usize)>) {
+        let same_edit = gene.is_some()
+            && self.undo.last().is_some_and(|c| {
+                c.gene == gene && self.species().is_some_and(|s| s.id() == c.species)
+            })
+            && self.redo.is_empty();
+        if !same_edit {
+            let c = self.checkpoint_now(action, gene);
+            self.push_undo(c);
+        }
+    }
+
+    /// What Undo would take back, if anything.
+    pub fn undo_action(&self) -> Option<&'static str> {
+        self.undo.last().map(|c| c.action)
+    }
+
+    /// What Redo would do again, if anything.
+    pub fn redo_action(&self) -> Option<&'static str> {
+        self.redo.last().map(|c| c.action)
+    }
+
+    /// Takes back the last action (of any species: it is shown again), so
+    /// its population, ratings, settings and graph are as they were before.
+    /// Returns whether there was one. Not while evolving in the background.
+    pub fn undo(&mut self) -> bool {
+        self.travel(true)
+    }
+
+    /// Does again what Undo took back.
+    pub fn redo(&mut self) -> bool {
+        self.travel(false)
+    }
+
+    fn travel(&mut self, back: bool) -> bool {
+        if self.background.is_some() {
+            return false;
+        }
+        let Some(c) = (if back {
+            self.undo.pop()
+        } else {
+            self.redo.pop()
+        }) else {
+            return false;
+        };
+        if self.species().is_none_or(|s| s.id() != c.species) && !self.select_id(&c.species) {
+            // The species is no longer loaded: drop the step.
+            return false;
+        }
+        let now = self.checkpoint_now(c.action, c.gene);
+        if let Some(now) = now {
+            if back {
+                self.redo.push(now);
+            } else {
+                self.undo.push(now);
+            }
+        }
+        let action = c.action;
+        let mut state = c.state;
+        state.running = false;
+        self.library.set(c.population);
+        self.states.insert(c.species, state);
+        self.rebuild_all();
+        self.notify(
+            false,
+            format!("{} {action}", if back { "undid" } else { "redid" }),
+        );
+        true
     }
 }
 
