@@ -527,3 +527,40 @@ fn undo_and_redo_take_back_generations_resets_and_gene_drags() {
         .iter()
         .any(|n| n.text == "undid Gene change"));
 }
+
+#[test]
+fn enter_in_the_file_dialog_saves_and_ratings_are_saved_as_fitness() {
+    let (mut h, dir) = harness();
+    h.state_mut().session.set_rating(0, 0.7);
+    h.get_by_label("Save population…").click();
+    h.run_steps(2);
+    let file = dir.path().join("rated.toml");
+    let field = h.get_all_by_role(egui::Role::TextInput).next().unwrap();
+    field.click();
+    h.run_steps(1);
+    h.get_all_by_role(egui::Role::TextInput)
+        .next()
+        .unwrap()
+        .set_text_value_accesskit(file.to_str().unwrap());
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert!(file.exists(), "{:?}", h.state().session.notices());
+    let doc: toml::Value = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let first = &doc["individual"].as_array().unwrap()[0];
+    assert!((first["fitness"].as_float().unwrap() - 0.7).abs() < 1e-6);
+
+    // Load suggests no file that is not there.
+    h.get_by_label("Load population…").click();
+    h.run_steps(2);
+    let name = h
+        .get_all_by_role(egui::Role::TextInput)
+        .next()
+        .unwrap()
+        .value()
+        .unwrap_or_default();
+    assert!(
+        name.is_empty() || std::path::Path::new(&name).exists(),
+        "suggests `{name}`"
+    );
+}

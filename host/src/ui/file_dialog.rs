@@ -39,8 +39,15 @@ pub struct FileDialog {
 }
 
 impl FileDialog {
-    /// A dialog starting in `folder`, suggesting `name`.
+    /// A dialog starting in `folder`, suggesting `name` (a loading dialog
+    /// suggests it only if that file is there).
     pub fn new(purpose: Purpose, folder: PathBuf, name: String) -> Self {
+        let loading = matches!(purpose, Purpose::Load | Purpose::LoadGesture);
+        let name = if loading && !folder.join(&name).is_file() {
+            String::new()
+        } else {
+            name
+        };
         let mut d = Self {
             purpose,
             folder,
@@ -122,15 +129,18 @@ impl FileDialog {
                             } else {
                                 name.clone()
                             };
-                            if ui
-                                .selectable_label(!*dir && self.name == *name, label)
-                                .clicked()
-                            {
+                            let item = ui.selectable_label(!*dir && self.name == *name, label);
+                            if item.clicked() {
                                 if *dir {
                                     enter = Some(name.clone());
                                 } else {
                                     self.name = name.clone();
                                 }
+                            }
+                            // Double-clicking a file chooses it at once.
+                            if item.double_clicked() && !*dir {
+                                self.name = name.clone();
+                                result = Some(Some(self.folder.join(name)));
                             }
                         }
                         if self.entries.is_empty() {
@@ -148,9 +158,13 @@ impl FileDialog {
                     ui.colored_label(egui::Color32::LIGHT_RED, e);
                 }
                 ui.separator();
+                let mut submitted = false;
                 ui.horizontal(|ui| {
                     ui.label("File name:");
-                    ui.add(egui::TextEdit::singleline(&mut self.name).desired_width(260.0));
+                    let field =
+                        ui.add(egui::TextEdit::singleline(&mut self.name).desired_width(260.0));
+                    // Enter in the name box confirms, as in any file dialog.
+                    submitted = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
                 });
                 ui.horizontal(|ui| {
                     let ok = match self.purpose {
@@ -158,9 +172,9 @@ impl FileDialog {
                         Purpose::Save | Purpose::SaveGesture => "Save",
                         Purpose::Export => "Export",
                     };
-                    if ui
-                        .add_enabled(!self.name.trim().is_empty(), egui::Button::new(ok))
-                        .clicked()
+                    let named = !self.name.trim().is_empty();
+                    if ui.add_enabled(named, egui::Button::new(ok)).clicked()
+                        || (submitted && named)
                     {
                         let name = self.name.trim();
                         let path = if Path::new(name).is_absolute() {

@@ -807,9 +807,20 @@ impl Session {
 
     /// Saves the current species' population to a genotype file.
     pub fn save(&mut self, path: &Path) -> bool {
-        let Some(pop) = self.population() else {
+        let Some(mut pop) = self.population().cloned() else {
             return false;
         };
+        // Each individual carries its last fitness: the engine's score when
+        // it was evaluated, else the rating the user gave it.
+        let ratings = self
+            .state()
+            .map(|s| s.user_fitness.clone())
+            .unwrap_or_default();
+        for (ind, rating) in pop.individuals.iter_mut().zip(ratings) {
+            if ind.fitness.is_none() && rating > 0.0 {
+                ind.fitness = Some(rating);
+            }
+        }
         match pop.save(path) {
             Ok(()) => {
                 let text = format!("saved {} individuals to {}", pop.len(), path.display());
