@@ -16,6 +16,7 @@ use phenotype_api::Manifest;
 use crate::{
     check,
     engine::{Engine, Settings},
+    explore::novelty,
     genotype::{Population, MAX_POPULATION},
     plugin::{Catalog, Origin, PluginPath, Sandbox, Species},
     seed::{self, Stream},
@@ -659,27 +660,38 @@ fn parse_frozen(manifest: &Manifest, given: &[String]) -> Result<Vec<(usize, f32
         .collect()
 }
 
-fn parse_weights(species: &Species, given: &[String]) -> Result<Vec<f32>, String> {
+/// `--weight ID=W` flags applied to `settings`: the species' own fitness
+/// functions by id, and `novelty` for species with behaviour descriptors.
+fn parse_weights(
+    species: &Species,
+    given: &[String],
+    settings: &mut Settings,
+) -> Result<(), String> {
     let m = species.manifest();
     let mut weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
+    let novel = !m.descriptors.is_empty() && m.fitness_index(novelty::ID).is_none();
     let known = || {
-        m.fitness
-            .iter()
-            .map(|f| f.id.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
+        let mut ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
+        if novel {
+            ids.push(novelty::ID);
+        }
+        ids.join(", ")
     };
     for w in given {
         let (id, value) = w
             .split_once('=')
             .ok_or_else(|| format!("--weight `{w}` is not of the form FITNESS_ID=W"))?;
-        let i = m.fitness_index(id.trim()).ok_or_else(|| {
-            format!(
-                "--weight: species `{}` has no fitness function `{id}` (it has: {})",
-                m.id,
-                known()
-            )
-        })?;
+        let slot = if novel && id.trim() == novelty::ID {
+            None
+        } else {
+            Some(m.fitness_index(id.trim()).ok_or_else(|| {
+                format!(
+                    "--weight: species `{}` has no fitness function `{id}` (it has: {})",
+                    m.id,
+                    known()
+                )
+            })?)
+        };
         let v: f32 = value
             .trim()
             .parse()
@@ -688,9 +700,13 @@ fn parse_weights(species: &Species, given: &[String]) -> Result<Vec<f32>, String
             .ok_or_else(|| {
                 format!("--weight `{w}`: the weight must be a number from 0 to {MAX_WEIGHT}")
             })?;
-        weights[i] = v;
+        match slot {
+            Some(i) => weights[i] = v,
+            None => settings.novelty_weight = v,
+        }
     }
-    Ok(weights)
+    settings.weights = weights;
+    Ok(())
 }
 
 /// The largest weight `--weight` accepts: far beyond any useful mix (the
@@ -951,7 +967,12 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
     }
     let mut settings = Settings::for_species(manifest);
     apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
-    settings.weights = parse_weights(&species, &args.weights)?;
+    parse_weights(&species, &args.weights, &mut settings)?;
+    if settings.novelty_weight > 0.0 {
+        return Err(
+            "--weight novelty: explore already seeks new behaviour; weight it in evolve".into(),
+        );
+    }
     let init = match &args.init {
         Some(file) => Some(Population::load(file, manifest).map_err(|e| e.to_string())?),
         None => None,
@@ -1072,7 +1093,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
     apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
-    settings.weights = parse_weights(&species, &args.weights)?;
+    parse_weights(&species, &args.weights, &mut settings)?;
     if let Some(file) = &args.gesture {
         let mut gesture = crate::gesture_file::load(file)?;
         if !species.has(phenotype_api::Capabilities::HEAD) {
@@ -1098,6 +1119,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
             for f in manifest.fitness.iter() {
                 let _ = write!(header, ",mean_{}", f.id);
             }
+            if settings.novelty_weight > 0.0 {
+                let _ = write!(header, ",mean_{}", novelty::ID);
+            }
             writeln!(w, "{header}").map_err(|e| format!("{}: {e}", path.display()))?;
             Some((path.clone(), w))
         }
@@ -1106,6 +1130,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     Engine::check_settings(&species, &settings)?;
     let engine = engine_for(&species, &settings, args.seed, args.threads, args.deadline)?;
 
+    let mut novelty = novelty::Novelty::new();
     let bar = ProgressBar::new(args.generations as u64 + 1);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} generations  {msg}")
@@ -1121,7 +1146,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
                 }
             }
         }
-        let evaluated = engine.evaluate(&species, &mut population, &settings);
+        let mut evaluated = engine.evaluate(&species, &mut population, &settings);
+        let mean_novelty = (settings.novelty_weight > 0.0)
+            .then(|| novelty.apply(&mut population, &mut evaluated, settings.novelty_weight));
         let stats = evaluated.stats(species.fitness_count());
         if let Some((path, w)) = &mut log {
             // A statistic of no individual (every evaluation faulted) is an
@@ -1141,6 +1168,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
             );
             for t in &stats.mean_terms {
                 let _ = write!(row, ",{}", cell(*t));
+            }
+            if let Some(n) = mean_novelty {
+                let _ = write!(row, ",{}", n.map_or(String::new(), cell));
             }
             writeln!(w, "{row}").map_err(|e| format!("{}: {e}", path.display()))?;
         }

@@ -37,6 +37,9 @@ pub struct Settings {
     pub user_weight: f32,
     /// The user's gesture, handed to every phenotype before it steps.
     pub gesture: Option<Gesture>,
+    /// Weight of novelty ([`crate::explore::novelty`]), a reward for
+    /// behaviour unlike the run's before; 0 for none.
+    pub novelty_weight: f32,
 }
 
 impl Settings {
@@ -51,6 +54,7 @@ impl Settings {
             weights: manifest.fitness.iter().map(|f| f.default_weight).collect(),
             user_weight: 0.0,
             gesture: None,
+            novelty_weight: 0.0,
         }
     }
 

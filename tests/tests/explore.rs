@@ -214,3 +214,66 @@ fn bad_flags_get_clear_errors() {
         assert!(!x.exists(), "no archive written on an error");
     }
 }
+
+#[test]
+fn evolve_weights_novelty_like_any_fitness_function() {
+    let dir = plugins(&["species-tree"]);
+    let p = dir.path();
+    let log = p.join("n.csv");
+    run(
+        p,
+        &[
+            "evolve",
+            "--species",
+            "tree",
+            "--population",
+            "20",
+            "--generations",
+            "4",
+            "--weight",
+            "novelty=2",
+            "--log",
+            arg(&log),
+        ],
+    );
+    let (header, rows) = cet_e2e::read_log(&log);
+    assert_eq!(header.last().unwrap(), "mean_novelty");
+    assert!(rows
+        .iter()
+        .all(|r| r.last().unwrap().is_finite() && *r.last().unwrap() > 0.0));
+    // The score includes it: mean score > the space-filling term alone.
+    let plain = p.join("p.csv");
+    run(
+        p,
+        &[
+            "evolve",
+            "--species",
+            "tree",
+            "--population",
+            "20",
+            "--generations",
+            "0",
+            "--log",
+            arg(&plain),
+        ],
+    );
+    let (_, first) = cet_e2e::read_log(&plain);
+    assert!(
+        rows[0][1] > first[0][1],
+        "novelty adds to generation 0's mean score"
+    );
+    let out = cet(&[
+        "--plugins-only",
+        "--plugins",
+        arg(p),
+        "evolve",
+        "--species",
+        "tree",
+        "--weight",
+        "novel=1",
+    ]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("novelty"),
+        "the error lists novelty"
+    );
+}

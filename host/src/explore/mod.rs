@@ -13,6 +13,7 @@
 //! thread count.
 
 pub mod archive;
+pub mod novelty;
 
 use phenotype_api::GeneKind;
 use rand::Rng;

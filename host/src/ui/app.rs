@@ -407,6 +407,21 @@ impl CetApp {
                 });
             }
         }
+        // Novelty, for species that say what their behaviour is.
+        if !m.descriptors.is_empty() && m.fitness_index(crate::explore::novelty::ID).is_none() {
+            ui.horizontal(|ui| {
+                ui.label(
+                    RichText::new("reward")
+                        .color(Color32::from_rgb(130, 220, 130))
+                        .small(),
+                );
+                ui.add(egui::Slider::new(&mut s.novelty_weight, 0.0..=5.0).text("Novelty"))
+                    .on_hover_text(
+                        "Behaving unlike the generations before: the mean distance of an \
+                         individual's behaviour to the 15 nearest seen so far",
+                    );
+            });
+        }
         ui.add(egui::Slider::new(&mut s.user_weight, 0.0..=1.0).text("Your fitness weight"))
             .on_hover_text(
                 "How much the fitness you give counts against the automatic fitness functions",

@@ -19,6 +19,7 @@ use phenotype_api::Gesture;
 use super::autosave::{self, Snapshot, SpeciesEntry, Store};
 use crate::{
     engine::{Engine, Settings, Stats, STEP_DT},
+    explore::novelty::{self, Novelty},
     ga::{self, GaParams},
     genotype::{Library, Population},
     plugin::{Catalog, Phenotype, PluginPath, Rescan, Species},
@@ -104,6 +105,8 @@ pub struct Session {
     unloaded: std::collections::BTreeMap<String, SpeciesEntry>,
     /// Exports running on their own threads: each reports its notice.
     exports: Vec<std::sync::mpsc::Receiver<Result<String, String>>>,
+    /// Per species, the behaviours its generations showed (for novelty).
+    novelty: HashMap<String, Novelty>,
     /// What Undo brings back, latest last, and what Redo does again.
     undo: Vec<Checkpoint>,
     redo: Vec<Checkpoint>,
@@ -146,6 +149,7 @@ impl Session {
             since_save: 0.0,
             unloaded: Default::default(),
             exports: Vec::new(),
+            novelty: HashMap::new(),
             undo: Vec::new(),
             redo: Vec::new(),
         };
@@ -587,7 +591,11 @@ impl Session {
         let Some(pop) = self.library.get_mut(&id) else {
             return;
         };
-        let evaluated = self.engine.evaluate(&species, pop, &state.settings);
+        let mut evaluated = self.engine.evaluate(&species, pop, &state.settings);
+        if state.settings.novelty_weight > 0.0 {
+            let archive = self.novelty.entry(id.clone()).or_default();
+            archive.apply(pop, &mut evaluated, state.settings.novelty_weight);
+        }
         let stats = evaluated.stats(species.fitness_count());
         self.engine.breed(
             &species,
@@ -735,13 +743,19 @@ impl Session {
         };
         let settings = state.settings.clone();
         let mut population = pop.clone();
+        // The worker carries the novelty archive on; the window's copy stays
+        // as it was (novelty only ever looks back, so that costs little).
+        let mut novelty = self.novelty.get(&id).cloned().unwrap_or_default();
         let engine = self.engine.clone();
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, rx) = mpsc::channel();
         let flag = Arc::clone(&stop);
         let handle = thread::spawn(move || {
             while !flag.load(Ordering::Relaxed) {
-                let evaluated = engine.evaluate(&species, &mut population, &settings);
+                let mut evaluated = engine.evaluate(&species, &mut population, &settings);
+                if settings.novelty_weight > 0.0 {
+                    novelty.apply(&mut population, &mut evaluated, settings.novelty_weight);
+                }
                 let stats = evaluated.stats(species.fitness_count());
                 engine.breed(&species, &mut population, &settings, &evaluated, &[]);
                 if tx.send((stats, population.clone())).is_err() {
@@ -1164,6 +1178,11 @@ impl Session {
                     *w = v.max(0.0);
                 }
             }
+            if manifest.fitness_index(novelty::ID).is_none() {
+                if let Some(v) = entry.weights.get(novelty::ID).filter(|v| v.is_finite()) {
+                    settings.novelty_weight = v.clamp(0.0, 5.0);
+                }
+            }
             let gesture_path = store.path(&format!("{id}-gesture.toml"));
             if gesture_path.exists() {
                 match crate::gesture_file::load(&gesture_path) {
@@ -1243,6 +1262,10 @@ impl Session {
                         .iter()
                         .zip(&s.weights)
                         .map(|(f, w)| (f.id.to_string(), *w))
+                        .chain(
+                            (s.novelty_weight > 0.0)
+                                .then(|| (novelty::ID.to_owned(), s.novelty_weight)),
+                        )
                         .collect(),
                     ratings: state.user_fitness.clone(),
                     history: state.history.clone(),
