@@ -141,7 +141,7 @@ fn bad_options_are_refused_with_the_reason() {
         ),
         (
             &["evolve", "--species", "tree", "--weight", "speed=1"],
-            "no fitness function `speed` (it has: space-filling)",
+            "no fitness function `speed` (it has: space-filling, novelty)",
         ),
         (
             &[
