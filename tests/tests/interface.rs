@@ -564,3 +564,19 @@ fn enter_in_the_file_dialog_saves_and_ratings_are_saved_as_fitness() {
         "suggests `{name}`"
     );
 }
+
+#[test]
+fn a_message_or_a_rating_does_not_move_the_windows() {
+    let (mut h, _dir) = harness();
+    let before = h.get_by_label("individual 0").rect();
+    let long = "x".repeat(400);
+    h.state_mut().session.save(std::path::Path::new(&format!(
+        "/no/such/folder/{long}.toml"
+    )));
+    h.run_steps(3);
+    assert!(h.state().session.notices().last().unwrap().error);
+    assert_eq!(h.get_by_label("individual 0").rect(), before);
+    h.state_mut().session.set_rating(0, 0.4);
+    h.run_steps(2);
+    assert_eq!(h.get_by_label("individual 0").rect(), before);
+}

@@ -269,19 +269,31 @@ impl CetApp {
                 ui.weak("right-drag a window to orbit, scroll to zoom");
             }
         });
-        if let Some(last) = self.session.notices().last().cloned() {
-            ui.horizontal(|ui| {
-                let color = if last.error {
-                    Color32::from_rgb(255, 120, 110)
-                } else {
-                    Color32::LIGHT_BLUE
-                };
-                ui.label(RichText::new(&last.text).color(color));
-                if ui.small_button("dismiss").clicked() {
-                    self.session.clear_notices();
+        // The message row is always there and one line high, so a message
+        // never moves the windows under the mouse; the whole text is in its
+        // tooltip.
+        ui.horizontal(|ui| {
+            ui.set_min_height(ui.spacing().interact_size.y);
+            match self.session.notices().last().cloned() {
+                Some(last) => {
+                    let color = if last.error {
+                        Color32::from_rgb(255, 120, 110)
+                    } else {
+                        Color32::LIGHT_BLUE
+                    };
+                    if ui.small_button("dismiss").clicked() {
+                        self.session.clear_notices();
+                    }
+                    ui.add(egui::Label::new(RichText::new(&last.text).color(color)).truncate())
+                        .on_hover_text(&last.text);
                 }
-            });
-        }
+                None => {
+                    ui.weak(
+                        "Hold the mouse in a window to rate it · Ctrl+Z undoes, Ctrl+Shift+Z redoes",
+                    );
+                }
+            }
+        });
     }
 
     fn species_panel(&mut self, ui: &mut egui::Ui) {
@@ -811,9 +823,35 @@ impl CetApp {
             Stroke::new(1.0, border),
             egui::StrokeKind::Inside,
         );
-        // The id on a dark tag, legible over any picture.
+        // The id (and the rating, once given) on a dark tag, legible over
+        // any picture; fitness and parents in the tooltip.
+        let tag_text = if rating > 0.0 {
+            format!("#{id} · rated {rating:.2}")
+        } else {
+            format!("#{id}")
+        };
+        if let Some(ind) = self.session.population().and_then(|p| p.individuals.get(i)) {
+            let parents = match ind.parents.as_slice() {
+                [] => "random".to_owned(),
+                [a] => format!("asexual from #{a}"),
+                ps => format!(
+                    "from {}",
+                    ps.iter()
+                        .map(|p| format!("#{p}"))
+                        .collect::<Vec<_>>()
+                        .join(" × ")
+                ),
+            };
+            let fitness = ind.fitness.map_or("not evaluated yet".to_owned(), |f| {
+                format!("fitness {f:.4}")
+            });
+            response.clone().on_hover_text(format!(
+                "#{id} · generation {} · {parents}\n{fitness} · your rating {rating:.2}",
+                ind.generation
+            ));
+        }
         let galley = painter.layout_no_wrap(
-            format!("#{id}"),
+            tag_text,
             egui::FontId::proportional(10.0),
             Color32::from_gray(210),
         );
