@@ -580,3 +580,21 @@ fn a_message_or_a_rating_does_not_move_the_windows() {
     h.run_steps(2);
     assert_eq!(h.get_by_label("individual 0").rect(), before);
 }
+
+#[test]
+fn f1_and_the_question_mark_open_the_help() {
+    let (mut h, _dir) = harness();
+    assert!(h.query_by_label("Help").is_none());
+    h.key_press(egui::Key::F1);
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("Ctrl+Z").is_some(),
+        "the help lists the shortcuts"
+    );
+    h.key_press(egui::Key::F1);
+    h.run_steps(2);
+    assert!(h.query_by_label("Ctrl+Z").is_none());
+    h.get_by_label("?").click();
+    h.run_steps(2);
+    assert!(h.query_by_label("Ctrl+Z").is_some());
+}

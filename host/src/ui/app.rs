@@ -45,11 +45,56 @@ pub struct CetApp {
     /// open Export dialog is for.
     export: ExportChoice,
     export_index: Option<usize>,
+    /// Whether the help window is open.
+    help: bool,
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
     last_rescan: f64,
 }
+
+/// The help window's lines: what, and how.
+const HELP: &[(&str, &str)] = &[
+    (
+        "Rate",
+        "hold the mouse in a window, or drag its thermometer (left edge)",
+    ),
+    (
+        "New generation",
+        "breed from your ratings (none: equal chances; one: asexual)",
+    ),
+    (
+        "Asexual parent",
+        "then click a window: its variations become the next generation",
+    ),
+    (
+        "Genes",
+        "a window's genes button: every gene in its own units, and Export…",
+    ),
+    (
+        "Start evolution",
+        "the fitness functions breed a generation at each clock's end",
+    ),
+    (
+        "Background",
+        "evolve without drawing on every core; click anywhere to stop",
+    ),
+    (
+        "Draw gesture",
+        "then drag in a window: characters learn to follow the stroke",
+    ),
+    (
+        "3D windows",
+        "right-drag to orbit the camera, scroll to zoom",
+    ),
+    ("Ctrl+Z", "undo (generations, resets, loads, gene changes)"),
+    ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
+    (
+        "Ctrl+Q",
+        "quit; the session is saved and comes back next time",
+    ),
+    ("F1", "this help"),
+];
 
 /// What the genome windows' Export... writes.
 #[derive(Debug, Clone, Copy)]
@@ -129,6 +174,7 @@ impl CetApp {
             dialog: None,
             export: ExportChoice::default(),
             export_index: None,
+            help: false,
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
@@ -157,6 +203,9 @@ impl CetApp {
     /// Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo (unless a text field
     /// has the keyboard, where they edit text).
     fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::F1)) {
+            self.help = !self.help;
+        }
         if ctx.egui_wants_keyboard_input() {
             return;
         }
@@ -224,14 +273,43 @@ impl CetApp {
             }
         });
         self.genome_windows(&ctx);
+        self.help_window(&ctx);
         self.file_dialog(&ctx);
         self.handle_screenshot(&ctx);
         ctx.request_repaint();
     }
 
+    /// The help window: what the mouse and the keys do.
+    fn help_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.help;
+        egui::Window::new("Help")
+            .open(&mut open)
+            .resizable(false)
+            .default_width(420.0)
+            .show(ctx, |ui| {
+                egui::Grid::new("help").num_columns(2).striped(true).show(ui, |ui| {
+                    for (what, how) in HELP {
+                        ui.label(RichText::new(*what).strong());
+                        ui.label(*how);
+                        ui.end_row();
+                    }
+                });
+                ui.separator();
+                ui.weak("The README and PHENOTYPES.md explain the species, the command line and how to write a species.");
+            });
+        self.help = open;
+    }
+
     fn status_bar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             ui.heading("Character Evolution Tool");
+            if ui
+                .small_button("?")
+                .on_hover_text("Help: what the mouse and the keys do (F1)")
+                .clicked()
+            {
+                self.help = !self.help;
+            }
             ui.separator();
             match (self.session.species(), self.session.population()) {
                 (Some(s), Some(p)) => {
