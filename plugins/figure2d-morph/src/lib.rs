@@ -1,59 +1,81 @@
 //! # Stick figure 2D, variable morphology
 //!
 //! The second articulated species of the thesis (section 4, figure 9, second
-//! row): 2D stick figures whose number of limbs, limb lengths, the limbs'
-//! points of attachment and their joint angles are genes, as well as their
-//! motion. Up to [`MAX_LIMBS`] limbs grow from a root point or from the ends
-//! of earlier limbs, so the body is always a tree; the first limb carries the
-//! head.
+//! row): 2D stick figures whose number of limbs, limb lengths and joint
+//! angles are genes, as well as their motion. A torso carries the head; one
+//! to [`MAX_LEGS`] legs hang from the hip (the root), each a chain of one to
+//! [`MAX_SEGMENTS`] limbs, so the body is always a tree.
+//!
+//! The legs share their build: the k-th limb of every leg has the same
+//! length and bend, and the legs fan out evenly at the hip. This is the
+//! thesis' "constrained embryology" (appendix A): the open-ended predecessor
+//! of the Vertebrates, where every limb had its own length, attachment and
+//! angle, gave mostly legs of unequal reach, so a figure leaned on its
+//! longest limb and could only drag itself (a population bred under travel
+//! did about one unit in 10 s); with legs of one build the feet can take
+//! turns on the ground.
 //!
 //! Because the number of joints varies, the motion uses appendix B's
 //! periodic series generator: three series of five genes give every joint
 //! its amplitude, its phase and its frequency ratio (half, equal or twice the
 //! base frequency), so a handful of genes sets waves, alternations or
-//! synchrony over any number of limbs. 42 genes in all.
+//! synchrony over any number of limbs. 29 genes in all.
 
 #![warn(missing_docs)]
 
-use std::f32::consts::PI;
-
 use articulated::{
-    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
-    Scan, Series, Sine, Style,
+    amplitude_gene, declare_figure, declare_series, phase_gene, term, Dim, Figure, Limb, Plan,
+    Ratio, Scan, Series, Sine, Style,
 };
 use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
+use std::f32::consts::FRAC_PI_2;
 
 /// The picture space; the view follows the figure as it travels.
 pub const BOUNDS: Bounds = Bounds::new(-1.6, -0.4, 1.6, 2.8);
 
-/// The most limbs a figure can grow.
-pub const MAX_LIMBS: usize = 8;
+/// The most legs a figure can grow.
+pub const MAX_LEGS: usize = 4;
 
-/// The fewest.
+/// The most limbs in a leg.
+pub const MAX_SEGMENTS: usize = 3;
+
+/// The most limbs a figure has: the torso and every leg's.
+pub const MAX_LIMBS: usize = 1 + MAX_LEGS * MAX_SEGMENTS;
+
+/// The fewest: the torso and one leg of one limb.
 pub const MIN_LIMBS: usize = 2;
 
-/// Limb length range.
+/// Limb length range, torso and leg limbs alike.
 pub const LENGTH: (f32, f32) = (0.2, 0.7);
 
 /// The largest joint swing, radians either side of rest (60 degrees).
-pub const MAX_AMPLITUDE: f32 = PI / 3.0;
+pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
+
+/// The default fitness weights: as the shared defaults, with a turn of the
+/// body costing two units of travel. These figures can roll or somersault
+/// far (a tumbling star goes further than a walker); at the shared weight 1
+/// evolution bred rockers that turned more than a turn in 10 s. Raising
+/// travel or lowering flip breeds tumblers again.
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 3.0, 0.05];
 
 /// Gene indices, in genome order.
 pub mod gene {
-    use super::MAX_LIMBS;
+    use super::MAX_SEGMENTS;
 
-    /// How many limbs grow.
-    pub const LIMBS: usize = 0;
+    /// How many legs hang from the hip.
+    pub const LEGS: usize = 0;
+    /// How many limbs make a leg.
+    pub const SEGMENTS: usize = 1;
     /// Base frequency of the motor program.
-    pub const FREQUENCY: usize = 1;
-    /// Limb 0 (the head's limb, always on the root): length, then angle.
-    pub const HEAD_LIMB: usize = 2;
-    /// Limb `k >= 1`: parent, length, angle at `LIMB + 3 * (k - 1)`.
-    pub const LIMB: usize = 4;
-    /// Genes per limb after the first.
-    pub const PER_LIMB: usize = 3;
+    pub const FREQUENCY: usize = 2;
+    /// The torso (the head's limb): length, then lean.
+    pub const TORSO: usize = 3;
+    /// The k-th limb of every leg: length, then angle, at `SEGMENT + 2 * k`.
+    pub const SEGMENT: usize = 5;
+    /// How far the legs fan out at the hip.
+    pub const SPLAY: usize = SEGMENT + 2 * MAX_SEGMENTS;
     /// The amplitude series' five genes.
-    pub const AMPLITUDE: usize = LIMB + PER_LIMB * (MAX_LIMBS - 1);
+    pub const AMPLITUDE: usize = SPLAY + 1;
     /// The phase series' five genes.
     pub const PHASE: usize = AMPLITUDE + 5;
     /// The frequency-ratio series' five genes.
@@ -67,56 +89,59 @@ pub mod gene {
 /// The stick figure 2D species with variable morphology.
 pub struct Figure2dMorph;
 
-/// The body plan the genes describe.
+/// The body plan the genes describe. Joints count from the torso (1), then
+/// leg by leg from the hip down, for the periodic series.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let n = genes
-        .int(gene::LIMBS)
-        .clamp(MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
+    let legs = genes.int(gene::LEGS).clamp(1, MAX_LEGS as i32) as usize;
+    let segments = genes.int(gene::SEGMENTS).clamp(1, MAX_SEGMENTS as i32) as usize;
     let mut p = Plan::new(Dim::Planar, genes.value(gene::FREQUENCY));
     let amplitude = Series::radians(genes, gene::AMPLITUDE);
     let phase = Series::radians(genes, gene::PHASE);
     let ratio = Series::from_genes(genes, gene::RATIO);
-    for k in 0..n {
-        let (parent, length, angle) = if k == 0 {
-            (
-                None,
-                genes.value(gene::HEAD_LIMB),
-                genes.radians(gene::HEAD_LIMB + 1),
-            )
+    let motion = |joint: usize| {
+        Sine::new(
+            amplitude.value(joint),
+            Ratio::from_unit(ratio.value(joint)),
+            phase.value(joint),
+        )
+    };
+    p.set_root_name("hip")?;
+    let torso = p.add_named(
+        "torso",
+        Limb::new(
+            None,
+            genes.value(gene::TORSO),
+            0.0,
+            FRAC_PI_2 + genes.radians(gene::TORSO + 1),
+        )
+        .pitching(motion(1)),
+    )?;
+    let splay = genes.radians(gene::SPLAY);
+    let mut joint = 2;
+    for leg in 0..legs {
+        // The legs fan out evenly, back to front, from -splay to +splay.
+        let fan = if legs > 1 {
+            splay * (2.0 * leg as f32 / (legs - 1) as f32 - 1.0)
         } else {
-            let g = gene::LIMB + gene::PER_LIMB * (k - 1);
-            // 0: the root; j: the end of limb j - 1. Always an earlier limb
-            // (the choice has k + 1 entries; clamped in case of a bad table).
-            let at = genes.choice(g).min(k);
-            (at.checked_sub(1), genes.value(g + 1), genes.radians(g + 2))
+            0.0
         };
-        let motion = Sine::new(
-            amplitude.value(k + 1),
-            Ratio::from_unit(ratio.value(k + 1)),
-            phase.value(k + 1),
-        );
-        p.add_named(
-            &format!("limb_{k}"),
-            Limb::new(parent, length, 0.0, angle).pitching(motion),
-        )?;
+        let mut parent = None;
+        for k in 0..segments {
+            let g = gene::SEGMENT + 2 * k;
+            // The first limb hangs from straight down, turned by its place
+            // in the fan; the others bend from the limb above.
+            let angle = if k == 0 {
+                -FRAC_PI_2 + genes.radians(g + 1) + fan
+            } else {
+                genes.radians(g + 1)
+            };
+            let limb = Limb::new(parent, genes.value(g), 0.0, angle).pitching(motion(joint));
+            parent = Some(p.add_named(&format!("leg{leg}_{k}"), limb)?);
+            joint += 1;
+        }
     }
-    p.set_head(p.end_node(0))?;
+    p.set_head(p.end_node(torso))?;
     Ok(p)
-}
-
-/// Limb `k`'s attach gene: the root or the end of one of the `k` limbs
-/// before it.
-fn attach_gene(k: usize) -> GeneInfo {
-    let places: Vec<String> = std::iter::once("root".to_owned())
-        .chain((1..=k).map(|j| format!("end of limb {j}")))
-        .collect();
-    let places: Vec<&str> = places.iter().map(String::as_str).collect();
-    GeneInfo::choice(
-        &format!("limb{k}-attach"),
-        &format!("Limb {} attach", k + 1),
-        &places,
-    )
-    .doc("Where the limb grows: the root point or the end of one of the limbs before it")
 }
 
 /// A limb length gene over [`LENGTH`].
@@ -126,6 +151,12 @@ fn length_gene(id: &str, label: &str, doc: &str) -> GeneInfo {
         .doc(doc)
 }
 
+/// A bounded angle gene in degrees (the ends are far apart, not the same
+/// direction, so it does not wrap).
+fn degrees_gene(id: &str, label: &str, range: f32, doc: &str) -> GeneInfo {
+    GeneInfo::real(id, label, -range, range).unit("°").doc(doc)
+}
+
 impl Species for Figure2dMorph {
     type Phenotype = Figure;
 
@@ -133,57 +164,78 @@ impl Species for Figure2dMorph {
         let mut m = Manifest::new(
             "figure2d-morph",
             "Stick figure 2D, variable morphology",
-            "1.0.0",
+            "2.0.0",
         )
         .explanation(&format!(
-            "2D stick figures whose bodies evolve along with their motion. A figure has 2 to \
-                 8 limbs: the first grows from a root point and carries the head; each of the \
-                 others grows from the root or from the end of an earlier limb (its Attach gene \
-                 chooses which), so bodies come out as snakes, stars, tripods, walkers and \
-                 stranger things, always without loops. Each limb has a length and a rest angle \
-                 relative to the limb it grows from. Every joint swings on a sine function. \
-                 Since the number of joints varies, three periodic series (the thesis' appendix \
-                 B) hand out the motion: five genes each (size, start, step, low and high) give \
-                 every joint in turn its amplitude, its phase, and its frequency (half, equal \
-                 or twice the base frequency), so the limbs can move in synchrony, in waves, \
-                 alternately or in odd polyrhythms. Genes of limbs beyond the figure's count lie \
-                 dormant until a mutation grows more limbs. The view follows the figure: the \
-                 ground's tick marks scroll as it travels, and the red flag marks where it \
-                 started. {}",
+            "2D stick figures whose bodies evolve along with their motion. A torso carries \
+                 the head; one to four legs hang from the hip, each a chain of one to three \
+                 limbs, so bodies come out as one-legged hoppers, bipeds with or without knees, \
+                 many-legged walkers with splayed or bunched feet, and stranger things. The \
+                 legs share one build (the first limb of every leg has the same length and \
+                 angle, the second the same, and so on) and fan out evenly at the hip, so the \
+                 feet reach the ground alike and can take turns; the torso has a \
+                 length and a lean. Every joint swings on a sine function. Since the number of \
+                 joints varies, three periodic series (the thesis' appendix B) hand out the \
+                 motion: five genes each (size, start, step, low and high) give every joint in \
+                 turn (the torso's first, then leg by leg from the hip down) its amplitude, its \
+                 phase, and its frequency (half, equal or twice the base frequency), so the \
+                 limbs can move in synchrony, in waves, alternately or in odd polyrhythms. The \
+                 view follows the figure: the ground's tick marks scroll as it travels, and the \
+                 red flag marks where it started. {}",
             articulated::fitness::EXPLANATION
         ))
         .gene(
-            GeneInfo::integer("limbs", "Limbs", MIN_LIMBS as i32, MAX_LIMBS as i32)
-                .doc("How many limbs grow"),
+            GeneInfo::integer("legs", "Legs", 1, MAX_LEGS as i32)
+                .doc("How many legs hang from the hip"),
+        )
+        .gene(
+            GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
+                .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
         )
         .gene(articulated::frequency_gene("every joint"))
         .gene(length_gene(
-            "limb0-length",
-            "Limb 1 length",
-            "Length of the head's limb",
+            "torso-length",
+            "Torso length",
+            "Length of the torso, the limb that carries the head",
         ))
-        .gene(
-            GeneInfo::angle("limb0-angle", "Limb 1 angle", -180.0, 180.0)
-                .doc("Rest direction of the head's limb from the body's x axis"),
-        );
-        for k in 1..MAX_LIMBS {
-            m = m
-                .gene(attach_gene(k))
-                .gene(length_gene(
-                    &format!("limb{k}-length"),
-                    &format!("Limb {} length", k + 1),
-                    "Length",
-                ))
-                .gene(
-                    GeneInfo::angle(
-                        &format!("limb{k}-angle"),
-                        &format!("Limb {} angle", k + 1),
-                        -180.0,
-                        180.0,
-                    )
-                    .doc("Rest angle from the limb it grows on"),
-                );
+        .gene(degrees_gene(
+            "torso-lean",
+            "Torso lean",
+            30.0,
+            "Rest lean of the torso from straight up (positive leans forward)",
+        ));
+        for k in 0..MAX_SEGMENTS {
+            let n = k + 1;
+            m = m.gene(length_gene(
+                &format!("segment{k}-length"),
+                &format!("Leg limb {n} length"),
+                &format!("Length of limb {n} of every leg, counting from the hip"),
+            ));
+            m = m.gene(if k == 0 {
+                degrees_gene(
+                    "segment0-angle",
+                    "Leg limb 1 angle",
+                    45.0,
+                    "Rest angle of every leg's first limb from straight down (positive forward), \
+                     before the leg's own angle",
+                )
+            } else {
+                degrees_gene(
+                    &format!("segment{k}-angle"),
+                    &format!("Leg limb {n} bend"),
+                    90.0,
+                    &format!("Rest bend of every leg's limb {n} from the limb above it"),
+                )
+            });
         }
+        m = m.gene(
+            GeneInfo::real("splay", "Leg splay", 0.0, 45.0)
+                .unit("°")
+                .doc(
+                    "How far the legs fan out at the hip: the back leg turns this far back \
+                     and the front leg this far forward, the others evenly between",
+                ),
+        );
         m = m
             .genes(declare_series(
                 "amplitude",
@@ -199,7 +251,7 @@ impl Species for Figure2dMorph {
                  the top third twice)",
                 |id, label| GeneInfo::real(id, label, 0.0, 1.0),
             ));
-        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
+        declare_figure(m, WEIGHTS)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }
@@ -216,8 +268,9 @@ export_species!(Figure2dMorph);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use articulated::{checks, term};
+    use articulated::checks;
     use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng};
+    use std::f32::consts::PI;
 
     fn figure(g: &[f32]) -> Figure {
         testing::build::<Figure2dMorph>(g, 3)
@@ -238,25 +291,24 @@ mod tests {
         with_plain_scan(testing::random_genes(&mut Rng::new(seed), gene::COUNT))
     }
 
-    /// A biped-like genome: limbs 2 and 3 hang from the root as legs, the
-    /// others fold into the body; legs swing alternately.
+    /// A biped: a torso up, two legs of a thigh and a shin splayed 15
+    /// degrees either way; the legs in antiphase, each knee a quarter turn
+    /// ahead of its hip.
     fn walker() -> Vec<f32> {
         let mut g = vec![0.5; gene::COUNT];
         let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        g[gene::LIMBS] = 1.5 / 7.0; // 3 limbs
+        g[gene::LEGS] = 0.4; // 2 legs
+        g[gene::SEGMENTS] = 0.5; // 2 limbs each
         g[gene::FREQUENCY] = 0.5;
-        g[gene::HEAD_LIMB] = unit(0.6, LENGTH.0, LENGTH.1);
-        g[gene::HEAD_LIMB + 1] = unit(PI / 2.0, -PI, PI);
-        for k in 1..3 {
-            let i = gene::LIMB + gene::PER_LIMB * (k - 1);
-            g[i] = 0.0; // on the root
-            g[i + 1] = unit(0.65, LENGTH.0, LENGTH.1);
-            g[i + 2] = unit(-PI / 2.0 + if k == 1 { 0.2 } else { -0.2 }, -PI, PI);
-        }
+        g[gene::TORSO] = unit(0.6, LENGTH.0, LENGTH.1);
+        g[gene::SEGMENT] = unit(0.45, LENGTH.0, LENGTH.1);
+        g[gene::SEGMENT + 2] = unit(0.45, LENGTH.0, LENGTH.1);
+        g[gene::SPLAY] = unit(15.0, 0.0, 45.0);
         // Amplitude: every joint 30 degrees (size 1: all at low).
         g[gene::AMPLITUDE..gene::AMPLITUDE + 5].copy_from_slice(&[0.0, 0.0, 0.0, 0.5, 0.5]);
-        // Phase: size 2, step 1, from 0 to 360: joints alternate 0 / 180.
-        g[gene::PHASE..gene::PHASE + 5].copy_from_slice(&[0.2, 0.0, 0.2, 0.0, 1.0]);
+        // Phase: size 4, step 1, from 0 to 360: quarter turns from joint to
+        // joint.
+        g[gene::PHASE..gene::PHASE + 5].copy_from_slice(&[0.4, 0.0, 0.2, 0.0, 1.0]);
         // Ratio: all equal.
         g[gene::RATIO..gene::RATIO + 5].copy_from_slice(&[0.0, 0.0, 0.0, 0.5, 0.5]);
         with_plain_scan(g)
@@ -273,9 +325,12 @@ mod tests {
         assert_eq!(m.gene_index("phase-size"), Some(gene::PHASE));
         assert_eq!(m.gene_index("ratio-high"), Some(gene::RATIO + 4));
         assert_eq!(m.gene_index("scan-delay"), Some(gene::SCAN));
-        assert_eq!(m.gene_index("limb7-angle"), Some(gene::AMPLITUDE - 1));
+        assert_eq!(m.gene_index("splay"), Some(gene::AMPLITUDE - 1));
+        assert_eq!(m.gene_index("segment2-angle"), Some(gene::SPLAY - 1));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
+        assert_eq!(weights, WEIGHTS);
         assert_eq!(m.view.kind, phenotype_api::ViewKind::PLANE);
     }
 
@@ -288,12 +343,14 @@ mod tests {
     fn genes_are_declared_with_their_kinds_and_ranges() {
         let m = Figure2dMorph::manifest();
         let info = |id: &str| &m.genes[m.gene_index(id).unwrap()];
-        assert_eq!(info("limbs").kind, GeneKind::INTEGER);
-        assert_eq!((info("limbs").min, info("limbs").max), (2.0, 8.0));
-        assert_eq!(info("limb0-angle").kind, GeneKind::ANGLE);
-        assert_eq!(info("limb3-attach").kind, GeneKind::CHOICE);
-        assert_eq!(info("limb3-attach").choices.len(), 4);
-        assert_eq!(info("limb7-length").kind, GeneKind::CONTINUOUS);
+        assert_eq!(info("legs").kind, GeneKind::INTEGER);
+        assert_eq!((info("legs").min, info("legs").max), (1.0, 4.0));
+        assert_eq!((info("segments").min, info("segments").max), (1.0, 3.0));
+        assert_eq!(info("torso-lean").kind, GeneKind::CONTINUOUS);
+        assert_eq!(info("segment0-angle").max, 45.0);
+        assert_eq!(info("segment1-angle").max, 90.0);
+        assert_eq!((info("splay").min, info("splay").max), (0.0, 45.0));
+        assert_eq!(info("segment2-length").kind, GeneKind::CONTINUOUS);
         assert_eq!(info("amplitude-size").kind, GeneKind::INTEGER);
         assert_eq!(info("phase-low").kind, GeneKind::ANGLE);
         assert_eq!(info("amplitude-high").max, 60.0);
@@ -309,13 +366,15 @@ mod tests {
         assert_eq!(
             names,
             [
-                "root",
-                "limb_0",
-                "limb_1",
-                "limb_2",
-                "limb_0_end",
-                "limb_1_end",
-                "limb_2_end"
+                "hip",
+                "torso",
+                "leg0_0",
+                "leg0_1",
+                "leg1_0",
+                "leg1_1",
+                "torso_end",
+                "leg0_1_end",
+                "leg1_1_end"
             ]
         );
         assert_eq!(
@@ -331,10 +390,9 @@ mod tests {
     }
 
     #[test]
-    fn morphology_varies_and_is_always_a_tree() {
+    fn morphology_varies_and_every_leg_has_the_same_build() {
         let mut rng = Rng::new(11);
         let mut counts = [0usize; MAX_LIMBS + 1];
-        let mut from_limbs = 0;
         for _ in 0..500 {
             let g = testing::random_genes(&mut rng, gene::COUNT);
             let p = plan_of(&g);
@@ -343,26 +401,37 @@ mod tests {
             counts[n] += 1;
             assert_eq!(p.limbs()[0].parent, None);
             assert_eq!(p.head(), 1);
+            // Legs: chains from the hip, all as long as each other.
+            let roots: Vec<usize> = (1..n).filter(|&i| p.limbs()[i].parent.is_none()).collect();
+            let segments = (n - 1) / roots.len();
+            assert_eq!(roots.len() * segments, n - 1);
+            let reach = |r: usize| -> f32 { (r..r + segments).map(|i| p.limbs()[i].length).sum() };
+            assert!(roots
+                .iter()
+                .all(|&r| (reach(r) - reach(roots[0])).abs() < 1e-6));
             for (i, l) in p.limbs().iter().enumerate() {
                 assert!(l.parent.is_none_or(|q| q < i), "parent after child");
                 assert!(l.length >= LENGTH.0 && l.length <= LENGTH.1);
-                from_limbs += usize::from(l.parent.is_some());
                 assert!([0.5, 1.0, 2.0].contains(&l.pitch_motion.ratio.factor()));
                 assert!(l.pitch_motion.amplitude <= MAX_AMPLITUDE + 1e-6);
             }
         }
-        assert!(counts[MIN_LIMBS..].iter().all(|&c| c > 20), "{counts:?}");
-        assert!(from_limbs > 200, "limbs also grow on limbs");
+        // Every leg count and build comes up: 1 + legs x limbs.
+        for n in [2, 3, 4, 5, 7, 9, 10, 13] {
+            assert!(counts[n] > 10, "{n} limbs: {counts:?}");
+        }
     }
 
     #[test]
     fn the_series_give_the_joints_their_motion() {
         let p = plan_of(&walker());
-        assert_eq!(p.limbs().len(), 3);
+        assert_eq!(p.limbs().len(), 5);
         let phases: Vec<f32> = p.limbs().iter().map(|l| l.pitch_motion.phase).collect();
-        // size 2, start 0, step 1: joints 1, 2, 3 count 1, 2, 3 -> 1, 0, 1.
-        assert!((phases[0] - PI).abs() < 1e-5 && phases[1].abs() < 1e-5);
-        assert!((phases[2] - PI).abs() < 1e-5);
+        // size 4, start 0, step 1: joints 1 to 5 count 1 to 5 -> 1, 2, 3, 0,
+        // 1 quarter turns: torso, hip and knee of one leg, then the other.
+        for (ph, quarters) in phases.iter().zip([1.0, 2.0, 3.0, 0.0, 1.0]) {
+            assert!((ph - quarters * PI / 2.0).abs() < 1e-5, "{phases:?}");
+        }
         assert!(p
             .limbs()
             .iter()
