@@ -4,23 +4,31 @@
 //! row): 3D stick figures whose limbs, lengths and joint angles evolve, and
 //! whose joints move in two angular coordinates, yaw (veer, about the parent
 //! limb's up axis) and pitch (up and down), as the thesis' "I deal with yaw
-//! and pitch only". Up to [`MAX_LIMBS`] limbs grow from a root point or from
-//! the ends of earlier limbs, so the body is a tree; the first limb carries
-//! the head. This is the open-ended, mostly asymmetric design that appendix A
-//! calls the Vertebrates' predecessor.
+//! and pitch only". A torso carries the head; one to [`MAX_LEGS`] legs hang
+//! from the hip (the root), spaced evenly around it like the legs of a
+//! stool, each a chain of one to [`MAX_SEGMENTS`] limbs, so the body is a
+//! tree.
+//!
+//! The legs share their build (the k-th limb of every leg has the same length
+//! and bend). This is the "constrained embryology" that appendix A found the
+//! Vertebrates' open-ended predecessor lacked: when every limb had its own
+//! length, attachment and direction, legs came out of unequal reach, the
+//! figure leaned on its longest limb and dragged itself (a population bred
+//! under travel went about half a unit in 10 s); with legs of one build
+//! around the hip the feet reach the ground alike and can take turns.
 //!
 //! Motion comes from appendix B's periodic series generator: four series of
 //! five genes give every joint its pitch amplitude, yaw amplitude, pitch
 //! phase and yaw phase; pitch runs at the base frequency and yaw at half,
-//! equal or twice it (one gene). 48 genes in all.
+//! equal or twice it (one gene). 35 genes in all.
 
 #![warn(missing_docs)]
 
-use std::f32::consts::PI;
+use std::f32::consts::{FRAC_PI_2, PI, TAU};
 
 use articulated::{
-    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
-    Scan, Series, Sine, Style,
+    amplitude_gene, declare_figure, declare_series, phase_gene, term, Dim, Figure, Limb, Plan,
+    Ratio, Scan, Series, Sine, Style,
 };
 use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
@@ -28,10 +36,16 @@ use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Spe
 /// of the ground grid drawn around the figure.
 pub const GROUND: Bounds = Bounds::new(-2.0, -2.0, 2.0, 2.0);
 
-/// The most limbs a figure can grow.
-pub const MAX_LIMBS: usize = 6;
+/// The most legs a figure can grow.
+pub const MAX_LEGS: usize = 6;
 
-/// The fewest.
+/// The most limbs in a leg.
+pub const MAX_SEGMENTS: usize = 3;
+
+/// The most limbs a figure has: the torso and every leg's.
+pub const MAX_LIMBS: usize = 1 + MAX_LEGS * MAX_SEGMENTS;
+
+/// The fewest: the torso and one leg of one limb.
 pub const MIN_LIMBS: usize = 2;
 
 /// Limb length range.
@@ -41,24 +55,39 @@ pub const LENGTH: (f32, f32) = (0.2, 0.8);
 /// (60 degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
+/// The default fitness weights: as the shared defaults, with a turn of the
+/// body costing three units of travel, about what a body half a unit across
+/// gains by rolling over once, and a raised head rewarded as for bipeds. At
+/// the shared flip weight 1 evolution bred rollers and rockers; with flip
+/// alone at 3 or 4, some populations rocked past a turn in 10 s and others
+/// shuffled on feet that never left the ground (a still body costs no flip);
+/// holding the head up favours figures that stand on their legs and step.
+/// Raising travel or lowering flip breeds tumblers again.
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05];
+
 /// Gene indices, in genome order.
 pub mod gene {
-    use super::MAX_LIMBS;
-
-    /// How many limbs grow.
-    pub const LIMBS: usize = 0;
+    /// How many legs hang from the hip.
+    pub const LEGS: usize = 0;
+    /// How many limbs make a leg.
+    pub const SEGMENTS: usize = 1;
     /// Base frequency of the motor program (the pitch motions').
-    pub const FREQUENCY: usize = 1;
+    pub const FREQUENCY: usize = 2;
     /// The yaw motions' frequency relative to the pitch motions'.
-    pub const YAW_RATIO: usize = 2;
-    /// Limb 0 (the head's limb, always on the root): length, yaw, pitch.
-    pub const HEAD_LIMB: usize = 3;
-    /// Limb `k >= 1`: parent, length, yaw, pitch at `LIMB + 4 * (k - 1)`.
-    pub const LIMB: usize = 6;
-    /// Genes per limb after the first.
-    pub const PER_LIMB: usize = 4;
+    pub const YAW_RATIO: usize = 3;
+    /// The torso (the head's limb): length, then lean.
+    pub const TORSO: usize = 4;
+    /// Where the ring of legs starts, turned about the vertical.
+    pub const TURN: usize = 6;
+    /// How far the legs lean out from straight down.
+    pub const SPLAY: usize = 7;
+    /// The first limb of every leg: its length.
+    pub const SEGMENT: usize = 8;
+    /// The k-th limb of every leg for k >= 1: length, then bend, at
+    /// `SEGMENT + 1 + 2 * (k - 1)`.
+    pub const PER_SEGMENT: usize = 2;
     /// The pitch amplitude series' five genes.
-    pub const PITCH_AMPLITUDE: usize = LIMB + PER_LIMB * (MAX_LIMBS - 1);
+    pub const PITCH_AMPLITUDE: usize = SEGMENT + 1 + PER_SEGMENT * (super::MAX_SEGMENTS - 1);
     /// The yaw amplitude series' five genes.
     pub const YAW_AMPLITUDE: usize = PITCH_AMPLITUDE + 5;
     /// The pitch phase series' five genes.
@@ -74,94 +103,77 @@ pub mod gene {
 /// The stick figure 3D species with variable morphology.
 pub struct Figure3dMorph;
 
-/// The body plan the genes describe.
+/// The body plan the genes describe. Joints count from the torso (1), then
+/// leg by leg from the hip down, for the periodic series.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let n = genes
-        .int(gene::LIMBS)
-        .clamp(MIN_LIMBS as i32, MAX_LIMBS as i32) as usize;
+    let legs = genes.int(gene::LEGS).clamp(1, MAX_LEGS as i32) as usize;
+    let segments = genes.int(gene::SEGMENTS).clamp(1, MAX_SEGMENTS as i32) as usize;
     let mut p = Plan::new(Dim::Spatial, genes.value(gene::FREQUENCY));
     let yaw_ratio = Ratio::from_gene(genes, gene::YAW_RATIO);
     let pitch_amp = Series::radians(genes, gene::PITCH_AMPLITUDE);
     let yaw_amp = Series::radians(genes, gene::YAW_AMPLITUDE);
     let pitch_phase = Series::radians(genes, gene::PITCH_PHASE);
     let yaw_phase = Series::radians(genes, gene::YAW_PHASE);
-    for k in 0..n {
-        let (parent, g) = if k == 0 {
-            (None, gene::HEAD_LIMB)
-        } else {
-            let g = gene::LIMB + gene::PER_LIMB * (k - 1);
-            // 0: the root; j: the end of limb j - 1. Always an earlier limb
-            // (the choice has k + 1 entries; clamped in case of a bad table).
-            (genes.choice(g).min(k).checked_sub(1), g + 1)
-        };
-        let limb = Limb::new(
-            parent,
-            genes.value(g),
-            genes.radians(g + 1),
-            genes.radians(g + 2),
-        )
-        .pitching(Sine::new(
-            pitch_amp.value(k + 1),
+    let moving = |limb: Limb, joint: usize| {
+        limb.pitching(Sine::new(
+            pitch_amp.value(joint),
             Ratio::One,
-            pitch_phase.value(k + 1),
+            pitch_phase.value(joint),
         ))
         .yawing(Sine::new(
-            yaw_amp.value(k + 1),
+            yaw_amp.value(joint),
             yaw_ratio,
-            yaw_phase.value(k + 1),
-        ));
-        p.add_named(&format!("limb_{k}"), limb)?;
+            yaw_phase.value(joint),
+        ))
+    };
+    p.set_root_name("hip")?;
+    let torso = p.add_named(
+        "torso",
+        moving(
+            Limb::new(
+                None,
+                genes.value(gene::TORSO),
+                0.0,
+                FRAC_PI_2 - genes.radians(gene::TORSO + 1),
+            ),
+            1,
+        ),
+    )?;
+    let turn = genes.radians(gene::TURN);
+    let down = -FRAC_PI_2 + genes.radians(gene::SPLAY);
+    let mut joint = 2;
+    for leg in 0..legs {
+        let mut parent = None;
+        for k in 0..segments {
+            // The first limb leans out from the hip along its heading around
+            // the ring; the others bend from the limb above.
+            let (length, yaw, pitch) = if k == 0 {
+                let heading = turn + TAU * leg as f32 / legs as f32;
+                (genes.value(gene::SEGMENT), heading, down)
+            } else {
+                let g = gene::SEGMENT + 1 + gene::PER_SEGMENT * (k - 1);
+                (genes.value(g), 0.0, genes.radians(g + 1))
+            };
+            let limb = moving(Limb::new(parent, length, yaw, pitch), joint);
+            parent = Some(p.add_named(&format!("leg{leg}_{k}"), limb)?);
+            joint += 1;
+        }
     }
-    p.set_head(p.end_node(0))?;
+    p.set_head(p.end_node(torso))?;
     Ok(p)
 }
 
-/// Limb `k`'s attach gene: the root or the end of one of the `k` limbs
-/// before it.
-fn attach_gene(k: usize) -> GeneInfo {
-    let places: Vec<String> = std::iter::once("root".to_owned())
-        .chain((1..=k).map(|j| format!("end of limb {j}")))
-        .collect();
-    let places: Vec<&str> = places.iter().map(String::as_str).collect();
-    GeneInfo::choice(
-        &format!("limb{k}-attach"),
-        &format!("Limb {} attach", k + 1),
-        &places,
-    )
-    .doc("Where the limb grows: the root point or the end of one of the limbs before it")
+/// A limb length gene over [`LENGTH`].
+fn length_gene(id: &str, label: &str, doc: &str) -> GeneInfo {
+    GeneInfo::real(id, label, LENGTH.0, LENGTH.1)
+        .unit("m")
+        .doc(doc)
 }
 
-/// Limb `k`'s length, yaw and pitch genes (`k` 0 is the head's limb).
-fn limb_genes(k: usize, whose: &str, yaw_doc: &str, pitch_doc: &str) -> [GeneInfo; 3] {
-    let n = k + 1;
-    [
-        GeneInfo::real(
-            &format!("limb{k}-length"),
-            &format!("Limb {n} length"),
-            LENGTH.0,
-            LENGTH.1,
-        )
-        .unit("m")
-        .doc(&format!("Length of {whose}")),
-        // A heading: -180 and 180 degrees are the same direction.
-        GeneInfo::angle(
-            &format!("limb{k}-yaw"),
-            &format!("Limb {n} yaw"),
-            -180.0,
-            180.0,
-        )
-        .doc(yaw_doc),
-        // An elevation from straight down to straight up: the ends are
-        // opposite, so a bounded number, not a cyclic angle.
-        GeneInfo::real(
-            &format!("limb{k}-pitch"),
-            &format!("Limb {n} pitch"),
-            -90.0,
-            90.0,
-        )
-        .unit("°")
-        .doc(pitch_doc),
-    ]
+/// A bounded angle gene in degrees (its ends are different directions, so
+/// it does not wrap).
+fn degrees_gene(id: &str, label: &str, min: f32, max: f32, doc: &str) -> GeneInfo {
+    GeneInfo::real(id, label, min, max).unit("°").doc(doc)
 }
 
 impl Species for Figure3dMorph {
@@ -171,27 +183,34 @@ impl Species for Figure3dMorph {
         let mut m = Manifest::new(
             "figure3d-morph",
             "Stick figure 3D, variable morphology",
-            "1.0.0",
+            "2.0.0",
         )
         .explanation(&format!(
-            "3D stick figures whose bodies evolve along with their motion. A figure has 2 to \
-                 6 limbs: the first grows from a root point and carries the head; each of the \
-                 others grows from the root or from the end of an earlier limb (its Attach gene \
-                 chooses which), with a length and a rest direction given as yaw (turning left \
-                 or right from the limb it grows on) and pitch (up or down). Every joint moves \
-                 in both: two sine motions, one in yaw and one in pitch. Since the number of \
-                 joints varies, four periodic series (the thesis' appendix B) hand out the \
-                 motion: five genes each (size, start, step, low and high) give every joint in \
-                 turn its pitch amplitude, yaw amplitude, pitch phase and yaw phase. Pitch \
-                 swings at the base frequency and yaw at half, the same or twice it. These are \
-                 mostly asymmetric creatures, the open-ended design that came before the \
-                 Vertebrates. The ground grid and the shadow show where the figure is and where \
-                 its feet touch; the red cross marks where it started. {}",
+            "3D stick figures whose bodies evolve along with their motion. A torso carries \
+                 the head; one to six legs hang from the hip, spaced evenly around it like the \
+                 legs of a stool, each a chain of one to three limbs: pogo sticks, bipeds, \
+                 tripods, four- and six-legged walkers, spiders with bent knees. The legs share \
+                 one build (the first limb of every leg has the same length, the second the \
+                 same length and bend, and so on), so their feet reach the ground alike; how \
+                 far they lean out from straight down, where the ring of legs starts, and the \
+                 torso's length and lean are genes too. Every joint moves in two angles: two \
+                 sine motions, one in yaw (turning left or right) and one in pitch (up or \
+                 down). Since the number of joints varies, four periodic series (the thesis' \
+                 appendix B) hand out the motion: five genes each (size, start, step, low and \
+                 high) give every joint in turn (the torso's first, then leg by leg from the \
+                 hip down) its pitch amplitude, yaw amplitude, pitch phase and yaw phase. Pitch \
+                 swings at the base frequency and yaw at half, the same or twice it. The ground \
+                 grid and the shadow show where the figure is and where its feet touch; the \
+                 red cross marks where it started. {}",
             articulated::fitness::EXPLANATION
         ))
         .gene(
-            GeneInfo::integer("limbs", "Limbs", MIN_LIMBS as i32, MAX_LIMBS as i32)
-                .doc("How many limbs grow"),
+            GeneInfo::integer("legs", "Legs", 1, MAX_LEGS as i32)
+                .doc("How many legs hang from the hip"),
+        )
+        .gene(
+            GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
+                .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
         )
         .gene(articulated::frequency_gene("the pitch motions"))
         .gene(articulated::ratio_gene(
@@ -199,19 +218,50 @@ impl Species for Figure3dMorph {
             "Yaw frequency",
             "The yaw motions'",
         ))
-        .genes(limb_genes(
-            0,
-            "the head's limb",
-            "Rest heading of the head's limb",
-            "Rest elevation of the head's limb: -90 straight down, 90 straight up",
+        .gene(length_gene(
+            "torso-length",
+            "Torso length",
+            "Length of the torso, the limb that carries the head",
+        ))
+        .gene(degrees_gene(
+            "torso-lean",
+            "Torso lean",
+            -30.0,
+            30.0,
+            "Rest lean of the torso from straight up (positive leans forward, along x)",
+        ))
+        // A heading: -180 and 180 degrees are the same direction.
+        .gene(
+            GeneInfo::angle("legs-turn", "Legs turn", -180.0, 180.0)
+                .doc("Heading of the first leg around the hip; the others follow evenly"),
+        )
+        .gene(degrees_gene(
+            "splay",
+            "Leg splay",
+            0.0,
+            60.0,
+            "How far every leg's first limb leans out from straight down",
+        ))
+        .gene(length_gene(
+            "segment0-length",
+            "Leg limb 1 length",
+            "Length of the first limb of every leg, at the hip",
         ));
-        for k in 1..MAX_LIMBS {
-            m = m.gene(attach_gene(k)).genes(limb_genes(
-                k,
-                "the limb",
-                "Rest turn from the limb it grows on",
-                "Rest bend up or down from the limb it grows on",
-            ));
+        for k in 1..MAX_SEGMENTS {
+            let n = k + 1;
+            m = m
+                .gene(length_gene(
+                    &format!("segment{k}-length"),
+                    &format!("Leg limb {n} length"),
+                    &format!("Length of limb {n} of every leg, counting from the hip"),
+                ))
+                .gene(degrees_gene(
+                    &format!("segment{k}-bend"),
+                    &format!("Leg limb {n} bend"),
+                    -90.0,
+                    90.0,
+                    &format!("Rest bend of every leg's limb {n} up or down from the limb above"),
+                ));
         }
         m = m
             .genes(declare_series(
@@ -238,7 +288,7 @@ impl Species for Figure3dMorph {
                 "yaw phase",
                 phase_gene,
             ));
-        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
+        declare_figure(m, WEIGHTS)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -255,9 +305,8 @@ export_species!(Figure3dMorph);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use articulated::{checks, term};
+    use articulated::checks;
     use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng, Space};
-    use std::f32::consts::FRAC_PI_2;
 
     fn figure(g: &[f32]) -> Figure {
         testing::build::<Figure3dMorph>(g, 5)
@@ -277,31 +326,27 @@ mod tests {
         with_plain_scan(testing::random_genes(&mut Rng::new(seed), gene::COUNT))
     }
 
-    /// A four-legged genome: the head's limb points forward and up, four
-    /// legs hang from the root at the four diagonals, swinging in yaw with
-    /// alternating phases while they lift in pitch.
+    /// A four-legged genome: the torso leans forward, four stilts lean out
+    /// 20 degrees at the four diagonals, swinging in yaw and pitch with
+    /// diagonal pairs together (a trot); yaw a quarter turn behind pitch.
     fn quadruped() -> Vec<f32> {
         let mut g = vec![0.5; gene::COUNT];
         let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        g[gene::LIMBS] = 3.5 / 5.0; // 5 limbs
+        g[gene::LEGS] = 3.5 / 6.0; // 4 legs
+        g[gene::SEGMENTS] = 0.1; // of one limb
         g[gene::FREQUENCY] = 0.5;
         g[gene::YAW_RATIO] = 0.5;
-        g[gene::HEAD_LIMB] = unit(0.5, LENGTH.0, LENGTH.1);
-        g[gene::HEAD_LIMB + 1] = unit(0.0, -PI, PI);
-        g[gene::HEAD_LIMB + 2] = unit(0.6, -FRAC_PI_2, FRAC_PI_2);
-        for (k, yaw) in [(1, 0.8f32), (2, -0.8), (3, PI - 0.8), (4, 0.8 - PI)] {
-            let i = gene::LIMB + gene::PER_LIMB * (k - 1);
-            g[i] = 0.0;
-            g[i + 1] = unit(0.7, LENGTH.0, LENGTH.1);
-            g[i + 2] = unit(yaw, -PI, PI);
-            g[i + 3] = unit(-0.9, -FRAC_PI_2, FRAC_PI_2);
-        }
+        g[gene::TORSO] = unit(0.5, LENGTH.0, LENGTH.1);
+        g[gene::TORSO + 1] = unit(20.0, -30.0, 30.0);
+        g[gene::TURN] = unit(45.0, -180.0, 180.0);
+        g[gene::SPLAY] = unit(20.0, 0.0, 60.0);
+        g[gene::SEGMENT] = unit(0.7, LENGTH.0, LENGTH.1);
         // Amplitudes: every joint 30 degrees in pitch and yaw.
         for s in [gene::PITCH_AMPLITUDE, gene::YAW_AMPLITUDE] {
             g[s..s + 5].copy_from_slice(&[0.0, 0.0, 0.0, 0.5, 0.5]);
         }
-        // Phases: size 2, step 1: joints alternate 0 / 180 degrees; yaw a
-        // quarter turn behind pitch.
+        // Phases: size 2, step 1: joints alternate 0 / 180 degrees, so legs
+        // 1 and 3 (one diagonal) swing against legs 2 and 4.
         g[gene::PITCH_PHASE..gene::PITCH_PHASE + 5].copy_from_slice(&[0.2, 0.0, 0.2, 0.0, 1.0]);
         g[gene::YAW_PHASE..gene::YAW_PHASE + 5].copy_from_slice(&[0.2, 0.0, 0.2, 0.25, 1.0]);
         with_plain_scan(g)
@@ -318,10 +363,17 @@ mod tests {
             m.gene_index("pitch-amplitude-size"),
             Some(gene::PITCH_AMPLITUDE)
         );
+        assert_eq!(
+            m.gene_index("segment2-bend"),
+            Some(gene::PITCH_AMPLITUDE - 1)
+        );
+        assert_eq!(m.gene_index("splay"), Some(gene::SPLAY));
         assert_eq!(m.gene_index("yaw-phase-high"), Some(gene::SCAN - 1));
         assert_eq!(m.gene_index("scan-rate"), Some(gene::SCAN + 1));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
+        assert_eq!(weights, WEIGHTS);
         assert_eq!(m.view.kind, phenotype_api::ViewKind::SPACE);
     }
 
@@ -334,15 +386,17 @@ mod tests {
     fn genes_are_declared_with_their_kinds_and_ranges() {
         let m = Figure3dMorph::manifest();
         let info = |id: &str| &m.genes[m.gene_index(id).unwrap()];
-        assert_eq!(info("limbs").kind, GeneKind::INTEGER);
+        assert_eq!(info("legs").kind, GeneKind::INTEGER);
+        assert_eq!((info("legs").min, info("legs").max), (1.0, 6.0));
+        assert_eq!((info("segments").min, info("segments").max), (1.0, 3.0));
         assert_eq!(info("yaw-frequency").kind, GeneKind::CHOICE);
-        assert_eq!(info("limb0-yaw").kind, GeneKind::ANGLE);
-        assert_eq!(info("limb2-pitch").kind, GeneKind::CONTINUOUS);
+        assert_eq!(info("legs-turn").kind, GeneKind::ANGLE);
+        assert_eq!(info("splay").kind, GeneKind::CONTINUOUS);
+        assert_eq!((info("splay").min, info("splay").max), (0.0, 60.0));
         assert_eq!(
-            (info("limb2-pitch").min, info("limb2-pitch").max),
+            (info("segment1-bend").min, info("segment1-bend").max),
             (-90.0, 90.0)
         );
-        assert_eq!(info("limb5-attach").choices.len(), 6);
         assert_eq!(info("yaw-phase-high").kind, GeneKind::ANGLE);
         assert_eq!(info("pitch-amplitude-start").kind, GeneKind::INTEGER);
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
@@ -381,19 +435,40 @@ mod tests {
             let g = testing::random_genes(&mut rng, gene::COUNT);
             let p = plan_of(&g);
             let n = p.limbs().len();
+            assert!((MIN_LIMBS..=MAX_LIMBS).contains(&n));
             counts[n] += 1;
             assert_eq!(p.dim(), Dim::Spatial);
             assert_eq!(p.limbs()[0].parent, None);
+            assert_eq!(p.head(), 1);
+            // Legs: chains from the hip, all of one build, evenly around it.
+            let roots: Vec<usize> = (1..n).filter(|&i| p.limbs()[i].parent.is_none()).collect();
+            let segments = (n - 1) / roots.len();
+            assert_eq!(roots.len() * segments, n - 1);
+            let build = |r: usize| -> Vec<(f32, f32)> {
+                (r..r + segments)
+                    .map(|i| (p.limbs()[i].length, p.limbs()[i].pitch))
+                    .collect()
+            };
+            assert!(roots.iter().all(|&r| build(r) == build(roots[0])));
+            if let [a, b, ..] = roots[..] {
+                let step = p.limbs()[b].yaw - p.limbs()[a].yaw;
+                assert!((step - TAU / roots.len() as f32).abs() < 1e-4);
+            }
             for (i, l) in p.limbs().iter().enumerate() {
                 assert!(l.parent.is_none_or(|q| q < i));
+                assert!(l.length >= LENGTH.0 && l.length <= LENGTH.1);
                 assert!(l.pitch_motion.amplitude <= MAX_AMPLITUDE + 1e-6);
                 assert!(l.yaw_motion.amplitude <= MAX_AMPLITUDE + 1e-6);
                 assert_eq!(l.pitch_motion.ratio, Ratio::One);
             }
         }
-        assert!(counts[MIN_LIMBS..].iter().all(|&c| c > 40), "{counts:?}");
+        // Every leg count and build comes up: 1 + legs x limbs.
+        for n in [2, 3, 4, 5, 7, 9, 10, 13, 16, 19] {
+            assert!(counts[n] > 5, "{n} limbs: {counts:?}");
+        }
         // The quadruped's joints move in both angles.
         let p = plan_of(&quadruped());
+        assert_eq!(p.limbs().len(), 5);
         assert!(p
             .limbs()
             .iter()
@@ -412,7 +487,7 @@ mod tests {
         };
         let flat = d.commands().iter().filter(|c| on_ground(c)).count();
         // A grid line every half unit across 4 units both ways, a shadow per
-        // limb, and the start cross.
+        // limb (torso and four legs), and the start cross.
         assert!(flat >= 18 + 5 + 2, "{flat}");
         let translucent = d
             .commands()
@@ -436,8 +511,6 @@ mod tests {
         let mut s = figure(&still);
         testing::run(&mut s, 10.0);
         assert!(s.terms()[term::TRAVEL] < 0.01, "{:?}", s.terms());
-        // Under the physics where friction no longer tips the body, this
-        // hand-built rhythm shuffles rather than walks (issue 9 is open).
         assert!(q.terms()[term::TRAVEL] > 0.15, "{:?}", q.terms());
     }
 
