@@ -4,7 +4,11 @@
 //! default weights breeds figures that stay on their feet more: over three
 //! seeds, the population's mean flip (turns of the whole body) falls to
 //! about a turn or less, under half of generation 0's, while its mean score
-//! rises.
+//! rises. Where a species meets issue 9's targets on every seed, the test
+//! holds it to them: the last generation's mean travel at least 3 units and
+//! mean flip at most 1 turn (the two variable-morphology species), mean
+//! head-up at least 0.6 (stick figure 2D). Stick figure 2D's travel and the
+//! Vertebrates' travel and flip still miss them on some seeds (issue 9).
 
 use cet_e2e::{arg, cet_ok, plugin, read_log};
 
@@ -32,10 +36,51 @@ fn every_figure_plugin_passes_check_plugin() {
 /// result, so the claim is made over several.
 const SEEDS: [&str; 3] = ["1", "2", "3"];
 
+/// Issue 9's targets a species meets on every seed of [`SEEDS`], for the
+/// last generation's population means (`None`: not held to that one).
+struct Targets {
+    /// Least mean travel, units in 10 s.
+    travel: Option<f64>,
+    /// Most mean flip, turns in 10 s.
+    flip: Option<f64>,
+    /// Least mean head-up.
+    head_up: Option<f64>,
+}
+
+/// Per species, in [`FIGURES`] order. Measured (gen 30, seeds 1, 2, 3):
+/// figure2d head-up .82/.81/.90 (travel 2.57/4.46/2.96, flip .67/1.09/.70);
+/// figure2d-morph travel 5.57/4.13/3.67, flip .66/.43/.34; figure3d-morph
+/// travel 5.68/4.53/5.99, flip .41/.46/.73; vertebrates travel
+/// 3.03/2.57/4.02, flip 1.12/.47/1.54.
+const TARGETS: [Targets; 4] = [
+    Targets {
+        travel: None,
+        flip: None,
+        head_up: Some(0.6),
+    },
+    Targets {
+        travel: Some(3.0),
+        flip: Some(1.0),
+        head_up: None,
+    },
+    Targets {
+        travel: Some(3.0),
+        flip: Some(1.0),
+        head_up: None,
+    },
+    Targets {
+        travel: None,
+        flip: None,
+        head_up: None,
+    },
+];
+
 /// Evolves species `FIGURES[i]` once per seed of [`SEEDS`] and asserts that,
 /// averaged over the seeds, the last three generations tumble far less than
 /// generation 0 (random figures roll over two to seven turns in 10 s) and
-/// score higher. Returns nothing; the assertion messages give the figures.
+/// score higher, and that on every seed the last generation meets the
+/// species' [`TARGETS`]. Returns nothing; the assertion messages give the
+/// figures.
 fn evolution_breeds_upright_figures(i: usize) {
     let (package, id, population, generations) = FIGURES[i];
     let lib = plugin(package);
@@ -81,6 +126,20 @@ fn evolution_breeds_upright_figures(i: usize) {
             );
         }
         assert!(rows.iter().all(|r| r[col("mean_travel")] >= 0.0), "{id}");
+        let last = &rows[generations];
+        let (travel, flip, head_up) = (
+            last[col("mean_travel")],
+            last[col("mean_flip")],
+            last[col("mean_head-up")],
+        );
+        let target = &TARGETS[i];
+        let report = format!(
+            "{id}, seed {seed}, generation {generations}: mean travel {travel:.2}, flip \
+             {flip:.2}, head-up {head_up:.2}"
+        );
+        assert!(target.travel.is_none_or(|t| travel >= t), "{report}");
+        assert!(target.flip.is_none_or(|t| flip <= t), "{report}");
+        assert!(target.head_up.is_none_or(|t| head_up >= t), "{report}");
         let last3 = |c: usize| rows[generations - 2..].iter().map(|r| r[c]).sum::<f64>() / 3.0;
         let n = SEEDS.len() as f64;
         first_flip += rows[0][col("mean_flip")] / n;
