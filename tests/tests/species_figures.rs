@@ -49,7 +49,7 @@ struct Targets {
 
 /// Per species, in [`FIGURES`] order. Measured (gen 30, seeds 1, 2, 3):
 /// figure2d head-up .82/.81/.90 (travel 2.57/4.46/2.96, flip .67/1.09/.70);
-/// figure2d-morph travel 5.57/4.13/3.67, flip .66/.43/.34; figure3d-morph
+/// figure2d-morph travel 6.55/9.90/20.75, flip .72/.65/.88; figure3d-morph
 /// travel 5.68/4.53/5.99, flip .41/.46/.73; vertebrates travel
 /// 3.03/2.57/4.02, flip 1.12/.47/1.54.
 const TARGETS: [Targets; 4] = [

@@ -34,7 +34,7 @@ use std::f32::consts::FRAC_PI_2;
 pub const BOUNDS: Bounds = Bounds::new(-1.6, -0.4, 1.6, 2.8);
 
 /// The most legs a figure can grow.
-pub const MAX_LEGS: usize = 4;
+pub const MAX_LEGS: usize = 6;
 
 /// The most limbs in a leg.
 pub const MAX_SEGMENTS: usize = 3;
@@ -52,11 +52,12 @@ pub const LENGTH: (f32, f32) = (0.2, 0.7);
 pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 
 /// The default fitness weights: as the shared defaults, with a turn of the
-/// body costing two units of travel. These figures can roll or somersault
-/// far (a tumbling star goes further than a walker); at the shared weight 1
-/// evolution bred rockers that turned more than a turn in 10 s. Raising
-/// travel or lowering flip breeds tumblers again.
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 3.0, 0.05];
+/// body costing five units of travel. Many legs make fast runners that rock
+/// as they go: at the shared weight 1 evolution bred rockers turning more
+/// than a turn in 10 s, and at 3 or 4 some populations still did (5: 14 of
+/// seeds 1-16 under a turn with at least 3 units of travel). Raising travel
+/// or lowering flip breeds tumblers again.
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -168,7 +169,7 @@ impl Species for Figure2dMorph {
         )
         .explanation(&format!(
             "2D stick figures whose bodies evolve along with their motion. A torso carries \
-                 the head; one to four legs hang from the hip, each a chain of one to three \
+                 the head; one to six legs hang from the hip, each a chain of one to three \
                  limbs, so bodies come out as one-legged hoppers, bipeds with or without knees, \
                  many-legged walkers with splayed or bunched feet, and stranger things. The \
                  legs share one build (the first limb of every leg has the same length and \
@@ -297,7 +298,7 @@ mod tests {
     fn walker() -> Vec<f32> {
         let mut g = vec![0.5; gene::COUNT];
         let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        g[gene::LEGS] = 0.4; // 2 legs
+        g[gene::LEGS] = 0.25; // 2 legs
         g[gene::SEGMENTS] = 0.5; // 2 limbs each
         g[gene::FREQUENCY] = 0.5;
         g[gene::TORSO] = unit(0.6, LENGTH.0, LENGTH.1);
@@ -344,7 +345,7 @@ mod tests {
         let m = Figure2dMorph::manifest();
         let info = |id: &str| &m.genes[m.gene_index(id).unwrap()];
         assert_eq!(info("legs").kind, GeneKind::INTEGER);
-        assert_eq!((info("legs").min, info("legs").max), (1.0, 4.0));
+        assert_eq!((info("legs").min, info("legs").max), (1.0, 6.0));
         assert_eq!((info("segments").min, info("segments").max), (1.0, 3.0));
         assert_eq!(info("torso-lean").kind, GeneKind::CONTINUOUS);
         assert_eq!(info("segment0-angle").max, 45.0);
@@ -417,7 +418,7 @@ mod tests {
             }
         }
         // Every leg count and build comes up: 1 + legs x limbs.
-        for n in [2, 3, 4, 5, 7, 9, 10, 13] {
+        for n in [2, 3, 4, 5, 7, 9, 10, 13, 16, 19] {
             assert!(counts[n] > 10, "{n} limbs: {counts:?}");
         }
     }
