@@ -598,3 +598,14 @@ fn f1_and_the_question_mark_open_the_help() {
     h.run_steps(2);
     assert!(h.query_by_label("Ctrl+Z").is_some());
 }
+
+#[test]
+fn starting_evolution_and_its_first_generation_move_nothing_below() {
+    let (mut h, _dir) = harness();
+    let files = h.get_by_label("Save population…").rect();
+    h.get_by_label("Start evolution").click();
+    // The tree's clock is one second: a generation is bred and graphed.
+    h.run_steps(90);
+    assert!(!h.state().session.state().unwrap().history.is_empty());
+    assert_eq!(h.get_by_label("Save population…").rect(), files);
+}

@@ -116,6 +116,9 @@ impl Default for ExportChoice {
     }
 }
 
+/// Height of the controls' fitness graph, in points.
+const GRAPH_HEIGHT: f32 = 120.0;
+
 /// Frames per second of exports from the window.
 const EXPORT_FPS: f32 = 25.0;
 
@@ -538,9 +541,17 @@ impl CetApp {
                 self.session.start_background();
             }
         });
-        if let Some(left) = self.session.countdown() {
-            let frac = 1.0 - left / state.settings.duration.max(1e-3);
-            ui.add(egui::ProgressBar::new(frac).text(format!("next generation in {left:.1} s")));
+        // Always there, so starting evolution moves nothing below it.
+        match self.session.countdown() {
+            Some(left) => {
+                let frac = 1.0 - left / state.settings.duration.max(1e-3);
+                ui.add(
+                    egui::ProgressBar::new(frac).text(format!("next generation in {left:.1} s")),
+                );
+            }
+            None => {
+                ui.add(egui::ProgressBar::new(0.0).text("evolution stopped"));
+            }
         }
         if ui
             .button("Reset population")
@@ -550,8 +561,23 @@ impl CetApp {
             self.genomes.clear();
             self.session.reset_population();
         }
-        if let Some(st) = self.session.state().filter(|st| !st.history.is_empty()) {
-            fitness_plot(ui, &st.history, 120.0);
+        // The graph's place is kept from the start, so the first generation
+        // does not push Creator and Files down.
+        match self.session.state().filter(|st| !st.history.is_empty()) {
+            Some(st) => fitness_plot(ui, &st.history, GRAPH_HEIGHT),
+            None => {
+                let (rect, _) = ui.allocate_exact_size(
+                    Vec2::new(ui.available_width(), GRAPH_HEIGHT),
+                    Sense::hover(),
+                );
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "the fitness graph starts with the first evaluated generation",
+                    egui::FontId::proportional(11.0),
+                    ui.visuals().weak_text_color(),
+                );
+            }
         }
 
         ui.separator();
@@ -1093,8 +1119,17 @@ impl CetApp {
                 continue;
             };
             let mut keep = true;
+            // It opens beside its individual, not in a corner.
+            let beside = self
+                .cells
+                .get(i)
+                .and_then(|c| c.picture)
+                .map_or(egui::pos2(240.0, 40.0), |r| {
+                    r.left_top() + Vec2::new(24.0, 24.0)
+                });
             egui::Window::new(format!("Genome of #{}", ind.id))
                 .id(egui::Id::unique(("genome", i)))
+                .default_pos(beside)
                 .open(&mut keep)
                 .resizable(false)
                 .default_width(280.0)
