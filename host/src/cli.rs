@@ -1146,10 +1146,8 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
                 }
             }
         }
-        let mut evaluated = engine.evaluate(&species, &mut population, &settings);
-        let mean_novelty = (settings.novelty_weight > 0.0)
-            .then(|| novelty.apply(&mut population, &mut evaluated, settings.novelty_weight));
-        let stats = evaluated.stats(species.fitness_count());
+        let (evaluated, stats, mean_novelty) =
+            engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
         if let Some((path, w)) = &mut log {
             // A statistic of no individual (every evaluation faulted) is an
             // empty cell, never NaN.
@@ -1169,8 +1167,8 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
             for t in &stats.mean_terms {
                 let _ = write!(row, ",{}", cell(*t));
             }
-            if let Some(n) = mean_novelty {
-                let _ = write!(row, ",{}", n.map_or(String::new(), cell));
+            if settings.novelty_weight > 0.0 {
+                let _ = write!(row, ",{}", mean_novelty.map_or(String::new(), cell));
             }
             writeln!(w, "{row}").map_err(|e| format!("{}: {e}", path.display()))?;
         }

@@ -333,6 +333,28 @@ impl Engine {
         }
     }
 
+    /// One generation's evaluation as every run does it (the command line,
+    /// the window's clock and background evolution): evaluate, add novelty
+    /// when it is weighted (`novelty` remembers the run's behaviours), and
+    /// sum up. Returns the evaluation (for [`Self::breed`]), its statistics
+    /// and the mean novelty (when weighted).
+    pub fn evaluate_generation(
+        &self,
+        species: &Species,
+        population: &mut Population,
+        settings: &Settings,
+        novelty: &mut crate::explore::novelty::Novelty,
+    ) -> (Evaluated, Stats, Option<f32>) {
+        let mut evaluated = self.evaluate(species, population, settings);
+        let mean_novelty = if settings.novelty_weight > 0.0 {
+            novelty.apply(population, &mut evaluated, settings.novelty_weight)
+        } else {
+            None
+        };
+        let stats = evaluated.stats(species.fitness_count());
+        (evaluated, stats, mean_novelty)
+    }
+
     /// Replaces the population with the next generation of
     /// `settings.population_size`, mated in proportion to the rank of each
     /// individual's blended fitness (`user` holds the interactive fitness per

@@ -591,12 +591,10 @@ impl Session {
         let Some(pop) = self.library.get_mut(&id) else {
             return;
         };
-        let mut evaluated = self.engine.evaluate(&species, pop, &state.settings);
-        if state.settings.novelty_weight > 0.0 {
-            let archive = self.novelty.entry(id.clone()).or_default();
-            archive.apply(pop, &mut evaluated, state.settings.novelty_weight);
-        }
-        let stats = evaluated.stats(species.fitness_count());
+        let archive = self.novelty.entry(id.clone()).or_default();
+        let (evaluated, stats, _) =
+            self.engine
+                .evaluate_generation(&species, pop, &state.settings, archive);
         self.engine.breed(
             &species,
             pop,
@@ -752,11 +750,8 @@ impl Session {
         let flag = Arc::clone(&stop);
         let handle = thread::spawn(move || {
             while !flag.load(Ordering::Relaxed) {
-                let mut evaluated = engine.evaluate(&species, &mut population, &settings);
-                if settings.novelty_weight > 0.0 {
-                    novelty.apply(&mut population, &mut evaluated, settings.novelty_weight);
-                }
-                let stats = evaluated.stats(species.fitness_count());
+                let (evaluated, stats, _) =
+                    engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
                 engine.breed(&species, &mut population, &settings, &evaluated, &[]);
                 if tx.send((stats, population.clone())).is_err() {
                     break;
