@@ -203,17 +203,18 @@ fn stills_png_and_svg_and_text_species() {
     );
 }
 
-/// The head of individual `index` of `cet evolve --seed seed`'s random
-/// population, at each frame of a `seconds` x `fps` clip, straight from the
-/// species (in this process, through the host library).
-fn head_trajectory(
+/// Individual `index` of `cet evolve --seed seed`'s random population at
+/// each frame of a `seconds` x `fps` clip, straight from the species (in
+/// this process, through the host library): its head, and every point it
+/// draws.
+fn trajectory(
     dir: &Path,
     species: &str,
     seed: u64,
     index: usize,
     seconds: f32,
     fps: f32,
-) -> Vec<Vec3> {
+) -> Vec<(Vec3, Vec<Vec3>)> {
     let catalog = cet::plugin::Catalog::load(&cet::plugin::PluginPath::only(&[dir.to_path_buf()]));
     let s = catalog.get(species).unwrap();
     let pop = cet::genotype::Population::random(
@@ -229,6 +230,7 @@ fn head_trajectory(
         .unwrap();
     let mut steps = 0usize;
     let dt = cet::engine::STEP_DT;
+    let limits = cet::plugin::DrawLimits::default();
     (0..(seconds * fps).round() as usize)
         .map(|k| {
             let t = k as f32 / fps;
@@ -237,9 +239,39 @@ fn head_trajectory(
                 steps += 1;
             }
             let h = p.head().unwrap().expect("a head");
-            Vec3::new(h.x, h.y, h.z)
+            let mut list = phenotype_api::DrawList::new();
+            p.draw(&mut list, &limits).unwrap();
+            let drawn = list
+                .points()
+                .iter()
+                .map(|q| Vec3::new(q.x, q.y, q.z))
+                .collect();
+            (Vec3::new(h.x, h.y, h.z), drawn)
         })
         .collect()
+}
+
+fn head_trajectory(
+    dir: &Path,
+    species: &str,
+    seed: u64,
+    index: usize,
+    seconds: f32,
+    fps: f32,
+) -> Vec<Vec3> {
+    trajectory(dir, species, seed, index, seconds, fps)
+        .into_iter()
+        .map(|(h, _)| h)
+        .collect()
+}
+
+/// The farthest any of `joints` is from the nearest point the phenotype
+/// drew: 0 when the skeleton lies exactly on the drawn figure.
+fn off_figure(joints: &[Vec3], drawn: &[Vec3]) -> f32 {
+    joints
+        .iter()
+        .map(|j| nearest(drawn, *j).1)
+        .fold(0.0, f32::max)
 }
 
 /// Every joint and end site of a parsed BVH in the world at `frame`, by
@@ -359,6 +391,20 @@ fn bvh_reparsed_reproduces_the_head_trajectory() {
             worst < 2e-3,
             "{species}: the head's joint strays {worst} from the head"
         );
+        if !planar {
+            // Every joint and end site, frame by frame, lies on the figure
+            // the species draws.
+            for (k, (_, drawn)) in trajectory(dir.path(), species, 4, 1, 3.0, 20.0)
+                .iter()
+                .enumerate()
+            {
+                let off = off_figure(&bvh_positions(&bvh, k), drawn);
+                assert!(
+                    off < 2e-3,
+                    "{species}: frame {k}: a joint is {off} off the figure"
+                );
+            }
+        }
         let travelled = heads[0].distance(*heads.last().unwrap());
         assert!(
             travelled > 1e-3 || heads.windows(2).any(|w| w[0] != w[1]),
@@ -461,6 +507,14 @@ fn gltf_reads_back_validates_and_reproduces_the_head_trajectory() {
     for (k, head) in heads.iter().enumerate() {
         let d = world(k)[joint].distance(*head);
         assert!(d < 2e-3, "frame {k}: the head's node is {d} from the head");
+    }
+    // Every node, frame by frame, lies on the figure the species draws.
+    for (k, (_, drawn)) in trajectory(dir.path(), "vertebrates", 4, 1, 3.0, 20.0)
+        .iter()
+        .enumerate()
+    {
+        let off = off_figure(&world(k), drawn);
+        assert!(off < 2e-3, "frame {k}: a node is {off} off the figure");
     }
 
     // The Khronos validator finds nothing wrong, in either container.
