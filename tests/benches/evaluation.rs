@@ -2,7 +2,9 @@
 //! dynamically (the real plugin file through the real loader) against the same
 //! crate linked statically, the cost of the GA's operators, and evaluations
 //! per second of `explore` (MAP-Elites) against `evolve` (the GA) at the same
-//! budget and threads. Prints figures; asserts nothing about time.
+//! budget and threads, and what running a plugin in its own process costs
+//! (issue 11): generations evaluated in process against in the sandbox.
+//! Prints figures; asserts nothing about time.
 
 use std::{
     hint::black_box,
@@ -114,6 +116,43 @@ fn main() {
         "  evaluations/s  evolve:  {evolve_rate:>10.0}   (explore/evolve = {:.3})",
         explore_rate / evolve_rate
     );
+
+    println!("isolation: a generation of 100 evaluated in this process vs in the plugin's own");
+    cet::plugin::isolation::enable(
+        artifacts.cet.clone(),
+        cet::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB,
+    );
+    let isolation = cet::plugin::isolation::isolation().expect("isolation is on");
+    for package in ["species-tree", "species-vertebrates"] {
+        let file = cet_e2e::plugin(package);
+        let catalog = Catalog::load(&PluginPath::only(&[file.clone()]));
+        let species = &catalog.species()[0];
+        let mut settings = Settings::for_species(species.manifest());
+        settings.population_size = 100;
+        let population =
+            Population::random(species.manifest(), 100, &mut seed::rng(1, Stream::Init, 0));
+        let rate = |engine: &Engine| {
+            let mut pop = population.clone();
+            engine.evaluate(species, &mut pop, &settings); // warm-up (starts the child)
+            let (n, secs) = measure(Duration::from_secs(3), || {
+                let mut pop = population.clone();
+                black_box(engine.evaluate(species, &mut pop, &settings));
+            });
+            n as f64 * 100.0 / secs
+        };
+        let inside = rate(&Engine::new(1, None).expect("threads start"));
+        let sandbox = cet::plugin::Sandbox::new(isolation, &file, Duration::from_secs(60));
+        let apart = rate(
+            &Engine::new(1, None)
+                .expect("threads start")
+                .with_sandbox(std::sync::Arc::new(sandbox)),
+        );
+        println!(
+            "  {:<12} evaluations/s  in process: {inside:>9.0}  isolated: {apart:>9.0}  (isolated/in process = {:.3})",
+            species.id(),
+            apart / inside
+        );
+    }
 
     println!("GA operators (population 100, 50 genes)");
     let mut m = phenotype_api::Manifest::new("bench", "Bench", "1");
