@@ -125,7 +125,7 @@ fn main() {
     let isolation = cet::plugin::isolation::isolation().expect("isolation is on");
     for package in ["species-tree", "species-vertebrates"] {
         let file = cet_e2e::plugin(package);
-        let catalog = Catalog::load(&PluginPath::only(&[file.clone()]));
+        let catalog = Catalog::load(&PluginPath::only(std::slice::from_ref(&file)));
         let species = &catalog.species()[0];
         let mut settings = Settings::for_species(species.manifest());
         settings.population_size = 100;
