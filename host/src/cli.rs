@@ -1001,7 +1001,7 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
         cells: args.cells,
         batch: args.batch,
     };
-    let outcome = explore(&engine, &species, &settings, budget, init, |p| {
+    let outcome = explore(&engine, &species, &settings, budget, init, |p, _| {
         bar.set_position(p.evaluations as u64);
         bar.set_message(format!(
             "{} cells ({:.1}%), QD {:.2}, best {:.4}",
@@ -1022,6 +1022,7 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
                 log_error.get_or_insert(format!("{}: {e}", path.display()));
             }
         }
+        true
     })?;
     bar.finish_and_clear();
     if let Some(e) = log_error {

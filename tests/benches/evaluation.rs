@@ -102,7 +102,7 @@ fn main() {
         cells: 1296,
         batch: 100,
     };
-    explore(&engine, dynamic, &settings, budget, None, |_| {}).expect("tree explores");
+    explore(&engine, dynamic, &settings, budget, None, |_, _| true).expect("tree explores");
     let explore_rate = 2000.0 / start.elapsed().as_secs_f64();
     let start = Instant::now();
     let mut pop = Population::random(manifest, 100, &mut seed::rng(1, Stream::Init, 0));

@@ -609,3 +609,49 @@ fn starting_evolution_and_its_first_generation_move_nothing_below() {
     assert!(!h.state().session.state().unwrap().history.is_empty());
     assert_eq!(h.get_by_label("Save population…").rect(), files);
 }
+
+#[test]
+fn explore_in_the_window_maps_behaviours_and_an_elite_joins_the_population() {
+    let (mut h, _dir) = harness();
+    let before = h.state().session.population().unwrap().clone();
+    h.get_by_label("Explore").click();
+    h.run_steps(2);
+    assert!(h.state().session.exploring());
+    let mut elite = None;
+    for _ in 0..500 {
+        h.run_steps(1);
+        let archive = h
+            .state()
+            .session
+            .exploration()
+            .and_then(|(a, _)| a.cloned());
+        if let Some(a) = archive.filter(|a| a.filled() >= 5) {
+            elite = a.best().cloned();
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let elite = elite.expect("the archive fills");
+    let (_, progress) = h.state().session.exploration().unwrap();
+    assert!(progress.windows(2).all(|w| w[1].filled >= w[0].filled));
+    assert!(
+        h.query_by_label("Stop exploring").is_some(),
+        "the map view is shown"
+    );
+    assert!(h.state_mut().session.adopt_elite(elite.individual.id));
+    h.get_by_label("Stop exploring").click();
+    h.run_steps(2);
+    assert!(!h.state().session.exploring());
+    let pop = h.state().session.population().unwrap().clone();
+    assert_eq!(
+        pop.individuals.last().unwrap().genes,
+        elite.individual.genes
+    );
+    assert_eq!(
+        pop.individuals[..pop.len() - 1],
+        before.individuals[..before.len() - 1]
+    );
+    h.get_by_label("Undo").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.population().unwrap(), &before);
+}

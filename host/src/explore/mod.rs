@@ -69,14 +69,15 @@ pub struct Outcome {
 
 /// Runs MAP-Elites on `species` with `settings`' weights, clock and gesture.
 /// The first batch is `init` (e.g. a genotype file's individuals) or random;
-/// `report` hears the state after every batch.
+/// `report` hears the state and the archive after every batch and returns
+/// whether to go on (the window stops an exploration that way).
 pub fn explore(
     engine: &Engine,
     species: &Species,
     settings: &Settings,
     budget: Budget,
     init: Option<Population>,
-    mut report: impl FnMut(&Progress),
+    mut report: impl FnMut(&Progress, &Archive) -> bool,
 ) -> Result<Outcome, String> {
     let manifest = species.manifest();
     let dims = manifest.descriptors.len();
@@ -183,19 +184,25 @@ pub fn explore(
         done += size;
         batch_number += 1;
         let f = floor.unwrap_or(0.0);
-        report(&Progress {
-            evaluations: done,
-            filled: archive.filled(),
-            coverage: archive.coverage(),
-            qd_score: archive.qd_score(f),
-            best: archive.best().map_or(f32::NAN, |e| e.score),
-            faults,
-        });
+        let go_on = report(
+            &Progress {
+                evaluations: done,
+                filled: archive.filled(),
+                coverage: archive.coverage(),
+                qd_score: archive.qd_score(f),
+                best: archive.best().map_or(f32::NAN, |e| e.score),
+                faults,
+            },
+            &archive,
+        );
         if archive.filled() == 0 && batch_number > 0 {
             return Err(format!(
                 "no individual of the first batch of `{}` evaluated without a fault",
                 species.id()
             ));
+        }
+        if !go_on {
+            break;
         }
     }
     Ok(Outcome {

@@ -47,6 +47,8 @@ pub struct CetApp {
     export_index: Option<usize>,
     /// Whether the help window is open.
     help: bool,
+    /// The descriptors the Explore map shows across and up.
+    explore_axes: (usize, usize),
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
@@ -178,6 +180,7 @@ impl CetApp {
             export: ExportChoice::default(),
             export_index: None,
             help: false,
+            explore_axes: (0, 1),
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
@@ -271,6 +274,8 @@ impl CetApp {
         egui::CentralPanel::default().show(ui, |ui| {
             if self.session.background_running() {
                 self.background_view(ui);
+            } else if self.session.exploring() {
+                self.explore_view(ui);
             } else {
                 self.grid(ui, dt);
             }
@@ -539,6 +544,18 @@ impl CetApp {
                 .clicked()
             {
                 self.session.start_background();
+            }
+            if !m.descriptors.is_empty()
+                && ui
+                    .add_enabled(!self.session.exploring(), egui::Button::new("Explore"))
+                    .on_hover_text(
+                        "Quality-diversity search (MAP-Elites): keep the best individual of \
+                         every kind of behaviour, shown as a map",
+                    )
+                    .clicked()
+            {
+                self.genomes.clear();
+                self.session.start_explore();
             }
         });
         // Always there, so starting evolution moves nothing below it.
@@ -1265,6 +1282,125 @@ impl CetApp {
                     }
                 }
             }
+        }
+    }
+
+    /// The exploration's archive as a map over two chosen descriptors, each
+    /// cell coloured by the best score of the elites that fall in it; click
+    /// a cell to put its best elite into the population.
+    fn explore_view(&mut self, ui: &mut egui::Ui) {
+        let Some(species) = self.session.species().cloned() else {
+            return;
+        };
+        let descriptors = &species.manifest().descriptors;
+        let labels: Vec<&str> = descriptors.iter().map(|d| d.label.as_str()).collect();
+        ui.horizontal(|ui| {
+            ui.heading("Exploring");
+            if ui.button("Stop exploring").clicked() {
+                self.session.stop_explore();
+            }
+            let (x, y) = &mut self.explore_axes;
+            for (name, axis) in [("across", x), ("up", y)] {
+                *axis = (*axis).min(labels.len().saturating_sub(1));
+                egui::ComboBox::from_label(name)
+                    .selected_text(labels.get(*axis).copied().unwrap_or("-"))
+                    .show_ui(ui, |ui| {
+                        for (i, l) in labels.iter().enumerate() {
+                            ui.selectable_value(axis, i, *l);
+                        }
+                    });
+            }
+        });
+        let Some((archive, progress)) = self.session.exploration() else {
+            return;
+        };
+        let Some(last) = progress.last() else {
+            ui.label("evaluating the first batch…");
+            return;
+        };
+        ui.label(format!(
+            "{} evaluations · {} cells filled ({:.1}%) · QD-score {:.2} · best {:.4}",
+            last.evaluations,
+            last.filled,
+            100.0 * last.coverage,
+            last.qd_score,
+            last.best
+        ));
+        let Some(archive) = archive else {
+            return;
+        };
+        let grid = archive.grid();
+        let n = grid.per_axis;
+        let (ax, ay) = self.explore_axes;
+        // The best elite per map cell, over the other descriptors.
+        let mut best: Vec<Option<(f32, u64)>> = vec![None; n * n];
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (cell, e) in archive.elites() {
+            let c = grid.coordinates(cell);
+            let (Some(&cx), Some(&cy)) = (c.get(ax), c.get(ay)) else {
+                continue;
+            };
+            let slot = &mut best[cy * n + cx];
+            if slot.is_none_or(|(s, _)| e.score > s) {
+                *slot = Some((e.score, e.individual.id));
+            }
+            lo = lo.min(e.score);
+            hi = hi.max(e.score);
+        }
+        let side = (ui.available_width().min(ui.available_height() - 30.0)).max(60.0);
+        let (rect, response) = ui.allocate_exact_size(Vec2::splat(side), Sense::click());
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 0.0, Color32::from_gray(20));
+        let cell = side / n as f32;
+        let mut picked = None;
+        for cy in 0..n {
+            for cx in 0..n {
+                let r = Rect::from_min_size(
+                    egui::pos2(
+                        rect.left() + cx as f32 * cell,
+                        rect.bottom() - (cy + 1) as f32 * cell,
+                    ),
+                    Vec2::splat(cell),
+                )
+                .shrink(1.0);
+                if let Some((score, id)) = best[cy * n + cx] {
+                    let t = if hi > lo {
+                        (score - lo) / (hi - lo)
+                    } else {
+                        1.0
+                    };
+                    let color = Color32::from_rgb(
+                        (40.0 + 215.0 * t) as u8,
+                        (60.0 + 120.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+                        (200.0 * (1.0 - t)) as u8,
+                    );
+                    painter.rect_filled(r, 1.0, color);
+                    if response.hovered() && response.hover_pos().is_some_and(|p| r.contains(p)) {
+                        painter.rect_stroke(
+                            r,
+                            1.0,
+                            Stroke::new(2.0, Color32::WHITE),
+                            egui::StrokeKind::Inside,
+                        );
+                        response.clone().on_hover_text(format!(
+                            "elite {id}: score {score:.4}\nclick to add it to the population"
+                        ));
+                        if response.clicked() {
+                            picked = Some(id);
+                        }
+                    }
+                } else {
+                    painter.rect_filled(r, 1.0, Color32::from_gray(34));
+                }
+            }
+        }
+        ui.weak(format!(
+            "{} across, {} up; colour: score, blue (low) to red (high)",
+            labels.get(ax).copied().unwrap_or("-"),
+            labels.get(ay).copied().unwrap_or("-")
+        ));
+        if let Some(id) = picked {
+            self.session.adopt_elite(id);
         }
     }
 

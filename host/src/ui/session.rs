@@ -19,7 +19,10 @@ use phenotype_api::Gesture;
 use super::autosave::{self, Snapshot, SpeciesEntry, Store};
 use crate::{
     engine::{Engine, Settings, Stats, STEP_DT},
-    explore::novelty::{self, Novelty},
+    explore::{
+        novelty::{self, Novelty},
+        Archive, Budget, Progress,
+    },
     ga::{self, GaParams},
     genotype::{Library, Population},
     plugin::{Catalog, Phenotype, PluginPath, Rescan, Species},
@@ -107,9 +110,21 @@ pub struct Session {
     exports: Vec<std::sync::mpsc::Receiver<Result<String, String>>>,
     /// Per species, the behaviours its generations showed (for novelty).
     novelty: HashMap<String, Novelty>,
+    /// MAP-Elites running on a worker thread, if any.
+    exploration: Option<Exploration>,
     /// What Undo brings back, latest last, and what Redo does again.
     undo: Vec<Checkpoint>,
     redo: Vec<Checkpoint>,
+}
+
+/// An exploration (MAP-Elites) running in the background.
+struct Exploration {
+    species: String,
+    stop: Arc<AtomicBool>,
+    updates: mpsc::Receiver<(Progress, Archive)>,
+    handle: thread::JoinHandle<()>,
+    archive: Option<Archive>,
+    progress: Vec<Progress>,
 }
 
 /// How many actions Undo can take back.
@@ -150,6 +165,7 @@ impl Session {
             unloaded: Default::default(),
             exports: Vec::new(),
             novelty: HashMap::new(),
+            exploration: None,
             undo: Vec::new(),
             redo: Vec::new(),
         };
@@ -406,6 +422,10 @@ impl Session {
     /// steps) and runs the engine's biological clock.
     pub fn tick(&mut self, dt: f32) {
         self.poll_exports();
+        if self.exploration.is_some() {
+            self.poll_exploration();
+            return;
+        }
         self.since_save += dt.max(0.0);
         if self.since_save >= AUTOSAVE_INTERVAL {
             self.autosave_now();
@@ -783,6 +803,133 @@ impl Session {
         }
     }
 
+    /// Starts exploring the current species (MAP-Elites over its behaviour
+    /// descriptors, with its weights and clock, on every core) until
+    /// [`Self::stop_explore`]; phenotypes pause meanwhile.
+    pub fn start_explore(&mut self) {
+        if self.background.is_some() || self.exploration.is_some() || self.quarantined() {
+            return;
+        }
+        let Some(species) = self.species().cloned() else {
+            return;
+        };
+        if species.manifest().descriptors.is_empty() {
+            self.notify(
+                true,
+                "this species declares no behaviour descriptors to explore",
+            );
+            return;
+        }
+        let id = species.id().to_owned();
+        let Some(state) = self.states.get(&id) else {
+            return;
+        };
+        let mut settings = state.settings.clone();
+        settings.novelty_weight = 0.0;
+        let engine = self.engine.clone();
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&stop);
+        let (tx, rx) = mpsc::channel();
+        let handle = thread::spawn(move || {
+            let budget = Budget {
+                evaluations: usize::MAX / 2,
+                cells: 1296,
+                batch: 100,
+            };
+            let _ = crate::explore::explore(&engine, &species, &settings, budget, None, |p, a| {
+                tx.send((*p, a.clone())).is_ok() && !flag.load(Ordering::Relaxed)
+            });
+        });
+        self.exploration = Some(Exploration {
+            species: id,
+            stop,
+            updates: rx,
+            handle,
+            archive: None,
+            progress: Vec::new(),
+        });
+    }
+
+    /// Whether an exploration is running.
+    pub fn exploring(&self) -> bool {
+        self.exploration.is_some()
+    }
+
+    /// The running exploration's archive so far and its progress, batch by
+    /// batch.
+    pub fn exploration(&self) -> Option<(Option<&Archive>, &[Progress])> {
+        self.exploration
+            .as_ref()
+            .map(|e| (e.archive.as_ref(), e.progress.as_slice()))
+    }
+
+    fn poll_exploration(&mut self) {
+        if let Some(e) = &mut self.exploration {
+            while let Ok((p, a)) = e.updates.try_recv() {
+                e.progress.push(p);
+                e.archive = Some(a);
+            }
+        }
+    }
+
+    /// Stops exploring (after the batch in progress) and shows the
+    /// population again.
+    pub fn stop_explore(&mut self) {
+        let Some(e) = self.exploration.take() else {
+            return;
+        };
+        e.stop.store(true, Ordering::Relaxed);
+        drop(e.updates);
+        if e.handle.join().is_err() {
+            self.notify(true, "exploring stopped with an internal error");
+        }
+        self.rebuild_all();
+    }
+
+    /// Puts elite `id` of the exploration's archive into the population in
+    /// place of its last individual (Undo takes it back).
+    pub fn adopt_elite(&mut self, id: u64) -> bool {
+        let Some(elite) = self
+            .exploration
+            .as_ref()
+            .and_then(|e| e.archive.as_ref())
+            .and_then(|a| a.elites().map(|(_, e)| e).find(|e| e.individual.id == id))
+            .map(|e| e.individual.genes.clone())
+        else {
+            return false;
+        };
+        // Into the explored species, shown now if it was not.
+        let Some(species) = self.exploration.as_ref().map(|e| e.species.clone()) else {
+            return false;
+        };
+        if self.species().is_none_or(|s| s.id() != species) && !self.select_id(&species) {
+            return false;
+        }
+        self.checkpoint("Adopt an explored individual", None);
+        let Some(pop) = self.library.get_mut(&species) else {
+            return false;
+        };
+        let fresh = pop.fresh_id();
+        let generation = pop.generation;
+        let Some(slot) = pop.individuals.last_mut() else {
+            return false;
+        };
+        *slot = crate::genotype::Individual {
+            id: fresh,
+            genes: elite,
+            parents: Vec::new(),
+            generation,
+            fitness: None,
+        };
+        let index = pop.individuals.len() - 1;
+        self.notify(
+            false,
+            format!("explored elite {id} joined the population as #{fresh}"),
+        );
+        self.rebuild_one(index);
+        true
+    }
+
     /// Stops background evolution (after the generation in progress) and shows
     /// the evolved population again.
     pub fn stop_background(&mut self) {
@@ -1113,6 +1260,7 @@ impl Session {
 
 impl Drop for Session {
     fn drop(&mut self) {
+        self.stop_explore();
         // Quitting saves the session, background evolution's latest
         // generation included.
         if self.background.is_some() {
