@@ -20,6 +20,7 @@ use super::{
     session::{Session, MAX_INTERFACE_POPULATION},
 };
 use crate::{
+    explore::Progress,
     export::{Format, Options, Timing},
     plugin::DrawLimits,
     view,
@@ -49,10 +50,23 @@ pub struct CetApp {
     help: bool,
     /// The descriptors the Explore map shows across and up.
     explore_axes: (usize, usize),
+    /// The elite last hovered on the Explore map, running live.
+    preview: Option<Preview>,
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
     last_rescan: f64,
+}
+
+/// An explored elite running live beside the map.
+struct Preview {
+    id: u64,
+    phenotype: Option<crate::plugin::Phenotype>,
+    fault: Option<String>,
+    list: DrawList,
+    scratch: Vec<glam::Vec2>,
+    target: Option<Vec3>,
+    accumulator: f32,
 }
 
 /// The help window's lines: what, and how.
@@ -181,6 +195,7 @@ impl CetApp {
             export_index: None,
             help: false,
             explore_axes: (0, 1),
+            preview: None,
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
@@ -1347,61 +1362,166 @@ impl CetApp {
             lo = lo.min(e.score);
             hi = hi.max(e.score);
         }
-        let side = (ui.available_width().min(ui.available_height() - 30.0)).max(60.0);
-        let (rect, response) = ui.allocate_exact_size(Vec2::splat(side), Sense::click());
-        let painter = ui.painter_at(rect);
-        painter.rect_filled(rect, 0.0, Color32::from_gray(20));
-        let cell = side / n as f32;
+        // The map on the left, the hovered elite and the graphs on the right.
+        let panel = (ui.available_width() * 0.36).clamp(180.0, 360.0);
+        let side = (ui.available_width() - panel - 12.0)
+            .min(ui.available_height() - 30.0)
+            .max(60.0);
+        let progress: Vec<Progress> = progress.to_vec();
+        let mut hovered = None;
         let mut picked = None;
-        for cy in 0..n {
-            for cx in 0..n {
-                let r = Rect::from_min_size(
-                    egui::pos2(
-                        rect.left() + cx as f32 * cell,
-                        rect.bottom() - (cy + 1) as f32 * cell,
-                    ),
-                    Vec2::splat(cell),
-                )
-                .shrink(1.0);
-                if let Some((score, id)) = best[cy * n + cx] {
-                    let t = if hi > lo {
-                        (score - lo) / (hi - lo)
-                    } else {
-                        1.0
-                    };
-                    let color = Color32::from_rgb(
-                        (40.0 + 215.0 * t) as u8,
-                        (60.0 + 120.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
-                        (200.0 * (1.0 - t)) as u8,
-                    );
-                    painter.rect_filled(r, 1.0, color);
-                    if response.hovered() && response.hover_pos().is_some_and(|p| r.contains(p)) {
-                        painter.rect_stroke(
-                            r,
-                            1.0,
-                            Stroke::new(2.0, Color32::WHITE),
-                            egui::StrokeKind::Inside,
+        ui.horizontal_top(|ui| {
+            let (rect, response) = ui.allocate_exact_size(Vec2::splat(side), Sense::click());
+            let painter = ui.painter_at(rect);
+            painter.rect_filled(rect, 0.0, Color32::from_gray(20));
+            let cell = side / n as f32;
+            for cy in 0..n {
+                for cx in 0..n {
+                    let r = Rect::from_min_size(
+                        egui::pos2(
+                            rect.left() + cx as f32 * cell,
+                            rect.bottom() - (cy + 1) as f32 * cell,
+                        ),
+                        Vec2::splat(cell),
+                    )
+                    .shrink(1.0);
+                    if let Some((score, id)) = best[cy * n + cx] {
+                        let t = if hi > lo {
+                            (score - lo) / (hi - lo)
+                        } else {
+                            1.0
+                        };
+                        let color = Color32::from_rgb(
+                            (40.0 + 215.0 * t) as u8,
+                            (60.0 + 120.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+                            (200.0 * (1.0 - t)) as u8,
                         );
-                        response.clone().on_hover_text(format!(
-                            "elite {id}: score {score:.4}\nclick to add it to the population"
-                        ));
-                        if response.clicked() {
-                            picked = Some(id);
+                        painter.rect_filled(r, 1.0, color);
+                        if response.hovered() && response.hover_pos().is_some_and(|p| r.contains(p))
+                        {
+                            painter.rect_stroke(
+                                r,
+                                1.0,
+                                Stroke::new(2.0, Color32::WHITE),
+                                egui::StrokeKind::Inside,
+                            );
+                            response.clone().on_hover_text(format!(
+                                "elite {id}: score {score:.4}\nclick to add it to the population"
+                            ));
+                            hovered = Some(id);
+                            if response.clicked() {
+                                picked = Some(id);
+                            }
                         }
+                    } else {
+                        painter.rect_filled(r, 1.0, Color32::from_gray(34));
                     }
-                } else {
-                    painter.rect_filled(r, 1.0, Color32::from_gray(34));
                 }
             }
-        }
+            ui.vertical(|ui| {
+                self.preview_elite(ui, &species, archive_elite(&self.session, hovered), panel);
+                explore_plot(ui, &progress, panel);
+            });
+        });
         ui.weak(format!(
-            "{} across, {} up; colour: score, blue (low) to red (high)",
+            "{} across, {} up; colour: score, blue (low) to red (high); hover a cell to see its \
+             best elite run",
             labels.get(ax).copied().unwrap_or("-"),
             labels.get(ay).copied().unwrap_or("-")
         ));
         if let Some(id) = picked {
             self.session.adopt_elite(id);
         }
+    }
+
+    /// The hovered elite (or the last one hovered) running live in a
+    /// `side`-wide window.
+    fn preview_elite(
+        &mut self,
+        ui: &mut egui::Ui,
+        species: &crate::plugin::Species,
+        hovered: Option<(u64, Vec<f32>)>,
+        side: f32,
+    ) {
+        if let Some((id, genes)) = hovered {
+            if self.preview.as_ref().is_none_or(|p| p.id != id) {
+                let (phenotype, fault) = match species.build(&genes, id) {
+                    Ok(p) => (Some(p), None),
+                    Err(f) => (None, Some(f.to_string())),
+                };
+                self.preview = Some(Preview {
+                    id,
+                    phenotype,
+                    fault,
+                    list: DrawList::new(),
+                    scratch: Vec::new(),
+                    target: None,
+                    accumulator: 0.0,
+                });
+            }
+        }
+        let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 4.0, Color32::from_gray(24));
+        let Some(preview) = &mut self.preview else {
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "hover a cell",
+                egui::FontId::proportional(12.0),
+                ui.visuals().weak_text_color(),
+            );
+            return;
+        };
+        let view = species.manifest().view;
+        let dt = ui.input(|i| i.stable_dt).clamp(0.0, 0.1);
+        if let Some(p) = &mut preview.phenotype {
+            preview.accumulator += dt;
+            while preview.accumulator >= crate::engine::STEP_DT {
+                preview.accumulator -= crate::engine::STEP_DT;
+                if let Err(f) = p.step(crate::engine::STEP_DT) {
+                    preview.fault = Some(f.to_string());
+                    break;
+                }
+            }
+            if preview.fault.is_some() {
+                preview.phenotype = None;
+            }
+        }
+        if let Some(p) = &preview.phenotype {
+            if p.draw(&mut preview.list, &self.limits).is_ok() {
+                if view.kind == ViewKind::SPACE {
+                    if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &preview.list)
+                    {
+                        preview.target = Some(view::follow(preview.target, seen, dt));
+                    }
+                }
+                let camera = Camera::for_view(&view);
+                let projection = Projection::new(
+                    &view,
+                    render::viewport(rect),
+                    &camera,
+                    preview.target.unwrap_or(Vec3::ZERO),
+                );
+                render::paint(&painter, &projection, &preview.list, &mut preview.scratch);
+            }
+        }
+        if let Some(f) = &preview.fault {
+            painter.text(
+                rect.left_top() + Vec2::new(6.0, 6.0),
+                egui::Align2::LEFT_TOP,
+                f,
+                egui::FontId::proportional(11.0),
+                Color32::from_rgb(255, 120, 110),
+            );
+        }
+        painter.text(
+            rect.left_top() + Vec2::new(6.0, 4.0),
+            egui::Align2::LEFT_TOP,
+            format!("elite {}", preview.id),
+            egui::FontId::proportional(11.0),
+            Color32::from_gray(200),
+        );
     }
 
     fn background_view(&mut self, ui: &mut egui::Ui) {
@@ -1482,6 +1602,39 @@ pub fn grid_layout(area: Vec2, n: usize, gap: f32) -> (usize, Vec2) {
         }
     }
     best
+}
+
+/// The genes of elite `id` of the running exploration, if any.
+fn archive_elite(session: &Session, id: Option<u64>) -> Option<(u64, Vec<f32>)> {
+    let id = id?;
+    let (archive, _) = session.exploration()?;
+    archive?
+        .elites()
+        .find(|(_, e)| e.individual.id == id)
+        .map(|(_, e)| (id, e.individual.genes.clone()))
+}
+
+/// Coverage (%) and QD-score of an exploration over its evaluations.
+fn explore_plot(ui: &mut egui::Ui, progress: &[Progress], width: f32) {
+    use egui_plot::{Legend, Line, Plot, PlotPoints};
+    let coverage: PlotPoints = progress
+        .iter()
+        .map(|p| [p.evaluations as f64, 100.0 * p.coverage])
+        .collect();
+    let top = progress.last().map_or(1.0, |p| p.qd_score.max(1e-9));
+    let qd: PlotPoints = progress
+        .iter()
+        .map(|p| [p.evaluations as f64, 100.0 * p.qd_score / top])
+        .collect();
+    Plot::new("explore")
+        .width(width)
+        .height(width * 0.6)
+        .legend(Legend::default())
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            plot.line(Line::new("coverage %", coverage).color(Color32::from_rgb(100, 180, 255)));
+            plot.line(Line::new("QD-score (% of now)", qd).color(Color32::from_rgb(255, 180, 80)));
+        });
 }
 
 fn fitness_plot(ui: &mut egui::Ui, history: &[crate::engine::Stats], height: f32) {
