@@ -138,6 +138,25 @@ fn background_evolution_adds_points_to_the_graph_and_stops_on_a_click() {
         waited += 1;
     }
     assert!(h.state().session.state().unwrap().history.len() >= 3);
+    // The header follows the generations bred, not the population shown
+    // before Background started.
+    h.run_steps(1);
+    let reached = h
+        .state()
+        .session
+        .state()
+        .unwrap()
+        .history
+        .last()
+        .unwrap()
+        .generation
+        + 1;
+    assert!(
+        h.query_by_label(&format!("generation {reached}")).is_some()
+            || h.query_by_label(&format!("generation {}", reached + 1))
+                .is_some(),
+        "the header shows generation {reached}"
+    );
     h.get_by_label("Evolving in the background").click();
     h.run_steps(3);
     assert!(!h.state().session.background_running());

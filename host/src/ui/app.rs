@@ -337,7 +337,17 @@ impl CetApp {
             match (self.session.species(), self.session.population()) {
                 (Some(s), Some(p)) => {
                     ui.label(RichText::new(s.manifest().name.as_str()).strong());
-                    ui.label(format!("generation {}", p.generation));
+                    // During Background the shown population is the one it
+                    // started from: report the generation it has reached.
+                    let generation = if self.session.background_running() {
+                        self.session
+                            .state()
+                            .and_then(|st| st.history.last())
+                            .map_or(p.generation, |h| h.generation + 1)
+                    } else {
+                        p.generation
+                    };
+                    ui.label(format!("generation {generation}"));
                     ui.label(format!("{} individuals", p.len()));
                 }
                 _ => {
