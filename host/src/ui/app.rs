@@ -433,8 +433,10 @@ impl CetApp {
         ui.separator();
         if let Some(s) = self.session.species() {
             let m = s.manifest();
+            // One scroll position per species: a new explanation starts at
+            // its top.
             egui::ScrollArea::vertical()
-                .id_salt("explanation")
+                .id_salt(("explanation", m.id.as_str()))
                 .max_height(ui.available_height() * 0.6)
                 .show(ui, |ui| {
                     ui.label(RichText::new(m.name.as_str()).strong());
@@ -603,24 +605,11 @@ impl CetApp {
             self.genomes.clear();
             self.session.reset_population();
         }
-        // The graph's place is kept from the start, so the first generation
-        // does not push Creator and Files down.
-        match self.session.state().filter(|st| !st.history.is_empty()) {
-            Some(st) => fitness_plot(ui, &st.history, GRAPH_HEIGHT),
-            None => {
-                let (rect, _) = ui.allocate_exact_size(
-                    Vec2::new(ui.available_width(), GRAPH_HEIGHT),
-                    Sense::hover(),
-                );
-                ui.painter().text(
-                    rect.center(),
-                    egui::Align2::CENTER_CENTER,
-                    "the fitness graph starts with the first evaluated generation",
-                    egui::FontId::proportional(11.0),
-                    ui.visuals().weak_text_color(),
-                );
-            }
-        }
+        // The graph is there from the start (empty until the first evaluated
+        // generation), so that generation pushes nothing down.
+        let empty = Vec::new();
+        let history = self.session.state().map_or(&empty, |st| &st.history);
+        fitness_plot(ui, history, GRAPH_HEIGHT);
 
         ui.separator();
         ui.heading("Creator");
@@ -1648,7 +1637,7 @@ fn explore_plot(ui: &mut egui::Ui, progress: &[Progress], width: f32) {
 }
 
 fn fitness_plot(ui: &mut egui::Ui, history: &[crate::engine::Stats], height: f32) {
-    use egui_plot::{Legend, Line, Plot, PlotPoints};
+    use egui_plot::{Line, Plot, PlotPoints};
     let mean: PlotPoints = history
         .iter()
         .filter(|s| s.mean.is_finite())
@@ -1659,9 +1648,23 @@ fn fitness_plot(ui: &mut egui::Ui, history: &[crate::engine::Stats], height: f32
         .filter(|s| s.best.is_finite())
         .map(|s| [s.generation as f64, s.best as f64])
         .collect();
+    // A legend would cover the small graph's lines: the colours are named
+    // above it instead.
+    ui.horizontal(|ui| {
+        ui.label(
+            RichText::new("mean")
+                .small()
+                .color(Color32::from_rgb(100, 180, 255)),
+        );
+        ui.label(
+            RichText::new("best")
+                .small()
+                .color(Color32::from_rgb(255, 180, 80)),
+        );
+        ui.weak(RichText::new("fitness by generation").small());
+    });
     Plot::new("fitness")
-        .height(height.max(60.0))
-        .legend(Legend::default())
+        .height((height - 20.0).max(60.0))
         .allow_scroll(false)
         .show(ui, |plot| {
             plot.line(Line::new("mean fitness", mean).color(Color32::from_rgb(100, 180, 255)));
