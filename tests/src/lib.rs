@@ -139,6 +139,18 @@ pub fn species_packages() -> Vec<String> {
     found
 }
 
+/// A fresh folder holding copies of the built plugins of `packages` (e.g.
+/// `"species-vertebrates"`), for `--plugins-only --plugins DIR`.
+pub fn plugin_folder(packages: &[&str]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a scratch folder");
+    for p in packages {
+        let lib = plugin(p);
+        let name = lib.file_name().expect("a library file name");
+        fs::copy(&lib, dir.path().join(name)).expect("copy a plugin");
+    }
+    dir
+}
+
 /// Copies the shipped plugins into `dir` (a folder of the test's own).
 pub fn copy_shipped_plugins(dir: &Path) -> Vec<PathBuf> {
     SHIPPED

@@ -1,15 +1,6 @@
 //! `cet explore` end to end: MAP-Elites with the real binary and plugins.
 
-use cet_e2e::{arg, cet};
-
-fn plugins(packages: &[&str]) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    for p in packages {
-        let lib = cet_e2e::plugin(p);
-        std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
-    }
-    dir
-}
+use cet_e2e::{arg, cet, plugin_folder as plugins};
 
 /// `cet --plugins-only --plugins DIR` followed by `args`.
 fn run(dir: &std::path::Path, args: &[&str]) -> String {

@@ -7,18 +7,8 @@
 
 use std::{path::Path, process::Command};
 
-use cet_e2e::{arg, cet};
+use cet_e2e::{arg, cet, plugin_folder as plugins};
 use glam::{Quat, Vec3};
-
-/// A folder holding the plugins of `packages`.
-fn plugins(packages: &[&str]) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    for p in packages {
-        let lib = cet_e2e::plugin(p);
-        std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
-    }
-    dir
-}
 
 /// Runs `cet export` over `dir`'s plugins with `args`; returns stderr and
 /// whether it succeeded.

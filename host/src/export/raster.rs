@@ -95,12 +95,7 @@ impl Painter {
                 width,
                 color,
             } => {
-                let mut pb = PathBuilder::new();
-                pb.move_to(points[0].x, points[0].y);
-                for p in &points[1..] {
-                    pb.line_to(p.x, p.y);
-                }
-                if let Some(path) = pb.finish() {
+                if let Some(path) = path_through(points, false) {
                     let stroke = Stroke {
                         width,
                         line_cap: LineCap::Butt,
@@ -111,20 +106,8 @@ impl Painter {
                 }
             }
             Mark::Fill { points, color } => {
-                let mut pb = PathBuilder::new();
-                pb.move_to(points[0].x, points[0].y);
-                for p in &points[1..] {
-                    pb.line_to(p.x, p.y);
-                }
-                pb.close();
-                if let Some(path) = pb.finish() {
-                    pixmap.fill_path(
-                        &path,
-                        &paint(color),
-                        FillRule::Winding,
-                        Transform::identity(),
-                        None,
-                    );
+                if let Some(path) = path_through(points, true) {
+                    fill(&mut pixmap, &path, color);
                 }
             }
             Mark::Rect { a, b, color } => fill_rect(&mut pixmap, a, b, rgba(color)),
@@ -148,13 +131,7 @@ impl Painter {
                 color,
             } => {
                 if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
-                    pixmap.fill_path(
-                        &path,
-                        &paint(color),
-                        FillRule::Winding,
-                        Transform::identity(),
-                        None,
-                    );
+                    fill(&mut pixmap, &path, color);
                 }
             }
             Mark::Text {
@@ -204,6 +181,31 @@ fn paint(c: Rgba) -> Paint<'static> {
     p
 }
 
+/// A path through `points`, closed for a polygon.
+fn path_through(points: &[Vec2], close: bool) -> Option<tiny_skia::Path> {
+    let (first, rest) = points.split_first()?;
+    let mut pb = PathBuilder::new();
+    pb.move_to(first.x, first.y);
+    for p in rest {
+        pb.line_to(p.x, p.y);
+    }
+    if close {
+        pb.close();
+    }
+    pb.finish()
+}
+
+/// Fills `path` anti-aliased.
+fn fill(pixmap: &mut Pixmap, path: &tiny_skia::Path, color: Rgba) {
+    pixmap.fill_path(
+        path,
+        &paint(color),
+        FillRule::Winding,
+        Transform::identity(),
+        None,
+    );
+}
+
 fn fill_rect(pixmap: &mut Pixmap, a: Vec2, b: Vec2, color: Color) {
     let (min, max) = (a.min(b), a.max(b));
     if let Some(rect) = Rect::from_ltrb(min.x, min.y, max.x, max.y) {
@@ -249,12 +251,6 @@ fn text_line(
         font.outline(g.glyph, size, left + g.x, baseline, &mut pen);
     }
     if let Some(path) = pen.0.finish() {
-        pixmap.fill_path(
-            &path,
-            &paint(color),
-            FillRule::Winding,
-            Transform::identity(),
-            None,
-        );
+        fill(pixmap, &path, color);
     }
 }

@@ -965,18 +965,14 @@ impl CetApp {
         } else {
             format!("#{id}")
         };
-        if let Some(ind) = self.session.population().and_then(|p| p.individuals.get(i)) {
-            let parents = match ind.parents.as_slice() {
-                [] => "random".to_owned(),
-                [a] => format!("asexual from #{a}"),
-                ps => format!(
-                    "from {}",
-                    ps.iter()
-                        .map(|p| format!("#{p}"))
-                        .collect::<Vec<_>>()
-                        .join(" × ")
-                ),
-            };
+        // Only the hovered window builds its tooltip's text (not every
+        // window every frame).
+        let about = response
+            .hovered()
+            .then(|| self.session.population().and_then(|p| p.individuals.get(i)))
+            .flatten();
+        if let Some(ind) = about {
+            let parents = lineage(&ind.parents);
             let fitness = ind.fitness.map_or("not evaluated yet".to_owned(), |f| {
                 format!("fitness {f:.4}")
             });
@@ -1165,17 +1161,7 @@ impl CetApp {
                 .resizable(false)
                 .default_width(280.0)
                 .show(ctx, |ui| {
-                    let parents = match ind.parents.as_slice() {
-                        [] => "random".to_owned(),
-                        [a] => format!("asexual from #{a}"),
-                        ps => format!(
-                            "from {}",
-                            ps.iter()
-                                .map(|p| format!("#{p}"))
-                                .collect::<Vec<_>>()
-                                .join(" × ")
-                        ),
-                    };
+                    let parents = lineage(&ind.parents);
                     ui.weak(format!("generation {} · {parents}", ind.generation));
                     self.export_row(ui, i, &species);
                     egui::ScrollArea::vertical()
@@ -1601,6 +1587,22 @@ pub fn grid_layout(area: Vec2, n: usize, gap: f32) -> (usize, Vec2) {
         }
     }
     best
+}
+
+/// Where an individual came from, as the window says it: "random",
+/// "asexual from #4", "from #4 × #7".
+fn lineage(parents: &[u64]) -> String {
+    match parents {
+        [] => "random".to_owned(),
+        [a] => format!("asexual from #{a}"),
+        ps => format!(
+            "from {}",
+            ps.iter()
+                .map(|p| format!("#{p}"))
+                .collect::<Vec<_>>()
+                .join(" × ")
+        ),
+    }
 }
 
 /// The genes of elite `id` of the running exploration, if any.
