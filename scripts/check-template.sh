@@ -23,6 +23,8 @@ crate="$work/firefly-check"
 # The workspace's lock: the same dependency versions, nothing new to fetch.
 cp "$root/Cargo.lock" "$crate/Cargo.lock"
 export CARGO_TARGET_DIR="$root/target/template"
+# No debug info: the generated crate is a workspace of its own, and disk is short.
+export CARGO_PROFILE_DEV_DEBUG=false
 (cd "$crate" && cargo test --quiet && cargo build --release --quiet)
 plugin="$CARGO_TARGET_DIR/release/libfirefly_check.so"
 

@@ -313,6 +313,9 @@ fn build_scratch(crate_dir: &Path, what: &str) -> PathBuf {
         .arg(crate_dir.join("Cargo.toml"))
         .arg("--target-dir")
         .arg(target.join("target"))
+        // The scratch crates are workspaces of their own, outside our
+        // profile: no debug info keeps their shared target small.
+        .env("CARGO_PROFILE_DEV_DEBUG", "false")
         .status()
         .expect("cargo runs");
     assert!(status.success(), "building fixture {what} failed");
