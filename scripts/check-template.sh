@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Generates a species from templates/species outside the workspace with
-# cargo-generate (installed when missing), builds it and runs its tests,
-# checks it with `cet check-plugin`, loads it beside the shipped species and
-# evolves it headless for a few generations. Needs target/release/cet.
+# Generates a species from templates/species and a fitness plugin from
+# templates/fitness outside the workspace with cargo-generate (installed when
+# missing), builds each and runs its tests, checks it with `cet
+# check-plugin`, loads it beside the shipped species and evolves with it
+# headless for a few generations. Needs target/release/cet.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cet="${CET:-$root/target/release/cet}"
@@ -36,4 +37,23 @@ for id in firefly-check tree albers; do
 done
 "$cet" --plugins "$plugin" evolve --species firefly-check --population 16 --generations 4 --log "$work/log.csv"
 cat "$work/log.csv"
+
+# The fitness plugin template: generated, built, tested, checked on the
+# shipped species, and weighted in a run.
+cargo generate --path "$root/templates/fitness" --name head-bob-check \
+  --destination "$work" --silent --vcs none \
+  --define plugin_id=head-bob-check --define plugin_name="Head bob check" \
+  --define phenotype_api_path="$root/phenotype-api"
+fcrate="$work/head-bob-check"
+cp "$root/Cargo.lock" "$fcrate/Cargo.lock"
+(cd "$fcrate" && cargo test --quiet && cargo build --release --quiet)
+fplugin="$CARGO_TARGET_DIR/release/libhead_bob_check.so"
+"$cet" check-plugin "$fplugin"
+"$cet" --plugins "$fplugin" species | grep -q "^fitness plugin head-bob-check .*figure2d" \
+  || { echo "check-template: the fitness plugin does not apply to figure2d" >&2; exit 1; }
+"$cet" --plugins "$fplugin" evolve --species figure2d --population 8 --generations 2 \
+  --weight head-bob=1 --log "$work/fitness.csv"
+cat "$work/fitness.csv"
+head -1 "$work/fitness.csv" | grep -q "mean_head-bob" \
+  || { echo "check-template: no head-bob column in the log" >&2; exit 1; }
 echo "check-template: ok"

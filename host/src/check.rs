@@ -1,11 +1,14 @@
 //! `cet check-plugin`: the phenotype programmer's checker. Loads one plugin,
 //! builds phenotypes from random and extreme genomes, runs each through its
 //! default duration and checks every output, then runs each genome a second
-//! time with the same seed and compares every frame bit for bit.
+//! time with the same seed and compares every frame bit for bit. A fitness
+//! plugin is checked the same way on every loaded species it applies to,
+//! attached alone.
 
 use std::{
     hash::{DefaultHasher, Hash, Hasher},
     path::Path,
+    sync::Arc,
 };
 
 use phenotype_api::{DrawList, Gesture, GestureAlgorithm, GesturePoint};
@@ -13,7 +16,7 @@ use phenotype_api::{DrawList, Gesture, GestureAlgorithm, GesturePoint};
 use crate::{
     engine::STEP_DT,
     genotype::Population,
-    plugin::{open_species, DrawLimits, Fault, Phenotype, Species},
+    plugin::{open_species, Attached, DrawLimits, Fault, FitnessPlugin, Phenotype, Species},
     seed::{self, Stream},
 };
 
@@ -66,6 +69,49 @@ pub fn check_plugin(path: &Path, seed: u64) -> Result<Report, String> {
     let species = open_species(path).map_err(|e| e.to_string())?;
     let trials = check_species(&species, seed);
     Ok(Report { species, trials })
+}
+
+/// The outcome of checking a fitness plugin.
+#[derive(Debug)]
+pub struct FitnessReport {
+    /// The plugin checked.
+    pub plugin: Arc<FitnessPlugin>,
+    /// Per species it applies to: the species (with only this plugin
+    /// attached) and every genome tried.
+    pub checked: Vec<(Species, Vec<Trial>)>,
+    /// Per species it does not apply to: its id and why.
+    pub unapplied: Vec<(String, String)>,
+}
+
+/// Checks a fitness plugin on every species of `species` it applies to, the
+/// plugin attached alone to each (any other fitness plugin taken off).
+pub fn check_fitness(
+    plugin: Arc<FitnessPlugin>,
+    species: &[Arc<Species>],
+    run_seed: u64,
+) -> FitnessReport {
+    let mut checked = Vec::new();
+    let mut unapplied = Vec::new();
+    for s in species {
+        let bare = s.with_fitness(Vec::new());
+        if let Err(why) = plugin.applies_to(bare.manifest()) {
+            unapplied.push((bare.id().to_owned(), why));
+            continue;
+        }
+        let with = bare.with_fitness(vec![Attached::new(Arc::clone(&plugin), &[])]);
+        if with.fitness_plugins().is_empty() {
+            let why = with.notes().last().cloned().unwrap_or_default();
+            unapplied.push((bare.id().to_owned(), why));
+            continue;
+        }
+        let trials = check_species(&with, run_seed);
+        checked.push((with, trials));
+    }
+    FitnessReport {
+        plugin,
+        checked,
+        unapplied,
+    }
 }
 
 /// Runs every check on a loaded species.
@@ -164,7 +210,7 @@ fn run_one(
     list: &mut DrawList,
 ) -> Result<Run, Fault> {
     let limits = DrawLimits::default();
-    let mut p = species.build(genes, seed)?;
+    let mut p = species.build_measured(genes, seed, steps as f32 * STEP_DT, STEP_DT)?;
     p.set_gesture(&sample_gesture())?;
     let joints = p.skeleton()?.map_or(0, |j| j.len());
     let mut terms = vec![0.0; species.fitness_count()];

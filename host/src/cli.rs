@@ -51,6 +51,15 @@ pub struct Cli {
     )]
     pub plugin_memory_mb: u64,
 
+    /// A fitness plugin's setting, as PLUGIN.SETTING=VALUE (repeatable), e.g.
+    /// `reference-motion.file=walk.toml`. `cet species` lists the settings.
+    #[arg(
+        long = "fitness-setting",
+        value_name = "PLUGIN.SETTING=VALUE",
+        global = true
+    )]
+    pub fitness_settings: Vec<String>,
+
     /// The command; none opens the interface.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -101,7 +110,42 @@ pub enum Command {
         /// Address-space limit, in MiB.
         #[arg(long, default_value_t = crate::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB)]
         memory_limit_mb: u64,
+        /// A fitness plugin to attach to the species (repeatable, in order).
+        #[arg(long = "fitness")]
+        fitness: Vec<PathBuf>,
     },
+}
+
+/// `--fitness-setting PLUGIN.SETTING=VALUE` flags as (plugin, setting, value).
+fn parse_fitness_settings(given: &[String]) -> Result<Vec<(String, String, String)>, String> {
+    given
+        .iter()
+        .map(|g| {
+            let parsed = g.split_once('=').and_then(|(key, value)| {
+                let (plugin, setting) = key.split_once('.')?;
+                Some((
+                    plugin.trim().to_owned(),
+                    setting.trim().to_owned(),
+                    value.to_owned(),
+                ))
+            });
+            parsed.ok_or_else(|| {
+                format!("--fitness-setting `{g}` is not of the form PLUGIN.SETTING=VALUE")
+            })
+        })
+        .collect()
+}
+
+/// Loads every plugin on `path` and applies the fitness plugin settings.
+fn load_catalog(
+    path: &PluginPath,
+    settings: &[(String, String, String)],
+) -> Result<Catalog, String> {
+    let mut catalog = Catalog::load(path);
+    if !settings.is_empty() {
+        catalog.set_fitness_settings(settings.to_vec())?;
+    }
+    Ok(catalog)
 }
 
 /// Options of `cet gui`.
@@ -291,13 +335,19 @@ pub struct EvolveArgs {
 
 /// Runs the command line; the error text is printed by `main`.
 pub fn run(cli: Cli) -> Result<ExitCode, String> {
+    let fitness_settings = parse_fitness_settings(&cli.fitness_settings)?;
     if let Some(Command::PluginHost {
         file,
         probe,
         memory_limit_mb,
+        fitness,
     }) = &cli.command
     {
-        let code = crate::plugin::isolation::serve(file, *probe, *memory_limit_mb);
+        let attachments = crate::plugin::isolation::Attachments {
+            files: fitness.clone(),
+            settings: fitness_settings,
+        };
+        let code = crate::plugin::isolation::serve(file, *probe, *memory_limit_mb, &attachments);
         return Ok(ExitCode::from(u8::try_from(code).unwrap_or(1)));
     }
     if !cli.in_process {
@@ -310,39 +360,61 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
     } else {
         PluginPath::from_env(&cli.plugins)
     };
+    let cli_path = path.clone();
     match cli.command {
         None => gui(
             path,
+            &fitness_settings,
             &GuiArgs {
                 frames: 30,
                 ..GuiArgs::default()
             },
         ),
-        Some(Command::Gui(args)) => gui(path, &args),
-        Some(Command::Species { json }) => list_species(&Catalog::load(&path), json),
+        Some(Command::Gui(args)) => gui(path, &fitness_settings, &args),
+        Some(Command::Species { json }) => {
+            list_species(&load_catalog(&path, &fitness_settings)?, json)
+        }
         Some(Command::CheckPlugin {
             path,
             seed,
             deadline,
         }) => match crate::plugin::isolation::isolation() {
-            Some(isolation) => check_plugin_isolated(isolation, &path, seed, deadline),
-            None => check_plugin(&path, seed),
+            Some(isolation) => {
+                let mut forward: Vec<String> = Vec::new();
+                for p in &cli.plugins {
+                    forward.push("--plugins".into());
+                    forward.push(p.display().to_string());
+                }
+                if cli.plugins_only {
+                    forward.push("--plugins-only".into());
+                }
+                check_plugin_isolated(isolation, &path, seed, deadline, &forward)
+            }
+            None => check_plugin(&path, seed, &load_catalog(&cli_path, &fitness_settings)?),
         },
-        Some(Command::Evolve(args)) => evolve(&Catalog::load(&path), &args),
-        Some(Command::Export(args)) => export(&Catalog::load(&path), &args),
-        Some(Command::Explore(args)) => explore(&Catalog::load(&path), &args),
+        Some(Command::Evolve(args)) => evolve(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::Export(args)) => export(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::Explore(args)) => explore(&load_catalog(&path, &fitness_settings)?, &args),
         Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
     }
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui(_path: PluginPath, _args: &GuiArgs) -> Result<ExitCode, String> {
+fn gui(
+    _path: PluginPath,
+    _settings: &[(String, String, String)],
+    _args: &GuiArgs,
+) -> Result<ExitCode, String> {
     Err("this cet was built without the interface (feature `gui`)".into())
 }
 
 #[cfg(feature = "gui")]
-fn gui(path: PluginPath, args: &GuiArgs) -> Result<ExitCode, String> {
-    let catalog = Catalog::load(&path);
+fn gui(
+    path: PluginPath,
+    settings: &[(String, String, String)],
+    args: &GuiArgs,
+) -> Result<ExitCode, String> {
+    let catalog = load_catalog(&path, settings)?;
     for e in catalog.errors() {
         eprintln!("{}: {e}", if e.is_note() { "note" } else { "error" });
     }
@@ -398,7 +470,35 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
                 })
             })
             .collect();
-        let doc = serde_json::json!({ "species": species, "errors": errors });
+        let fitness: Vec<_> = catalog
+            .fitness_plugins()
+            .iter()
+            .map(|p| {
+                let m = p.manifest();
+                serde_json::json!({
+                    "id": m.id.as_str(),
+                    "name": m.name.as_str(),
+                    "version": m.version.as_str(),
+                    "functions": m.functions.iter().map(|f| f.id.as_str()).collect::<Vec<_>>(),
+                    "settings": m.settings.iter().map(|s| serde_json::json!({
+                        "id": s.id.as_str(),
+                        "default": s.default.as_str(),
+                        "doc": s.doc.as_str(),
+                    })).collect::<Vec<_>>(),
+                    "applies_to": applied_species(catalog, p.id()),
+                    "not_applied": catalog.unapplied().iter()
+                        .filter(|(id, _, _)| id == p.id())
+                        .map(|(_, s, why)| serde_json::json!({ "species": s, "reason": why }))
+                        .collect::<Vec<_>>(),
+                    "path": p.origin().display().to_string(),
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "species": species,
+            "fitness_plugins": fitness,
+            "errors": errors,
+        });
         out = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())? + "\n";
     } else {
         for s in catalog.species() {
@@ -421,6 +521,34 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
         if catalog.species().is_empty() {
             out.push_str("no species loaded\n");
         }
+        for p in catalog.fitness_plugins() {
+            let m = p.manifest();
+            let ids: Vec<&str> = m.functions.iter().map(|f| f.id.as_str()).collect();
+            let applies = applied_species(catalog, p.id());
+            let _ = writeln!(
+                out,
+                "fitness plugin {:<16} {:<24} {:<8} functions: {}; applies to: {}",
+                m.id.as_str(),
+                m.name.as_str(),
+                m.version.as_str(),
+                ids.join(", "),
+                if applies.is_empty() {
+                    "no loaded species".to_owned()
+                } else {
+                    applies.join(", ")
+                }
+            );
+            for s in m.settings.iter() {
+                let _ = writeln!(
+                    out,
+                    "  setting {}.{} (default {:?}): {}",
+                    m.id,
+                    s.id,
+                    s.default.as_str(),
+                    s.doc
+                );
+            }
+        }
         for s in catalog.species() {
             for n in s.notes() {
                 let _ = writeln!(out, "note: {}: {n}", s.id());
@@ -436,6 +564,16 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The ids of the loaded species fitness plugin `id` is attached to.
+fn applied_species(catalog: &Catalog, id: &str) -> Vec<String> {
+    catalog
+        .species()
+        .iter()
+        .filter(|s| s.fitness_plugins().iter().any(|a| a.plugin.id() == id))
+        .map(|s| s.id().to_owned())
+        .collect()
 }
 
 /// A gene as `cet species --json` lists it.
@@ -481,10 +619,12 @@ fn check_plugin_isolated(
     path: &Path,
     seed: u64,
     deadline: Option<f32>,
+    forward: &[String],
 ) -> Result<ExitCode, String> {
+    use crate::plugin::isolation::Probed;
     use std::io::BufRead;
     // Loading is checked first, in a probe with its own deadline.
-    let manifest = crate::plugin::isolation::probe(isolation, path).map_err(|e| e.to_string())?;
+    let probed = crate::plugin::isolation::probe(isolation, path).map_err(|e| e.to_string())?;
     let deadline = match deadline {
         Some(d) if d.is_finite() && d > 0.0 => d,
         Some(d) => {
@@ -492,9 +632,15 @@ fn check_plugin_isolated(
                 "--deadline {d} must be a positive number of seconds"
             ))
         }
-        None => 5.0 + 2.0 * manifest.default_duration,
+        None => match probed {
+            Probed::Species(manifest) => 5.0 + 2.0 * manifest.default_duration,
+            // Each genome runs on a species' default duration, 10 s at most
+            // among the shipped ones.
+            Probed::Fitness(_) => 60.0,
+        },
     };
     let mut child = std::process::Command::new(&isolation.binary)
+        .args(forward)
         .args(["--in-process", "check-plugin"])
         .arg(path)
         .args(["--seed", &seed.to_string()])
@@ -559,7 +705,12 @@ fn check_plugin_isolated(
     ))
 }
 
-fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
+fn check_plugin(path: &Path, seed: u64, catalog: &Catalog) -> Result<ExitCode, String> {
+    if let crate::plugin::Plugin::Fitness(plugin) =
+        crate::plugin::open_plugin(path).map_err(|e| e.to_string())?
+    {
+        return check_fitness_plugin(path, Arc::new(plugin), seed, catalog);
+    }
     let report = check::check_plugin(path, seed)?;
     let m = report.species.manifest();
     println!(
@@ -634,6 +785,94 @@ fn check_plugin(path: &Path, seed: u64) -> Result<ExitCode, String> {
     }
 }
 
+/// `cet check-plugin` of a fitness plugin: its terms on every loaded
+/// species it applies to, every genome run twice and compared.
+fn check_fitness_plugin(
+    path: &Path,
+    plugin: Arc<crate::plugin::FitnessPlugin>,
+    seed: u64,
+    catalog: &Catalog,
+) -> Result<ExitCode, String> {
+    let m = plugin.manifest();
+    let ids: Vec<&str> = m.functions.iter().map(|f| f.id.as_str()).collect();
+    println!(
+        "{}: fitness plugin `{}` ({} {}), functions: {}",
+        path.display(),
+        m.id,
+        m.name,
+        m.version,
+        ids.join(", ")
+    );
+    let report = check::check_fitness(Arc::clone(&plugin), catalog.species(), seed);
+    for (species, why) in &report.unapplied {
+        println!("{species:<16} does not apply: {why}");
+    }
+    if report.checked.is_empty() {
+        return Err(format!(
+            "{}: fitness plugin `{}` applies to none of the {} loaded species{}",
+            path.display(),
+            m.id,
+            catalog.species().len(),
+            report
+                .unapplied
+                .first()
+                .map(|(s, why)| format!(" ({s}: {why})"))
+                .unwrap_or_default()
+        ));
+    }
+    let mut faults = 0;
+    for (species, trials) in &report.checked {
+        let own = species.own_fitness_count();
+        let mut lo = vec![f32::INFINITY; ids.len()];
+        let mut hi = vec![f32::NEG_INFINITY; ids.len()];
+        for t in trials {
+            match &t.result {
+                Ok(values) => {
+                    for (k, v) in values[own..].iter().enumerate() {
+                        lo[k] = lo[k].min(*v);
+                        hi[k] = hi[k].max(*v);
+                    }
+                }
+                Err(f) => {
+                    faults += 1;
+                    println!("{:<16} FAULT on {}: {f}", species.id(), t.label);
+                }
+            }
+            if let Some(frame) = t.nondeterministic_frame {
+                return Err(format!(
+                    "{}: fitness plugin `{}` is not deterministic on `{}`: frame {frame}                      differs between two runs of {} with the same genes and seed",
+                    path.display(),
+                    m.id,
+                    species.id(),
+                    t.label
+                ));
+            }
+        }
+        let ranges: Vec<String> = ids
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| lo[*k] <= hi[*k])
+            .map(|(k, id)| format!("{id} {:.4}..{:.4}", lo[k], hi[k]))
+            .collect();
+        println!(
+            "{:<16} {} genomes: {}",
+            species.id(),
+            trials.len(),
+            ranges.join(", ")
+        );
+    }
+    if faults == 0 {
+        println!("ok: checked on {} species", report.checked.len());
+        Ok(ExitCode::SUCCESS)
+    } else {
+        Err(format!(
+            "{}: fitness plugin `{}` faulted on {faults} phenotypes (see above)",
+            path.display(),
+            m.id
+        ))
+    }
+}
+
 /// `--freeze-gene ID=VALUE` flags as (gene index, stored value) pairs, VALUE
 /// read in the gene's declared units.
 fn parse_frozen(manifest: &Manifest, given: &[String]) -> Result<Vec<(usize, f32)>, String> {
@@ -663,6 +902,7 @@ fn parse_frozen(manifest: &Manifest, given: &[String]) -> Result<Vec<(usize, f32
 /// `--weight ID=W` flags applied to `settings`: the species' own fitness
 /// functions by id, and `novelty` for species with behaviour descriptors.
 fn parse_weights(
+    catalog: &Catalog,
     species: &Species,
     given: &[String],
     settings: &mut Settings,
@@ -685,6 +925,28 @@ fn parse_weights(
             None
         } else {
             Some(m.fitness_index(id.trim()).ok_or_else(|| {
+                // A fitness plugin's function that does not apply here.
+                let plugin = catalog.fitness_plugins().iter().find(|p| {
+                    p.manifest()
+                        .functions
+                        .iter()
+                        .any(|f| f.id.as_str() == id.trim())
+                });
+                if let Some(p) = plugin {
+                    let why = catalog
+                        .unapplied()
+                        .iter()
+                        .find(|(pid, sid, _)| pid == p.id() && sid == species.id())
+                        .map(|(_, _, why)| why.clone())
+                        .unwrap_or_else(|| "a term of the same id is the species' own".into());
+                    return format!(
+                        "--weight: `{id}` comes from fitness plugin `{}` ({}), which does not \
+                         apply to species `{}`: {why}",
+                        p.id(),
+                        p.origin().display(),
+                        m.id
+                    );
+                }
                 format!(
                     "--weight: species `{}` has no fitness function `{id}` (it has: {})",
                     m.id,
@@ -921,6 +1183,7 @@ fn engine_for(
         let sandbox = Sandbox::new(
             isolation,
             file,
+            crate::plugin::isolation::Attachments::of(species),
             std::time::Duration::from_secs_f32(deadline),
         );
         engine = engine.with_sandbox(Arc::new(sandbox));
@@ -967,7 +1230,7 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
     }
     let mut settings = Settings::for_species(manifest);
     apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
-    parse_weights(&species, &args.weights, &mut settings)?;
+    parse_weights(catalog, &species, &args.weights, &mut settings)?;
     if settings.novelty_weight > 0.0 {
         return Err(
             "--weight novelty: explore already seeks new behaviour; weight it in evolve".into(),
@@ -1031,7 +1294,8 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
     if let Some((path, mut w)) = log {
         w.flush().map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    let (population, descriptors) = to_population(&species, &outcome);
+    let (mut population, descriptors) = to_population(&species, &outcome);
+    population.weights = crate::genotype::term_weights(&species, &settings.weights);
     let info = crate::genotype::ArchiveInfo {
         descriptors: manifest
             .descriptors
@@ -1094,7 +1358,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
     apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
-    parse_weights(&species, &args.weights, &mut settings)?;
+    parse_weights(catalog, &species, &args.weights, &mut settings)?;
     if let Some(file) = &args.gesture {
         let mut gesture = crate::gesture_file::load(file)?;
         if !species.has(phenotype_api::Capabilities::HEAD) {
@@ -1204,6 +1468,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         w.flush().map_err(|e| format!("{}: {e}", path.display()))?;
     }
     if let Some(out) = &args.out {
+        population.weights = crate::genotype::term_weights(&species, &settings.weights);
         population.save(out).map_err(|e| e.to_string())?;
     }
     match (first, last) {

@@ -120,7 +120,7 @@ pub fn evaluate(
     steps: usize,
     gesture: Option<&Gesture>,
 ) -> Result<Measured, Fault> {
-    let mut phenotype = species.build(genes, seed)?;
+    let mut phenotype = species.build_measured(genes, seed, steps as f32 * STEP_DT, STEP_DT)?;
     if let Some(g) = gesture {
         phenotype.set_gesture(g)?;
     }
@@ -281,6 +281,15 @@ impl Engine {
         let gesture = settings.gesture.as_ref();
         let generation = population.generation;
         let individuals = &population.individuals;
+        // Only the fitness plugins the weights use measure.
+        let active = species.weighted_plugins(weights);
+        let weighted;
+        let species = if active == species.active_plugins() {
+            species
+        } else {
+            weighted = species.with_active_plugins(&active);
+            &weighted
+        };
         let measured: Vec<Result<Measured, Fault>> = if let Some(sandbox) = &self.sandbox {
             let jobs: Vec<Job> = individuals
                 .iter()
@@ -292,7 +301,7 @@ impl Engine {
                     gesture: gesture.cloned(),
                 })
                 .collect();
-            sandbox.evaluate(&jobs, self.pool.current_num_threads())
+            sandbox.evaluate(&jobs, self.pool.current_num_threads(), &active)
         } else {
             self.pool.install(|| {
                 individuals

@@ -15,6 +15,14 @@
 //! generation = 20
 //! fitness = 1.25
 //! genes = [0.5, 0.25, 0.1, 0.9, 0.3, 0.6, 0.75, 0.2]
+//!
+//! # The fitness weights the population was scored with, when known: the
+//! # species' own terms, and those of fitness plugins with the plugin named.
+//! [[weight]]
+//! term = "stay-in-frame"
+//! weight = 2.0
+//! plugin = "stay-in-frame"
+//! plugin_version = "1.0.0"
 //! ```
 //!
 //! Genes are listed by id, so a species may reorder its genes without breaking
@@ -76,6 +84,54 @@ pub struct Population {
     pub individuals: Vec<Individual>,
     /// The next fresh individual id.
     pub next_id: u64,
+    /// The fitness weights it was last scored with (empty when unknown).
+    pub weights: Vec<TermWeight>,
+}
+
+/// One fitness term's weight, as a genotype file records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TermWeight {
+    /// The term's id.
+    pub term: String,
+    /// Its weight.
+    pub weight: f32,
+    /// The fitness plugin it comes from (none for the species' own terms).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plugin: Option<String>,
+    /// That plugin's version.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plugin_version: Option<String>,
+}
+
+/// The weights of every term of `species` (its own, then its fitness
+/// plugins'), for [`Population::weights`]; `weights` in the species' term
+/// order.
+pub fn term_weights(species: &crate::plugin::Species, weights: &[f32]) -> Vec<TermWeight> {
+    let own = species.own_fitness_count();
+    let mut plugins: Vec<(String, String)> = Vec::new();
+    for a in species.fitness_plugins() {
+        let m = a.plugin.manifest();
+        for _ in m.functions.iter() {
+            plugins.push((m.id.to_string(), m.version.to_string()));
+        }
+    }
+    species
+        .manifest()
+        .fitness
+        .iter()
+        .zip(weights)
+        .enumerate()
+        .map(|(i, (f, w))| {
+            let plugin = i.checked_sub(own).and_then(|k| plugins.get(k));
+            TermWeight {
+                term: f.id.to_string(),
+                weight: *w,
+                plugin: plugin.map(|p| p.0.clone()),
+                plugin_version: plugin.map(|p| p.1.clone()),
+            }
+        })
+        .collect()
 }
 
 impl Population {
@@ -98,6 +154,7 @@ impl Population {
             generation: 0,
             individuals,
             next_id: size as u64,
+            weights: Vec::new(),
         }
     }
 
@@ -184,6 +241,7 @@ impl Population {
             generation: self.generation,
             next_id: Some(self.next_id),
             genes: self.gene_ids.clone(),
+            weight: self.weights.clone(),
             individual: self
                 .individuals
                 .iter()
@@ -328,6 +386,7 @@ impl Population {
             generation: file.generation,
             individuals,
             next_id,
+            weights: file.weight,
         })
     }
 }
@@ -365,6 +424,8 @@ struct FileRepr {
     archive: Option<ArchiveInfo>,
     #[serde(default)]
     individual: Vec<IndividualRepr>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    weight: Vec<TermWeight>,
 }
 
 /// What a quality-diversity archive adds to a genotype file: its grid. Its

@@ -213,9 +213,15 @@ pub const ABI_VERSION: &str = "0.2.0";
 /// default bodies, both decided at run time from the plugin's own metadata.
 /// Any other difference is refused with abi_stable's error.
 pub fn init_species_module(header: &LibHeader) -> Result<SpeciesModuleRef, LibraryError> {
-    match header.init_root_module::<SpeciesModuleRef>() {
+    init_module::<SpeciesModuleRef>(header)
+}
+
+/// [`init_species_module`] for any root module of this crate (species or
+/// fitness plugin): the same checks in both directions of the series.
+pub fn init_module<M: RootModule>(header: &LibHeader) -> Result<M, LibraryError> {
+    match header.init_root_module::<M>() {
         Err(LibraryError::AbiInstability(errors)) => {
-            let ours = <SpeciesModuleRef as StableAbi>::LAYOUT;
+            let ours = <M as StableAbi>::LAYOUT;
             // A fresh set of checking globals, so that the reversed check
             // leaves no trace in the ones abi_stable keeps for this process.
             let older = header.layout().is_some_and(|theirs| {
@@ -228,7 +234,7 @@ pub fn init_species_module(header: &LibHeader) -> Result<SpeciesModuleRef, Libra
                 // implementation of it); fields and methods past its end are
                 // only reached through accessors that check the plugin's
                 // metadata at run time.
-                unsafe { header.init_root_module_with_unchecked_layout::<SpeciesModuleRef>() }
+                unsafe { header.init_root_module_with_unchecked_layout::<M>() }
             } else {
                 Err(LibraryError::AbiInstability(errors))
             }

@@ -116,6 +116,50 @@
 //! behaviour descriptors ([`Manifest::descriptor`] and
 //! [`Phenotype::descriptor`], for quality-diversity search).
 //!
+//! ## Fitness plugins
+//!
+//! Fitness functions can also live in a plugin of their own, apart from any
+//! species, for every species that exposes what they need: implement
+//! [`FitnessPlugin`] (its [`FitnessManifest`] declares the functions and
+//! what they [`Needs`]) and [`Evaluator`] (one per phenotype: it observes
+//! each step and reports one raw value per function), and export it with
+//! [`export_fitness!`]. The contract is in [`fitness`].
+//!
+//! ```
+//! use phenotype_api::{Context, Ending, Evaluator, FitnessInfo, FitnessManifest, FitnessPlugin, Needs, Observation};
+//!
+//! /// Rewards a head that stays high.
+//! pub struct HighHead;
+//!
+//! pub struct Measure { sum: f32, steps: u32 }
+//!
+//! impl FitnessPlugin for HighHead {
+//!     type Evaluator = Measure;
+//!     fn manifest() -> FitnessManifest {
+//!         FitnessManifest::new("high-head", "High head", "1.0.0")
+//!             .needs(Needs::HEAD)
+//!             .function(FitnessInfo::reward("head-height", "Head height", 0.0, "Mean height of the head"))
+//!     }
+//!     fn begin(_: &Context) -> Result<Measure, String> {
+//!         Ok(Measure { sum: 0.0, steps: 0 })
+//!     }
+//! }
+//!
+//! impl Evaluator for Measure {
+//!     fn observe(&mut self, o: &Observation<'_>) {
+//!         if let Some(head) = o.head() {
+//!             self.sum += head.y;
+//!             self.steps += 1;
+//!         }
+//!     }
+//!     fn finish(&self, _: &Ending<'_>, out: &mut [f32]) {
+//!         out[0] = self.sum / self.steps.max(1) as f32;
+//!     }
+//! }
+//!
+//! phenotype_api::export_fitness!(HighHead);
+//! ```
+//!
 //! ## Determinism
 //!
 //! The same genes and seed must give the same phenotype, step for step, on any
@@ -147,14 +191,19 @@
 
 pub mod abi;
 mod draw;
+pub mod fitness;
 mod gesture;
 mod manifest;
 mod rng;
 mod sdk;
+mod sdk_fitness;
 mod skeleton;
 pub mod testing;
 
 pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
+pub use fitness::{
+    Context, Ending, FitnessManifest, Needs, Observation, Setting, SettingInfo, PICTURE_RATE,
+};
 pub use gesture::{Gesture, GestureAlgorithm, GesturePoint};
 pub use manifest::{
     Bounds, Capabilities, DescriptorInfo, FitnessInfo, FitnessSense, GeneInfo, GeneKind, Manifest,
@@ -162,6 +211,7 @@ pub use manifest::{
 };
 pub use rng::Rng;
 pub use sdk::{module_of, Genes, Phenotype, Species};
+pub use sdk_fitness::{fitness_module_of, Evaluator, FitnessPlugin};
 pub use skeleton::{validate_skeleton, Joint, Rotation, NO_PARENT};
 
 /// Items the export macro's expansion needs; not part of the public API.
@@ -210,6 +260,45 @@ macro_rules! export_species {
             // `SpeciesModuleRef`, the type given here.
             unsafe {
                 $crate::__private::LibHeader::from_constructor::<$crate::abi::SpeciesModuleRef>(
+                    load_root_module,
+                    $crate::__private::CheckTypeLayout::Yes,
+                )
+            }
+        };
+    };
+}
+
+/// Exports a fitness plugin: generates the root module from a type
+/// implementing [`FitnessPlugin`], under the symbol the host looks for.
+/// Use it once, in the plugin crate's `lib.rs` (a `cdylib`):
+///
+/// ```ignore
+/// phenotype_api::export_fitness!(MyFitness);
+/// ```
+///
+/// It also defines `pub fn fitness_module()`, the root module for linking
+/// the plugin statically (tests, benchmarks).
+#[macro_export]
+macro_rules! export_fitness {
+    ($plugin:ty) => {
+        /// The root module of this crate's fitness plugin, for static linking.
+        pub fn fitness_module() -> $crate::fitness::FitnessModuleRef {
+            static MODULE: ::std::sync::OnceLock<$crate::fitness::FitnessModuleRef> =
+                ::std::sync::OnceLock::new();
+            *MODULE.get_or_init($crate::fitness_module_of::<$plugin>)
+        }
+
+        #[doc(hidden)]
+        #[allow(non_upper_case_globals)]
+        #[unsafe(no_mangle)]
+        pub static _1as_0lib_1header_0root_bmodule_bloader: $crate::__private::LibHeader = {
+            extern "C" fn load_root_module() -> $crate::__private::RootModuleResult {
+                $crate::__private::__call_root_module_loader(fitness_module)
+            }
+            // SAFETY: the constructor returns the root module of type
+            // `FitnessModuleRef`, the type given here.
+            unsafe {
+                $crate::__private::LibHeader::from_constructor::<$crate::fitness::FitnessModuleRef>(
                     load_root_module,
                     $crate::__private::CheckTypeLayout::Yes,
                 )

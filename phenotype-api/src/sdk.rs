@@ -231,7 +231,7 @@ pub(crate) fn gene_table<S: Species>() -> &'static [GeneInfo] {
 
 /// Runs `f`, turning a panic into an error message. Every generated entry point
 /// goes through here, so nothing unwinds into the host.
-fn guard<T>(what: &str, f: impl FnOnce() -> T) -> RResult<T, RString> {
+pub(crate) fn guard<T>(what: &str, f: impl FnOnce() -> T) -> RResult<T, RString> {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(v) => RResult::ROk(v),
         Err(payload) => {
@@ -255,10 +255,10 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// inside a panic guard too: the host drops the trait object through the
 /// plugin's drop glue, and a panic unwinding out of it would abort the
 /// whole tool.
-struct Guarded<P>(ManuallyDrop<P>);
+pub(crate) struct Guarded<P>(pub(crate) ManuallyDrop<P>);
 
 impl<P> Guarded<P> {
-    fn new(p: P) -> Self {
+    pub(crate) fn new(p: P) -> Self {
         Self(ManuallyDrop::new(p))
     }
 }

@@ -141,7 +141,12 @@ fn main() {
             n as f64 * 100.0 / secs
         };
         let inside = rate(&Engine::new(1, None).expect("threads start"));
-        let sandbox = cet::plugin::Sandbox::new(isolation, &file, Duration::from_secs(60));
+        let sandbox = cet::plugin::Sandbox::new(
+            isolation,
+            &file,
+            cet::plugin::isolation::Attachments::default(),
+            Duration::from_secs(60),
+        );
         let apart = rate(
             &Engine::new(1, None)
                 .expect("threads start")

@@ -355,6 +355,22 @@ pub fn build_newer_host() -> PathBuf {
 /// `target/fixtures/`, and returns the library's path (named
 /// `libfaulty_<name>`).
 pub fn build_faulty_plugin(name: &str, fault: &str, api: ApiChange) -> PathBuf {
+    build_fixture(name, "tests/fixtures/faulty/lib.rs", fault, api)
+}
+
+/// Builds `tests/fixtures/faulty_fitness/lib.rs` (a fitness plugin) with
+/// `FAULT = fault` in a scratch crate under `target/fixtures/` and returns
+/// the library's path (named `libfaulty_<name>`).
+pub fn build_faulty_fitness(name: &str, fault: &str) -> PathBuf {
+    build_fixture(
+        name,
+        "tests/fixtures/faulty_fitness/lib.rs",
+        fault,
+        ApiChange::None,
+    )
+}
+
+fn build_fixture(name: &str, source: &str, fault: &str, api: ApiChange) -> PathBuf {
     let target = artifacts().dir.parent().expect("target/").join("fixtures");
     let root = target.join(name);
     let crate_dir = root.join("plugin");
@@ -371,8 +387,7 @@ pub fn build_faulty_plugin(name: &str, fault: &str, api: ApiChange) -> PathBuf {
         ),
     )
     .expect("write plugin manifest");
-    let src =
-        fs::read_to_string(workspace_root().join("tests/fixtures/faulty/lib.rs")).expect("fixture");
+    let src = fs::read_to_string(workspace_root().join(source)).expect("fixture");
     let src = src.replace(
         "const FAULT: &str = \"none\";",
         &format!("const FAULT: &str = {fault:?};"),
@@ -463,7 +478,8 @@ pub fn check_and_evolve(
         .map(str::to_owned)
         .collect();
     expected.extend(terms.iter().map(|(t, _)| format!("mean_{t}")));
-    assert_eq!(header, expected);
+    // The species' own terms first; fitness plugins beside cet add columns.
+    assert_eq!(header[..expected.len()], expected[..], "{header:?}");
     assert_eq!(rows.len(), 21);
     let (first, last) = (rows[0].clone(), rows[20].clone());
     assert!(

@@ -132,3 +132,54 @@ fn a_rebuilt_species_keeps_its_population_in_the_running_tool() {
         .iter()
         .any(|n| n.text.contains("reloaded")));
 }
+
+#[test]
+fn a_fitness_plugin_dropped_in_attaches_to_the_species_it_applies_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    fs::copy(
+        artifacts().plugin("species_tree"),
+        dir.path().join(library_file_name("species_tree")),
+    )
+    .unwrap();
+    let mut catalog = Catalog::load(&path);
+    assert_eq!(catalog.get("tree").unwrap().fitness_count(), 1);
+
+    let symmetry = cet_e2e::plugin("fitness-symmetry");
+    let target = dir.path().join(symmetry.file_name().unwrap());
+    fs::copy(&symmetry, &target).unwrap();
+    let report = catalog.rescan(&path);
+    assert!(report.fitness_changed, "{report:?}");
+    assert_eq!(report.replaced, ["tree"], "its terms changed");
+    let tree = catalog.get("tree").unwrap();
+    let ids: Vec<&str> = tree
+        .manifest()
+        .fitness
+        .iter()
+        .map(|f| f.id.as_str())
+        .collect();
+    assert_eq!(ids, ["space-filling", "symmetry"]);
+    assert_eq!(catalog.fitness_plugins().len(), 1);
+
+    // An evaluation measures the picture's symmetry once it is weighted.
+    let mut population = cet::genotype::Population::random(
+        tree.manifest(),
+        4,
+        &mut cet::seed::rng(1, cet::seed::Stream::Init, 0),
+    );
+    let mut settings = cet::engine::Settings::for_species(tree.manifest());
+    settings.weights[1] = 1.0;
+    let engine = cet::engine::Engine::new(1, Some(1)).unwrap();
+    let evaluated = engine.evaluate(tree, &mut population, &settings);
+    for o in &evaluated.outcomes {
+        let (terms, _) = o.as_ref().expect("evaluated");
+        assert!(terms[1] > 0.0 && terms[1] <= 1.0, "{terms:?}");
+    }
+    // Unweighted, it does not run: its term reads 0.
+    settings.weights[1] = 0.0;
+    let evaluated = engine.evaluate(tree, &mut population, &settings);
+    assert!(evaluated
+        .outcomes
+        .iter()
+        .all(|o| o.as_ref().is_ok_and(|(t, _)| t[1] == 0.0)));
+}

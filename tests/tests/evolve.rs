@@ -20,7 +20,12 @@ fn evolution_raises_the_mean_space_filling_of_trees() {
         arg(&log),
     ]);
     let (header, rows) = read_log(&log);
-    assert_eq!(header, ["generation", "mean", "best", "mean_space-filling"]);
+    // The tree's own term first; fitness plugins beside cet (the shipped
+    // `symmetry` applies to the tree) add columns after it.
+    assert_eq!(
+        header[..4],
+        ["generation", "mean", "best", "mean_space-filling"]
+    );
     assert_eq!(rows.len(), 21);
     assert_eq!(rows[0][0], 0.0);
     assert_eq!(rows[20][0], 20.0);
@@ -141,7 +146,7 @@ fn bad_options_are_refused_with_the_reason() {
         ),
         (
             &["evolve", "--species", "tree", "--weight", "speed=1"],
-            "no fitness function `speed` (it has: space-filling, novelty)",
+            "no fitness function `speed` (it has: space-filling, ",
         ),
         (
             &[

@@ -460,7 +460,12 @@ fn the_session_is_saved_and_a_new_window_restores_it() {
         "the species shown comes back"
     );
     assert!(s.select_id("tree"));
-    assert_eq!(s.population().unwrap(), &saved.0);
+    // The file also records the weights the population was scored with.
+    let mut restored = s.population().unwrap().clone();
+    assert_eq!(restored.weights[0].term, "space-filling");
+    assert_eq!(restored.weights[0].weight, 2.5);
+    restored.weights.clear();
+    assert_eq!(restored, saved.0);
     let state = s.state().unwrap();
     assert_eq!(state.settings.weights, saved.1.weights);
     assert_eq!(state.settings.mutation_rate, 0.2);
@@ -673,4 +678,23 @@ fn explore_in_the_window_maps_behaviours_and_an_elite_joins_the_population() {
     h.get_by_label("Undo").click();
     h.run_steps(2);
     assert_eq!(h.state().session.population().unwrap(), &before);
+}
+
+#[test]
+fn a_fitness_plugin_s_function_is_weighted_beside_the_species_own() {
+    let dir = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(dir.path());
+    let symmetry = cet_e2e::plugin("fitness-symmetry");
+    std::fs::copy(&symmetry, dir.path().join(symmetry.file_name().unwrap())).unwrap();
+    let mut h = cet_e2e::app(dir.path(), Some("tree"), 3, |_| {});
+    // The tree's own term, then the plugin's, under its own heading.
+    h.get_by_label("From fitness plugins");
+    let slider = h.get_by_role_and_label(egui::Role::Slider, "Symmetry");
+    slider.set_value_accesskit(2.5);
+    h.run_steps(3);
+    let session = &h.state().session;
+    let species = session.species().unwrap();
+    assert_eq!(species.own_fitness_count(), 1);
+    assert_eq!(species.manifest().fitness[1].id.as_str(), "symmetry");
+    assert_eq!(session.state().unwrap().settings.weights, vec![1.0, 2.5]);
 }

@@ -32,7 +32,7 @@ use std::{
     time::{Duration, Instant},
 };
 
-use phenotype_api::{Gesture, Manifest};
+use phenotype_api::{FitnessManifest, Gesture, Manifest};
 use serde::{Deserialize, Serialize};
 
 use super::{Fault, LoadError, LoadErrorKind};
@@ -119,7 +119,7 @@ impl From<&Fault> for WireFault {
 impl WireFault {
     fn into_fault(self) -> Fault {
         // `Fault` names calls with static strings: map back to them.
-        const CALLS: [&str; 10] = [
+        const CALLS: [&str; 13] = [
             "build",
             "step",
             "draw",
@@ -130,6 +130,9 @@ impl WireFault {
             "skeleton",
             "pose",
             "manifest",
+            "begin",
+            "observe",
+            "finish",
         ];
         let call = CALLS
             .iter()
@@ -153,8 +156,13 @@ impl WireFault {
 /// A request to a plugin host.
 #[derive(Debug, Serialize, Deserialize)]
 enum Request {
-    /// Run these evaluations (in parallel on `threads` threads).
-    Evaluate { jobs: Vec<Job>, threads: usize },
+    /// Run these evaluations (in parallel on `threads` threads), with the
+    /// attached fitness plugins of `active` measuring.
+    Evaluate {
+        jobs: Vec<Job>,
+        threads: usize,
+        active: Vec<bool>,
+    },
 }
 
 /// A message from a plugin host.
@@ -162,6 +170,8 @@ enum Request {
 enum Reply {
     /// The plugin loaded; its manifest.
     Loaded(Box<Manifest>),
+    /// The file is a fitness plugin and loaded; its manifest.
+    LoadedFitness(Box<FitnessManifest>),
     /// The plugin did not load, for this reason.
     LoadFailed { kind: String, reason: String },
     /// Evaluation `index` of the current batch started.
@@ -174,14 +184,66 @@ enum Reply {
 
 // ---- the child ---------------------------------------------------------------
 
+/// What a plugin host loads besides its species: the fitness plugins
+/// attached to it in the parent, with their settings, so that the child's
+/// species reports the same terms.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Attachments {
+    /// The fitness plugin files, in the order their terms come.
+    pub files: Vec<PathBuf>,
+    /// Their settings: (plugin id, setting id, value).
+    pub settings: Vec<(String, String, String)>,
+}
+
+impl Attachments {
+    /// What `species` has attached.
+    pub fn of(species: &super::Species) -> Self {
+        let mut a = Self::default();
+        for attached in species.fitness_plugins() {
+            a.files.push(attached.plugin.origin().clone());
+            for (id, value) in &attached.settings {
+                a.settings
+                    .push((attached.plugin.id().to_owned(), id.clone(), value.clone()));
+            }
+        }
+        a
+    }
+
+    /// As arguments of the hidden `plugin-host` command.
+    fn args(&self) -> Vec<String> {
+        let mut args = Vec::new();
+        for f in &self.files {
+            args.push("--fitness".to_owned());
+            args.push(f.display().to_string());
+        }
+        for (p, s, v) in &self.settings {
+            args.push("--fitness-setting".to_owned());
+            args.push(format!("{p}.{s}={v}"));
+        }
+        args
+    }
+}
+
 /// The child's side: loads `file`, reports the manifest (or why it did not
-/// load) and, unless `probe`, serves requests until its input ends. Returns
-/// the process exit code.
-pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
+/// load) and, unless `probe`, serves requests until its input ends, with the
+/// fitness plugins of `attachments` attached to the species. Returns the
+/// process exit code.
+pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64, attachments: &Attachments) -> i32 {
     limit_memory(memory_limit_mb);
     let mut out = protocol_output();
-    let species = match super::loader::open_in_process(file) {
-        Ok(s) => s,
+    let load_failed = |out: &mut Box<dyn Write + Send>, e: LoadError| {
+        let reply = Reply::LoadFailed {
+            kind: format!("{:?}", e.kind),
+            reason: e.to_string(),
+        };
+        i32::from(send(out, &reply).is_err())
+    };
+    let species = match super::loader::open_plugin_in_process(file) {
+        Ok(super::loader::Plugin::Species(s)) => s,
+        Ok(super::loader::Plugin::Fitness(f)) => {
+            let reply = Reply::LoadedFitness(Box::new(f.manifest().clone()));
+            return i32::from(send(&mut out, &reply).is_err() || !probe);
+        }
         Err(e) => {
             let reply = Reply::LoadFailed {
                 kind: format!("{:?}", e.kind),
@@ -189,6 +251,35 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
             };
             return i32::from(send(&mut out, &reply).is_err());
         }
+    };
+    let species = if attachments.files.is_empty() {
+        species
+    } else {
+        let mut plugins = Vec::new();
+        for f in &attachments.files {
+            match super::loader::open_plugin_in_process(f) {
+                Ok(super::loader::Plugin::Fitness(p)) => {
+                    let p = std::sync::Arc::new(p);
+                    let settings: Vec<(String, String)> = attachments
+                        .settings
+                        .iter()
+                        .filter(|(id, _, _)| id == p.id())
+                        .map(|(_, s, v)| (s.clone(), v.clone()))
+                        .collect();
+                    plugins.push(super::fitness::Attached::new(p, &settings));
+                }
+                Ok(super::loader::Plugin::Species(_)) => {
+                    let e = LoadError {
+                        path: f.clone(),
+                        kind: LoadErrorKind::InvalidManifest,
+                        reason: "a species, not a fitness plugin".into(),
+                    };
+                    return load_failed(&mut out, e);
+                }
+                Err(e) => return load_failed(&mut out, e),
+            }
+        }
+        species.with_fitness(plugins)
     };
     if send(
         &mut out,
@@ -206,10 +297,16 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
     let mut pools: Vec<(usize, rayon::ThreadPool)> = Vec::new();
     for line in stdin.lock().lines() {
         let Ok(line) = line else { return 1 };
-        let Ok(Request::Evaluate { jobs, threads }) = serde_json::from_str(&line) else {
+        let Ok(Request::Evaluate {
+            jobs,
+            threads,
+            active,
+        }) = serde_json::from_str(&line)
+        else {
             eprintln!("plugin host: a request it cannot read: {line}");
             return 1;
         };
+        let measuring = species.with_active_plugins(&active);
         let out = Mutex::new(&mut out);
         let report = |reply: Reply| {
             let mut out = out.lock().unwrap_or_else(|e| e.into_inner());
@@ -227,7 +324,7 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64) -> i32 {
             jobs.par_iter().enumerate().for_each(|(i, job)| {
                 report(Reply::Started(i));
                 let result = crate::engine::evaluate(
-                    &species,
+                    &measuring,
                     &job.genes,
                     job.seed,
                     job.steps,
@@ -351,12 +448,18 @@ impl Silence {
 }
 
 impl HostProcess {
-    fn start(isolation: &Isolation, file: &Path, probe: bool) -> std::io::Result<Self> {
+    fn start(
+        isolation: &Isolation,
+        file: &Path,
+        probe: bool,
+        attachments: &Attachments,
+    ) -> std::io::Result<Self> {
         let mut cmd = Command::new(&isolation.binary);
         cmd.arg(HOST_COMMAND)
             .arg(file)
             .arg("--memory-limit-mb")
-            .arg(isolation.memory_limit_mb.to_string());
+            .arg(isolation.memory_limit_mb.to_string())
+            .args(attachments.args());
         if probe {
             cmd.arg("--probe");
         }
@@ -435,9 +538,10 @@ impl Drop for HostProcess {
 
 /// Waits for a host's first message: the manifest, or why the plugin did
 /// not load.
-fn handshake(host: &mut HostProcess, file: &Path) -> Result<Manifest, LoadError> {
+fn handshake(host: &mut HostProcess, file: &Path) -> Result<Probed, LoadError> {
     match host.next(LOAD_DEADLINE) {
-        Ok(Reply::Loaded(manifest)) => Ok(*manifest),
+        Ok(Reply::Loaded(manifest)) => Ok(Probed::Species(manifest)),
+        Ok(Reply::LoadedFitness(manifest)) => Ok(Probed::Fitness(manifest)),
         Ok(Reply::LoadFailed { kind, reason }) => Err(LoadError {
             path: file.to_path_buf(),
             kind: LoadErrorKind::from_name(&kind),
@@ -454,6 +558,15 @@ fn handshake(host: &mut HostProcess, file: &Path) -> Result<Manifest, LoadError>
     }
 }
 
+/// What a probe found in a file that loaded.
+#[derive(Debug, Clone)]
+pub enum Probed {
+    /// A species, with its manifest.
+    Species(Box<Manifest>),
+    /// A fitness plugin, with its manifest.
+    Fitness(Box<FitnessManifest>),
+}
+
 fn crashed(file: &Path, reason: String) -> LoadError {
     LoadError {
         path: file.to_path_buf(),
@@ -466,7 +579,7 @@ fn crashed(file: &Path, reason: String) -> LoadError {
 /// the results for the [`probe`] of each that follows (until the file
 /// changes). Loading a folder of plugins then costs one probe's time.
 pub fn probe_all(isolation: &Isolation, files: &[PathBuf]) {
-    let results: Vec<(PathBuf, Option<Stamp>, Result<Manifest, LoadError>)> =
+    let results: Vec<(PathBuf, Option<Stamp>, Result<Probed, LoadError>)> =
         thread::scope(|scope| {
             let running: Vec<_> = files
                 .iter()
@@ -499,13 +612,13 @@ impl Stamp {
 
 /// Results of [`probe_all`], by file and version.
 #[allow(clippy::type_complexity)]
-static PROBED: Mutex<Vec<(PathBuf, Stamp, Result<Manifest, LoadError>)>> = Mutex::new(Vec::new());
+static PROBED: Mutex<Vec<(PathBuf, Stamp, Result<Probed, LoadError>)>> = Mutex::new(Vec::new());
 
 /// Loads `file` in a child process and returns its manifest, or the load
 /// error (the plugin's own, or how the child crashed or hung), within
 /// [`LOAD_DEADLINE`]. A result [`probe_all`] found for this version of the
 /// file is used once instead.
-pub fn probe(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> {
+pub fn probe(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
     let stamp = Stamp::of(file);
     {
         let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
@@ -519,8 +632,8 @@ pub fn probe(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> 
     probe_now(isolation, file)
 }
 
-fn probe_now(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> {
-    let mut host = HostProcess::start(isolation, file, true)
+fn probe_now(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
+    let mut host = HostProcess::start(isolation, file, true, &Attachments::default())
         .map_err(|e| crashed(file, format!("cannot start a process for it: {e}")))?;
     // The host is killed as it drops.
     handshake(&mut host, file)
@@ -531,6 +644,7 @@ fn probe_now(isolation: &Isolation, file: &Path) -> Result<Manifest, LoadError> 
 pub struct Sandbox {
     isolation: Isolation,
     file: PathBuf,
+    attachments: Attachments,
     host: Mutex<Option<HostProcess>>,
     deadline: Duration,
 }
@@ -542,12 +656,19 @@ impl std::fmt::Debug for Sandbox {
 }
 
 impl Sandbox {
-    /// A sandbox for `file`; `deadline` is how long one evaluation may run
-    /// without any news from the child before it is stopped.
-    pub fn new(isolation: &Isolation, file: &Path, deadline: Duration) -> Self {
+    /// A sandbox for `file` with the fitness plugins of `attachments`;
+    /// `deadline` is how long one evaluation may run without any news from
+    /// the child before it is stopped.
+    pub fn new(
+        isolation: &Isolation,
+        file: &Path,
+        attachments: Attachments,
+        deadline: Duration,
+    ) -> Self {
         Self {
             isolation: isolation.clone(),
             file: file.to_path_buf(),
+            attachments,
             host: Mutex::new(None),
             deadline,
         }
@@ -558,7 +679,12 @@ impl Sandbox {
     /// and restarted; the evaluations that were running when it did are
     /// retried one at a time, so that the fault lands on the individual that
     /// caused it, and every other evaluation keeps its result.
-    pub fn evaluate(&self, jobs: &[Job], threads: usize) -> Vec<Result<Measured, Fault>> {
+    pub fn evaluate(
+        &self,
+        jobs: &[Job],
+        threads: usize,
+        active: &[bool],
+    ) -> Vec<Result<Measured, Fault>> {
         let mut results: Vec<Option<Result<Measured, Fault>>> = vec![None; jobs.len()];
         let mut pending: Vec<usize> = (0..jobs.len()).collect();
         // Retried alone after a fault: only these can be blamed.
@@ -568,7 +694,8 @@ impl Sandbox {
                 Some(s) => (vec![s], true),
                 None => (std::mem::take(&mut pending), false),
             };
-            match self.run_batch(jobs, &batch, if alone { 1 } else { threads }, &mut results) {
+            let threads = if alone { 1 } else { threads };
+            match self.run_batch(jobs, &batch, threads, active, &mut results) {
                 Ok(()) => {}
                 Err((silence, in_flight)) => {
                     if alone {
@@ -609,16 +736,20 @@ impl Sandbox {
         jobs: &[Job],
         batch: &[usize],
         threads: usize,
+        active: &[bool],
         results: &mut [Option<Result<Measured, Fault>>],
     ) -> Result<(), (Silence, Vec<usize>)> {
         let mut guard = self.host.lock().unwrap_or_else(|e| e.into_inner());
         if guard.is_none() {
-            let mut host = HostProcess::start(&self.isolation, &self.file, false).map_err(|e| {
-                (
-                    Silence::Ended(format!("could not start ({e})")),
-                    batch.to_vec(),
-                )
-            })?;
+            let mut host =
+                HostProcess::start(&self.isolation, &self.file, false, &self.attachments).map_err(
+                    |e| {
+                        (
+                            Silence::Ended(format!("could not start ({e})")),
+                            batch.to_vec(),
+                        )
+                    },
+                )?;
             handshake(&mut host, &self.file)
                 .map_err(|e| (Silence::Ended(e.reason), batch.to_vec()))?;
             *guard = Some(host);
@@ -629,6 +760,7 @@ impl Sandbox {
         let request = Request::Evaluate {
             jobs: batch.iter().map(|&i| jobs[i].clone()).collect(),
             threads,
+            active: active.to_vec(),
         };
         let mut in_flight: Vec<usize> = Vec::new();
         let outcome = host.request(&request).and_then(|()| loop {

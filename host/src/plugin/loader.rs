@@ -14,12 +14,24 @@ use std::{
 };
 
 use abi_stable::library::{lib_header_from_path, LibraryError, RootModule};
-use phenotype_api::abi::{abi_version, init_species_module, SpeciesModuleRef};
+use phenotype_api::{
+    abi::{abi_version, init_species_module, SpeciesModuleRef},
+    fitness::{init_fitness_module, FitnessModuleRef},
+};
 
 use super::{
+    fitness::{Attached, FitnessPlugin},
     path::{is_shared_library, PluginPath},
     species::{Origin, Species},
 };
+
+/// What one plugin file holds: a species or a fitness plugin.
+pub enum Plugin {
+    /// A species.
+    Species(Species),
+    /// A fitness plugin.
+    Fitness(FitnessPlugin),
+}
 
 /// Why a file did not give a species.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -96,10 +108,21 @@ impl fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
-/// Every species loaded so far and every file that failed.
+/// Every species and fitness plugin loaded so far and every file that failed.
+///
+/// Each species is held with the fitness plugins that apply to it attached
+/// ([`Species::with_fitness`]); `bare` keeps it without, so that attaching
+/// again (a fitness plugin appeared, settings changed) starts from the
+/// species' own terms.
 #[derive(Debug, Default)]
 pub struct Catalog {
     species: Vec<Arc<Species>>,
+    bare: Vec<Arc<Species>>,
+    fitness: Vec<Arc<FitnessPlugin>>,
+    /// The user's fitness plugin settings: (plugin id, setting id, value).
+    fitness_settings: Vec<(String, String, String)>,
+    /// Why a fitness plugin does not apply to a species, per (plugin, species).
+    unapplied: Vec<(String, String, String)>,
     errors: Vec<LoadError>,
     /// Every file tried, by canonical path, with what it looked like then.
     seen: HashMap<PathBuf, Fingerprint>,
@@ -131,12 +154,18 @@ pub struct Rescan {
     pub replaced: Vec<String>,
     /// Files that failed (new errors).
     pub failed: Vec<PathBuf>,
+    /// A fitness plugin appeared or was replaced (so every species it
+    /// applies to is listed in `replaced`).
+    pub fitness_changed: bool,
 }
 
 impl Rescan {
     /// True when nothing changed.
     pub fn is_empty(&self) -> bool {
-        self.added.is_empty() && self.replaced.is_empty() && self.failed.is_empty()
+        self.added.is_empty()
+            && self.replaced.is_empty()
+            && self.failed.is_empty()
+            && !self.fitness_changed
     }
 }
 
@@ -162,7 +191,83 @@ impl Catalog {
         for f in files {
             catalog.load_file(&f);
         }
+        catalog.attach();
         catalog
+    }
+
+    /// Sets the fitness plugins' settings (`(plugin id, setting id,
+    /// value)`), checked against what the loaded plugins declare, and
+    /// attaches the plugins again with them.
+    pub fn set_fitness_settings(
+        &mut self,
+        settings: Vec<(String, String, String)>,
+    ) -> Result<(), String> {
+        for (plugin, setting, _) in &settings {
+            let Some(p) = self.fitness.iter().find(|p| p.id() == plugin) else {
+                let known: Vec<&str> = self.fitness.iter().map(|p| p.id()).collect();
+                return Err(format!(
+                    "--fitness-setting: no fitness plugin `{plugin}` is loaded (loaded: {})",
+                    if known.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        known.join(", ")
+                    }
+                ));
+            };
+            if !p
+                .manifest()
+                .settings
+                .iter()
+                .any(|s| s.id.as_str() == setting)
+            {
+                let known: Vec<&str> = p
+                    .manifest()
+                    .settings
+                    .iter()
+                    .map(|s| s.id.as_str())
+                    .collect();
+                return Err(format!(
+                    "--fitness-setting: fitness plugin `{plugin}` has no setting `{setting}` (it has: {})",
+                    if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                ));
+            }
+        }
+        self.fitness_settings = settings;
+        self.attach();
+        Ok(())
+    }
+
+    /// The user's settings of fitness plugin `id`, `(setting id, value)`.
+    fn settings_of(&self, id: &str) -> Vec<(String, String)> {
+        self.fitness_settings
+            .iter()
+            .filter(|(p, _, _)| p == id)
+            .map(|(_, s, v)| (s.clone(), v.clone()))
+            .collect()
+    }
+
+    /// Attaches to every species the fitness plugins that apply to it, in
+    /// load order, and records why the others do not.
+    fn attach(&mut self) {
+        self.unapplied.clear();
+        let mut attached = Vec::with_capacity(self.bare.len());
+        for bare in &self.bare {
+            let mut plugins = Vec::new();
+            for p in &self.fitness {
+                match p.applies_to(bare.manifest()) {
+                    Ok(()) => plugins.push(Attached::new(Arc::clone(p), &self.settings_of(p.id()))),
+                    Err(why) => self
+                        .unapplied
+                        .push((p.id().to_owned(), bare.id().to_owned(), why)),
+                }
+            }
+            attached.push(if plugins.is_empty() {
+                Arc::clone(bare)
+            } else {
+                Arc::new(bare.with_fitness(plugins))
+            });
+        }
+        self.species = attached;
     }
 
     /// The plugin files of one search-path entry (a folder, or one file). A
@@ -207,19 +312,34 @@ impl Catalog {
                 match self.seen.get(&key) {
                     None => {
                         let errors = self.errors.len();
+                        let fitness = self.fitness.len();
                         match self.load_file(&file) {
                             Some(s) => report.added.push(s.id().to_owned()),
                             None if self.errors.len() > errors => report.failed.push(file.clone()),
-                            None => {}
+                            None => report.fitness_changed |= self.fitness.len() > fitness,
                         }
                     }
                     Some(before) if Some(*before) != now => {
                         self.errors.retain(|e| canonical(&e.path) != key);
                         self.seen.remove(&key);
                         let loaded = self
-                            .species
+                            .bare
                             .iter()
                             .position(|s| s.origin() == &Origin::File(file.clone()));
+                        let fitness = self.fitness.iter().position(|p| p.origin() == &file);
+                        if let Some(index) = fitness {
+                            match self.reload_fitness(&file, index) {
+                                Ok(()) => report.fitness_changed = true,
+                                Err(e) => {
+                                    report.failed.push(file.clone());
+                                    self.errors.push(e);
+                                }
+                            }
+                            if let Some(f) = now {
+                                self.seen.insert(key, f);
+                            }
+                            continue;
+                        }
                         match loaded {
                             Some(index) => match self.reload(&file, index) {
                                 Ok(id) => report.replaced.push(id),
@@ -229,10 +349,11 @@ impl Catalog {
                                 }
                             },
                             None => {
-                                if self.load_file(&file).is_some() {
-                                    if let Some(s) = self.species.last() {
-                                        report.added.push(s.id().to_owned());
-                                    }
+                                let fitness = self.fitness.len();
+                                if let Some(s) = self.load_file(&file) {
+                                    report.added.push(s.id().to_owned());
+                                } else if self.fitness.len() > fitness {
+                                    report.fitness_changed = true;
                                 } else {
                                     report.failed.push(file.clone());
                                 }
@@ -246,6 +367,19 @@ impl Catalog {
                 }
             }
         }
+        if !report.is_empty() {
+            let fitness_changed = report.fitness_changed;
+            self.attach();
+            // Every species' terms may have changed with a fitness plugin.
+            if fitness_changed {
+                for s in &self.species {
+                    let id = s.id().to_owned();
+                    if !report.added.contains(&id) && !report.replaced.contains(&id) {
+                        report.replaced.push(id);
+                    }
+                }
+            }
+        }
         report
     }
 
@@ -255,7 +389,7 @@ impl Catalog {
     fn reload(&mut self, file: &Path, index: usize) -> Result<String, LoadError> {
         let species = open_species(file)?;
         let id = species.id().to_owned();
-        let old_id = self.species[index].id().to_owned();
+        let old_id = self.bare[index].id().to_owned();
         if id != old_id {
             if let Some(other) = self.get(&id) {
                 return Err(LoadError::new(
@@ -268,8 +402,31 @@ impl Catalog {
                 ));
             }
         }
-        self.species[index] = Arc::new(species);
+        self.bare[index] = Arc::new(species);
         Ok(id)
+    }
+
+    /// Loads a new build of the fitness plugin at `index` from `file`.
+    fn reload_fitness(&mut self, file: &Path, index: usize) -> Result<(), LoadError> {
+        match open_plugin(file)? {
+            Plugin::Fitness(p) => {
+                let others = self
+                    .fitness
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| *i != index)
+                    .map(|(_, p)| Arc::clone(p))
+                    .collect::<Vec<_>>();
+                check_fitness_unique(file, &p, &others)?;
+                self.fitness[index] = Arc::new(p);
+                Ok(())
+            }
+            Plugin::Species(_) => Err(LoadError::new(
+                file,
+                LoadErrorKind::DuplicateId,
+                "the new build is a species, where a fitness plugin was: restart cet to load it",
+            )),
+        }
     }
 
     /// Loads one plugin file, recording the species or the error. A file
@@ -282,11 +439,22 @@ impl Catalog {
         if let Some(f) = Fingerprint::of(file) {
             self.seen.insert(key, f);
         }
-        match open_species(file).and_then(|s| self.check_unique(file, s)) {
-            Ok(species) => {
+        let opened = open_plugin(file).and_then(|p| match p {
+            Plugin::Species(s) => self.check_unique(file, s).map(Plugin::Species),
+            Plugin::Fitness(f) => {
+                check_fitness_unique(file, &f, &self.fitness).map(|()| Plugin::Fitness(f))
+            }
+        });
+        match opened {
+            Ok(Plugin::Species(species)) => {
                 let species = Arc::new(species);
+                self.bare.push(Arc::clone(&species));
                 self.species.push(Arc::clone(&species));
                 Some(species)
+            }
+            Ok(Plugin::Fitness(plugin)) => {
+                self.fitness.push(Arc::new(plugin));
+                None
             }
             Err(e) => {
                 self.errors.push(e);
@@ -296,7 +464,7 @@ impl Catalog {
     }
 
     fn check_unique(&self, file: &Path, species: Species) -> Result<Species, LoadError> {
-        match self.get(species.id()) {
+        match self.bare.iter().find(|s| s.id() == species.id()) {
             Some(first) => Err(LoadError::new(
                 file,
                 LoadErrorKind::DuplicateId,
@@ -320,10 +488,59 @@ impl Catalog {
         self.species.iter().find(|s| s.id() == id)
     }
 
+    /// The loaded fitness plugins, in load order.
+    pub fn fitness_plugins(&self) -> &[Arc<FitnessPlugin>] {
+        &self.fitness
+    }
+
+    /// Why fitness plugins do not apply to species: `(plugin id, species
+    /// id, reason)`, one per pair that does not.
+    pub fn unapplied(&self) -> &[(String, String, String)] {
+        &self.unapplied
+    }
+
     /// The files that gave no species.
     pub fn errors(&self) -> &[LoadError] {
         &self.errors
     }
+}
+
+/// A fitness plugin's id, and every function id, must be new among the
+/// `loaded` ones: a clash is an error naming both files.
+fn check_fitness_unique(
+    file: &Path,
+    plugin: &FitnessPlugin,
+    loaded: &[Arc<FitnessPlugin>],
+) -> Result<(), LoadError> {
+    for other in loaded {
+        if other.id() == plugin.id() {
+            return Err(LoadError::new(
+                file,
+                LoadErrorKind::DuplicateId,
+                format!(
+                    "fitness plugin `{}` is already loaded from {}; this copy is ignored",
+                    plugin.id(),
+                    other.origin().display()
+                ),
+            ));
+        }
+        for f in plugin.manifest().functions.iter() {
+            if other.manifest().functions.iter().any(|o| o.id == f.id) {
+                return Err(LoadError::new(
+                    file,
+                    LoadErrorKind::DuplicateId,
+                    format!(
+                        "fitness function `{}` is also declared by fitness plugin `{}` ({}): \
+                         function ids must be unique across plugins; this plugin is ignored",
+                        f.id,
+                        other.id(),
+                        other.origin().display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn canonical(path: &Path) -> PathBuf {
@@ -338,6 +555,22 @@ fn canonical(path: &Path) -> PathBuf {
 /// otherwise crash the tool. A unique name also makes the system load a new
 /// build rather than hand back the library already open.
 pub fn open_species(file: &Path) -> Result<Species, LoadError> {
+    match open_plugin(file)? {
+        Plugin::Species(s) => Ok(s),
+        Plugin::Fitness(f) => Err(not_a_species(file, &f)),
+    }
+}
+
+fn not_a_species(file: &Path, f: &FitnessPlugin) -> LoadError {
+    LoadError::new(
+        file,
+        LoadErrorKind::NotASpecies,
+        format!("fitness plugin `{}`, not a species", f.id()),
+    )
+}
+
+/// Opens a plugin file of either kind (see [`open_species`]).
+pub fn open_plugin(file: &Path) -> Result<Plugin, LoadError> {
     // With isolation on, the file is first loaded in a child process: a
     // plugin that crashes or hangs while loading fails there, not here.
     if let Some(isolation) = super::isolation::isolation() {
@@ -345,12 +578,20 @@ pub fn open_species(file: &Path) -> Result<Species, LoadError> {
             super::isolation::probe(isolation, file)?;
         }
     }
-    open_in_process(file)
+    open_plugin_in_process(file)
 }
 
-/// Opens a plugin file in this process (what a plugin host does, and what
-/// [`open_species`] does after the probe).
+/// Opens a species plugin file in this process (what a plugin host does).
 pub fn open_in_process(file: &Path) -> Result<Species, LoadError> {
+    match open_plugin_in_process(file)? {
+        Plugin::Species(s) => Ok(s),
+        Plugin::Fitness(f) => Err(not_a_species(file, &f)),
+    }
+}
+
+/// Opens a plugin file of either kind in this process (what a plugin host
+/// does, and what [`open_plugin`] does after the probe).
+pub fn open_plugin_in_process(file: &Path) -> Result<Plugin, LoadError> {
     if !file.exists() {
         return Err(LoadError::new(
             file,
@@ -378,8 +619,21 @@ pub fn open_in_process(file: &Path) -> Result<Species, LoadError> {
         e.path = file.to_path_buf();
         e
     })?;
-    Species::from_module(module, Origin::File(file.to_path_buf()))
-        .map_err(|reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason))
+    match module {
+        Module::Species(m) => {
+            Species::from_module(m, Origin::File(file.to_path_buf())).map(Plugin::Species)
+        }
+        Module::Fitness(m) => {
+            FitnessPlugin::from_module(m, file.to_path_buf()).map(Plugin::Fitness)
+        }
+    }
+    .map_err(|reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason))
+}
+
+/// An opened root module of either kind.
+enum Module {
+    Species(SpeciesModuleRef),
+    Fitness(FitnessModuleRef),
 }
 
 /// Copies a plugin file into a fresh private folder (created by `tempfile`:
@@ -398,12 +652,14 @@ fn private_copy(file: &Path) -> std::io::Result<(tempfile::TempDir, PathBuf)> {
 }
 
 /// Opens one library and initialises its root module, with every check.
-fn open_file(file: &Path) -> Result<SpeciesModuleRef, LoadError> {
+fn open_file(file: &Path) -> Result<Module, LoadError> {
     let header = lib_header_from_path(file).map_err(|e| library_error(file, e, None))?;
     let consts = header.root_mod_consts();
     let plugin_version = header.version_strings().to_string();
-    let ours = SpeciesModuleRef::CONSTANTS;
-    if consts.base_name().as_str() != ours.base_name().as_str() {
+    let species = SpeciesModuleRef::CONSTANTS.base_name().as_str();
+    let fitness = FitnessModuleRef::CONSTANTS.base_name().as_str();
+    let base = consts.base_name().as_str();
+    if base != species && base != fitness {
         return Err(LoadError::new(
             file,
             LoadErrorKind::NotASpecies,
@@ -432,7 +688,15 @@ fn open_file(file: &Path) -> Result<SpeciesModuleRef, LoadError> {
     }
     // Both directions of the series: a newer plugin by abi_stable's own
     // check, an older one by the reversed check in phenotype-api.
-    init_species_module(header).map_err(|e| library_error(file, e, Some(&plugin_version)))
+    if base == fitness {
+        init_fitness_module(header)
+            .map(Module::Fitness)
+            .map_err(|e| library_error(file, e, Some(&plugin_version)))
+    } else {
+        init_species_module(header)
+            .map(Module::Species)
+            .map_err(|e| library_error(file, e, Some(&plugin_version)))
+    }
 }
 
 /// Turns abi_stable's error into one line a user can act on. `plugin_version`

@@ -9,7 +9,10 @@ use phenotype_api::{
     Joint, Manifest, Point3, Rotation, ViewKind,
 };
 
-use super::output::{cap_draw_list, check_draw_list, DrawLimits};
+use super::{
+    fitness::{Attached, Evaluators, Exposed},
+    output::{cap_draw_list, check_draw_list, DrawLimits},
+};
 
 /// Where a species came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -82,11 +85,20 @@ fn plugin_result<T>(
 }
 
 /// A species whose manifest has been read and validated.
+///
+/// With fitness plugins attached ([`Species::with_fitness`]) its manifest
+/// lists their functions after the species' own, so that everything that
+/// weights, logs or shows terms treats them alike.
+#[derive(Clone)]
 pub struct Species {
     manifest: Manifest,
     module: SpeciesModuleRef,
     origin: Origin,
     notes: Vec<String>,
+    /// How many of `manifest.fitness` are the species' own (the rest come
+    /// from `attached`, in order).
+    own_terms: usize,
+    attached: Vec<Attached>,
 }
 
 impl fmt::Debug for Species {
@@ -111,11 +123,86 @@ impl Species {
             .map_err(|e| format!("invalid manifest: {e}"))?;
         let (manifest, notes) = degrade_unknown(manifest);
         Ok(Self {
+            own_terms: manifest.fitness.len(),
             manifest,
             module,
             origin,
             notes,
+            attached: Vec::new(),
         })
+    }
+
+    /// This species with `plugins` attached (replacing any attached
+    /// before), each plugin's functions listed after the species' own terms
+    /// in the order given. The caller checks that each applies
+    /// ([`super::FitnessPlugin::applies_to`]); a plugin with a function id
+    /// the species already has is left out, with a note.
+    pub fn with_fitness(&self, plugins: Vec<Attached>) -> Species {
+        let mut species = self.clone();
+        species.manifest.fitness.truncate(self.own_terms);
+        species.attached.clear();
+        for a in plugins {
+            let functions = &a.plugin.manifest().functions;
+            if let Some(clash) = functions
+                .iter()
+                .find(|f| species.manifest.fitness_index(&f.id).is_some())
+            {
+                species.notes.push(format!(
+                    "fitness plugin `{}` ({}) is not used: `{}` is already a fitness term here",
+                    a.plugin.id(),
+                    a.plugin.origin().display(),
+                    clash.id
+                ));
+                continue;
+            }
+            species.manifest.fitness.extend(functions.iter().cloned());
+            species.attached.push(a);
+        }
+        species
+    }
+
+    /// The fitness plugins attached, in the order of their terms.
+    pub fn fitness_plugins(&self) -> &[Attached] {
+        &self.attached
+    }
+
+    /// Which attached plugins measure in evaluations, in attachment order.
+    pub fn active_plugins(&self) -> Vec<bool> {
+        self.attached.iter().map(|a| a.active).collect()
+    }
+
+    /// This species with only the attached plugins of `active` measuring
+    /// (missing entries: off). Their terms stay in the list; an inactive
+    /// plugin's read 0.
+    pub fn with_active_plugins(&self, active: &[bool]) -> Species {
+        let mut species = self.clone();
+        for (i, a) in species.attached.iter_mut().enumerate() {
+            a.active = active.get(i).copied().unwrap_or(false);
+        }
+        species
+    }
+
+    /// The plugins that have a term with a positive weight in `weights`
+    /// (the species' term order): the ones worth running.
+    pub fn weighted_plugins(&self, weights: &[f32]) -> Vec<bool> {
+        let mut offset = self.own_terms;
+        self.attached
+            .iter()
+            .map(|a| {
+                let n = a.plugin.manifest().functions.len();
+                let used = weights
+                    .get(offset..offset + n)
+                    .is_some_and(|w| w.iter().any(|w| *w > 0.0));
+                offset += n;
+                used
+            })
+            .collect()
+    }
+
+    /// Number of the species' own fitness terms (the first of
+    /// [`Self::fitness_count`]).
+    pub fn own_fitness_count(&self) -> usize {
+        self.own_terms
     }
 
     /// What this host could not honour in the manifest (constants a newer
@@ -150,7 +237,8 @@ impl Species {
         self.manifest.genes.len()
     }
 
-    /// Number of fitness terms a phenotype reports.
+    /// Number of fitness terms a phenotype reports: the species' own and
+    /// those of attached fitness plugins.
     pub fn fitness_count(&self) -> usize {
         self.manifest.fitness.len()
     }
@@ -158,7 +246,31 @@ impl Species {
     /// Builds a phenotype. `genes` must have [`Self::gene_count`] values in
     /// `[0, 1]`; the host's genotype library guarantees it, and this checks it
     /// again so no caller can hand a plugin garbage.
+    ///
+    /// A phenotype to show: attached fitness plugins do not measure it
+    /// (their terms read 0); [`Self::build_measured`] is for evaluations.
     pub fn build(&self, genes: &[f32], seed: u64) -> Result<Phenotype, Fault> {
+        self.build_inner(genes, seed, None)
+    }
+
+    /// [`Self::build`] for an evaluation of `duration` seconds in steps of
+    /// `dt`, measured by every active attached fitness plugin.
+    pub fn build_measured(
+        &self,
+        genes: &[f32],
+        seed: u64,
+        duration: f32,
+        dt: f32,
+    ) -> Result<Phenotype, Fault> {
+        self.build_inner(genes, seed, Some((duration, dt)))
+    }
+
+    fn build_inner(
+        &self,
+        genes: &[f32],
+        seed: u64,
+        measured: Option<(f32, f32)>,
+    ) -> Result<Phenotype, Fault> {
         if genes.len() != self.gene_count() {
             return Err(Fault::BadOutput {
                 call: "build",
@@ -179,8 +291,9 @@ impl Species {
             "build",
             (self.module.build())(RSlice::from_slice(genes), seed),
         )?;
-        Ok(Phenotype {
+        let mut phenotype = Phenotype {
             inner,
+            own_terms: self.own_terms,
             fitness_count: self.fitness_count(),
             descriptor_count: if self.has(Capabilities::DESCRIPTORS) {
                 self.manifest.descriptors.len()
@@ -188,22 +301,82 @@ impl Species {
                 0
             },
             skeleton: self.has(Capabilities::SKELETON),
-        })
+            evaluators: None,
+        };
+        if let Some((duration, dt)) = measured.filter(|_| self.attached.iter().any(|a| a.active)) {
+            let joints = phenotype.skeleton()?.unwrap_or_default();
+            let evaluators = Evaluators::begin(
+                &self.attached,
+                &self.manifest,
+                self.own_terms,
+                &joints,
+                duration,
+                dt,
+            )?;
+            phenotype.evaluators = Some(Box::new(Observing {
+                evaluators,
+                rotations: vec![Rotation::IDENTITY; joints.len()],
+                picture: DrawList::new(),
+            }));
+        }
+        Ok(phenotype)
     }
+}
+
+/// The fitness plugins measuring one phenotype, and the scratch space
+/// their observations are gathered in (no allocation per step).
+struct Observing {
+    evaluators: Evaluators,
+    rotations: Vec<Rotation>,
+    picture: DrawList,
 }
 
 /// One live phenotype of a loaded species.
 pub struct Phenotype {
     inner: PhenotypeBox,
+    own_terms: usize,
     fitness_count: usize,
     descriptor_count: usize,
     skeleton: bool,
+    evaluators: Option<Box<Observing>>,
 }
 
 impl Phenotype {
-    /// Advances by `dt` seconds.
+    /// Advances by `dt` seconds (and shows attached fitness plugins what
+    /// the phenotype exposes after the step).
     pub fn step(&mut self, dt: f32) -> Result<(), Fault> {
-        plugin_result("step", self.inner.step(dt))
+        plugin_result("step", self.inner.step(dt))?;
+        if let Some(mut observing) = self.evaluators.take() {
+            let result = self.observe(&mut observing, dt);
+            self.evaluators = Some(observing);
+            result?;
+        }
+        Ok(())
+    }
+
+    fn observe(&self, o: &mut Observing, dt: f32) -> Result<(), Fault> {
+        use phenotype_api::Needs;
+        let needs = o.evaluators.needs;
+        let head = if needs.contains(Needs::HEAD) {
+            self.head()?
+        } else {
+            None
+        };
+        let mut root = Point3::default();
+        if needs.contains(Needs::POSE) && !o.rotations.is_empty() {
+            self.pose_into(&mut root, &mut o.rotations)?;
+        }
+        let picture = o.evaluators.wants_picture(dt);
+        if picture {
+            self.draw(&mut o.picture, &DrawLimits::default())?;
+        }
+        let exposed = Exposed {
+            head,
+            root,
+            rotations: &o.rotations,
+            picture: picture.then_some(&o.picture),
+        };
+        o.evaluators.observe(dt, &exposed)
     }
 
     /// Draws into `out` (cleared first) and checks the result: every point and
@@ -220,8 +393,9 @@ impl Phenotype {
         Ok(warning)
     }
 
-    /// Writes the raw fitness terms into `out` (one per declared function) and
-    /// checks that each is finite.
+    /// Writes the raw fitness terms into `out` (one per declared function,
+    /// the species' own then those of attached fitness plugins) and checks
+    /// that each is finite.
     pub fn fitness(&self, out: &mut [f32]) -> Result<(), Fault> {
         if out.len() != self.fitness_count {
             return Err(Fault::BadOutput {
@@ -234,15 +408,28 @@ impl Phenotype {
             });
         }
         out.fill(0.0);
+        let own = &mut out[..self.own_terms];
         plugin_result(
             "fitness",
-            self.inner.fitness(RSliceMut::from_mut_slice(out)),
+            self.inner.fitness(RSliceMut::from_mut_slice(own)),
         )?;
-        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+        if let Some(i) = own.iter().position(|v| !v.is_finite()) {
             return Err(Fault::BadOutput {
                 call: "fitness",
                 problem: format!("term {i} is {}", out[i]),
             });
+        }
+        if let Some(o) = &self.evaluators {
+            let descriptor = if o
+                .evaluators
+                .needs
+                .contains(phenotype_api::Needs::DESCRIPTORS)
+            {
+                self.descriptor()?
+            } else {
+                Vec::new()
+            };
+            o.evaluators.finish(out, self.own_terms, &descriptor)?;
         }
         Ok(())
     }
@@ -308,10 +495,18 @@ impl Phenotype {
     pub fn pose(&self, joints: usize) -> Result<(Point3, Vec<Rotation>), Fault> {
         let mut root = Point3::default();
         let mut rotations = vec![Rotation::IDENTITY; joints];
+        self.pose_into(&mut root, &mut rotations)?;
+        Ok((root, rotations))
+    }
+
+    /// [`Self::pose`] into the caller's space (`rotations` as long as the
+    /// skeleton; reset to the identity first).
+    fn pose_into(&self, root: &mut Point3, rotations: &mut [Rotation]) -> Result<(), Fault> {
+        *root = Point3::default();
+        rotations.fill(Rotation::IDENTITY);
         plugin_result(
             "pose",
-            self.inner
-                .pose(&mut root, RSliceMut::from_mut_slice(&mut rotations)),
+            self.inner.pose(root, RSliceMut::from_mut_slice(rotations)),
         )?;
         if !root.is_finite() {
             return Err(Fault::BadOutput {
@@ -325,10 +520,10 @@ impl Phenotype {
                 problem: format!("joint {i}'s rotation {:?} is not finite", rotations[i]),
             });
         }
-        for r in &mut rotations {
+        for r in rotations.iter_mut() {
             *r = Rotation::new(r.x, r.y, r.z, r.w);
         }
-        Ok((root, rotations))
+        Ok(())
     }
 }
 

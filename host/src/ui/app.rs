@@ -451,7 +451,7 @@ impl CetApp {
         let problems = catalog.errors().iter().filter(|e| !e.is_note()).count();
         let header = format!(
             "Plugins ({} loaded, {} problems)",
-            catalog.species().len(),
+            catalog.species().len() + catalog.fitness_plugins().len(),
             problems
         );
         egui::CollapsingHeader::new(header)
@@ -472,6 +472,27 @@ impl CetApp {
                     for n in s.notes() {
                         ui.label(RichText::new(n).color(Color32::GRAY).small());
                     }
+                }
+                for p in catalog.fitness_plugins() {
+                    let m = p.manifest();
+                    let applies: Vec<&str> = catalog
+                        .species()
+                        .iter()
+                        .filter(|s| s.fitness_plugins().iter().any(|a| a.plugin.id() == p.id()))
+                        .map(|s| s.id())
+                        .collect();
+                    ui.label(format!("{} (fitness)", p.id()))
+                        .on_hover_text(format!(
+                            "{}\n{}\napplies to: {}\n{}",
+                            m.name,
+                            m.explanation,
+                            if applies.is_empty() {
+                                "no loaded species".to_owned()
+                            } else {
+                                applies.join(", ")
+                            },
+                            p.origin().display()
+                        ));
                 }
                 for e in catalog.errors() {
                     let color = if e.is_note() {
@@ -517,7 +538,30 @@ impl CetApp {
             .on_hover_text("The biological clock: seconds each generation lives before the engine evaluates it");
         if !m.fitness.is_empty() {
             ui.label(RichText::new("Fitness weights").strong());
+            // Where each term after the species' own comes from.
+            let own = species.own_fitness_count();
+            let sources: Vec<String> = species
+                .fitness_plugins()
+                .iter()
+                .flat_map(|a| {
+                    let p = &a.plugin;
+                    let source =
+                        format!("\n(fitness plugin `{}`, {})", p.id(), p.origin().display());
+                    std::iter::repeat_n(source, p.manifest().functions.len())
+                })
+                .collect();
             for (i, f) in m.fitness.iter().enumerate() {
+                if i == own {
+                    ui.label(RichText::new("From fitness plugins").small().weak())
+                        .on_hover_text(
+                            "Fitness functions from fitness plugins that apply to this species; \
+                             0 leaves them out",
+                        );
+                }
+                let doc = match i.checked_sub(own).and_then(|k| sources.get(k)) {
+                    Some(source) => format!("{}{source}", f.doc),
+                    None => f.doc.to_string(),
+                };
                 let (tag, color) = if f.sense == FitnessSense::PENALTY {
                     ("penalty", Color32::from_rgb(255, 130, 110))
                 } else {
@@ -527,13 +571,16 @@ impl CetApp {
                     ui.label(RichText::new(tag).color(color).small());
                     if let Some(w) = s.weights.get_mut(i) {
                         ui.add(egui::Slider::new(w, 0.0..=5.0).text(f.label.as_str()))
-                            .on_hover_text(f.doc.as_str());
+                            .on_hover_text(doc);
                     }
                 });
             }
         }
         // Novelty, for species that say what their behaviour is.
         if !m.descriptors.is_empty() && m.fitness_index(crate::explore::novelty::ID).is_none() {
+            if species.own_fitness_count() < m.fitness.len() {
+                ui.label(RichText::new("From the tool").small().weak());
+            }
             ui.horizontal(|ui| {
                 ui.label(
                     RichText::new("reward")

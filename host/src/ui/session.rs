@@ -279,6 +279,17 @@ impl Session {
     /// and loads them without a restart. A rebuilt species keeps its
     /// population (genes matched by id) and its settings where they still fit.
     pub fn rescan_plugins(&mut self) -> Rescan {
+        // Each species' term ids before, to keep the weights of the terms
+        // that remain (a fitness plugin appearing adds terms to many).
+        let terms_before: HashMap<String, Vec<String>> = self
+            .catalog
+            .species()
+            .iter()
+            .map(|s| {
+                let ids = s.manifest().fitness.iter().map(|f| f.id.to_string());
+                (s.id().to_owned(), ids.collect())
+            })
+            .collect();
         let report = self.catalog.rescan(&self.plugin_path);
         for id in &report.replaced {
             let Some(species) = self.catalog.get(id).cloned() else {
@@ -294,14 +305,42 @@ impl Session {
                 fresh.duration = old.duration;
                 fresh.user_weight = old.user_weight;
                 fresh.gesture = old.gesture;
+                fresh.novelty_weight = old.novelty_weight;
+                if let Some(before) = terms_before.get(id) {
+                    for (term, w) in before.iter().zip(&old.weights) {
+                        if let Some(i) = manifest.fitness_index(term) {
+                            fresh.weights[i] = *w;
+                        }
+                    }
+                }
                 state.faults = 0;
             }
         }
         for id in &report.added {
             self.notify(false, format!("new species `{id}` loaded"));
         }
-        for id in &report.replaced {
-            self.notify(false, format!("species `{id}` reloaded from its new build"));
+        if report.fitness_changed {
+            let ids: Vec<&str> = self
+                .catalog
+                .fitness_plugins()
+                .iter()
+                .map(|p| p.id())
+                .collect();
+            self.notify(
+                false,
+                format!(
+                    "fitness plugins changed (now: {}); the species' fitness terms were updated",
+                    if ids.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        ids.join(", ")
+                    }
+                ),
+            );
+        } else {
+            for id in &report.replaced {
+                self.notify(false, format!("species `{id}` reloaded from its new build"));
+            }
         }
         for file in &report.failed {
             let reason = self
@@ -977,6 +1016,9 @@ impl Session {
                 ind.fitness = Some(rating);
             }
         }
+        if let (Some(species), Some(state)) = (self.species(), self.state()) {
+            pop.weights = crate::genotype::term_weights(species, &state.settings.weights);
+        }
         match pop.save(path) {
             Ok(()) => {
                 let text = format!("saved {} individuals to {}", pop.len(), path.display());
@@ -1385,6 +1427,8 @@ impl Session {
             let Some(population) = population else {
                 continue;
             };
+            let mut population = population.clone();
+            population.weights = crate::genotype::term_weights(species, &state.settings.weights);
             snapshot.insert(format!("{id}.toml"), Some(population.to_toml()));
             let s = &state.settings;
             let gesture = match &s.gesture {
