@@ -5,8 +5,11 @@
 //! traced into a 32 x 32 occupancy grid spanning the picture, centred on its
 //! mean x; the grid is compared with its mirror image. A picture scores the
 //! share of occupied cells whose mirror cell (or one beside it) is occupied
-//! too, 1 for a perfectly symmetric one; the raw value is the mean over the
-//! evaluation. Where the picture sits does not matter, only its
+//! too, times the share of cells left empty: a grid filled edge to edge is
+//! its own mirror image whatever is drawn, and evolution found that at once
+//! (trees grown into a tangle filling the frame), so a tangle scores
+//! nothing and a clear symmetric shape close to 1. The raw value is the
+//! mean over the evaluation. Where the picture sits does not matter, only its
 //! shape.
 
 use phenotype_api::{
@@ -38,7 +41,8 @@ impl FitnessPlugin for Symmetry {
             .explanation(
                 "A reward for pictures that look the same in a mirror held upright: the share \
                  of the picture's occupied cells (a 32 x 32 grid centred on it) whose mirror \
-                 cell is occupied too. Plane species only.",
+                 cell is occupied too, times the share left empty (a tangle filling the frame \
+                 scores nothing). Plane species only.",
             )
             .needs(Needs::PICTURE.with(Needs::PLANE))
             .function(FitnessInfo::reward(
@@ -111,7 +115,7 @@ fn segment(out: &mut Vec<(f32, f32)>, a: (f32, f32), b: (f32, f32)) {
 
 /// Mirror symmetry of a traced picture about the vertical through its mean
 /// x: the share of its occupied grid cells whose mirror cell (or one beside
-/// it) is occupied too.
+/// it) is occupied too, times the share of cells left empty.
 fn symmetry(points: &[(f32, f32)]) -> Option<f32> {
     if points.is_empty() {
         return None;
@@ -144,11 +148,14 @@ fn symmetry(points: &[(f32, f32)]) -> Option<f32> {
             }
         }
     }
-    Some(if occupied == 0 {
-        1.0
-    } else {
-        matched as f32 / occupied as f32
-    })
+    if occupied == 0 {
+        return None;
+    }
+    // A grid filled edge to edge is its own mirror image whatever the
+    // strokes: scale by the share left empty, so that a tangle filling the
+    // picture scores nothing and a shape does.
+    let fill = occupied as f32 / (GRID * GRID) as f32;
+    Some(matched as f32 / occupied as f32 * (1.0 - fill))
 }
 
 impl Evaluator for Measure {
@@ -198,6 +205,21 @@ mod tests {
         let el = score(|l| l.polyline([(0.2, 1.0), (0.2, 0.0), (0.8, 0.0)], white, 0.01));
         assert!(v > 0.9, "{v}");
         assert!(el < 0.6 * v, "{el} vs {v}");
+    }
+
+    #[test]
+    fn a_picture_filling_the_frame_scores_nothing() {
+        let white = Rgba::WHITE;
+        // Random-looking crossing strokes, dense enough to fill every cell.
+        let tangle = score(|l| {
+            for k in 0..200 {
+                let a = (k as f32 * 0.618).fract();
+                let b = (k as f32 * 0.377).fract();
+                l.line((a, 0.0), (b, 1.0), white, 0.01);
+                l.line((0.0, a), (1.0, b), white, 0.01);
+            }
+        });
+        assert!(tangle < 0.05, "{tangle}");
     }
 
     #[test]
