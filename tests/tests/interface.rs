@@ -698,3 +698,48 @@ fn a_fitness_plugin_s_function_is_weighted_beside_the_species_own() {
     assert_eq!(species.manifest().fitness[1].id.as_str(), "symmetry");
     assert_eq!(session.state().unwrap().settings.weights, vec![1.0, 2.5]);
 }
+
+/// Right-drags across window `index` by `dx` points, as a user orbits.
+fn orbit(h: &mut Harness<'static, CetApp>, index: usize, dx: f32) {
+    let rect = h.get_by_label(&format!("individual {index}")).rect();
+    let start = rect.center();
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Secondary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(start));
+    h.event(press(start, true));
+    h.run_steps(2);
+    for k in 1..=10 {
+        h.event(egui::Event::PointerMoved(
+            start + egui::vec2(dx * k as f32 / 10.0, 0.0),
+        ));
+        h.run_steps(1);
+    }
+    h.event(press(start + egui::vec2(dx, 0.0), false));
+    h.run_steps(2);
+}
+
+#[test]
+fn each_3d_window_orbits_its_own_camera_unless_all_are_asked_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = cet_e2e::plugin("species-figure3d-morph");
+    std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
+    let mut h = cet_e2e::app(dir.path(), Some("figure3d-morph"), 3, |_| {});
+    h.run_steps(2);
+    let species = h.state().session.species().unwrap().id().to_owned();
+    let yaw = |h: &Harness<'static, CetApp>, i| h.state().camera(&species, i).unwrap().yaw;
+    let (a, b) = (yaw(&h, 1), yaw(&h, 2));
+    orbit(&mut h, 1, 80.0);
+    assert_ne!(yaw(&h, 1), a, "the orbited window turned");
+    assert_eq!(yaw(&h, 2), b, "the others did not");
+    h.state_mut().set_cameras_together(true);
+    orbit(&mut h, 1, -60.0);
+    let turned = yaw(&h, 1);
+    assert_ne!(turned, b);
+    for i in [0, 2, 5] {
+        assert_eq!(yaw(&h, i), turned, "window {i} turned with it");
+    }
+}

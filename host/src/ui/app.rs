@@ -35,7 +35,10 @@ pub struct CetApp {
     /// The interface state and logic.
     pub session: Session,
     cells: Vec<Cell>,
-    cameras: HashMap<String, Camera>,
+    /// Per species, each window's 3D camera.
+    cameras: HashMap<String, Vec<Camera>>,
+    /// Orbiting or zooming one 3D window moves every window's camera.
+    cameras_together: bool,
     genomes: BTreeSet<usize>,
     asexual_tool: bool,
     gesture_tool: bool,
@@ -185,6 +188,7 @@ impl CetApp {
             session,
             cells: Vec::new(),
             cameras: HashMap::new(),
+            cameras_together: false,
             genomes: BTreeSet::new(),
             asexual_tool: false,
             gesture_tool: false,
@@ -378,6 +382,8 @@ impl CetApp {
             {
                 ui.separator();
                 ui.weak("right-drag a window to orbit, scroll to zoom");
+                ui.checkbox(&mut self.cameras_together, "all windows")
+                    .on_hover_text("Orbit and zoom every window's camera together");
             }
         });
         // The message row is always there and one line high, so a message
@@ -820,11 +826,11 @@ impl CetApp {
         }
         let view = species.manifest().view;
         let camera_key = species.id().to_owned();
-        let mut camera = *self
-            .cameras
-            .entry(camera_key.clone())
-            .or_insert_with(|| Camera::for_view(&view));
         let n = self.session.live().len().min(MAX_INTERFACE_POPULATION);
+        let mut cameras = self.cameras.remove(&camera_key).unwrap_or_default();
+        if cameras.len() < n {
+            cameras.resize(n, Camera::for_view(&view));
+        }
         if self.cells.len() != n {
             self.cells.resize_with(n, || Cell {
                 list: DrawList::new(),
@@ -847,9 +853,24 @@ impl CetApp {
                 area.min + Vec2::new(col as f32 * (size.x + 8.0), row as f32 * (size.y + 8.0));
             let rect = Rect::from_min_size(min, size);
             let id = ids.get(i).copied().unwrap_or(i as u64);
-            self.cell(ui, i, id, rect, &view, &mut camera, dt);
+            let before = cameras[i];
+            self.cell(ui, i, id, rect, &view, &mut cameras[i], dt);
+            if self.cameras_together && cameras[i] != before {
+                let moved = cameras[i];
+                cameras.iter_mut().for_each(|c| *c = moved);
+            }
         }
-        self.cameras.insert(camera_key, camera);
+        self.cameras.insert(camera_key, cameras);
+    }
+
+    /// The 3D camera of window `index` of species `species`, once shown.
+    pub fn camera(&self, species: &str, index: usize) -> Option<Camera> {
+        self.cameras.get(species)?.get(index).copied()
+    }
+
+    /// Makes orbiting one window move every window's camera (or not).
+    pub fn set_cameras_together(&mut self, together: bool) {
+        self.cameras_together = together;
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1309,11 +1330,8 @@ impl CetApp {
                     }
                     Purpose::Export => {
                         if let Some(i) = self.export_index.take() {
-                            let camera = self
-                                .session
-                                .species()
-                                .and_then(|s| self.cameras.get(s.id()))
-                                .copied();
+                            let camera =
+                                self.session.species().and_then(|s| self.camera(s.id(), i));
                             let options = Options {
                                 format: self.export.format,
                                 timing: Timing {
