@@ -16,7 +16,7 @@
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
-use articulated::{declare_figure, Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style};
+use articulated::{declare_figure, term, Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style};
 use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
 
 /// The picture space: the figure stands at x = 0 on the ground line y = 0;
@@ -34,8 +34,28 @@ pub const SHIN: f32 = 0.45;
 /// a little apart.
 pub const HIP_SPREAD: f32 = 0.2;
 
-/// The largest joint swing, radians either side of rest (60 degrees).
+/// The largest hip swing, radians either side of rest (60 degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
+
+/// The largest knee swing, degrees either side of straight: 40, less than
+/// the hips' 60. Wider knee swings mostly fold the legs under the figure;
+/// with them the population's mean travel at generation 30 reached 3 units
+/// on fewer runs (seeds 1-10: 5 of 10, against 9 of 10 at 40 degrees).
+pub const MAX_KNEE_DEGREES: f32 = 40.0;
+
+/// The base frequency's range, Hz: from a walk to a quick trot. Brisker
+/// than the other articulated species' (0.3 to 1.5 Hz): the evolved
+/// walkers of the wider range all climbed to its top, and the slow half
+/// bred shufflers.
+pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
+
+/// The default fitness weights: travel, head-up 0.5, gesture, flip 3 and
+/// head bumps 0.05. With flip at 1, fast gaits that rock and fall won
+/// (seeds 1-10 at generation 30: mean flip above 1 on three); at 3, mean
+/// travel is 3 units or more with flip at most 1 and head-up at least 0.6
+/// on 9 of seeds 1-10 and 6 of seeds 11-20 (seeds 1, 2, 3: travel 4.29,
+/// 4.23, 3.11; flip .53, .77, .55; head-up .90, .94, .94).
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -117,16 +137,24 @@ impl Species for Figure2d {
                  marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
-            .gene(articulated::frequency_gene("every joint"));
+            .gene({
+                let mut g = articulated::frequency_gene("every joint");
+                (g.min, g.max) = FREQUENCY;
+                g
+            });
         for (id, label) in JOINTS {
             m = m
-                .gene(
-                    articulated::amplitude_gene(
+                .gene({
+                    let mut g = articulated::amplitude_gene(
                         &format!("{id}-amplitude"),
                         &format!("{label} amplitude"),
                     )
-                    .doc("How far the joint swings either side of rest"),
-                )
+                    .doc("How far the joint swings either side of rest");
+                    if id.ends_with("knee") {
+                        g.max = MAX_KNEE_DEGREES;
+                    }
+                    g
+                })
                 .gene(articulated::ratio_gene(
                     &format!("{id}-frequency"),
                     &format!("{label} frequency"),
@@ -137,7 +165,7 @@ impl Species for Figure2d {
                         .doc("Where in its swing the joint starts"),
                 );
         }
-        declare_figure(m, articulated::fitness::BIPED_WEIGHTS)
+        declare_figure(m, WEIGHTS)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }
@@ -165,6 +193,21 @@ mod tests {
             g.extend([a, r, p]);
         }
         g.extend([0.0, 0.5]);
+        from_old(&g)
+    }
+
+    /// A genome first written for the old gene ranges (base frequency 0.3
+    /// to 1.5 Hz, knees swinging up to 60 degrees), read as the same
+    /// rhythm in today's ranges (a knee swing beyond today's largest is cut
+    /// to it).
+    fn from_old(old: &[f32]) -> Vec<f32> {
+        let mut g = old.to_vec();
+        let hz = 0.3 + 1.2 * old[gene::FREQUENCY];
+        g[gene::FREQUENCY] = ((hz - FREQUENCY.0) / (FREQUENCY.1 - FREQUENCY.0)).clamp(0.0, 1.0);
+        for knee in [1, 3] {
+            let at = gene::JOINT + gene::PER_JOINT * knee;
+            g[at] = (old[at] * 60.0 / MAX_KNEE_DEGREES).min(1.0);
+        }
         g
     }
 
@@ -219,7 +262,13 @@ mod tests {
         assert_eq!(kind("left-hip-frequency"), GeneKind::CHOICE);
         assert_eq!(kind("right-knee-phase"), GeneKind::ANGLE);
         let amplitude = &m.genes[m.gene_index("left-knee-amplitude").unwrap()];
-        assert_eq!((amplitude.min, amplitude.max), (0.0, 60.0));
+        assert_eq!((amplitude.min, amplitude.max), (0.0, MAX_KNEE_DEGREES));
+        let hip = &m.genes[m.gene_index("right-hip-amplitude").unwrap()];
+        assert_eq!((hip.min, hip.max), (0.0, 60.0));
+        let frequency = &m.genes[m.gene_index("frequency").unwrap()];
+        assert_eq!((frequency.min, frequency.max), FREQUENCY);
+        let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
+        assert_eq!(weights, WEIGHTS);
         assert!(m.capabilities.contains(Capabilities::HEAD));
         assert!(m.capabilities.contains(Capabilities::SKELETON));
         // The walker's joints read as they did before the gene table.
@@ -299,10 +348,10 @@ mod tests {
     /// antiphase, knees free): the legs take turns, each foot planted while
     /// it sweeps back and lifted while it swings forward.
     fn stepper() -> Vec<f32> {
-        vec![
+        from_old(&[
             0.655, 0.507, 0.5, 0.846, 0.689, 0.5, 0.280, 0.507, 0.5, 0.346, 0.647, 0.5, 0.903, 0.0,
             0.5,
-        ]
+        ])
     }
 
     #[test]
@@ -357,7 +406,7 @@ mod tests {
             0.803, 0.973, 0.737, 0.701, 0.060, 0.828, 0.004, 0.618, 0.884, 0.221, 0.084, 0.226,
             0.966, 0.0, 0.5,
         ];
-        let mut f = figure(&hopper);
+        let mut f = figure(&from_old(&hopper));
         let (mut airborne, mut hops, mut was_up) = (0.0, 0, false);
         for _ in 0..1200 {
             f.advance(SUBSTEP);
