@@ -823,6 +823,112 @@ mod tests {
         assert!(s.terms()[term::HEAD_UP] > 0.1, "{:?}", s.terms());
     }
 
+    /// A hand-built four-legged gait: two body segments, two pairs of
+    /// one-segment legs on the backbone (front and hind), the other genes
+    /// found by a search (random genomes, then hill climbing) for travel
+    /// with little flip, the head off the ground and every foot stepping.
+    fn walker() -> Vec<f32> {
+        vec![
+            0.375,
+            0.5643406,
+            0.5,
+            0.11548593,
+            0.21976495,
+            0.059625853,
+            0.71741956,
+            0.125,
+            0.5920335,
+            0.4041689,
+            0.65701926,
+            0.39214075,
+            0.28291905,
+            0.749469,
+            0.10823613,
+            0.792888,
+            0.13729498,
+            0.9754978,
+            0.5493154,
+            0.030532956,
+            0.6589436,
+            0.9763267,
+            0.7340185,
+            0.120731875,
+            0.35816,
+            0.25234115,
+            0.0030669235,
+            0.19710551,
+            0.94450516,
+            0.8204591,
+            0.08440639,
+            0.7313486,
+            0.6520894,
+            0.20034349,
+            0.7518781,
+            0.79170114,
+            0.22474374,
+            0.96660095,
+            0.13357803,
+            0.62943345,
+            0.77791464,
+            0.19621558,
+            0.0,
+            0.5,
+        ]
+    }
+
+    #[test]
+    fn four_legs_walk_far_stepping_without_turning_over() {
+        let v = grow_from(&walker());
+        assert_eq!((v.body_segments, v.limb_pairs, v.limb_segments), (2, 2, 1));
+        let mut q = figure(&walker());
+        let feet: Vec<usize> = {
+            let (front, hind) = q.behaviour().feet();
+            front.iter().chain(hind).copied().collect()
+        };
+        assert_eq!(feet, [3, 4, 5, 6]);
+        // Per foot: time on the ground, how far it slid there, and how
+        // often it lifted off.
+        let (mut down, mut slid, mut lifts) = ([0.0f32; 4], [0.0f32; 4], [0u32; 4]);
+        let mut last = [None::<glam::Vec3>; 4];
+        let mut lowest_up = 1.0f32;
+        for _ in 0..1200 {
+            q.advance(articulated::SUBSTEP);
+            lowest_up = lowest_up.min((q.body().orientation() * glam::Vec3::Y).y);
+            for (k, &node) in feet.iter().enumerate() {
+                let p = q.body().nodes()[node];
+                if p.y < 0.003 {
+                    down[k] += articulated::SUBSTEP;
+                    slid[k] += last[k].map_or(0.0, |x| {
+                        let d = p - x;
+                        (d.x * d.x + d.z * d.z).sqrt()
+                    });
+                    last[k] = Some(p);
+                } else {
+                    lifts[k] += u32::from(last[k].is_some());
+                    last[k] = None;
+                }
+            }
+        }
+        let t = q.terms();
+        assert!(t[term::TRAVEL] > 3.0, "{t:?}");
+        assert!(t[term::FLIP] < 0.25, "{t:?}");
+        assert!(
+            t[term::HEAD_UP] > 0.25 && t[term::HEAD_BUMP] == 0.0,
+            "{t:?}"
+        );
+        assert!(lowest_up > 0.8, "it stays on its feet: {lowest_up}");
+        // It steps: every foot lifts off again and again and carries the
+        // animal a good part of the time, and the feet hold, not skate.
+        for k in 0..4 {
+            assert!(
+                lifts[k] >= 8 && down[k] > 2.0,
+                "foot {k}: {lifts:?} {down:?}"
+            );
+        }
+        let total: f32 = slid.iter().sum();
+        assert!(total < 0.4 * t[term::TRAVEL], "slid {slid:?} {t:?}");
+    }
+
     #[test]
     fn gesture_rewards_a_head_that_follows_the_stroke() {
         assert_eq!(
