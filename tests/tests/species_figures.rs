@@ -6,9 +6,9 @@
 //! about a turn or less, under half of generation 0's, while its mean score
 //! rises. Where a species meets issue 9's targets on every seed, the test
 //! holds it to them: the last generation's mean travel at least 3 units and
-//! mean flip at most 1 turn (the two variable-morphology species), mean
-//! head-up at least 0.6 (stick figure 2D). Stick figure 2D's travel and the
-//! Vertebrates' travel and flip still miss them on some seeds (issue 9).
+//! mean flip at most 1 turn (stick figure 2D and the two variable-morphology
+//! species), mean head-up at least 0.6 (stick figure 2D). The Vertebrates'
+//! travel and flip still miss them on some seeds (issue 9).
 
 use cet_e2e::{arg, cet_ok, plugin, read_log};
 
@@ -48,14 +48,14 @@ struct Targets {
 }
 
 /// Per species, in [`FIGURES`] order. Measured (gen 30, seeds 1, 2, 3):
-/// figure2d head-up .82/.81/.90 (travel 2.57/4.46/2.96, flip .67/1.09/.70);
+/// figure2d travel 4.29/4.23/3.11, flip .53/.77/.55, head-up .90/.94/.94;
 /// figure2d-morph travel 6.55/9.90/20.75, flip .72/.65/.88; figure3d-morph
 /// travel 5.68/4.53/5.99, flip .41/.46/.73; vertebrates travel
 /// 3.03/2.57/4.02, flip 1.12/.47/1.54.
 const TARGETS: [Targets; 4] = [
     Targets {
-        travel: None,
-        flip: None,
+        travel: Some(3.0),
+        flip: Some(1.0),
         head_up: Some(0.6),
     },
     Targets {
