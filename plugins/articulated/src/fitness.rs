@@ -33,11 +33,6 @@ pub const IDS: [&str; term::COUNT] = ["travel", "head-up", "gesture", "flip", "h
 /// tumblers by lowering it; head bumps cost a little.
 pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05];
 
-/// The defaults for an upright biped: as [`DEFAULT_WEIGHTS`], and a raised
-/// head counts too (for figures whose reach runs along a horizontal body,
-/// head-up says little, so the others leave it at 0).
-pub const BIPED_WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 1.0, 0.05];
-
 /// The head counts as touching the ground below this height.
 pub const HEAD_TOUCH: f32 = 0.02;
 
