@@ -238,33 +238,12 @@ pub mod __private {
 #[macro_export]
 macro_rules! export_species {
     ($species:ty) => {
-        /// The root module of this crate's species, for static linking.
-        pub fn species_module() -> $crate::abi::SpeciesModuleRef {
-            // Built once: the module table lives for the whole process.
-            static MODULE: ::std::sync::OnceLock<$crate::abi::SpeciesModuleRef> =
-                ::std::sync::OnceLock::new();
-            *MODULE.get_or_init($crate::module_of::<$species>)
-        }
-
-        // The symbol name is the one `abi_stable` looks up
-        // (`abi_stable::library::ROOT_MODULE_LOADER_NAME`); a test in
-        // phenotype-api keeps the two equal.
-        #[doc(hidden)]
-        #[allow(non_upper_case_globals)]
-        #[unsafe(no_mangle)]
-        pub static _1as_0lib_1header_0root_bmodule_bloader: $crate::__private::LibHeader = {
-            extern "C" fn load_root_module() -> $crate::__private::RootModuleResult {
-                $crate::__private::__call_root_module_loader(species_module)
-            }
-            // SAFETY: the constructor returns the root module of type
-            // `SpeciesModuleRef`, the type given here.
-            unsafe {
-                $crate::__private::LibHeader::from_constructor::<$crate::abi::SpeciesModuleRef>(
-                    load_root_module,
-                    $crate::__private::CheckTypeLayout::Yes,
-                )
-            }
-        };
+        $crate::__export_root_module!(
+            /// The root module of this crate's species, for static linking.
+            species_module,
+            $crate::abi::SpeciesModuleRef,
+            $crate::module_of::<$species>
+        );
     };
 }
 
@@ -281,24 +260,43 @@ macro_rules! export_species {
 #[macro_export]
 macro_rules! export_fitness {
     ($plugin:ty) => {
-        /// The root module of this crate's fitness plugin, for static linking.
-        pub fn fitness_module() -> $crate::fitness::FitnessModuleRef {
-            static MODULE: ::std::sync::OnceLock<$crate::fitness::FitnessModuleRef> =
-                ::std::sync::OnceLock::new();
-            *MODULE.get_or_init($crate::fitness_module_of::<$plugin>)
+        $crate::__export_root_module!(
+            /// The root module of this crate's fitness plugin, for static linking.
+            fitness_module,
+            $crate::fitness::FitnessModuleRef,
+            $crate::fitness_module_of::<$plugin>
+        );
+    };
+}
+
+/// What both export macros generate: `pub fn $getter()`, the root module of
+/// type `$module` built once by `$make`, and the exported symbol through
+/// which the host loads it.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_root_module {
+    ($(#[$doc:meta])* $getter:ident, $module:ty, $make:expr) => {
+        $(#[$doc])*
+        pub fn $getter() -> $module {
+            // Built once: the module table lives for the whole process.
+            static MODULE: ::std::sync::OnceLock<$module> = ::std::sync::OnceLock::new();
+            *MODULE.get_or_init($make)
         }
 
+        // The symbol name is the one `abi_stable` looks up
+        // (`abi_stable::library::ROOT_MODULE_LOADER_NAME`); a test in
+        // phenotype-api keeps the two equal.
         #[doc(hidden)]
         #[allow(non_upper_case_globals)]
         #[unsafe(no_mangle)]
         pub static _1as_0lib_1header_0root_bmodule_bloader: $crate::__private::LibHeader = {
             extern "C" fn load_root_module() -> $crate::__private::RootModuleResult {
-                $crate::__private::__call_root_module_loader(fitness_module)
+                $crate::__private::__call_root_module_loader($getter)
             }
             // SAFETY: the constructor returns the root module of type
-            // `FitnessModuleRef`, the type given here.
+            // `$module`, the type given here.
             unsafe {
-                $crate::__private::LibHeader::from_constructor::<$crate::fitness::FitnessModuleRef>(
+                $crate::__private::LibHeader::from_constructor::<$module>(
                     load_root_module,
                     $crate::__private::CheckTypeLayout::Yes,
                 )
