@@ -1,0 +1,262 @@
+//! The Explore view: the archive as a map over two descriptor axes, the hovered elite running live, and the coverage and QD-score graph.
+
+use super::*;
+
+impl CetApp {
+    /// The exploration's archive as a map over two chosen descriptors, each
+    /// cell coloured by the best score of the elites that fall in it; click
+    /// a cell to put its best elite into the population.
+    pub(super) fn explore_view(&mut self, ui: &mut egui::Ui) {
+        let Some(species) = self.session.species().cloned() else {
+            return;
+        };
+        let descriptors = &species.manifest().descriptors;
+        let labels: Vec<&str> = descriptors.iter().map(|d| d.label.as_str()).collect();
+        ui.horizontal(|ui| {
+            ui.heading("Exploring");
+            if ui.button("Stop exploring").clicked() {
+                self.session.stop_explore();
+            }
+            let (x, y) = &mut self.explore_axes;
+            for (name, axis) in [("across", x), ("up", y)] {
+                *axis = (*axis).min(labels.len().saturating_sub(1));
+                egui::ComboBox::from_label(name)
+                    .selected_text(labels.get(*axis).copied().unwrap_or("-"))
+                    .show_ui(ui, |ui| {
+                        for (i, l) in labels.iter().enumerate() {
+                            ui.selectable_value(axis, i, *l);
+                        }
+                    });
+            }
+        });
+        let Some((archive, progress)) = self.session.exploration() else {
+            return;
+        };
+        let Some(last) = progress.last() else {
+            ui.label("evaluating the first batch…");
+            return;
+        };
+        ui.label(format!(
+            "{} evaluations · {} cells filled ({:.1}%) · QD-score {:.2} · best {:.4}",
+            last.evaluations,
+            last.filled,
+            100.0 * last.coverage,
+            last.qd_score,
+            last.best
+        ));
+        let Some(archive) = archive else {
+            return;
+        };
+        let grid = archive.grid();
+        let n = grid.per_axis;
+        let (ax, ay) = self.explore_axes;
+        // The best elite per map cell, over the other descriptors.
+        let mut best: Vec<Option<(f32, u64)>> = vec![None; n * n];
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (cell, e) in archive.elites() {
+            let c = grid.coordinates(cell);
+            let (Some(&cx), Some(&cy)) = (c.get(ax), c.get(ay)) else {
+                continue;
+            };
+            let slot = &mut best[cy * n + cx];
+            if slot.is_none_or(|(s, _)| e.score > s) {
+                *slot = Some((e.score, e.individual.id));
+            }
+            lo = lo.min(e.score);
+            hi = hi.max(e.score);
+        }
+        // The map on the left, the hovered elite and the graphs on the right.
+        let panel = (ui.available_width() * 0.36).clamp(180.0, 360.0);
+        let side = (ui.available_width() - panel - 12.0)
+            .min(ui.available_height() - 30.0)
+            .max(60.0);
+        let progress: Vec<Progress> = progress.to_vec();
+        let mut hovered = None;
+        let mut picked = None;
+        ui.horizontal_top(|ui| {
+            let (rect, response) = ui.allocate_exact_size(Vec2::splat(side), Sense::click());
+            let painter = ui.painter_at(rect);
+            painter.rect_filled(rect, 0.0, Color32::from_gray(20));
+            let cell = side / n as f32;
+            for cy in 0..n {
+                for cx in 0..n {
+                    let r = Rect::from_min_size(
+                        egui::pos2(
+                            rect.left() + cx as f32 * cell,
+                            rect.bottom() - (cy + 1) as f32 * cell,
+                        ),
+                        Vec2::splat(cell),
+                    )
+                    .shrink(1.0);
+                    if let Some((score, id)) = best[cy * n + cx] {
+                        let t = if hi > lo {
+                            (score - lo) / (hi - lo)
+                        } else {
+                            1.0
+                        };
+                        let color = Color32::from_rgb(
+                            (40.0 + 215.0 * t) as u8,
+                            (60.0 + 120.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+                            (200.0 * (1.0 - t)) as u8,
+                        );
+                        painter.rect_filled(r, 1.0, color);
+                        if response.hovered() && response.hover_pos().is_some_and(|p| r.contains(p))
+                        {
+                            painter.rect_stroke(
+                                r,
+                                1.0,
+                                Stroke::new(2.0, Color32::WHITE),
+                                egui::StrokeKind::Inside,
+                            );
+                            response.clone().on_hover_text(format!(
+                                "elite {id}: score {score:.4}\nclick to add it to the population"
+                            ));
+                            hovered = Some(id);
+                            if response.clicked() {
+                                picked = Some(id);
+                            }
+                        }
+                    } else {
+                        painter.rect_filled(r, 1.0, Color32::from_gray(34));
+                    }
+                }
+            }
+            ui.vertical(|ui| {
+                self.preview_elite(ui, &species, archive_elite(&self.session, hovered), panel);
+                explore_plot(ui, &progress, panel);
+            });
+        });
+        ui.weak(format!(
+            "{} across, {} up; colour: score, blue (low) to red (high); hover a cell to see its \
+             best elite run",
+            labels.get(ax).copied().unwrap_or("-"),
+            labels.get(ay).copied().unwrap_or("-")
+        ));
+        if let Some(id) = picked {
+            self.session.adopt_elite(id);
+        }
+    }
+
+    /// The hovered elite (or the last one hovered) running live in a
+    /// `side`-wide window.
+    pub(super) fn preview_elite(
+        &mut self,
+        ui: &mut egui::Ui,
+        species: &crate::plugin::Species,
+        hovered: Option<(u64, Vec<f32>)>,
+        side: f32,
+    ) {
+        if let Some((id, genes)) = hovered {
+            if self.preview.as_ref().is_none_or(|p| p.id != id) {
+                let (phenotype, fault) = match species.build(&genes, id) {
+                    Ok(p) => (Some(p), None),
+                    Err(f) => (None, Some(f.to_string())),
+                };
+                self.preview = Some(Preview {
+                    id,
+                    phenotype,
+                    fault,
+                    list: DrawList::new(),
+                    scratch: Vec::new(),
+                    target: None,
+                    accumulator: 0.0,
+                });
+            }
+        }
+        let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 4.0, Color32::from_gray(24));
+        let Some(preview) = &mut self.preview else {
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "hover a cell",
+                egui::FontId::proportional(12.0),
+                ui.visuals().weak_text_color(),
+            );
+            return;
+        };
+        let view = species.manifest().view;
+        let dt = ui.input(|i| i.stable_dt).clamp(0.0, 0.1);
+        if let Some(p) = &mut preview.phenotype {
+            preview.accumulator += dt;
+            while preview.accumulator >= crate::engine::STEP_DT {
+                preview.accumulator -= crate::engine::STEP_DT;
+                if let Err(f) = p.step(crate::engine::STEP_DT) {
+                    preview.fault = Some(f.to_string());
+                    break;
+                }
+            }
+            if preview.fault.is_some() {
+                preview.phenotype = None;
+            }
+        }
+        if let Some(p) = &preview.phenotype {
+            if p.draw(&mut preview.list, &self.limits).is_ok() {
+                if view.kind == ViewKind::SPACE {
+                    if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &preview.list)
+                    {
+                        preview.target = Some(view::follow(preview.target, seen, dt));
+                    }
+                }
+                let camera = Camera::for_view(&view);
+                let projection = Projection::new(
+                    &view,
+                    render::viewport(rect),
+                    &camera,
+                    preview.target.unwrap_or(Vec3::ZERO),
+                );
+                render::paint(&painter, &projection, &preview.list, &mut preview.scratch);
+            }
+        }
+        if let Some(f) = &preview.fault {
+            painter.text(
+                rect.left_top() + Vec2::new(6.0, 6.0),
+                egui::Align2::LEFT_TOP,
+                f,
+                egui::FontId::proportional(11.0),
+                Color32::from_rgb(255, 120, 110),
+            );
+        }
+        painter.text(
+            rect.left_top() + Vec2::new(6.0, 4.0),
+            egui::Align2::LEFT_TOP,
+            format!("elite {}", preview.id),
+            egui::FontId::proportional(11.0),
+            Color32::from_gray(200),
+        );
+    }
+}
+
+/// The genes of elite `id` of the running exploration, if any.
+pub(super) fn archive_elite(session: &Session, id: Option<u64>) -> Option<(u64, Vec<f32>)> {
+    let id = id?;
+    let (archive, _) = session.exploration()?;
+    archive?
+        .elites()
+        .find(|(_, e)| e.individual.id == id)
+        .map(|(_, e)| (id, e.individual.genes.clone()))
+}
+
+/// Coverage (%) and QD-score of an exploration over its evaluations.
+pub(super) fn explore_plot(ui: &mut egui::Ui, progress: &[Progress], width: f32) {
+    use egui_plot::{Legend, Line, Plot, PlotPoints};
+    let coverage: PlotPoints = progress
+        .iter()
+        .map(|p| [p.evaluations as f64, 100.0 * p.coverage])
+        .collect();
+    let top = progress.last().map_or(1.0, |p| p.qd_score.max(1e-9));
+    let qd: PlotPoints = progress
+        .iter()
+        .map(|p| [p.evaluations as f64, 100.0 * p.qd_score / top])
+        .collect();
+    Plot::new("explore")
+        .width(width)
+        .height(width * 0.6)
+        .legend(Legend::default())
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            plot.line(Line::new("coverage %", coverage).color(Color32::from_rgb(100, 180, 255)));
+            plot.line(Line::new("QD-score (% of now)", qd).color(Color32::from_rgb(255, 180, 80)));
+        });
+}

@@ -1,0 +1,139 @@
+//! The genome windows: one slider per gene in its real units, and the Export row.
+
+use super::*;
+
+impl CetApp {
+    pub(super) fn genome_windows(&mut self, ctx: &egui::Context) {
+        let Some(species) = self.session.species().cloned() else {
+            return;
+        };
+        let m = species.manifest();
+        let open: Vec<usize> = self.genomes.iter().copied().collect();
+        for i in open {
+            let Some(ind) = self
+                .session
+                .population()
+                .and_then(|p| p.individuals.get(i))
+                .cloned()
+            else {
+                self.genomes.remove(&i);
+                continue;
+            };
+            let mut keep = true;
+            // It opens beside its individual, not in a corner.
+            let beside = self
+                .cells
+                .get(i)
+                .and_then(|c| c.picture)
+                .map_or(egui::pos2(240.0, 40.0), |r| {
+                    r.left_top() + Vec2::new(24.0, 24.0)
+                });
+            egui::Window::new(format!("Genome of #{}", ind.id))
+                .id(egui::Id::unique(("genome", i)))
+                .default_pos(beside)
+                .open(&mut keep)
+                .resizable(false)
+                .default_width(280.0)
+                .show(ctx, |ui| {
+                    let parents = lineage(&ind.parents);
+                    ui.weak(format!("generation {} · {parents}", ind.generation));
+                    self.export_row(ui, i, &species);
+                    egui::ScrollArea::vertical()
+                        .max_height(420.0)
+                        .show(ui, |ui| {
+                            for (g, info) in m.genes.iter().enumerate() {
+                                let mut v = ind.genes.get(g).copied().unwrap_or(0.0);
+                                let changed = ui
+                                    .add(gene_slider(&mut v, info))
+                                    .on_hover_text(gene_tooltip(info))
+                                    .changed();
+                                if changed {
+                                    self.session.set_gene(i, g, v);
+                                }
+                            }
+                        });
+                });
+            if !keep {
+                self.genomes.remove(&i);
+            }
+        }
+    }
+
+    /// The Export row of individual `i`'s genome window: format, seconds,
+    /// size and the button that asks where to write.
+    pub(super) fn export_row(
+        &mut self,
+        ui: &mut egui::Ui,
+        i: usize,
+        species: &crate::plugin::Species,
+    ) {
+        let skeletal = species.has(phenotype_api::Capabilities::SKELETON);
+        if self.export.format.is_skeletal() && !skeletal {
+            self.export.format = Format::Gif;
+        }
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_id_salt(("export format", i))
+                .selected_text(self.export.format.name())
+                .width(60.0)
+                .show_ui(ui, |ui| {
+                    for f in Format::ALL {
+                        if f.is_skeletal() && !skeletal {
+                            continue;
+                        }
+                        ui.selectable_value(&mut self.export.format, f, f.name());
+                    }
+                });
+            ui.add(
+                egui::DragValue::new(&mut self.export.seconds)
+                    .range(0.2..=crate::export::MAX_SECONDS)
+                    .speed(0.1)
+                    .suffix(" s"),
+            )
+            .on_hover_text("Seconds of animation (a still shows this moment)");
+            if !self.export.format.is_skeletal() {
+                ui.add(
+                    egui::DragValue::new(&mut self.export.width)
+                        .range(16..=crate::export::MAX_SIDE),
+                );
+                ui.label("×");
+                ui.add(
+                    egui::DragValue::new(&mut self.export.height)
+                        .range(16..=crate::export::MAX_SIDE),
+                );
+            }
+            if ui
+                .add_enabled(!self.session.exporting(), egui::Button::new("Export…"))
+                .on_hover_text("Write this individual as a picture, an animation or a skeleton")
+                .clicked()
+            {
+                let folder = std::env::current_dir().unwrap_or_default();
+                let name = format!("{}-{i}.{}", species.id(), self.export.format.extension());
+                self.export_index = Some(i);
+                self.dialog = Some(FileDialog::new(Purpose::Export, folder, name));
+            }
+        });
+    }
+}
+
+/// A gene's slider: it edits the stored value in `[0, 1]` but shows and
+/// accepts the gene's meaning (`67.5°`, `3`, `square`, `on`), from the
+/// species' declaration.
+pub(super) fn gene_slider<'a>(
+    value: &'a mut f32,
+    info: &'a phenotype_api::GeneInfo,
+) -> egui::Slider<'a> {
+    egui::Slider::new(value, 0.0..=1.0)
+        .text(info.label.as_str())
+        .custom_formatter(move |v, _| info.display(v as f32))
+        .custom_parser(move |text| info.parse(text).ok().map(f64::from))
+}
+
+/// A gene's tooltip: its doc, then its range and unit.
+pub(super) fn gene_tooltip(info: &phenotype_api::GeneInfo) -> String {
+    let range = info.range_text();
+    if info.doc.is_empty() {
+        range
+    } else {
+        format!("{}\n{range}", info.doc)
+    }
+}

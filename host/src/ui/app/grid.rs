@@ -1,0 +1,279 @@
+//! The grid of animated windows: layout, each window's picture, thermometer, tag and hover, and its own 3D camera.
+
+use super::*;
+
+impl CetApp {
+    pub(super) fn grid(&mut self, ui: &mut egui::Ui, dt: f32) {
+        let Some(species) = self.session.species().cloned() else {
+            ui.centered_and_justified(|ui| {
+                ui.label("No species is loaded. See the Plugins panel for why.");
+            });
+            return;
+        };
+        if self.session.quarantined() {
+            ui.centered_and_justified(|ui| {
+                ui.label(RichText::new("This species is quarantined after repeated faults. Reset or load a population to try again.").color(Color32::from_rgb(255, 120, 110)));
+            });
+            return;
+        }
+        let view = species.manifest().view;
+        let camera_key = species.id().to_owned();
+        let n = self.session.live().len().min(MAX_INTERFACE_POPULATION);
+        let mut cameras = self.cameras.remove(&camera_key).unwrap_or_default();
+        if cameras.len() < n {
+            cameras.resize(n, Camera::for_view(&view));
+        }
+        if self.cells.len() != n {
+            self.cells.resize_with(n, || Cell {
+                list: DrawList::new(),
+                scratch: Vec::new(),
+                picture: None,
+                target: None,
+                warning: None,
+            });
+        }
+        let area = ui.available_rect_before_wrap();
+        let (cols, size) = grid_layout(area.size(), n, 8.0);
+        let ids: Vec<u64> = self
+            .session
+            .population()
+            .map(|p| p.individuals.iter().map(|i| i.id).collect())
+            .unwrap_or_default();
+        for i in 0..n {
+            let (row, col) = (i / cols, i % cols);
+            let min =
+                area.min + Vec2::new(col as f32 * (size.x + 8.0), row as f32 * (size.y + 8.0));
+            let rect = Rect::from_min_size(min, size);
+            let id = ids.get(i).copied().unwrap_or(i as u64);
+            let before = cameras[i];
+            self.cell(ui, i, id, rect, &view, &mut cameras[i], dt);
+            if self.cameras_together && cameras[i] != before {
+                let moved = cameras[i];
+                cameras.iter_mut().for_each(|c| *c = moved);
+            }
+        }
+        self.cameras.insert(camera_key, cameras);
+    }
+
+    /// The 3D camera of window `index` of species `species`, once shown.
+    pub fn camera(&self, species: &str, index: usize) -> Option<Camera> {
+        self.cameras.get(species)?.get(index).copied()
+    }
+
+    /// Makes orbiting one window move every window's camera (or not).
+    pub fn set_cameras_together(&mut self, together: bool) {
+        self.cameras_together = together;
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn cell(
+        &mut self,
+        ui: &mut egui::Ui,
+        i: usize,
+        id: u64,
+        rect: Rect,
+        view: &phenotype_api::View,
+        camera: &mut Camera,
+        dt: f32,
+    ) {
+        let response = ui.allocate_rect(rect, Sense::click_and_drag());
+        response.widget_info(|| {
+            egui::WidgetInfo::labeled(egui::Role::Canvas, true, format!("individual {i}"))
+        });
+        let painter = ui.painter_at(rect);
+        let dark = ui.visuals().dark_mode;
+        let background = if dark {
+            Color32::from_gray(24)
+        } else {
+            Color32::from_gray(250)
+        };
+        painter.rect_filled(rect, 4.0, background);
+        let thermo = Rect::from_min_max(rect.min, egui::pos2(rect.min.x + THERMOMETER, rect.max.y));
+        let picture = Rect::from_min_max(egui::pos2(thermo.max.x + 2.0, rect.min.y), rect.max);
+
+        let target = self
+            .cells
+            .get(i)
+            .and_then(|c| c.target)
+            .unwrap_or(Vec3::ZERO);
+        if let Some(cell) = self.cells.get_mut(i) {
+            cell.picture = Some(picture);
+        }
+        let projection = Projection::new(view, render::viewport(picture), camera, target);
+        match view.kind {
+            ViewKind::PLANE => {
+                // Show the picture space itself, so letterboxing reads as margin.
+                let b = view.bounds;
+                let space = Rect::from_two_pos(
+                    render::pos(projection.plane(b.min_x, b.min_y)),
+                    render::pos(projection.plane(b.max_x, b.max_y)),
+                );
+                let paper = if dark {
+                    Color32::from_gray(32)
+                } else {
+                    Color32::WHITE
+                };
+                painter.rect_filled(space, 0.0, paper);
+            }
+            // Text reads best as ink on paper, whatever the theme.
+            ViewKind::TEXT => {
+                painter.rect_filled(picture.shrink(3.0), 2.0, Color32::from_rgb(246, 243, 234));
+            }
+            _ => {}
+        }
+
+        // Interaction: the gesture tool records a stroke; otherwise a
+        // thermometer drag sets the rating, holding elsewhere raises it, the
+        // asexual tool picks the parent; right-drag orbits a 3D camera.
+        if self.gesture_tool {
+            self.record_stroke(ui, &response, i, &projection, camera, target);
+        } else if response.is_pointer_button_down_on() && ui.input(|inp| inp.pointer.primary_down())
+        {
+            if let Some(pos) = response.interact_pointer_pos() {
+                if thermo.expand2(Vec2::new(3.0, 0.0)).contains(pos) {
+                    let v = 1.0 - (pos.y - thermo.top()) / thermo.height();
+                    self.session.set_rating(i, v);
+                } else if !self.asexual_tool {
+                    self.session.hold(i, dt);
+                }
+            }
+        }
+        if self.asexual_tool && response.clicked() {
+            self.asexual_tool = false;
+            self.genomes.clear();
+            self.session.asexual(i);
+            return;
+        }
+        if view.kind == ViewKind::SPACE {
+            if response.dragged_by(PointerButton::Secondary) {
+                let d = response.drag_delta();
+                camera.orbit(d.x, d.y);
+            }
+            if response.hovered() {
+                let scroll = ui.input(|inp| inp.smooth_scroll_delta.y);
+                if scroll != 0.0 {
+                    camera.zoom(scroll);
+                }
+            }
+        }
+
+        // The picture.
+        let fault = self.session.live().get(i).and_then(|l| l.fault.clone());
+        let mut new_fault = None;
+        if let (Some(live), Some(cell)) = (self.session.live().get(i), self.cells.get_mut(i)) {
+            if let Some(p) = &live.phenotype {
+                match p.draw(&mut cell.list, &self.limits) {
+                    Ok(warning) => {
+                        cell.warning = warning;
+                        if view.kind == ViewKind::SPACE {
+                            let head = p.head().ok().flatten();
+                            if let Some(seen) = view::camera_subject(head, &cell.list) {
+                                cell.target = Some(view::follow(cell.target, seen, dt));
+                            }
+                        }
+                        render::paint(
+                            &painter.with_clip_rect(picture),
+                            &projection,
+                            &cell.list,
+                            &mut cell.scratch,
+                        );
+                    }
+                    Err(f) => new_fault = Some(f.to_string()),
+                }
+            }
+        }
+        if let Some(f) = new_fault {
+            self.session.fault(i, f);
+        }
+
+        self.paint_gesture(&painter.with_clip_rect(picture), &projection, i);
+
+        // Thermometer.
+        let rating = self.session.rating(i);
+        painter.rect_filled(
+            thermo,
+            2.0,
+            if dark {
+                Color32::from_gray(50)
+            } else {
+                Color32::from_gray(215)
+            },
+        );
+        if rating > 0.0 {
+            let top = thermo.bottom() - rating * thermo.height();
+            painter.rect_filled(
+                Rect::from_min_max(egui::pos2(thermo.left(), top), thermo.max),
+                2.0,
+                Color32::from_rgb(230, 90, 50),
+            );
+        }
+        let border = if response.hovered() {
+            Color32::from_gray(140)
+        } else {
+            Color32::from_gray(70)
+        };
+        painter.rect_stroke(
+            rect,
+            4.0,
+            Stroke::new(1.0, border),
+            egui::StrokeKind::Inside,
+        );
+        // The id (and the rating, once given) on a dark tag, legible over
+        // any picture; fitness and parents in the tooltip.
+        let tag_text = if rating > 0.0 {
+            format!("#{id} · rated {rating:.2}")
+        } else {
+            format!("#{id}")
+        };
+        // Only the hovered window builds its tooltip's text (not every
+        // window every frame).
+        let about = response
+            .hovered()
+            .then(|| self.session.population().and_then(|p| p.individuals.get(i)))
+            .flatten();
+        if let Some(ind) = about {
+            let parents = lineage(&ind.parents);
+            let fitness = ind.fitness.map_or("not evaluated yet".to_owned(), |f| {
+                format!("fitness {f:.4}")
+            });
+            response.clone().on_hover_text(format!(
+                "#{id} · generation {} · {parents}\n{fitness} · your rating {rating:.2}",
+                ind.generation
+            ));
+        }
+        let galley = painter.layout_no_wrap(
+            tag_text,
+            egui::FontId::proportional(10.0),
+            Color32::from_gray(210),
+        );
+        let at = picture.left_top() + Vec2::new(4.0, 3.0);
+        let tag = Rect::from_min_size(at, galley.size()).expand2(Vec2::new(3.0, 1.0));
+        painter.rect_filled(tag, 3.0, Color32::from_black_alpha(150));
+        painter.galley(at, galley, Color32::from_gray(210));
+        let fault = fault.or_else(|| self.cells.get(i).and_then(|c| c.warning.clone()));
+        if let Some(f) = fault {
+            // A label, not paint: screen readers (and tests) see it.
+            let area = picture.shrink2(Vec2::new(4.0, 16.0));
+            ui.put(
+                area,
+                egui::Label::new(
+                    RichText::new(format!("fault: {f}"))
+                        .small()
+                        .color(Color32::from_rgb(255, 120, 110)),
+                )
+                .wrap(),
+            );
+        }
+        let button = Rect::from_min_size(
+            egui::pos2(rect.right() - 44.0, rect.top() + 2.0),
+            Vec2::new(42.0, 16.0),
+        );
+        let toggled = ui
+            .put(button, egui::Button::new(RichText::new("genes").small()))
+            .on_hover_text("Open this genome")
+            .clicked();
+        if toggled && !self.genomes.remove(&i) {
+            self.genomes.insert(i);
+        }
+    }
+}

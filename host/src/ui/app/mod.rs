@@ -1,0 +1,379 @@
+//! The eframe application: panels around a grid of animated windows, laid out
+//! after the thesis' figure 13. All decisions live in [`Session`]; this module
+//! only draws it and turns mouse input into its calls.
+
+use std::{
+    collections::{BTreeSet, HashMap},
+    path::PathBuf,
+    sync::{Arc, Mutex},
+};
+
+use eframe::egui::{self, Color32, PointerButton, Rect, RichText, Sense, Stroke, Vec2};
+use glam::Vec3;
+use phenotype_api::{
+    Capabilities, DrawList, FitnessSense, Gesture, GestureAlgorithm, GesturePoint, Point3, ViewKind,
+};
+
+use super::{
+    file_dialog::{FileDialog, Purpose},
+    render::{self, Camera, Projection},
+    session::{Session, MAX_INTERFACE_POPULATION},
+};
+use crate::{
+    explore::Progress,
+    export::{Format, Options, Timing},
+    plugin::DrawLimits,
+    view,
+};
+
+mod explore;
+mod files;
+mod genome;
+mod gesture;
+mod grid;
+mod panels;
+mod screenshot;
+
+/// Width of the fitness thermometer at each window's left, in points.
+const THERMOMETER: f32 = 9.0;
+
+/// What the window shows besides the session: per-window buffers, cameras,
+/// open genome panels, tools and dialogs.
+pub struct CetApp {
+    /// The interface state and logic.
+    pub session: Session,
+    cells: Vec<Cell>,
+    /// Per species, each window's 3D camera.
+    cameras: HashMap<String, Vec<Camera>>,
+    /// Orbiting or zooming one 3D window moves every window's camera.
+    cameras_together: bool,
+    genomes: BTreeSet<usize>,
+    asexual_tool: bool,
+    gesture_tool: bool,
+    gesture_algorithm: GestureAlgorithm,
+    stroke: Option<StrokeInProgress>,
+    dialog: Option<FileDialog>,
+    /// The export settings of the genome windows, and the individual the
+    /// open Export dialog is for.
+    export: ExportChoice,
+    export_index: Option<usize>,
+    /// Whether the help window is open.
+    help: bool,
+    /// The descriptors the Explore map shows across and up.
+    explore_axes: (usize, usize),
+    /// The elite last hovered on the Explore map, running live.
+    preview: Option<Preview>,
+    limits: DrawLimits,
+    screenshot: Option<Screenshot>,
+    frame: u64,
+    last_rescan: f64,
+}
+
+/// An explored elite running live beside the map.
+struct Preview {
+    id: u64,
+    phenotype: Option<crate::plugin::Phenotype>,
+    fault: Option<String>,
+    list: DrawList,
+    scratch: Vec<glam::Vec2>,
+    target: Option<Vec3>,
+    accumulator: f32,
+}
+
+/// The help window's lines: what, and how.
+const HELP: &[(&str, &str)] = &[
+    (
+        "Rate",
+        "hold the mouse in a window, or drag its thermometer (left edge)",
+    ),
+    (
+        "New generation",
+        "breed from your ratings (none: equal chances; one: asexual)",
+    ),
+    (
+        "Asexual parent",
+        "then click a window: its variations become the next generation",
+    ),
+    (
+        "Genes",
+        "a window's genes button: every gene in its own units, and Export…",
+    ),
+    (
+        "Start evolution",
+        "the fitness functions breed a generation at each clock's end",
+    ),
+    (
+        "Background",
+        "evolve without drawing on every core; click anywhere to stop",
+    ),
+    (
+        "Draw gesture",
+        "then drag in a window: characters learn to follow the stroke",
+    ),
+    (
+        "3D windows",
+        "right-drag to orbit the camera, scroll to zoom",
+    ),
+    ("Ctrl+Z", "undo (generations, resets, loads, gene changes)"),
+    ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
+    (
+        "Ctrl+Q",
+        "quit; the session is saved and comes back next time",
+    ),
+    ("F1", "this help"),
+];
+
+/// What the genome windows' Export... writes.
+#[derive(Debug, Clone, Copy)]
+struct ExportChoice {
+    format: Format,
+    seconds: f32,
+    width: u32,
+    height: u32,
+}
+
+impl Default for ExportChoice {
+    fn default() -> Self {
+        Self {
+            format: Format::Gif,
+            seconds: 5.0,
+            width: 480,
+            height: 360,
+        }
+    }
+}
+
+/// Height of the controls' fitness graph, in points.
+const GRAPH_HEIGHT: f32 = 120.0;
+
+/// Frames per second of exports from the window.
+const EXPORT_FPS: f32 = 25.0;
+
+/// How often the plugin folders are looked at, in seconds.
+const RESCAN_SECONDS: f64 = 2.0;
+
+/// What the controls panel needs of the species' state each frame.
+struct Controls {
+    settings: crate::engine::Settings,
+    running: bool,
+}
+
+/// A gesture being drawn into window `cell`, on its view plane.
+struct StrokeInProgress {
+    cell: usize,
+    started: f64,
+    origin: Vec3,
+    right: Vec3,
+    up: Vec3,
+    points: Vec<GesturePoint>,
+}
+
+/// A window's reused draw buffer and the point its 3D camera follows.
+struct Cell {
+    list: DrawList,
+    /// Projected points, reused from frame to frame.
+    scratch: Vec<glam::Vec2>,
+    /// Where the picture was painted last, in points.
+    picture: Option<Rect>,
+    target: Option<Vec3>,
+    /// Set when the last frame had to be capped.
+    warning: Option<String>,
+}
+
+/// `cet gui --screenshot`: after `frames` frames, capture and exit.
+struct Screenshot {
+    path: PathBuf,
+    frames: u64,
+    requested: bool,
+    image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    saved: Option<Result<(), String>>,
+}
+
+impl CetApp {
+    /// The application over a session.
+    pub fn new(session: Session) -> Self {
+        Self {
+            session,
+            cells: Vec::new(),
+            cameras: HashMap::new(),
+            cameras_together: false,
+            genomes: BTreeSet::new(),
+            asexual_tool: false,
+            gesture_tool: false,
+            gesture_algorithm: GestureAlgorithm::DIRECTION_SPEED,
+            stroke: None,
+            dialog: None,
+            export: ExportChoice::default(),
+            export_index: None,
+            help: false,
+            explore_axes: (0, 1),
+            preview: None,
+            limits: DrawLimits::default(),
+            screenshot: None,
+            frame: 0,
+            last_rescan: 0.0,
+        }
+    }
+
+    /// Captures the window after `frames` frames into a PNG at `path`, then
+    /// closes it.
+    pub fn with_screenshot(mut self, path: PathBuf, frames: u64) -> Self {
+        self.screenshot = Some(Screenshot {
+            path,
+            frames: frames.max(1),
+            requested: false,
+            image: Arc::new(Mutex::new(None)),
+            saved: None,
+        });
+        self
+    }
+
+    /// The screenshot's outcome, once written.
+    pub fn screenshot_result(&self) -> Option<&Result<(), String>> {
+        self.screenshot.as_ref().and_then(|s| s.saved.as_ref())
+    }
+
+    /// Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo (unless a text field
+    /// has the keyboard, where they edit text).
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::F1)) {
+            self.help = !self.help;
+        }
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let redo_y = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Y);
+        let redo_z = egui::KeyboardShortcut::new(
+            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+            egui::Key::Z,
+        );
+        let undo = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Z);
+        // The longer shortcut first: Ctrl+Shift+Z also matches Ctrl+Z.
+        let (redo, undo) = ctx.input_mut(|i| {
+            let redo = i.consume_shortcut(&redo_z) || i.consume_shortcut(&redo_y);
+            (redo, i.consume_shortcut(&undo))
+        });
+        if redo && self.session.redo() || undo && self.session.undo() {
+            self.genomes.clear();
+        }
+    }
+
+    fn rescan(&mut self) {
+        let report = self.session.rescan_plugins();
+        if !report.replaced.is_empty() {
+            self.genomes.clear();
+            self.cells.clear();
+        }
+    }
+
+    /// The whole frame.
+    pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.frame += 1;
+        let dt = ctx.input(|i| i.stable_dt).clamp(0.0, 0.1);
+        if self.session.background_running() {
+            // Any click anywhere stops background evolution.
+            if ctx.input(|i| i.pointer.any_pressed()) {
+                self.session.stop_background();
+            }
+        }
+        self.session.tick(dt);
+        self.shortcuts(&ctx);
+        // Watch the plugin folders: a plugin dropped in (or rebuilt) appears
+        // without a restart.
+        let now = ctx.input(|i| i.time);
+        if now - self.last_rescan >= RESCAN_SECONDS && !self.session.background_running() {
+            self.last_rescan = now;
+            self.rescan();
+        }
+
+        egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("species")
+            .resizable(true)
+            .default_size(230.0)
+            .show(ui, |ui| self.species_panel(ui));
+        egui::Panel::right("controls")
+            .resizable(true)
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls_panel(ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            if self.session.background_running() {
+                self.background_view(ui);
+            } else if self.session.exploring() {
+                self.explore_view(ui);
+            } else {
+                self.grid(ui, dt);
+            }
+        });
+        self.genome_windows(&ctx);
+        self.help_window(&ctx);
+        self.file_dialog(&ctx);
+        self.handle_screenshot(&ctx);
+        ctx.request_repaint();
+    }
+
+    /// The help window: what the mouse and the keys do.
+    fn help_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.help;
+        egui::Window::new("Help")
+            .open(&mut open)
+            .resizable(false)
+            .default_width(420.0)
+            .show(ctx, |ui| {
+                egui::Grid::new("help").num_columns(2).striped(true).show(ui, |ui| {
+                    for (what, how) in HELP {
+                        ui.label(RichText::new(*what).strong());
+                        ui.label(*how);
+                        ui.end_row();
+                    }
+                });
+                ui.separator();
+                ui.weak("The README and PHENOTYPES.md explain the species, the command line and how to write a species.");
+            });
+        self.help = open;
+    }
+}
+
+impl eframe::App for CetApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.frame_ui(ui);
+    }
+}
+
+/// Columns and window size that fit `n` windows in `area` as large as
+/// possible, counting only the part of each window within a 3:2 aspect (a
+/// long thin window shows no more of a picture).
+pub fn grid_layout(area: Vec2, n: usize, gap: f32) -> (usize, Vec2) {
+    let n = n.max(1);
+    let mut best = (1, Vec2::splat(1.0));
+    let mut best_area = -1.0;
+    for cols in 1..=n {
+        let rows = n.div_ceil(cols);
+        let w = ((area.x - gap * (cols - 1) as f32) / cols as f32).max(1.0);
+        let h = ((area.y - gap * (rows - 1) as f32) / rows as f32).max(1.0);
+        let useful = w.min(1.5 * h) * h.min(1.5 * w);
+        if useful > best_area {
+            best_area = useful;
+            best = (cols, Vec2::new(w, h));
+        }
+    }
+    best
+}
+
+/// Where an individual came from, as the window says it: "random",
+/// "asexual from #4", "from #4 × #7".
+fn lineage(parents: &[u64]) -> String {
+    match parents {
+        [] => "random".to_owned(),
+        [a] => format!("asexual from #{a}"),
+        ps => format!(
+            "from {}",
+            ps.iter()
+                .map(|p| format!("#{p}"))
+                .collect::<Vec<_>>()
+                .join(" × ")
+        ),
+    }
+}
