@@ -427,7 +427,7 @@ fn gui(
         autosave: args
             .session_folder
             .clone()
-            .or_else(crate::ui::autosave::default_folder),
+            .or_else(crate::session::autosave::default_folder),
         fresh: args.fresh,
     };
     crate::ui::run(catalog, path, options)?;

@@ -14,6 +14,7 @@ pub mod genotype;
 pub mod gesture_file;
 pub mod plugin;
 pub mod seed;
+pub mod session;
 #[cfg(feature = "gui")]
 pub mod ui;
 pub mod view;

@@ -1,18 +1,17 @@
 //! The interface: the whole Character Evolution Tool in an egui/eframe window.
 //!
-//! [`mod@session`] holds the state and every action (no egui), [`app`] draws it,
-//! [`render`] turns draw lists into pixels, [`file_dialog`] picks files.
+//! [`crate::session`] holds the state and every action (no egui, and no
+//! `gui` feature needed), [`app`] draws it, [`render`] turns draw lists into
+//! pixels, [`file_dialog`] picks files.
 
 pub mod app;
-pub mod autosave;
 pub mod file_dialog;
 pub mod render;
-pub mod session;
 
 use std::path::PathBuf;
 
+pub use crate::session::Session;
 pub use app::CetApp;
-pub use session::Session;
 
 use crate::plugin::{Catalog, PluginPath};
 

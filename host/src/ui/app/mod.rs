@@ -17,12 +17,12 @@ use phenotype_api::{
 use super::{
     file_dialog::{FileDialog, Purpose},
     render::{self, Camera, Projection},
-    session::{Session, MAX_INTERFACE_POPULATION},
 };
 use crate::{
     explore::Progress,
     export::{Format, Options, Timing},
     plugin::DrawLimits,
+    session::{Session, MAX_INTERFACE_POPULATION},
     view,
 };
 

@@ -1,7 +1,7 @@
 //! The interface's state and logic, with no window: which species is shown,
 //! its settings, the live phenotypes in the windows, interactive fitness, the
 //! engine's biological clock, background evolution and files. The egui code
-//! in the sibling modules only draws this and calls its methods, so the whole
+//! in `ui` only draws this and calls its methods, so the whole
 //! interface logic is testable headless.
 
 use std::{
@@ -16,7 +16,8 @@ use std::{
 
 use phenotype_api::Gesture;
 
-use super::autosave::{self, Snapshot, SpeciesEntry, Store};
+pub mod autosave;
+
 use crate::{
     engine::{Engine, Settings, Stats, STEP_DT},
     explore::{
@@ -28,6 +29,7 @@ use crate::{
     plugin::{Catalog, Phenotype, PluginPath, Rescan, Species},
     seed::{self, Stream},
 };
+use autosave::{Snapshot, SpeciesEntry, Store};
 
 /// The most individuals a population may have in the interface (the thesis').
 pub const MAX_INTERFACE_POPULATION: usize = 100;

@@ -1,0 +1,46 @@
+//! The interface's session without any window: the real plugins, a
+//! generation bred from ratings, undo, and the biological clock evaluating
+//! through the engine, all headless (`cet::session` needs no `gui`
+//! feature).
+
+use cet::{
+    plugin::{Catalog, PluginPath},
+    session::Session,
+};
+
+#[test]
+fn the_session_breeds_undoes_and_runs_its_clock_without_a_window() {
+    let dir = cet_e2e::plugin_folder(&["species-tree", "fitness-symmetry"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let mut s = Session::new(Catalog::load(&path), path, 7).expect("a session");
+    assert!(s.select_id("tree"));
+    assert_eq!(s.live().len(), 12);
+    let first = s.population().expect("a population").clone();
+
+    // The user's favourite becomes everybody's parent.
+    s.set_rating(4, 1.0);
+    s.new_generation();
+    let bred = s.population().expect("a population").clone();
+    assert_eq!(bred.generation, first.generation + 1);
+    assert!(bred.individuals.iter().all(|i| i.parents.contains(&first.individuals[4].id)));
+    assert!(s.undo());
+    assert_eq!(s.population(), Some(&first));
+    assert!(s.redo());
+    assert_eq!(s.population(), Some(&bred));
+
+    // The clock, with the plugin's symmetry weighted: when it runs out the
+    // engine scores the generation and breeds the next.
+    s.update_settings(|st| {
+        st.duration = 0.5;
+        st.weights = vec![0.0, 1.0];
+    });
+    s.set_running(true);
+    for _ in 0..60 {
+        s.tick(1.0 / 60.0);
+    }
+    let history = &s.state().expect("the tree's state").history;
+    let last = history.last().expect("a generation was evaluated");
+    assert_eq!(last.mean_terms.len(), 2, "space filling and symmetry");
+    assert!(last.mean_terms[1] > 0.0, "the plugin measured: {last:?}");
+    assert!(s.population().expect("a population").generation > bred.generation);
+}
