@@ -22,7 +22,10 @@ fn the_session_breeds_undoes_and_runs_its_clock_without_a_window() {
     s.new_generation();
     let bred = s.population().expect("a population").clone();
     assert_eq!(bred.generation, first.generation + 1);
-    assert!(bred.individuals.iter().all(|i| i.parents.contains(&first.individuals[4].id)));
+    assert!(bred
+        .individuals
+        .iter()
+        .all(|i| i.parents.contains(&first.individuals[4].id)));
     assert!(s.undo());
     assert_eq!(s.population(), Some(&first));
     assert!(s.redo());
