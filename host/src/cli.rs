@@ -194,22 +194,9 @@ pub struct ExploreArgs {
     /// Candidates bred and evaluated together (in parallel).
     #[arg(long, default_value_t = 100)]
     pub batch: usize,
-    /// Weight of a fitness function, as ID=W (repeatable), as in `cet evolve`.
-    #[arg(long = "weight", value_name = "FITNESS_ID=W")]
-    pub weights: Vec<String>,
-    /// Seconds of simulated time per evaluation [default: the species'].
-    #[arg(long)]
-    pub duration: Option<f32>,
-    /// Per-gene mutation probability [default: as `cet evolve`].
-    #[arg(long)]
-    pub mutation_rate: Option<f32>,
-    /// The run's seed: the same seed and options give the same archive.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Evaluation threads [default: one per core]; the archive does not
-    /// depend on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// The options every evaluating run shares.
+    #[command(flatten)]
+    pub run: RunArgs,
     /// Start from this genotype file (or archive): its individuals are the
     /// first batch.
     #[arg(long, value_name = "FILE")]
@@ -223,8 +210,33 @@ pub struct ExploreArgs {
     /// one row per batch.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
-    /// Seconds one evaluation may run before the plugin's process is
-    /// stopped as hung [default: 5 + twice the evaluation duration].
+}
+
+/// The options `cet evolve` and `cet explore` share: how each evaluation
+/// runs and is scored, and the run's seed.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Seconds of simulated time per evaluation [default: the species'].
+    #[arg(long)]
+    pub duration: Option<f32>,
+    /// Per-gene mutation probability [default: 1 / the number of genes, at
+    /// most 0.1: one changed gene per offspring].
+    #[arg(long)]
+    pub mutation_rate: Option<f32>,
+    /// Weight of a fitness function, as ID=W (repeatable); others keep their
+    /// default weights.
+    #[arg(long = "weight", value_name = "FITNESS_ID=W")]
+    pub weights: Vec<String>,
+    /// The run's seed: the same seed and options give the same result.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Evaluation threads [default: one per core]; the result does not depend
+    /// on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Seconds one evaluation may run without finishing before the plugin's
+    /// process is stopped as hung and the individual faulted [default: 5 +
+    /// twice the evaluation duration].
     #[arg(long, value_name = "SECONDS")]
     pub deadline: Option<f32>,
 }
@@ -283,24 +295,9 @@ pub struct EvolveArgs {
     /// Generations to breed after the initial one.
     #[arg(long, default_value_t = 20)]
     pub generations: u32,
-    /// Seconds of simulated time per evaluation [default: the species'].
-    #[arg(long)]
-    pub duration: Option<f32>,
-    /// Per-gene mutation probability [default: 1 / the number of genes, at
-    /// most 0.1: one changed gene per offspring].
-    #[arg(long)]
-    pub mutation_rate: Option<f32>,
-    /// Weight of a fitness function, as ID=W (repeatable); others keep their
-    /// default weights.
-    #[arg(long = "weight", value_name = "FITNESS_ID=W")]
-    pub weights: Vec<String>,
-    /// The run's seed: the same seed and options give the same result.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Evaluation threads [default: one per core]; the result does not depend
-    /// on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// The options every evaluating run shares.
+    #[command(flatten)]
+    pub run: RunArgs,
     /// Start from this genotype file instead of a random population (its
     /// fittest, when it holds more than --population: e.g. an explore archive).
     #[arg(long, value_name = "FILE")]
@@ -326,11 +323,6 @@ pub struct EvolveArgs {
     /// Write a CSV log here: `generation,mean,best,mean_<fitness id>...`.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
-    /// Seconds one evaluation may run without finishing before the plugin's
-    /// process is stopped as hung and the individual faulted [default: 5 +
-    /// twice the evaluation duration].
-    #[arg(long, value_name = "SECONDS")]
-    pub deadline: Option<f32>,
 }
 
 /// Runs the command line; the error text is printed by `main`.
@@ -1157,17 +1149,12 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 /// The engine of a headless run: `threads` evaluation threads and, with
 /// isolation on, the species' plugin in its own process, each evaluation
 /// allowed `deadline` seconds (default 5 + twice the clock) without news.
-fn engine_for(
-    species: &Species,
-    settings: &Settings,
-    run_seed: u64,
-    threads: Option<usize>,
-    deadline: Option<f32>,
-) -> Result<Engine, String> {
+fn engine_for(species: &Species, settings: &Settings, run: &RunArgs) -> Result<Engine, String> {
+    let (threads, deadline) = (run.threads, run.deadline);
     if threads == Some(0) {
         return Err("--threads must be at least 1".into());
     }
-    let mut engine = Engine::new(run_seed, threads)?;
+    let mut engine = Engine::new(run.seed, threads)?;
     if let (Some(isolation), Origin::File(file)) =
         (crate::plugin::isolation::isolation(), species.origin())
     {
@@ -1229,8 +1216,8 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
         return Err("--evaluations, --batch and --cells must be at least 1".into());
     }
     let mut settings = Settings::for_species(manifest);
-    apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
-    parse_weights(catalog, &species, &args.weights, &mut settings)?;
+    apply_clock_and_rate(&mut settings, args.run.duration, args.run.mutation_rate)?;
+    parse_weights(catalog, &species, &args.run.weights, &mut settings)?;
     if settings.novelty_weight > 0.0 {
         return Err(
             "--weight novelty: explore already seeks new behaviour; weight it in evolve".into(),
@@ -1252,7 +1239,7 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
         None => None,
     };
     Engine::check_settings(&species, &settings)?;
-    let engine = engine_for(&species, &settings, args.seed, args.threads, args.deadline)?;
+    let engine = engine_for(&species, &settings, &args.run)?;
     let bar = ProgressBar::new(args.evaluations as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} evaluations  {msg}")
@@ -1338,7 +1325,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     }
     let population = match &args.init {
         Some(file) => Population::load(file, manifest).map_err(|e| e.to_string())?,
-        None => initial_population(manifest, args.population.unwrap_or(24), args.seed),
+        None => initial_population(manifest, args.population.unwrap_or(24), args.run.seed),
     };
     let size = args.population.unwrap_or(population.len());
     let mut population = population;
@@ -1357,8 +1344,8 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
     }
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
-    apply_clock_and_rate(&mut settings, args.duration, args.mutation_rate)?;
-    parse_weights(catalog, &species, &args.weights, &mut settings)?;
+    apply_clock_and_rate(&mut settings, args.run.duration, args.run.mutation_rate)?;
+    parse_weights(catalog, &species, &args.run.weights, &mut settings)?;
     if let Some(file) = &args.gesture {
         let mut gesture = crate::gesture_file::load(file)?;
         if !species.has(phenotype_api::Capabilities::HEAD) {
@@ -1393,7 +1380,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         None => None,
     };
     Engine::check_settings(&species, &settings)?;
-    let engine = engine_for(&species, &settings, args.seed, args.threads, args.deadline)?;
+    let engine = engine_for(&species, &settings, &args.run)?;
 
     let mut novelty = novelty::Novelty::new();
     let bar = ProgressBar::new(args.generations as u64 + 1);
