@@ -743,3 +743,25 @@ fn each_3d_window_orbits_its_own_camera_unless_all_are_asked_to() {
         assert_eq!(yaw(&h, i), turned, "window {i} turned with it");
     }
 }
+
+#[test]
+fn space_n_and_ctrl_s_work_from_the_keyboard() {
+    let (mut h, _dir) = harness();
+    let generation = h.state().session.population().unwrap().generation;
+    h.key_press(egui::Key::N);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().session.population().unwrap().generation,
+        generation + 1,
+        "N bred a generation"
+    );
+    h.key_press(egui::Key::Space);
+    h.run_steps(2);
+    assert!(h.state().session.state().unwrap().running, "Space started");
+    h.key_press(egui::Key::Space);
+    h.run_steps(2);
+    assert!(!h.state().session.state().unwrap().running, "Space stopped");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    h.run_steps(2);
+    h.get_by_label("Save genotype file");
+}

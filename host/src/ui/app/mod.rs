@@ -114,6 +114,9 @@ const HELP: &[(&str, &str)] = &[
         "3D windows",
         "right-drag to orbit the camera, scroll to zoom",
     ),
+    ("Space", "start or stop evolution"),
+    ("N", "new generation from your ratings"),
+    ("Ctrl+S, Ctrl+O", "save or load the population"),
     ("Ctrl+Z", "undo (generations, resets, loads, gene changes)"),
     ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
     (
@@ -255,6 +258,34 @@ impl CetApp {
         });
         if redo && self.session.redo() || undo && self.session.undo() {
             self.genomes.clear();
+        }
+        let save = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::S);
+        let open = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::O);
+        let (save, open, space, new) = ctx.input_mut(|i| {
+            (
+                i.consume_shortcut(&save),
+                i.consume_shortcut(&open),
+                i.consume_key(egui::Modifiers::NONE, egui::Key::Space),
+                i.consume_key(egui::Modifiers::NONE, egui::Key::N),
+            )
+        });
+        if let Some(species) = self.session.species().map(|s| s.id().to_owned()) {
+            let name = format!("{species}.toml");
+            let folder = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+            if save {
+                self.dialog = Some(FileDialog::new(Purpose::Save, folder.clone(), name.clone()));
+            } else if open {
+                self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
+            }
+        }
+        if space {
+            if let Some(running) = self.session.state().map(|s| s.running) {
+                self.session.set_running(!running);
+            }
+        }
+        if new {
+            self.genomes.clear();
+            self.session.new_generation();
         }
     }
 
