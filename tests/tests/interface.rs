@@ -765,3 +765,44 @@ fn space_n_and_ctrl_s_work_from_the_keyboard() {
     h.run_steps(2);
     h.get_by_label("Save genotype file");
 }
+
+#[test]
+fn an_individual_of_an_earlier_generation_comes_back_from_history() {
+    let (mut h, _dir) = harness();
+    let first = h.state().session.population().unwrap().clone();
+    h.get_by_label("New generation").click();
+    h.run_steps(2);
+    h.get_by_label("New generation").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.past_generations().len(), 2);
+    assert_eq!(
+        h.state().session.past_generations()[0].individuals,
+        first.individuals
+    );
+    // The oldest generation, on the slider's left end.
+    h.get_by_role_and_label(egui::Role::Slider, "generation 1")
+        .set_value_accesskit(0.0);
+    h.run_steps(3);
+    let old = &first.individuals[3];
+    h.get_by_label(&format!("#{}", old.id)).click();
+    h.run_steps(3);
+    let now = h.state().session.population().unwrap().clone();
+    let back = now.individuals.last().unwrap();
+    assert_eq!(back.genes, old.genes);
+    assert_eq!(back.parents, vec![old.id]);
+    assert_eq!(now.generation, first.generation + 2);
+    // Undo takes it away again.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_ne!(
+        h.state()
+            .session
+            .population()
+            .unwrap()
+            .individuals
+            .last()
+            .unwrap()
+            .genes,
+        old.genes
+    );
+}

@@ -31,6 +31,15 @@ use crate::{
 };
 use autosave::{Snapshot, SpeciesEntry, Store};
 
+/// Keeps `population` as `species`' latest earlier generation.
+fn remember(past: &mut HashMap<String, Vec<Population>>, species: &str, population: Population) {
+    let kept = past.entry(species.to_owned()).or_default();
+    kept.push(population);
+    if kept.len() > HISTORY_DEPTH {
+        kept.remove(0);
+    }
+}
+
 /// The most individuals a population may have in the interface (the thesis').
 pub const MAX_INTERFACE_POPULATION: usize = 100;
 
@@ -112,6 +121,9 @@ pub struct Session {
     exports: Vec<std::sync::mpsc::Receiver<Result<String, String>>>,
     /// Per species, the behaviours its generations showed (for novelty).
     novelty: HashMap<String, Novelty>,
+    /// Per species, the generations it had before, oldest first (at most
+    /// [`HISTORY_DEPTH`]), for the History panel.
+    past: HashMap<String, Vec<Population>>,
     /// MAP-Elites running on a worker thread, if any.
     exploration: Option<Exploration>,
     /// What Undo brings back, latest last, and what Redo does again.
@@ -131,6 +143,9 @@ struct Exploration {
 
 /// How many actions Undo can take back.
 pub const UNDO_DEPTH: usize = 100;
+
+/// How many earlier generations of each species the History panel keeps.
+pub const HISTORY_DEPTH: usize = 200;
 
 /// A species' population and state as they were before an action.
 #[derive(Debug, Clone)]
@@ -167,6 +182,7 @@ impl Session {
             unloaded: Default::default(),
             exports: Vec::new(),
             novelty: HashMap::new(),
+            past: HashMap::new(),
             exploration: None,
             undo: Vec::new(),
             redo: Vec::new(),
@@ -656,6 +672,7 @@ impl Session {
         let (evaluated, stats, _) =
             self.engine
                 .evaluate_generation(&species, pop, &state.settings, archive);
+        remember(&mut self.past, &id, pop.clone());
         self.engine.breed(
             &species,
             pop,
@@ -678,6 +695,59 @@ impl Session {
             );
         }
         self.rebuild_all();
+    }
+
+    /// The shown species' earlier generations, oldest first, each as it
+    /// was when the next was bred (with the engine's scores or the user's
+    /// ratings as fitness). Kept for this run of the tool, not saved.
+    pub fn past_generations(&self) -> &[Population] {
+        self.species()
+            .and_then(|s| self.past.get(s.id()))
+            .map_or(&[], Vec::as_slice)
+    }
+
+    /// Brings individual `index` of earlier generation `past` (see
+    /// [`Self::past_generations`]) back into the population, in place of
+    /// the last individual, under a fresh id with the old one as its
+    /// parent. Undoable.
+    pub fn bring_back(&mut self, past: usize, index: usize) -> bool {
+        let Some(old) = self
+            .past_generations()
+            .get(past)
+            .and_then(|p| p.individuals.get(index).map(|i| (i.clone(), p.generation)))
+        else {
+            return false;
+        };
+        let (old, generation) = old;
+        let Some(id) = self.species().map(|s| s.id().to_owned()) else {
+            return false;
+        };
+        self.checkpoint("Bring back from history", None);
+        let Some(pop) = self.library.get_mut(&id) else {
+            return false;
+        };
+        let fresh = pop.fresh_id();
+        let now = pop.generation;
+        let Some(slot) = pop.individuals.last_mut() else {
+            return false;
+        };
+        *slot = crate::genotype::Individual {
+            id: fresh,
+            genes: old.genes,
+            parents: vec![old.id],
+            generation: now,
+            fitness: None,
+        };
+        let index = pop.individuals.len() - 1;
+        self.notify(
+            false,
+            format!(
+                "#{} of generation {generation} came back as #{fresh}",
+                old.id
+            ),
+        );
+        self.rebuild_one(index);
+        true
     }
 
     /// Replaces the population with new random genes.
@@ -751,7 +821,15 @@ impl Session {
             Some(parent) => ga::asexual(pop, parent, size, &params, &mut rng),
             None => ga::breed(pop, &state.user_fitness, size, &params, &mut rng),
         };
+        // Kept with the ratings it was bred from as its fitness.
+        let mut before = pop.clone();
+        for (ind, r) in before.individuals.iter_mut().zip(&state.user_fitness) {
+            if ind.fitness.is_none() && *r > 0.0 {
+                ind.fitness = Some(*r);
+            }
+        }
         pop.replace_generation(offspring);
+        remember(&mut self.past, &id, before);
         if let Some(s) = self.states.get_mut(&id) {
             s.user_fitness = vec![0.0; size];
             s.clock = 0.0;

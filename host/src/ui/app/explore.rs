@@ -122,7 +122,17 @@ impl CetApp {
                 }
             }
             ui.vertical(|ui| {
-                self.preview_elite(ui, &species, archive_elite(&self.session, hovered), panel);
+                let elite = archive_elite(&self.session, hovered);
+                let label = elite.as_ref().map(|(id, _)| format!("elite {id}"));
+                live_preview(
+                    ui,
+                    &mut self.preview,
+                    &self.limits,
+                    &species,
+                    elite,
+                    panel,
+                    label,
+                );
                 explore_plot(ui, &progress, panel);
             });
         });
@@ -136,24 +146,30 @@ impl CetApp {
             self.session.adopt_elite(id);
         }
     }
+}
 
-    /// The hovered elite (or the last one hovered) running live in a
-    /// `side`-wide window.
-    pub(super) fn preview_elite(
-        &mut self,
-        ui: &mut egui::Ui,
-        species: &crate::plugin::Species,
-        hovered: Option<(u64, Vec<f32>)>,
-        side: f32,
-    ) {
+/// A square `side` points wide in which the individual last hovered (`id`
+/// and genes, built with its id as the phenotype seed) runs live; `slot`
+/// keeps it from frame to frame, `label` names it in the corner.
+pub(super) fn live_preview(
+    ui: &mut egui::Ui,
+    slot: &mut Option<Preview>,
+    limits: &DrawLimits,
+    species: &crate::plugin::Species,
+    hovered: Option<(u64, Vec<f32>)>,
+    side: f32,
+    label: Option<String>,
+) {
+    {
         if let Some((id, genes)) = hovered {
-            if self.preview.as_ref().is_none_or(|p| p.id != id) {
+            if slot.as_ref().is_none_or(|p| p.id != id) {
                 let (phenotype, fault) = match species.build(&genes, id) {
                     Ok(p) => (Some(p), None),
                     Err(f) => (None, Some(f.to_string())),
                 };
-                self.preview = Some(Preview {
+                *slot = Some(Preview {
                     id,
+                    label: label.unwrap_or_else(|| format!("#{id}")),
                     phenotype,
                     fault,
                     list: DrawList::new(),
@@ -166,7 +182,7 @@ impl CetApp {
         let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 4.0, Color32::from_gray(24));
-        let Some(preview) = &mut self.preview else {
+        let Some(preview) = slot else {
             painter.text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
@@ -192,7 +208,7 @@ impl CetApp {
             }
         }
         if let Some(p) = &preview.phenotype {
-            if p.draw(&mut preview.list, &self.limits).is_ok() {
+            if p.draw(&mut preview.list, limits).is_ok() {
                 if view.kind == ViewKind::SPACE {
                     if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &preview.list)
                     {
@@ -221,7 +237,7 @@ impl CetApp {
         painter.text(
             rect.left_top() + Vec2::new(6.0, 4.0),
             egui::Align2::LEFT_TOP,
-            format!("elite {}", preview.id),
+            &preview.label,
             egui::FontId::proportional(11.0),
             Color32::from_gray(200),
         );

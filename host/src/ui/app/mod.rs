@@ -63,6 +63,11 @@ pub struct CetApp {
     explore_axes: (usize, usize),
     /// The elite last hovered on the Explore map, running live.
     preview: Option<Preview>,
+    /// The History panel: the earlier generation picked (its place in
+    /// `Session::past_generations`; none: the latest) and the individual
+    /// hovered there, running live.
+    history_pick: Option<usize>,
+    history_preview: Option<Preview>,
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
@@ -72,6 +77,8 @@ pub struct CetApp {
 /// An explored elite running live beside the map.
 struct Preview {
     id: u64,
+    /// What the corner says it is ("elite 42", "#7 of generation 3").
+    label: String,
     phenotype: Option<crate::plugin::Phenotype>,
     fault: Option<String>,
     list: DrawList,
@@ -211,6 +218,8 @@ impl CetApp {
             help: false,
             explore_axes: (0, 1),
             preview: None,
+            history_pick: None,
+            history_preview: None,
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,

@@ -485,6 +485,75 @@ impl CetApp {
                 self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
             }
         });
+        self.history_panel(ui, &species);
+    }
+
+    /// Earlier generations of the shown species: pick one, hover an
+    /// individual to see it live, click it to bring it back.
+    fn history_panel(&mut self, ui: &mut egui::Ui, species: &crate::plugin::Species) {
+        let past = self.session.past_generations();
+        if past.is_empty() {
+            return;
+        }
+        ui.separator();
+        ui.heading("History");
+        let last = past.len() - 1;
+        let mut pick = self.history_pick.unwrap_or(last).min(last);
+        if last > 0 {
+            let generation = past[pick].generation;
+            ui.add(
+                egui::Slider::new(&mut pick, 0..=last)
+                    .show_value(false)
+                    .text(format!("generation {generation}")),
+            )
+            .on_hover_text("The earlier generations kept this session, oldest on the left");
+        }
+        self.history_pick = (pick != last).then_some(pick);
+        let generation = &past[pick];
+        ui.weak(
+            RichText::new(format!(
+                "generation {} · hover to watch, click to bring back",
+                generation.generation
+            ))
+            .small(),
+        );
+        let mut clicked = None;
+        // The hovered individual runs live in its tooltip.
+        let (slot, limits) = (&mut self.history_preview, &self.limits);
+        ui.horizontal_wrapped(|ui| {
+            for (k, ind) in generation.individuals.iter().enumerate() {
+                let text = match ind.fitness {
+                    Some(f) => format!("#{} {f:.2}", ind.id),
+                    None => format!("#{}", ind.id),
+                };
+                let r = ui.small_button(text).on_hover_ui(|ui| {
+                    ui.label(format!(
+                        "#{} · generation {} · {}",
+                        ind.id,
+                        ind.generation,
+                        lineage(&ind.parents)
+                    ));
+                    let label = format!("#{} of generation {}", ind.id, ind.generation);
+                    let hovered = Some((ind.id, ind.genes.clone()));
+                    super::explore::live_preview(
+                        ui,
+                        slot,
+                        limits,
+                        species,
+                        hovered,
+                        160.0,
+                        Some(label),
+                    );
+                });
+                if r.clicked() {
+                    clicked = Some(k);
+                }
+            }
+        });
+        if let Some(k) = clicked {
+            self.genomes.clear();
+            self.session.bring_back(pick, k);
+        }
     }
 
     pub(super) fn background_view(&mut self, ui: &mut egui::Ui) {
