@@ -7,8 +7,8 @@
 //! rises. Where a species meets issue 9's targets on every seed, the test
 //! holds it to them: the last generation's mean travel at least 3 units and
 //! mean flip at most 1 turn (stick figure 2D and the two variable-morphology
-//! species), mean head-up at least 0.6 (stick figure 2D). The Vertebrates
-//! meet the travel target; their flip still misses it on seed 1 (issue 9).
+//! species), mean head-up at least 0.6 (stick figure 2D). The Vertebrates'
+//! travel and flip still miss them on some seeds (issue 9).
 
 use cet_e2e::{arg, cet_ok, plugin, read_log};
 
@@ -51,9 +51,9 @@ struct Targets {
 /// figure2d travel 4.29/4.23/3.11, flip .53/.77/.55, head-up .90/.94/.94;
 /// figure2d-morph travel 6.55/9.90/20.75, flip .72/.65/.88; figure3d-morph
 /// travel 5.68/4.53/5.99, flip .41/.46/.73; vertebrates travel
-/// 9.22/3.79/3.46, flip 2.29/.38/.20, head-up .32/.42/.43 (seed 1 still
-/// rolls; before its legs pointed down and its own weights: travel
-/// 3.03/2.57/4.02, flip 1.12/.47/1.54).
+/// 4.04/6.59/5.57, flip .39/.69/.14, head-up .32/.33/.27 (before its
+/// quadruped plan and own weights: travel 3.03/2.57/4.02, flip
+/// 1.12/.47/1.54).
 const TARGETS: [Targets; 4] = [
     Targets {
         travel: Some(3.0),
@@ -72,7 +72,7 @@ const TARGETS: [Targets; 4] = [
     },
     Targets {
         travel: Some(3.0),
-        flip: None,
+        flip: Some(1.0),
         head_up: None,
     },
 ];

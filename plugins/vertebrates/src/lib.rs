@@ -27,10 +27,10 @@
 //! frequency gene and a veer frequency ratio complete the motor program. With
 //! the two motion scanning genes: 44 genes.
 //!
-//! Defaults towards walkers (issue 9): the legs point down
-//! ([`BRANCH_PITCH`]), the base frequency runs brisker ([`FREQUENCY`]) and a
-//! small head-up weight keeps the head off the ground ([`WEIGHTS`]); the
-//! whole body-plan scheme of appendix A stays open to evolution ([`PLAN`]).
+//! Defaults that breed walkers (issue 9): the genes' ranges hold the plan at
+//! a quadruped with its legs pointing down ([`PLAN`], [`BRANCH_PITCH`]), the
+//! base frequency runs brisker ([`FREQUENCY`]) and a small head-up weight
+//! keeps the head off the ground ([`WEIGHTS`]).
 
 #![warn(missing_docs)]
 
@@ -61,14 +61,15 @@ pub const MAX_LIMB_SEGMENTS: usize = 4;
 /// degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
-/// The body plans evolution may grow: (fewest, most) body segments, limb
-/// pairs and segments per limb, appendix A's whole scheme. Holding the genes
-/// at a quadruped, (2, 2), (2, 2), (1, 1), breeds walkers on more seeds
-/// (generation 30, seeds 1-3: mean travel 4.04, 6.59, 5.57, flip .39, .69,
-/// .14) but no other animal: the variety of bodies is what this species is
-/// for, so the scheme stays open and a user who wants quadrupeds freezes
-/// the three count genes (`cet evolve --freeze-gene`).
-pub const PLAN: [(usize, usize); 3] = [(1, 4), (1, 3), (1, 4)];
+/// The body plans evolution may grow by default: (fewest, most) body
+/// segments, limb pairs and segments per limb. Appendix A's scheme allows 1
+/// to 4, 1 to 3 and 1 to 4; over the whole scheme, evolution with the
+/// default weights bred rollers and crawlers (seeds 1-3 at generation 30:
+/// mean flip 1.12, .47, 1.54). A quadruped (two body segments, front and
+/// hind pairs of one-segment legs) is the plan that walks, so the genes'
+/// ranges hold it; the scheme itself (and [`grow`]) still takes any counts
+/// up to the maxima, for genomes and tools that widen the ranges.
+pub const PLAN: [(usize, usize); 3] = [(2, 2), (2, 2), (1, 1)];
 
 /// The branch pitch's range, degrees: the legs point down, from straight
 /// down to 45 degrees below the horizontal (appendix A's scheme allows up
@@ -81,10 +82,10 @@ pub const BRANCH_PITCH: (f32, f32) = (-90.0, -45.0);
 pub const FREQUENCY: (f32, f32) = (0.6, 2.0);
 
 /// The default fitness weights: travel, head-up 0.3, gesture, flip 1 and
-/// head bumps 0.05. Generation-30 means (travel/flip/head-up) over the whole
-/// [`PLAN`], seeds 1, 2, 3: 9.22/2.29/.32, 3.79/.38/.42, 3.46/.20/.43 (seed
-/// 1 still rolls). Flip 1.5 or 2 stops the rolling but leaves seed 3 at
-/// travel 0.4 or 1.7.
+/// head bumps 0.05. Gen-30 means (travel/flip/head-up), seeds 1, 2, 3:
+/// 4.04/.39/.32, 6.59/.69/.33, 5.57/.14/.27; mean travel >= 3 with flip <=
+/// 1 on 7 of seeds 1-10. With head-up at 0 the head drags (head-up .02 to
+/// .10); a higher flip weight costs travel.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.3, 1.0, 1.0, 0.05];
 
 /// Gene indices, in genome order.
@@ -433,7 +434,9 @@ impl Species for Vertebrates {
                  start, step, low and high), so the joints can move in synchrony, in waves, \
                  alternately or in irregular rhythms. Pitch swings at the base frequency, veer \
                  at half, the same or twice it. The ground grid and the shadow show where the \
-                 animal is and where its feet touch; the red cross marks where it started. {}",
+                 animal is and where its feet touch; the red cross marks where it started. \
+                 By default the genes grow the plan that walks: a quadruped (two body \
+                 segments, front and hind pairs of one-segment legs pointing down). {}",
                 articulated::fitness::EXPLANATION
             ))
             .genes(morphology_genes())
