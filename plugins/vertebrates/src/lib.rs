@@ -26,19 +26,14 @@
 //! veer phase, and the on/off switches of its pitch and veer motions. A base
 //! frequency gene and a veer frequency ratio complete the motor program. With
 //! the two motion scanning genes: 44 genes.
-//!
-//! Defaults that breed walkers (issue 9): the genes' ranges hold the plan at
-//! a quadruped with its legs pointing down ([`PLAN`], [`BRANCH_PITCH`]), the
-//! base frequency runs brisker ([`FREQUENCY`]) and a small head-up weight
-//! keeps the head off the ground ([`WEIGHTS`]).
 
 #![warn(missing_docs)]
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
 use articulated::{
-    amplitude_gene, declare_figure, declare_series, phase_gene, term, Dim, Figure, Limb, Plan,
-    Ratio, Scan, Series, Sine, Style,
+    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
+    Scan, Series, Sine, Style,
 };
 use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
@@ -60,33 +55,6 @@ pub const MAX_LIMB_SEGMENTS: usize = 4;
 /// The largest swing of a joint angle, radians either side of rest (60
 /// degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
-
-/// The body plans evolution may grow by default: (fewest, most) body
-/// segments, limb pairs and segments per limb. Appendix A's scheme allows 1
-/// to 4, 1 to 3 and 1 to 4; over the whole scheme, evolution with the
-/// default weights bred rollers and crawlers (seeds 1-3 at generation 30:
-/// mean flip 1.12, .47, 1.54). A quadruped (two body segments, front and
-/// hind pairs of one-segment legs) is the plan that walks, so the genes'
-/// ranges hold it; the scheme itself (and [`grow`]) still takes any counts
-/// up to the maxima, for genomes and tools that widen the ranges.
-pub const PLAN: [(usize, usize); 3] = [(2, 2), (2, 2), (1, 1)];
-
-/// The branch pitch's range, degrees: the legs point down, from straight
-/// down to 45 degrees below the horizontal (appendix A's scheme allows up
-/// to 45 degrees above it). Legs branching sideways or up lay the body on
-/// the ground.
-pub const BRANCH_PITCH: (f32, f32) = (-90.0, -45.0);
-
-/// The base frequency's range, Hz: brisker than the other articulated
-/// species' 0.3 to 1.5 (the walkers climbed to its top).
-pub const FREQUENCY: (f32, f32) = (0.6, 2.0);
-
-/// The default fitness weights: travel, head-up 0.3, gesture, flip 1 and
-/// head bumps 0.05. Gen-30 means (travel/flip/head-up), seeds 1, 2, 3:
-/// 4.04/.39/.32, 6.59/.69/.33, 5.57/.14/.27; mean travel >= 3 with flip <=
-/// 1 on 7 of seeds 1-10. With head-up at 0 the head drags (head-up .02 to
-/// .10); a higher flip weight costs travel.
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.3, 1.0, 1.0, 0.05];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -330,8 +298,8 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
 /// angles are bounded (their ends are far apart in meaning), so they are
 /// real numbers in degrees, not cyclic angles.
 fn morphology_genes() -> [GeneInfo; 10] {
-    let count = |id: &str, label: &str, (lo, hi): (usize, usize), doc: &str| {
-        GeneInfo::integer(id, label, lo as i32, hi as i32).doc(doc)
+    let count = |id: &str, label: &str, max: usize, doc: &str| {
+        GeneInfo::integer(id, label, 1, max as i32).doc(doc)
     };
     let degrees = |id: &str, label: &str, lo: f32, hi: f32, doc: &str| {
         GeneInfo::real(id, label, lo, hi).unit("°").doc(doc)
@@ -340,7 +308,7 @@ fn morphology_genes() -> [GeneInfo; 10] {
         count(
             "body-segments",
             "Body segments",
-            PLAN[0],
+            MAX_BODY_SEGMENTS,
             "Segments in the backbone",
         ),
         degrees(
@@ -353,14 +321,14 @@ fn morphology_genes() -> [GeneInfo; 10] {
         count(
             "limb-pairs",
             "Limb pairs",
-            PLAN[1],
+            MAX_LIMB_PAIRS,
             "Opposing pairs of limbs",
         ),
         degrees(
             "branch-pitch",
             "Branch pitch",
-            BRANCH_PITCH.0,
-            BRANCH_PITCH.1,
+            -90.0,
+            45.0,
             "Pitch at which a limb pair branches off: -90 is straight down",
         ),
         degrees(
@@ -388,7 +356,7 @@ fn morphology_genes() -> [GeneInfo; 10] {
         count(
             "limb-segments",
             "Limb segments",
-            PLAN[2],
+            MAX_LIMB_SEGMENTS,
             "Segments in every limb",
         ),
         degrees(
@@ -434,17 +402,11 @@ impl Species for Vertebrates {
                  start, step, low and high), so the joints can move in synchrony, in waves, \
                  alternately or in irregular rhythms. Pitch swings at the base frequency, veer \
                  at half, the same or twice it. The ground grid and the shadow show where the \
-                 animal is and where its feet touch; the red cross marks where it started. \
-                 By default the genes grow the plan that walks: a quadruped (two body \
-                 segments, front and hind pairs of one-segment legs pointing down). {}",
+                 animal is and where its feet touch; the red cross marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
             .genes(morphology_genes())
-            .gene({
-                let mut g = articulated::frequency_gene("the pitch motions");
-                (g.min, g.max) = FREQUENCY;
-                g
-            })
+            .gene(articulated::frequency_gene("the pitch motions"))
             .gene(articulated::ratio_gene(
                 "veer-frequency",
                 "Veer frequency",
@@ -489,7 +451,7 @@ impl Species for Vertebrates {
                 "veer on/off switch (on from 0.5)",
                 switch,
             ));
-        declare_figure(m, WEIGHTS)
+        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -519,35 +481,6 @@ mod tests {
 
     fn grow_from(g: &[f32]) -> Vertebrate {
         grow(&Genes::new(&Vertebrates::manifest().genes, g)).unwrap()
-    }
-
-    /// The gene table with appendix A's whole scheme: 1 to 4 body
-    /// segments, 1 to 3 limb pairs, 1 to 4 segments per limb, branch pitch
-    /// -90 to 45 degrees.
-    fn full_scheme() -> Vec<phenotype_api::GeneInfo> {
-        let mut t = Vertebrates::manifest().genes.to_vec();
-        for (at, max) in [
-            (gene::BODY_SEGMENTS, MAX_BODY_SEGMENTS),
-            (gene::LIMB_PAIRS, MAX_LIMB_PAIRS),
-            (gene::LIMB_SEGMENTS, MAX_LIMB_SEGMENTS),
-        ] {
-            (t[at].min, t[at].max) = (1.0, max as f32);
-        }
-        (t[gene::BRANCH_PITCH].min, t[gene::BRANCH_PITCH].max) = (-90.0, 45.0);
-        t
-    }
-
-    /// A genome written for the old ranges (base frequency 0.3 to 1.5 Hz,
-    /// branch pitch -90 to 45 degrees), read as the same figure and rhythm
-    /// in today's ranges. The counts are fixed now: any value reads as the
-    /// quadruped these genomes grew.
-    fn from_old(mut g: Vec<f32>) -> Vec<f32> {
-        let hz = 0.3 + 1.2 * g[gene::FREQUENCY];
-        g[gene::FREQUENCY] = ((hz - FREQUENCY.0) / (FREQUENCY.1 - FREQUENCY.0)).clamp(0.0, 1.0);
-        let pitch = -90.0 + 135.0 * g[gene::BRANCH_PITCH];
-        g[gene::BRANCH_PITCH] =
-            ((pitch - BRANCH_PITCH.0) / (BRANCH_PITCH.1 - BRANCH_PITCH.0)).clamp(0.0, 1.0);
-        g
     }
 
     fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
@@ -592,7 +525,7 @@ mod tests {
         let switch = [count(8, 1, 8), count(2, 0, 7), one, 0.0, 1.0];
         set(&mut g, gene::PITCH_SWITCH, switch);
         set(&mut g, gene::VEER_SWITCH, switch);
-        from_old(with_plain_scan(g))
+        with_plain_scan(g)
     }
 
     #[test]
@@ -637,21 +570,12 @@ mod tests {
         ] {
             assert_eq!(info(id).kind, GeneKind::INTEGER, "{id}");
         }
-        for (id, (lo, hi)) in ["body-segments", "limb-pairs", "limb-segments"]
-            .into_iter()
-            .zip(PLAN)
-        {
-            assert_eq!((info(id).min, info(id).max), (lo as f32, hi as f32), "{id}");
-        }
+        assert_eq!((info("limb-pairs").min, info("limb-pairs").max), (1.0, 3.0));
         let branch = info("branch-pitch");
         assert_eq!(
             (branch.kind, branch.min, branch.max),
-            (GeneKind::CONTINUOUS, BRANCH_PITCH.0, BRANCH_PITCH.1)
+            (GeneKind::CONTINUOUS, -90.0, 45.0)
         );
-        let frequency = info("frequency");
-        assert_eq!((frequency.min, frequency.max), FREQUENCY);
-        let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
-        assert_eq!(weights, WEIGHTS);
         assert_eq!(branch.unit.as_str(), "°");
         assert_eq!(info("veer-frequency").kind, GeneKind::CHOICE);
         assert_eq!(info("veer-phase-low").kind, GeneKind::ANGLE);
@@ -708,12 +632,11 @@ mod tests {
     #[test]
     fn appendix_a_holds_for_random_genomes() {
         let mut rng = Rng::new(21);
-        let table = full_scheme();
         let mut seen_extra = 0;
         let mut seen = [[false; 5]; 3];
         for _ in 0..1000 {
             let g = testing::random_genes(&mut rng, gene::COUNT);
-            let v = grow(&Genes::new(&table, &g)).unwrap();
+            let v = grow_from(&g);
             let p = &v.plan;
             assert!((1..=MAX_BODY_SEGMENTS).contains(&v.body_segments));
             assert!((1..=MAX_LIMB_PAIRS).contains(&v.limb_pairs));
@@ -905,7 +828,7 @@ mod tests {
     /// found by a search (random genomes, then hill climbing) for travel
     /// with little flip, the head off the ground and every foot stepping.
     fn walker() -> Vec<f32> {
-        from_old(vec![
+        vec![
             0.375,
             0.5643406,
             0.5,
@@ -950,7 +873,7 @@ mod tests {
             0.19621558,
             0.0,
             0.5,
-        ])
+        ]
     }
 
     #[test]
