@@ -722,23 +722,11 @@ impl Session {
         let Some(id) = self.species().map(|s| s.id().to_owned()) else {
             return false;
         };
-        self.checkpoint("Bring back from history", None);
-        let Some(pop) = self.library.get_mut(&id) else {
+        let Some(fresh) =
+            self.replace_last(&id, "Bring back from history", old.genes, vec![old.id])
+        else {
             return false;
         };
-        let fresh = pop.fresh_id();
-        let now = pop.generation;
-        let Some(slot) = pop.individuals.last_mut() else {
-            return false;
-        };
-        *slot = crate::genotype::Individual {
-            id: fresh,
-            genes: old.genes,
-            parents: vec![old.id],
-            generation: now,
-            fitness: None,
-        };
-        let index = pop.individuals.len() - 1;
         self.notify(
             false,
             format!(
@@ -746,8 +734,33 @@ impl Session {
                 old.id
             ),
         );
-        self.rebuild_one(index);
         true
+    }
+
+    /// Puts `genes` in place of the last individual of `species`' population
+    /// under a fresh id (undoable as `action`), shows it, and returns the id.
+    fn replace_last(
+        &mut self,
+        species: &str,
+        action: &'static str,
+        genes: Vec<f32>,
+        parents: Vec<u64>,
+    ) -> Option<u64> {
+        self.checkpoint(action, None);
+        let pop = self.library.get_mut(species)?;
+        let fresh = pop.fresh_id();
+        let generation = pop.generation;
+        let slot = pop.individuals.last_mut()?;
+        *slot = crate::genotype::Individual {
+            id: fresh,
+            genes,
+            parents,
+            generation,
+            fitness: None,
+        };
+        let index = pop.individuals.len() - 1;
+        self.rebuild_one(index);
+        Some(fresh)
     }
 
     /// Replaces the population with new random genes.
@@ -1024,28 +1037,15 @@ impl Session {
         if self.species().is_none_or(|s| s.id() != species) && !self.select_id(&species) {
             return false;
         }
-        self.checkpoint("Adopt an explored individual", None);
-        let Some(pop) = self.library.get_mut(&species) else {
+        let Some(fresh) =
+            self.replace_last(&species, "Adopt an explored individual", elite, Vec::new())
+        else {
             return false;
         };
-        let fresh = pop.fresh_id();
-        let generation = pop.generation;
-        let Some(slot) = pop.individuals.last_mut() else {
-            return false;
-        };
-        *slot = crate::genotype::Individual {
-            id: fresh,
-            genes: elite,
-            parents: Vec::new(),
-            generation,
-            fitness: None,
-        };
-        let index = pop.individuals.len() - 1;
         self.notify(
             false,
             format!("explored elite {id} joined the population as #{fresh}"),
         );
-        self.rebuild_one(index);
         true
     }
 
