@@ -477,7 +477,7 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
                         "default": s.default.as_str(),
                         "doc": s.doc.as_str(),
                     })).collect::<Vec<_>>(),
-                    "applies_to": applied_species(catalog, p.id()),
+                    "applies_to": catalog.applied_to(p.id()),
                     "not_applied": catalog.unapplied().iter()
                         .filter(|(id, _, _)| id == p.id())
                         .map(|(_, s, why)| serde_json::json!({ "species": s, "reason": why }))
@@ -516,7 +516,7 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
         for p in catalog.fitness_plugins() {
             let m = p.manifest();
             let ids: Vec<&str> = m.functions.iter().map(|f| f.id.as_str()).collect();
-            let applies = applied_species(catalog, p.id());
+            let applies = catalog.applied_to(p.id());
             let _ = writeln!(
                 out,
                 "fitness plugin {:<16} {:<24} {:<8} functions: {}; applies to: {}",
@@ -556,16 +556,6 @@ fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, String> {
     } else {
         ExitCode::SUCCESS
     })
-}
-
-/// The ids of the loaded species fitness plugin `id` is attached to.
-fn applied_species(catalog: &Catalog, id: &str) -> Vec<String> {
-    catalog
-        .species()
-        .iter()
-        .filter(|s| s.fitness_plugins().iter().any(|a| a.plugin.id() == id))
-        .map(|s| s.id().to_owned())
-        .collect()
 }
 
 /// A gene as `cet species --json` lists it.

@@ -108,14 +108,6 @@ pub struct TermWeight {
 /// plugins'), for [`Population::weights`]; `weights` in the species' term
 /// order.
 pub fn term_weights(species: &crate::plugin::Species, weights: &[f32]) -> Vec<TermWeight> {
-    let own = species.own_fitness_count();
-    let mut plugins: Vec<(String, String)> = Vec::new();
-    for a in species.fitness_plugins() {
-        let m = a.plugin.manifest();
-        for _ in m.functions.iter() {
-            plugins.push((m.id.to_string(), m.version.to_string()));
-        }
-    }
     species
         .manifest()
         .fitness
@@ -123,12 +115,12 @@ pub fn term_weights(species: &crate::plugin::Species, weights: &[f32]) -> Vec<Te
         .zip(weights)
         .enumerate()
         .map(|(i, (f, w))| {
-            let plugin = i.checked_sub(own).and_then(|k| plugins.get(k));
+            let plugin = species.term_plugin(i).map(|a| a.plugin.manifest());
             TermWeight {
                 term: f.id.to_string(),
                 weight: *w,
-                plugin: plugin.map(|p| p.0.clone()),
-                plugin_version: plugin.map(|p| p.1.clone()),
+                plugin: plugin.map(|m| m.id.to_string()),
+                plugin_version: plugin.map(|m| m.version.to_string()),
             }
         })
         .collect()

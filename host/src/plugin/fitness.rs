@@ -128,9 +128,9 @@ pub struct Attached {
 }
 
 impl Attached {
-    /// `plugin` with the user's `values` (`(setting id, value)`) over its
-    /// declared defaults.
-    pub fn new(plugin: Arc<FitnessPlugin>, values: &[(String, String)]) -> Self {
+    /// `plugin` with the user's `values` over its declared defaults; `values`
+    /// are `(plugin id, setting id, value)`, and only this plugin's count.
+    pub fn new(plugin: Arc<FitnessPlugin>, values: &[(String, String, String)]) -> Self {
         let settings = plugin
             .manifest()
             .settings
@@ -138,8 +138,8 @@ impl Attached {
             .map(|s| {
                 let value = values
                     .iter()
-                    .find(|(id, _)| id == s.id.as_str())
-                    .map(|(_, v)| v.clone())
+                    .find(|(p, id, _)| p == plugin.id() && id == s.id.as_str())
+                    .map(|(_, _, v)| v.clone())
                     .unwrap_or_else(|| s.default.to_string());
                 (s.id.to_string(), value)
             })

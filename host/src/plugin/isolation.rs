@@ -260,13 +260,7 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64, attachments: &Attac
             match super::loader::open_plugin_in_process(f) {
                 Ok(super::loader::Plugin::Fitness(p)) => {
                     let p = std::sync::Arc::new(p);
-                    let settings: Vec<(String, String)> = attachments
-                        .settings
-                        .iter()
-                        .filter(|(id, _, _)| id == p.id())
-                        .map(|(_, s, v)| (s.clone(), v.clone()))
-                        .collect();
-                    plugins.push(super::fitness::Attached::new(p, &settings));
+                    plugins.push(super::fitness::Attached::new(p, &attachments.settings));
                 }
                 Ok(super::loader::Plugin::Species(_)) => {
                     let e = LoadError {

@@ -237,15 +237,6 @@ impl Catalog {
         Ok(())
     }
 
-    /// The user's settings of fitness plugin `id`, `(setting id, value)`.
-    fn settings_of(&self, id: &str) -> Vec<(String, String)> {
-        self.fitness_settings
-            .iter()
-            .filter(|(p, _, _)| p == id)
-            .map(|(_, s, v)| (s.clone(), v.clone()))
-            .collect()
-    }
-
     /// Attaches to every species the fitness plugins that apply to it, in
     /// load order, and records why the others do not.
     fn attach(&mut self) {
@@ -255,7 +246,7 @@ impl Catalog {
             let mut plugins = Vec::new();
             for p in &self.fitness {
                 match p.applies_to(bare.manifest()) {
-                    Ok(()) => plugins.push(Attached::new(Arc::clone(p), &self.settings_of(p.id()))),
+                    Ok(()) => plugins.push(Attached::new(Arc::clone(p), &self.fitness_settings)),
                     Err(why) => self
                         .unapplied
                         .push((p.id().to_owned(), bare.id().to_owned(), why)),
@@ -491,6 +482,15 @@ impl Catalog {
     /// The loaded fitness plugins, in load order.
     pub fn fitness_plugins(&self) -> &[Arc<FitnessPlugin>] {
         &self.fitness
+    }
+
+    /// The ids of the loaded species fitness plugin `id` is attached to.
+    pub fn applied_to(&self, id: &str) -> Vec<&str> {
+        self.species
+            .iter()
+            .filter(|s| s.fitness_plugins().iter().any(|a| a.plugin.id() == id))
+            .map(|s| s.id())
+            .collect()
     }
 
     /// Why fitness plugins do not apply to species: `(plugin id, species

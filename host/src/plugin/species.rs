@@ -166,6 +166,18 @@ impl Species {
         &self.attached
     }
 
+    /// The attached plugin that term `term` (an index into the manifest's
+    /// fitness list) comes from; `None` for the species' own terms.
+    pub fn term_plugin(&self, term: usize) -> Option<&Attached> {
+        let mut k = term.checked_sub(self.own_terms)?;
+        self.attached.iter().find(|a| {
+            let n = a.plugin.manifest().functions.len();
+            let here = k < n;
+            k = k.saturating_sub(n);
+            here
+        })
+    }
+
     /// Which attached plugins measure in evaluations, in attachment order.
     pub fn active_plugins(&self) -> Vec<bool> {
         self.attached.iter().map(|a| a.active).collect()

@@ -157,12 +157,7 @@ impl CetApp {
                 }
                 for p in catalog.fitness_plugins() {
                     let m = p.manifest();
-                    let applies: Vec<&str> = catalog
-                        .species()
-                        .iter()
-                        .filter(|s| s.fitness_plugins().iter().any(|a| a.plugin.id() == p.id()))
-                        .map(|s| s.id())
-                        .collect();
+                    let applies = catalog.applied_to(p.id());
                     ui.label(format!("{} (fitness)", p.id()))
                         .on_hover_text(format!(
                             "{}\n{}\napplies to: {}\n{}",
@@ -220,18 +215,7 @@ impl CetApp {
             .on_hover_text("The biological clock: seconds each generation lives before the engine evaluates it");
         if !m.fitness.is_empty() {
             ui.label(RichText::new("Fitness weights").strong());
-            // Where each term after the species' own comes from.
             let own = species.own_fitness_count();
-            let sources: Vec<String> = species
-                .fitness_plugins()
-                .iter()
-                .flat_map(|a| {
-                    let p = &a.plugin;
-                    let source =
-                        format!("\n(fitness plugin `{}`, {})", p.id(), p.origin().display());
-                    std::iter::repeat_n(source, p.manifest().functions.len())
-                })
-                .collect();
             for (i, f) in m.fitness.iter().enumerate() {
                 if i == own {
                     ui.label(RichText::new("From fitness plugins").small().weak())
@@ -240,8 +224,14 @@ impl CetApp {
                              0 leaves them out",
                         );
                 }
-                let doc = match i.checked_sub(own).and_then(|k| sources.get(k)) {
-                    Some(source) => format!("{}{source}", f.doc),
+                // Where a term after the species' own comes from.
+                let doc = match species.term_plugin(i) {
+                    Some(a) => format!(
+                        "{}\n(fitness plugin `{}`, {})",
+                        f.doc,
+                        a.plugin.id(),
+                        a.plugin.origin().display()
+                    ),
                     None => f.doc.to_string(),
                 };
                 let (tag, color) = if f.sense == FitnessSense::PENALTY {
