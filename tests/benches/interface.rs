@@ -2,7 +2,8 @@
 //! 12 and with 100 visible individuals of every species built, measured by
 //! driving the real app through egui_kittest (stepping, plugin drawing, egui
 //! layout and tessellation-free painting; no GPU rasterisation). Prints
-//! figures; asserts nothing about time.
+//! figures; asserts nothing about time. Species ids after `--` measure only
+//! those.
 
 use std::time::Instant;
 
@@ -30,7 +31,15 @@ fn main() {
         .collect();
     println!("interface frame time (ms per frame, mean of 120 frames after 30 of warm-up)");
     println!("{:<16} {:>10} {:>10}", "species", "12", "100");
+    // `cargo bench --bench interface -- sine swarm` measures only those.
+    let only: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
     for id in ids {
+        if !only.is_empty() && !only.contains(&id) {
+            continue;
+        }
         let mut cells = Vec::new();
         for n in [12usize, 100] {
             let path = PluginPath::only(&dirs);

@@ -198,25 +198,28 @@ impl SineParams {
         }
     }
 
-    /// One axis' value in `[-1, 1]` at curve parameter `t` and time `time`.
-    fn axis(&self, axis: usize, t: f32, time: f32) -> f32 {
+    /// One axis' value in `[-1, 1]` at curve parameter `t` and time `time`,
+    /// its sines combined by `combine` (always `self.combine`: a parameter
+    /// so that [`Self::samples`] can fix it outside its loop).
+    #[inline(always)]
+    fn axis(&self, combine: Combine, axis: usize, t: f32, time: f32) -> f32 {
         let [a, b, c] = self.terms[axis];
         let drift = self.drift * time;
         let arg = |term: Term, k: usize| term.frequency * t + term.phase + drift * DRIFT[axis][k];
-        match self.combine {
+        match combine {
             Combine::Sum => {
                 let sum =
-                    arg(a, 0).sin() + b.amplitude * arg(b, 1).sin() + c.amplitude * arg(c, 2).sin();
+                    sin(arg(a, 0)) + b.amplitude * sin(arg(b, 1)) + c.amplitude * sin(arg(c, 2));
                 sum / (1.0 + b.amplitude + c.amplitude)
             }
             Combine::Product => {
-                let m = |term: Term, k| 1.0 - term.amplitude + term.amplitude * arg(term, k).sin();
-                arg(a, 0).sin() * m(b, 1) * m(c, 2)
+                let m = |term: Term, k| 1.0 - term.amplitude + term.amplitude * sin(arg(term, k));
+                sin(arg(a, 0)) * m(b, 1) * m(c, 2)
             }
             Combine::Nested => {
-                let inner = MODULATION * c.amplitude * arg(c, 2).sin();
-                let middle = MODULATION * b.amplitude * (arg(b, 1) + inner).sin();
-                (arg(a, 0) + middle).sin()
+                let inner = MODULATION * c.amplitude * sin(arg(c, 2));
+                let middle = MODULATION * b.amplitude * sin(arg(b, 1) + inner);
+                sin(arg(a, 0) + middle)
             }
         }
     }
@@ -224,17 +227,24 @@ impl SineParams {
     /// The curve's point at parameter `t` (one turn is `0..TAU`) and time
     /// `time`, inside [`BOUNDS`].
     pub fn point(&self, t: f32, time: f32) -> [f32; 2] {
-        let u = self.axis(0, t, time);
-        let v = self.axis(1, t, time);
+        self.point_as(self.combine, self.frame, t, time)
+    }
+
+    /// [`Self::point`] with `combine` and `frame` (always the curve's own)
+    /// as parameters, for [`Self::samples`].
+    #[inline(always)]
+    fn point_as(&self, combine: Combine, frame: Frame, t: f32, time: f32) -> [f32; 2] {
+        let u = self.axis(combine, 0, t, time);
+        let v = self.axis(combine, 1, t, time);
         let extent = |axis: usize| 0.35 + 0.65 * self.terms[axis][0].amplitude;
-        let p = match self.frame {
+        let p = match frame {
             Frame::Cartesian => [u * extent(0), v * extent(1)],
             Frame::Polar => {
                 let r = extent(0) * (POLAR_CORE + (1.0 - POLAR_CORE) * 0.5 * (u + 1.0));
                 // The second axis' first amplitude sets the bend from none
                 // (a pure rose) to SWIRL.
                 let angle = t + SWIRL * self.terms[1][0].amplitude * v;
-                [r * angle.cos(), r * angle.sin()]
+                [r * sin(angle + PI / 2.0), r * sin(angle)]
             }
         };
         // Values are in [-1, 1] by construction; the clamp only guards
@@ -249,6 +259,62 @@ impl SineParams {
     pub fn sample(&self, i: usize, time: f32) -> [f32; 2] {
         self.point(TAU * i as f32 / SAMPLES as f32, time)
     }
+
+    /// Points `first, first + 1, ...` of the curve at `time` into `out`,
+    /// the same as [`Self::sample`] gives one by one. How the sines combine
+    /// and the frame are fixed outside the loop, so it vectorises: the
+    /// window draws every curve's 961 points every frame.
+    pub fn samples(&self, first: usize, time: f32, out: &mut [[f32; 2]]) {
+        use {Combine::*, Frame::*};
+        match (self.combine, self.frame) {
+            (Sum, Cartesian) => self.samples_as(Sum, Cartesian, first, time, out),
+            (Sum, Polar) => self.samples_as(Sum, Polar, first, time, out),
+            (Product, Cartesian) => self.samples_as(Product, Cartesian, first, time, out),
+            (Product, Polar) => self.samples_as(Product, Polar, first, time, out),
+            (Nested, Cartesian) => self.samples_as(Nested, Cartesian, first, time, out),
+            (Nested, Polar) => self.samples_as(Nested, Polar, first, time, out),
+        }
+    }
+
+    #[inline(always)]
+    fn samples_as(
+        &self,
+        combine: Combine,
+        frame: Frame,
+        first: usize,
+        time: f32,
+        out: &mut [[f32; 2]],
+    ) {
+        for (j, p) in out.iter_mut().enumerate() {
+            let t = TAU * (first + j) as f32 / SAMPLES as f32;
+            *p = self.point_as(combine, frame, t, time);
+        }
+    }
+}
+
+/// `x.sin()` to within 5e-7 for `|x| < TAU` (1e-5 for `|x| < 100`: the
+/// reduction by an `f32` turn loses a little), several times faster than the
+/// library's:
+/// a window draws its curve from 960 samples of up to seven sines each,
+/// every frame, and with a hundred windows the sines were most of the
+/// interface's frame time. Range-reduced to `[-PI/2, PI/2]`, then the
+/// odd Taylor polynomial of degree 11 (its error there is below 6e-8).
+#[inline]
+pub fn sin(x: f32) -> f32 {
+    // Branch-free, with no call into libm (`round` is one on plain
+    // x86-64): adding and taking away 1.5 * 2^23 rounds to a whole number
+    // of turns, and sin(x) = sin(PI - x) folds [PI/2, PI] onto [0, PI/2].
+    const ROUND: f32 = 12_582_912.0;
+    let x = x - TAU * ((x * (1.0 / TAU) + ROUND) - ROUND);
+    let x = (PI / 2.0 - (x.abs() - PI / 2.0).abs()).copysign(x);
+    let x2 = x * x;
+    let p = 1.0 / 39_916_800.0;
+    let p = p * -x2 + 1.0 / 362_880.0;
+    let p = p * -x2 + 1.0 / 5_040.0;
+    let p = p * -x2 + 1.0 / 120.0;
+    let p = p * -x2 + 1.0 / 6.0;
+    let p = p * -x2 + 1.0;
+    x * p
 }
 
 /// A rasterised curve: one bit per grid cell, row by row (y down from the
@@ -653,10 +719,7 @@ impl SinePhenotype {
     /// Samples the curve at the current time and adds its intricacy and
     /// symmetry to the running means.
     fn measure(&mut self) {
-        let time = self.time;
-        for (i, p) in self.points.iter_mut().enumerate() {
-            *p = self.params.sample(i, time);
-        }
+        self.params.samples(0, self.time, &mut self.points);
         let grid = Grid::rasterise(&self.points);
         self.intricacy_sum += intricacy(&grid);
         self.elongation_sum += elongation(&self.points[..SAMPLES]);
@@ -803,12 +866,13 @@ impl Phenotype for SinePhenotype {
     }
 
     fn draw(&self, out: &mut DrawList) {
-        let per = SAMPLES / SEGMENTS;
+        const PER: usize = SAMPLES / SEGMENTS;
         let p = &self.params;
+        let mut points = [[0.0; 2]; PER + 1];
         for s in 0..SEGMENTS {
             let hue = p.hue + p.hue_spread * s as f32 / SEGMENTS as f32;
             let color = Rgba::from_hsv(hue, 0.8, 0.85);
-            let points = (s * per..=(s + 1) * per).map(|i| p.sample(i, self.time));
+            p.samples(s * PER, self.time, &mut points);
             out.polyline(points, color, p.width);
         }
     }

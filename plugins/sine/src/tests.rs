@@ -349,3 +349,33 @@ fn descriptors_are_in_range_differ_and_mean_what_they_say() {
     assert_eq!(overlap(&g, &g), 1.0);
     assert_eq!(overlap(&g, &Grid::EMPTY), 0.0);
 }
+
+#[test]
+fn fast_sine_matches_the_library_sine() {
+    let mut worst = 0.0f32;
+    for i in -200_000..=200_000 {
+        let x = i as f32 * 0.0005;
+        worst = worst.max((super::sin(x) - x.sin()).abs());
+    }
+    // Reducing by an f32 `TAU` costs precision far from 0; within one turn
+    // the polynomial alone is what differs.
+    assert!(worst < 1e-5, "largest difference {worst}");
+    let near = (-6283..=6283)
+        .map(|i| i as f32 * 0.001)
+        .map(|x| (super::sin(x) - x.sin()).abs())
+        .fold(0.0f32, f32::max);
+    assert!(near < 5e-7, "largest difference within a turn {near}");
+}
+
+#[test]
+fn samples_in_a_row_are_the_samples_one_by_one() {
+    let table = gene_table();
+    for genes in random_genomes(60, 11) {
+        let params = SineParams::from_genes(&Genes::new(&table, &genes));
+        let mut row = vec![[0.0; 2]; 100];
+        params.samples(300, 2.5, &mut row);
+        for (j, p) in row.iter().enumerate() {
+            assert_eq!(*p, params.sample(300 + j, 2.5));
+        }
+    }
+}
