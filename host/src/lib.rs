@@ -10,6 +10,7 @@ pub mod engine;
 pub mod explore;
 pub mod export;
 pub mod ga;
+pub mod genealogy;
 pub mod genotype;
 pub mod gesture_file;
 pub mod plugin;

@@ -117,6 +117,8 @@ fn the_engine_makes_a_new_generation_after_one_clock_period() {
     assert!(h.state().session.countdown().is_some());
     assert_eq!(h.state().session.population().unwrap().generation, 0);
     h.run_steps(70);
+    // The clock ran out at frame 60; the worker's evaluation lands when done.
+    h.state_mut().session.settle();
     assert_eq!(h.state().session.population().unwrap().generation, 1);
     assert_eq!(h.state().session.state().unwrap().history.len(), 1);
     h.get_by_label("Stop evolution").click();
@@ -630,6 +632,8 @@ fn starting_evolution_and_its_first_generation_move_nothing_below() {
     h.get_by_label("Start evolution").click();
     // The tree's clock is one second: a generation is bred and graphed.
     h.run_steps(90);
+    h.state_mut().session.settle();
+    h.run_steps(2);
     assert!(!h.state().session.state().unwrap().history.is_empty());
     assert_eq!(h.get_by_label("Save population…").rect(), files);
 }
@@ -805,4 +809,63 @@ fn an_individual_of_an_earlier_generation_comes_back_from_history() {
             .genes,
         old.genes
     );
+}
+
+#[test]
+fn an_individuals_family_tree_shows_its_ancestors_and_one_comes_back() {
+    let (mut h, _dir) = harness();
+    let first = h.state().session.population().unwrap().clone();
+    h.get_by_label("New generation").click();
+    h.run_steps(2);
+    h.get_by_label("New generation").click();
+    h.run_steps(2);
+    let now = h.state().session.population().unwrap().clone();
+    let child = now.individuals[0].clone();
+    assert!(!child.parents.is_empty());
+    // From the individual's genome window.
+    h.get_all_by_label("genes").next().unwrap().click();
+    h.run_steps(2);
+    h.get_by_label("Family tree…").click();
+    h.run_steps(3);
+    let members = h.state().family_members();
+    assert_eq!(members[0], child.id);
+    // Its parents, then theirs (from the random generation 0), each once.
+    for p in &child.parents {
+        assert!(members.contains(p), "parent {p} in {members:?}");
+    }
+    let mut unique = members.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), members.len());
+    assert!(
+        members.len() > 1 + child.parents.len(),
+        "grandparents too: {members:?}"
+    );
+    for id in &members {
+        h.get_by_label(&format!("ancestor #{id}"));
+    }
+    // A grandparent (a random individual of generation 0) comes back.
+    let grandparent = *members.last().unwrap();
+    let old = first
+        .individuals
+        .iter()
+        .find(|i| i.id == grandparent)
+        .expect("a generation-0 member")
+        .clone();
+    h.get_by_label(&format!("ancestor #{grandparent}"))
+        .click_secondary();
+    h.run_steps(2);
+    h.get_by_label("Bring back into the population").click();
+    h.run_steps(2);
+    let back = h
+        .state()
+        .session
+        .population()
+        .unwrap()
+        .individuals
+        .last()
+        .unwrap()
+        .clone();
+    assert_eq!(back.genes, old.genes);
+    assert_eq!(back.parents, vec![grandparent]);
 }

@@ -38,9 +38,19 @@ fn the_session_breeds_undoes_and_runs_its_clock_without_a_window() {
         st.weights = vec![0.0, 1.0];
     });
     s.set_running(true);
-    for _ in 0..60 {
+    let mut ticks = 0;
+    while !s.judging() {
         s.tick(1.0 / 60.0);
+        ticks += 1;
+        assert!(ticks < 120, "the clock of 0.5 s never ran out");
     }
+    // The worker evaluates; the windows go on moving meanwhile.
+    assert_eq!(s.population().map(|p| p.generation), Some(bred.generation));
+    assert_eq!(s.live().len(), 12);
+    assert!(s.live().iter().all(|l| l.phenotype.is_some()));
+    s.tick(1.0 / 60.0);
+    s.settle();
+    assert!(!s.judging());
     let history = &s.state().expect("the tree's state").history;
     let last = history.last().expect("a generation was evaluated");
     assert_eq!(last.mean_terms.len(), 2, "space filling and symmetry");

@@ -25,6 +25,7 @@ use crate::{
         Archive, Budget, Progress,
     },
     ga::{self, GaParams},
+    genealogy::FamilyTree,
     genotype::{Library, Population},
     plugin::{Catalog, Phenotype, PluginPath, Rescan, Species},
     seed::{self, Stream},
@@ -95,7 +96,9 @@ pub struct Notice {
 struct Background {
     species: String,
     stop: Arc<AtomicBool>,
-    updates: mpsc::Receiver<(Stats, Population)>,
+    /// Per generation: its statistics, the generation as evaluated (for
+    /// the history) and the next one bred from it.
+    updates: mpsc::Receiver<(Stats, Population, Population)>,
     handle: thread::JoinHandle<()>,
     latest: Option<Population>,
 }
@@ -126,10 +129,23 @@ pub struct Session {
     past: HashMap<String, Vec<Population>>,
     /// MAP-Elites running on a worker thread, if any.
     exploration: Option<Exploration>,
+    /// The clock's generation being evaluated, if any.
+    judging: Option<Judging>,
     /// What Undo brings back, latest last, and what Redo does again.
     undo: Vec<Checkpoint>,
     redo: Vec<Checkpoint>,
 }
+
+/// A generation whose clock ran out, being evaluated on a worker thread
+/// while its phenotypes go on moving in the windows.
+struct Judging {
+    species: String,
+    handle: thread::JoinHandle<Judged>,
+}
+
+/// What the worker hands back: the population with the engine's scores,
+/// the evaluation, its statistics and the novelty archive carried on.
+type Judged = (Population, crate::engine::Evaluated, Stats, Novelty);
 
 /// An exploration (MAP-Elites) running in the background.
 struct Exploration {
@@ -184,6 +200,7 @@ impl Session {
             novelty: HashMap::new(),
             past: HashMap::new(),
             exploration: None,
+            judging: None,
             undo: Vec::new(),
             redo: Vec::new(),
         };
@@ -214,6 +231,7 @@ impl Session {
         let Some(species) = self.catalog.species().get(index).cloned() else {
             return;
         };
+        self.settle();
         if self.background.is_some() {
             self.stop_background();
         }
@@ -297,6 +315,7 @@ impl Session {
     /// and loads them without a restart. A rebuilt species keeps its
     /// population (genes matched by id) and its settings where they still fit.
     pub fn rescan_plugins(&mut self) -> Rescan {
+        self.settle();
         // Each species' term ids before, to keep the weights of the terms
         // that remain (a fitness plugin appearing adds terms to many).
         let terms_before: HashMap<String, Vec<String>> = self
@@ -479,6 +498,7 @@ impl Session {
     /// steps) and runs the engine's biological clock.
     pub fn tick(&mut self, dt: f32) {
         self.poll_exports();
+        self.poll_judging(false);
         if self.exploration.is_some() {
             self.poll_exploration();
             return;
@@ -523,8 +543,8 @@ impl Session {
             }
             _ => false,
         };
-        if due {
-            self.engine_generation();
+        if due && self.judging.is_none() {
+            self.start_judging();
         }
     }
 
@@ -598,6 +618,7 @@ impl Session {
     }
 
     fn resize_population(&mut self, species: &Species, size: usize) {
+        self.settle();
         let manifest = species.manifest();
         let id = species.id();
         let counter = self.next_counter();
@@ -654,33 +675,93 @@ impl Session {
             .map(|s| (s.settings.duration - s.clock).max(0.0))
     }
 
-    /// The clock ran out: evaluate every individual, blend with the ratings,
-    /// breed by rank, show the new generation.
-    fn engine_generation(&mut self) {
+    /// The clock ran out: evaluate every individual on a worker thread (the
+    /// windows go on moving; a hundred vertebrates take a good part of a
+    /// second), then [`Self::poll_judging`] breeds the next generation.
+    fn start_judging(&mut self) {
         let Some(species) = self.species().cloned() else {
             return;
         };
-        self.checkpoint("Evolution's generation", None);
         let id = species.id().to_owned();
+        let (Some(state), Some(pop)) = (self.states.get(&id), self.library.get(&id)) else {
+            return;
+        };
+        let settings = state.settings.clone();
+        let mut population = pop.clone();
+        let mut novelty = self.novelty.get(&id).cloned().unwrap_or_default();
+        let engine = self.engine.clone();
+        let handle = thread::spawn(move || {
+            let (evaluated, stats, _) =
+                engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
+            (population, evaluated, stats, novelty)
+        });
+        self.judging = Some(Judging {
+            species: id,
+            handle,
+        });
+    }
+
+    /// Whether the engine is evaluating a generation whose clock ran out.
+    pub fn judging(&self) -> bool {
+        self.judging.is_some()
+    }
+
+    /// Waits for the generation being evaluated, if any, and breeds the
+    /// next. Every action that replaces a population or changes species
+    /// settles first, so the evaluation never lands on the wrong one.
+    pub fn settle(&mut self) {
+        self.poll_judging(true);
+    }
+
+    /// Breeds the next generation once the evaluation is done (or, with
+    /// `wait`, after waiting for it): blend the engine's scores with the
+    /// ratings given meanwhile, breed by rank, show the new generation.
+    fn poll_judging(&mut self, wait: bool) {
+        if !self
+            .judging
+            .as_ref()
+            .is_some_and(|j| wait || j.handle.is_finished())
+        {
+            return;
+        }
+        let Some(judging) = self.judging.take() else {
+            return;
+        };
+        let id = judging.species;
+        let Ok((mut pop, evaluated, stats, novelty)) = judging.handle.join() else {
+            self.notify(
+                true,
+                "the evaluation of a generation stopped with an internal error",
+            );
+            return;
+        };
+        let Some(species) = self
+            .catalog
+            .species()
+            .iter()
+            .find(|s| s.id() == id)
+            .cloned()
+        else {
+            return;
+        };
+        let shown = self.species().is_some_and(|s| s.id() == id);
+        if shown {
+            self.checkpoint("Evolution's generation", None);
+        }
         let Some(state) = self.states.get(&id).cloned() else {
             return;
         };
-        let Some(pop) = self.library.get_mut(&id) else {
-            return;
-        };
-        let archive = self.novelty.entry(id.clone()).or_default();
-        let (evaluated, stats, _) =
-            self.engine
-                .evaluate_generation(&species, pop, &state.settings, archive);
+        self.novelty.insert(id.clone(), novelty);
         remember(&mut self.past, &id, pop.clone());
         self.engine.breed(
             &species,
-            pop,
+            &mut pop,
             &state.settings,
             &evaluated,
             &state.user_fitness,
         );
         let size = pop.len();
+        self.library.set(pop);
         if let Some(s) = self.states.get_mut(&id) {
             s.history.push(stats.clone());
             s.user_fitness = vec![0.0; size];
@@ -694,7 +775,9 @@ impl Session {
                 ),
             );
         }
-        self.rebuild_all();
+        if shown {
+            self.rebuild_all();
+        }
     }
 
     /// The shown species' earlier generations, oldest first, each as it
@@ -704,6 +787,21 @@ impl Session {
         self.species()
             .and_then(|s| self.past.get(s.id()))
             .map_or(&[], Vec::as_slice)
+    }
+
+    /// The family tree of individual `index` of the shown population,
+    /// `depth` generations back at most, from the current population and
+    /// the earlier generations kept (see [`Self::past_generations`]).
+    pub fn family_tree(&self, index: usize, depth: usize) -> Option<FamilyTree> {
+        let pop = self.population()?;
+        let individual = pop.individuals.get(index)?;
+        let kept = pop.individuals.iter().chain(
+            self.past_generations()
+                .iter()
+                .rev()
+                .flat_map(|p| p.individuals.iter()),
+        );
+        Some(FamilyTree::of(individual, kept, depth))
     }
 
     /// Brings individual `index` of earlier generation `past` (see
@@ -719,6 +817,18 @@ impl Session {
             return false;
         };
         let (old, generation) = old;
+        self.return_individual(old, generation)
+    }
+
+    /// Brings an ancestor from a family tree (see [`Self::family_tree`])
+    /// back into the population, as [`Self::bring_back`] does. Undoable.
+    pub fn bring_back_ancestor(&mut self, ancestor: &crate::genotype::Individual) -> bool {
+        self.return_individual(ancestor.clone(), ancestor.generation)
+    }
+
+    /// `old`, of `generation`, in place of the last individual under a
+    /// fresh id with the old one as its parent; a notice says so.
+    fn return_individual(&mut self, old: crate::genotype::Individual, generation: u32) -> bool {
         let Some(id) = self.species().map(|s| s.id().to_owned()) else {
             return false;
         };
@@ -904,8 +1014,9 @@ impl Session {
             while !flag.load(Ordering::Relaxed) {
                 let (evaluated, stats, _) =
                     engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
+                let scored = population.clone();
                 engine.breed(&species, &mut population, &settings, &evaluated, &[]);
-                if tx.send((stats, population.clone())).is_err() {
+                if tx.send((stats, scored, population.clone())).is_err() {
                     break;
                 }
             }
@@ -925,11 +1036,12 @@ impl Session {
             return;
         };
         let mut stats = Vec::new();
-        while let Ok((s, pop)) = bg.updates.try_recv() {
+        let id = bg.species.clone();
+        while let Ok((s, scored, pop)) = bg.updates.try_recv() {
             stats.push(s);
+            remember(&mut self.past, &id, scored);
             bg.latest = Some(pop);
         }
-        let id = bg.species.clone();
         if let Some(state) = self.states.get_mut(&id) {
             state.history.extend(stats);
         }
@@ -939,6 +1051,7 @@ impl Session {
     /// descriptors, with its weights and clock, on every core) until
     /// [`Self::stop_explore`]; phenotypes pause meanwhile.
     pub fn start_explore(&mut self) {
+        self.settle();
         if self.background.is_some() || self.exploration.is_some() || self.quarantined() {
             return;
         }
@@ -1061,8 +1174,9 @@ impl Session {
         if bg.handle.join().is_err() {
             self.notify(true, "background evolution stopped with an internal error");
         }
-        while let Ok((s, pop)) = bg.updates.try_recv() {
+        while let Ok((s, scored, pop)) = bg.updates.try_recv() {
             stats.push(s);
+            remember(&mut self.past, &bg.species, scored);
             latest = Some(pop);
         }
         let size = latest.as_ref().map_or(0, Population::len);
@@ -1249,6 +1363,7 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return false;
         };
+        self.settle();
         let before = self.checkpoint_now("Load population", None);
         match self.library.load_file(path, species.manifest()) {
             Ok(()) => {
@@ -1310,6 +1425,7 @@ impl Session {
     /// Remembers the current species before `action` changes it. Successive
     /// edits of the same gene are one action.
     fn checkpoint(&mut self, action: &'static str, gene: Option<(usize, usize)>) {
+        self.settle();
         let same_edit = gene.is_some()
             && self.undo.last().is_some_and(|c| {
                 c.gene == gene && self.species().is_some_and(|s| s.id() == c.species)
@@ -1347,6 +1463,7 @@ impl Session {
         if self.background.is_some() {
             return false;
         }
+        self.settle();
         let Some(c) = (if back {
             self.undo.pop()
         } else {

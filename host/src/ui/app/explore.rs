@@ -124,7 +124,7 @@ impl CetApp {
             ui.vertical(|ui| {
                 let elite = archive_elite(&self.session, hovered);
                 let label = elite.as_ref().map(|(id, _)| format!("elite {id}"));
-                live_preview(
+                super::preview::live_preview(
                     ui,
                     &mut self.preview,
                     &self.limits,
@@ -145,102 +145,6 @@ impl CetApp {
         if let Some(id) = picked {
             self.session.adopt_elite(id);
         }
-    }
-}
-
-/// A square `side` points wide in which the individual last hovered (`id`
-/// and genes, built with its id as the phenotype seed) runs live; `slot`
-/// keeps it from frame to frame, `label` names it in the corner.
-pub(super) fn live_preview(
-    ui: &mut egui::Ui,
-    slot: &mut Option<Preview>,
-    limits: &DrawLimits,
-    species: &crate::plugin::Species,
-    hovered: Option<(u64, Vec<f32>)>,
-    side: f32,
-    label: Option<String>,
-) {
-    {
-        if let Some((id, genes)) = hovered {
-            if slot.as_ref().is_none_or(|p| p.id != id) {
-                let (phenotype, fault) = match species.build(&genes, id) {
-                    Ok(p) => (Some(p), None),
-                    Err(f) => (None, Some(f.to_string())),
-                };
-                *slot = Some(Preview {
-                    id,
-                    label: label.unwrap_or_else(|| format!("#{id}")),
-                    phenotype,
-                    fault,
-                    list: DrawList::new(),
-                    scratch: Vec::new(),
-                    target: None,
-                    accumulator: 0.0,
-                });
-            }
-        }
-        let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());
-        let painter = ui.painter_at(rect);
-        painter.rect_filled(rect, 4.0, Color32::from_gray(24));
-        let Some(preview) = slot else {
-            painter.text(
-                rect.center(),
-                egui::Align2::CENTER_CENTER,
-                "hover a cell",
-                egui::FontId::proportional(12.0),
-                ui.visuals().weak_text_color(),
-            );
-            return;
-        };
-        let view = species.manifest().view;
-        let dt = ui.input(|i| i.stable_dt).clamp(0.0, 0.1);
-        if let Some(p) = &mut preview.phenotype {
-            preview.accumulator += dt;
-            while preview.accumulator >= crate::engine::STEP_DT {
-                preview.accumulator -= crate::engine::STEP_DT;
-                if let Err(f) = p.step(crate::engine::STEP_DT) {
-                    preview.fault = Some(f.to_string());
-                    break;
-                }
-            }
-            if preview.fault.is_some() {
-                preview.phenotype = None;
-            }
-        }
-        if let Some(p) = &preview.phenotype {
-            if p.draw(&mut preview.list, limits).is_ok() {
-                if view.kind == ViewKind::SPACE {
-                    if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &preview.list)
-                    {
-                        preview.target = Some(view::follow(preview.target, seen, dt));
-                    }
-                }
-                let camera = Camera::for_view(&view);
-                let projection = Projection::new(
-                    &view,
-                    render::viewport(rect),
-                    &camera,
-                    preview.target.unwrap_or(Vec3::ZERO),
-                );
-                render::paint(&painter, &projection, &preview.list, &mut preview.scratch);
-            }
-        }
-        if let Some(f) = &preview.fault {
-            painter.text(
-                rect.left_top() + Vec2::new(6.0, 6.0),
-                egui::Align2::LEFT_TOP,
-                f,
-                egui::FontId::proportional(11.0),
-                Color32::from_rgb(255, 120, 110),
-            );
-        }
-        painter.text(
-            rect.left_top() + Vec2::new(6.0, 4.0),
-            egui::Align2::LEFT_TOP,
-            &preview.label,
-            egui::FontId::proportional(11.0),
-            Color32::from_gray(200),
-        );
     }
 }
 

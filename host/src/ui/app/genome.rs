@@ -20,6 +20,7 @@ impl CetApp {
                 continue;
             };
             let mut keep = true;
+            let mut family = None;
             // It opens beside its individual, not in a corner.
             let beside = self
                 .cells
@@ -36,7 +37,16 @@ impl CetApp {
                 .default_width(280.0)
                 .show(ctx, |ui| {
                     let parents = lineage(&ind.parents);
-                    ui.weak(format!("generation {} · {parents}", ind.generation));
+                    ui.horizontal(|ui| {
+                        ui.weak(format!("generation {} · {parents}", ind.generation));
+                        if ui
+                            .small_button("Family tree…")
+                            .on_hover_text("Its parents and ancestors, running live")
+                            .clicked()
+                        {
+                            family = Some(i);
+                        }
+                    });
                     self.export_row(ui, i, &species);
                     egui::ScrollArea::vertical()
                         .max_height(420.0)
@@ -55,6 +65,9 @@ impl CetApp {
                 });
             if !keep {
                 self.genomes.remove(&i);
+            }
+            if let Some(i) = family {
+                self.open_family(i);
             }
         }
     }

@@ -275,5 +275,16 @@ impl CetApp {
         if toggled && !self.genomes.remove(&i) {
             self.genomes.insert(i);
         }
+        // Room permitting (not in a grid of a hundred), the family tree too.
+        if rect.width() >= 120.0 {
+            let family = button.translate(Vec2::new(-46.0, 0.0));
+            if ui
+                .put(family, egui::Button::new(RichText::new("family").small()))
+                .on_hover_text("Show this individual's parents and ancestors, running live")
+                .clicked()
+            {
+                self.open_family(i);
+            }
+        }
     }
 }

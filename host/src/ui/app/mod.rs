@@ -27,12 +27,16 @@ use crate::{
 };
 
 mod explore;
+mod family;
 mod files;
 mod genome;
 mod gesture;
 mod grid;
 mod panels;
+mod preview;
 mod screenshot;
+
+use preview::Preview;
 
 /// Width of the fitness thermometer at each window's left, in points.
 const THERMOMETER: f32 = 9.0;
@@ -68,23 +72,12 @@ pub struct CetApp {
     /// hovered there, running live.
     history_pick: Option<usize>,
     history_preview: Option<Preview>,
+    /// The open family tree window, if any.
+    family: Option<family::FamilyView>,
     limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
     last_rescan: f64,
-}
-
-/// An explored elite running live beside the map.
-struct Preview {
-    id: u64,
-    /// What the corner says it is ("elite 42", "#7 of generation 3").
-    label: String,
-    phenotype: Option<crate::plugin::Phenotype>,
-    fault: Option<String>,
-    list: DrawList,
-    scratch: Vec<glam::Vec2>,
-    target: Option<Vec3>,
-    accumulator: f32,
 }
 
 /// The help window's lines: what, and how.
@@ -104,6 +97,14 @@ const HELP: &[(&str, &str)] = &[
     (
         "Genes",
         "a window's genes button: every gene in its own units, and Export…",
+    ),
+    (
+        "Family tree",
+        "a window's family button, or Family tree… in its genome: its ancestors, live; right-click one to bring it back",
+    ),
+    (
+        "History",
+        "Files panel: earlier generations; click one to bring it back",
     ),
     (
         "Start evolution",
@@ -220,6 +221,7 @@ impl CetApp {
             preview: None,
             history_pick: None,
             history_preview: None,
+            family: None,
             limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
@@ -348,6 +350,7 @@ impl CetApp {
             }
         });
         self.genome_windows(&ctx);
+        self.family_window(&ctx);
         self.help_window(&ctx);
         self.file_dialog(&ctx);
         self.handle_screenshot(&ctx);

@@ -306,6 +306,9 @@ impl CetApp {
         });
         // Always there, so starting evolution moves nothing below it.
         match self.session.countdown() {
+            Some(_) if self.session.judging() => {
+                ui.add(egui::ProgressBar::new(1.0).text("evaluating this generation…"));
+            }
             Some(left) => {
                 let frac = 1.0 - left / state.settings.duration.max(1e-3);
                 ui.add(
@@ -525,7 +528,7 @@ impl CetApp {
                     ));
                     let label = format!("#{} of generation {}", ind.id, ind.generation);
                     let hovered = Some((ind.id, ind.genes.clone()));
-                    super::explore::live_preview(
+                    super::preview::live_preview(
                         ui,
                         slot,
                         limits,

@@ -1,0 +1,140 @@
+//! A genome running live in a small square of its own, outside the grid:
+//! the hovered elite of the Explore map, the hovered individual of the
+//! History panel, the members of a family tree.
+
+use super::*;
+
+/// One genome built as a phenotype (its id as the phenotype seed) and
+/// stepped in real time wherever it is shown.
+pub(super) struct Preview {
+    pub(super) id: u64,
+    /// What the corner says it is ("elite 42", "#7 of generation 3").
+    pub(super) label: String,
+    phenotype: Option<crate::plugin::Phenotype>,
+    fault: Option<String>,
+    list: DrawList,
+    scratch: Vec<glam::Vec2>,
+    target: Option<Vec3>,
+    accumulator: f32,
+}
+
+impl Preview {
+    /// Builds `genes` of individual `id` of `species` (display only: no
+    /// fitness plugins run), labelled `label`.
+    pub(super) fn new(
+        species: &crate::plugin::Species,
+        id: u64,
+        genes: &[f32],
+        label: String,
+    ) -> Self {
+        let (phenotype, fault) = match species.build(genes, id) {
+            Ok(p) => (Some(p), None),
+            Err(f) => (None, Some(f.to_string())),
+        };
+        Self {
+            id,
+            label,
+            phenotype,
+            fault,
+            list: DrawList::new(),
+            scratch: Vec::new(),
+            target: None,
+            accumulator: 0.0,
+        }
+    }
+
+    /// Steps the phenotype by `dt` seconds of real time and paints it into
+    /// `rect` (a dark square, the label in its corner, a fault in red).
+    pub(super) fn show(
+        &mut self,
+        painter: &egui::Painter,
+        rect: Rect,
+        view: &phenotype_api::View,
+        limits: &DrawLimits,
+        dt: f32,
+    ) {
+        let painter = painter.with_clip_rect(rect.intersect(painter.clip_rect()));
+        painter.rect_filled(rect, 4.0, Color32::from_gray(24));
+        if let Some(p) = &mut self.phenotype {
+            self.accumulator += dt;
+            while self.accumulator >= crate::engine::STEP_DT {
+                self.accumulator -= crate::engine::STEP_DT;
+                if let Err(f) = p.step(crate::engine::STEP_DT) {
+                    self.fault = Some(f.to_string());
+                    break;
+                }
+            }
+            if self.fault.is_some() {
+                self.phenotype = None;
+            }
+        }
+        if let Some(p) = &self.phenotype {
+            if p.draw(&mut self.list, limits).is_ok() {
+                if view.kind == ViewKind::SPACE {
+                    if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &self.list) {
+                        self.target = Some(view::follow(self.target, seen, dt));
+                    }
+                }
+                let camera = Camera::for_view(view);
+                let projection = Projection::new(
+                    view,
+                    render::viewport(rect),
+                    &camera,
+                    self.target.unwrap_or(Vec3::ZERO),
+                );
+                render::paint(&painter, &projection, &self.list, &mut self.scratch);
+            }
+        }
+        if let Some(f) = &self.fault {
+            painter.text(
+                rect.left_top() + Vec2::new(6.0, 6.0),
+                egui::Align2::LEFT_TOP,
+                f,
+                egui::FontId::proportional(11.0),
+                Color32::from_rgb(255, 120, 110),
+            );
+        }
+        painter.text(
+            rect.left_top() + Vec2::new(6.0, 4.0),
+            egui::Align2::LEFT_TOP,
+            &self.label,
+            egui::FontId::proportional(11.0),
+            Color32::from_gray(200),
+        );
+    }
+}
+
+/// A square `side` points wide in which the individual last hovered (`id`
+/// and genes) runs live; `slot` keeps it from frame to frame, `label` names
+/// it in the corner.
+pub(super) fn live_preview(
+    ui: &mut egui::Ui,
+    slot: &mut Option<Preview>,
+    limits: &DrawLimits,
+    species: &crate::plugin::Species,
+    hovered: Option<(u64, Vec<f32>)>,
+    side: f32,
+    label: Option<String>,
+) {
+    if let Some((id, genes)) = hovered {
+        if slot.as_ref().is_none_or(|p| p.id != id) {
+            let label = label.unwrap_or_else(|| format!("#{id}"));
+            *slot = Some(Preview::new(species, id, &genes, label));
+        }
+    }
+    let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());
+    let painter = ui.painter_at(rect);
+    let Some(preview) = slot else {
+        painter.rect_filled(rect, 4.0, Color32::from_gray(24));
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "hover a cell",
+            egui::FontId::proportional(12.0),
+            ui.visuals().weak_text_color(),
+        );
+        return;
+    };
+    let dt = ui.input(|i| i.stable_dt).clamp(0.0, 0.1);
+    preview.show(&painter, rect, &species.manifest().view, limits, dt);
+}
