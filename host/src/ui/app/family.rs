@@ -82,10 +82,13 @@ impl CetApp {
         let mut keep = true;
         let mut bring_back = None;
         let mut depth = view.depth;
+        // Big enough for the whole tree, within the screen.
+        let screen = ctx.content_rect().size() * 0.85;
+        let content = content_size(&view.places) + Vec2::new(24.0, 80.0);
         egui::Window::new(format!("Family of #{}", view.id))
-            .id(egui::Id::unique("family tree"))
+            .id(egui::Id::unique(("family tree", view.id)))
             .open(&mut keep)
-            .default_size([560.0, 440.0])
+            .default_size(content.min(screen).max(Vec2::new(320.0, 240.0)))
             .resizable(true)
             .show(ctx, |ui| {
                 ui.horizontal(|ui| {
@@ -140,11 +143,8 @@ fn draw_tree(
     species: &crate::plugin::Species,
     limits: &DrawLimits,
 ) -> Option<crate::genotype::Individual> {
-    let width = view.places.iter().map(|p| p.x).fold(0.0, f32::max) + 1.0;
-    let rows = view.places.iter().map(|p| p.row).max().unwrap_or(0) + 1;
     let row_height = SIDE + CAPTION + ROW_GAP;
-    let size = Vec2::new(width * SIDE, rows as f32 * row_height - ROW_GAP);
-    let (area, _) = ui.allocate_exact_size(size.max(Vec2::splat(SIDE)), Sense::hover());
+    let (area, _) = ui.allocate_exact_size(content_size(&view.places), Sense::hover());
     let rect_of = |p: &Place| {
         Rect::from_min_size(
             area.min + Vec2::new(p.x * SIDE, p.row as f32 * row_height),
@@ -219,6 +219,17 @@ fn draw_tree(
         }
     }
     bring_back
+}
+
+/// The drawn tree's size, in points.
+fn content_size(places: &[Place]) -> Vec2 {
+    let width = places.iter().map(|p| p.x).fold(0.0, f32::max) + 1.0;
+    let rows = places.iter().map(|p| p.row).max().unwrap_or(0) + 1;
+    let size = Vec2::new(
+        width * SIDE,
+        rows as f32 * (SIDE + CAPTION + ROW_GAP) - ROW_GAP,
+    );
+    size.max(Vec2::splat(SIDE))
 }
 
 /// Under a member's picture: its generation and fitness.
