@@ -869,3 +869,51 @@ fn an_individuals_family_tree_shows_its_ancestors_and_one_comes_back() {
     assert_eq!(back.genes, old.genes);
     assert_eq!(back.parents, vec![grandparent]);
 }
+
+#[test]
+fn a_tree_that_grows_past_its_picture_space_is_shown_whole() {
+    let (mut h, _dir) = harness();
+    h.state_mut()
+        .session
+        .update_settings(|s| s.population_size = 30);
+    h.run_steps(3);
+    let declared = h.state().session.species().unwrap().manifest().view.bounds;
+    let limits = cet::plugin::DrawLimits::default();
+    let mut list = phenotype_api::DrawList::new();
+    let (mut past, mut inside) = (0, 0);
+    for i in 0..h.state().session.live().len() {
+        let p = h.state().session.live()[i].phenotype.as_ref().unwrap();
+        p.draw(&mut list, &limits).unwrap();
+        let shown = h.state().shown_area(i).expect("a plane picture's area");
+        let outside = list.points().iter().any(|q| {
+            q.x < declared.min_x
+                || q.x > declared.max_x
+                || q.y < declared.min_y
+                || q.y > declared.max_y
+        });
+        if outside {
+            past += 1;
+            assert_ne!(shown, declared);
+        } else {
+            inside += 1;
+            assert_eq!(
+                shown, declared,
+                "a tree inside its space is shown as declared"
+            );
+        }
+        for q in list.points() {
+            let e = 1e-4;
+            assert!(
+                q.x >= shown.min_x - e
+                    && q.x <= shown.max_x + e
+                    && q.y >= shown.min_y - e
+                    && q.y <= shown.max_y + e,
+                "window {i}: {q:?} outside {shown:?}"
+            );
+        }
+    }
+    assert!(
+        past > 0 && inside > 0,
+        "{past} trees reach past their space, {inside} do not"
+    );
+}

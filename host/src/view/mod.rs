@@ -10,7 +10,7 @@ pub mod marks;
 pub use marks::{for_each_mark, Mark};
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
-use phenotype_api::{DrawList, Point3, Space, View, ViewKind};
+use phenotype_api::{Bounds, DrawList, Point3, Space, View, ViewKind};
 
 /// A rectangle of pixels on screen (y down).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -276,6 +276,47 @@ pub fn world_center(list: &DrawList) -> Option<Vec3> {
     (n > 0).then(|| sum / n as f32)
 }
 
+/// How far past each edge of its declared space a plane picture's shown
+/// area may grow, in multiples of that space's width (or height).
+pub const MAX_FIT: f32 = 1.5;
+
+/// The area of a plane picture to show in a window: the declared space
+/// `declared`, grown to hold every plane point of `list` (with its circle's
+/// radius) and never smaller than `previous` (so a moving picture does not
+/// pump), at most [`MAX_FIT`] past each edge (a stray point cannot shrink
+/// the picture to nothing). A picture that stays inside its space is shown
+/// exactly as declared.
+pub fn fit_plane(declared: Bounds, previous: Option<Bounds>, list: &DrawList) -> Bounds {
+    let mut b = previous.unwrap_or(declared);
+    for c in list.commands() {
+        if c.space != Space::PLANE {
+            continue;
+        }
+        let r = if c.shape == phenotype_api::Shape::CIRCLE || c.shape == phenotype_api::Shape::DISC
+        {
+            c.size.max(0.0)
+        } else {
+            0.0
+        };
+        for p in list.points_of(c).unwrap_or(&[]) {
+            b.min_x = b.min_x.min(p.x - r);
+            b.max_x = b.max_x.max(p.x + r);
+            b.min_y = b.min_y.min(p.y - r);
+            b.max_y = b.max_y.max(p.y + r);
+        }
+    }
+    let (w, h) = (
+        declared.max_x - declared.min_x,
+        declared.max_y - declared.min_y,
+    );
+    Bounds {
+        min_x: b.min_x.max(declared.min_x - MAX_FIT * w),
+        max_x: b.max_x.min(declared.max_x + MAX_FIT * w),
+        min_y: b.min_y.max(declared.min_y - MAX_FIT * h),
+        max_y: b.max_y.min(declared.max_y + MAX_FIT * h),
+    }
+}
+
 /// The backdrop colours of a picture, as the window paints them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Backdrop {
@@ -303,4 +344,48 @@ impl Backdrop {
 
     /// The paper text species are printed on, whatever the theme.
     pub const TEXT_PAPER: [u8; 3] = [246, 243, 234];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use phenotype_api::Rgba;
+
+    const SPACE: Bounds = Bounds {
+        min_x: -1.0,
+        min_y: -1.0,
+        max_x: 1.0,
+        max_y: 1.0,
+    };
+
+    #[test]
+    fn a_picture_inside_its_space_is_shown_as_declared() {
+        let mut list = DrawList::new();
+        list.line([-0.5, 0.0], [0.9, 0.9], Rgba::BLACK, 0.01);
+        list.disc([0.0, 0.0], 0.5, Rgba::BLACK);
+        assert_eq!(fit_plane(SPACE, None, &list), SPACE);
+    }
+
+    #[test]
+    fn a_picture_past_its_space_grows_the_area_shown_and_it_never_shrinks() {
+        let mut list = DrawList::new();
+        list.line([0.0, 0.0], [1.4, -1.2], Rgba::BLACK, 0.01);
+        list.disc([-1.0, 0.5], 0.25, Rgba::BLACK);
+        let grown = fit_plane(SPACE, None, &list);
+        assert_eq!(
+            grown,
+            Bounds {
+                min_x: -1.25,
+                min_y: -1.2,
+                max_x: 1.4,
+                max_y: 1.0
+            }
+        );
+        list.clear();
+        list.line([0.0, 0.0], [0.1, 0.1], Rgba::BLACK, 0.01);
+        assert_eq!(fit_plane(SPACE, Some(grown), &list), grown);
+        // A stray point far away grows it only so far.
+        list.line([0.0, 0.0], [1e6, 0.0], Rgba::BLACK, 0.01);
+        assert_eq!(fit_plane(SPACE, None, &list).max_x, 1.0 + 2.0 * MAX_FIT);
+    }
 }

@@ -22,7 +22,8 @@ use phenotype_api::{
 };
 
 /// The picture space (y up). The space-filling fitness only counts vertices
-/// inside it, and drawing clips to it.
+/// inside it; the drawing is the whole tree, which may reach past it (the
+/// window then shows the branches outside on its margin).
 pub const BOUNDS: Bounds = Bounds::new(-1.0, -1.0, 1.0, 1.0);
 
 /// The deepest recursion the `levels` gene can ask for. A tree of `L` levels
@@ -341,40 +342,6 @@ pub fn space_filling_raw(vertices: &[[f32; 2]], bounds: &Bounds) -> f64 {
     sum
 }
 
-/// Clips segment `a`-`b` to `r` (Liang-Barsky), so nothing is drawn outside the
-/// picture space. `None` when the segment misses it entirely.
-fn clip(a: [f32; 2], b: [f32; 2], r: &Bounds) -> Option<([f32; 2], [f32; 2])> {
-    let dx = b[0] - a[0];
-    let dy = b[1] - a[1];
-    let mut t0 = 0.0f32;
-    let mut t1 = 1.0f32;
-    for (p, q) in [
-        (-dx, a[0] - r.min_x),
-        (dx, r.max_x - a[0]),
-        (-dy, a[1] - r.min_y),
-        (dy, r.max_y - a[1]),
-    ] {
-        if p == 0.0 {
-            // Parallel to this edge: inside or out for the whole segment.
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-            if t0 > t1 {
-                return None;
-            }
-        }
-    }
-    let at = |t: f32| [a[0] + t * dx, a[1] + t * dy];
-    Some((at(t0), at(t1)))
-}
-
 impl Species for Tree {
     type Phenotype = TreePhenotype;
 
@@ -436,9 +403,7 @@ impl Phenotype for TreePhenotype {
     fn draw(&self, out: &mut DrawList) {
         let last = (self.levels.max(2) - 1) as f32;
         for s in &self.segments {
-            let Some((a, b)) = clip(s.a, s.b, &BOUNDS) else {
-                continue;
-            };
+            let (a, b) = (s.a, s.b);
             // Colour and width follow the generation: brown thick trunk, thin green tips.
             let t = s.level as f32 / last;
             let mix = |i: usize| (TRUNK[i] + (TIP[i] - TRUNK[i]) * t).round() as u8;
@@ -559,7 +524,7 @@ mod tests {
     }
 
     #[test]
-    fn every_genome_draws_finite_clipped_lines_and_fitness() {
+    fn every_genome_draws_its_whole_tree_in_finite_lines_and_fitness() {
         let mut rng = Rng::new(42);
         let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
         genomes.extend((0..300).map(|_| random_genes(&mut rng)));
@@ -572,13 +537,9 @@ mod tests {
                 assert_eq!(c.shape, Shape::LINE);
                 assert!(c.width.is_finite() && c.width > 0.0, "{g:?}");
             }
+            assert_eq!(out.commands().len(), p.segments.len(), "every branch");
             for q in out.points() {
                 assert!(q.is_finite(), "{g:?}");
-                let eps = 1e-4;
-                assert!(
-                    q.x.abs() <= 1.0 + eps && q.y.abs() <= 1.0 + eps,
-                    "{q:?} {g:?}"
-                );
             }
             let mut terms = [0.0f32];
             p.fitness(&mut terms);
@@ -690,24 +651,6 @@ mod tests {
         assert!(bushy.space_filling() > wider.space_filling());
         assert!(bushy.space_filling() > 0.8, "{}", bushy.space_filling());
         assert_eq!(bushy.vertices().len(), 1 << 10);
-    }
-
-    #[test]
-    fn clipping_keeps_inside_parts_only() {
-        let r = BOUNDS;
-        assert_eq!(
-            clip([0.0, 0.0], [0.5, 0.5], &r),
-            Some(([0.0, 0.0], [0.5, 0.5]))
-        );
-        assert_eq!(clip([2.0, 2.0], [3.0, 2.0], &r), None);
-        assert_eq!(
-            clip([0.0, 0.0], [0.0, 2.0], &r),
-            Some(([0.0, 0.0], [0.0, 1.0]))
-        );
-        assert_eq!(
-            clip([-2.0, 0.0], [2.0, 0.0], &r),
-            Some(([-1.0, 0.0], [1.0, 0.0]))
-        );
     }
 
     fn descriptors_of(p: &TreePhenotype) -> [f32; descriptor::COUNT] {

@@ -30,6 +30,7 @@ impl CetApp {
                 picture: None,
                 target: None,
                 warning: None,
+                fit: None,
             });
         }
         let area = ui.available_rect_before_wrap();
@@ -58,6 +59,13 @@ impl CetApp {
     /// The 3D camera of window `index` of species `species`, once shown.
     pub fn camera(&self, species: &str, index: usize) -> Option<Camera> {
         self.cameras.get(species)?.get(index).copied()
+    }
+
+    /// The area of its picture space window `index` shows (a plane
+    /// picture that drew past its declared space is shown whole); `None`
+    /// before it was drawn, or for other views.
+    pub fn shown_area(&self, index: usize) -> Option<phenotype_api::Bounds> {
+        self.cells.get(index)?.fit.map(|(_, b)| b)
     }
 
     /// Makes orbiting one window move every window's camera (or not).
@@ -99,7 +107,8 @@ impl CetApp {
         if let Some(cell) = self.cells.get_mut(i) {
             cell.picture = Some(picture);
         }
-        let projection = Projection::new(view, render::viewport(picture), camera, target);
+        let shown = self.cells.get(i).map_or(*view, |c| c.shown(view, id));
+        let projection = Projection::new(&shown, render::viewport(picture), camera, target);
         match view.kind {
             ViewKind::PLANE => {
                 // Show the picture space itself, so letterboxing reads as margin.
@@ -165,6 +174,7 @@ impl CetApp {
                 match p.draw(&mut cell.list, &self.limits) {
                     Ok(warning) => {
                         cell.warning = warning;
+                        cell.fit_to_drawing(view, id);
                         if view.kind == ViewKind::SPACE {
                             let head = p.head().ok().flatten();
                             if let Some(seen) = view::camera_subject(head, &cell.list) {

@@ -189,6 +189,31 @@ struct Cell {
     target: Option<Vec3>,
     /// Set when the last frame had to be capped.
     warning: Option<String>,
+    /// A plane picture's area shown (see [`view::fit_plane`]), for the
+    /// individual of this id.
+    fit: Option<(u64, phenotype_api::Bounds)>,
+}
+
+impl Cell {
+    /// `view` as individual `id`'s window shows it: a plane picture that
+    /// drew past its declared space is shown whole.
+    fn shown(&self, view: &phenotype_api::View, id: u64) -> phenotype_api::View {
+        let mut shown = *view;
+        if view.kind == ViewKind::PLANE {
+            if let Some((_, b)) = self.fit.filter(|(of, _)| *of == id) {
+                shown.bounds = b;
+            }
+        }
+        shown
+    }
+
+    /// Grows the area shown to hold what was just drawn into `list`.
+    fn fit_to_drawing(&mut self, view: &phenotype_api::View, id: u64) {
+        if view.kind == ViewKind::PLANE {
+            let previous = self.fit.filter(|(of, _)| *of == id).map(|(_, b)| b);
+            self.fit = Some((id, view::fit_plane(view.bounds, previous, &self.list)));
+        }
+    }
 }
 
 /// `cet gui --screenshot`: after `frames` frames, capture and exit.

@@ -16,6 +16,8 @@ pub(super) struct Preview {
     scratch: Vec<glam::Vec2>,
     target: Option<Vec3>,
     accumulator: f32,
+    /// A plane picture's area shown, grown to what it drew.
+    fit: Option<phenotype_api::Bounds>,
 }
 
 impl Preview {
@@ -40,6 +42,7 @@ impl Preview {
             scratch: Vec::new(),
             target: None,
             accumulator: 0.0,
+            fit: None,
         }
     }
 
@@ -70,6 +73,12 @@ impl Preview {
         }
         if let Some(p) = &self.phenotype {
             if p.draw(&mut self.list, limits).is_ok() {
+                let mut shown = *view;
+                if view.kind == ViewKind::PLANE {
+                    let fit = view::fit_plane(view.bounds, self.fit, &self.list);
+                    self.fit = Some(fit);
+                    shown.bounds = fit;
+                }
                 if view.kind == ViewKind::SPACE {
                     if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &self.list) {
                         self.target = Some(view::follow(self.target, seen, dt));
@@ -77,7 +86,7 @@ impl Preview {
                 }
                 let camera = Camera::for_view(view);
                 let projection = Projection::new(
-                    view,
+                    &shown,
                     render::viewport(rect),
                     &camera,
                     self.target.unwrap_or(Vec3::ZERO),
