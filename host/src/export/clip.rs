@@ -58,6 +58,25 @@ pub struct Clip {
     pub frames: Vec<Frame>,
 }
 
+impl Clip {
+    /// The view as the clip is shown: for a plane picture that draws past
+    /// its declared space in any frame, the area that holds all of it (see
+    /// [`view::fit_plane`]); otherwise the species' view.
+    pub fn shown_view(&self) -> View {
+        let mut shown = self.view;
+        if self.view.kind == phenotype_api::ViewKind::PLANE {
+            let mut fit = None;
+            for f in &self.frames {
+                fit = Some(view::fit_plane(self.view.bounds, fit, &f.list));
+            }
+            if let Some(b) = fit {
+                shown.bounds = b;
+            }
+        }
+        shown
+    }
+}
+
 /// Builds individual `genes` with phenotype seed `seed`, steps it and
 /// records [`Timing::frames`] frames; `poses` also records its skeleton and
 /// a pose per frame (the species must have one). `progress` is told after

@@ -241,11 +241,16 @@ fn encode(
     let backdrop = Backdrop::for_theme(options.dark);
     let (w, h) = options.size;
     let last = clip.frames.last().ok_or("the clip has no frames")?;
+    // A plane picture that draws past its space is shown whole, as the
+    // window shows it; the paper still marks the declared space.
+    let shown = clip.shown_view();
+    let paper = clip.view.bounds;
     match options.format {
         Format::Svg => {
             progress(Phase::Encoding, 1, 1);
             Ok(svg::frame(
-                &clip.view,
+                &shown,
+                paper,
                 &last.list,
                 last.target,
                 &camera,
@@ -255,7 +260,7 @@ fn encode(
             .into_bytes())
         }
         Format::Png | Format::Gif | Format::Apng => {
-            let mut painter = raster::Painter::new(clip.view, w, h, camera, backdrop)
+            let mut painter = raster::Painter::new(shown, paper, w, h, camera, backdrop)
                 .ok_or_else(|| format!("cannot make a {w}x{h} picture"))?;
             let frames: Vec<_> = if options.format.is_still() {
                 vec![last]

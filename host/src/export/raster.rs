@@ -3,7 +3,7 @@
 //! text traced from the window's font, over the window's backdrop.
 
 use glam::{Vec2, Vec3};
-use phenotype_api::{DrawList, Rgba, View, ViewKind};
+use phenotype_api::{Bounds, DrawList, Rgba, View, ViewKind};
 use tiny_skia::{
     Color, FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform,
 };
@@ -13,7 +13,11 @@ use crate::view::{for_each_mark, marks, Backdrop, Camera, Mark, Projection, View
 
 /// Paints frames of one view at one size.
 pub struct Painter {
+    /// The view as shown (a plane picture's area may be larger than its
+    /// declared space).
     view: View,
+    /// The declared picture space of a plane view, painted as paper.
+    paper: Bounds,
     width: u32,
     height: u32,
     camera: Camera,
@@ -24,11 +28,13 @@ pub struct Painter {
 }
 
 impl Painter {
-    /// A painter of `width` x `height` pictures of `view`, seen by `camera`
-    /// (3D views), over `backdrop`. `None` when the size is zero or too big
+    /// A painter of `width` x `height` pictures of `view` (its bounds the
+    /// area shown; `paper` the declared picture space of a plane view), seen
+    /// by `camera` (3D views), over `backdrop`. `None` when the size is zero or too big
     /// for one picture.
     pub fn new(
         view: View,
+        paper: Bounds,
         width: u32,
         height: u32,
         camera: Camera,
@@ -38,6 +44,7 @@ impl Painter {
         Some(Self {
             blank,
             view,
+            paper,
             width,
             height,
             camera,
@@ -65,7 +72,7 @@ impl Painter {
         pixmap.fill(opaque(self.backdrop.background));
         match self.view.kind {
             ViewKind::PLANE => {
-                let b = self.view.bounds;
+                let b = self.paper;
                 let a = projection.plane(b.min_x, b.min_y);
                 let c = projection.plane(b.max_x, b.max_y);
                 fill_rect(&mut pixmap, a, c, opaque(self.backdrop.paper));

@@ -4,14 +4,16 @@
 use std::fmt::Write as _;
 
 use glam::{Vec2, Vec3};
-use phenotype_api::{DrawList, Rgba, View, ViewKind};
+use phenotype_api::{Bounds, DrawList, Rgba, View, ViewKind};
 
 use super::font::Font;
 use crate::view::{for_each_mark, marks, Backdrop, Camera, Mark, Projection, Viewport};
 
-/// `list` as a `width` x `height` SVG document, seen as the window shows it.
+/// `list` as a `width` x `height` SVG document, seen as the window shows it
+/// (`view`'s bounds the area shown, `paper` a plane view's declared space).
 pub fn frame(
     view: &View,
+    paper: Bounds,
     list: &DrawList,
     target: Vec3,
     camera: &Camera,
@@ -32,7 +34,7 @@ pub fn frame(
     );
     match view.kind {
         ViewKind::PLANE => {
-            let b = view.bounds;
+            let b = paper;
             let (a, c) = (
                 projection.plane(b.min_x, b.min_y),
                 projection.plane(b.max_x, b.max_y),
