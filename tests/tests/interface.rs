@@ -160,7 +160,14 @@ fn background_evolution_adds_points_to_the_graph_and_stops_on_a_click() {
         "the header shows generation {reached}"
     );
     h.get_by_label("Evolving in the background").click();
-    h.run_steps(3);
+    h.run_steps(1);
+    // The worker ends its generation; the window does not wait for it.
+    let mut waited = 0;
+    while h.state().session.background_running() && waited < 600 {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.run_steps(1);
+        waited += 1;
+    }
     assert!(!h.state().session.background_running());
     let generation = h.state().session.population().unwrap().generation as usize;
     assert!(

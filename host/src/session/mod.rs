@@ -101,6 +101,8 @@ struct Background {
     updates: mpsc::Receiver<(Stats, Population, Population)>,
     handle: thread::JoinHandle<()>,
     latest: Option<Population>,
+    /// A stop was asked for: the worker ends after its generation.
+    stopping: bool,
 }
 
 /// The whole interface state.
@@ -232,9 +234,7 @@ impl Session {
             return;
         };
         self.settle();
-        if self.background.is_some() {
-            self.stop_background();
-        }
+        self.finish_background();
         self.current = Some(index);
         let manifest = species.manifest();
         let state = self
@@ -707,10 +707,14 @@ impl Session {
     }
 
     /// Waits for the generation being evaluated, if any, and breeds the
-    /// next. Every action that replaces a population or changes species
-    /// settles first, so the evaluation never lands on the wrong one.
+    /// next; and for background evolution asked to stop, if any. Every
+    /// action that replaces a population or changes species settles first,
+    /// so the evaluation never lands on the wrong one.
     pub fn settle(&mut self) {
         self.poll_judging(true);
+        if self.background_stopping() {
+            self.finish_background();
+        }
     }
 
     /// Breeds the next generation once the evaluation is done (or, with
@@ -1028,10 +1032,19 @@ impl Session {
             updates: rx,
             handle,
             latest: None,
+            stopping: false,
         });
     }
 
     fn poll_background(&mut self) {
+        if self
+            .background
+            .as_ref()
+            .is_some_and(|bg| bg.stopping && bg.handle.is_finished())
+        {
+            self.finish_background();
+            return;
+        }
         let Some(bg) = &mut self.background else {
             return;
         };
@@ -1162,9 +1175,26 @@ impl Session {
         true
     }
 
-    /// Stops background evolution (after the generation in progress) and shows
-    /// the evolved population again.
+    /// Asks background evolution to stop after the generation in progress,
+    /// without waiting for it (a generation of a hundred vertebrates takes a
+    /// good part of a second): the next ticks show the evolved population
+    /// once the worker is done. See [`Self::background_stopping`].
     pub fn stop_background(&mut self) {
+        if let Some(bg) = &mut self.background {
+            bg.stop.store(true, Ordering::Relaxed);
+            bg.stopping = true;
+        }
+    }
+
+    /// Whether background evolution was asked to stop and is finishing its
+    /// generation.
+    pub fn background_stopping(&self) -> bool {
+        self.background.as_ref().is_some_and(|bg| bg.stopping)
+    }
+
+    /// Stops background evolution, waiting for the generation in progress,
+    /// and shows the evolved population again.
+    fn finish_background(&mut self) {
         let Some(bg) = self.background.take() else {
             return;
         };
@@ -1502,9 +1532,7 @@ impl Drop for Session {
         self.stop_explore();
         // Quitting saves the session, background evolution's latest
         // generation included.
-        if self.background.is_some() {
-            self.stop_background();
-        }
+        self.finish_background();
         self.autosave_now();
     }
 }

@@ -552,7 +552,11 @@ impl CetApp {
     pub(super) fn background_view(&mut self, ui: &mut egui::Ui) {
         ui.vertical_centered(|ui| {
             ui.heading("Evolving in the background");
-            ui.label("Drawing is off and every core evaluates. Click anywhere to stop and see the population.");
+            if self.session.background_stopping() {
+                ui.label("Stopping after the generation in progress…");
+            } else {
+                ui.label("Drawing is off and every core evaluates. Click anywhere to stop and see the population.");
+            }
         });
         if let Some(state) = self.session.state() {
             if let Some(last) = state.history.last() {
