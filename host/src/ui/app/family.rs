@@ -20,6 +20,8 @@ const DEFAULT_DEPTH: usize = 3;
 /// the tree stays whole while the population moves on) and again when its
 /// depth changes.
 pub(super) struct FamilyView {
+    /// The species it belongs to: the window closes when another is shown.
+    species: String,
     /// The individual's window when the tree was opened.
     index: usize,
     /// Its id.
@@ -62,6 +64,7 @@ impl CetApp {
             })
             .collect();
         Some(FamilyView {
+            species: species.id().to_owned(),
             index,
             id: tree.members[0].id,
             depth,
@@ -79,6 +82,9 @@ impl CetApp {
         let Some(mut view) = self.family.take() else {
             return;
         };
+        if view.species != species.id() {
+            return;
+        }
         let mut keep = true;
         let mut bring_back = None;
         let mut depth = view.depth;
