@@ -777,14 +777,20 @@ fn space_n_and_ctrl_s_work_from_the_keyboard() {
     h.get_by_label("Save genotype file");
 }
 
+/// Clicks New generation twice; returns the population before.
+fn two_new_generations(h: &mut Harness<'_, CetApp>) -> cet::genotype::Population {
+    let first = h.state().session.population().unwrap().clone();
+    for _ in 0..2 {
+        h.get_by_label("New generation").click();
+        h.run_steps(2);
+    }
+    first
+}
+
 #[test]
 fn an_individual_of_an_earlier_generation_comes_back_from_history() {
     let (mut h, _dir) = harness();
-    let first = h.state().session.population().unwrap().clone();
-    h.get_by_label("New generation").click();
-    h.run_steps(2);
-    h.get_by_label("New generation").click();
-    h.run_steps(2);
+    let first = two_new_generations(&mut h);
     assert_eq!(h.state().session.past_generations().len(), 2);
     assert_eq!(
         h.state().session.past_generations()[0].individuals,
@@ -821,11 +827,7 @@ fn an_individual_of_an_earlier_generation_comes_back_from_history() {
 #[test]
 fn an_individuals_family_tree_shows_its_ancestors_and_one_comes_back() {
     let (mut h, _dir) = harness();
-    let first = h.state().session.population().unwrap().clone();
-    h.get_by_label("New generation").click();
-    h.run_steps(2);
-    h.get_by_label("New generation").click();
-    h.run_steps(2);
+    let first = two_new_generations(&mut h);
     let now = h.state().session.population().unwrap().clone();
     let child = now.individuals[0].clone();
     assert!(!child.parents.is_empty());
