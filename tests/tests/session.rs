@@ -57,3 +57,32 @@ fn the_session_breeds_undoes_and_runs_its_clock_without_a_window() {
     assert!(last.mean_terms[1] > 0.0, "the plugin measured: {last:?}");
     assert!(s.population().expect("a population").generation > bred.generation);
 }
+
+/// A weight on a fitness plugin's function is part of the saved session: a
+/// new session over the same folder finds it again, next to the species'
+/// own weights, and the genotype file names the plugin it comes from.
+#[test]
+fn a_saved_session_keeps_the_weight_of_a_fitness_plugins_function() {
+    let dir = cet_e2e::plugin_folder(&["species-tree", "fitness-symmetry"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let saved = tempfile::tempdir().expect("a folder");
+    {
+        let mut s = Session::new(Catalog::load(&path), path.clone(), 7).expect("a session");
+        s.enable_autosave(saved.path().to_path_buf(), false);
+        assert!(s.select_id("tree"));
+        s.update_settings(|st| st.weights = vec![0.5, 2.5]);
+        s.new_generation();
+        // Dropping the session saves it, as quitting does.
+    }
+    let file = std::fs::read_to_string(saved.path().join("tree.toml")).expect("tree's file");
+    assert!(
+        file.contains("term = \"symmetry\"\nweight = 2.5\nplugin = \"symmetry\""),
+        "{file}"
+    );
+    let mut s = Session::new(Catalog::load(&path), path, 7).expect("a session");
+    s.enable_autosave(saved.path().to_path_buf(), true);
+    assert!(s.select_id("tree"));
+    let state = s.state().expect("tree's state");
+    assert_eq!(state.settings.weights, vec![0.5, 2.5]);
+    assert_eq!(s.population().map(|p| p.generation), Some(1));
+}
