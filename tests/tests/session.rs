@@ -86,3 +86,60 @@ fn a_saved_session_keeps_the_weight_of_a_fitness_plugins_function() {
     assert_eq!(state.settings.weights, vec![0.5, 2.5]);
     assert_eq!(s.population().map(|p| p.generation), Some(1));
 }
+
+/// The earlier generations are saved with the session, one file each: after
+/// a restart the History panel and family trees reach as far as before, and
+/// a fresh session starts without them.
+#[test]
+fn the_history_and_family_trees_survive_a_restart() {
+    let dir = cet_e2e::plugin_folder(&["species-tree"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let saved = tempfile::tempdir().expect("a folder");
+    let (past, tree) = {
+        let mut s = Session::new(Catalog::load(&path), path.clone(), 3).expect("a session");
+        s.enable_autosave(saved.path().to_path_buf(), false);
+        assert!(s.select_id("tree"));
+        for _ in 0..3 {
+            s.new_generation();
+        }
+        s.autosave_now();
+        let tree = s.family_tree(0, 3).expect("a family tree");
+        assert_eq!(tree.missing(), 0);
+        assert!(tree.members.len() > 3, "parents and grandparents");
+        (s.past_generations().to_vec(), tree)
+    };
+    assert_eq!(past.len(), 3);
+    let files = std::fs::read_dir(saved.path().join("tree-history"))
+        .expect("the history folder")
+        .count();
+    assert_eq!(files, 3, "one file per earlier generation");
+
+    let mut s = Session::new(Catalog::load(&path), path.clone(), 3).expect("a session");
+    s.enable_autosave(saved.path().to_path_buf(), true);
+    assert!(s.select_id("tree"));
+    assert_eq!(s.past_generations(), &past[..]);
+    assert_eq!(s.family_tree(0, 3), Some(tree));
+    // The next generation is numbered after the restored ones.
+    s.new_generation();
+    s.autosave_now();
+    assert_eq!(s.past_generations().len(), 4);
+    drop(s);
+    let s = {
+        let mut s = Session::new(Catalog::load(&path), path.clone(), 3).expect("a session");
+        s.enable_autosave(saved.path().to_path_buf(), true);
+        assert!(s.select_id("tree"));
+        s
+    };
+    assert_eq!(s.past_generations().len(), 4);
+    assert_eq!(s.past_generations()[..3], past[..]);
+    drop(s);
+
+    let mut s = Session::new(Catalog::load(&path), path, 3).expect("a session");
+    s.enable_autosave(saved.path().to_path_buf(), false);
+    assert!(s.select_id("tree"));
+    assert!(s.past_generations().is_empty());
+    assert!(
+        !saved.path().join("tree-history").exists(),
+        "a fresh session starts anew"
+    );
+}

@@ -8,6 +8,12 @@
 //! species that has one (`<id>-gesture.toml`, the format of `cet evolve
 //! --gesture`), and `session.toml` with the rest. Every file is written
 //! atomically, and only when its text changed.
+//!
+//! A species' earlier generations (the History panel's, and what family
+//! trees reach) go in `<id>-history/`, one genotype file per generation
+//! numbered in the order they were kept (`00000042.toml`): each is written
+//! once, when it joins the history, and the oldest go as new ones come, so
+//! saving them costs one file per generation, never the whole history.
 
 use std::{
     collections::{BTreeMap, HashMap},
@@ -17,7 +23,12 @@ use std::{
 
 use serde::{Deserialize, Serialize};
 
-use crate::{engine::Stats, genotype::write_atomically};
+use phenotype_api::Manifest;
+
+use crate::{
+    engine::Stats,
+    genotype::{write_atomically, Population},
+};
 
 /// The session file's format version.
 pub const FORMAT: u32 = 1;
@@ -153,6 +164,87 @@ impl Store {
     }
 }
 
+impl Store {
+    /// The folder of `species`' earlier generations.
+    pub fn past_folder(&self, species: &str) -> PathBuf {
+        self.folder.join(format!("{species}-history"))
+    }
+
+    /// Writes `population` as `species`' earlier generation number `number`
+    /// and removes the ones `depth` or more numbers older.
+    pub fn write_past(
+        &self,
+        species: &str,
+        number: u64,
+        population: &Population,
+        depth: usize,
+    ) -> Result<(), String> {
+        let folder = self.past_folder(species);
+        fs::create_dir_all(&folder)
+            .map_err(|e| format!("{}: cannot create it: {e}", folder.display()))?;
+        let path = folder.join(format!("{number:08}.toml"));
+        write_atomically(&path, population.to_toml().as_bytes())
+            .map_err(|e| format!("{}: cannot write it: {e}", path.display()))?;
+        for (old, path) in numbered(&folder) {
+            if old + depth as u64 <= number {
+                let _ = fs::remove_file(path);
+            }
+        }
+        Ok(())
+    }
+
+    /// `species`' saved earlier generations, oldest first, with their
+    /// numbers, and one message per file that does not read as a population
+    /// of `manifest` (it is left out).
+    pub fn read_past(
+        &self,
+        species: &str,
+        manifest: &Manifest,
+    ) -> (Vec<(u64, Population)>, Vec<String>) {
+        let mut kept = Vec::new();
+        let mut problems = Vec::new();
+        let mut files = numbered(&self.past_folder(species));
+        files.sort();
+        for (number, path) in files {
+            match Population::load(&path, manifest) {
+                Ok(p) => kept.push((number, p)),
+                Err(e) => problems.push(e.to_string()),
+            }
+        }
+        (kept, problems)
+    }
+
+    /// Removes every species' saved earlier generations (a fresh session
+    /// replaces the old one).
+    pub fn clear_past(&self) {
+        let Ok(entries) = fs::read_dir(&self.folder) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let name = e.file_name();
+            if name.to_string_lossy().ends_with("-history") && e.path().is_dir() {
+                let _ = fs::remove_dir_all(e.path());
+            }
+        }
+    }
+}
+
+/// The numbered generation files in `folder` (none if it does not exist).
+fn numbered(folder: &Path) -> Vec<(u64, PathBuf)> {
+    let Ok(entries) = fs::read_dir(folder) else {
+        return Vec::new();
+    };
+    entries
+        .flatten()
+        .filter_map(|e| {
+            let path = e.path();
+            let stem = path.file_stem()?.to_str()?;
+            let number = stem.parse::<u64>().ok()?;
+            (path.extension()? == "toml").then_some((number, path))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,5 +283,38 @@ mod tests {
         fs::write(store.path("session.toml"), "format = 7\n").expect("written");
         let e = store.read().unwrap_err();
         assert!(e.contains("session.toml") && e.contains("format 7"), "{e}");
+    }
+
+    #[test]
+    fn earlier_generations_are_one_file_each_and_the_oldest_go() {
+        let dir = tempfile::tempdir().expect("a scratch folder");
+        let store = Store::new(dir.path().join("session"));
+        let manifest =
+            Manifest::new("s", "S", "1").gene(phenotype_api::GeneInfo::real("x", "X", 0.0, 1.0));
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+        let generations: Vec<Population> = (0..5)
+            .map(|g| {
+                let mut p = Population::random(&manifest, 3, &mut rng);
+                p.generation = g;
+                p
+            })
+            .collect();
+        for (n, p) in generations.iter().enumerate() {
+            assert_eq!(store.write_past("s", n as u64, p, 3), Ok(()));
+        }
+        let (kept, problems) = store.read_past("s", &manifest);
+        assert!(problems.is_empty(), "{problems:?}");
+        let numbers: Vec<u64> = kept.iter().map(|(n, _)| *n).collect();
+        assert_eq!(numbers, vec![2, 3, 4]);
+        assert_eq!(kept[0].1, generations[2]);
+        // A damaged file is left out, and named.
+        let bad = store.past_folder("s").join("00000003.toml");
+        fs::write(&bad, "not a population").expect("written");
+        let (kept, problems) = store.read_past("s", &manifest);
+        assert_eq!(kept.len(), 2);
+        assert_eq!(problems.len(), 1);
+        assert!(problems[0].contains("00000003.toml"), "{problems:?}");
+        store.clear_past();
+        assert!(!store.past_folder("s").exists());
     }
 }

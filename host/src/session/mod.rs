@@ -32,12 +32,31 @@ use crate::{
 };
 use autosave::{Snapshot, SpeciesEntry, Store};
 
-/// Keeps `population` as `species`' latest earlier generation.
-fn remember(past: &mut HashMap<String, Vec<Population>>, species: &str, population: Population) {
-    let kept = past.entry(species.to_owned()).or_default();
-    kept.push(population);
-    if kept.len() > HISTORY_DEPTH {
-        kept.remove(0);
+/// Every species' earlier generations (the History panel's, and what
+/// family trees reach), and those not yet saved with the session.
+#[derive(Debug, Default)]
+struct Past {
+    /// Per species, oldest first, at most [`HISTORY_DEPTH`].
+    generations: HashMap<String, Vec<Population>>,
+    /// Kept since the last autosave, in order: each is written once.
+    unsaved: Vec<(String, Population)>,
+    /// Per species, the number the next saved generation's file gets.
+    next: HashMap<String, u64>,
+}
+
+impl Past {
+    /// Keeps `population` as `species`' latest earlier generation.
+    fn remember(&mut self, species: &str, population: Population) {
+        let kept = self.generations.entry(species.to_owned()).or_default();
+        kept.push(population.clone());
+        if kept.len() > HISTORY_DEPTH {
+            kept.remove(0);
+        }
+        self.unsaved.push((species.to_owned(), population));
+        // A run without autosave must not hoard copies.
+        if self.unsaved.len() > 4 * HISTORY_DEPTH {
+            self.unsaved.remove(0);
+        }
     }
 }
 
@@ -128,7 +147,7 @@ pub struct Session {
     novelty: HashMap<String, Novelty>,
     /// Per species, the generations it had before, oldest first (at most
     /// [`HISTORY_DEPTH`]), for the History panel.
-    past: HashMap<String, Vec<Population>>,
+    past: Past,
     /// MAP-Elites running on a worker thread, if any.
     exploration: Option<Exploration>,
     /// The clock's generation being evaluated, if any.
@@ -200,7 +219,7 @@ impl Session {
             unloaded: Default::default(),
             exports: Vec::new(),
             novelty: HashMap::new(),
-            past: HashMap::new(),
+            past: Past::default(),
             exploration: None,
             judging: None,
             undo: Vec::new(),
@@ -756,7 +775,7 @@ impl Session {
             return;
         };
         self.novelty.insert(id.clone(), novelty);
-        remember(&mut self.past, &id, pop.clone());
+        self.past.remember(&id, pop.clone());
         self.engine.breed(
             &species,
             &mut pop,
@@ -789,7 +808,7 @@ impl Session {
     /// ratings as fitness). Kept for this run of the tool, not saved.
     pub fn past_generations(&self) -> &[Population] {
         self.species()
-            .and_then(|s| self.past.get(s.id()))
+            .and_then(|s| self.past.generations.get(s.id()))
             .map_or(&[], Vec::as_slice)
     }
 
@@ -956,7 +975,7 @@ impl Session {
             }
         }
         pop.replace_generation(offspring);
-        remember(&mut self.past, &id, before);
+        self.past.remember(&id, before);
         if let Some(s) = self.states.get_mut(&id) {
             s.user_fitness = vec![0.0; size];
             s.clock = 0.0;
@@ -1052,7 +1071,7 @@ impl Session {
         let id = bg.species.clone();
         while let Ok((s, scored, pop)) = bg.updates.try_recv() {
             stats.push(s);
-            remember(&mut self.past, &id, scored);
+            self.past.remember(&id, scored);
             bg.latest = Some(pop);
         }
         if let Some(state) = self.states.get_mut(&id) {
@@ -1206,7 +1225,7 @@ impl Session {
         }
         while let Ok((s, scored, pop)) = bg.updates.try_recv() {
             stats.push(s);
-            remember(&mut self.past, &bg.species, scored);
+            self.past.remember(&bg.species, scored);
             latest = Some(pop);
         }
         let size = latest.as_ref().map_or(0, Population::len);
@@ -1548,6 +1567,11 @@ impl Session {
     /// notice and starts afresh; the rest is restored.
     pub fn enable_autosave(&mut self, folder: PathBuf, restore: bool) {
         let store = Store::new(folder);
+        // Only what happens from now on is to be saved.
+        self.past.unsaved.clear();
+        if !restore {
+            store.clear_past();
+        }
         if restore {
             match store.read() {
                 Ok(Some(file)) => self.restore(&store, file),
@@ -1600,6 +1624,24 @@ impl Session {
                     Err(e) => self.notify(true, format!("the saved gesture was not restored: {e}")),
                 }
             }
+            let (past, problems) = store.read_past(&id, manifest);
+            if let Some(p) = problems.first() {
+                let more = problems.len() - 1;
+                let text = if more > 0 {
+                    format!("{p} (and {more} more): left out of `{id}`'s history")
+                } else {
+                    format!("{p}: left out of `{id}`'s history")
+                };
+                self.notify(true, text);
+            }
+            if let Some((last, _)) = past.last() {
+                self.past.next.insert(id.clone(), last + 1);
+            }
+            let skip = past.len().saturating_sub(HISTORY_DEPTH);
+            self.past.generations.insert(
+                id.clone(),
+                past.into_iter().skip(skip).map(|(_, p)| p).collect(),
+            );
             let mut ratings = entry.ratings.clone();
             let n = self.library.get(&id).map_or(0, Population::len);
             ratings.resize(n, 0.0);
@@ -1689,6 +1731,26 @@ impl Session {
         Ok(snapshot)
     }
 
+    /// Writes the earlier generations kept since the last save, one file
+    /// each, and numbers them on.
+    fn save_past(&mut self) -> Result<usize, String> {
+        let Some(store) = &self.store else {
+            return Ok(0);
+        };
+        let unsaved = std::mem::take(&mut self.past.unsaved);
+        let count = unsaved.len();
+        for (k, (id, population)) in unsaved.iter().enumerate() {
+            let next = self.past.next.entry(id.clone()).or_insert(0);
+            if let Err(e) = store.write_past(id, *next, population, HISTORY_DEPTH) {
+                // Kept for the next try.
+                self.past.unsaved = unsaved[k..].to_vec();
+                return Err(e);
+            }
+            *next += 1;
+        }
+        Ok(count)
+    }
+
     /// Saves what changed since the last save, now (the timer and quitting
     /// call this). A failure is shown once as a notice and tried again later.
     pub fn autosave_now(&mut self) {
@@ -1696,10 +1758,13 @@ impl Session {
         if self.store.is_none() {
             return;
         }
-        let result = self.snapshot().and_then(|snap| match &mut self.store {
-            Some(store) => store.write(&snap),
-            None => Ok(0),
-        });
+        let result = self
+            .snapshot()
+            .and_then(|snap| match &mut self.store {
+                Some(store) => store.write(&snap),
+                None => Ok(0),
+            })
+            .and_then(|_| self.save_past());
         if let Err(e) = result {
             let text = format!("autosave failed: {e}");
             if self.notices.last().map(|n| &n.text) != Some(&text) {

@@ -109,7 +109,7 @@ impl CetApp {
                         )
                     };
                     ui.weak(text).on_hover_text(format!(
-                        "The tool keeps the last {} generations of each species while it runs",
+                        "The tool keeps the last {} generations of each species, saved with the session",
                         crate::session::HISTORY_DEPTH
                     ));
                 });
@@ -264,7 +264,7 @@ fn about(member: &crate::genealogy::Member) -> String {
             )
         }
         None => format!(
-            "#{}: its generation is no longer kept (the tool keeps the last {} while it runs)",
+            "#{}: its generation is no longer kept (the tool keeps the last {})",
             member.id,
             crate::session::HISTORY_DEPTH
         ),

@@ -499,7 +499,7 @@ impl CetApp {
                     .show_value(false)
                     .text(format!("generation {generation}")),
             )
-            .on_hover_text("The earlier generations kept this session, oldest on the left");
+            .on_hover_text("The earlier generations kept (the last 200, saved with the session), oldest on the left");
         }
         self.history_pick = (pick != last).then_some(pick);
         let generation = &past[pick];
