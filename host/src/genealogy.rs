@@ -50,19 +50,20 @@ pub struct Place {
 
 impl FamilyTree {
     /// The family tree of `individual`, `depth` generations back at most
-    /// (clamped to `1..=`[`MAX_DEPTH`]), its ancestors looked up by id among
+    /// (clamped to `1..=`[`MAX_DEPTH`]), its ancestors looked up among
     /// `kept` (the current population and the earlier generations kept,
-    /// latest first: an id found twice is taken from its latest
-    /// appearance).
+    /// latest first) by id and as born before their child: ids can repeat
+    /// after a reset or a load, and an id found twice is taken from its
+    /// latest appearance that is older than the child.
     pub fn of<'a>(
         individual: &Individual,
         kept: impl IntoIterator<Item = &'a Individual>,
         depth: usize,
     ) -> Self {
         let depth = depth.clamp(1, MAX_DEPTH);
-        let mut by_id: HashMap<u64, &Individual> = HashMap::new();
+        let mut by_id: HashMap<u64, Vec<&Individual>> = HashMap::new();
         for i in kept {
-            by_id.entry(i.id).or_insert(i);
+            by_id.entry(i.id).or_default().push(i);
         }
         let mut tree = Self {
             members: vec![Member {
@@ -83,28 +84,36 @@ impl FamilyTree {
                 continue;
             }
             let member_depth = member.depth;
-            let parents = member
+            let (parents, born) = member
                 .individual
                 .as_ref()
-                .map(|i| i.parents.clone())
+                .map(|i| (i.parents.clone(), i.generation))
                 .unwrap_or_default();
             for parent in parents {
-                let at = match index.get(&parent) {
-                    Some(&at) => at,
+                let (at, new) = match index.get(&parent) {
+                    Some(&at) => (at, false),
                     None => {
                         let at = tree.members.len();
                         tree.members.push(Member {
                             id: parent,
-                            individual: by_id.get(&parent).map(|i| (*i).clone()),
+                            individual: by_id
+                                .get(&parent)
+                                .and_then(|c| c.iter().find(|i| i.generation < born))
+                                .map(|i| (*i).clone()),
                             depth: member_depth + 1,
                         });
                         index.insert(parent, at);
-                        at
+                        (at, true)
                     }
                 };
                 // A parent listed twice (a genotype file may say so) is one
                 // line, and an individual cannot be its own ancestor.
-                if at != child && !tree.links.contains(&(at, child)) && !tree.reaches(child, at) {
+                // Only a member already in the tree can close a loop.
+                if new
+                    || (at != child
+                        && !tree.links.contains(&(at, child))
+                        && !tree.reaches(child, at))
+                {
                     tree.links.push((at, child));
                 }
             }
@@ -248,6 +257,17 @@ mod tests {
         assert!(tree.links.is_empty());
         let places = tree.layout(0.3);
         assert_eq!(places, vec![Place { x: 0.0, row: 0 }]);
+    }
+
+    #[test]
+    fn a_parent_is_found_among_those_born_before_its_child() {
+        // After a reset, ids start again: #1 of generation 5 is not the
+        // parent of #8 of generation 2.
+        let mut all = kept();
+        all.insert(0, ind(1, &[], 5));
+        let tree = FamilyTree::of(&all[1], &all, 4);
+        let one = tree.members.iter().find(|m| m.id == 1).expect("#1");
+        assert_eq!(one.individual.as_ref().map(|i| i.generation), Some(0));
     }
 
     #[test]

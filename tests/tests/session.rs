@@ -143,3 +143,47 @@ fn the_history_and_family_trees_survive_a_restart() {
         "a fresh session starts anew"
     );
 }
+
+/// What the user does while the engine evaluates is done to the generation
+/// on screen: New generation breeds once (the evaluation is dropped), and
+/// stopping the engine stops it.
+#[test]
+fn the_users_action_during_an_evaluation_wins_over_it() {
+    let dir = cet_e2e::plugin_folder(&["species-tree"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let mut s = Session::new(Catalog::load(&path), path, 5).expect("a session");
+    assert!(s.select_id("tree"));
+    s.update_settings(|st| st.duration = 0.25);
+    let run_out = |s: &mut Session| {
+        s.set_running(true);
+        let mut ticks = 0;
+        while !s.judging() {
+            s.tick(1.0 / 60.0);
+            ticks += 1;
+            assert!(ticks < 120, "the clock never ran out");
+        }
+    };
+    run_out(&mut s);
+    let generation = s.population().map(|p| p.generation);
+    s.new_generation();
+    assert!(!s.judging());
+    s.settle();
+    assert_eq!(
+        s.population().map(|p| p.generation),
+        generation.map(|g| g + 1)
+    );
+    assert!(
+        s.state().expect("state").history.is_empty(),
+        "the evaluation was dropped"
+    );
+    assert_eq!(s.undo_action(), Some("New generation"));
+
+    run_out(&mut s);
+    let generation = s.population().map(|p| p.generation);
+    s.set_running(false);
+    s.settle();
+    for _ in 0..10 {
+        s.tick(1.0 / 60.0);
+    }
+    assert_eq!(s.population().map(|p| p.generation), generation);
+}

@@ -170,27 +170,28 @@ impl Store {
         self.folder.join(format!("{species}-history"))
     }
 
-    /// Writes `population` as `species`' earlier generation number `number`
-    /// and removes the ones `depth` or more numbers older.
+    /// Writes `population` as `species`' earlier generation number `number`.
     pub fn write_past(
         &self,
         species: &str,
         number: u64,
         population: &Population,
-        depth: usize,
     ) -> Result<(), String> {
         let folder = self.past_folder(species);
         fs::create_dir_all(&folder)
             .map_err(|e| format!("{}: cannot create it: {e}", folder.display()))?;
         let path = folder.join(format!("{number:08}.toml"));
         write_atomically(&path, population.to_toml().as_bytes())
-            .map_err(|e| format!("{}: cannot write it: {e}", path.display()))?;
-        for (old, path) in numbered(&folder) {
-            if old + depth as u64 <= number {
+            .map_err(|e| format!("{}: cannot write it: {e}", path.display()))
+    }
+
+    /// Removes `species`' earlier generations numbered below `first`.
+    pub fn prune_past(&self, species: &str, first: u64) {
+        for (number, path) in numbered(&self.past_folder(species)) {
+            if number < first {
                 let _ = fs::remove_file(path);
             }
         }
-        Ok(())
     }
 
     /// `species`' saved earlier generations, oldest first, with their
@@ -214,15 +215,19 @@ impl Store {
         (kept, problems)
     }
 
-    /// Removes every species' saved earlier generations (a fresh session
-    /// replaces the old one).
-    pub fn clear_past(&self) {
+    /// Removes the saved earlier generations of every species but those
+    /// in `keep` (a fresh session replaces the old one).
+    pub fn clear_past_except(&self, keep: &[String]) {
         let Ok(entries) = fs::read_dir(&self.folder) else {
             return;
         };
         for e in entries.flatten() {
             let name = e.file_name();
-            if name.to_string_lossy().ends_with("-history") && e.path().is_dir() {
+            let name = name.to_string_lossy();
+            let Some(species) = name.strip_suffix("-history") else {
+                continue;
+            };
+            if !keep.iter().any(|k| k == species) && e.path().is_dir() {
                 let _ = fs::remove_dir_all(e.path());
             }
         }
@@ -300,8 +305,9 @@ mod tests {
             })
             .collect();
         for (n, p) in generations.iter().enumerate() {
-            assert_eq!(store.write_past("s", n as u64, p, 3), Ok(()));
+            assert_eq!(store.write_past("s", n as u64, p), Ok(()));
         }
+        store.prune_past("s", 2);
         let (kept, problems) = store.read_past("s", &manifest);
         assert!(problems.is_empty(), "{problems:?}");
         let numbers: Vec<u64> = kept.iter().map(|(n, _)| *n).collect();
@@ -314,7 +320,9 @@ mod tests {
         assert_eq!(kept.len(), 2);
         assert_eq!(problems.len(), 1);
         assert!(problems[0].contains("00000003.toml"), "{problems:?}");
-        store.clear_past();
+        store.clear_past_except(&["s".to_owned()]);
+        assert!(store.past_folder("s").exists());
+        store.clear_past_except(&[]);
         assert!(!store.past_folder("s").exists());
     }
 }

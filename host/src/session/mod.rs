@@ -42,6 +42,8 @@ struct Past {
     unsaved: Vec<(String, Population)>,
     /// Per species, the number the next saved generation's file gets.
     next: HashMap<String, u64>,
+    /// Whether the session is saved (else nothing waits to be written).
+    saving: bool,
 }
 
 impl Past {
@@ -52,13 +54,17 @@ impl Past {
         if kept.len() > HISTORY_DEPTH {
             kept.remove(0);
         }
-        self.unsaved.push((species.to_owned(), population));
-        // A run without autosave must not hoard copies.
-        if self.unsaved.len() > 4 * HISTORY_DEPTH {
-            self.unsaved.remove(0);
+        if self.saving {
+            self.unsaved.push((species.to_owned(), population));
         }
     }
 }
+
+/// At most this many earlier generations of one species are written per
+/// save: a cheap species evolving in the background makes hundreds a
+/// second, and each file is synced to disk on the UI thread. The others of
+/// the batch are skipped (they stay in the running tool's history).
+const PAST_WRITES_PER_SAVE: usize = 20;
 
 /// The most individuals a population may have in the interface (the thesis').
 pub const MAX_INTERFACE_POPULATION: usize = 100;
@@ -637,7 +643,7 @@ impl Session {
     }
 
     fn resize_population(&mut self, species: &Species, size: usize) {
-        self.settle();
+        self.discard_judging();
         let manifest = species.manifest();
         let id = species.id();
         let counter = self.next_counter();
@@ -679,6 +685,9 @@ impl Session {
             return;
         }
         let was = self.state().is_some_and(|s| s.running);
+        if !running {
+            self.discard_judging();
+        }
         if let Some(state) = self.state_mut() {
             state.running = running;
         }
@@ -725,10 +734,18 @@ impl Session {
         self.judging.is_some()
     }
 
+    /// Forgets the evaluation in progress, if any (its thread ends by
+    /// itself and its result is dropped).
+    fn discard_judging(&mut self) {
+        self.judging = None;
+    }
+
     /// Waits for the generation being evaluated, if any, and breeds the
-    /// next; and for background evolution asked to stop, if any. Every
-    /// action that replaces a population or changes species settles first,
-    /// so the evaluation never lands on the wrong one.
+    /// next; and for background evolution asked to stop, if any. Switching
+    /// species, rescanning, exploring and quitting settle first; the user's
+    /// own actions on the population (breeding, edits, undo, load, reset)
+    /// drop an evaluation in progress instead, so it never breeds from
+    /// under them.
     pub fn settle(&mut self) {
         self.poll_judging(true);
         if self.background_stopping() {
@@ -752,6 +769,11 @@ impl Session {
         };
         let id = judging.species;
         let Ok((mut pop, evaluated, stats, novelty)) = judging.handle.join() else {
+            // Stopped: the clock, already run out, would start it again at
+            // once.
+            if let Some(state) = self.states.get_mut(&id) {
+                state.running = false;
+            }
             self.notify(
                 true,
                 "the evaluation of a generation stopped with an internal error",
@@ -1412,7 +1434,7 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return false;
         };
-        self.settle();
+        self.discard_judging();
         let before = self.checkpoint_now("Load population", None);
         match self.library.load_file(path, species.manifest()) {
             Ok(()) => {
@@ -1474,7 +1496,13 @@ impl Session {
     /// Remembers the current species before `action` changes it. Successive
     /// edits of the same gene are one action.
     fn checkpoint(&mut self, action: &'static str, gene: Option<(usize, usize)>) {
-        self.settle();
+        // The user's action is on the generation on screen: an evaluation
+        // still running would breed from under it, so it is dropped (a
+        // gene edit's window re-evaluates when the clock next runs out).
+        self.discard_judging();
+        if self.background_stopping() {
+            self.finish_background();
+        }
         let same_edit = gene.is_some()
             && self.undo.last().is_some_and(|c| {
                 c.gene == gene && self.species().is_some_and(|s| s.id() == c.species)
@@ -1512,7 +1540,7 @@ impl Session {
         if self.background.is_some() {
             return false;
         }
-        self.settle();
+        self.discard_judging();
         let Some(c) = (if back {
             self.undo.pop()
         } else {
@@ -1551,6 +1579,7 @@ impl Drop for Session {
         self.stop_explore();
         // Quitting saves the session, background evolution's latest
         // generation included.
+        self.poll_judging(true);
         self.finish_background();
         self.autosave_now();
     }
@@ -1569,9 +1598,7 @@ impl Session {
         let store = Store::new(folder);
         // Only what happens from now on is to be saved.
         self.past.unsaved.clear();
-        if !restore {
-            store.clear_past();
-        }
+        self.past.saving = true;
         if restore {
             match store.read() {
                 Ok(Some(file)) => self.restore(&store, file),
@@ -1579,6 +1606,16 @@ impl Session {
                 Err(e) => self.notify(true, format!("the saved session was not restored: {e}")),
             }
         }
+        // The history of a species not restored (a fresh session, or one
+        // the session file does not list) would mix with the new one.
+        let keep: Vec<String> = self
+            .past
+            .next
+            .keys()
+            .chain(self.unloaded.keys())
+            .cloned()
+            .collect();
+        store.clear_past_except(&keep);
         self.store = Some(store);
     }
 
@@ -1634,9 +1671,8 @@ impl Session {
                 };
                 self.notify(true, text);
             }
-            if let Some((last, _)) = past.last() {
-                self.past.next.insert(id.clone(), last + 1);
-            }
+            let next = past.last().map_or(0, |(last, _)| last.saturating_add(1));
+            self.past.next.insert(id.clone(), next);
             let skip = past.len().saturating_sub(HISTORY_DEPTH);
             self.past.generations.insert(
                 id.clone(),
@@ -1732,23 +1768,37 @@ impl Session {
     }
 
     /// Writes the earlier generations kept since the last save, one file
-    /// each, and numbers them on.
+    /// each (at most [`PAST_WRITES_PER_SAVE`] per species, the latest),
+    /// numbers them on, and removes the files past [`HISTORY_DEPTH`].
     fn save_past(&mut self) -> Result<usize, String> {
         let Some(store) = &self.store else {
             return Ok(0);
         };
         let unsaved = std::mem::take(&mut self.past.unsaved);
-        let count = unsaved.len();
-        for (k, (id, population)) in unsaved.iter().enumerate() {
-            let next = self.past.next.entry(id.clone()).or_insert(0);
-            if let Err(e) = store.write_past(id, *next, population, HISTORY_DEPTH) {
-                // Kept for the next try.
-                self.past.unsaved = unsaved[k..].to_vec();
-                return Err(e);
+        let mut per_species: Vec<(String, Vec<Population>)> = Vec::new();
+        for (id, population) in unsaved {
+            match per_species.iter_mut().find(|(s, _)| *s == id) {
+                Some((_, list)) => list.push(population),
+                None => per_species.push((id, vec![population])),
             }
-            *next += 1;
         }
-        Ok(count)
+        let mut written = 0;
+        let mut failure = None;
+        for (id, list) in per_species {
+            let next = self.past.next.entry(id.clone()).or_insert(0);
+            let skip = list.len().saturating_sub(PAST_WRITES_PER_SAVE);
+            *next = next.saturating_add(skip as u64);
+            for population in &list[skip..] {
+                if let Err(e) = store.write_past(&id, *next, population) {
+                    failure.get_or_insert(e);
+                    break;
+                }
+                *next = next.saturating_add(1);
+                written += 1;
+            }
+            store.prune_past(&id, next.saturating_sub(HISTORY_DEPTH as u64));
+        }
+        failure.map_or(Ok(written), Err)
     }
 
     /// Saves what changed since the last save, now (the timer and quitting

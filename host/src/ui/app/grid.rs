@@ -23,6 +23,12 @@ impl CetApp {
         if cameras.len() < n {
             cameras.resize(n, Camera::for_view(&view));
         }
+        // Ids repeat across species: another species' fitted area is not
+        // this one's.
+        if self.cells_species.as_deref() != Some(species.id()) {
+            self.cells.iter_mut().for_each(|c| c.fit = None);
+            self.cells_species = Some(species.id().to_owned());
+        }
         if self.cells.len() != n {
             self.cells.resize_with(n, || Cell {
                 list: DrawList::new(),

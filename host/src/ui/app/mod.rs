@@ -47,6 +47,8 @@ pub struct CetApp {
     /// The interface state and logic.
     pub session: Session,
     cells: Vec<Cell>,
+    /// The species the cells last showed (their fitted areas are its).
+    cells_species: Option<String>,
     /// Per species, each window's 3D camera.
     cameras: HashMap<String, Vec<Camera>>,
     /// Orbiting or zooming one 3D window moves every window's camera.
@@ -231,6 +233,7 @@ impl CetApp {
         Self {
             session,
             cells: Vec::new(),
+            cells_species: None,
             cameras: HashMap::new(),
             cameras_together: false,
             genomes: BTreeSet::new(),
