@@ -12,13 +12,8 @@ use egui_kittest::kittest::Queryable;
 
 #[test]
 fn a_rescan_loads_new_plugins_and_fresh_copies_of_rebuilt_ones() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = cet_e2e::plugin_folder(&["species-tree"]);
     let path = PluginPath::only(&[dir.path().to_path_buf()]);
-    fs::copy(
-        artifacts().plugin("species_tree"),
-        dir.path().join(library_file_name("species_tree")),
-    )
-    .unwrap();
     let mut catalog = Catalog::load(&path);
     assert_eq!(catalog.species().len(), 1);
     assert!(catalog.rescan(&path).is_empty(), "nothing changed yet");
@@ -135,13 +130,8 @@ fn a_rebuilt_species_keeps_its_population_in_the_running_tool() {
 
 #[test]
 fn a_fitness_plugin_dropped_in_attaches_to_the_species_it_applies_to() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = cet_e2e::plugin_folder(&["species-tree"]);
     let path = PluginPath::only(&[dir.path().to_path_buf()]);
-    fs::copy(
-        artifacts().plugin("species_tree"),
-        dir.path().join(library_file_name("species_tree")),
-    )
-    .unwrap();
     let mut catalog = Catalog::load(&path);
     assert_eq!(catalog.get("tree").unwrap().fitness_count(), 1);
 

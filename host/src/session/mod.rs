@@ -174,6 +174,19 @@ struct Judging {
 /// the evaluation, its statistics and the novelty archive carried on.
 type Judged = (Population, crate::engine::Evaluated, Stats, Novelty);
 
+/// Copies of what a worker thread needs to evaluate the shown species, so
+/// the window goes on with its own.
+struct Work {
+    species: Arc<Species>,
+    id: String,
+    settings: Settings,
+    population: Population,
+    /// The worker carries the novelty archive on; the window's copy stays
+    /// as it was (novelty only ever looks back, so that costs little).
+    novelty: Novelty,
+    engine: Engine,
+}
+
 /// An exploration (MAP-Elites) running in the background.
 struct Exploration {
     species: String,
@@ -707,17 +720,17 @@ impl Session {
     /// windows go on moving; a hundred vertebrates take a good part of a
     /// second), then [`Self::poll_judging`] breeds the next generation.
     fn start_judging(&mut self) {
-        let Some(species) = self.species().cloned() else {
+        let Some(Work {
+            species,
+            id,
+            settings,
+            mut population,
+            mut novelty,
+            engine,
+        }) = self.work()
+        else {
             return;
         };
-        let id = species.id().to_owned();
-        let (Some(state), Some(pop)) = (self.states.get(&id), self.library.get(&id)) else {
-            return;
-        };
-        let settings = state.settings.clone();
-        let mut population = pop.clone();
-        let mut novelty = self.novelty.get(&id).cloned().unwrap_or_default();
-        let engine = self.engine.clone();
         let handle = thread::spawn(move || {
             let (evaluated, stats, _) =
                 engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
@@ -727,6 +740,20 @@ impl Session {
             species: id,
             handle,
         });
+    }
+
+    /// What a worker needs to evaluate the shown species.
+    fn work(&self) -> Option<Work> {
+        let species = self.species()?.clone();
+        let id = species.id().to_owned();
+        Some(Work {
+            settings: self.states.get(&id)?.settings.clone(),
+            population: self.library.get(&id)?.clone(),
+            novelty: self.novelty.get(&id).cloned().unwrap_or_default(),
+            engine: self.engine.clone(),
+            species,
+            id,
+        })
     }
 
     /// Whether the engine is evaluating a generation whose clock ran out.
@@ -1038,20 +1065,21 @@ impl Session {
         if self.background.is_some() || self.quarantined() {
             return;
         }
-        let Some(species) = self.species().cloned() else {
+        if self.species().is_none() {
             return;
-        };
+        }
         self.checkpoint("Background evolution", None);
-        let id = species.id().to_owned();
-        let (Some(state), Some(pop)) = (self.states.get(&id), self.library.get(&id)) else {
+        let Some(Work {
+            species,
+            id,
+            settings,
+            mut population,
+            mut novelty,
+            engine,
+        }) = self.work()
+        else {
             return;
         };
-        let settings = state.settings.clone();
-        let mut population = pop.clone();
-        // The worker carries the novelty archive on; the window's copy stays
-        // as it was (novelty only ever looks back, so that costs little).
-        let mut novelty = self.novelty.get(&id).cloned().unwrap_or_default();
-        let engine = self.engine.clone();
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, rx) = mpsc::channel();
         let flag = Arc::clone(&stop);

@@ -234,12 +234,19 @@ impl CetApp {
             Stroke::new(1.0, border),
             egui::StrokeKind::Inside,
         );
-        // The id (and the rating, once given) on a dark tag, legible over
-        // any picture; fitness and parents in the tooltip.
-        let tag_text = if rating > 0.0 {
-            format!("#{id} · rated {rating:.2}")
-        } else {
-            format!("#{id}")
+        // The id, its last fitness and the rating (once known) on a dark
+        // tag, legible over any picture; generation and parents in the
+        // tooltip.
+        let fitness = self
+            .session
+            .population()
+            .and_then(|p| p.individuals.get(i))
+            .and_then(|ind| ind.fitness);
+        let tag_text = match (fitness, rating > 0.0) {
+            (Some(f), true) => format!("#{id} · {f:.2} · rated {rating:.2}"),
+            (Some(f), false) => format!("#{id} · {f:.2}"),
+            (None, true) => format!("#{id} · rated {rating:.2}"),
+            (None, false) => format!("#{id}"),
         };
         // Only the hovered window builds its tooltip's text (not every
         // window every frame).
