@@ -50,6 +50,11 @@ pub struct Cli {
         default_value_t = crate::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB
     )]
     pub plugin_memory_mb: u64,
+    /// Seconds a species' process may take to answer the window (one
+    /// frame of every window, one build) before it is stopped as hung and
+    /// the phenotype it was running faulted [default: 5]
+    #[arg(long, global = true, value_name = "SECONDS")]
+    pub plugin_deadline: Option<f32>,
 
     /// A fitness plugin's setting, as PLUGIN.SETTING=VALUE (repeatable), e.g.
     /// `reference-motion.file=walk.toml`. `cet species` lists the settings.
@@ -113,6 +118,10 @@ pub enum Command {
         /// A fitness plugin to attach to the species (repeatable, in order).
         #[arg(long = "fitness")]
         fitness: Vec<PathBuf>,
+        /// The file through which the host tells which phenotype it is
+        /// calling (a display host's).
+        #[arg(long)]
+        progress: Option<PathBuf>,
     },
 }
 
@@ -333,19 +342,41 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         probe,
         memory_limit_mb,
         fitness,
+        progress,
     }) = &cli.command
     {
         let attachments = crate::plugin::isolation::Attachments {
             files: fitness.clone(),
             settings: fitness_settings,
         };
-        let code = crate::plugin::isolation::serve(file, *probe, *memory_limit_mb, &attachments);
+        let code = crate::plugin::isolation::serve(
+            file,
+            *probe,
+            *memory_limit_mb,
+            &attachments,
+            progress.as_deref(),
+        );
         return Ok(ExitCode::from(u8::try_from(code).unwrap_or(1)));
     }
     if !cli.in_process {
         let binary = std::env::current_exe()
             .map_err(|e| format!("cannot find this cet binary to run plugins with: {e}"))?;
-        crate::plugin::isolation::enable(binary, cli.plugin_memory_mb);
+        let display_deadline = match cli.plugin_deadline {
+            None => crate::plugin::stage::DISPLAY_DEADLINE,
+            Some(d) if d.is_finite() && d > 0.0 && d <= 3600.0 => {
+                std::time::Duration::from_secs_f32(d)
+            }
+            Some(d) => {
+                return Err(format!(
+                    "--plugin-deadline {d} must be a number of seconds above 0, at most 3600"
+                ))
+            }
+        };
+        crate::plugin::isolation::enable_with(crate::plugin::isolation::Isolation {
+            binary,
+            memory_limit_mb: cli.plugin_memory_mb,
+            display_deadline,
+        });
     }
     let path = if cli.plugins_only {
         PluginPath::only(&cli.plugins)
@@ -615,7 +646,7 @@ fn check_plugin_isolated(
             ))
         }
         None => match probed {
-            Probed::Species(manifest) => 5.0 + 2.0 * manifest.default_duration,
+            Probed::Species(manifest, _) => 5.0 + 2.0 * manifest.default_duration,
             // Each genome runs on a species' default duration, 10 s at most
             // among the shipped ones.
             Probed::Fitness(_) => 60.0,

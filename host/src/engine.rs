@@ -290,7 +290,10 @@ impl Engine {
             weighted = species.with_active_plugins(&active);
             &weighted
         };
-        let measured: Vec<Result<Measured, Fault>> = if let Some(sandbox) = &self.sandbox {
+        // A species whose code runs apart is evaluated in its own sandbox
+        // unless this engine was given one.
+        let sandbox = self.sandbox.as_ref().or(species.sandbox());
+        let measured: Vec<Result<Measured, Fault>> = if let Some(sandbox) = sandbox {
             let jobs: Vec<Job> = individuals
                 .iter()
                 .enumerate()

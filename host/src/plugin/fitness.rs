@@ -19,7 +19,9 @@ use super::Fault;
 /// A fitness plugin whose manifest has been read and validated.
 pub struct FitnessPlugin {
     manifest: FitnessManifest,
-    module: FitnessModuleRef,
+    /// `None` with isolation on: its code then runs only in the sandboxes
+    /// of the species it measures, never in this process.
+    module: Option<FitnessModuleRef>,
     origin: PathBuf,
 }
 
@@ -45,7 +47,20 @@ impl FitnessPlugin {
             .map_err(|e| format!("invalid fitness manifest: {e}"))?;
         Ok(Self {
             manifest,
-            module,
+            module: Some(module),
+            origin,
+        })
+    }
+
+    /// A fitness plugin whose code runs only in processes of its own, from
+    /// the manifest its probe reported (validated again here).
+    pub fn apart(manifest: FitnessManifest, origin: PathBuf) -> Result<Self, String> {
+        manifest
+            .validate()
+            .map_err(|e| format!("invalid fitness manifest: {e}"))?;
+        Ok(Self {
+            manifest,
+            module: None,
             origin,
         })
     }
@@ -220,7 +235,13 @@ impl Evaluators {
                     })
                     .collect(),
             };
-            let evaluator = match (a.plugin.module.begin())(&context) {
+            let Some(module) = a.plugin.module.as_ref() else {
+                return Err(a.plugin.fault(
+                    "begin",
+                    "its code runs only in the species' own process (isolation is on)",
+                ));
+            };
+            let evaluator = match (module.begin())(&context) {
                 RResult::ROk(e) => e,
                 RResult::RErr(e) => return Err(a.plugin.fault("begin", e)),
             };

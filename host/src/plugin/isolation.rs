@@ -4,17 +4,20 @@
 //!
 //! The `cet` binary re-executes itself in a hidden mode, `cet plugin-host
 //! FILE`, which loads one plugin file the usual way and serves requests on
-//! its standard input and output, one JSON message per line (the plugin's
-//! own prints go to standard error). The parent never waits for it without a
+//! its standard input and output, in the binary messages of
+//! [`super::wire`] (the plugin's own prints go to standard error). The parent never waits for it without a
 //! deadline: a child that crashes, exits or falls silent is killed, and what
 //! it was doing becomes a [`Fault`] naming what happened ("crashed with
 //! SIGSEGV", "did not answer within 5 s"). Each child has a memory limit.
 //!
-//! Two uses today: every plugin file is first *probed* in a child (load it,
+//! Three uses: every plugin file is first *probed* in a child (load it,
 //! read its manifest, exit), so a plugin that crashes or hangs while loading
-//! is a load error and every other species loads; and `cet evolve` evaluates
-//! whole generations in a [`Sandbox`], one long-lived child per species,
-//! restarted after a fault. Where the child reports each evaluation as it
+//! is a load error and every other species loads; evolution (`cet evolve`,
+//! the window's clock, background evolution, explore) evaluates whole
+//! generations in a [`Sandbox`], one long-lived child per species,
+//! restarted after a fault; and the phenotypes on screen live in a
+//! [`super::stage::Stage`], another child per species, stepped and drawn a
+//! whole frame per message. Where the child reports each evaluation as it
 //! starts and ends, a crash or a hang is pinned on the individuals in
 //! flight; the others keep their results.
 //!
@@ -24,7 +27,7 @@
 //! it enables isolation with the path of a `cet` binary.
 
 use std::{
-    io::{BufRead, BufReader, Write},
+    io::{BufReader, Write},
     path::{Path, PathBuf},
     process::{Child, ChildStdin, Command, ExitStatus, Stdio},
     sync::{mpsc, Mutex, OnceLock},
@@ -54,6 +57,8 @@ pub struct Isolation {
     pub binary: PathBuf,
     /// Each child's memory limit, in MiB.
     pub memory_limit_mb: u64,
+    /// How long a stage (the window's phenotypes) may take per message.
+    pub display_deadline: Duration,
 }
 
 static ISOLATION: OnceLock<Isolation> = OnceLock::new();
@@ -62,10 +67,16 @@ static ISOLATION: OnceLock<Isolation> = OnceLock::new();
 /// evolution runs, in children started from `binary`. Called once, by `main`
 /// (or a test); later calls are ignored.
 pub fn enable(binary: PathBuf, memory_limit_mb: u64) {
-    let _ = ISOLATION.set(Isolation {
+    enable_with(Isolation {
         binary,
         memory_limit_mb,
+        display_deadline: super::stage::DISPLAY_DEADLINE,
     });
+}
+
+/// [`enable`] with every setting given.
+pub fn enable_with(isolation: Isolation) {
+    let _ = ISOLATION.set(isolation);
 }
 
 /// The isolation settings, if isolation is on.
@@ -88,7 +99,7 @@ pub struct Job {
 
 /// A fault as it crosses the process boundary.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct WireFault {
+pub(crate) struct WireFault {
     call: String,
     bad_output: bool,
     message: String,
@@ -117,7 +128,8 @@ impl From<&Fault> for WireFault {
 }
 
 impl WireFault {
-    fn into_fault(self) -> Fault {
+    /// The fault it stands for.
+    pub(crate) fn into_fault(self) -> Fault {
         // `Fault` names calls with static strings: map back to them.
         const CALLS: [&str; 13] = [
             "build",
@@ -155,7 +167,7 @@ impl WireFault {
 
 /// A request to a plugin host.
 #[derive(Debug, Serialize, Deserialize)]
-enum Request {
+pub(super) enum Request {
     /// Run these evaluations (in parallel on `threads` threads), with the
     /// attached fitness plugins of `active` measuring.
     Evaluate {
@@ -163,13 +175,16 @@ enum Request {
         threads: usize,
         active: Vec<bool>,
     },
+    /// One of the interface's requests about the phenotypes it shows (see
+    /// [`super::stage`]).
+    Stage(super::stage::StageRequest),
 }
 
 /// A message from a plugin host.
 #[derive(Debug, Serialize, Deserialize)]
-enum Reply {
-    /// The plugin loaded; its manifest.
-    Loaded(Box<Manifest>),
+pub(super) enum Reply {
+    /// The plugin loaded; its manifest and the notes the host made about it.
+    Loaded(Box<Manifest>, Vec<String>),
     /// The file is a fitness plugin and loaded; its manifest.
     LoadedFitness(Box<FitnessManifest>),
     /// The plugin did not load, for this reason.
@@ -180,6 +195,8 @@ enum Reply {
     Finished(usize, Result<Measured, WireFault>),
     /// Every evaluation of the batch was reported.
     Done,
+    /// The answer to a [`Request::Stage`].
+    Stage(super::stage::StageReply),
 }
 
 // ---- the child ---------------------------------------------------------------
@@ -228,8 +245,18 @@ impl Attachments {
 /// load) and, unless `probe`, serves requests until its input ends, with the
 /// fitness plugins of `attachments` attached to the species. Returns the
 /// process exit code.
-pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64, attachments: &Attachments) -> i32 {
+///
+/// `progress`, when given, is the file through which the child tells which
+/// phenotype it is calling (see [`super::stage`]).
+pub fn serve(
+    file: &Path,
+    probe: bool,
+    memory_limit_mb: u64,
+    attachments: &Attachments,
+    progress: Option<&Path>,
+) -> i32 {
     limit_memory(memory_limit_mb);
+    die_with_parent();
     let mut out = protocol_output();
     let load_failed = |out: &mut Box<dyn Write + Send>, e: LoadError| {
         let reply = Reply::LoadFailed {
@@ -277,7 +304,10 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64, attachments: &Attac
     };
     if send(
         &mut out,
-        &Reply::Loaded(Box::new(species.manifest().clone())),
+        &Reply::Loaded(
+            Box::new(species.manifest().clone()),
+            species.notes().to_vec(),
+        ),
     )
     .is_err()
     {
@@ -286,19 +316,37 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64, attachments: &Attac
     if probe {
         return 0;
     }
-    let stdin = std::io::stdin();
+    let mut stdin = BufReader::new(std::io::stdin().lock());
     // Built once per thread count, not once per request.
     let mut pools: Vec<(usize, rayon::ThreadPool)> = Vec::new();
-    for line in stdin.lock().lines() {
-        let Ok(line) = line else { return 1 };
-        let Ok(Request::Evaluate {
-            jobs,
-            threads,
-            active,
-        }) = serde_json::from_str(&line)
-        else {
-            eprintln!("plugin host: a request it cannot read: {line}");
-            return 1;
+    let mut shown = super::stage::Shown::new(&species, progress);
+    loop {
+        let bytes = match super::wire::read_bytes(&mut stdin) {
+            Ok(Some(bytes)) => bytes,
+            Ok(None) => return 0,
+            Err(e) => {
+                eprintln!("plugin host: cannot read a request: {e}");
+                return 1;
+            }
+        };
+        let (jobs, threads, active) = match super::wire::decode::<Request>(&bytes) {
+            Ok(Request::Evaluate {
+                jobs,
+                threads,
+                active,
+            }) => (jobs, threads, active),
+            Ok(Request::Stage(request)) => {
+                if let Some(reply) = shown.serve(request) {
+                    if send(&mut out, &Reply::Stage(reply)).is_err() {
+                        return 1;
+                    }
+                }
+                continue;
+            }
+            Err(e) => {
+                eprintln!("plugin host: a request it cannot read: {e}");
+                return 1;
+            }
         };
         let measuring = species.with_active_plugins(&active);
         let out = Mutex::new(&mut out);
@@ -334,14 +382,10 @@ pub fn serve(file: &Path, probe: bool, memory_limit_mb: u64, attachments: &Attac
         }
         report(Reply::Done);
     }
-    0
 }
 
-fn send(out: &mut impl Write, reply: &Reply) -> std::io::Result<()> {
-    let mut line = serde_json::to_string(reply).map_err(std::io::Error::other)?;
-    line.push('\n');
-    out.write_all(line.as_bytes())?;
-    out.flush()
+fn send(out: &mut (impl Write + ?Sized), reply: &Reply) -> std::io::Result<()> {
+    super::wire::write(out, reply)
 }
 
 /// The protocol's output: the process' original standard output, with file
@@ -384,6 +428,30 @@ fn limit_memory(mb: u64) {
 #[cfg(not(unix))]
 fn limit_memory(_mb: u64) {}
 
+/// Ends this process (the plugin host) when `cet` ends, however it ends: a
+/// host caught in a plugin's endless loop would otherwise outlive it. A
+/// thread watches the parent (`PR_SET_PDEATHSIG` would not do: it fires
+/// when the *thread* that started the child ends, and `cet` starts hosts
+/// from worker threads).
+#[cfg(unix)]
+fn die_with_parent() {
+    // SAFETY: getppid has no preconditions.
+    let parent = unsafe { libc::getppid() };
+    thread::spawn(move || loop {
+        thread::sleep(Duration::from_millis(250));
+        // SAFETY: as above; _exit ends the process without running
+        // anything of the plugin's.
+        unsafe {
+            if libc::getppid() != parent {
+                libc::_exit(1);
+            }
+        }
+    });
+}
+
+#[cfg(not(unix))]
+fn die_with_parent() {}
+
 // ---- the parent ----------------------------------------------------------
 
 /// How a child ended, in words: "crashed with SIGSEGV (invalid memory
@@ -415,14 +483,14 @@ pub fn describe_exit(status: ExitStatus) -> String {
 }
 
 /// A running plugin host.
-struct HostProcess {
+pub(super) struct HostProcess {
     child: Child,
     stdin: ChildStdin,
-    replies: mpsc::Receiver<String>,
+    replies: mpsc::Receiver<Result<Vec<u8>, String>>,
 }
 
 /// Why a host stopped answering.
-enum Silence {
+pub(super) enum Silence {
     /// It ended (crashed, exited): how.
     Ended(String),
     /// It did not answer within the deadline.
@@ -432,21 +500,24 @@ enum Silence {
 }
 
 impl Silence {
-    fn describe(&self) -> String {
+    /// In words, as the end of a sentence about the plugin's process.
+    pub(super) fn describe(&self) -> String {
         match self {
             Silence::Ended(how) => how.clone(),
             Silence::TimedOut(d) => format!("did not answer within {} s, stopped", d.as_secs_f32()),
-            Silence::Garbled(line) => format!("broke the protocol (wrote {line:?}), stopped"),
+            Silence::Garbled(what) => format!("broke the protocol (wrote {what}), stopped"),
         }
     }
 }
 
 impl HostProcess {
-    fn start(
+    /// Starts a host for `file`; `progress` as in [`serve`].
+    pub(super) fn start(
         isolation: &Isolation,
         file: &Path,
         probe: bool,
         attachments: &Attachments,
+        progress: Option<&Path>,
     ) -> std::io::Result<Self> {
         let mut cmd = Command::new(&isolation.binary);
         cmd.arg(HOST_COMMAND)
@@ -456,6 +527,9 @@ impl HostProcess {
             .args(attachments.args());
         if probe {
             cmd.arg("--probe");
+        }
+        if let Some(progress) = progress {
+            cmd.arg("--progress").arg(progress);
         }
         let mut child = cmd
             .stdin(Stdio::piped())
@@ -469,9 +543,17 @@ impl HostProcess {
         let (tx, replies) = mpsc::channel();
         // A reader thread, so that every wait has a deadline.
         thread::spawn(move || {
-            for line in BufReader::new(stdout).lines() {
-                let Ok(line) = line else { break };
-                if tx.send(line).is_err() {
+            let mut stdout = BufReader::new(stdout);
+            loop {
+                let message = match super::wire::read_bytes(&mut stdout) {
+                    Ok(Some(bytes)) => Ok(bytes),
+                    Ok(None) => break,
+                    // Unreadable: report it once and stop reading.
+                    Err(e) if e.kind() == std::io::ErrorKind::InvalidData => Err(e.to_string()),
+                    Err(_) => break,
+                };
+                let last = message.is_err();
+                if tx.send(message).is_err() || last {
                     break;
                 }
             }
@@ -484,9 +566,10 @@ impl HostProcess {
     }
 
     /// The next message, within `deadline`.
-    fn next(&mut self, deadline: Duration) -> Result<Reply, Silence> {
+    pub(super) fn next(&mut self, deadline: Duration) -> Result<Reply, Silence> {
         match self.replies.recv_timeout(deadline) {
-            Ok(line) => serde_json::from_str(&line).map_err(|_| Silence::Garbled(line)),
+            Ok(Ok(bytes)) => super::wire::decode(&bytes).map_err(Silence::Garbled),
+            Ok(Err(problem)) => Err(Silence::Garbled(problem)),
             Err(mpsc::RecvTimeoutError::Timeout) => Err(Silence::TimedOut(deadline)),
             Err(mpsc::RecvTimeoutError::Disconnected) => {
                 // The output closed: wait (briefly) for how it ended.
@@ -504,11 +587,14 @@ impl HostProcess {
         }
     }
 
-    fn request(&mut self, request: &Request) -> Result<(), Silence> {
-        let mut line = serde_json::to_string(request)
-            .map_err(|e| Silence::Garbled(format!("unserialisable request: {e}")))?;
-        line.push('\n');
-        if self.stdin.write_all(line.as_bytes()).is_err() || self.stdin.flush().is_err() {
+    /// The child's process id.
+    pub(super) fn id(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Sends `request`.
+    pub(super) fn request(&mut self, request: &Request) -> Result<(), Silence> {
+        if super::wire::write(&mut self.stdin, request).is_err() {
             return Err(self.ended());
         }
         Ok(())
@@ -532,9 +618,9 @@ impl Drop for HostProcess {
 
 /// Waits for a host's first message: the manifest, or why the plugin did
 /// not load.
-fn handshake(host: &mut HostProcess, file: &Path) -> Result<Probed, LoadError> {
+pub(super) fn handshake(host: &mut HostProcess, file: &Path) -> Result<Probed, LoadError> {
     match host.next(LOAD_DEADLINE) {
-        Ok(Reply::Loaded(manifest)) => Ok(Probed::Species(manifest)),
+        Ok(Reply::Loaded(manifest, notes)) => Ok(Probed::Species(manifest, notes)),
         Ok(Reply::LoadedFitness(manifest)) => Ok(Probed::Fitness(manifest)),
         Ok(Reply::LoadFailed { kind, reason }) => Err(LoadError {
             path: file.to_path_buf(),
@@ -555,8 +641,8 @@ fn handshake(host: &mut HostProcess, file: &Path) -> Result<Probed, LoadError> {
 /// What a probe found in a file that loaded.
 #[derive(Debug, Clone)]
 pub enum Probed {
-    /// A species, with its manifest.
-    Species(Box<Manifest>),
+    /// A species, with its manifest and the notes made about it.
+    Species(Box<Manifest>, Vec<String>),
     /// A fitness plugin, with its manifest.
     Fitness(Box<FitnessManifest>),
 }
@@ -627,7 +713,7 @@ pub fn probe(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
 }
 
 fn probe_now(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
-    let mut host = HostProcess::start(isolation, file, true, &Attachments::default())
+    let mut host = HostProcess::start(isolation, file, true, &Attachments::default(), None)
         .map_err(|e| crashed(file, format!("cannot start a process for it: {e}")))?;
     // The host is killed as it drops.
     handshake(&mut host, file)
@@ -736,14 +822,13 @@ impl Sandbox {
         let mut guard = self.host.lock().unwrap_or_else(|e| e.into_inner());
         if guard.is_none() {
             let mut host =
-                HostProcess::start(&self.isolation, &self.file, false, &self.attachments).map_err(
-                    |e| {
+                HostProcess::start(&self.isolation, &self.file, false, &self.attachments, None)
+                    .map_err(|e| {
                         (
                             Silence::Ended(format!("could not start ({e})")),
                             batch.to_vec(),
                         )
-                    },
-                )?;
+                    })?;
             handshake(&mut host, &self.file)
                 .map_err(|e| (Silence::Ended(e.reason), batch.to_vec()))?;
             *guard = Some(host);

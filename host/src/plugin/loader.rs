@@ -573,9 +573,24 @@ fn not_a_species(file: &Path, f: &FitnessPlugin) -> LoadError {
 pub fn open_plugin(file: &Path) -> Result<Plugin, LoadError> {
     // With isolation on, the file is first loaded in a child process: a
     // plugin that crashes or hangs while loading fails there, not here.
+    // A plugin is then never loaded here: its code runs only in children
+    // (a species' stage and sandbox, see `super::stage`), so replacing its
+    // file leaves nothing of the old one mapped.
     if let Some(isolation) = super::isolation::isolation() {
         if file.exists() {
-            super::isolation::probe(isolation, file)?;
+            let invalid = |reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason);
+            return match super::isolation::probe(isolation, file)? {
+                super::isolation::Probed::Species(manifest, notes) => {
+                    Species::apart(*manifest, notes, file, isolation)
+                        .map(Plugin::Species)
+                        .map_err(invalid)
+                }
+                super::isolation::Probed::Fitness(manifest) => {
+                    FitnessPlugin::apart(*manifest, file.to_path_buf())
+                        .map(Plugin::Fitness)
+                        .map_err(invalid)
+                }
+            };
         }
     }
     open_plugin_in_process(file)

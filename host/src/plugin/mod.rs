@@ -8,6 +8,8 @@ pub mod loader;
 pub mod output;
 pub mod path;
 pub mod species;
+pub mod stage;
+pub mod wire;
 
 pub use fitness::{Attached, FitnessPlugin};
 pub use isolation::Sandbox;
@@ -17,3 +19,4 @@ pub use loader::{
 pub use output::{cap_draw_list, check_draw_list, DrawLimits};
 pub use path::{PluginPath, PLUGIN_PATH_VAR};
 pub use species::{Fault, Origin, Phenotype, Species};
+pub use stage::{Drawing, Stage};

@@ -5,7 +5,7 @@ use phenotype_api::{DrawList, Shape};
 /// The most a phenotype may draw in one frame. A frame over these limits is
 /// capped (its first primitives kept) with a warning, so a runaway plugin
 /// cannot stall the interface.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct DrawLimits {
     /// Most commands per frame.
     pub commands: usize,

@@ -1,7 +1,17 @@
 //! A loaded species and its phenotypes, seen from the host: every call into the
 //! plugin goes through here, and every value that comes back is checked.
+//!
+//! A species' code runs either in this process (its library loaded here) or,
+//! with isolation on, in processes of its own: then this process holds only
+//! its manifest, a [`Stage`] for the phenotypes on screen and a [`Sandbox`]
+//! for evaluations, and a [`Phenotype`] is a handle into the stage. Either
+//! way the same checks apply to what comes back.
 
-use std::{fmt, path::PathBuf};
+use std::{
+    fmt,
+    path::{Path, PathBuf},
+    sync::Arc,
+};
 
 use abi_stable::std_types::{RResult, RSlice, RSliceMut};
 use phenotype_api::{
@@ -11,7 +21,9 @@ use phenotype_api::{
 
 use super::{
     fitness::{Attached, Evaluators, Exposed},
+    isolation::{Attachments, Isolation, Sandbox},
     output::{cap_draw_list, check_draw_list, DrawLimits},
+    stage::{Answer, Call, Stage},
 };
 
 /// Where a species came from.
@@ -92,13 +104,27 @@ fn plugin_result<T>(
 #[derive(Clone)]
 pub struct Species {
     manifest: Manifest,
-    module: SpeciesModuleRef,
+    backend: Backend,
     origin: Origin,
     notes: Vec<String>,
     /// How many of `manifest.fitness` are the species' own (the rest come
     /// from `attached`, in order).
     own_terms: usize,
     attached: Vec<Attached>,
+}
+
+/// Where a species' code runs.
+#[derive(Clone)]
+enum Backend {
+    /// Its library is loaded into this process.
+    Module(SpeciesModuleRef),
+    /// In processes of its own: the phenotypes on screen in `stage`,
+    /// evaluations in `sandbox`. Its library is not loaded here.
+    Apart {
+        stage: Arc<Stage>,
+        sandbox: Arc<Sandbox>,
+        isolation: Isolation,
+    },
 }
 
 impl fmt::Debug for Species {
@@ -125,11 +151,62 @@ impl Species {
         Ok(Self {
             own_terms: manifest.fitness.len(),
             manifest,
-            module,
+            backend: Backend::Module(module),
             origin,
             notes,
             attached: Vec::new(),
         })
+    }
+
+    /// A species whose code runs only in processes of its own, from the
+    /// manifest its probe reported (validated again here: a child's word is
+    /// not trusted) and the notes the child made about it.
+    pub fn apart(
+        manifest: Manifest,
+        mut notes: Vec<String>,
+        file: &Path,
+        isolation: &Isolation,
+    ) -> Result<Self, String> {
+        manifest
+            .validate()
+            .map_err(|e| format!("invalid manifest: {e}"))?;
+        let (manifest, more) = degrade_unknown(manifest);
+        notes.extend(more);
+        let sandbox = Arc::new(Sandbox::new(
+            isolation,
+            file,
+            Attachments::default(),
+            evaluation_deadline(&manifest),
+        ));
+        Ok(Self {
+            own_terms: manifest.fitness.len(),
+            manifest,
+            backend: Backend::Apart {
+                stage: Arc::new(Stage::new(isolation, file)),
+                sandbox,
+                isolation: isolation.clone(),
+            },
+            origin: Origin::File(file.to_path_buf()),
+            notes,
+            attached: Vec::new(),
+        })
+    }
+
+    /// The sandbox evaluations of this species run in, when its code runs
+    /// apart.
+    pub fn sandbox(&self) -> Option<&Arc<Sandbox>> {
+        match &self.backend {
+            Backend::Apart { sandbox, .. } => Some(sandbox),
+            Backend::Module(_) => None,
+        }
+    }
+
+    /// The stage its phenotypes on screen live in, when its code runs apart.
+    pub fn stage(&self) -> Option<&Arc<Stage>> {
+        match &self.backend {
+            Backend::Apart { stage, .. } => Some(stage),
+            Backend::Module(_) => None,
+        }
     }
 
     /// This species with `plugins` attached (replacing any attached
@@ -157,6 +234,20 @@ impl Species {
             }
             species.manifest.fitness.extend(functions.iter().cloned());
             species.attached.push(a);
+        }
+        // The evaluating child loads the attached plugins too.
+        if let (Backend::Apart { isolation, .. }, Origin::File(file)) =
+            (&self.backend, &self.origin)
+        {
+            let sandbox = Sandbox::new(
+                isolation,
+                file,
+                Attachments::of(&species),
+                evaluation_deadline(&species.manifest),
+            );
+            if let Backend::Apart { sandbox: s, .. } = &mut species.backend {
+                *s = Arc::new(sandbox);
+            }
         }
         species
     }
@@ -299,10 +390,26 @@ impl Species {
                 problem: format!("gene {i} is {} (outside [0, 1])", genes[i]),
             });
         }
-        let inner = plugin_result(
-            "build",
-            (self.module.build())(RSlice::from_slice(genes), seed),
-        )?;
+        let inner = match &self.backend {
+            Backend::Module(module) => Inner::Local(plugin_result(
+                "build",
+                (module.build())(RSlice::from_slice(genes), seed),
+            )?),
+            Backend::Apart { stage, .. } => {
+                if measured.is_some() && self.attached.iter().any(|a| a.active) {
+                    return Err(Fault::Process {
+                        what: "a measured evaluation of a species in its own process runs in \
+                               its sandbox"
+                            .into(),
+                    });
+                }
+                let handle = stage.build(genes, seed, None)?;
+                Inner::Apart(Remote {
+                    stage: stage.clone(),
+                    handle,
+                })
+            }
+        };
         let mut phenotype = Phenotype {
             inner,
             own_terms: self.own_terms,
@@ -343,9 +450,51 @@ struct Observing {
     picture: DrawList,
 }
 
+/// How long one evaluation may run without news before its process is
+/// stopped: 5 s plus twice the species' clock.
+fn evaluation_deadline(manifest: &Manifest) -> std::time::Duration {
+    let d = manifest.default_duration;
+    let d = if d.is_finite() && d > 0.0 { d } else { 10.0 };
+    std::time::Duration::from_secs_f32(5.0 + 2.0 * d.min(3600.0))
+}
+
+/// Where a phenotype lives.
+enum Inner {
+    /// In this process.
+    Local(PhenotypeBox),
+    /// In its species' stage.
+    Apart(Remote),
+}
+
+/// A phenotype in a stage: its handle there. Dropping it drops the
+/// phenotype in the child.
+struct Remote {
+    stage: Arc<Stage>,
+    handle: u64,
+}
+
+impl Remote {
+    fn call(&self, call: Call) -> Result<Answer, Fault> {
+        self.stage.call(self.handle, call)
+    }
+}
+
+impl Drop for Remote {
+    fn drop(&mut self) {
+        self.stage.forget(self.handle);
+    }
+}
+
+fn unexpected(call: &'static str, answer: &Answer) -> Fault {
+    Fault::BadOutput {
+        call,
+        problem: format!("the plugin's process answered {answer:?}"),
+    }
+}
+
 /// One live phenotype of a loaded species.
 pub struct Phenotype {
-    inner: PhenotypeBox,
+    inner: Inner,
     own_terms: usize,
     fitness_count: usize,
     descriptor_count: usize,
@@ -357,7 +506,13 @@ impl Phenotype {
     /// Advances by `dt` seconds (and shows attached fitness plugins what
     /// the phenotype exposes after the step).
     pub fn step(&mut self, dt: f32) -> Result<(), Fault> {
-        plugin_result("step", self.inner.step(dt))?;
+        match &mut self.inner {
+            Inner::Local(p) => plugin_result("step", p.step(dt))?,
+            Inner::Apart(r) => match r.call(Call::Step(dt))? {
+                Answer::Done => {}
+                other => return Err(unexpected("step", &other)),
+            },
+        }
         if let Some(mut observing) = self.evaluators.take() {
             let result = self.observe(&mut observing, dt);
             self.evaluators = Some(observing);
@@ -396,13 +551,27 @@ impl Phenotype {
     /// capped; the warning comes back as `Ok(Some(..))`.
     pub fn draw(&self, out: &mut DrawList, limits: &DrawLimits) -> Result<Option<String>, Fault> {
         out.clear();
-        plugin_result("draw", self.inner.draw(out))?;
-        let warning = cap_draw_list(out, limits);
-        check_draw_list(out).map_err(|problem| Fault::BadOutput {
-            call: "draw",
-            problem,
-        })?;
-        Ok(warning)
+        let mut warning = None;
+        match &self.inner {
+            Inner::Local(p) => plugin_result("draw", p.draw(out))?,
+            Inner::Apart(r) => match r.call(Call::Draw(*limits))? {
+                Answer::Drawing(d) => {
+                    *out = d.list;
+                    warning = d.warning;
+                }
+                other => return Err(unexpected("draw", &other)),
+            },
+        }
+        Ok(check_drawing(out, limits)?.or(warning))
+    }
+
+    /// The stage this phenotype lives in and its handle there, when its
+    /// species runs apart.
+    pub fn stage_handle(&self) -> Option<(&Arc<Stage>, u64)> {
+        match &self.inner {
+            Inner::Apart(r) => Some((&r.stage, r.handle)),
+            Inner::Local(_) => None,
+        }
     }
 
     /// Writes the raw fitness terms into `out` (one per declared function,
@@ -421,10 +590,13 @@ impl Phenotype {
         }
         out.fill(0.0);
         let own = &mut out[..self.own_terms];
-        plugin_result(
-            "fitness",
-            self.inner.fitness(RSliceMut::from_mut_slice(own)),
-        )?;
+        match &self.inner {
+            Inner::Local(p) => plugin_result("fitness", p.fitness(RSliceMut::from_mut_slice(own)))?,
+            Inner::Apart(r) => match r.call(Call::Fitness(own.len()))? {
+                Answer::Values(v) if v.len() == own.len() => own.copy_from_slice(&v),
+                other => return Err(unexpected("fitness", &other)),
+            },
+        }
         if let Some(i) = own.iter().position(|v| !v.is_finite()) {
             return Err(Fault::BadOutput {
                 call: "fitness",
@@ -448,19 +620,25 @@ impl Phenotype {
 
     /// Hands the phenotype the user's gesture.
     pub fn set_gesture(&mut self, gesture: &Gesture) -> Result<(), Fault> {
-        plugin_result("set_gesture", self.inner.set_gesture(gesture))
+        match &mut self.inner {
+            Inner::Local(p) => plugin_result("set_gesture", p.set_gesture(gesture)),
+            Inner::Apart(r) => match r.call(Call::SetGesture(gesture.clone()))? {
+                Answer::Done => Ok(()),
+                other => Err(unexpected("set_gesture", &other)),
+            },
+        }
     }
 
     /// The tracked point, if the phenotype has one; a non-finite point is a fault.
     pub fn head(&self) -> Result<Option<Point3>, Fault> {
-        let p = plugin_result("head", self.inner.head())?.into_option();
-        match p {
-            Some(p) if !p.is_finite() => Err(Fault::BadOutput {
-                call: "head",
-                problem: format!("the point {p:?} is not finite"),
-            }),
-            other => Ok(other),
-        }
+        let p = match &self.inner {
+            Inner::Local(p) => plugin_result("head", p.head())?.into_option(),
+            Inner::Apart(r) => match r.call(Call::Head)? {
+                Answer::Head(h) => h,
+                other => return Err(unexpected("head", &other)),
+            },
+        };
+        check_head(p)
     }
 
     /// The behaviour descriptors (one per declared descriptor, none for a
@@ -471,10 +649,16 @@ impl Phenotype {
         if out.is_empty() {
             return Ok(out);
         }
-        plugin_result(
-            "descriptor",
-            self.inner.descriptor(RSliceMut::from_mut_slice(&mut out)),
-        )?;
+        match &self.inner {
+            Inner::Local(p) => plugin_result(
+                "descriptor",
+                p.descriptor(RSliceMut::from_mut_slice(&mut out)),
+            )?,
+            Inner::Apart(r) => match r.call(Call::Descriptor)? {
+                Answer::Values(v) if v.len() == out.len() => out.copy_from_slice(&v),
+                other => return Err(unexpected("descriptor", &other)),
+            },
+        }
         if let Some(i) = out.iter().position(|v| !v.is_finite()) {
             return Err(Fault::BadOutput {
                 call: "descriptor",
@@ -493,7 +677,13 @@ impl Phenotype {
         if !self.skeleton {
             return Ok(None);
         }
-        let joints = plugin_result("skeleton", self.inner.skeleton())?.into_vec();
+        let joints = match &self.inner {
+            Inner::Local(p) => plugin_result("skeleton", p.skeleton())?.into_vec(),
+            Inner::Apart(r) => match r.call(Call::Skeleton)? {
+                Answer::Skeleton(j) => j.unwrap_or_default(),
+                other => return Err(unexpected("skeleton", &other)),
+            },
+        };
         validate_skeleton(&joints).map_err(|problem| Fault::BadOutput {
             call: "skeleton",
             problem,
@@ -516,10 +706,18 @@ impl Phenotype {
     fn pose_into(&self, root: &mut Point3, rotations: &mut [Rotation]) -> Result<(), Fault> {
         *root = Point3::default();
         rotations.fill(Rotation::IDENTITY);
-        plugin_result(
-            "pose",
-            self.inner.pose(root, RSliceMut::from_mut_slice(rotations)),
-        )?;
+        match &self.inner {
+            Inner::Local(p) => {
+                plugin_result("pose", p.pose(root, RSliceMut::from_mut_slice(rotations)))?
+            }
+            Inner::Apart(r) => match r.call(Call::Pose(rotations.len()))? {
+                Answer::Pose(r, rs) if rs.len() == rotations.len() => {
+                    *root = r;
+                    rotations.copy_from_slice(&rs);
+                }
+                other => return Err(unexpected("pose", &other)),
+            },
+        }
         if !root.is_finite() {
             return Err(Fault::BadOutput {
                 call: "pose",
@@ -536,6 +734,30 @@ impl Phenotype {
             *r = Rotation::new(r.x, r.y, r.z, r.w);
         }
         Ok(())
+    }
+}
+
+/// Caps a drawing to `limits` and checks it (see [`Phenotype::draw`]).
+pub(super) fn check_drawing(
+    out: &mut DrawList,
+    limits: &DrawLimits,
+) -> Result<Option<String>, Fault> {
+    let warning = cap_draw_list(out, limits);
+    check_draw_list(out).map_err(|problem| Fault::BadOutput {
+        call: "draw",
+        problem,
+    })?;
+    Ok(warning)
+}
+
+/// A head must be a finite point.
+pub(super) fn check_head(p: Option<Point3>) -> Result<Option<Point3>, Fault> {
+    match p {
+        Some(p) if !p.is_finite() => Err(Fault::BadOutput {
+            call: "head",
+            problem: format!("the point {p:?} is not finite"),
+        }),
+        other => Ok(other),
     }
 }
 

@@ -27,7 +27,9 @@ use crate::{
     ga::{self, GaParams},
     genealogy::FamilyTree,
     genotype::{Library, Population},
-    plugin::{Catalog, Phenotype, PluginPath, Rescan, Species},
+    plugin::{
+        stage, Catalog, DrawLimits, Drawing, Fault, Phenotype, PluginPath, Rescan, Species, Stage,
+    },
     seed::{self, Stream},
 };
 use autosave::{Snapshot, SpeciesEntry, Store};
@@ -83,12 +85,26 @@ pub const AUTOSAVE_INTERVAL: f32 = 2.0;
 /// until the user resets or loads a population.
 pub const SPECIES_FAULT_LIMIT: usize = 24;
 
+/// Most steps an isolated species' windows catch up by in one frame after
+/// their process was slow: beyond, the motion slows instead of jumping.
+const MAX_OWED_STEPS: u32 = 30;
+
+/// A frame in flight in an isolated species' process.
+struct PendingFrame {
+    stage: Arc<Stage>,
+    /// Per result: the window and its phenotype's handle in `stage`.
+    owners: Vec<(usize, u64)>,
+    results: mpsc::Receiver<Vec<Result<Drawing, Fault>>>,
+}
+
 /// One window's phenotype.
 pub struct Live {
     /// The running phenotype; `None` once it faulted.
     pub phenotype: Option<Phenotype>,
     /// What went wrong, shown on the window.
     pub fault: Option<String>,
+    /// What it drew after the last step (empty before its first frame).
+    pub drawing: Drawing,
 }
 
 /// What the interface keeps per species besides its population.
@@ -139,6 +155,17 @@ pub struct Session {
     states: HashMap<String, SpeciesState>,
     current: Option<usize>,
     live: Vec<Live>,
+    /// Set when a window's phenotype was built and has not drawn yet.
+    undrawn: bool,
+    /// The frame an isolated species' process is stepping and drawing.
+    frame: Option<PendingFrame>,
+    /// Steps taken by the clock that the windows of an isolated species
+    /// have not been stepped yet (a frame was in flight).
+    owed_steps: u32,
+    /// Frames of drawings that reached the windows.
+    frames_drawn: u64,
+    /// What a phenotype may draw per frame.
+    limits: DrawLimits,
     accumulator: f32,
     background: Option<Background>,
     notices: Vec<Notice>,
@@ -229,6 +256,11 @@ impl Session {
             states: HashMap::new(),
             current: None,
             live: Vec::new(),
+            undrawn: false,
+            frame: None,
+            owed_steps: 0,
+            frames_drawn: 0,
+            limits: DrawLimits::default(),
             accumulator: 0.0,
             background: None,
             notices: Vec::new(),
@@ -446,12 +478,14 @@ impl Session {
             return Live {
                 phenotype: None,
                 fault: Some("no population".into()),
+                drawing: Drawing::default(),
             };
         };
         let Some(ind) = pop.individuals.get(index) else {
             return Live {
                 phenotype: None,
                 fault: Some("no individual".into()),
+                drawing: Drawing::default(),
             };
         };
         let seed = self.engine.phenotype_seed(pop.generation, index);
@@ -466,22 +500,27 @@ impl Session {
             Ok(p) => Live {
                 phenotype: Some(p),
                 fault: None,
+                drawing: Drawing::default(),
             },
             Err(f) => Live {
                 phenotype: None,
                 fault: Some(f.to_string()),
+                drawing: Drawing::default(),
             },
         }
     }
 
     fn rebuild_all(&mut self) {
-        self.live.clear();
         let Some(species) = self.species().cloned() else {
+            self.live.clear();
             return;
         };
         if self.quarantined() {
+            self.live.clear();
             return;
         }
+        // The old phenotypes go once the new ones are built, so that an
+        // isolated species keeps its process from generation to generation.
         // A loaded file may hold more individuals than the interface shows.
         let n = self
             .population()
@@ -490,6 +529,7 @@ impl Session {
         let live: Vec<Live> = (0..n).map(|i| self.build_live(&species, i)).collect();
         let faults = live.iter().filter(|l| l.fault.is_some()).count();
         self.live = live;
+        self.undrawn = true;
         self.record_faults(faults);
         if let Some(state) = self.state_mut() {
             state.clock = 0.0;
@@ -504,6 +544,7 @@ impl Session {
         let faulted = live.fault.is_some();
         if let Some(slot) = self.live.get_mut(index) {
             *slot = live;
+            self.undrawn = true;
         }
         self.record_faults(faulted as usize);
     }
@@ -556,17 +597,53 @@ impl Session {
             self.accumulator -= STEP_DT;
             steps += 1;
         }
-        for _ in 0..steps {
-            self.step_once();
+        if steps > 0 || self.undrawn {
+            self.advance(steps);
         }
     }
 
     /// Advances everything by exactly one fixed step.
     pub fn step_once(&mut self) {
+        self.advance(1);
+    }
+
+    /// Steps every window's phenotype `steps` fixed steps and draws it,
+    /// then runs the clock. An isolated species' windows are stepped and
+    /// drawn by its own process, one message a frame, while this thread
+    /// paints the last frame's drawings: a hung plugin then never freezes
+    /// the interface, it only stops its windows until the deadline.
+    fn advance(&mut self, steps: u32) {
+        let stage = self.live.iter().find_map(|l| {
+            let (stage, _) = l.phenotype.as_ref()?.stage_handle()?;
+            Some(stage.clone())
+        });
+        match stage {
+            Some(stage) => self.advance_apart(stage, steps),
+            None => self.advance_here(steps),
+        }
+        for _ in 0..steps {
+            let due = match self.state_mut() {
+                Some(state) if state.running => {
+                    state.clock += STEP_DT;
+                    state.clock >= state.settings.duration
+                }
+                _ => false,
+            };
+            if due && self.judging.is_none() {
+                self.start_judging();
+            }
+        }
+    }
+
+    /// [`Self::advance`] for phenotypes in this process.
+    fn advance_here(&mut self, steps: u32) {
+        self.undrawn = false;
+        self.frames_drawn += 1;
+        let limits = self.limits;
         let mut faults = 0;
         for live in &mut self.live {
             if let Some(p) = &mut live.phenotype {
-                if let Err(f) = p.step(STEP_DT) {
+                if let Err(f) = stage::advance(p, steps, STEP_DT, &limits, &mut live.drawing) {
                     live.fault = Some(f.to_string());
                     live.phenotype = None;
                     faults += 1;
@@ -574,16 +651,87 @@ impl Session {
             }
         }
         self.record_faults(faults);
-        let due = match self.state_mut() {
-            Some(state) if state.running => {
-                state.clock += STEP_DT;
-                state.clock >= state.settings.duration
-            }
-            _ => false,
-        };
-        if due && self.judging.is_none() {
-            self.start_judging();
+    }
+
+    /// [`Self::advance`] for phenotypes in `stage`: collects the frame in
+    /// flight if it is done and, if none is in flight, sends the next with
+    /// every step owed since.
+    fn advance_apart(&mut self, stage: Arc<Stage>, steps: u32) {
+        self.owed_steps = (self.owed_steps + steps).min(MAX_OWED_STEPS);
+        self.poll_frame(false);
+        if self.frame.is_some() || (self.owed_steps == 0 && !self.undrawn) {
+            return;
         }
+        let owners: Vec<(usize, u64)> = self
+            .live
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| Some((i, l.phenotype.as_ref()?.stage_handle()?.1)))
+            .collect();
+        let handles: Vec<u64> = owners.iter().map(|(_, h)| *h).collect();
+        let (tx, results) = mpsc::channel();
+        let (worker_stage, limits, n) = (stage.clone(), self.limits, self.owed_steps);
+        thread::spawn(move || {
+            let _ = tx.send(worker_stage.frame(&handles, n, STEP_DT, &limits));
+        });
+        self.frame = Some(PendingFrame {
+            stage,
+            owners,
+            results,
+        });
+        self.owed_steps = 0;
+        self.undrawn = false;
+    }
+
+    /// Takes the frame in flight's drawings and faults if it is done (with
+    /// `wait`, waits for it). A window rebuilt meanwhile ignores its old
+    /// phenotype's result.
+    pub fn poll_frame(&mut self, wait: bool) {
+        let Some(pending) = &self.frame else {
+            return;
+        };
+        let results = if wait {
+            pending.results.recv().ok()
+        } else {
+            match pending.results.try_recv() {
+                Ok(r) => Some(r),
+                Err(mpsc::TryRecvError::Empty) => return,
+                Err(mpsc::TryRecvError::Disconnected) => None,
+            }
+        };
+        let Some(pending) = self.frame.take() else {
+            return;
+        };
+        self.frames_drawn += 1;
+        let mut faults = 0;
+        for ((i, handle), result) in pending.owners.into_iter().zip(results.unwrap_or_default()) {
+            let Some(live) = self.live.get_mut(i) else {
+                continue;
+            };
+            let same = live
+                .phenotype
+                .as_ref()
+                .and_then(|p| p.stage_handle())
+                .is_some_and(|(s, h)| Arc::ptr_eq(s, &pending.stage) && h == handle);
+            if !same {
+                continue;
+            }
+            match result {
+                Ok(d) => live.drawing = d,
+                Err(f) => {
+                    live.fault = Some(f.to_string());
+                    live.phenotype = None;
+                    faults += 1;
+                }
+            }
+        }
+        self.record_faults(faults);
+    }
+
+    /// How many frames of drawings have reached the windows: one per frame
+    /// that stepped, unless an isolated species' process fell behind.
+    pub fn frames_drawn(&self) -> u64 {
+        self.frames_drawn
     }
 
     /// Marks a window's phenotype as faulted (e.g. its drawing failed).

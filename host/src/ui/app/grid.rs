@@ -31,7 +31,6 @@ impl CetApp {
         }
         if self.cells.len() != n {
             self.cells.resize_with(n, || Cell {
-                list: DrawList::new(),
                 scratch: Vec::new(),
                 picture: None,
                 target: None,
@@ -172,34 +171,27 @@ impl CetApp {
             }
         }
 
-        // The picture.
+        // The picture: what the session's last frame drew (it steps and
+        // draws every window at once, in the species' own process when
+        // isolated).
         let fault = self.session.live().get(i).and_then(|l| l.fault.clone());
-        let mut new_fault = None;
         if let (Some(live), Some(cell)) = (self.session.live().get(i), self.cells.get_mut(i)) {
-            if let Some(p) = &live.phenotype {
-                match p.draw(&mut cell.list, &self.limits) {
-                    Ok(warning) => {
-                        cell.warning = warning;
-                        cell.fit_to_drawing(view, id);
-                        if view.kind == ViewKind::SPACE {
-                            let head = p.head().ok().flatten();
-                            if let Some(seen) = view::camera_subject(head, &cell.list) {
-                                cell.target = Some(view::follow(cell.target, seen, dt));
-                            }
-                        }
-                        render::paint(
-                            &painter.with_clip_rect(picture),
-                            &projection,
-                            &cell.list,
-                            &mut cell.scratch,
-                        );
+            if live.phenotype.is_some() {
+                let drawing = &live.drawing;
+                cell.warning = drawing.warning.clone();
+                cell.fit_to_drawing(view, id, &drawing.list);
+                if view.kind == ViewKind::SPACE {
+                    if let Some(seen) = view::camera_subject(drawing.head, &drawing.list) {
+                        cell.target = Some(view::follow(cell.target, seen, dt));
                     }
-                    Err(f) => new_fault = Some(f.to_string()),
                 }
+                render::paint(
+                    &painter.with_clip_rect(picture),
+                    &projection,
+                    &drawing.list,
+                    &mut cell.scratch,
+                );
             }
-        }
-        if let Some(f) = new_fault {
-            self.session.fault(i, f);
         }
 
         self.paint_gesture(&painter.with_clip_rect(picture), &projection, i);

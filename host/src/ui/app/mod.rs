@@ -181,9 +181,9 @@ struct StrokeInProgress {
     points: Vec<GesturePoint>,
 }
 
-/// A window's reused draw buffer and the point its 3D camera follows.
+/// What a window keeps between frames: the point its 3D camera follows,
+/// its fitted area and its scratch space (its drawing is the session's).
 struct Cell {
-    list: DrawList,
     /// Projected points, reused from frame to frame.
     scratch: Vec<glam::Vec2>,
     /// Where the picture was painted last, in points.
@@ -210,10 +210,10 @@ impl Cell {
     }
 
     /// Grows the area shown to hold what was just drawn into `list`.
-    fn fit_to_drawing(&mut self, view: &phenotype_api::View, id: u64) {
+    fn fit_to_drawing(&mut self, view: &phenotype_api::View, id: u64, list: &DrawList) {
         if view.kind == ViewKind::PLANE {
             let previous = self.fit.filter(|(of, _)| *of == id).map(|(_, b)| b);
-            self.fit = Some((id, view::fit_plane(view.bounds, previous, &self.list)));
+            self.fit = Some((id, view::fit_plane(view.bounds, previous, list)));
         }
     }
 }
