@@ -1448,12 +1448,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         bar.set_message(format!("mean {:.4}  best {:.4}", stats.mean, stats.best));
         bar.inc(1);
         if stats.faults > 0 {
-            let first_fault = evaluated
-                .outcomes
-                .iter()
-                .find_map(|o| o.as_ref().err())
-                .map(|f| format!("; first: {f}"))
-                .unwrap_or_default();
+            let first_fault = evaluated.first_fault_note();
             bar.suspend(|| {
                 eprintln!(
                     "warning: generation {}: {} of {} evaluations faulted{first_fault}",

@@ -149,6 +149,16 @@ pub struct Evaluated {
 }
 
 impl Evaluated {
+    /// The first fault, if any evaluation faulted, as the end of a
+    /// sentence ("; first: the plugin's process crashed with ...").
+    pub fn first_fault_note(&self) -> String {
+        self.outcomes
+            .iter()
+            .find_map(|o| o.as_ref().err())
+            .map(|f| format!("; first: {f}"))
+            .unwrap_or_default()
+    }
+
     /// The scores, `None` where the evaluation failed.
     pub fn scores(&self) -> Vec<Option<f32>> {
         self.outcomes

@@ -5,10 +5,16 @@
 //! the plugins in this process, then isolated (each species' windows
 //! stepped and drawn by its own process, as `cet gui` runs by default; the
 //! bench runs itself again for that, since isolation is set per process).
-//! Prints figures; asserts nothing about time. Species ids after `--`
-//! measure only those.
+//! Frames are paced at 60 a second, as on a screen, because an isolated
+//! species' process works beside the interface thread: the figure is the
+//! interface thread's time per frame, and `drawn` says how many frames'
+//! drawings arrived from the species' process in time. Prints figures;
+//! asserts nothing about time. Species ids after `--` measure only those.
 
-use std::{process::Command, time::Instant};
+use std::{
+    process::Command,
+    time::{Duration, Instant},
+};
 
 use cet::{
     plugin::{Catalog, PluginPath},
@@ -22,6 +28,9 @@ const ISOLATED: &str = "--isolated";
 
 /// Frames measured, after as many again of warm-up.
 const FRAMES: u32 = 120;
+
+/// A frame's time on a 60 Hz screen.
+const FRAME: Duration = Duration::from_micros(16_667);
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -49,7 +58,8 @@ fn main() {
         .filter_map(Row::parse)
         .collect();
     println!(
-        "interface frame time (ms per frame, mean of {FRAMES} frames after {FRAMES} of warm-up)"
+        "interface frame time (ms of the interface thread per frame, mean of {FRAMES} frames \
+         at 60 Hz after {FRAMES} of warm-up)"
     );
     println!(
         "{:<16} {:>8} {:>8} {:>10} {:>10} {:>12} {:>8}",
@@ -113,6 +123,21 @@ impl std::fmt::Display for Row {
     }
 }
 
+/// Runs `frames` frames at 60 Hz and returns the time spent in them.
+fn paced(h: &mut Harness<'static, CetApp>, frames: u32) -> Duration {
+    let mut busy = Duration::ZERO;
+    for _ in 0..frames {
+        let start = Instant::now();
+        h.run_steps(1);
+        let took = start.elapsed();
+        busy += took;
+        if let Some(rest) = FRAME.checked_sub(took) {
+            std::thread::sleep(rest);
+        }
+    }
+    busy
+}
+
 fn measure(only: &[String]) -> Vec<Row> {
     let packages = cet_e2e::species_packages();
     let mut dirs = Vec::new();
@@ -152,11 +177,9 @@ fn measure(only: &[String]) -> Vec<Row> {
                 .with_size(egui::vec2(1600.0, 1000.0))
                 .with_step_dt(1.0 / 60.0)
                 .build_eframe(move |_cc| app);
-            h.run_steps(FRAMES as usize);
+            paced(&mut h, FRAMES);
             let drawn = h.state().session.frames_drawn();
-            let start = Instant::now();
-            h.run_steps(FRAMES as usize);
-            row.ms[k] = start.elapsed().as_secs_f64() * 1000.0 / f64::from(FRAMES);
+            row.ms[k] = paced(&mut h, FRAMES).as_secs_f64() * 1000.0 / f64::from(FRAMES);
             row.drawn[k] = (h.state().session.frames_drawn() - drawn) as f64 / f64::from(FRAMES);
         }
         rows.push(row);

@@ -2,21 +2,32 @@
 
 use std::process::Command;
 
-use cet_e2e::{arg, artifacts};
+use cet_e2e::{arg, artifacts, build_faulty_plugin, copy_shipped_plugins, ApiChange};
 
 /// Runs the real window under Xvfb for a few frames with these arguments
 /// after `gui` and returns its screenshot's path (in `dir`).
 fn run_window(dir: &std::path::Path, name: &str, args: &[&str]) -> std::path::PathBuf {
+    run_window_with(dir, &artifacts().dir, name, args, 20)
+}
+
+/// [`run_window`] over the plugins of `plugins`, for `frames` frames.
+fn run_window_with(
+    dir: &std::path::Path,
+    plugins: &std::path::Path,
+    name: &str,
+    args: &[&str],
+    frames: u32,
+) -> std::path::PathBuf {
     let shot = dir.join(format!("{name}.png"));
     let runtime = dir.join("xdg");
     std::fs::create_dir_all(&runtime).unwrap();
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1400x900x24"])
         .arg(&artifacts().cet)
-        .args(["--plugins-only", "--plugins", arg(&artifacts().dir)])
+        .args(["--plugins-only", "--plugins", arg(plugins)])
         .arg("gui")
         .args(args)
-        .args(["--frames", "20", "--screenshot", arg(&shot)])
+        .args(["--frames", &frames.to_string(), "--screenshot", arg(&shot)])
         .env("XDG_RUNTIME_DIR", &runtime)
         .env("XDG_DATA_HOME", dir.join("data"))
         .env_remove("WAYLAND_DISPLAY")
@@ -51,6 +62,21 @@ fn the_real_window_saves_its_session_and_finds_it_after_a_restart() {
     );
     let third = std::fs::read_to_string(folder.join("tree.toml")).unwrap();
     assert_ne!(first, third);
+}
+
+#[test]
+fn the_real_window_survives_a_species_that_crashes_and_keeps_its_population() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = build_faulty_plugin("xvfb-segv-step", "segv-step", ApiChange::None);
+    let plugins = lib.parent().expect("a folder");
+    copy_shipped_plugins(plugins);
+    // 300 frames: the big dots crash their process after half a second.
+    let args = ["--species", "faulty", "--seed", "3", "--fresh"];
+    let shot = run_window_with(dir.path(), plugins, "crash", &args, 300);
+    assert!(shot.exists(), "the window ran to its screenshot");
+    let saved = std::fs::read_to_string(dir.path().join("data/cet/session/faulty.toml"))
+        .expect("the faulty species' population is saved on quit");
+    assert_eq!(saved.matches("[[individual]]").count(), 12, "{saved}");
 }
 
 #[test]

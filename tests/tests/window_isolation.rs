@@ -24,7 +24,7 @@ fn isolate() {
 
 /// The fault kinds of the faulty fixture that no panic guard can catch,
 /// and how the window names them.
-const FAULTS: [(&str, &str); 8] = [
+const FAULTS: [(&str, &str); 9] = [
     (
         "segv-step",
         "crashed with SIGSEGV (invalid memory access) during step",
@@ -44,6 +44,10 @@ const FAULTS: [(&str, &str); 8] = [
     (
         "loop-draw",
         "did not answer within 2 s, stopped during draw",
+    ),
+    (
+        "loop-build",
+        "did not answer within 2 s, stopped during build",
     ),
 ];
 
@@ -203,5 +207,38 @@ fn the_window_never_loads_a_species_and_a_replaced_one_leaves_no_process() {
     assert!(
         fresh.is_some_and(|id| id != old),
         "a fresh process shows tree"
+    );
+}
+
+#[test]
+fn the_windows_clock_evaluates_in_the_species_sandbox_and_survives_its_crashes() {
+    isolate();
+    let lib = build_faulty_plugin("window-clock-segv-step", "segv-step", ApiChange::None);
+    let dir = lib.parent().expect("a folder");
+    copy_shipped_plugins(dir);
+    let mut h = app(dir, Some("faulty"), 5, |s| {
+        s.update_settings(|settings| settings.duration = 1.0);
+        s.set_running(true);
+    });
+    // The clock runs out after a second; the evaluation of the big dots
+    // crashes the sandbox, which faults them and breeds on.
+    let bred = run_until(&mut h, Duration::from_secs(60), |a| {
+        a.session.population().is_some_and(|p| p.generation >= 1)
+    });
+    assert!(bred, "no generation was bred");
+    let pop = h.state().session.population().expect("a population");
+    assert_eq!(pop.individuals.len(), 12);
+    // Had the evaluation run in this process, the crash would have ended
+    // the test. The faulted individuals were ranked last and said so.
+    let notices: Vec<String> = h
+        .state()
+        .session
+        .notices()
+        .iter()
+        .map(|n| n.text.clone())
+        .collect();
+    assert!(
+        notices.iter().any(|n| n.contains("crashed with SIGSEGV")),
+        "{notices:?}"
     );
 }

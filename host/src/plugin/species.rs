@@ -23,7 +23,7 @@ use super::{
     fitness::{Attached, Evaluators, Exposed},
     isolation::{Attachments, Isolation, Sandbox},
     output::{cap_draw_list, check_draw_list, DrawLimits},
-    stage::{Answer, Call, Stage},
+    stage::{Answer, Call, Drawing, Stage},
 };
 
 /// Where a species came from.
@@ -403,7 +403,7 @@ impl Species {
                             .into(),
                     });
                 }
-                let handle = stage.build(genes, seed, None)?;
+                let handle = stage.build(genes, seed, None);
                 Inner::Apart(Remote {
                     stage: stage.clone(),
                     handle,
@@ -563,6 +563,33 @@ impl Phenotype {
             },
         }
         Ok(check_drawing(out, limits)?.or(warning))
+    }
+
+    /// Steps `steps` times by `dt` and draws into `out` (reusing its
+    /// space): [`Self::step`], [`Self::draw`] and [`Self::head`] with their
+    /// checks, in one message when the phenotype lives in a stage.
+    pub fn advance(
+        &mut self,
+        steps: u32,
+        dt: f32,
+        limits: &DrawLimits,
+        out: &mut Drawing,
+    ) -> Result<(), Fault> {
+        if let Inner::Apart(r) = &self.inner {
+            let mut drawn = r.stage.frame(&[r.handle], steps, dt, limits);
+            *out = drawn.pop().unwrap_or_else(|| {
+                Err(Fault::Process {
+                    what: "the plugin's process drew nothing".into(),
+                })
+            })?;
+            return Ok(());
+        }
+        for _ in 0..steps {
+            self.step(dt)?;
+        }
+        out.warning = self.draw(&mut out.list, limits)?;
+        out.head = self.head()?;
+        Ok(())
     }
 
     /// The stage this phenotype lives in and its handle there, when its

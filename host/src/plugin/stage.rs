@@ -4,30 +4,34 @@
 //! species gets a *stage*: a plugin host (see [`super::isolation`]) that
 //! holds the phenotypes the windows show, by handle. The host side is
 //! [`Stage`]; a [`super::Phenotype`] of an isolated species is a handle into
-//! it, so every caller (the grid, the previews, export) works unchanged,
-//! one message per call. The grid's frame is one message for all its
-//! windows: [`Stage::frame`] steps every phenotype and returns every drawing.
+//! it, so every caller (the grid, the previews, export) works unchanged.
+//! The grid's frame is one message for all its windows: [`Stage::frame`]
+//! builds the phenotypes not built yet, steps every one and returns every
+//! drawing.
 //!
-//! Who calls what: the interface thread calls [`Stage::frame`] once per frame
-//! per species shown; a preview, an export worker or a gene edit may call
-//! the single calls from any thread (a stage serialises its messages). The
-//! stage owns its child; the child owns the phenotypes; the host owns a
+//! Who calls what, on which thread: building and dropping a phenotype
+//! ([`Stage::build`], [`Stage::forget`]) only write down what to do and
+//! never wait for the child, so the interface thread can rebuild a whole
+//! generation while a frame is in flight. [`Stage::frame`] is called by the
+//! session's frame worker, one frame at a time; single calls (a preview, an
+//! export worker) may come from any thread and wait for the frame in flight.
+//! The stage owns its child; the child owns the phenotypes; the host owns a
 //! [`Drawing`] once it arrives and checks it like any plugin output.
 //!
 //! A fault: before each call into the plugin the child writes the handle it
 //! is about to call, and which call, into a small shared file
-//! (`--progress`). When the child
-//! crashes, exits or misses the deadline, the stage kills it, reads that
-//! file, and blames that phenotype alone: it becomes a [`Fault`] naming what
-//! happened ("crashed with SIGSEGV during step"). The next message starts a
-//! fresh child and builds every other phenotype again from its genes, seed
-//! and gesture, so the other windows go on (from the start of their motion).
+//! (`--progress`). When the child crashes, exits or misses the deadline, the
+//! stage kills it, reads that file, and blames that phenotype alone: it
+//! becomes a [`Fault`] naming what happened ("crashed with SIGSEGV during
+//! step"). The next message starts a fresh child, which builds every other
+//! phenotype again from its genes, seed and gesture, so the other windows go
+//! on (from the start of their motion).
 
 use std::{
     collections::HashMap,
     io::Write,
     path::{Path, PathBuf},
-    sync::Mutex,
+    sync::{Mutex, MutexGuard, TryLockError},
     time::Duration,
 };
 
@@ -58,24 +62,27 @@ pub struct Drawing {
     pub head: Option<Point3>,
 }
 
+/// How to build one phenotype.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct BuildOrder {
+    /// The host's name for it.
+    handle: u64,
+    genes: Vec<f32>,
+    seed: u64,
+    /// The user's gesture, handed over once it is built.
+    gesture: Option<Gesture>,
+}
+
 /// A message from the interface to a stage's child.
 #[derive(Debug, Serialize, Deserialize)]
 pub(crate) enum StageRequest {
-    /// Build phenotype `handle` (and hand it `gesture`).
-    Build {
-        /// The host's name for it.
-        handle: u64,
-        /// Its genes.
-        genes: Vec<f32>,
-        /// Its seed.
-        seed: u64,
-        /// The user's gesture, if any.
-        gesture: Option<Gesture>,
-    },
     /// Drop these phenotypes (no answer).
     Forget(Vec<u64>),
-    /// Step each of `handles` `steps` times by `dt`, then draw it.
+    /// Build `builds`, then step each of `handles` `steps` times by `dt`
+    /// and draw it.
     Frame {
+        /// Phenotypes to build first.
+        builds: Vec<BuildOrder>,
         /// Which phenotypes, in the order of the answer.
         handles: Vec<u64>,
         /// Steps per phenotype (0 draws only).
@@ -85,8 +92,10 @@ pub(crate) enum StageRequest {
         /// The drawing limits.
         limits: DrawLimits,
     },
-    /// One call on one phenotype.
+    /// One call on one phenotype (built first, if `build` says how).
     Call {
+        /// The phenotype to build first, if it is not yet.
+        build: Option<BuildOrder>,
         /// The phenotype.
         handle: u64,
         /// The call.
@@ -133,8 +142,6 @@ impl Call {
 /// A stage child's answer.
 #[derive(Debug, Serialize, Deserialize)]
 pub(crate) enum StageReply {
-    /// The phenotype was built, or why not.
-    Built(Result<(), WireFault>),
     /// Per handle of the frame, its drawing or its fault (a faulted
     /// phenotype is dropped).
     Framed(Vec<Result<Drawing, WireFault>>),
@@ -158,6 +165,25 @@ pub(crate) enum Answer {
     /// Numbers (descriptors, fitness terms).
     Values(Vec<f32>),
 }
+
+/// The progress file: the handle + 1 (0: none) as a little-endian `u64`,
+/// then the call, as its index in [`PROGRESS_CALLS`] + 1.
+const PROGRESS_BYTES: usize = 9;
+
+/// The calls the progress file names.
+const PROGRESS_CALLS: [&str; 11] = [
+    "build",
+    "drop",
+    "step",
+    "draw",
+    "head",
+    "set_gesture",
+    "skeleton",
+    "pose",
+    "descriptor",
+    "fitness",
+    "",
+];
 
 // ---- the child ---------------------------------------------------------------
 
@@ -202,30 +228,30 @@ impl<'a> Shown<'a> {
         }
     }
 
+    /// Builds one phenotype (replacing any of that handle).
+    fn build(&mut self, order: BuildOrder) -> Result<(), WireFault> {
+        self.mark(Some(order.handle), "build");
+        let built = self
+            .species
+            .build(&order.genes, order.seed)
+            .and_then(|mut p| {
+                if let Some(g) = &order.gesture {
+                    p.set_gesture(g)?;
+                }
+                Ok(p)
+            });
+        match built {
+            Ok(p) => {
+                self.phenotypes.insert(order.handle, p);
+                Ok(())
+            }
+            Err(f) => Err(WireFault::from(&f)),
+        }
+    }
+
     /// Serves one request; `None` for those without an answer.
     pub(super) fn serve(&mut self, request: StageRequest) -> Option<StageReply> {
         let reply = match request {
-            StageRequest::Build {
-                handle,
-                genes,
-                seed,
-                gesture,
-            } => {
-                self.mark(Some(handle), "build");
-                let built = self.species.build(&genes, seed).and_then(|mut p| {
-                    if let Some(g) = &gesture {
-                        p.set_gesture(g)?;
-                    }
-                    Ok(p)
-                });
-                StageReply::Built(match built {
-                    Ok(p) => {
-                        self.phenotypes.insert(handle, p);
-                        Ok(())
-                    }
-                    Err(f) => Err(WireFault::from(&f)),
-                })
-            }
             StageRequest::Forget(handles) => {
                 for h in handles {
                     self.mark(Some(h), "drop");
@@ -235,106 +261,87 @@ impl<'a> Shown<'a> {
                 return None;
             }
             StageRequest::Frame {
+                builds,
                 handles,
                 steps,
                 dt,
                 limits,
             } => {
-                let mut out = Vec::with_capacity(handles.len());
-                for h in handles {
-                    let drawn = match self.phenotypes.remove(&h) {
-                        Some(mut p) => {
-                            let mut d = Drawing::default();
-                            self.mark(Some(h), "step");
-                            let mut r = (0..steps).try_for_each(|_| p.step(dt));
-                            if r.is_ok() {
-                                self.mark(Some(h), "draw");
-                                r = p.draw(&mut d.list, &limits).map(|w| d.warning = w);
-                            }
-                            if r.is_ok() {
-                                self.mark(Some(h), "head");
-                                r = p.head().map(|head| d.head = head);
-                            }
-                            if r.is_ok() {
-                                self.phenotypes.insert(h, p);
-                            } else {
-                                // Dropped here, where a panic in its drop
-                                // is blamed on it too.
-                                self.mark(Some(h), "drop");
-                                drop(p);
-                            }
-                            r.map(|()| d)
-                        }
+                let mut failed = HashMap::new();
+                for order in builds {
+                    let h = order.handle;
+                    if let Err(e) = self.build(order) {
+                        failed.insert(h, e);
+                    }
+                }
+                let out = handles
+                    .into_iter()
+                    .map(|h| match failed.remove(&h) {
+                        Some(e) => Err(e),
+                        None => self.frame_one(h, steps, dt, &limits),
+                    })
+                    .collect();
+                StageReply::Framed(out)
+            }
+            StageRequest::Call {
+                build,
+                handle,
+                call,
+            } => {
+                let built = match build {
+                    Some(order) => self.build(order),
+                    None => Ok(()),
+                };
+                StageReply::Answer(built.and_then(|()| {
+                    self.mark(Some(handle), call.name());
+                    let answer = match self.phenotypes.get_mut(&handle) {
+                        Some(p) => answer(p, call),
                         None => Err(Fault::Plugin {
-                            call: "step",
+                            call: call.name(),
                             message: "no such phenotype in the plugin's process".into(),
                         }),
                     };
-                    out.push(drawn.map_err(|f| WireFault::from(&f)));
-                }
-                StageReply::Framed(out)
-            }
-            StageRequest::Call { handle, call } => {
-                self.mark(Some(handle), call.name());
-                let answer = match self.phenotypes.get_mut(&handle) {
-                    Some(p) => answer(p, call),
-                    None => Err(Fault::Plugin {
-                        call: call.name(),
-                        message: "no such phenotype in the plugin's process".into(),
-                    }),
-                };
-                StageReply::Answer(answer.map_err(|f| WireFault::from(&f)))
+                    answer.map_err(|f| WireFault::from(&f))
+                }))
             }
         };
         self.mark(None, "");
         Some(reply)
     }
-}
 
-/// The progress file: the handle + 1 (0: none) as a little-endian `u64`,
-/// then the call, as its index in [`PROGRESS_CALLS`] + 1.
-const PROGRESS_BYTES: usize = 9;
-
-/// The calls the progress file names.
-const PROGRESS_CALLS: [&str; 11] = [
-    "build",
-    "drop",
-    "step",
-    "draw",
-    "head",
-    "set_gesture",
-    "skeleton",
-    "pose",
-    "descriptor",
-    "fitness",
-    "",
-];
-
-/// Steps `p` `steps` times by `dt` and draws it into `out` (reusing its
-/// space), in whichever process it lives.
-pub fn advance(
-    p: &mut Phenotype,
-    steps: u32,
-    dt: f32,
-    limits: &DrawLimits,
-    out: &mut Drawing,
-) -> Result<(), Fault> {
-    for _ in 0..steps {
-        p.step(dt)?;
-    }
-    out.warning = p.draw(&mut out.list, limits)?;
-    out.head = p.head()?;
-    Ok(())
-}
-
-impl Drawing {
-    /// The checks every plugin drawing gets in the host: capped to
-    /// `limits`, every point finite, a finite head.
-    fn checked(mut self, limits: &DrawLimits) -> Result<Self, Fault> {
-        let warning = super::species::check_drawing(&mut self.list, limits)?;
-        self.warning = warning.or(self.warning);
-        self.head = super::species::check_head(self.head)?;
-        Ok(self)
+    /// Steps and draws phenotype `h`; a faulted one is dropped (its drop
+    /// blamed on it too).
+    fn frame_one(
+        &mut self,
+        h: u64,
+        steps: u32,
+        dt: f32,
+        limits: &DrawLimits,
+    ) -> Result<Drawing, WireFault> {
+        let Some(mut p) = self.phenotypes.remove(&h) else {
+            return Err(WireFault::from(&Fault::Plugin {
+                call: "step",
+                message: "no such phenotype in the plugin's process".into(),
+            }));
+        };
+        let mut d = Drawing::default();
+        self.mark(Some(h), "step");
+        let mut r = (0..steps).try_for_each(|_| p.step(dt));
+        if r.is_ok() {
+            self.mark(Some(h), "draw");
+            r = p.draw(&mut d.list, limits).map(|w| d.warning = w);
+        }
+        if r.is_ok() {
+            self.mark(Some(h), "head");
+            r = p.head().map(|head| d.head = head);
+        }
+        if r.is_ok() {
+            self.phenotypes.insert(h, p);
+        } else {
+            self.mark(Some(h), "drop");
+            drop(p);
+        }
+        r.map(|()| d).map_err(|f| WireFault::from(&f))
     }
 }
 
@@ -368,45 +375,91 @@ fn answer(p: &mut Phenotype, call: Call) -> Result<Answer, Fault> {
     })
 }
 
+impl Drawing {
+    /// The checks every plugin drawing gets in the host: capped to
+    /// `limits`, every point finite, a finite head.
+    fn checked(mut self, limits: &DrawLimits) -> Result<Self, Fault> {
+        let warning = super::species::check_drawing(&mut self.list, limits)?;
+        self.warning = warning.or(self.warning);
+        self.head = super::species::check_head(self.head)?;
+        Ok(self)
+    }
+}
+
 // ---- the host ----------------------------------------------------------------
 
-/// How to build a phenotype again in a fresh child.
+/// How to build a phenotype (again, in a fresh child).
 #[derive(Debug, Clone)]
 struct Recipe {
     genes: Vec<f32>,
     seed: u64,
     gesture: Option<Gesture>,
+    /// The child (by [`Book::epoch`]) it was built in; 0 for none yet.
+    built_in: u64,
 }
 
-/// The phenotype a child was calling when it went silent, and which call.
-type Culprit = (u64, &'static str);
+/// What the stage knows of its phenotypes: locked only briefly, never while
+/// waiting for the child.
+#[derive(Default)]
+struct Book {
+    next_handle: u64,
+    recipes: HashMap<u64, Recipe>,
+    dead: HashMap<u64, Fault>,
+    /// Dropped since the last message, built in the current child.
+    forgotten: Vec<u64>,
+    /// Counts the children started.
+    epoch: u64,
+}
+
+impl Book {
+    /// How to build `handle` in child `epoch`, if it is not built there yet
+    /// (it counts as built from now on).
+    fn order(&mut self, handle: u64, epoch: u64) -> Option<BuildOrder> {
+        let r = self.recipes.get_mut(&handle)?;
+        if r.built_in == epoch {
+            return None;
+        }
+        r.built_in = epoch;
+        Some(BuildOrder {
+            handle,
+            genes: r.genes.clone(),
+            seed: r.seed,
+            gesture: r.gesture.clone(),
+        })
+    }
+
+    /// Phenotype `handle` faulted: it stays dead, with this fault.
+    fn kill(&mut self, handle: u64, fault: &Fault) {
+        self.recipes.remove(&handle);
+        self.dead.insert(handle, fault.clone());
+    }
+}
 
 /// A running child and the file it reports its progress through.
 struct Running {
     process: HostProcess,
     progress: MmapMut,
+    /// Which child this is ([`Book::epoch`]).
+    epoch: u64,
     // Removed with the child's progress file when the child is replaced.
     _folder: tempfile::TempDir,
 }
 
-#[derive(Default)]
-struct State {
-    running: Option<Running>,
-    next_handle: u64,
-    recipes: HashMap<u64, Recipe>,
-    dead: HashMap<u64, Fault>,
-    forgotten: Vec<u64>,
-}
+/// The phenotype a child was calling when it went silent, and which call.
+type Culprit = (u64, &'static str);
 
 /// One species' phenotypes on screen, in a child process of their own (see
-/// the module's documentation). Started on first use; dropping it stops the
-/// child, so the plugin's library is mapped nowhere once its species is
-/// replaced.
+/// the module's documentation). The child starts on first use and stops
+/// when no phenotype is left, and when the stage drops, so the plugin's
+/// library is mapped nowhere once its species is replaced.
 pub struct Stage {
     isolation: Isolation,
     file: PathBuf,
     deadline: Duration,
-    state: Mutex<State>,
+    book: Mutex<Book>,
+    /// Locked for a whole exchange with the child; taken before `book`
+    /// when both are.
+    child: Mutex<Option<Running>>,
 }
 
 impl std::fmt::Debug for Stage {
@@ -423,74 +476,47 @@ impl Stage {
             isolation: isolation.clone(),
             file: file.to_path_buf(),
             deadline: isolation.display_deadline,
-            state: Mutex::new(State::default()),
+            book: Mutex::new(Book::default()),
+            child: Mutex::new(None),
         }
     }
 
-    fn state(&self) -> std::sync::MutexGuard<'_, State> {
-        self.state.lock().unwrap_or_else(|e| e.into_inner())
+    fn book(&self) -> MutexGuard<'_, Book> {
+        self.book.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// Whether the child is running (it starts on first use).
-    pub fn is_running(&self) -> bool {
-        self.state().running.is_some()
+    fn child(&self) -> MutexGuard<'_, Option<Running>> {
+        self.child.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// The child's process id, if it is running.
+    /// The child's process id, if it is running (waits for a frame in
+    /// flight).
     pub fn child_id(&self) -> Option<u32> {
-        self.state().running.as_ref().map(|r| r.process.id())
+        self.child().as_ref().map(|r| r.process.id())
     }
 
-    /// Builds a phenotype in the child and returns its handle.
-    pub fn build(&self, genes: &[f32], seed: u64, gesture: Option<&Gesture>) -> Result<u64, Fault> {
-        let mut state = self.state();
-        let handle = state.next_handle;
-        state.next_handle += 1;
-        let recipe = Recipe {
-            genes: genes.to_vec(),
-            seed,
-            gesture: gesture.cloned(),
-        };
-        // A fresh child builds every recipe, this one included.
-        let fresh = state.running.is_none();
-        state.recipes.insert(handle, recipe.clone());
-        self.ensure_running(&mut state)?;
-        if fresh {
-            return match state.dead.get(&handle) {
-                Some(f) => Err(f.clone()),
-                None => Ok(handle),
-            };
-        }
-        match self.build_in_child(&mut state, handle, &recipe) {
-            Ok(()) => Ok(handle),
-            Err(f) => Err(f),
-        }
-    }
-
-    /// Sends one build; on a fault the handle is dead.
-    fn build_in_child(&self, state: &mut State, handle: u64, r: &Recipe) -> Result<(), Fault> {
-        let request = StageRequest::Build {
+    /// Writes down a phenotype to build and returns its handle. It is built
+    /// in the child with the next message that needs it (the next frame, or
+    /// a call on it); a build that fails faults that message's answer.
+    pub fn build(&self, genes: &[f32], seed: u64, gesture: Option<&Gesture>) -> u64 {
+        let mut book = self.book();
+        let handle = book.next_handle;
+        book.next_handle += 1;
+        book.recipes.insert(
             handle,
-            genes: r.genes.clone(),
-            seed: r.seed,
-            gesture: r.gesture.clone(),
-        };
-        let result = match self.exchange(state, request) {
-            Ok(StageReply::Built(Ok(()))) => Ok(()),
-            Ok(StageReply::Built(Err(w))) => Err(w.into_fault()),
-            Ok(other) => Err(protocol_fault("build", &other)),
-            Err((silence, _)) => Err(process_fault(&silence, "build")),
-        };
-        if let Err(f) = &result {
-            state.recipes.remove(&handle);
-            state.dead.insert(handle, f.clone());
-        }
-        result
+            Recipe {
+                genes: genes.to_vec(),
+                seed,
+                gesture: gesture.cloned(),
+                built_in: 0,
+            },
+        );
+        handle
     }
 
-    /// Starts the child if it is not running and builds every recipe in it.
-    fn ensure_running(&self, state: &mut State) -> Result<(), Fault> {
-        if state.running.is_some() {
+    /// Starts the child if it is not running.
+    fn start(&self, child: &mut Option<Running>) -> Result<(), Fault> {
+        if child.is_some() {
             return Ok(());
         }
         let folder = tempfile::Builder::new()
@@ -520,44 +546,34 @@ impl Stage {
         )
         .map_err(|e| start_fault(&e.to_string()))?;
         handshake(&mut process, &self.file).map_err(|e| start_fault(&e.reason))?;
-        state.running = Some(Running {
+        let epoch = {
+            let mut book = self.book();
+            book.epoch += 1;
+            // Those forgotten died with the old child.
+            book.forgotten.clear();
+            book.epoch
+        };
+        *child = Some(Running {
             process,
             progress,
+            epoch,
             _folder: folder,
         });
-        // Those forgotten died with the old child.
-        state.forgotten.clear();
-        let mut handles: Vec<u64> = state.recipes.keys().copied().collect();
-        handles.sort_unstable();
-        for h in handles {
-            let Some(recipe) = state.recipes.get(&h).cloned() else {
-                continue;
-            };
-            if state.running.is_none() {
-                // A build crashed the child: start again for the rest.
-                return self.ensure_running(state);
-            }
-            let _ = self.build_in_child(state, h, &recipe);
-        }
-        if state.running.is_none() {
-            return self.ensure_running(state);
-        }
         Ok(())
     }
 
     /// Sends `request` (after any pending forgets) and waits for the
-    /// answer. On silence the child is stopped; the phenotype it was calling
-    /// (read from the progress file) comes back with the silence, and is
-    /// dead.
+    /// answer. On silence the child is stopped and the phenotype it was
+    /// calling (read from the progress file) comes back with the silence.
     fn exchange(
         &self,
-        state: &mut State,
+        child: &mut Option<Running>,
         request: StageRequest,
     ) -> Result<StageReply, (Silence, Option<Culprit>)> {
-        let Some(running) = state.running.as_mut() else {
+        let Some(running) = child.as_mut() else {
             return Err((Silence::Ended("was not running".into()), None));
         };
-        let forgotten = std::mem::take(&mut state.forgotten);
+        let forgotten = std::mem::take(&mut self.book().forgotten);
         let mut outcome = Ok(());
         if !forgotten.is_empty() {
             outcome = running
@@ -569,65 +585,63 @@ impl Stage {
             .and_then(|()| running.process.next(self.deadline));
         match outcome {
             Ok(Reply::Stage(reply)) => Ok(reply),
-            Ok(other) => {
-                let silence = Silence::Garbled(format!("{other:?}"));
-                Err((silence, self.stop(state)))
-            }
-            Err(silence) => Err((silence, self.stop(state))),
+            Ok(other) => Err((Silence::Garbled(format!("{other:?}")), stop(child))),
+            Err(silence) => Err((silence, stop(child))),
         }
-    }
-
-    /// Kills the child and returns the handle it was calling, if any, and
-    /// which call.
-    fn stop(&self, state: &mut State) -> Option<Culprit> {
-        let running = state.running.take()?;
-        let Running {
-            process, progress, ..
-        } = running;
-        // Killed and reaped first: then the file says where it stopped.
-        drop(process);
-        let mut v = [0u8; 8];
-        v.copy_from_slice(&progress[..8]);
-        let v = u64::from_le_bytes(v);
-        let call = progress[8]
-            .checked_sub(1)
-            .and_then(|k| PROGRESS_CALLS.get(usize::from(k)))
-            .copied()
-            .unwrap_or("a call");
-        (v != 0).then(|| (v.wrapping_sub(1), call))
     }
 
     /// One call on phenotype `handle`.
     pub(crate) fn call(&self, handle: u64, call: Call) -> Result<Answer, Fault> {
-        let mut state = self.state();
-        if let Some(f) = state.dead.get(&handle) {
-            return Err(f.clone());
-        }
-        if let (Call::SetGesture(g), Some(r)) = (&call, state.recipes.get_mut(&handle)) {
-            r.gesture = Some(g.clone());
-        }
-        self.ensure_running(&mut state)?;
-        if let Some(f) = state.dead.get(&handle) {
-            return Err(f.clone());
-        }
         let name = call.name();
-        let result = match self.exchange(&mut state, StageRequest::Call { handle, call }) {
+        {
+            let mut book = self.book();
+            if let Some(f) = book.dead.get(&handle) {
+                return Err(f.clone());
+            }
+            let epoch = book.epoch;
+            let Some(recipe) = book.recipes.get_mut(&handle) else {
+                return Err(Fault::Plugin {
+                    call: name,
+                    message: "no such phenotype".into(),
+                });
+            };
+            // A gesture is part of the recipe; one not built yet gets it
+            // when it is built.
+            if let Call::SetGesture(g) = &call {
+                recipe.gesture = Some(g.clone());
+                if recipe.built_in != epoch {
+                    return Ok(Answer::Done);
+                }
+            }
+        }
+        let mut child = self.child();
+        self.start(&mut child)?;
+        let epoch = child.as_ref().map_or(0, |r| r.epoch);
+        let build = self.book().order(handle, epoch);
+        let request = StageRequest::Call {
+            build,
+            handle,
+            call,
+        };
+        let result = match self.exchange(&mut child, request) {
             Ok(StageReply::Answer(Ok(a))) => Ok(a),
             Ok(StageReply::Answer(Err(w))) => Err(w.into_fault()),
             Ok(other) => Err(protocol_fault(name, &other)),
-            Err((silence, _)) => Err(process_fault(&silence, name)),
+            Err((silence, culprit)) => {
+                Err(process_fault(&silence, culprit.map_or(name, |(_, c)| c)))
+            }
         };
         if let Err(f) = &result {
-            state.recipes.remove(&handle);
-            state.dead.insert(handle, f.clone());
+            self.book().kill(handle, f);
         }
         result
     }
 
-    /// Steps each of `handles` `steps` times by `dt` and draws it, in one
-    /// message: per handle, its checked drawing or its fault. A
-    /// phenotype that crashes or hangs the child is blamed alone; the
-    /// others are built again in a fresh child and this frame is run again.
+    /// Builds those of `handles` not built yet, steps each `steps` times by
+    /// `dt` and draws it, in one message: per handle, its checked drawing or
+    /// its fault. A phenotype that crashes or hangs the child is blamed
+    /// alone; the others are built again in a fresh child and this frame is
+    /// run again.
     pub fn frame(
         &self,
         handles: &[u64],
@@ -635,50 +649,57 @@ impl Stage {
         dt: f32,
         limits: &DrawLimits,
     ) -> Vec<Result<Drawing, Fault>> {
-        let mut state = self.state();
-        let mut results: Vec<Option<Result<Drawing, Fault>>> = handles
-            .iter()
-            .map(|h| state.dead.get(h).map(|f| Err(f.clone())))
-            .collect();
+        let mut child = self.child();
+        let mut results: Vec<Option<Result<Drawing, Fault>>> = vec![None; handles.len()];
         // Each round blames one phenotype or ends.
         for _ in 0..=handles.len() {
-            if let Err(f) = self.ensure_running(&mut state) {
-                for (h, r) in handles.iter().zip(results.iter_mut()) {
-                    if r.is_none() {
-                        *r = Some(Err(state.dead.get(h).cloned().unwrap_or_else(|| f.clone())));
+            let started = self.start(&mut child);
+            let epoch = child.as_ref().map_or(0, |r| r.epoch);
+            let (pending, builds) = {
+                let mut book = self.book();
+                let mut pending = Vec::new();
+                for (i, h) in handles.iter().enumerate() {
+                    if results[i].is_some() {
+                        continue;
+                    }
+                    if let Some(f) = book.dead.get(h) {
+                        results[i] = Some(Err(f.clone()));
+                    } else if !book.recipes.contains_key(h) {
+                        results[i] = Some(Err(Fault::Plugin {
+                            call: "step",
+                            message: "no such phenotype (dropped)".into(),
+                        }));
+                    } else if let Err(f) = &started {
+                        results[i] = Some(Err(f.clone()));
+                    } else {
+                        pending.push(i);
                     }
                 }
-                break;
-            }
-            // Those a rebuild found dead.
-            for (h, r) in handles.iter().zip(results.iter_mut()) {
-                if r.is_none() {
-                    if let Some(f) = state.dead.get(h) {
-                        *r = Some(Err(f.clone()));
-                    }
-                }
-            }
-            let pending: Vec<usize> = (0..handles.len())
-                .filter(|&i| results[i].is_none())
-                .collect();
+                let builds: Vec<BuildOrder> = pending
+                    .iter()
+                    .filter_map(|&i| book.order(handles[i], epoch))
+                    .collect();
+                (pending, builds)
+            };
             if pending.is_empty() {
                 break;
             }
             let request = StageRequest::Frame {
+                builds,
                 handles: pending.iter().map(|&i| handles[i]).collect(),
                 steps,
                 dt,
                 limits: *limits,
             };
-            match self.exchange(&mut state, request) {
+            match self.exchange(&mut child, request) {
                 Ok(StageReply::Framed(drawn)) if drawn.len() == pending.len() => {
+                    let mut book = self.book();
                     for (&i, d) in pending.iter().zip(drawn) {
                         let d = d
                             .map_err(WireFault::into_fault)
                             .and_then(|d| d.checked(limits));
                         if let Err(f) = &d {
-                            state.recipes.remove(&handles[i]);
-                            state.dead.insert(handles[i], f.clone());
+                            book.kill(handles[i], f);
                         }
                         results[i] = Some(d);
                     }
@@ -686,15 +707,14 @@ impl Stage {
                 }
                 Ok(other) => {
                     let f = protocol_fault("step", &other);
-                    self.stop(&mut state);
+                    stop(&mut child);
                     for &i in &pending {
                         results[i] = Some(Err(f.clone()));
                     }
                     break;
                 }
                 Err((silence, culprit)) => {
-                    let call = culprit.map_or("a frame", |(_, call)| call);
-                    let f = process_fault(&silence, call);
+                    let f = process_fault(&silence, culprit.map_or("a frame", |(_, c)| c));
                     let blamed: Vec<usize> = match culprit
                         .and_then(|(c, _)| pending.iter().copied().find(|&i| handles[i] == c))
                     {
@@ -702,13 +722,17 @@ impl Stage {
                         // Nobody to blame: all of them.
                         None => pending,
                     };
+                    let mut book = self.book();
                     for i in blamed {
-                        state.recipes.remove(&handles[i]);
-                        state.dead.insert(handles[i], f.clone());
+                        book.kill(handles[i], &f);
                         results[i] = Some(Err(f.clone()));
                     }
                 }
             }
+        }
+        // Nothing left to show: the child stops.
+        if self.book().recipes.is_empty() {
+            stop(&mut child);
         }
         results
             .into_iter()
@@ -722,20 +746,48 @@ impl Stage {
             .collect()
     }
 
-    /// Drops phenotype `handle` (sent with the next message).
+    /// Drops phenotype `handle` (in the child with the next message). With
+    /// none left the child stops, unless a frame is in flight (which stops
+    /// it as it ends).
     pub fn forget(&self, handle: u64) {
-        let mut state = self.state();
-        state.recipes.remove(&handle);
-        state.dead.remove(&handle);
-        if state.recipes.is_empty() {
-            // Nothing left to show: stop the child (a species not on screen
-            // costs no process); the next build starts a fresh one.
-            state.running = None;
-            state.forgotten.clear();
-        } else if state.running.is_some() {
-            state.forgotten.push(handle);
+        let empty = {
+            let mut book = self.book();
+            let built = book.recipes.remove(&handle).map(|r| r.built_in);
+            book.dead.remove(&handle);
+            if built.is_some_and(|e| e != 0 && e == book.epoch) {
+                book.forgotten.push(handle);
+            }
+            book.recipes.is_empty()
+        };
+        if empty {
+            let mut child = match self.child.try_lock() {
+                Ok(child) => child,
+                Err(TryLockError::Poisoned(p)) => p.into_inner(),
+                Err(TryLockError::WouldBlock) => return,
+            };
+            stop(&mut child);
+            self.book().forgotten.clear();
         }
     }
+}
+
+/// Kills the child and returns the phenotype it was calling, if any, and
+/// which call.
+fn stop(child: &mut Option<Running>) -> Option<Culprit> {
+    let Running {
+        process, progress, ..
+    } = child.take()?;
+    // Killed and reaped first: then the file says where it stopped.
+    drop(process);
+    let mut v = [0u8; 8];
+    v.copy_from_slice(&progress[..8]);
+    let v = u64::from_le_bytes(v);
+    let call = progress[8]
+        .checked_sub(1)
+        .and_then(|k| PROGRESS_CALLS.get(usize::from(k)))
+        .copied()
+        .unwrap_or("a call");
+    (v != 0).then(|| (v.wrapping_sub(1), call))
 }
 
 fn process_fault(silence: &Silence, during: &str) -> Fault {

@@ -27,9 +27,7 @@ use crate::{
     ga::{self, GaParams},
     genealogy::FamilyTree,
     genotype::{Library, Population},
-    plugin::{
-        stage, Catalog, DrawLimits, Drawing, Fault, Phenotype, PluginPath, Rescan, Species, Stage,
-    },
+    plugin::{Catalog, DrawLimits, Drawing, Fault, Phenotype, PluginPath, Rescan, Species, Stage},
     seed::{self, Stream},
 };
 use autosave::{Snapshot, SpeciesEntry, Store};
@@ -643,7 +641,7 @@ impl Session {
         let mut faults = 0;
         for live in &mut self.live {
             if let Some(p) = &mut live.phenotype {
-                if let Err(f) = stage::advance(p, steps, STEP_DT, &limits, &mut live.drawing) {
+                if let Err(f) = p.advance(steps, STEP_DT, &limits, &mut live.drawing) {
                     live.fault = Some(f.to_string());
                     live.phenotype = None;
                     faults += 1;
@@ -990,8 +988,10 @@ impl Session {
             self.notify(
                 true,
                 format!(
-                    "generation {}: {} evaluations faulted",
-                    stats.generation, stats.faults
+                    "generation {}: {} evaluations faulted{}",
+                    stats.generation,
+                    stats.faults,
+                    evaluated.first_fault_note()
                 ),
             );
         }

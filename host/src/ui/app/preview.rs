@@ -12,7 +12,8 @@ pub(super) struct Preview {
     pub(super) label: String,
     phenotype: Option<crate::plugin::Phenotype>,
     fault: Option<String>,
-    list: DrawList,
+    /// The last frame's drawing (`None` before the first).
+    drawing: Option<crate::plugin::Drawing>,
     scratch: Vec<glam::Vec2>,
     target: Option<Vec3>,
     accumulator: f32,
@@ -38,7 +39,7 @@ impl Preview {
             label,
             phenotype,
             fault,
-            list: DrawList::new(),
+            drawing: None,
             scratch: Vec::new(),
             target: None,
             accumulator: 0.0,
@@ -60,27 +61,33 @@ impl Preview {
         painter.rect_filled(rect, 4.0, Color32::from_gray(24));
         if let Some(p) = &mut self.phenotype {
             self.accumulator += dt;
+            let mut steps = 0;
             while self.accumulator >= crate::engine::STEP_DT {
                 self.accumulator -= crate::engine::STEP_DT;
-                if let Err(f) = p.step(crate::engine::STEP_DT) {
+                steps += 1;
+            }
+            // One message per frame that moved, for a species in its own
+            // process.
+            if steps > 0 || self.drawing.is_none() {
+                let drawing = self.drawing.get_or_insert_with(Default::default);
+                let step = crate::engine::STEP_DT;
+                if let Err(f) = p.advance(steps, step, limits, drawing) {
                     self.fault = Some(f.to_string());
-                    break;
+                    self.phenotype = None;
+                    self.drawing = None;
                 }
             }
-            if self.fault.is_some() {
-                self.phenotype = None;
-            }
         }
-        if let Some(p) = &self.phenotype {
-            if p.draw(&mut self.list, limits).is_ok() {
+        if let (Some(_), Some(drawing)) = (&self.phenotype, &self.drawing) {
+            {
                 let mut shown = *view;
                 if view.kind == ViewKind::PLANE {
-                    let fit = view::fit_plane(view.bounds, self.fit, &self.list);
+                    let fit = view::fit_plane(view.bounds, self.fit, &drawing.list);
                     self.fit = Some(fit);
                     shown.bounds = fit;
                 }
                 if view.kind == ViewKind::SPACE {
-                    if let Some(seen) = view::camera_subject(p.head().ok().flatten(), &self.list) {
+                    if let Some(seen) = view::camera_subject(drawing.head, &drawing.list) {
                         self.target = Some(view::follow(self.target, seen, dt));
                     }
                 }
@@ -91,7 +98,7 @@ impl Preview {
                     &camera,
                     self.target.unwrap_or(Vec3::ZERO),
                 );
-                render::paint(&painter, &projection, &self.list, &mut self.scratch);
+                render::paint(&painter, &projection, &drawing.list, &mut self.scratch);
             }
         }
         if let Some(f) = &self.fault {
