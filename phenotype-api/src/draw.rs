@@ -209,8 +209,66 @@ pub struct DrawCommand {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DrawList {
     commands: RVec<DrawCommand>,
+    #[cfg_attr(feature = "serde", serde(with = "points_serde"))]
     points: RVec<Point3>,
     text: RString,
+}
+
+/// A draw list's points in a binary format (a host sending drawings between
+/// processes) as one block of little-endian `x y z` triples: a frame can
+/// hold hundreds of thousands of points, and one copy costs far less than
+/// a value per float. Text formats keep the list of points.
+#[cfg(feature = "serde")]
+mod points_serde {
+    use abi_stable::std_types::RVec;
+    use serde::{de, Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::Point3;
+
+    pub fn serialize<S: Serializer>(points: &RVec<Point3>, s: S) -> Result<S::Ok, S::Error> {
+        if s.is_human_readable() {
+            return points.as_slice().serialize(s);
+        }
+        let mut bytes = Vec::with_capacity(points.len() * 12);
+        for p in points.iter() {
+            bytes.extend_from_slice(&p.x.to_le_bytes());
+            bytes.extend_from_slice(&p.y.to_le_bytes());
+            bytes.extend_from_slice(&p.z.to_le_bytes());
+        }
+        s.serialize_bytes(&bytes)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<RVec<Point3>, D::Error> {
+        if d.is_human_readable() {
+            return Vec::<Point3>::deserialize(d).map(RVec::from);
+        }
+        d.deserialize_bytes(Triples)
+    }
+
+    struct Triples;
+
+    impl de::Visitor<'_> for Triples {
+        type Value = RVec<Point3>;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("points as little-endian f32 triples")
+        }
+
+        fn visit_bytes<E: de::Error>(self, bytes: &[u8]) -> Result<Self::Value, E> {
+            if !bytes.len().is_multiple_of(12) {
+                return Err(E::invalid_length(bytes.len(), &self));
+            }
+            let f = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+            Ok(bytes
+                .chunks_exact(12)
+                .map(|c| Point3 {
+                    x: f(&c[0..4]),
+                    y: f(&c[4..8]),
+                    z: f(&c[8..12]),
+                })
+                .collect())
+        }
+    }
 }
 
 impl DrawList {

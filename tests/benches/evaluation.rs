@@ -118,20 +118,25 @@ fn main() {
     );
 
     println!("isolation: a generation of 100 evaluated in this process vs in the plugin's own");
+    let packages = ["species-tree", "species-vertebrates"];
+    // Loaded before isolation is on: these species run in this process.
+    let here: Vec<Catalog> = packages
+        .iter()
+        .map(|p| Catalog::load(&PluginPath::only(&[cet_e2e::plugin(p)])))
+        .collect();
     cet::plugin::isolation::enable(
         artifacts.cet.clone(),
         cet::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB,
     );
-    let isolation = cet::plugin::isolation::isolation().expect("isolation is on");
-    for package in ["species-tree", "species-vertebrates"] {
-        let file = cet_e2e::plugin(package);
-        let catalog = Catalog::load(&PluginPath::only(std::slice::from_ref(&file)));
-        let species = &catalog.species()[0];
-        let mut settings = Settings::for_species(species.manifest());
-        settings.population_size = 100;
-        let population =
-            Population::random(species.manifest(), 100, &mut seed::rng(1, Stream::Init, 0));
-        let rate = |engine: &Engine| {
+    for (package, here) in packages.iter().zip(&here) {
+        // Loaded with isolation on: this one runs in its own process.
+        let apart = Catalog::load(&PluginPath::only(&[cet_e2e::plugin(package)]));
+        let rate = |species: &Species| {
+            let mut settings = Settings::for_species(species.manifest());
+            settings.population_size = 100;
+            let population =
+                Population::random(species.manifest(), 100, &mut seed::rng(1, Stream::Init, 0));
+            let engine = Engine::new(1, None).expect("threads start");
             let mut pop = population.clone();
             engine.evaluate(species, &mut pop, &settings); // warm-up (starts the child)
             let (n, secs) = measure(Duration::from_secs(3), || {
@@ -140,22 +145,16 @@ fn main() {
             });
             n as f64 * 100.0 / secs
         };
-        let inside = rate(&Engine::new(1, None).expect("threads start"));
-        let sandbox = cet::plugin::Sandbox::new(
-            isolation,
-            &file,
-            cet::plugin::isolation::Attachments::default(),
-            Duration::from_secs(60),
-        );
-        let apart = rate(
-            &Engine::new(1, None)
-                .expect("threads start")
-                .with_sandbox(std::sync::Arc::new(sandbox)),
-        );
+        let species = &here.species()[0];
+        assert!(species.sandbox().is_none(), "loaded in this process");
+        let isolated = &apart.species()[0];
+        assert!(isolated.sandbox().is_some(), "loaded apart");
+        let inside = rate(species);
+        let outside = rate(isolated);
         println!(
-            "  {:<12} evaluations/s  in process: {inside:>9.0}  isolated: {apart:>9.0}  (isolated/in process = {:.3})",
+            "  {:<12} evaluations/s  in process: {inside:>9.0}  isolated: {outside:>9.0}  (isolated/in process = {:.3})",
             species.id(),
-            apart / inside
+            outside / inside
         );
     }
 

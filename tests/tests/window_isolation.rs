@@ -199,15 +199,14 @@ fn the_window_never_loads_a_species_and_a_replaced_one_leaves_no_process() {
         !std::path::Path::new(&format!("/proc/{old}")).exists()
     });
     assert!(gone, "the replaced tree's process {old} still runs");
-    let fresh = h
-        .state()
-        .session
-        .species()
-        .and_then(|s| s.stage().and_then(|st| st.child_id()));
-    assert!(
-        fresh.is_some_and(|id| id != old),
-        "a fresh process shows tree"
-    );
+    // The new tree starts a process of its own with its first frame.
+    let fresh = run_until(&mut h, Duration::from_secs(10), |a| {
+        a.session
+            .species()
+            .and_then(|s| s.stage().and_then(|st| st.child_id()))
+            .is_some_and(|id| id != old)
+    });
+    assert!(fresh, "no fresh process shows tree");
 }
 
 #[test]

@@ -189,12 +189,9 @@ pub(super) enum Reply {
     LoadedFitness(Box<FitnessManifest>),
     /// The plugin did not load, for this reason.
     LoadFailed { kind: String, reason: String },
-    /// Evaluation `index` of the current batch started.
-    Started(usize),
-    /// Evaluation `index` ended with these measurements or this fault.
-    Finished(usize, Result<Measured, WireFault>),
-    /// Every evaluation of the batch was reported.
-    Done,
+    /// Per evaluation of the batch, in order, its measurements or its
+    /// fault. (While they run, the progress file says which runs where.)
+    Evaluated(Vec<Result<Measured, WireFault>>),
     /// The answer to a [`Request::Stage`].
     Stage(super::stage::StageReply),
 }
@@ -319,7 +316,8 @@ pub fn serve(
     let mut stdin = BufReader::new(std::io::stdin().lock());
     // Built once per thread count, not once per request.
     let mut pools: Vec<(usize, rayon::ThreadPool)> = Vec::new();
-    let mut shown = super::stage::Shown::new(&species, progress);
+    let progress = progress.and_then(super::progress::Progress::open);
+    let mut shown = super::stage::Shown::new(&species, progress.as_ref());
     loop {
         let bytes = match super::wire::read_bytes(&mut stdin) {
             Ok(Some(bytes)) => bytes,
@@ -349,11 +347,6 @@ pub fn serve(
             }
         };
         let measuring = species.with_active_plugins(&active);
-        let out = Mutex::new(&mut out);
-        let report = |reply: Reply| {
-            let mut out = out.lock().unwrap_or_else(|e| e.into_inner());
-            let _ = send(&mut **out, &reply);
-        };
         let threads = threads.max(1);
         if !pools.iter().any(|(n, _)| *n == threads) {
             if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
@@ -363,24 +356,35 @@ pub fn serve(
         let pool = pools.iter().find(|(n, _)| *n == threads).map(|(_, p)| p);
         let run = || {
             use rayon::prelude::*;
-            jobs.par_iter().enumerate().for_each(|(i, job)| {
-                report(Reply::Started(i));
-                let result = crate::engine::evaluate(
-                    &measuring,
-                    &job.genes,
-                    job.seed,
-                    job.steps,
-                    job.gesture.as_ref(),
-                )
-                .map_err(|f| WireFault::from(&f));
-                report(Reply::Finished(i, result));
-            });
+            jobs.par_iter()
+                .enumerate()
+                .map(|(i, job)| {
+                    let slot = rayon::current_thread_index().unwrap_or(0);
+                    if let Some(p) = &progress {
+                        p.set_job(slot, Some(i));
+                    }
+                    let result = crate::engine::evaluate(
+                        &measuring,
+                        &job.genes,
+                        job.seed,
+                        job.steps,
+                        job.gesture.as_ref(),
+                    )
+                    .map_err(|f| WireFault::from(&f));
+                    if let Some(p) = &progress {
+                        p.set_job(slot, None);
+                    }
+                    result
+                })
+                .collect::<Vec<_>>()
         };
-        match pool {
+        let results = match pool {
             Some(pool) => pool.install(run),
             None => run(),
+        };
+        if send(&mut out, &Reply::Evaluated(results)).is_err() {
+            return 1;
         }
-        report(Reply::Done);
     }
 }
 
@@ -482,6 +486,21 @@ pub fn describe_exit(status: ExitStatus) -> String {
     }
 }
 
+/// Asks for a 1 MiB pipe (Linux' default is 64 KiB), so that a frame of
+/// drawings crosses in a few large writes instead of many small ones. A
+/// refusal only costs speed.
+#[cfg(target_os = "linux")]
+fn widen_pipe(pipe: &impl std::os::fd::AsRawFd) {
+    // SAFETY: fcntl on a descriptor this process owns; F_SETPIPE_SZ takes an
+    // integer and touches no memory.
+    unsafe {
+        libc::fcntl(pipe.as_raw_fd(), libc::F_SETPIPE_SZ, 1 << 20);
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn widen_pipe<T>(_pipe: &T) {}
+
 /// A running plugin host.
 pub(super) struct HostProcess {
     child: Child,
@@ -540,6 +559,7 @@ impl HostProcess {
             let _ = child.kill();
             return Err(std::io::Error::other("no pipes to the plugin host"));
         };
+        widen_pipe(&stdout);
         let (tx, replies) = mpsc::channel();
         // A reader thread, so that every wait has a deadline.
         thread::spawn(move || {
@@ -725,9 +745,13 @@ pub struct Sandbox {
     isolation: Isolation,
     file: PathBuf,
     attachments: Attachments,
-    host: Mutex<Option<HostProcess>>,
+    host: Mutex<Option<(HostProcess, super::progress::Progress)>>,
     deadline: Duration,
 }
+
+/// How often a sandbox looks at its child's progress file while a batch
+/// runs.
+const WATCH_EVERY: Duration = Duration::from_millis(100);
 
 impl std::fmt::Debug for Sandbox {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -821,19 +845,21 @@ impl Sandbox {
     ) -> Result<(), (Silence, Vec<usize>)> {
         let mut guard = self.host.lock().unwrap_or_else(|e| e.into_inner());
         if guard.is_none() {
-            let mut host =
-                HostProcess::start(&self.isolation, &self.file, false, &self.attachments, None)
-                    .map_err(|e| {
-                        (
-                            Silence::Ended(format!("could not start ({e})")),
-                            batch.to_vec(),
-                        )
-                    })?;
-            handshake(&mut host, &self.file)
-                .map_err(|e| (Silence::Ended(e.reason), batch.to_vec()))?;
-            *guard = Some(host);
+            let started = |why: String| (Silence::Ended(why), batch.to_vec());
+            let progress = super::progress::Progress::create()
+                .map_err(|e| started(format!("could not start (no progress file: {e})")))?;
+            let mut host = HostProcess::start(
+                &self.isolation,
+                &self.file,
+                false,
+                &self.attachments,
+                Some(progress.path()),
+            )
+            .map_err(|e| started(format!("could not start ({e})")))?;
+            handshake(&mut host, &self.file).map_err(|e| started(e.reason))?;
+            *guard = Some((host, progress));
         }
-        let Some(host) = guard.as_mut() else {
+        let Some((host, progress)) = guard.as_mut() else {
             return Err((Silence::Ended("did not start".into()), batch.to_vec()));
         };
         let request = Request::Evaluate {
@@ -841,30 +867,55 @@ impl Sandbox {
             threads,
             active: active.to_vec(),
         };
-        let mut in_flight: Vec<usize> = Vec::new();
+        // Each thread's word in the progress file, and since when it has
+        // held it: a word held past the deadline is a hung evaluation, and
+        // so is a child that shows no change at all for that long.
+        let mut watched: Vec<(u64, Instant)> = vec![(0, Instant::now()); threads.max(1)];
+        let mut changed = Instant::now();
         let outcome = host.request(&request).and_then(|()| loop {
-            match host.next(self.deadline)? {
-                Reply::Started(k) => {
-                    if let Some(&i) = batch.get(k) {
-                        in_flight.push(i);
-                    }
-                }
-                Reply::Finished(k, r) => {
-                    if let Some(&i) = batch.get(k) {
-                        in_flight.retain(|&j| j != i);
+            match host.next(WATCH_EVERY) {
+                Ok(Reply::Evaluated(measured)) if measured.len() == batch.len() => {
+                    for (&i, r) in batch.iter().zip(measured) {
                         results[i] = Some(r.map_err(WireFault::into_fault));
                     }
+                    break Ok(());
                 }
-                Reply::Done => break Ok(()),
-                other => break Err(Silence::Garbled(format!("{other:?}"))),
+                Ok(other) => break Err(Silence::Garbled(format!("{other:?}"))),
+                Err(Silence::TimedOut(_)) => {
+                    let now = Instant::now();
+                    let words = progress.job_words(threads);
+                    let mut hung = now.duration_since(changed) > self.deadline;
+                    for (w, (held, since)) in words.into_iter().zip(watched.iter_mut()) {
+                        if w != *held {
+                            (*held, *since, changed) = (w, now, now);
+                        } else if w != 0 && now.duration_since(*since) > self.deadline {
+                            hung = true;
+                        }
+                    }
+                    if hung {
+                        break Err(Silence::TimedOut(self.deadline));
+                    }
+                }
+                Err(silence) => break Err(silence),
             }
         });
         match outcome {
             Ok(()) => Ok(()),
             Err(silence) => {
-                // Dropping it kills it; the next batch starts a fresh one.
-                drop(guard.take());
-                // Nothing had started: the whole batch is suspect.
+                // Killed (as it drops) and reaped first: then its progress
+                // file says which evaluations were in flight.
+                let (host, progress) = match guard.take() {
+                    Some(taken) => taken,
+                    None => return Err((silence, batch.to_vec())),
+                };
+                drop(host);
+                let mut in_flight: Vec<usize> = progress
+                    .job_words(threads)
+                    .into_iter()
+                    .filter_map(|w| batch.get(usize::try_from(w.checked_sub(1)?).ok()?))
+                    .copied()
+                    .collect();
+                // Nothing was in flight: the whole batch is suspect.
                 if in_flight.is_empty() {
                     in_flight = batch
                         .iter()

@@ -7,6 +7,7 @@ pub mod isolation;
 pub mod loader;
 pub mod output;
 pub mod path;
+pub mod progress;
 pub mod species;
 pub mod stage;
 pub mod wire;

@@ -19,8 +19,7 @@
 //! [`Drawing`] once it arrives and checks it like any plugin output.
 //!
 //! A fault: before each call into the plugin the child writes the handle it
-//! is about to call, and which call, into a small shared file
-//! (`--progress`). When the child crashes, exits or misses the deadline, the
+//! is about to call, and which call, into its [`Progress`] file. When the child crashes, exits or misses the deadline, the
 //! stage kills it, reads that file, and blames that phenotype alone: it
 //! becomes a [`Fault`] naming what happened ("crashed with SIGSEGV during
 //! step"). The next message starts a fresh child, which builds every other
@@ -29,13 +28,11 @@
 
 use std::{
     collections::HashMap,
-    io::Write,
     path::{Path, PathBuf},
     sync::{Mutex, MutexGuard, TryLockError},
     time::Duration,
 };
 
-use memmap2::MmapMut;
 use phenotype_api::{DrawList, Gesture, Joint, Point3, Rotation};
 use serde::{Deserialize, Serialize};
 
@@ -43,6 +40,7 @@ use super::{
     isolation::{
         handshake, Attachments, HostProcess, Isolation, Reply, Request, Silence, WireFault,
     },
+    progress::Progress,
     DrawLimits, Fault, Phenotype, Species,
 };
 
@@ -166,11 +164,7 @@ pub(crate) enum Answer {
     Values(Vec<f32>),
 }
 
-/// The progress file: the handle + 1 (0: none) as a little-endian `u64`,
-/// then the call, as its index in [`PROGRESS_CALLS`] + 1.
-const PROGRESS_BYTES: usize = 9;
-
-/// The calls the progress file names.
+/// The calls a stage's progress file names (by index + 1).
 const PROGRESS_CALLS: [&str; 11] = [
     "build",
     "drop",
@@ -191,23 +185,13 @@ const PROGRESS_CALLS: [&str; 11] = [
 pub(super) struct Shown<'a> {
     species: &'a Species,
     phenotypes: HashMap<u64, Phenotype>,
-    progress: Option<MmapMut>,
+    progress: Option<&'a Progress>,
 }
 
 impl<'a> Shown<'a> {
     /// Phenotypes of `species`, telling the host which one it calls through
-    /// `progress` (when given and mappable).
-    pub(super) fn new(species: &'a Species, progress: Option<&Path>) -> Self {
-        let progress = progress.and_then(|p| {
-            let file = std::fs::OpenOptions::new()
-                .read(true)
-                .write(true)
-                .open(p)
-                .ok()?;
-            // SAFETY: the file is private to this child and its host, which
-            // only reads it after this process has ended.
-            unsafe { MmapMut::map_mut(&file).ok() }.filter(|m| m.len() >= PROGRESS_BYTES)
-        });
+    /// `progress` (when given).
+    pub(super) fn new(species: &'a Species, progress: Option<&'a Progress>) -> Self {
         Self {
             species,
             phenotypes: HashMap::new(),
@@ -218,13 +202,9 @@ impl<'a> Shown<'a> {
     /// Records that `call` of `handle` (or, with `None`, nothing) is
     /// being made.
     fn mark(&mut self, handle: Option<u64>, call: &str) {
-        if let Some(m) = &mut self.progress {
-            let v = handle.map_or(0, |h| h.wrapping_add(1));
-            m[..8].copy_from_slice(&v.to_le_bytes());
-            m[8] = PROGRESS_CALLS
-                .iter()
-                .position(|c| *c == call)
-                .map_or(0, |k| k as u8 + 1);
+        if let Some(p) = self.progress {
+            let k = PROGRESS_CALLS.iter().position(|c| *c == call);
+            p.set_call(handle, k.map_or(0, |k| k as u64 + 1));
         }
     }
 
@@ -438,11 +418,9 @@ impl Book {
 /// A running child and the file it reports its progress through.
 struct Running {
     process: HostProcess,
-    progress: MmapMut,
+    progress: Progress,
     /// Which child this is ([`Book::epoch`]).
     epoch: u64,
-    // Removed with the child's progress file when the child is replaced.
-    _folder: tempfile::TempDir,
 }
 
 /// The phenotype a child was calling when it went silent, and which call.
@@ -519,30 +497,14 @@ impl Stage {
         if child.is_some() {
             return Ok(());
         }
-        let folder = tempfile::Builder::new()
-            .prefix("cet-stage-")
-            .tempdir()
-            .map_err(|e| start_fault(&format!("no scratch folder ({e})")))?;
-        let path = folder.path().join("progress");
-        let progress = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(true)
-            .open(&path)
-            .and_then(|mut f| {
-                f.write_all(&[0; PROGRESS_BYTES])?;
-                // SAFETY: the file is private to this stage and its child,
-                // which only writes its first PROGRESS_BYTES bytes.
-                unsafe { MmapMut::map_mut(&f) }
-            })
-            .map_err(|e| start_fault(&format!("no progress file ({e})")))?;
+        let progress =
+            Progress::create().map_err(|e| start_fault(&format!("no progress file ({e})")))?;
         let mut process = HostProcess::start(
             &self.isolation,
             &self.file,
             false,
             &Attachments::default(),
-            Some(&path),
+            Some(progress.path()),
         )
         .map_err(|e| start_fault(&e.to_string()))?;
         handshake(&mut process, &self.file).map_err(|e| start_fault(&e.reason))?;
@@ -557,7 +519,6 @@ impl Stage {
             process,
             progress,
             epoch,
-            _folder: folder,
         });
         Ok(())
     }
@@ -779,15 +740,13 @@ fn stop(child: &mut Option<Running>) -> Option<Culprit> {
     } = child.take()?;
     // Killed and reaped first: then the file says where it stopped.
     drop(process);
-    let mut v = [0u8; 8];
-    v.copy_from_slice(&progress[..8]);
-    let v = u64::from_le_bytes(v);
-    let call = progress[8]
+    let (handle, call) = progress.call()?;
+    let call = call
         .checked_sub(1)
-        .and_then(|k| PROGRESS_CALLS.get(usize::from(k)))
+        .and_then(|k| PROGRESS_CALLS.get(usize::try_from(k).ok()?))
         .copied()
         .unwrap_or("a call");
-    (v != 0).then(|| (v.wrapping_sub(1), call))
+    Some((handle, call))
 }
 
 fn process_fault(silence: &Silence, during: &str) -> Fault {

@@ -68,4 +68,24 @@ mod tests {
         assert!(read_bytes(&mut huge).is_err());
         assert!(decode::<(u32, String)>(&[0xff]).is_err());
     }
+
+    #[test]
+    fn a_drawing_crosses_as_it_was() {
+        use phenotype_api::{DrawList, Rgba};
+        let mut list = DrawList::new();
+        list.polyline(
+            [[0.25, -1.0], [3.5, 2.0], [f32::MAX, 0.0]],
+            Rgba::BLACK,
+            2.0,
+        );
+        list.disc([0.5, 0.5], 0.1, Rgba::rgb(1, 2, 3));
+        let mut buf = Vec::new();
+        write(&mut buf, &list).expect("written");
+        let mut r = &buf[..];
+        let bytes = read_bytes(&mut r).expect("read").expect("a message");
+        assert_eq!(decode::<DrawList>(&bytes), Ok(list.clone()));
+        // And through a text format, as before.
+        let json = serde_json::to_string(&list).expect("json");
+        assert_eq!(serde_json::from_str::<DrawList>(&json).expect("back"), list);
+    }
 }

@@ -684,7 +684,7 @@ impl Session {
     /// Takes the frame in flight's drawings and faults if it is done (with
     /// `wait`, waits for it). A window rebuilt meanwhile ignores its old
     /// phenotype's result.
-    pub fn poll_frame(&mut self, wait: bool) {
+    fn poll_frame(&mut self, wait: bool) {
         let Some(pending) = &self.frame else {
             return;
         };
