@@ -69,6 +69,14 @@ fn run_until(
     false
 }
 
+/// Every individual's genes.
+fn genes(app: &CetApp) -> Vec<Vec<f32>> {
+    app.session
+        .population()
+        .map(|p| p.individuals.iter().map(|i| i.genes.clone()).collect())
+        .expect("a population")
+}
+
 /// The drawings of the windows whose phenotype still runs.
 fn drawings(app: &CetApp) -> Vec<(usize, Vec<phenotype_api::Point3>)> {
     app.session
@@ -88,17 +96,7 @@ fn a_species_that_crashes_or_hangs_shows_its_fault_and_the_rest_keep_animating()
         let dir = lib.parent().expect("a folder");
         copy_shipped_plugins(dir);
         let mut h = app(dir, Some("faulty"), 3, |_| {});
-        let genes_before = h
-            .state()
-            .session
-            .population()
-            .map(|p| {
-                p.individuals
-                    .iter()
-                    .map(|i| i.genes.clone())
-                    .collect::<Vec<_>>()
-            })
-            .expect("a population");
+        let genes_before = genes(h.state());
         // The big dots fault once they pass the middle; the small ones never.
         let faulted = run_until(&mut h, Duration::from_secs(60), |a| {
             a.session
@@ -130,17 +128,7 @@ fn a_species_that_crashes_or_hangs_shows_its_fault_and_the_rest_keep_animating()
         });
         assert!(moved, "{fault}: the other windows stopped");
         // Nothing of the population changed.
-        let genes_after = h
-            .state()
-            .session
-            .population()
-            .map(|p| {
-                p.individuals
-                    .iter()
-                    .map(|i| i.genes.clone())
-                    .collect::<Vec<_>>()
-            })
-            .expect("a population");
+        let genes_after = genes(h.state());
         assert_eq!(genes_before, genes_after, "{fault}");
         // Another species animates in its own process meanwhile.
         assert!(h.state_mut().session.select_id("tree"), "tree is listed");
