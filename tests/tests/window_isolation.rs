@@ -229,3 +229,35 @@ fn the_windows_clock_evaluates_in_the_species_sandbox_and_survives_its_crashes()
         "{notices:?}"
     );
 }
+
+#[test]
+fn the_windows_clock_refuses_a_huge_term_instead_of_ranking_infinities() {
+    isolate();
+    let lib = build_faulty_plugin("window-huge-fitness", "huge-fitness", ApiChange::None);
+    let dir = lib.parent().expect("a folder");
+    let mut h = app(dir, Some("faulty"), 2, |s| {
+        // 3e38 x 10 does not fit an f32.
+        s.update_settings(|settings| {
+            settings.duration = 0.5;
+            settings.weights[0] = 10.0;
+        });
+        s.set_running(true);
+    });
+    let bred = run_until(&mut h, Duration::from_secs(60), |a| {
+        a.session.population().is_some_and(|p| p.generation >= 1)
+    });
+    assert!(bred, "no generation was bred");
+    let notices: Vec<String> = h
+        .state()
+        .session
+        .notices()
+        .iter()
+        .map(|n| n.text.clone())
+        .collect();
+    assert!(
+        notices.iter().any(|n| n.contains("too large to rank")),
+        "{notices:?}"
+    );
+    let pop = h.state().session.population().expect("a population");
+    assert_eq!(pop.individuals.len(), 12);
+}
