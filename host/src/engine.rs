@@ -111,6 +111,36 @@ pub struct Measured {
     pub descriptor: Vec<f32>,
 }
 
+impl Measured {
+    /// These measurements if they have `terms` terms and `descriptors`
+    /// descriptors, all finite (descriptors clamped into `[0, 1]`), as a
+    /// phenotype in this process would; otherwise a fault.
+    pub fn checked(mut self, terms: usize, descriptors: usize) -> Result<Self, Fault> {
+        let bad = |problem: String| Fault::BadOutput {
+            call: "fitness",
+            problem,
+        };
+        if self.terms.len() != terms || self.descriptor.len() != descriptors {
+            return Err(bad(format!(
+                "the plugin's process measured {} terms and {} descriptors, the species declares \
+                 {terms} and {descriptors}",
+                self.terms.len(),
+                self.descriptor.len()
+            )));
+        }
+        if let Some(i) = self.terms.iter().position(|v| !v.is_finite()) {
+            return Err(bad(format!("term {i} is {}", self.terms[i])));
+        }
+        if self.descriptor.iter().any(|v| !v.is_finite()) {
+            return Err(bad("a descriptor is not finite".into()));
+        }
+        for v in &mut self.descriptor {
+            *v = v.clamp(0.0, 1.0);
+        }
+        Ok(self)
+    }
+}
+
 /// Builds a phenotype, hands it the gesture (if any), steps it `steps` times
 /// and returns its raw terms and descriptor.
 pub fn evaluate(
@@ -314,7 +344,18 @@ impl Engine {
                     gesture: gesture.cloned(),
                 })
                 .collect();
-            sandbox.evaluate(&jobs, self.pool.current_num_threads(), &active)
+            // A child's word is not trusted: what it measured must have the
+            // shape the manifest declares, finite, before it is scored.
+            let descriptors = if species.has(phenotype_api::Capabilities::DESCRIPTORS) {
+                manifest.descriptors.len()
+            } else {
+                0
+            };
+            sandbox
+                .evaluate(&jobs, self.pool.current_num_threads(), &active)
+                .into_iter()
+                .map(|r| r.and_then(|m| m.checked(species.fitness_count(), descriptors)))
+                .collect()
         } else {
             self.pool.install(|| {
                 individuals

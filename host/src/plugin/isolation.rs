@@ -441,6 +441,10 @@ fn limit_memory(_mb: u64) {}
 fn die_with_parent() {
     // SAFETY: getppid has no preconditions.
     let parent = unsafe { libc::getppid() };
+    if parent == 1 {
+        // Orphaned already: cet ended before this line.
+        std::process::exit(1);
+    }
     thread::spawn(move || loop {
         thread::sleep(Duration::from_millis(250));
         // SAFETY: as above; _exit ends the process without running
@@ -560,6 +564,7 @@ impl HostProcess {
             return Err(std::io::Error::other("no pipes to the plugin host"));
         };
         widen_pipe(&stdout);
+        widen_pipe(&stdin);
         let (tx, replies) = mpsc::channel();
         // A reader thread, so that every wait has a deadline.
         thread::spawn(move || {
@@ -746,7 +751,8 @@ pub struct Sandbox {
     file: PathBuf,
     attachments: Attachments,
     host: Mutex<Option<(HostProcess, super::progress::Progress)>>,
-    deadline: Duration,
+    /// `None`: 5 s plus twice the evaluation's simulated time.
+    deadline: Option<Duration>,
 }
 
 /// How often a sandbox looks at its child's progress file while a batch
@@ -774,7 +780,16 @@ impl Sandbox {
             file: file.to_path_buf(),
             attachments,
             host: Mutex::new(None),
-            deadline,
+            deadline: Some(deadline),
+        }
+    }
+
+    /// [`Self::new`] with the default deadline, which follows the clock:
+    /// 5 s plus twice the simulated time of the evaluation at hand.
+    pub fn scaled(isolation: &Isolation, file: &Path, attachments: Attachments) -> Self {
+        Self {
+            deadline: None,
+            ..Self::new(isolation, file, attachments, Duration::ZERO)
         }
     }
 
@@ -867,6 +882,11 @@ impl Sandbox {
             threads,
             active: active.to_vec(),
         };
+        let deadline = self.deadline.unwrap_or_else(|| {
+            let steps = batch.iter().map(|&i| jobs[i].steps).max().unwrap_or(0);
+            let seconds = (steps as f32 * crate::engine::STEP_DT).min(3600.0);
+            Duration::from_secs_f32(5.0 + 2.0 * seconds)
+        });
         // Each thread's word in the progress file, and since when it has
         // held it: a word held past the deadline is a hung evaluation, and
         // so is a child that shows no change at all for that long.
@@ -880,20 +900,20 @@ impl Sandbox {
                     }
                     break Ok(());
                 }
-                Ok(other) => break Err(Silence::Garbled(format!("{other:?}"))),
+                Ok(other) => break Err(Silence::Garbled(super::stage::brief(&other))),
                 Err(Silence::TimedOut(_)) => {
                     let now = Instant::now();
                     let words = progress.job_words(threads);
-                    let mut hung = now.duration_since(changed) > self.deadline;
+                    let mut hung = now.duration_since(changed) > deadline;
                     for (w, (held, since)) in words.into_iter().zip(watched.iter_mut()) {
                         if w != *held {
                             (*held, *since, changed) = (w, now, now);
-                        } else if w != 0 && now.duration_since(*since) > self.deadline {
+                        } else if w != 0 && now.duration_since(*since) > deadline {
                             hung = true;
                         }
                     }
                     if hung {
-                        break Err(Silence::TimedOut(self.deadline));
+                        break Err(Silence::TimedOut(deadline));
                     }
                 }
                 Err(silence) => break Err(silence),

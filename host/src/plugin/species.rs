@@ -170,19 +170,15 @@ impl Species {
         manifest
             .validate()
             .map_err(|e| format!("invalid manifest: {e}"))?;
+        let probed = manifest.clone();
         let (manifest, more) = degrade_unknown(manifest);
         notes.extend(more);
-        let sandbox = Arc::new(Sandbox::new(
-            isolation,
-            file,
-            Attachments::default(),
-            evaluation_deadline(&manifest),
-        ));
+        let sandbox = Arc::new(Sandbox::scaled(isolation, file, Attachments::default()));
         Ok(Self {
             own_terms: manifest.fitness.len(),
             manifest,
             backend: Backend::Apart {
-                stage: Arc::new(Stage::new(isolation, file)),
+                stage: Arc::new(Stage::new(isolation, file, probed)),
                 sandbox,
                 isolation: isolation.clone(),
             },
@@ -239,12 +235,7 @@ impl Species {
         if let (Backend::Apart { isolation, .. }, Origin::File(file)) =
             (&self.backend, &self.origin)
         {
-            let sandbox = Sandbox::new(
-                isolation,
-                file,
-                Attachments::of(&species),
-                evaluation_deadline(&species.manifest),
-            );
+            let sandbox = Sandbox::scaled(isolation, file, Attachments::of(&species));
             if let Backend::Apart { sandbox: s, .. } = &mut species.backend {
                 *s = Arc::new(sandbox);
             }
@@ -448,14 +439,6 @@ struct Observing {
     evaluators: Evaluators,
     rotations: Vec<Rotation>,
     picture: DrawList,
-}
-
-/// How long one evaluation may run without news before its process is
-/// stopped: 5 s plus twice the species' clock.
-fn evaluation_deadline(manifest: &Manifest) -> std::time::Duration {
-    let d = manifest.default_duration;
-    let d = if d.is_finite() && d > 0.0 { d } else { 10.0 };
-    std::time::Duration::from_secs_f32(5.0 + 2.0 * d.min(3600.0))
 }
 
 /// Where a phenotype lives.

@@ -33,7 +33,7 @@ use std::{
     time::Duration,
 };
 
-use phenotype_api::{DrawList, Gesture, Joint, Point3, Rotation};
+use phenotype_api::{DrawList, Gesture, Joint, Manifest, Point3, Rotation};
 use serde::{Deserialize, Serialize};
 
 use super::{
@@ -408,10 +408,15 @@ impl Book {
         })
     }
 
-    /// Phenotype `handle` faulted: it stays dead, with this fault.
+    /// Phenotype `handle` faulted: it stays dead, with this fault (unless
+    /// it was dropped meanwhile), and the child drops it.
     fn kill(&mut self, handle: u64, fault: &Fault) {
-        self.recipes.remove(&handle);
-        self.dead.insert(handle, fault.clone());
+        if let Some(r) = self.recipes.remove(&handle) {
+            if r.built_in != 0 && r.built_in == self.epoch {
+                self.forgotten.push(handle);
+            }
+            self.dead.insert(handle, fault.clone());
+        }
     }
 }
 
@@ -423,6 +428,9 @@ struct Running {
     epoch: u64,
 }
 
+/// How often a stage looks at its child's progress while it waits.
+const WATCH_EVERY: Duration = Duration::from_millis(50);
+
 /// The phenotype a child was calling when it went silent, and which call.
 type Culprit = (u64, &'static str);
 
@@ -433,6 +441,9 @@ type Culprit = (u64, &'static str);
 pub struct Stage {
     isolation: Isolation,
     file: PathBuf,
+    /// The manifest the species was loaded with: a child that reports
+    /// another (the file was rebuilt since) is refused.
+    manifest: Manifest,
     deadline: Duration,
     book: Mutex<Book>,
     /// Locked for a whole exchange with the child; taken before `book`
@@ -447,12 +458,14 @@ impl std::fmt::Debug for Stage {
 }
 
 impl Stage {
-    /// A stage for the species in `file`; each message may take the
+    /// A stage for the species in `file`, loaded with `manifest` (as its
+    /// probe reported it); each call into the plugin may take the
     /// isolation's display deadline ([`DISPLAY_DEADLINE`] unless set).
-    pub fn new(isolation: &Isolation, file: &Path) -> Self {
+    pub fn new(isolation: &Isolation, file: &Path, manifest: Manifest) -> Self {
         Self {
             isolation: isolation.clone(),
             file: file.to_path_buf(),
+            manifest,
             deadline: isolation.display_deadline,
             book: Mutex::new(Book::default()),
             child: Mutex::new(None),
@@ -507,7 +520,15 @@ impl Stage {
             Some(progress.path()),
         )
         .map_err(|e| start_fault(&e.to_string()))?;
-        handshake(&mut process, &self.file).map_err(|e| start_fault(&e.reason))?;
+        match handshake(&mut process, &self.file).map_err(|e| start_fault(&e.reason))? {
+            super::isolation::Probed::Species(m, _) if *m == self.manifest => {}
+            _ => {
+                return Err(start_fault(
+                    "the plugin file changed since it was loaded (rescan the plugins to load \
+                     the new one)",
+                ))
+            }
+        }
         let epoch = {
             let mut book = self.book();
             book.epoch += 1;
@@ -534,19 +555,40 @@ impl Stage {
         let Some(running) = child.as_mut() else {
             return Err((Silence::Ended("was not running".into()), None));
         };
+        // Drops go after the request: one written down while this
+        // request's builds were being gathered is then dropped after it is
+        // built, not before.
         let forgotten = std::mem::take(&mut self.book().forgotten);
-        let mut outcome = Ok(());
+        let mut outcome = running.process.request(&Request::Stage(request));
         if !forgotten.is_empty() {
-            outcome = running
-                .process
-                .request(&Request::Stage(StageRequest::Forget(forgotten)));
+            outcome = outcome.and_then(|()| {
+                running
+                    .process
+                    .request(&Request::Stage(StageRequest::Forget(forgotten)))
+            });
         }
-        let outcome = outcome
-            .and_then(|()| running.process.request(&Request::Stage(request)))
-            .and_then(|()| running.process.next(self.deadline));
+        // The deadline is per call into the plugin: the progress file says
+        // when the child moves on to the next.
+        let outcome = outcome.and_then(|()| {
+            let mut seen = running.progress.call();
+            let mut since = std::time::Instant::now();
+            loop {
+                match running.process.next(WATCH_EVERY) {
+                    Err(Silence::TimedOut(_)) => {
+                        let now = running.progress.call();
+                        if now != seen {
+                            (seen, since) = (now, std::time::Instant::now());
+                        } else if since.elapsed() > self.deadline {
+                            break Err(Silence::TimedOut(self.deadline));
+                        }
+                    }
+                    other => break other,
+                }
+            }
+        });
         match outcome {
             Ok(Reply::Stage(reply)) => Ok(reply),
-            Ok(other) => Err((Silence::Garbled(format!("{other:?}")), stop(child))),
+            Ok(other) => Err((Silence::Garbled(brief(&other)), stop(child))),
             Err(silence) => Err((silence, stop(child))),
         }
     }
@@ -570,32 +612,41 @@ impl Stage {
             // when it is built.
             if let Call::SetGesture(g) = &call {
                 recipe.gesture = Some(g.clone());
-                if recipe.built_in != epoch {
+                if recipe.built_in == 0 || recipe.built_in != epoch {
                     return Ok(Answer::Done);
                 }
             }
         }
         let mut child = self.child();
-        self.start(&mut child)?;
-        let epoch = child.as_ref().map_or(0, |r| r.epoch);
-        let build = self.book().order(handle, epoch);
-        let request = StageRequest::Call {
-            build,
-            handle,
-            call,
-        };
-        let result = match self.exchange(&mut child, request) {
-            Ok(StageReply::Answer(Ok(a))) => Ok(a),
-            Ok(StageReply::Answer(Err(w))) => Err(w.into_fault()),
-            Ok(other) => Err(protocol_fault(name, &other)),
-            Err((silence, culprit)) => {
-                Err(process_fault(&silence, culprit.map_or(name, |(_, c)| c)))
+        // A second try when the child died dropping another phenotype.
+        for _ in 0..2 {
+            self.start(&mut child)?;
+            let epoch = child.as_ref().map_or(0, |r| r.epoch);
+            let build = self.book().order(handle, epoch);
+            let request = StageRequest::Call {
+                build,
+                handle,
+                call: call.clone(),
+            };
+            let result = match self.exchange(&mut child, request) {
+                Ok(StageReply::Answer(Ok(a))) => Ok(a),
+                Ok(StageReply::Answer(Err(w))) => Err(w.into_fault()),
+                Ok(other) => Err(protocol_fault(name, &other)),
+                Err((_, Some((other, _)))) if other != handle => continue,
+                Err((silence, culprit)) => {
+                    Err(process_fault(&silence, culprit.map_or(name, |(_, c)| c)))
+                }
+            };
+            if let Err(f) = &result {
+                self.book().kill(handle, f);
             }
-        };
-        if let Err(f) = &result {
-            self.book().kill(handle, f);
+            return result;
         }
-        result
+        let f = Fault::Process {
+            what: "the species' process kept crashing while dropping other phenotypes".into(),
+        };
+        self.book().kill(handle, &f);
+        Err(f)
     }
 
     /// Builds those of `handles` not built yet, steps each `steps` times by
@@ -676,10 +727,13 @@ impl Stage {
                 }
                 Err((silence, culprit)) => {
                     let f = process_fault(&silence, culprit.map_or("a frame", |(_, c)| c));
-                    let blamed: Vec<usize> = match culprit
-                        .and_then(|(c, _)| pending.iter().copied().find(|&i| handles[i] == c))
-                    {
-                        Some(i) => vec![i],
+                    let blamed: Vec<usize> = match culprit {
+                        Some((c, _)) => match pending.iter().copied().find(|&i| handles[i] == c) {
+                            Some(i) => vec![i],
+                            // A phenotype being dropped: it is gone; the
+                            // frame runs again in a fresh child.
+                            None => Vec::new(),
+                        },
                         // Nobody to blame: all of them.
                         None => pending,
                     };
@@ -761,7 +815,17 @@ fn process_fault(silence: &Silence, during: &str) -> Fault {
 fn protocol_fault(call: &'static str, reply: &StageReply) -> Fault {
     Fault::BadOutput {
         call,
-        problem: format!("the plugin's process answered {reply:?}"),
+        problem: format!("the plugin's process answered {}", brief(reply)),
+    }
+}
+
+/// A message as the start of its debug form: a garbled answer can be
+/// megabytes of drawings, too long for a fault on a window.
+pub(super) fn brief(message: &impl std::fmt::Debug) -> String {
+    let text = format!("{message:?}");
+    match text.char_indices().nth(160) {
+        Some((cut, _)) => format!("{}...", &text[..cut]),
+        None => text,
     }
 }
 

@@ -528,6 +528,8 @@ impl Session {
         let faults = live.iter().filter(|l| l.fault.is_some()).count();
         self.live = live;
         self.undrawn = true;
+        // A new generation starts where its clock does.
+        self.owed_steps = 0;
         self.record_faults(faults);
         if let Some(state) = self.state_mut() {
             state.clock = 0.0;
@@ -656,6 +658,15 @@ impl Session {
     /// every step owed since.
     fn advance_apart(&mut self, stage: Arc<Stage>, steps: u32) {
         self.owed_steps = (self.owed_steps + steps).min(MAX_OWED_STEPS);
+        // A frame of another species (shown before a switch or a rescan) is
+        // not waited for.
+        if self
+            .frame
+            .as_ref()
+            .is_some_and(|f| !Arc::ptr_eq(&f.stage, &stage))
+        {
+            self.frame = None;
+        }
         self.poll_frame(false);
         if self.frame.is_some() || (self.owed_steps == 0 && !self.undrawn) {
             return;
