@@ -1169,25 +1169,25 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 /// The engine of a headless run: `threads` evaluation threads and, with
 /// isolation on, the species' plugin in its own process, each evaluation
-/// allowed `deadline` seconds (default 5 + twice the clock) without news.
-fn engine_for(species: &Species, settings: &Settings, run: &RunArgs) -> Result<Engine, String> {
+/// allowed `--deadline` seconds (default 5 + twice the clock) without news.
+fn engine_for(species: &Species, run: &RunArgs) -> Result<Engine, String> {
     let (threads, deadline) = (run.threads, run.deadline);
     if threads == Some(0) {
         return Err("--threads must be at least 1".into());
     }
     let mut engine = Engine::new(run.seed, threads)?;
-    if let (Some(isolation), Origin::File(file)) =
-        (crate::plugin::isolation::isolation(), species.origin())
-    {
-        let deadline = match deadline {
-            Some(d) if d.is_finite() && d > 0.0 => d,
-            Some(d) => {
-                return Err(format!(
-                    "--deadline {d} must be a positive number of seconds"
-                ))
-            }
-            None => 5.0 + 2.0 * settings.duration,
-        };
+    // Without --deadline the species' own sandbox serves, whose deadline
+    // follows the clock (5 s plus twice the evaluation).
+    if let (Some(isolation), Origin::File(file), Some(deadline)) = (
+        crate::plugin::isolation::isolation(),
+        species.origin(),
+        deadline,
+    ) {
+        if !(deadline.is_finite() && deadline > 0.0) {
+            return Err(format!(
+                "--deadline {deadline} must be a positive number of seconds"
+            ));
+        }
         let sandbox = Sandbox::new(
             isolation,
             file,
@@ -1260,7 +1260,7 @@ fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode, String> {
         None => None,
     };
     Engine::check_settings(&species, &settings)?;
-    let engine = engine_for(&species, &settings, &args.run)?;
+    let engine = engine_for(&species, &args.run)?;
     let bar = ProgressBar::new(args.evaluations as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} evaluations  {msg}")
@@ -1401,7 +1401,7 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
         None => None,
     };
     Engine::check_settings(&species, &settings)?;
-    let engine = engine_for(&species, &settings, &args.run)?;
+    let engine = engine_for(&species, &args.run)?;
 
     let mut novelty = novelty::Novelty::new();
     let bar = ProgressBar::new(args.generations as u64 + 1);

@@ -77,6 +77,20 @@ fn genes(app: &CetApp) -> Vec<Vec<f32>> {
         .expect("a population")
 }
 
+/// Waits until the clock has bred a generation and returns the notices.
+fn breed_once(h: &mut Harness<'static, CetApp>) -> Vec<String> {
+    let bred = run_until(h, Duration::from_secs(60), |a| {
+        a.session.population().is_some_and(|p| p.generation >= 1)
+    });
+    assert!(bred, "no generation was bred");
+    h.state()
+        .session
+        .notices()
+        .iter()
+        .map(|n| n.text.clone())
+        .collect()
+}
+
 /// The drawings of the windows whose phenotype still runs.
 fn drawings(app: &CetApp) -> Vec<(usize, Vec<phenotype_api::Point3>)> {
     app.session
@@ -209,21 +223,11 @@ fn the_windows_clock_evaluates_in_the_species_sandbox_and_survives_its_crashes()
     });
     // The clock runs out after a second; the evaluation of the big dots
     // crashes the sandbox, which faults them and breeds on.
-    let bred = run_until(&mut h, Duration::from_secs(60), |a| {
-        a.session.population().is_some_and(|p| p.generation >= 1)
-    });
-    assert!(bred, "no generation was bred");
+    let notices = breed_once(&mut h);
     let pop = h.state().session.population().expect("a population");
     assert_eq!(pop.individuals.len(), 12);
     // Had the evaluation run in this process, the crash would have ended
     // the test. The faulted individuals were ranked last and said so.
-    let notices: Vec<String> = h
-        .state()
-        .session
-        .notices()
-        .iter()
-        .map(|n| n.text.clone())
-        .collect();
     assert!(
         notices.iter().any(|n| n.contains("crashed with SIGSEGV")),
         "{notices:?}"
@@ -243,17 +247,7 @@ fn the_windows_clock_refuses_a_huge_term_instead_of_ranking_infinities() {
         });
         s.set_running(true);
     });
-    let bred = run_until(&mut h, Duration::from_secs(60), |a| {
-        a.session.population().is_some_and(|p| p.generation >= 1)
-    });
-    assert!(bred, "no generation was bred");
-    let notices: Vec<String> = h
-        .state()
-        .session
-        .notices()
-        .iter()
-        .map(|n| n.text.clone())
-        .collect();
+    let notices = breed_once(&mut h);
     assert!(
         notices.iter().any(|n| n.contains("too large to rank")),
         "{notices:?}"

@@ -471,7 +471,10 @@ impl Drop for Remote {
 fn unexpected(call: &'static str, answer: &Answer) -> Fault {
     Fault::BadOutput {
         call,
-        problem: format!("the plugin's process answered {answer:?}"),
+        problem: format!(
+            "the plugin's process answered {}",
+            super::stage::brief(answer)
+        ),
     }
 }
 

@@ -201,11 +201,8 @@ impl<'a> Shown<'a> {
 
     /// Records that `call` of `handle` (or, with `None`, nothing) is
     /// being made.
-    fn mark(&mut self, handle: Option<u64>, call: &str) {
-        if let Some(p) = self.progress {
-            let k = PROGRESS_CALLS.iter().position(|c| *c == call);
-            p.set_call(handle, k.map_or(0, |k| k as u64 + 1));
-        }
+    fn mark(&self, handle: Option<u64>, call: &str) {
+        mark(self.progress, handle, call);
     }
 
     /// Builds one phenotype (replacing any of that handle).
@@ -298,30 +295,39 @@ impl<'a> Shown<'a> {
         dt: f32,
         limits: &DrawLimits,
     ) -> Result<Drawing, WireFault> {
-        let Some(mut p) = self.phenotypes.remove(&h) else {
+        let progress = self.progress;
+        let mark = |call| mark(progress, Some(h), call);
+        let Some(p) = self.phenotypes.get_mut(&h) else {
             return Err(WireFault::from(&Fault::Plugin {
                 call: "step",
                 message: "no such phenotype in the plugin's process".into(),
             }));
         };
         let mut d = Drawing::default();
-        self.mark(Some(h), "step");
+        mark("step");
         let mut r = (0..steps).try_for_each(|_| p.step(dt));
         if r.is_ok() {
-            self.mark(Some(h), "draw");
+            mark("draw");
             r = p.draw(&mut d.list, limits).map(|w| d.warning = w);
         }
         if r.is_ok() {
-            self.mark(Some(h), "head");
+            mark("head");
             r = p.head().map(|head| d.head = head);
         }
-        if r.is_ok() {
-            self.phenotypes.insert(h, p);
-        } else {
-            self.mark(Some(h), "drop");
-            drop(p);
+        if r.is_err() {
+            mark("drop");
+            self.phenotypes.remove(&h);
         }
         r.map(|()| d).map_err(|f| WireFault::from(&f))
+    }
+}
+
+/// Records in `progress` (if any) that `call` of `handle` (or, with
+/// `None`, nothing) is being made.
+fn mark(progress: Option<&Progress>, handle: Option<u64>, call: &str) {
+    if let Some(p) = progress {
+        let k = PROGRESS_CALLS.iter().position(|c| *c == call);
+        p.set_call(handle, k.map_or(0, |k| k as u64 + 1));
     }
 }
 

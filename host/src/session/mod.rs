@@ -667,7 +667,7 @@ impl Session {
         {
             self.frame = None;
         }
-        self.poll_frame(false);
+        self.poll_frame();
         if self.frame.is_some() || (self.owed_steps == 0 && !self.undrawn) {
             return;
         }
@@ -692,21 +692,16 @@ impl Session {
         self.undrawn = false;
     }
 
-    /// Takes the frame in flight's drawings and faults if it is done (with
-    /// `wait`, waits for it). A window rebuilt meanwhile ignores its old
-    /// phenotype's result.
-    fn poll_frame(&mut self, wait: bool) {
+    /// Takes the frame in flight's drawings and faults if it is done. A
+    /// window rebuilt meanwhile ignores its old phenotype's result.
+    fn poll_frame(&mut self) {
         let Some(pending) = &self.frame else {
             return;
         };
-        let results = if wait {
-            pending.results.recv().ok()
-        } else {
-            match pending.results.try_recv() {
-                Ok(r) => Some(r),
-                Err(mpsc::TryRecvError::Empty) => return,
-                Err(mpsc::TryRecvError::Disconnected) => None,
-            }
+        let results = match pending.results.try_recv() {
+            Ok(r) => Some(r),
+            Err(mpsc::TryRecvError::Empty) => return,
+            Err(mpsc::TryRecvError::Disconnected) => None,
         };
         let Some(pending) = self.frame.take() else {
             return;
@@ -743,13 +738,10 @@ impl Session {
         self.frames_drawn
     }
 
-    /// Marks a window's phenotype as faulted (e.g. its drawing failed).
-    pub fn fault(&mut self, index: usize, message: String) {
-        if let Some(live) = self.live.get_mut(index) {
-            live.fault = Some(message);
-            live.phenotype = None;
-        }
-        self.record_faults(1);
+    /// What a phenotype may draw per frame (the previews draw within it
+    /// too).
+    pub fn limits(&self) -> DrawLimits {
+        self.limits
     }
 
     // ---- Watson and Crick level -------------------------------------------

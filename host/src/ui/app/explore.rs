@@ -127,7 +127,7 @@ impl CetApp {
                 super::preview::live_preview(
                     ui,
                     &mut self.preview,
-                    &self.limits,
+                    &self.session.limits(),
                     &species,
                     elite,
                     panel,

@@ -115,7 +115,7 @@ impl CetApp {
                 });
                 ui.weak("Older generations above. Right-click an ancestor to bring it back.");
                 egui::ScrollArea::both().show(ui, |ui| {
-                    bring_back = draw_tree(ui, &mut view, &species, &self.limits);
+                    bring_back = draw_tree(ui, &mut view, &species, &self.session.limits());
                 });
             });
         if depth != view.depth {

@@ -76,7 +76,6 @@ pub struct CetApp {
     history_preview: Option<Preview>,
     /// The open family tree window, if any.
     family: Option<family::FamilyView>,
-    limits: DrawLimits,
     screenshot: Option<Screenshot>,
     frame: u64,
     last_rescan: f64,
@@ -250,7 +249,6 @@ impl CetApp {
             history_pick: None,
             history_preview: None,
             family: None,
-            limits: DrawLimits::default(),
             screenshot: None,
             frame: 0,
             last_rescan: 0.0,

@@ -512,7 +512,7 @@ impl CetApp {
         );
         let mut clicked = None;
         // The hovered individual runs live in its tooltip.
-        let (slot, limits) = (&mut self.history_preview, &self.limits);
+        let (slot, limits) = (&mut self.history_preview, &self.session.limits());
         ui.horizontal_wrapped(|ui| {
             for (k, ind) in generation.individuals.iter().enumerate() {
                 let text = match ind.fitness {
