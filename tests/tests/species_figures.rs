@@ -69,8 +69,8 @@ const TARGETS: [Targets; 4] = [
         head_up: None,
     },
     Targets {
-        travel: None,
-        flip: None,
+        travel: Some(3.0),
+        flip: Some(1.0),
         head_up: None,
     },
 ];

@@ -6,31 +6,32 @@
 //! centre of mass: internal motion alone cannot make a figure travel, only
 //! pushing against the ground can.
 
-use glam::{Quat, Vec3};
+use glam::{Mat3, Mat3A, Quat, Vec3, Vec3A};
 
-use crate::motor::Clock;
-use crate::plan::{Dim, Limb, Plan};
-
-/// A limb's joint angles (yaw, pitch) at the instant of `clock`, rest angle
-/// plus motion; `phases` are its (yaw, pitch) motions' phase sines and
-/// cosines. Yaw is always 0 in 2D.
-pub fn joint_angles(limb: &Limb, dim: Dim, clock: &Clock, phases: [(f32, f32); 2]) -> (f32, f32) {
-    let pitch = limb.pitch + limb.pitch_motion.at_clock(clock, phases[1]);
-    let yaw = match dim {
-        Dim::Planar => 0.0,
-        Dim::Spatial => limb.yaw + limb.yaw_motion.at_clock(clock, phases[0]),
-    };
-    (yaw, pitch)
-}
+use crate::motor::{swing_sin_cos, Clock};
+use crate::plan::{Dim, Plan};
 
 /// The shape of a figure at one instant, in its body frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pose {
     nodes: Vec<Vec3>,
-    frames: Vec<Quat>,
+    /// Per limb, its frame as a rotation matrix: its x axis is the limb's
+    /// direction. SIMD matrices, not quaternions: composing them and
+    /// reading the direction off them is what a step does most.
+    frames: Vec<Mat3A>,
+    /// Per limb, its midpoint relative to the centre of mass.
+    mids: Vec<Vec3A>,
+    /// Per limb, its unit direction (start to end).
+    dirs: Vec<Vec3A>,
     root: Vec3,
+    /// The distance of the node furthest from the centre of mass.
+    radius: f32,
     /// Per limb, the (yaw, pitch) motions' phase sines and cosines.
     phases: Vec<[(f32, f32); 2]>,
+    /// Per limb, the sines and cosines of its rest (yaw, pitch): a joint's
+    /// angle is its rest turned by its swing, so a step needs the swing's
+    /// sine and cosine only ([`swing_sin_cos`]).
+    rests: Vec<[(f32, f32); 2]>,
 }
 
 impl Pose {
@@ -39,12 +40,26 @@ impl Pose {
     pub fn new(plan: &Plan) -> Self {
         let mut pose = Self {
             nodes: vec![Vec3::ZERO; plan.node_count()],
-            frames: vec![Quat::IDENTITY; plan.limbs().len()],
+            frames: vec![Mat3A::IDENTITY; plan.limbs().len()],
+            mids: vec![Vec3A::ZERO; plan.limbs().len()],
+            dirs: vec![Vec3A::X; plan.limbs().len()],
             root: Vec3::ZERO,
+            radius: 0.0,
             phases: plan
                 .limbs()
                 .iter()
                 .map(|l| [l.yaw_motion.phase_sin_cos(), l.pitch_motion.phase_sin_cos()])
+                .collect(),
+            rests: plan
+                .limbs()
+                .iter()
+                .map(|l| {
+                    let yaw = match plan.dim() {
+                        Dim::Planar => (0.0, 1.0),
+                        Dim::Spatial => libm::sincosf(l.yaw),
+                    };
+                    [yaw, libm::sincosf(l.pitch)]
+                })
                 .collect(),
         };
         pose.solve(plan, 0.0);
@@ -56,51 +71,71 @@ impl Pose {
     pub fn solve(&mut self, plan: &Plan, t: f32) {
         let dim = plan.dim();
         let clock = Clock::new(plan.frequency(), t);
+        let limbs = plan.limbs();
+        // Every buffer has one entry per limb (nodes one more): checked once
+        // here, so the loops below index without bounds checks failing.
+        let n = limbs
+            .len()
+            .min(self.frames.len())
+            .min(self.phases.len())
+            .min(self.rests.len())
+            .min(self.mids.len())
+            .min(self.dirs.len())
+            .min(self.nodes.len().saturating_sub(1));
         if let Some(root) = self.nodes.first_mut() {
             *root = Vec3::ZERO;
         }
-        for (i, limb) in plan.limbs().iter().enumerate() {
-            let phases = self.phases.get(i).copied().unwrap_or_default();
-            let (yaw, pitch) = joint_angles(limb, dim, &clock, phases);
+        let mut com = Vec3::ZERO;
+        let mut mass = 0.0;
+        for (i, limb) in limbs.iter().enumerate().take(n) {
+            let [yaw_phase, pitch_phase] = self.phases[i];
+            let yaw_swing = match dim {
+                Dim::Planar => 0.0,
+                Dim::Spatial => limb.yaw_motion.at_clock(&clock, yaw_phase),
+            };
+            let pitch_swing = limb.pitch_motion.at_clock(&clock, pitch_phase);
+            // sin and cos of rest + swing, by the angle-sum rule (in 2D the
+            // yaw's rest is 0 and its swing 0: sin 0, cos 1).
+            let turned =
+                |(s0, c0): (f32, f32), (s, c): (f32, f32)| (s0 * c + c0 * s, c0 * c - s0 * s);
+            let [yaw_rest, pitch_rest] = self.rests[i];
+            let [yaw_turn, pitch_turn] = swing_sin_cos(yaw_swing, pitch_swing);
+            let (yaw, pitch) = (turned(yaw_rest, yaw_turn), turned(pitch_rest, pitch_turn));
             let parent = limb
                 .parent
                 .and_then(|p| self.frames.get(p).copied())
-                .unwrap_or(Quat::IDENTITY);
+                .unwrap_or(Mat3A::IDENTITY);
             // Hierarchical: a child's frame is its parent's frame turned by
-            // the child's own joint, so a turning joint carries its subtree.
-            let frame = match dim {
-                Dim::Planar => parent * Quat::from_rotation_z(pitch),
-                Dim::Spatial => parent * Quat::from_rotation_y(yaw) * Quat::from_rotation_z(pitch),
-            };
-            let start = self
-                .nodes
-                .get(plan.start_node(i))
-                .copied()
-                .unwrap_or(Vec3::ZERO);
-            let mut end = start + frame * Vec3::new(limb.length, 0.0, 0.0);
+            // the child's own joint (yaw about y, then pitch about z), so a
+            // turning joint carries its subtree.
+            let frame = parent * joint_rotation(yaw, pitch);
+            let mut dir = Vec3::from(frame.x_axis);
             if dim == Dim::Planar {
-                end.z = 0.0;
+                dir.z = 0.0;
             }
-            if let Some(f) = self.frames.get_mut(i) {
-                *f = frame;
-            }
-            if let Some(n) = self.nodes.get_mut(i + 1) {
-                *n = end;
-            }
-        }
-        let mut com = Vec3::ZERO;
-        let mut mass = 0.0;
-        for (i, limb) in plan.limbs().iter().enumerate() {
-            let a = self.nodes[plan.start_node(i)];
-            let b = self.nodes[plan.end_node(i)];
-            com += (a + b) * (0.5 * limb.length);
+            let start = self.nodes[plan.start_node(i)];
+            let end = start + dir * limb.length;
+            self.frames[i] = frame;
+            self.dirs[i] = dir.into();
+            self.nodes[i + 1] = end;
+            // Limbs are uniform rods whose mass is their length.
+            let mid = (start + end) * 0.5;
+            self.mids[i] = mid.into();
+            com += mid * limb.length;
             mass += limb.length;
         }
         if mass > 0.0 {
             com /= mass;
         }
+        let mut radius = 0.0f32;
         for n in &mut self.nodes {
             *n -= com;
+            radius = radius.max(n.length_squared());
+        }
+        self.radius = radius.sqrt();
+        let com_a = Vec3A::from(com);
+        for m in &mut self.mids {
+            *m -= com_a;
         }
         self.root = -com;
     }
@@ -115,16 +150,45 @@ impl Pose {
         self.root
     }
 
+    /// How far the node furthest from the centre of mass is from it.
+    pub fn radius(&self) -> f32 {
+        self.radius
+    }
+
+    /// Per limb, its midpoint relative to the centre of mass, body frame.
+    pub fn mids(&self) -> &[Vec3A] {
+        &self.mids
+    }
+
+    /// Per limb, its unit direction from start to end, body frame.
+    pub fn dirs(&self) -> &[Vec3A] {
+        &self.dirs
+    }
+
     /// Limb `i`'s frame (its direction is the frame's x axis), body frame.
     pub fn frame(&self, i: usize) -> Quat {
-        self.frames.get(i).copied().unwrap_or(Quat::IDENTITY)
+        self.frames.get(i).map_or(Quat::IDENTITY, |m| {
+            Quat::from_mat3(&Mat3::from(*m)).normalize()
+        })
     }
+}
+
+/// The rotation of a joint from the sines and cosines of its yaw and pitch:
+/// yaw about y, then pitch about z (`Ry(yaw) Rz(pitch)`, written out). In
+/// 2D the yaw is 0 and only the pitch turns (about z).
+fn joint_rotation((sy, cy): (f32, f32), (sp, cp): (f32, f32)) -> Mat3A {
+    Mat3A::from_cols(
+        Vec3A::new(cy * cp, sp, -sy * cp),
+        Vec3A::new(-cy * sp, cp, sy * sp),
+        Vec3A::new(sy, 0.0, cy),
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::motor::{Ratio, Sine};
+    use crate::plan::Limb;
     use std::f32::consts::FRAC_PI_2;
 
     fn close(a: Vec3, b: Vec3) -> bool {

@@ -15,6 +15,7 @@
 
 use std::f32::consts::TAU;
 
+use glam::Vec4;
 use phenotype_api::{GeneInfo, Genes};
 
 /// The range of every articulated species' base frequency gene, Hz: from a
@@ -152,6 +153,45 @@ impl Sine {
         let (s, c) = clock.sin_cos(self.ratio);
         self.amplitude * (s * phase.1 + c * phase.0)
     }
+}
+
+/// The sines and cosines of a joint's two swings (yaw and pitch, radians),
+/// for the joint's rest angles turned by them: `[(sin a, cos a), (sin b,
+/// cos b)]`.
+///
+/// Swings are at most [`MAX_AMPLITUDE_DEGREES`] either side, where a short
+/// Taylor series is exact to float precision (within 3e-7). The four
+/// series are evaluated side by side in one SIMD vector, far cheaper than
+/// four library calls with their range reduction; larger angles take the
+/// library's way. A swing of 0 gives exactly (0, 1).
+pub fn swing_sin_cos(a: f32, b: f32) -> [(f32, f32); 2] {
+    if a.abs() > 1.6 || b.abs() > 1.6 {
+        return [libm::sincosf(a), libm::sincosf(b)];
+    }
+    // Lanes: sin a, cos a, sin b, cos b. Each is a polynomial in x²
+    // (sine's then times x): the Taylor coefficients 1/k! with alternating
+    // signs, to x¹³ for the sines and x¹² for the cosines.
+    const fn k(sin: f64, cos: f64) -> Vec4 {
+        Vec4::new(sin as f32, cos as f32, sin as f32, cos as f32)
+    }
+    const K: [Vec4; 7] = [
+        k(1.0, 1.0),
+        k(-1.0 / 6.0, -1.0 / 2.0),
+        k(1.0 / 120.0, 1.0 / 24.0),
+        k(-1.0 / 5040.0, -1.0 / 720.0),
+        k(1.0 / 362_880.0, 1.0 / 40_320.0),
+        k(-1.0 / 39_916_800.0, -1.0 / 3_628_800.0),
+        k(1.0 / 6_227_020_800.0, 1.0 / 479_001_600.0),
+    ];
+    let x = Vec4::new(a, a, b, b);
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    // Estrin's scheme: the terms in pairs, computed side by side instead of
+    // in one long chain.
+    let p = (K[0] + x2 * K[1]) + x4 * (K[2] + x2 * K[3]) + x8 * ((K[4] + x2 * K[5]) + x4 * K[6]);
+    let v = p * Vec4::new(a, 1.0, b, 1.0);
+    [(v.x, v.y), (v.z, v.w)]
 }
 
 /// The three joint rhythms of a figure at one instant: the sine and cosine of
@@ -451,5 +491,21 @@ mod tests {
                 assert!((by_clock - s.at(1.3, t)).abs() < 1e-5, "{r:?} {t}");
             }
         }
+    }
+
+    #[test]
+    fn a_swing_has_the_library_sine_and_cosine() {
+        for k in -400..=400 {
+            let x = k as f32 * 0.01;
+            let y = 0.3 - x * 0.5;
+            for ((s, c), v) in swing_sin_cos(x, y).into_iter().zip([x, y]) {
+                let (ls, lc) = libm::sincosf(v);
+                assert!(
+                    (s - ls).abs() < 3e-7 && (c - lc).abs() < 3e-7,
+                    "{v}: {s} {c}"
+                );
+            }
+        }
+        assert_eq!(swing_sin_cos(0.0, 0.0), [(0.0, 1.0); 2]);
     }
 }

@@ -53,7 +53,7 @@
 //! load allows, so a figure can balance over a foot. In 2D everything stays
 //! in the x/y plane: positions, velocities and rotations about z only.
 
-use glam::{Mat2, Mat3, Quat, Vec2, Vec3};
+use glam::{Mat2, Mat3, Quat, Vec2, Vec3, Vec3A};
 
 use crate::kinematics::Pose;
 use crate::plan::{Dim, Plan};
@@ -129,6 +129,13 @@ struct Contact {
     r: Vec3,
     /// The motor's velocity of the contact point, world frame.
     u: Vec3,
+    /// How a turn moves the contact vertically: `(ω × r).y = -ω · tip`,
+    /// with `tip = (r.z, 0, -r.x)`, the turn a unit vertical impulse there
+    /// gives the figure's angular momentum, negated.
+    tip: Vec3,
+    /// The angular velocity a unit vertical impulse there gives the figure:
+    /// `-I⁻¹ tip`.
+    tip_turn: Vec3,
     /// Vertical velocity change per unit vertical impulse.
     k_normal: f32,
     /// Inverse of the horizontal (x, z) velocity-per-impulse matrix.
@@ -141,42 +148,41 @@ struct Contact {
     tangent: Vec2,
 }
 
-/// The skew matrix of `r`: `skew(r) * v == r × v`.
-fn skew(r: Vec3) -> Mat3 {
-    Mat3::from_cols(
-        Vec3::new(0.0, r.z, -r.y),
-        Vec3::new(-r.z, 0.0, r.x),
-        Vec3::new(r.y, -r.x, 0.0),
-    )
-}
-
-/// `a bᵀ`.
-fn outer(a: Vec3, b: Vec3) -> Mat3 {
-    Mat3::from_cols(a * b.x, a * b.y, a * b.z)
-}
-
 /// The inertia tensor of the shape `now` about its centre of mass, and the
 /// angular momentum of the change from `before` to `now` over `1 / inv_h`
 /// seconds, both in the body frame.
+///
+/// Each limb is a uniform rod: its mass `m` (its length) at its midpoint
+/// `x`, plus `m l² / 12` about every axis across its direction `d`. So the
+/// tensor is `(Σ m |x|² + s) I - Σ (m x xᵀ + s d dᵀ)` with `s = m l² / 12`
+/// (`|d| = 1`), accumulated as its six distinct entries.
 fn mass_properties(plan: &Plan, now: &Pose, before: &Pose, inv_h: f32, mass: f32) -> (Mat3, Vec3) {
-    let mut inertia = Mat3::from_diagonal(Vec3::splat(INERTIA_FLOOR * mass));
-    let mut momentum = Vec3::ZERO;
-    let (n, b) = (now.nodes(), before.nodes());
-    for (i, limb) in plan.limbs().iter().enumerate() {
-        let (s, e) = (plan.start_node(i), plan.end_node(i));
+    let mut trace = INERTIA_FLOOR * mass;
+    // The tensor's diagonal (xx, yy, zz) and off-diagonal (xy, xz, yz)
+    // sums, in SIMD vectors.
+    let (mut diagonal, mut off) = (Vec3A::ZERO, Vec3A::ZERO);
+    let mut momentum = Vec3A::ZERO;
+    let limbs = plan.limbs().iter();
+    let now_limbs = now.mids().iter().zip(now.dirs());
+    let before_limbs = before.mids().iter().zip(before.dirs());
+    for (limb, ((&x, &d), (&x0, &d0))) in limbs.zip(now_limbs.zip(before_limbs)) {
         let m = limb.length;
-        let x = (n[s] + n[e]) * 0.5;
-        let x0 = (b[s] + b[e]) * 0.5;
-        let d = (n[e] - n[s]) / m;
-        let d0 = (b[e] - b[s]) / m;
-        // A uniform rod: its mass at the midpoint, plus m l² / 12 about
-        // every axis across it.
         let spin = m * m * m / 12.0;
-        inertia += (Mat3::IDENTITY * x.dot(x) - outer(x, x)) * m;
-        inertia += (Mat3::IDENTITY - outer(d, d)) * spin;
-        momentum += x.cross(x - x0) * (m * inv_h) + d.cross(d - d0) * (spin * inv_h);
+        let (mx, sd) = (x * m, d * spin);
+        trace += mx.dot(x) + spin;
+        diagonal += mx * x + sd * d;
+        off += Vec3A::new(mx.x, mx.x, mx.y) * Vec3A::new(x.y, x.z, x.z)
+            + Vec3A::new(sd.x, sd.x, sd.y) * Vec3A::new(d.y, d.z, d.z);
+        // x × (x - x0) = x0 × x, and the same for d.
+        momentum += x0.cross(mx) + d0.cross(sd);
     }
-    (inertia, momentum)
+    let (dg, of) = (trace - diagonal, -off);
+    let inertia = Mat3::from_cols(
+        Vec3::new(dg.x, of.x, of.y),
+        Vec3::new(of.x, dg.y, of.z),
+        Vec3::new(of.y, of.z, dg.z),
+    );
+    (inertia, Vec3::from(momentum * inv_h))
 }
 
 /// The contact solver stops once no pass changes a contact's velocity by
@@ -216,14 +222,14 @@ fn solve_vertical(
     for _ in 0..p.iterations {
         let (mut dv, mut dw, mut change) = (0.0f32, Vec3::ZERO, 0.0f32);
         for c in contacts.iter_mut() {
-            let vp = v.y + omega.cross(c.r).y + c.u.y;
+            let vp = v.y - omega.dot(c.tip) + c.u.y;
             let soft = SOFTNESS * c.k_normal;
             let step = (c.target - vp - soft * c.normal) / (c.k_normal + soft);
             let total = (c.normal + relax * step).max(0.0);
             let dj = total - c.normal;
             c.normal = total;
             dv += dj * inv_m;
-            dw += iw_inv * c.r.cross(Vec3::new(0.0, dj, 0.0));
+            dw += c.tip_turn * dj;
             change = change.max((dj * c.k_normal).abs());
         }
         v.y += dv;
@@ -253,7 +259,7 @@ fn solve_vertical(
     // lifted: lift the whole figure by what the worst of them needs.
     let lift = contacts
         .iter()
-        .map(|c| c.target - (v.y + omega.cross(c.r).y + c.u.y))
+        .map(|c| c.target - (v.y - omega.dot(c.tip) + c.u.y))
         .fold(0.0f32, f32::max);
     v.y += lift;
     // That lift is the ground's push too: share it out as load (for
@@ -292,25 +298,32 @@ fn solve_horizontal(
     let twist_limit = p.friction * p.sole * contacts.iter().map(|c| c.normal).sum::<f32>();
     let mut twist = 0.0f32;
     let relax = 1.0 / (n + 1) as f32;
+    let inv_yaw = 1.0 / yaw_inertia;
+    // Compared squared: no square root per contact and pass.
+    let tolerance = TOLERANCE * TOLERANCE;
     for _ in 0..p.iterations {
         let (mut dv, mut dw, mut change) = (Vec2::ZERO, 0.0f32, 0.0f32);
         let total = (twist - relax * yaw_inertia * omega.y).clamp(-twist_limit, twist_limit);
-        dw += (total - twist) / yaw_inertia;
+        dw += (total - twist) * inv_yaw;
         twist = total;
         for c in contacts.iter_mut() {
-            let vp = *v + omega.cross(c.r) + c.u;
-            let step = -(c.k_tangent_inv * Vec2::new(vp.x, vp.z));
+            // Only the horizontal velocity of the point: (v + ω × r + u).xz.
+            let vp = Vec2::new(
+                v.x + omega.y * c.r.z - omega.z * c.r.y + c.u.x,
+                v.z + omega.x * c.r.y - omega.y * c.r.x + c.u.z,
+            );
+            let step = -(c.k_tangent_inv * vp);
             let total = (c.tangent + relax * step).clamp_length_max(p.friction * c.normal);
             let dj = total - c.tangent;
             c.tangent = total;
             dv += dj * inv_m;
-            dw += (c.r.z * dj.x - c.r.x * dj.y) / yaw_inertia;
-            change = change.max(dj.length() * inv_m);
+            dw += (c.r.z * dj.x - c.r.x * dj.y) * inv_yaw;
+            change = change.max(dj.length_squared() * (inv_m * inv_m));
         }
         v.x += dv.x;
         v.z += dv.y;
         omega.y += dw;
-        if change < TOLERANCE {
+        if change < tolerance {
             break;
         }
     }
@@ -415,22 +428,39 @@ impl Body {
         // The figure's moment of inertia about the vertical axis through its
         // centre of mass: what friction's turn about the vertical works on.
         let yaw_inertia = iw.y_axis.y.max(1e-6);
+        // The world's vertical in the body frame: what a body-frame vector
+        // contributes to world height.
+        let up = rot.row(1);
+        // No node higher than this can reach the ground during the step: the
+        // fastest any node can come down is the body's fall, its turn at
+        // the furthest node, and the motor's cap.
+        let fall = (-v.y).max(0.0) + omega.length() * self.next.radius() + p.max_push;
+        let high = p.margin + fall * h;
         for (q, q0) in self.next.nodes().iter().zip(self.pose.nodes()) {
+            if self.position.y + up.dot(*q) >= high {
+                continue;
+            }
             let r = rot * *q;
-            let u = (rot * ((*q - *q0) * inv_h)).clamp_length_max(p.max_push);
+            // The motor's motion of the node, capped (rotating keeps its
+            // length, so the cap applies in the body frame).
+            let motion = ((*q - *q0) * inv_h).clamp_length_max(p.max_push);
             let gap = self.position.y + r.y;
             // Speculative: a node that would go below the ground during this
             // step is a contact too, allowed to come down by its gap only.
-            let coming = (v + omega.cross(r) + u).y;
+            let coming = v.y + omega.cross(r).y + up.dot(motion);
             if gap + coming.min(0.0) * h >= p.margin {
                 continue;
             }
+            let u = rot * motion;
             let touching = gap < p.margin;
             self.touching += usize::from(touching);
-            let s = skew(r);
             // Vertical velocity change at the contact per unit vertical
-            // impulse there (through the whole inertia: responses 1 and 2).
-            let k_normal = (Mat3::IDENTITY * inv_m - s * iw_inv * s).y_axis.y;
+            // impulse there (through the whole inertia: responses 1 and 2):
+            // `(I / m - [r]× I⁻¹ [r]×)` at (y, y), where `tip` is the y row
+            // of `[r]×` (and minus its y column).
+            let tip = Vec3::new(r.z, 0.0, -r.x);
+            let tip_turn = -(iw_inv * tip);
+            let k_normal = inv_m - tip.dot(tip_turn);
             // Horizontal velocity change per unit horizontal impulse: the
             // whole figure slides, and turns about the vertical only
             // (responses 3 and 4). `w` is how a turn about the vertical
@@ -449,6 +479,8 @@ impl Body {
             self.contacts.push(Contact {
                 r,
                 u,
+                tip,
+                tip_turn,
                 k_normal: k_normal.max(1e-6),
                 k_tangent_inv: k_tangent.inverse(),
                 target,

@@ -2,7 +2,8 @@
 //! core simulates (a figure-step is one host step of 1/60 s: two physics
 //! substeps, the fitness bookkeeping and the gesture scorer), for the
 //! largest morphology the genes allow and for random ones. Prints figures;
-//! asserts nothing about time.
+//! asserts nothing about time. `FIGURE_STEPS_RUNS=N` runs exactly N
+//! evaluations of each instead of three seconds' worth.
 
 use std::{
     hint::black_box,
@@ -26,9 +27,15 @@ fn steps_per_second(genomes: &[Vec<f32>]) -> f64 {
         black_box(f.head());
     };
     run(&genomes[0]); // warm-up
+                      // A fixed number of evaluations instead of three seconds: the same work
+                      // every run, to compare instruction counts (under `valgrind --tool=
+                      // callgrind`) where timings are too noisy.
+    let runs: Option<usize> = std::env::var("FIGURE_STEPS_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok());
     let start = Instant::now();
     let mut n = 0usize;
-    while start.elapsed() < Duration::from_secs(3) {
+    while runs.map_or(start.elapsed() < Duration::from_secs(3), |r| n < r) {
         run(&genomes[n % genomes.len()]);
         n += 1;
     }

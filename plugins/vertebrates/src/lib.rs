@@ -32,8 +32,8 @@
 use std::f32::consts::{FRAC_PI_2, PI};
 
 use articulated::{
-    amplitude_gene, declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio,
-    Scan, Series, Sine, Style,
+    declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio, Scan, Series, Sine,
+    Style,
 };
 use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
@@ -45,16 +45,42 @@ pub const GROUND: Bounds = Bounds::new(-2.5, -2.5, 2.5, 2.5);
 /// lengths are set to be equal").
 pub const SEGMENT: f32 = 0.3;
 
+/// The default fitness weights: travel, head-up 0, gesture, flip 4 and head
+/// bumps 0.05. With flip at 1 (the other species' default) the winners of
+/// most runs were fast rollers and cartwheels: on seeds 1-5 at generation
+/// 30, mean flip 0.7 to 2 turns. At 4, with the gene ranges below, mean
+/// travel is 3 units or more with flip under 1 on 7 of seeds 1-10
+/// (seeds 1, 2, 3: travel 3.79, 4.32, 3.93; flip 0.11, 0.13, 0.59). At 5
+/// the populations mostly stood still (1 of 10).
+pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05];
+
+/// The base frequency's range, Hz: brisker than the other articulated
+/// species' 0.3 to 1.5. Legs of one 0.3-unit segment stride short, so the
+/// slow half of the shared range only shuffled; small animals step fast.
+pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
+
+/// The range of the branch pitch, degrees: from straight down to 30
+/// degrees below the horizontal, so limb pairs are legs (the pair-to-pair
+/// change and the limb joints still bend them anywhere). Up to 45 degrees
+/// above, as before, most random animals lay on sideways limbs and rolled.
+pub const BRANCH_PITCH: (f32, f32) = (-90.0, -30.0);
+
+/// The widest joint swing, degrees either side of rest: 40, less than the
+/// other species' 60. At 60 random animals flailed over several turns in
+/// 10 s, and populations took most of their 30 generations to stop; with 40,
+/// 7 of seeds 1-10 breed walkers, 4 with 30 and 2 with 60 (flip weight 4).
+pub const SWING_DEGREES: f32 = 40.0;
+
+/// The largest swing of a joint angle, radians either side of rest
+/// ([`SWING_DEGREES`]).
+pub const MAX_AMPLITUDE: f32 = SWING_DEGREES * PI / 180.0;
+
 /// Body segments: 1 to 4.
 pub const MAX_BODY_SEGMENTS: usize = 4;
 /// Limb pairs: 1 to 3.
 pub const MAX_LIMB_PAIRS: usize = 3;
 /// Segments per limb: 1 to 4.
 pub const MAX_LIMB_SEGMENTS: usize = 4;
-
-/// The largest swing of a joint angle, radians either side of rest (60
-/// degrees).
-pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -294,6 +320,11 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
     })
 }
 
+/// A swing amplitude gene, 0 to [`SWING_DEGREES`].
+fn swing_gene(id: &str, label: &str) -> GeneInfo {
+    GeneInfo::real(id, label, 0.0, SWING_DEGREES).unit("°")
+}
+
 /// The ten morphology genes of appendix A, in its order. The joint
 /// angles are bounded (their ends are far apart in meaning), so they are
 /// real numbers in degrees, not cyclic angles.
@@ -327,8 +358,8 @@ fn morphology_genes() -> [GeneInfo; 10] {
         degrees(
             "branch-pitch",
             "Branch pitch",
-            -90.0,
-            45.0,
+            BRANCH_PITCH.0,
+            BRANCH_PITCH.1,
             "Pitch at which a limb pair branches off: -90 is straight down",
         ),
         degrees(
@@ -406,7 +437,11 @@ impl Species for Vertebrates {
                 articulated::fitness::EXPLANATION
             ))
             .genes(morphology_genes())
-            .gene(articulated::frequency_gene("the pitch motions"))
+            .gene({
+                let mut g = articulated::frequency_gene("the pitch motions");
+                (g.min, g.max) = FREQUENCY;
+                g
+            })
             .gene(articulated::ratio_gene(
                 "veer-frequency",
                 "Veer frequency",
@@ -419,13 +454,13 @@ impl Species for Vertebrates {
                 "pitch-amplitude",
                 "Pitch amplitude",
                 "pitch swing",
-                amplitude_gene,
+                swing_gene,
             ))
             .genes(declare_series(
                 "veer-amplitude",
                 "Veer amplitude",
                 "veer swing",
-                amplitude_gene,
+                swing_gene,
             ))
             .genes(declare_series(
                 "pitch-phase",
@@ -451,7 +486,7 @@ impl Species for Vertebrates {
                 "veer on/off switch (on from 0.5)",
                 switch,
             ));
-        declare_figure(m, articulated::fitness::DEFAULT_WEIGHTS)
+        declare_figure(m, WEIGHTS)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -508,13 +543,14 @@ mod tests {
         let mut g = vec![0.5; gene::COUNT];
         g[gene::BODY_SEGMENTS] = count(2, 1, 4);
         g[gene::LIMB_PAIRS] = count(2, 1, 3);
-        g[gene::BRANCH_PITCH] = unit(-70.0, -90.0, 45.0);
+        g[gene::BRANCH_PITCH] = unit(-70.0, BRANCH_PITCH.0, BRANCH_PITCH.1);
         g[gene::LIMB_SEGMENTS] = count(1, 1, 4);
-        g[gene::FREQUENCY] = 0.6;
+        g[gene::FREQUENCY] = unit(1.02, FREQUENCY.0, FREQUENCY.1);
         let set = |g: &mut Vec<f32>, at: usize, v: [f32; 5]| g[at..at + 5].copy_from_slice(&v);
         // Amplitudes: pitch 15 degrees, veer 30 (size 1: all at low).
-        set(&mut g, gene::PITCH_AMPLITUDE, [0.0, 0.0, 0.0, 0.25, 0.25]);
-        set(&mut g, gene::VEER_AMPLITUDE, [0.0, 0.0, 0.0, 0.5, 0.5]);
+        let (pitch, veer) = (15.0 / SWING_DEGREES, 30.0 / SWING_DEGREES);
+        set(&mut g, gene::PITCH_AMPLITUDE, [0.0, 0.0, 0.0, pitch, pitch]);
+        set(&mut g, gene::VEER_AMPLITUDE, [0.0, 0.0, 0.0, veer, veer]);
         // Phases: size 4, step 1: joint j at j quarter turns; veer three
         // quarters further on (start 3), i.e. a quarter behind the lift.
         let (four, one, three) = (count(4, 1, 8), count(1, 0, 7), count(3, 0, 7));
@@ -574,7 +610,7 @@ mod tests {
         let branch = info("branch-pitch");
         assert_eq!(
             (branch.kind, branch.min, branch.max),
-            (GeneKind::CONTINUOUS, -90.0, 45.0)
+            (GeneKind::CONTINUOUS, -90.0, -30.0)
         );
         assert_eq!(branch.unit.as_str(), "°");
         assert_eq!(info("veer-frequency").kind, GeneKind::CHOICE);
@@ -775,8 +811,8 @@ mod tests {
                 (l.yaw_motion.phase - quarter(j + 3)).abs() < 1e-5,
                 "joint {j}"
             );
-            assert!((l.pitch_motion.amplitude - MAX_AMPLITUDE / 4.0).abs() < 1e-5);
-            assert!((l.yaw_motion.amplitude.abs() - MAX_AMPLITUDE / 2.0).abs() < 1e-5);
+            assert!((l.pitch_motion.amplitude - 15f32.to_radians()).abs() < 1e-5);
+            assert!((l.yaw_motion.amplitude.abs() - 30f32.to_radians()).abs() < 1e-5);
         }
         // A right limb's veer moves opposite to its left twin's: mirrored.
         let (left, right) = (joints[1], joints[2]);
@@ -828,7 +864,7 @@ mod tests {
     /// found by a search (random genomes, then hill climbing) for travel
     /// with little flip, the head off the ground and every foot stepping.
     fn walker() -> Vec<f32> {
-        vec![
+        from_old(&[
             0.375,
             0.5643406,
             0.5,
@@ -873,7 +909,24 @@ mod tests {
             0.19621558,
             0.0,
             0.5,
-        ]
+        ])
+    }
+
+    /// A genome first written for the old gene ranges (base frequency 0.3 to
+    /// 1.5 Hz, branch pitch -90 to 45 degrees, swings up to 60 degrees),
+    /// read as the same animal in today's ranges (a swing beyond today's
+    /// widest is cut to it).
+    fn from_old(old: &[f32]) -> Vec<f32> {
+        let unit = |v: f32, (lo, hi): (f32, f32)| ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
+        let mut g = old.to_vec();
+        g[gene::FREQUENCY] = unit(0.3 + 1.2 * old[gene::FREQUENCY], FREQUENCY);
+        g[gene::BRANCH_PITCH] = unit(-90.0 + 135.0 * old[gene::BRANCH_PITCH], BRANCH_PITCH);
+        for series in [gene::PITCH_AMPLITUDE, gene::VEER_AMPLITUDE] {
+            for at in [series + 3, series + 4] {
+                g[at] = (old[at] * 60.0 / SWING_DEGREES).min(1.0);
+            }
+        }
+        g
     }
 
     #[test]
@@ -888,7 +941,8 @@ mod tests {
         assert_eq!(feet, [3, 4, 5, 6]);
         // Per foot: time on the ground, how far it slid there, and how
         // often it lifted off.
-        let (mut down, mut slid, mut lifts) = ([0.0f32; 4], [0.0f32; 4], [0u32; 4]);
+        // Time down counted in substeps: a float sum of 1/120s drifts.
+        let (mut down, mut slid, mut lifts) = ([0u32; 4], [0.0f32; 4], [0u32; 4]);
         let mut last = [None::<glam::Vec3>; 4];
         let mut lowest_up = 1.0f32;
         for _ in 0..1200 {
@@ -897,7 +951,7 @@ mod tests {
             for (k, &node) in feet.iter().enumerate() {
                 let p = q.body().nodes()[node];
                 if p.y < 0.003 {
-                    down[k] += articulated::SUBSTEP;
+                    down[k] += 1;
                     slid[k] += last[k].map_or(0.0, |x| {
                         let d = p - x;
                         (d.x * d.x + d.z * d.z).sqrt()
@@ -921,7 +975,7 @@ mod tests {
         // animal a good part of the time, and the feet hold, not skate.
         for k in 0..4 {
             assert!(
-                lifts[k] >= 8 && down[k] > 2.0,
+                lifts[k] >= 8 && down[k] as f32 * articulated::SUBSTEP >= 2.0,
                 "foot {k}: {lifts:?} {down:?}"
             );
         }
