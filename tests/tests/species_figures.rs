@@ -4,11 +4,10 @@
 //! default weights breeds figures that stay on their feet more: over three
 //! seeds, the population's mean flip (turns of the whole body) falls to
 //! about a turn or less, under half of generation 0's, while its mean score
-//! rises. Where a species meets issue 9's targets on every seed, the test
-//! holds it to them: the last generation's mean travel at least 3 units and
-//! mean flip at most 1 turn (stick figure 2D and the two variable-morphology
-//! species), mean head-up at least 0.6 (stick figure 2D). The Vertebrates'
-//! travel and flip still miss them on some seeds (issue 9).
+//! rises. Each species is held to issue 9's targets on every seed: the last
+//! generation's mean travel at least 3 units and mean flip at most 1 turn,
+//! and for stick figure 2D mean head-up at least 0.6. And a drawn gesture
+//! is learnt: the mean gesture term rises over 20 generations.
 
 use cet_e2e::{arg, cet_ok, plugin, read_log};
 
@@ -48,10 +47,10 @@ struct Targets {
 }
 
 /// Per species, in [`FIGURES`] order. Measured (gen 30, seeds 1, 2, 3):
-/// figure2d travel 4.29/4.23/3.11, flip .53/.77/.55, head-up .90/.94/.94;
-/// figure2d-morph travel 6.55/9.90/20.75, flip .72/.65/.88; figure3d-morph
-/// travel 5.68/4.53/5.99, flip .41/.46/.73; vertebrates travel
-/// 3.03/2.57/4.02, flip 1.12/.47/1.54.
+/// figure2d travel 3.06/4.36/3.92, flip .70/.57/.48, head-up .92/.87/.93;
+/// figure2d-morph travel 7.88/5.27/12.18, flip .86/.28/.56; figure3d-morph
+/// travel 7.41/5.94/6.55, flip .55/.42/.52; vertebrates travel
+/// 3.79/4.32/3.93, flip .11/.13/.59.
 const TARGETS: [Targets; 4] = [
     Targets {
         travel: Some(3.0),
@@ -176,4 +175,80 @@ fn evolution_breeds_upright_variable_3d_figures() {
 #[test]
 fn evolution_breeds_upright_vertebrates() {
     evolution_breeds_upright_figures(3);
+}
+
+/// A drawn bobbing head: one bob a second for four seconds, `amplitude`
+/// either side of `height` (where the species' standing head is), at the
+/// middle of the view; 20 points a second, as a mouse stroke is sampled.
+fn bobbing_stroke(path: &std::path::Path, height: f32, amplitude: f32) {
+    let points: Vec<String> = (0..=80)
+        .map(|k| {
+            let t = k as f32 * 0.05;
+            let y = height + amplitude * (std::f32::consts::TAU * t).sin();
+            format!("[0.0, {y:.4}, {t:.2}]")
+        })
+        .collect();
+    std::fs::write(path, format!("points = [{}]\n", points.join(", "))).expect("written");
+}
+
+/// Issue 9 item 8: with a drawn bobbing-head gesture, `--weight gesture=1
+/// --weight travel=0` and the other weights at their defaults, 20
+/// generations raise the population's mean gesture term on every seed: by
+/// the absolute distance comparison far (measured, seeds 1-3: figure2d
+/// .28/.28/.29 to .75/.71/.75, vertebrates .40/.43/.40 to .75/.73/.74), by
+/// direction and speed less (figure2d .23 to .28-.30, vertebrates .19-.20
+/// to .27-.31). The motion scanning genes are free, as in a plain run.
+#[test]
+fn a_drawn_gesture_is_learnt_in_twenty_generations() {
+    for (package, id, height, amplitude) in [
+        ("species-figure2d", "figure2d", 1.4, 0.08),
+        ("species-vertebrates", "vertebrates", 0.35, 0.06),
+    ] {
+        let lib = plugin(package);
+        let dir = lib.parent().expect("the plugin lives in a folder");
+        let tmp = tempfile::tempdir().expect("a scratch folder");
+        let stroke = tmp.path().join("bob.toml");
+        bobbing_stroke(&stroke, height, amplitude);
+        for (algorithm, least_rise, least_ratio) in
+            [("distance", 0.25, 1.6), ("direction-speed", 0.03, 1.15)]
+        {
+            for seed in SEEDS {
+                let log = tmp.path().join(format!("{algorithm}-{seed}.csv"));
+                cet_ok(&[
+                    "--plugins-only",
+                    "--plugins",
+                    arg(dir),
+                    "evolve",
+                    "--species",
+                    id,
+                    "--population",
+                    "100",
+                    "--generations",
+                    "20",
+                    "--seed",
+                    seed,
+                    "--gesture",
+                    arg(&stroke),
+                    "--gesture-algorithm",
+                    algorithm,
+                    "--weight",
+                    "gesture=1",
+                    "--weight",
+                    "travel=0",
+                    "--log",
+                    arg(&log),
+                ]);
+                let (header, rows) = read_log(&log);
+                let col = header
+                    .iter()
+                    .position(|h| h == "mean_gesture")
+                    .expect("a gesture column");
+                let (first, last) = (rows[0][col], rows[20][col]);
+                assert!(
+                    last >= first + least_rise && last >= least_ratio * first,
+                    "{id}, {algorithm}, seed {seed}: mean gesture {first:.3} -> {last:.3}"
+                );
+            }
+        }
+    }
 }
