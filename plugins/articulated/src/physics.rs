@@ -53,7 +53,7 @@
 //! load allows, so a figure can balance over a foot. In 2D everything stays
 //! in the x/y plane: positions, velocities and rotations about z only.
 
-use glam::{Mat2, Mat3, Quat, Vec2, Vec3, Vec3A};
+use glam::{Mat2, Mat3, Mat3A, Quat, Vec2, Vec3, Vec3A};
 
 use crate::kinematics::Pose;
 use crate::plan::{Dim, Plan};
@@ -431,6 +431,8 @@ impl Body {
         // The world's vertical in the body frame: what a body-frame vector
         // contributes to world height.
         let up = rot.row(1);
+        // The same rotation in SIMD form, for the per-node products.
+        let rot_a = Mat3A::from(rot);
         // No node higher than this can reach the ground during the step: the
         // fastest any node can come down is the body's fall, its turn at
         // the furthest node, and the motor's cap.
@@ -440,7 +442,7 @@ impl Body {
             if self.position.y + up.dot(*q) >= high {
                 continue;
             }
-            let r = rot * *q;
+            let r: Vec3 = (rot_a * Vec3A::from(*q)).into();
             // The motor's motion of the node, capped (rotating keeps its
             // length, so the cap applies in the body frame).
             let motion = ((*q - *q0) * inv_h).clamp_length_max(p.max_push);
@@ -451,7 +453,7 @@ impl Body {
             if gap + coming.min(0.0) * h >= p.margin {
                 continue;
             }
-            let u = rot * motion;
+            let u: Vec3 = (rot_a * Vec3A::from(motion)).into();
             let touching = gap < p.margin;
             self.touching += usize::from(touching);
             // Vertical velocity change at the contact per unit vertical
@@ -535,9 +537,10 @@ impl Body {
 
     fn update_world(&mut self) {
         // One matrix for all nodes: cheaper than turning each by the quaternion.
-        let rot = Mat3::from_quat(self.orientation);
+        let rot = Mat3A::from_quat(self.orientation);
+        let position = Vec3A::from(self.position);
         for (w, q) in self.world.iter_mut().zip(self.pose.nodes()) {
-            *w = self.position + rot * *q;
+            *w = (position + rot * Vec3A::from(*q)).into();
         }
     }
 
