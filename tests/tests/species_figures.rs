@@ -74,6 +74,39 @@ const TARGETS: [Targets; 4] = [
     },
 ];
 
+/// Runs `cet evolve` of species `id` from the plugins in `dir` (`extra`
+/// options added) and returns its log's header and rows.
+fn evolve(
+    dir: &std::path::Path,
+    id: &str,
+    population: &str,
+    generations: usize,
+    seed: &str,
+    extra: &[&str],
+    log: &std::path::Path,
+) -> (Vec<String>, Vec<Vec<f64>>) {
+    let generations = generations.to_string();
+    let mut args = vec![
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        id,
+        "--population",
+        population,
+        "--generations",
+        &generations,
+        "--seed",
+        seed,
+        "--log",
+        arg(log),
+    ];
+    args.extend(extra);
+    cet_ok(&args);
+    read_log(log)
+}
+
 /// Evolves species `FIGURES[i]` once per seed of [`SEEDS`] and asserts that,
 /// averaged over the seeds, the last three generations tumble far less than
 /// generation 0 (random figures roll over two to seven turns in 10 s) and
@@ -89,23 +122,7 @@ fn evolution_breeds_upright_figures(i: usize) {
     let (mut first_flip, mut last_flip, mut first_mean, mut last_mean) = (0.0, 0.0, 0.0, 0.0);
     for seed in SEEDS {
         let log = tmp.path().join(format!("{id}-{seed}.csv"));
-        cet_ok(&[
-            "--plugins-only",
-            "--plugins",
-            arg(dir),
-            "evolve",
-            "--species",
-            id,
-            "--population",
-            population,
-            "--generations",
-            &generations.to_string(),
-            "--seed",
-            seed,
-            "--log",
-            arg(&log),
-        ]);
-        let (header, rows) = read_log(&log);
+        let (header, rows) = evolve(dir, id, population, generations, seed, &[], &log);
         assert_eq!(rows.len(), generations + 1, "{id}");
         let col = |name: &str| {
             header
@@ -214,19 +231,7 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
         {
             for seed in SEEDS {
                 let log = tmp.path().join(format!("{algorithm}-{seed}.csv"));
-                cet_ok(&[
-                    "--plugins-only",
-                    "--plugins",
-                    arg(dir),
-                    "evolve",
-                    "--species",
-                    id,
-                    "--population",
-                    "100",
-                    "--generations",
-                    "20",
-                    "--seed",
-                    seed,
+                let gesture = [
                     "--gesture",
                     arg(&stroke),
                     "--gesture-algorithm",
@@ -235,10 +240,8 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
                     "gesture=1",
                     "--weight",
                     "travel=0",
-                    "--log",
-                    arg(&log),
-                ]);
-                let (header, rows) = read_log(&log);
+                ];
+                let (header, rows) = evolve(dir, id, "100", 20, seed, &gesture, &log);
                 let col = header
                     .iter()
                     .position(|h| h == "mean_gesture")
