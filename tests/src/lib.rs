@@ -437,6 +437,36 @@ pub enum Sense {
     Penalty,
 }
 
+/// Runs `cet evolve` of species `id` with only the plugins in `dir`, a
+/// population of `population` for `generations`, the `extra` options added
+/// and its log written to `log`; returns the log's header and rows.
+pub fn evolve(
+    dir: &Path,
+    id: &str,
+    population: &str,
+    generations: &str,
+    extra: &[&str],
+    log: &Path,
+) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut args = vec![
+        "--plugins-only",
+        "--plugins",
+        arg(dir),
+        "evolve",
+        "--species",
+        id,
+        "--population",
+        population,
+        "--generations",
+        generations,
+        "--log",
+        arg(log),
+    ];
+    args.extend(extra);
+    cet_ok(&args);
+    read_log(log)
+}
+
 /// Checks the plugin of `package` with `cet check-plugin`, evolves species
 /// `id` for 20 generations of 40 (with `duration` seconds per evaluation, or
 /// the species' default) and asserts that the mean score rose and each of
@@ -454,25 +484,8 @@ pub fn check_and_evolve(
     let dir = lib.parent().expect("the plugin lives in a folder");
     let tmp = tempfile::tempdir().expect("a scratch folder");
     let log = tmp.path().join(format!("{id}.csv"));
-    let mut args = vec![
-        "--plugins-only",
-        "--plugins",
-        arg(dir),
-        "evolve",
-        "--species",
-        id,
-        "--population",
-        "40",
-        "--generations",
-        "20",
-        "--log",
-        arg(&log),
-    ];
-    if let Some(d) = duration {
-        args.extend(["--duration", d]);
-    }
-    cet_ok(&args);
-    let (header, rows) = read_log(&log);
+    let extra = duration.map_or(vec![], |d| vec!["--duration", d]);
+    let (header, rows) = evolve(dir, id, "40", "20", &extra, &log);
     let mut expected: Vec<String> = ["generation", "mean", "best"]
         .into_iter()
         .map(str::to_owned)

@@ -9,7 +9,7 @@
 //! and for stick figure 2D mean head-up at least 0.6. And a drawn gesture
 //! is learnt: the mean gesture term rises over 20 generations.
 
-use cet_e2e::{arg, cet_ok, plugin, read_log};
+use cet_e2e::{arg, cet_ok, evolve, plugin};
 
 /// The species: package, id, and the evolution run that shows progress
 /// (population, generations: the standard run; the profile
@@ -74,39 +74,6 @@ const TARGETS: [Targets; 4] = [
     },
 ];
 
-/// Runs `cet evolve` of species `id` from the plugins in `dir` (`extra`
-/// options added) and returns its log's header and rows.
-fn evolve(
-    dir: &std::path::Path,
-    id: &str,
-    population: &str,
-    generations: usize,
-    seed: &str,
-    extra: &[&str],
-    log: &std::path::Path,
-) -> (Vec<String>, Vec<Vec<f64>>) {
-    let generations = generations.to_string();
-    let mut args = vec![
-        "--plugins-only",
-        "--plugins",
-        arg(dir),
-        "evolve",
-        "--species",
-        id,
-        "--population",
-        population,
-        "--generations",
-        &generations,
-        "--seed",
-        seed,
-        "--log",
-        arg(log),
-    ];
-    args.extend(extra);
-    cet_ok(&args);
-    read_log(log)
-}
-
 /// Evolves species `FIGURES[i]` once per seed of [`SEEDS`] and asserts that,
 /// averaged over the seeds, the last three generations tumble far less than
 /// generation 0 (random figures roll over two to seven turns in 10 s) and
@@ -122,7 +89,8 @@ fn evolution_breeds_upright_figures(i: usize) {
     let (mut first_flip, mut last_flip, mut first_mean, mut last_mean) = (0.0, 0.0, 0.0, 0.0);
     for seed in SEEDS {
         let log = tmp.path().join(format!("{id}-{seed}.csv"));
-        let (header, rows) = evolve(dir, id, population, generations, seed, &[], &log);
+        let g = generations.to_string();
+        let (header, rows) = evolve(dir, id, population, &g, &["--seed", seed], &log);
         assert_eq!(rows.len(), generations + 1, "{id}");
         let col = |name: &str| {
             header
@@ -232,6 +200,8 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
             for seed in SEEDS {
                 let log = tmp.path().join(format!("{algorithm}-{seed}.csv"));
                 let gesture = [
+                    "--seed",
+                    seed,
                     "--gesture",
                     arg(&stroke),
                     "--gesture-algorithm",
@@ -241,7 +211,7 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
                     "--weight",
                     "travel=0",
                 ];
-                let (header, rows) = evolve(dir, id, "100", 20, seed, &gesture, &log);
+                let (header, rows) = evolve(dir, id, "100", "20", &gesture, &log);
                 let col = header
                     .iter()
                     .position(|h| h == "mean_gesture")
