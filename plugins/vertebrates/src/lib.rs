@@ -38,8 +38,11 @@ use articulated::{
 use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
 /// The ground region (x by z) the camera frames at the start, and the size
-/// of the ground grid drawn around the figure.
-pub const GROUND: Bounds = Bounds::new(-2.5, -2.5, 2.5, 2.5);
+/// of the ground grid drawn around the figure: 3 units across, so the small
+/// animals evolution breeds (a body segment and a pair of legs, under a unit
+/// long) fill a good part of their window, and the largest (four segments
+/// of body and of limb) still fit.
+pub const GROUND: Bounds = Bounds::new(-1.5, -1.5, 1.5, 1.5);
 
 /// Every segment's length, body and limb alike (appendix A: "All segment
 /// lengths are set to be equal").
