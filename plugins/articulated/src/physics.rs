@@ -129,9 +129,9 @@ struct Contact {
     r: Vec3,
     /// The motor's velocity of the contact point, world frame.
     u: Vec3,
-    /// How a turn moves the contact vertically: `(ω × r).y = -ω · tip`,
-    /// with `tip = (r.z, 0, -r.x)`, the turn a unit vertical impulse there
-    /// gives the figure's angular momentum, negated.
+    /// `(r.z, 0, -r.x)`: minus the angular momentum `r × ŷ` a unit vertical
+    /// impulse at the contact gives the figure. A turn `ω` moves the contact
+    /// vertically at `(ω × r).y = -ω · tip`.
     tip: Vec3,
     /// The angular velocity a unit vertical impulse there gives the figure:
     /// `-I⁻¹ tip`.
