@@ -443,11 +443,12 @@ pub enum Sense {
 pub fn evolve(
     dir: &Path,
     id: &str,
-    population: &str,
-    generations: &str,
+    population: usize,
+    generations: usize,
     extra: &[&str],
     log: &Path,
 ) -> (Vec<String>, Vec<Vec<f64>>) {
+    let (population, generations) = (population.to_string(), generations.to_string());
     let mut args = vec![
         "--plugins-only",
         "--plugins",
@@ -456,9 +457,9 @@ pub fn evolve(
         "--species",
         id,
         "--population",
-        population,
+        &population,
         "--generations",
-        generations,
+        &generations,
         "--log",
         arg(log),
     ];
@@ -485,7 +486,7 @@ pub fn check_and_evolve(
     let tmp = tempfile::tempdir().expect("a scratch folder");
     let log = tmp.path().join(format!("{id}.csv"));
     let extra = duration.map_or(vec![], |d| vec!["--duration", d]);
-    let (header, rows) = evolve(dir, id, "40", "20", &extra, &log);
+    let (header, rows) = evolve(dir, id, 40, 20, &extra, &log);
     let mut expected: Vec<String> = ["generation", "mean", "best"]
         .into_iter()
         .map(str::to_owned)

@@ -14,11 +14,11 @@ use cet_e2e::{arg, cet_ok, evolve, plugin};
 /// The species: package, id, and the evolution run that shows progress
 /// (population, generations: the standard run; the profile
 /// optimises a little even in debug builds, so each run takes seconds).
-const FIGURES: [(&str, &str, &str, &str); 4] = [
-    ("species-figure2d", "figure2d", "100", "30"),
-    ("species-figure2d-morph", "figure2d-morph", "100", "30"),
-    ("species-figure3d-morph", "figure3d-morph", "100", "30"),
-    ("species-vertebrates", "vertebrates", "100", "30"),
+const FIGURES: [(&str, &str, usize, usize); 4] = [
+    ("species-figure2d", "figure2d", 100, 30),
+    ("species-figure2d-morph", "figure2d-morph", 100, 30),
+    ("species-figure3d-morph", "figure3d-morph", 100, 30),
+    ("species-vertebrates", "vertebrates", 100, 30),
 ];
 
 #[test]
@@ -85,12 +85,10 @@ fn evolution_breeds_upright_figures(i: usize) {
     let lib = plugin(package);
     let dir = lib.parent().expect("the plugin lives in a folder");
     let tmp = tempfile::tempdir().expect("a scratch folder");
-    let generations: usize = generations.parse().expect("a number");
     let (mut first_flip, mut last_flip, mut first_mean, mut last_mean) = (0.0, 0.0, 0.0, 0.0);
     for seed in SEEDS {
         let log = tmp.path().join(format!("{id}-{seed}.csv"));
-        let g = generations.to_string();
-        let (header, rows) = evolve(dir, id, population, &g, &["--seed", seed], &log);
+        let (header, rows) = evolve(dir, id, population, generations, &["--seed", seed], &log);
         assert_eq!(rows.len(), generations + 1, "{id}");
         let col = |name: &str| {
             header
@@ -211,7 +209,8 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
                     "--weight",
                     "travel=0",
                 ];
-                let (header, rows) = evolve(dir, id, "100", "20", &gesture, &log);
+                let (header, rows) = evolve(dir, id, 100, 20, &gesture, &log);
+                assert_eq!(rows.len(), 21, "{id}, {algorithm}, seed {seed}");
                 let col = header
                     .iter()
                     .position(|h| h == "mean_gesture")

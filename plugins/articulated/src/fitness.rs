@@ -26,11 +26,12 @@ pub mod term {
 /// The terms' stable ids, in manifest order.
 pub const IDS: [&str; term::COUNT] = ["travel", "head-up", "gesture", "flip", "head-bump"];
 
-/// The default weights: travel drives plain `cet evolve` towards locomotion
-/// and a drawn gesture counts as much; a turn of the whole body costs as
-/// much as a unit of travel, so walkers beat wheels (a walker's rocking
-/// costs a little, a roller's rolling a lot) while the user can still breed
-/// tumblers by lowering it; head bumps cost a little.
+/// The shared baseline of the weights: travel drives plain `cet evolve`
+/// towards locomotion and a drawn gesture counts as much; a turn of the
+/// whole body costs as much as a unit of travel; head bumps cost a little.
+/// Every species sets its own flip weight on top of it (3 to 5: at 1 their
+/// winners rolled), so a walker's rocking costs a little and a roller's
+/// rolling a lot, while the user can still breed tumblers by lowering it.
 pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05];
 
 /// The head counts as touching the ground below this height.

@@ -18,8 +18,9 @@ use std::f32::consts::TAU;
 use glam::Vec4;
 use phenotype_api::{GeneInfo, Genes};
 
-/// The range of every articulated species' base frequency gene, Hz: from a
-/// slow stroll to a brisk trot for a figure about a unit tall.
+/// The shared default range of the base frequency gene, Hz: from a slow
+/// stroll to a brisk trot for a figure about a unit tall (stick figure 2D
+/// and the Vertebrates step faster: they set their own).
 pub const FREQUENCY: (f32, f32) = (0.3, 1.5);
 
 /// The base frequency gene (id `frequency`, in Hz over [`FREQUENCY`]);
@@ -31,8 +32,8 @@ pub fn frequency_gene(drives: &str) -> GeneInfo {
         .doc(&format!("Base rhythm of {drives}: swings per second"))
 }
 
-/// The largest joint swing of every articulated species, degrees either
-/// side of rest.
+/// The shared default of the largest joint swing, degrees either side of
+/// rest (the Vertebrates and stick figure 2D's knees swing less).
 pub const MAX_AMPLITUDE_DEGREES: f32 = 60.0;
 
 /// A swing amplitude gene, 0 to [`MAX_AMPLITUDE_DEGREES`]: a bounded real
@@ -495,16 +496,28 @@ mod tests {
 
     #[test]
     fn a_swing_has_the_library_sine_and_cosine() {
-        for k in -400..=400 {
-            let x = k as f32 * 0.01;
-            let y = 0.3 - x * 0.5;
-            for ((s, c), v) in swing_sin_cos(x, y).into_iter().zip([x, y]) {
-                let (ls, lc) = libm::sincosf(v);
-                assert!(
-                    (s - ls).abs() < 3e-7 && (c - lc).abs() < 3e-7,
-                    "{v}: {s} {c}"
-                );
-            }
+        let close = |(s, c): (f32, f32), x: f32| {
+            let (ls, lc) = libm::sincosf(x);
+            assert!(
+                (s - ls).abs() < 3e-7 && (c - lc).abs() < 3e-7,
+                "{x}: {s} {c}"
+            );
+        };
+        // Each lane over the series' whole range, the other lane elsewhere.
+        for k in -1600..=1600 {
+            let x = k as f32 * 0.001;
+            let [a, b] = swing_sin_cos(x, 0.7);
+            close(a, x);
+            close(b, 0.7);
+            let [a, b] = swing_sin_cos(-0.3, x);
+            close(a, -0.3);
+            close(b, x);
+        }
+        // Beyond it, both lanes take the library's way.
+        for x in [1.7f32, -2.5, 3.1] {
+            let [a, b] = swing_sin_cos(x, 0.2);
+            close(a, x);
+            close(b, 0.2);
         }
         assert_eq!(swing_sin_cos(0.0, 0.0), [(0.0, 1.0); 2]);
     }

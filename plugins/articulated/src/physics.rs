@@ -173,7 +173,9 @@ fn mass_properties(plan: &Plan, now: &Pose, before: &Pose, inv_h: f32, mass: f32
         diagonal += mx * x + sd * d;
         off += Vec3A::new(mx.x, mx.x, mx.y) * Vec3A::new(x.y, x.z, x.z)
             + Vec3A::new(sd.x, sd.x, sd.y) * Vec3A::new(d.y, d.z, d.z);
-        // x × (x - x0) = x0 × x, and the same for d.
+        // x × (x - x0) = x0 × x, and the same for d. (In floats a limb that
+        // did not move leaves a rounding-sized momentum, about 1e-7 of its
+        // own; the tuned gaits rest on this form, so it stays.)
         momentum += x0.cross(mx) + d0.cross(sd);
     }
     let (dg, of) = (trace - diagonal, -off);

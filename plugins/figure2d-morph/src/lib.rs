@@ -54,7 +54,7 @@ pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 /// The default fitness weights: as the shared defaults, with a turn of the
 /// body costing five units of travel. Many legs make fast runners that rock
 /// as they go: at the shared weight 1 evolution bred rockers turning more
-/// than a turn in 10 s, and at 3 or 4 some populations still did (5: 14 of
+/// than a turn in 10 s, and at 3 or 4 some populations still did (5: 16 of
 /// seeds 1-16 under a turn with at least 3 units of travel). Raising travel
 /// or lowering flip breeds tumblers again.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05];

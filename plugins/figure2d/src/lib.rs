@@ -40,11 +40,12 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// The largest knee swing, degrees either side of straight: 40, less than
 /// the hips' 60. Wider knee swings mostly fold the legs under the figure;
 /// with them the population's mean travel at generation 30 reached 3 units
-/// on fewer runs (seeds 1-10: 5 of 10, against 9 of 10 at 40 degrees).
+/// on fewer runs (seeds 1-10: 5 of 10, against 9 of 10 at 40 degrees, with
+/// the physics of the time).
 pub const MAX_KNEE_DEGREES: f32 = 40.0;
 
 /// The base frequency's range, Hz: from a walk to a quick trot. Brisker
-/// than the other articulated species' (0.3 to 1.5 Hz): the evolved
+/// than the shared default (0.3 to 1.5 Hz): the evolved
 /// walkers of the wider range all climbed to its top, and the slow half
 /// bred shufflers.
 pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
@@ -53,8 +54,8 @@ pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
 /// head bumps 0.05. With flip at 1, fast gaits that rock and fall won
 /// (seeds 1-10 at generation 30: mean flip above 1 on three); at 3, mean
 /// travel is 3 units or more with flip at most 1 and head-up at least 0.6
-/// on 9 of seeds 1-10 and 6 of seeds 11-20 (seeds 1, 2, 3: travel 4.29,
-/// 4.23, 3.11; flip .53, .77, .55; head-up .90, .94, .94).
+/// on 7 of seeds 1-10 and 7 of seeds 11-20 (seeds 1, 2, 3: travel 3.06,
+/// 4.36, 3.92; flip .70, .57, .48; head-up .92, .87, .93).
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05];
 
 /// Gene indices, in genome order.

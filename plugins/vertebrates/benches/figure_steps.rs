@@ -26,10 +26,11 @@ fn steps_per_second(genomes: &[Vec<f32>]) -> f64 {
         }
         black_box(f.head());
     };
-    run(&genomes[0]); // warm-up
-                      // A fixed number of evaluations instead of three seconds: the same work
-                      // every run, to compare instruction counts (under `valgrind --tool=
-                      // callgrind`) where timings are too noisy.
+    // Warm-up.
+    run(&genomes[0]);
+    // A fixed number of evaluations instead of three seconds: the same work
+    // every run, to compare instruction counts (under `valgrind --tool=
+    // callgrind`) where timings are too noisy.
     let runs: Option<usize> = std::env::var("FIGURE_STEPS_RUNS")
         .ok()
         .and_then(|v| v.parse().ok());

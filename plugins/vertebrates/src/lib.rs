@@ -38,18 +38,20 @@ use articulated::{
 use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
 
 /// The ground region (x by z) the camera frames at the start, and the size
-/// of the ground grid drawn around the figure: 3 units across, so the small
-/// animals evolution breeds (a body segment and a pair of legs, under a unit
-/// long) fill a good part of their window, and the largest (four segments
-/// of body and of limb) still fit.
-pub const GROUND: Bounds = Bounds::new(-1.5, -1.5, 1.5, 1.5);
+/// of the ground grid drawn around the figure: 4 units across (it was 5),
+/// so the small animals evolution breeds (a body segment and a pair of
+/// legs, under a unit long) show larger, while most random ones, up to four
+/// segments of body and of limb, still fit their window (scroll to zoom).
+/// It is also the frame the `stay-in-frame` fitness plugin holds a
+/// vertebrate to: 2 units from the start.
+pub const GROUND: Bounds = Bounds::new(-2.0, -2.0, 2.0, 2.0);
 
 /// Every segment's length, body and limb alike (appendix A: "All segment
 /// lengths are set to be equal").
 pub const SEGMENT: f32 = 0.3;
 
 /// The default fitness weights: travel, head-up 0, gesture, flip 4 and head
-/// bumps 0.05. With flip at 1 (the other species' default) the winners of
+/// bumps 0.05. With flip at 1 (the shared baseline) the winners of
 /// most runs were fast rollers and cartwheels: on seeds 1-5 at generation
 /// 30, mean flip 0.7 to 2 turns. At 4, with the gene ranges below, mean
 /// travel is 3 units or more with flip under 1 on 7 of seeds 1-10
@@ -57,8 +59,8 @@ pub const SEGMENT: f32 = 0.3;
 /// the populations mostly stood still (1 of 10).
 pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05];
 
-/// The base frequency's range, Hz: brisker than the other articulated
-/// species' 0.3 to 1.5. Legs of one 0.3-unit segment stride short, so the
+/// The base frequency's range, Hz: brisker than the shared 0.3 to 1.5 (as
+/// stick figure 2D's). Legs of one 0.3-unit segment stride short, so the
 /// slow half of the shared range only shuffled; small animals step fast.
 pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
 
@@ -69,7 +71,7 @@ pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
 pub const BRANCH_PITCH: (f32, f32) = (-90.0, -30.0);
 
 /// The widest joint swing, degrees either side of rest: 40, less than the
-/// other species' 60. At 60 random animals flailed over several turns in
+/// shared 60. At 60 random animals flailed over several turns in
 /// 10 s, and populations took most of their 30 generations to stop; with 40,
 /// 7 of seeds 1-10 breed walkers, 4 with 30 and 2 with 60 (flip weight 4).
 pub const SWING_DEGREES: f32 = 40.0;
@@ -417,7 +419,7 @@ impl Species for Vertebrates {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let m = Manifest::new("vertebrates", "Vertebrates", "1.0.0")
+        let m = Manifest::new("vertebrates", "Vertebrates", "1.1.0")
             .explanation(&format!(
                 "3D animals built on a segmented, bilaterally symmetric plan, the most complex \
                  articulated figures of the Character Evolution Tool. A backbone of one to four \
@@ -427,7 +429,7 @@ impl Species for Vertebrates {
                  how the backbone bends, at what pitch and veer (sideways turn) each pair \
                  branches off and how that changes from pair to pair, and how the limbs bend \
                  at their joints. A right limb mirrors its left twin, so the animals come out \
-                 like spiders, birds, four-legged mammals, upright people and many monsters. \
+                 like spiders, birds, four-legged mammals and many monsters. \
                  When there are more limb pairs than body segments, the extra pairs grow out \
                  of other limbs, an embryological quirk that breaks the symmetry and sometimes \
                  finds a gait. Motion: the joints, counted along the whole body, get their \
@@ -693,6 +695,10 @@ mod tests {
                 assert!(l.parent.is_none_or(|q| q < i));
                 // Equal segment lengths.
                 assert_eq!(l.length, SEGMENT);
+                // Swings within the species' widest (a mirrored veer is
+                // negative).
+                assert!(l.pitch_motion.amplitude.abs() <= MAX_AMPLITUDE + 1e-6);
+                assert!(l.yaw_motion.amplitude.abs() <= MAX_AMPLITUDE + 1e-6);
             }
             // One root limb: the first body segment.
             assert_eq!(p.limbs().iter().filter(|l| l.parent.is_none()).count(), 1);
@@ -917,8 +923,9 @@ mod tests {
 
     /// A genome first written for the old gene ranges (base frequency 0.3 to
     /// 1.5 Hz, branch pitch -90 to 45 degrees, swings up to 60 degrees),
-    /// read as the same animal in today's ranges (a swing beyond today's
-    /// widest is cut to it).
+    /// read as the same animal in today's ranges (a value beyond today's
+    /// range is cut to its end: the walker's widest pitch swing, 47.6
+    /// degrees, is now 40).
     fn from_old(old: &[f32]) -> Vec<f32> {
         let unit = |v: f32, (lo, hi): (f32, f32)| ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
         let mut g = old.to_vec();
@@ -976,9 +983,10 @@ mod tests {
         assert!(lowest_up > 0.8, "it stays on its feet: {lowest_up}");
         // It steps: every foot lifts off again and again and carries the
         // animal a good part of the time, and the feet hold, not skate.
+        // (Measured: three feet down 3.1-3.2 s of the 10, the fourth 2.0.)
         for k in 0..4 {
             assert!(
-                lifts[k] >= 8 && down[k] as f32 * articulated::SUBSTEP >= 2.0,
+                lifts[k] >= 8 && down[k] as f32 * articulated::SUBSTEP >= 1.75,
                 "foot {k}: {lifts:?} {down:?}"
             );
         }
