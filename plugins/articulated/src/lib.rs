@@ -77,8 +77,8 @@ pub use fitness::{declare_fitness, declare_scan_genes, term, Tracker};
 pub use gesture::{GestureScorer, Scan};
 pub use kinematics::Pose;
 pub use motor::{
-    amplitude_gene, declare_series, frequency_gene, phase_gene, ratio_gene, Clock, Ratio, Series,
-    Sine, FREQUENCY,
+    amplitude_gene, amplitude_gene_to, declare_series, frequency_gene, frequency_gene_over,
+    phase_gene, ratio_gene, Clock, Ratio, Series, Sine, FREQUENCY,
 };
 pub use physics::{Body, Params};
 pub use plan::{Dim, Limb, Plan};

@@ -27,7 +27,12 @@ pub const FREQUENCY: (f32, f32) = (0.3, 1.5);
 /// `drives` says what it drives, for example "every joint". Read it with
 /// `genes.value(i)`.
 pub fn frequency_gene(drives: &str) -> GeneInfo {
-    GeneInfo::real("frequency", "Frequency", FREQUENCY.0, FREQUENCY.1)
+    frequency_gene_over(drives, FREQUENCY)
+}
+
+/// The same over a species' own range `(min, max)`, Hz.
+pub fn frequency_gene_over(drives: &str, (min, max): (f32, f32)) -> GeneInfo {
+    GeneInfo::real("frequency", "Frequency", min, max)
         .unit("Hz")
         .doc(&format!("Base rhythm of {drives}: swings per second"))
 }
@@ -40,7 +45,12 @@ pub const MAX_AMPLITUDE_DEGREES: f32 = 60.0;
 /// number in degrees (no swing and the widest swing are far apart, so it
 /// does not wrap). Read it with [`Genes::radians`].
 pub fn amplitude_gene(id: &str, label: &str) -> GeneInfo {
-    GeneInfo::real(id, label, 0.0, MAX_AMPLITUDE_DEGREES).unit("°")
+    amplitude_gene_to(id, label, MAX_AMPLITUDE_DEGREES)
+}
+
+/// The same up to a species' own widest swing, `max` degrees.
+pub fn amplitude_gene_to(id: &str, label: &str, max: f32) -> GeneInfo {
+    GeneInfo::real(id, label, 0.0, max).unit("°")
 }
 
 /// A phase gene: a full turn, 0 to 360 degrees, cyclic. Read it with

@@ -138,23 +138,21 @@ impl Species for Figure2d {
                  marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
-            .gene({
-                let mut g = articulated::frequency_gene("every joint");
-                (g.min, g.max) = FREQUENCY;
-                g
-            });
+            .gene(articulated::frequency_gene_over("every joint", FREQUENCY));
         for (id, label) in JOINTS {
             m = m
                 .gene({
-                    let mut g = articulated::amplitude_gene(
+                    let widest = if id.ends_with("knee") {
+                        MAX_KNEE_DEGREES
+                    } else {
+                        articulated::motor::MAX_AMPLITUDE_DEGREES
+                    };
+                    articulated::amplitude_gene_to(
                         &format!("{id}-amplitude"),
                         &format!("{label} amplitude"),
+                        widest,
                     )
-                    .doc("How far the joint swings either side of rest");
-                    if id.ends_with("knee") {
-                        g.max = MAX_KNEE_DEGREES;
-                    }
-                    g
+                    .doc("How far the joint swings either side of rest")
                 })
                 .gene(articulated::ratio_gene(
                     &format!("{id}-frequency"),

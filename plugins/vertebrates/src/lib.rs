@@ -325,11 +325,6 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
     })
 }
 
-/// A swing amplitude gene, 0 to [`SWING_DEGREES`].
-fn swing_gene(id: &str, label: &str) -> GeneInfo {
-    GeneInfo::real(id, label, 0.0, SWING_DEGREES).unit("°")
-}
-
 /// The ten morphology genes of appendix A, in its order. The joint
 /// angles are bounded (their ends are far apart in meaning), so they are
 /// real numbers in degrees, not cyclic angles.
@@ -442,11 +437,10 @@ impl Species for Vertebrates {
                 articulated::fitness::EXPLANATION
             ))
             .genes(morphology_genes())
-            .gene({
-                let mut g = articulated::frequency_gene("the pitch motions");
-                (g.min, g.max) = FREQUENCY;
-                g
-            })
+            .gene(articulated::frequency_gene_over(
+                "the pitch motions",
+                FREQUENCY,
+            ))
             .gene(articulated::ratio_gene(
                 "veer-frequency",
                 "Veer frequency",
@@ -459,13 +453,13 @@ impl Species for Vertebrates {
                 "pitch-amplitude",
                 "Pitch amplitude",
                 "pitch swing",
-                swing_gene,
+                |id, label| articulated::amplitude_gene_to(id, label, SWING_DEGREES),
             ))
             .genes(declare_series(
                 "veer-amplitude",
                 "Veer amplitude",
                 "veer swing",
-                swing_gene,
+                |id, label| articulated::amplitude_gene_to(id, label, SWING_DEGREES),
             ))
             .genes(declare_series(
                 "pitch-phase",
