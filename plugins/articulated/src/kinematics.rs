@@ -16,13 +16,12 @@ use crate::plan::{Dim, Plan};
 pub struct Pose {
     nodes: Vec<Vec3>,
     /// Per limb, its frame as a rotation matrix: its x axis is the limb's
-    /// direction. SIMD matrices, not quaternions: composing them and
-    /// reading the direction off them is what a step does most.
+    /// unit direction, start to end. SIMD matrices, not quaternions:
+    /// composing them and reading the direction off them is what a step
+    /// does most.
     frames: Vec<Mat3A>,
     /// Per limb, its midpoint relative to the centre of mass.
     mids: Vec<Vec3A>,
-    /// Per limb, its unit direction (start to end).
-    dirs: Vec<Vec3A>,
     root: Vec3,
     /// The distance of the node furthest from the centre of mass.
     radius: f32,
@@ -42,7 +41,6 @@ impl Pose {
             nodes: vec![Vec3::ZERO; plan.node_count()],
             frames: vec![Mat3A::IDENTITY; plan.limbs().len()],
             mids: vec![Vec3A::ZERO; plan.limbs().len()],
-            dirs: vec![Vec3A::X; plan.limbs().len()],
             root: Vec3::ZERO,
             radius: 0.0,
             phases: plan
@@ -80,7 +78,6 @@ impl Pose {
             .min(self.phases.len())
             .min(self.rests.len())
             .min(self.mids.len())
-            .min(self.dirs.len())
             .min(self.nodes.len().saturating_sub(1));
         if let Some(root) = self.nodes.first_mut() {
             *root = Vec3::ZERO;
@@ -108,15 +105,14 @@ impl Pose {
             // Hierarchical: a child's frame is its parent's frame turned by
             // the child's own joint (yaw about y, then pitch about z), so a
             // turning joint carries its subtree.
-            let frame = parent * joint_rotation(yaw, pitch);
-            let mut dir = Vec3::from(frame.x_axis);
+            let mut frame = parent * joint_rotation(yaw, pitch);
             if dim == Dim::Planar {
-                dir.z = 0.0;
+                // Exactly in the plane (0 already, but possibly -0).
+                frame.x_axis.z = 0.0;
             }
             let start = self.nodes[plan.start_node(i)];
-            let end = start + dir * limb.length;
+            let end = start + Vec3::from(frame.x_axis) * limb.length;
             self.frames[i] = frame;
-            self.dirs[i] = dir.into();
             self.nodes[i + 1] = end;
             // Limbs are uniform rods whose mass is their length.
             let mid = (start + end) * 0.5;
@@ -160,9 +156,10 @@ impl Pose {
         &self.mids
     }
 
-    /// Per limb, its unit direction from start to end, body frame.
-    pub fn dirs(&self) -> &[Vec3A] {
-        &self.dirs
+    /// Per limb, its unit direction from start to end, body frame (its
+    /// frame's x axis).
+    pub fn dirs(&self) -> impl Iterator<Item = Vec3A> + '_ {
+        self.frames.iter().map(|f| f.x_axis)
     }
 
     /// Limb `i`'s frame (its direction is the frame's x axis), body frame.

@@ -165,7 +165,7 @@ fn mass_properties(plan: &Plan, now: &Pose, before: &Pose, inv_h: f32, mass: f32
     let limbs = plan.limbs().iter();
     let now_limbs = now.mids().iter().zip(now.dirs());
     let before_limbs = before.mids().iter().zip(before.dirs());
-    for (limb, ((&x, &d), (&x0, &d0))) in limbs.zip(now_limbs.zip(before_limbs)) {
+    for (limb, ((&x, d), (&x0, d0))) in limbs.zip(now_limbs.zip(before_limbs)) {
         let m = limb.length;
         let spin = m * m * m / 12.0;
         let (mx, sd) = (x * m, d * spin);
@@ -441,14 +441,15 @@ impl Body {
         let fall = (-v.y).max(0.0) + omega.length() * self.next.radius() + p.max_push;
         let high = p.margin + fall * h;
         for (q, q0) in self.next.nodes().iter().zip(self.pose.nodes()) {
-            if self.position.y + up.dot(*q) >= high {
+            // The node's height: the world y of `rot * q`, one dot product.
+            let gap = self.position.y + up.dot(*q);
+            if gap >= high {
                 continue;
             }
             let r: Vec3 = (rot_a * Vec3A::from(*q)).into();
             // The motor's motion of the node, capped (rotating keeps its
             // length, so the cap applies in the body frame).
             let motion = ((*q - *q0) * inv_h).clamp_length_max(p.max_push);
-            let gap = self.position.y + r.y;
             // Speculative: a node that would go below the ground during this
             // step is a contact too, allowed to come down by its gap only.
             let coming = v.y + omega.cross(r).y + up.dot(motion);
