@@ -654,7 +654,10 @@ pub(super) fn handshake(host: &mut HostProcess, file: &Path) -> Result<Probed, L
         }),
         Ok(other) => Err(crashed(
             file,
-            format!("its host answered {other:?} instead of a manifest"),
+            format!(
+                "its host answered {} instead of a manifest",
+                super::stage::brief(&other)
+            ),
         )),
         Err(silence) => Err(crashed(
             file,

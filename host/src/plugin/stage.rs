@@ -384,6 +384,14 @@ struct Recipe {
     built_in: u64,
 }
 
+impl Recipe {
+    /// Whether it is built in the running child `epoch` (a stopped child
+    /// has advanced the epoch, so nothing counts as built in it).
+    fn built_in_child(&self, epoch: u64) -> bool {
+        self.built_in != 0 && self.built_in == epoch
+    }
+}
+
 /// What the stage knows of its phenotypes: locked only briefly, never while
 /// waiting for the child.
 #[derive(Default)]
@@ -393,7 +401,8 @@ struct Book {
     dead: HashMap<u64, Fault>,
     /// Dropped since the last message, built in the current child.
     forgotten: Vec<u64>,
-    /// Counts the children started.
+    /// Counts the children started and stopped: the running child's, or
+    /// one no phenotype is built in.
     epoch: u64,
 }
 
@@ -418,7 +427,7 @@ impl Book {
     /// it was dropped meanwhile), and the child drops it.
     fn kill(&mut self, handle: u64, fault: &Fault) {
         if let Some(r) = self.recipes.remove(&handle) {
-            if r.built_in != 0 && r.built_in == self.epoch {
+            if r.built_in_child(self.epoch) {
                 self.forgotten.push(handle);
             }
             self.dead.insert(handle, fault.clone());
@@ -550,6 +559,16 @@ impl Stage {
         Ok(())
     }
 
+    /// Stops the child ([`kill_child`]) and advances the epoch, so what was
+    /// built in it counts as unbuilt: a gesture for one of them then waits
+    /// for its next build instead of starting a child. Never called with
+    /// the book locked.
+    fn stop(&self, child: &mut Option<Running>) -> Option<Culprit> {
+        let culprit = kill_child(child);
+        self.book().epoch += 1;
+        culprit
+    }
+
     /// Sends `request` (after any pending forgets) and waits for the
     /// answer. On silence the child is stopped and the phenotype it was
     /// calling (read from the progress file) comes back with the silence.
@@ -594,8 +613,8 @@ impl Stage {
         });
         match outcome {
             Ok(Reply::Stage(reply)) => Ok(reply),
-            Ok(other) => Err((Silence::Garbled(brief(&other)), stop(child))),
-            Err(silence) => Err((silence, stop(child))),
+            Ok(other) => Err((Silence::Garbled(brief(&other)), self.stop(child))),
+            Err(silence) => Err((silence, self.stop(child))),
         }
     }
 
@@ -618,7 +637,7 @@ impl Stage {
             // when it is built.
             if let Call::SetGesture(g) = &call {
                 recipe.gesture = Some(g.clone());
-                if recipe.built_in == 0 || recipe.built_in != epoch {
+                if !recipe.built_in_child(epoch) {
                     return Ok(Answer::Done);
                 }
             }
@@ -725,7 +744,7 @@ impl Stage {
                 }
                 Ok(other) => {
                     let f = protocol_fault("step", &other);
-                    stop(&mut child);
+                    self.stop(&mut child);
                     for &i in &pending {
                         results[i] = Some(Err(f.clone()));
                     }
@@ -753,7 +772,7 @@ impl Stage {
         }
         // Nothing left to show: the child stops.
         if self.book().recipes.is_empty() {
-            stop(&mut child);
+            self.stop(&mut child);
         }
         results
             .into_iter()
@@ -773,9 +792,9 @@ impl Stage {
     pub fn forget(&self, handle: u64) {
         let empty = {
             let mut book = self.book();
-            let built = book.recipes.remove(&handle).map(|r| r.built_in);
+            let removed = book.recipes.remove(&handle);
             book.dead.remove(&handle);
-            if built.is_some_and(|e| e != 0 && e == book.epoch) {
+            if removed.is_some_and(|r| r.built_in_child(book.epoch)) {
                 book.forgotten.push(handle);
             }
             book.recipes.is_empty()
@@ -786,15 +805,15 @@ impl Stage {
                 Err(TryLockError::Poisoned(p)) => p.into_inner(),
                 Err(TryLockError::WouldBlock) => return,
             };
-            stop(&mut child);
+            self.stop(&mut child);
             self.book().forgotten.clear();
         }
     }
 }
 
 /// Kills the child and returns the phenotype it was calling, if any, and
-/// which call.
-fn stop(child: &mut Option<Running>) -> Option<Culprit> {
+/// which call. Use [`Stage::stop`], which also retires the child's epoch.
+fn kill_child(child: &mut Option<Running>) -> Option<Culprit> {
     let Running {
         process, progress, ..
     } = child.take()?;
