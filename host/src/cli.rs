@@ -329,7 +329,9 @@ pub struct EvolveArgs {
     /// Save the final population to this genotype file.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Write a CSV log here: `generation,mean,best,mean_<fitness id>...`.
+    /// Write a CSV log here: `generation,mean,best,mean_<fitness id>...`
+    /// (then `mean_novelty` when novelty is weighted), then
+    /// `best_<fitness id>...`: the best individual's own terms.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
 }
@@ -1395,6 +1397,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
             if settings.novelty_weight > 0.0 {
                 let _ = write!(header, ",mean_{}", novelty::ID);
             }
+            for f in manifest.fitness.iter() {
+                let _ = write!(header, ",best_{}", f.id);
+            }
             writeln!(w, "{header}").map_err(|e| format!("{}: {e}", path.display()))?;
             Some((path.clone(), w))
         }
@@ -1442,6 +1447,9 @@ fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, String> {
             }
             if settings.novelty_weight > 0.0 {
                 let _ = write!(row, ",{}", mean_novelty.map_or(String::new(), cell));
+            }
+            for t in &stats.best_terms {
+                let _ = write!(row, ",{}", cell(*t));
             }
             writeln!(w, "{row}").map_err(|e| format!("{}: {e}", path.display()))?;
         }

@@ -211,11 +211,20 @@ impl Evaluated {
         let mean_terms = (0..term_count)
             .map(|t| (ok.iter().map(|(v, _)| v[t] as f64).sum::<f64>() / n) as f32)
             .collect();
+        // The first of the best, as the genotype file's `best` picks it.
+        let best_terms = ok
+            .iter()
+            .fold(None::<&(Vec<f32>, f32)>, |b, o| match b {
+                Some(b) if b.1 >= o.1 => Some(b),
+                _ => Some(o),
+            })
+            .map_or_else(|| vec![f32::NAN; term_count], |(v, _)| v.clone());
         Stats {
             generation: self.generation,
             mean: mean as f32,
             best,
             mean_terms,
+            best_terms,
             faults: self.outcomes.len() - ok.len(),
         }
     }
@@ -232,6 +241,10 @@ pub struct Stats {
     pub best: f32,
     /// Mean raw value of each term, in manifest order.
     pub mean_terms: Vec<f32>,
+    /// The best individual's raw terms, in manifest order (NaN when every
+    /// evaluation faulted). Not saved with a session's fitness graph.
+    #[serde(default, skip_serializing)]
+    pub best_terms: Vec<f32>,
     /// Individuals whose evaluation failed.
     pub faults: usize,
 }

@@ -228,10 +228,16 @@ fn evolve_weights_novelty_like_any_fitness_function() {
         ],
     );
     let (header, rows) = cet_e2e::read_log(&log);
-    assert_eq!(header.last().unwrap(), "mean_novelty");
+    // After the means of the terms, before the best individual's terms.
+    let novelty = header
+        .iter()
+        .position(|h| h == "mean_novelty")
+        .expect("a novelty column");
+    assert_eq!(header[novelty - 1], "mean_space-filling");
+    assert_eq!(header[novelty + 1], "best_space-filling");
     assert!(rows
         .iter()
-        .all(|r| r.last().unwrap().is_finite() && *r.last().unwrap() > 0.0));
+        .all(|r| r[novelty].is_finite() && r[novelty] > 0.0));
     // The score includes it: mean score > the space-filling term alone.
     let plain = p.join("p.csv");
     run(

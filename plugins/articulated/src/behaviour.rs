@@ -10,8 +10,8 @@
 //! - airborne: the fraction of the time no point of the figure touched the
 //!   ground (hopping, bouncing).
 //!
-//! The feet are the figure's extremities (nodes with one limb) other than
-//! the head, in the rest shape ordered from the front (+x) back: the front
+//! The feet are the plan's ([`Plan::feet`]: unless the species names them,
+//! its extremities other than the head), in the rest shape ordered from the front (+x) back: the front
 //! half are the front feet, the rest the hind ones. A biped's front foot is
 //! the leg that stands forward at rest; a Vertebrate's front feet are its
 //! foremost limbs' tips (and a lone tail tip is a hind foot); a figure with
@@ -76,18 +76,11 @@ pub fn declare_descriptors(manifest: Manifest) -> Manifest {
 
 /// The front and hind feet of `plan` (see the module doc), as nodes.
 pub fn feet(plan: &Plan) -> (Vec<usize>, Vec<usize>) {
-    let mut degree = vec![0u32; plan.node_count()];
-    for i in 0..plan.limbs().len() {
-        degree[plan.start_node(i)] += 1;
-        degree[plan.end_node(i)] += 1;
-    }
     let rest = Pose::new(&plan.still());
     // Forward first; positions a rounding error apart (mirror twins) count
     // as level, and then the earlier node comes first.
     let forward = |n: usize| -(rest.nodes()[n].x * 1e4).round() as i64;
-    let mut extremities: Vec<usize> = (0..plan.node_count())
-        .filter(|&n| degree[n] == 1 && n != plan.head())
-        .collect();
+    let mut extremities = plan.feet();
     extremities.sort_by_key(|&n| (forward(n), n));
     let hind = extremities.split_off(extremities.len().div_ceil(2));
     (extremities, hind)

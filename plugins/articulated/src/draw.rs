@@ -27,6 +27,32 @@ const GROUND_LINE: Rgba = Rgba::rgb(120, 110, 95);
 const GRID_LINE: Rgba = Rgba::new(110, 110, 120, 160);
 const SHADOW: Rgba = Rgba::new(0, 0, 0, 70);
 const START: Rgba = Rgba::rgb(200, 70, 60);
+/// A planted footprint's colour (drawn with an alpha by age).
+pub const PRINT: Rgba = Rgba::rgb(60, 50, 40);
+/// A slid footprint's colour.
+pub const SKID: Rgba = Rgba::rgb(205, 60, 40);
+
+/// A stance that slid less than this (units) is drawn as a planted dot.
+const PLANTED: f32 = 0.03;
+
+/// Each footprint as (from, to, alpha), oldest first: from and to are the
+/// world (x, z) where the stance began and ended.
+fn footprints(figure: &Figure) -> impl Iterator<Item = ([f32; 2], [f32; 2], u8)> + '_ {
+    let prints = figure.gait().prints();
+    let n = figure.gait().prints().count().max(1) as f32;
+    prints.enumerate().map(move |(k, p)| {
+        let alpha = (40.0 + 120.0 * (k as f32 + 1.0) / n) as u8;
+        ([p.from.x, p.from.y], [p.to.x, p.to.y], alpha)
+    })
+}
+
+/// The colour of a footprint from `a` to `b` with this alpha, and whether
+/// it slid.
+fn print_colour(a: [f32; 2], b: [f32; 2], alpha: u8) -> (Rgba, bool) {
+    let slid = (a[0] - b[0]).hypot(a[1] - b[1]) >= PLANTED;
+    let c = if slid { SKID } else { PRINT };
+    (Rgba::new(c.r, c.g, c.b, alpha), slid)
+}
 
 /// Draws a 2D figure in plane coordinates.
 pub fn plane(figure: &Figure, out: &mut DrawList) {
@@ -43,6 +69,22 @@ pub fn plane(figure: &Figure, out: &mut DrawList) {
         let x = k as f32 * TICK - cam;
         let len = if k % 4 == 0 { depth } else { 0.5 * depth };
         out.line([x, 0.0], [x, -len], GROUND_LINE, 0.01);
+    }
+    // Footprints just under the ground line, inside the band.
+    let y = -0.025;
+    for (a, b, alpha) in footprints(figure) {
+        let (c, slid) = print_colour(a, b, alpha);
+        let (lo, hi) = (style.bounds.min_x, style.bounds.max_x);
+        let (xa, xb) = (a[0] - cam, b[0] - cam);
+        if xa.max(xb) < lo || xa.min(xb) > hi {
+            continue;
+        }
+        if slid {
+            out.line([xa.clamp(lo, hi), y], [xb.clamp(lo, hi), y], c, 0.012);
+        }
+        if (lo..=hi).contains(&xa) {
+            out.disc([xa, y], 0.015, c);
+        }
     }
     let flag = figure.start().x - cam;
     if flag >= b.min_x && flag <= b.max_x {
@@ -88,6 +130,23 @@ pub fn space(figure: &Figure, out: &mut DrawList) {
     let m = 0.12;
     out.line3([s.x - m, 0.0, s.z], [s.x + m, 0.0, s.z], START, 0.015);
     out.line3([s.x, 0.0, s.z - m], [s.x, 0.0, s.z + m], START, 0.015);
+    for (a, b, alpha) in footprints(figure) {
+        let (c, slid) = print_colour(a, b, alpha);
+        if slid {
+            out.line3([a[0], 0.003, a[1]], [b[0], 0.003, b[1]], c, 0.01);
+        }
+        out.polygon3(
+            (0..6).map(|k| {
+                let t = k as f32 * std::f32::consts::TAU / 6.0;
+                [
+                    a[0] + 0.025 * libm::cosf(t),
+                    0.003,
+                    a[1] + 0.025 * libm::sinf(t),
+                ]
+            }),
+            c,
+        );
+    }
     // The shadow: every limb flattened onto the ground, just above it.
     let flat = |p: Vec3| [p.x, 0.002, p.z];
     for i in 0..plan.limbs().len() {

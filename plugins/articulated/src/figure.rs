@@ -13,6 +13,7 @@ use phenotype_api::{
 
 use crate::behaviour::{self, Behaviour};
 use crate::fitness::{self, term, Tracker};
+use crate::gait::Gait;
 use crate::gesture::{GestureScorer, Scan};
 use crate::physics::{Body, Params};
 use crate::plan::{Dim, Plan};
@@ -66,7 +67,7 @@ impl Style {
 }
 
 /// Appends what every articulated species declares after its own genes:
-/// the two motion scanning genes, the five fitness functions with weights
+/// the two motion scanning genes, the shared fitness functions with weights
 /// `w` (see [`fitness::declare_fitness`]), the four behaviour descriptors
 /// ([`behaviour::declare_descriptors`]), and the capabilities a [`Figure`]
 /// has: a head for the gesture tool and a skeleton.
@@ -87,6 +88,7 @@ pub struct Figure {
     pending: f32,
     tracker: Tracker,
     behaviour: Behaviour,
+    gait: Gait,
     rig: Rig,
     scorer: GestureScorer,
     camera: f32,
@@ -122,6 +124,7 @@ impl Figure {
             pending: 0.0,
             tracker,
             behaviour: Behaviour::new(&plan),
+            gait: Gait::new(&plan),
             rig: Rig::new(&plan),
             scorer: GestureScorer::new(scan, GESTURE_SCALE),
             camera: start.x,
@@ -173,6 +176,7 @@ impl Figure {
             self.plan.reach(self.plan.head()),
         );
         self.behaviour.restart();
+        self.gait.restart();
     }
 
     /// The body plan.
@@ -198,6 +202,11 @@ impl Figure {
     /// The behaviour descriptors' bookkeeping.
     pub fn behaviour(&self) -> &Behaviour {
         &self.behaviour
+    }
+
+    /// The gait measures: feet, slip, drag, heading, footprints.
+    pub fn gait(&self) -> &Gait {
+        &self.gait
     }
 
     /// The skeleton's rest shape.
@@ -256,6 +265,8 @@ impl Figure {
             SUBSTEP,
         );
         self.behaviour.observe(self.body.nodes(), SUBSTEP);
+        self.gait
+            .observe(self.body.nodes(), self.body.position(), SUBSTEP);
         let view = self.to_view(head);
         self.scorer.observe(point(view), SUBSTEP);
     }
@@ -285,14 +296,20 @@ impl Figure {
         self.to_view(self.head_world())
     }
 
-    /// The five fitness terms, in [`term`] order.
-    pub fn terms(&self) -> [f32; term::COUNT] {
-        let mut t = [0.0; term::COUNT];
+    /// Every fitness term, in [`term`] order (the heading last: a species
+    /// without a front does not declare it, and the host never asks for
+    /// it).
+    pub fn terms(&self) -> [f32; term::ALL] {
+        let mut t = [0.0; term::ALL];
         t[term::TRAVEL] = self.tracker.travel();
         t[term::HEAD_UP] = self.tracker.head_up();
         t[term::GESTURE] = self.scorer.score();
         t[term::FLIP] = self.tracker.flip();
         t[term::HEAD_BUMP] = self.tracker.head_bumps() as f32;
+        t[term::FOOT_SLIP] = self.gait.median_slip();
+        t[term::DRAG] = self.gait.drag();
+        t[term::STEPPING] = self.gait.stepping_share();
+        t[term::HEADING] = self.gait.heading().unwrap_or(0.0);
         t.map(|v| if v.is_finite() { v } else { 0.0 })
     }
 

@@ -1,5 +1,7 @@
-//! The five fitness functions every articulated species shares (thesis
-//! section 4, "The Darwin Level"), their bookkeeping, and the manifest
+//! The fitness functions every articulated species shares: the thesis' five
+//! (section 4, "The Darwin Level"), the three gait terms that tell a walker
+//! that steps from one that skates or drags (see [`crate::gait`]), and the
+//! heading of a figure with a front; their bookkeeping, and the manifest
 //! entries that declare them and the two motion scanning genes.
 
 use std::f32::consts::TAU;
@@ -19,12 +21,37 @@ pub mod term {
     pub const FLIP: usize = 3;
     /// `head-bump`: penalty, number of head contacts with the ground.
     pub const HEAD_BUMP: usize = 4;
-    /// Number of terms.
-    pub const COUNT: usize = 5;
+    /// `foot-slip`: penalty, the median over the feet that touched the
+    /// ground of the distance each slid while down, units.
+    pub const FOOT_SLIP: usize = 5;
+    /// `drag`: penalty, share of the time a part that is not a foot lay on
+    /// the ground.
+    pub const DRAG: usize = 6;
+    /// `stepping`: reward, share of the feet that step.
+    pub const STEPPING: usize = 7;
+    /// Number of terms every articulated species declares (the length of
+    /// its weights).
+    pub const COUNT: usize = 8;
+    /// `heading`: reward, share of the travel that went the way the figure
+    /// faces; declared only by species whose figures have a front
+    /// ([`super::declare_front`]).
+    pub const HEADING: usize = 8;
+    /// Number of terms with the heading.
+    pub const ALL: usize = 9;
 }
 
-/// The terms' stable ids, in manifest order.
-pub const IDS: [&str; term::COUNT] = ["travel", "head-up", "gesture", "flip", "head-bump"];
+/// The terms' stable ids, in manifest order (the heading's last).
+pub const IDS: [&str; term::ALL] = [
+    "travel",
+    "head-up",
+    "gesture",
+    "flip",
+    "head-bump",
+    "foot-slip",
+    "drag",
+    "stepping",
+    "heading",
+];
 
 /// The shared baseline of the weights: travel drives plain `cet evolve`
 /// towards locomotion and a drawn gesture counts as much; a turn of the
@@ -32,7 +59,12 @@ pub const IDS: [&str; term::COUNT] = ["travel", "head-up", "gesture", "flip", "h
 /// Every species sets its own flip weight on top of it (3 to 5: at 1 their
 /// winners rolled), so a walker's rocking costs a little and a roller's
 /// rolling a lot, while the user can still breed tumblers by lowering it.
-pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05];
+///
+/// The gait terms: a unit of foot slip costs what a unit of travel earns,
+/// so a skater's travel is worth nothing and a walker keeps what its
+/// planted feet pushed it; lying on the ground the whole time costs three
+/// units; a figure all of whose feet step earns one.
+pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05, 1.0, 3.0, 1.0];
 
 /// The head counts as touching the ground below this height.
 pub const HEAD_TOUCH: f32 = 0.02;
@@ -60,8 +92,8 @@ pub const EXPLANATION: &str = "Five fitness functions can drive automatic evolut
     match. The physics is qualitative: gravity, momentum, friction and damping act on a body that \
     only its own joints can bend; the ground changes only its overall velocity and spin.";
 
-/// Appends the five fitness functions with these default weights (usually
-/// [`DEFAULT_WEIGHTS`]).
+/// Appends the shared fitness functions (all but the heading) with these
+/// default weights (usually [`DEFAULT_WEIGHTS`]).
 pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
     manifest
         .fitness(FitnessInfo::reward(
@@ -95,6 +127,42 @@ pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
             w[term::HEAD_BUMP],
             "Number of times the head hit the ground",
         ))
+        .fitness(FitnessInfo::penalty(
+            IDS[term::FOOT_SLIP],
+            "Foot slip",
+            w[term::FOOT_SLIP],
+            "How far the feet slid along the ground while they were down (the median over the \
+             feet that touched it), in units: 0 for feet that plant and step, about the travel \
+             for feet that skate",
+        ))
+        .fitness(FitnessInfo::penalty(
+            IDS[term::DRAG],
+            "Drag",
+            w[term::DRAG],
+            "Share of the time a part that is not a foot (a knee, the body, a tail, the head) lay \
+             on the ground: 0 to 1",
+        ))
+        .fitness(FitnessInfo::reward(
+            IDS[term::STEPPING],
+            "Stepping",
+            w[term::STEPPING],
+            "Share of the feet that step: that lift off the ground at least once every two \
+             seconds, 0 to 1",
+        ))
+}
+
+/// Appends the heading reward with this default weight, for a species
+/// whose figures have a front (every plan it builds calls
+/// [`crate::Plan::set_front`]). Call it after [`declare_fitness`] (or
+/// [`crate::declare_figure`]): it is the last term.
+pub fn declare_front(manifest: Manifest, weight: f32) -> Manifest {
+    manifest.fitness(FitnessInfo::reward(
+        IDS[term::HEADING],
+        "Heading",
+        weight,
+        "Share of the travel that went the way the figure faces (within 45 degrees of it), \
+         0 to 1",
+    ))
 }
 
 /// Appends the two motion scanning genes (read them with
@@ -235,10 +303,16 @@ mod tests {
             DEFAULT_WEIGHTS,
         ));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
-        assert_eq!(ids, IDS);
+        assert_eq!(ids, IDS[..term::COUNT]);
+        let fronted = declare_front(m.clone(), 2.0);
+        assert_eq!(fronted.fitness[term::HEADING].id.as_str(), "heading");
+        assert_eq!(fronted.validate(), Ok(()));
         assert_eq!(m.fitness[term::TRAVEL].sense.sign(), Some(1.0));
         assert_eq!(m.fitness[term::FLIP].sense.sign(), Some(-1.0));
         assert_eq!(m.fitness[term::HEAD_BUMP].sense.sign(), Some(-1.0));
+        assert_eq!(m.fitness[term::FOOT_SLIP].sense.sign(), Some(-1.0));
+        assert_eq!(m.fitness[term::DRAG].sense.sign(), Some(-1.0));
+        assert_eq!(m.fitness[term::STEPPING].sense.sign(), Some(1.0));
         assert_eq!(m.genes[1].id.as_str(), "scan-delay");
         assert_eq!(m.genes[2].id.as_str(), "scan-rate");
         assert_eq!(m.validate(), Ok(()));

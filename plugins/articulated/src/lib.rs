@@ -15,8 +15,10 @@
 //!   responses to the ground;
 //! - [`gesture`]: the gesture reward's two comparisons and the two motion
 //!   scanning genes;
-//! - [`fitness`]: the five shared fitness functions and their manifest
+//! - [`fitness`]: the shared fitness functions and their manifest
 //!   entries;
+//! - [`gait`]: how the feet meet the ground (duty factor, lift-offs, slip,
+//!   drag, heading) and the footprints drawn under a figure;
 //! - [`behaviour`]: the four behaviour descriptors (feet on the ground, head
 //!   height, time in the air) accumulated as the figure moves;
 //! - [`skeleton`]: the figure as a skeleton and its pose, for animation
@@ -64,6 +66,7 @@ pub mod checks;
 pub mod draw;
 pub mod figure;
 pub mod fitness;
+pub mod gait;
 pub mod gesture;
 pub mod kinematics;
 pub mod motor;
@@ -73,7 +76,8 @@ pub mod skeleton;
 
 pub use behaviour::Behaviour;
 pub use figure::{declare_figure, Figure, Style, SUBSTEP};
-pub use fitness::{declare_fitness, declare_scan_genes, term, Tracker};
+pub use fitness::{declare_fitness, declare_front, declare_scan_genes, term, Tracker};
+pub use gait::Gait;
 pub use gesture::{GestureScorer, Scan};
 pub use kinematics::Pose;
 pub use motor::{

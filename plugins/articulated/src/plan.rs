@@ -87,6 +87,12 @@ pub struct Plan {
     names: Vec<String>,
     /// The skeleton's root joint's name.
     root_name: String,
+    /// The nodes that are feet, when the species names them (see
+    /// [`Plan::feet`]).
+    feet: Option<Vec<usize>>,
+    /// The nodes from the back to the front of a figure that has a front
+    /// (see [`Plan::front`]).
+    front: Option<(usize, usize)>,
 }
 
 /// The suffix of the joint at the free end of a limb nothing grows from
@@ -108,6 +114,8 @@ impl Plan {
             head: 0,
             names: Vec::new(),
             root_name: "root".into(),
+            feet: None,
+            front: None,
         }
     }
 
@@ -204,6 +212,58 @@ impl Plan {
         }
         self.head = node;
         Ok(())
+    }
+
+    /// Names the feet: the nodes the figure is meant to stand and step on
+    /// (the gait measures and the feet descriptors follow them; every other
+    /// node on the ground drags). Refused if one is not a node or is the
+    /// head. Unless set, the feet are the extremities (nodes with one limb)
+    /// other than the head.
+    pub fn set_feet(&mut self, feet: &[usize]) -> Result<(), String> {
+        if let Some(&bad) = feet
+            .iter()
+            .find(|&&n| n >= self.node_count() || n == self.head)
+        {
+            return Err(format!("node {bad} cannot be a foot"));
+        }
+        let mut feet = feet.to_vec();
+        feet.sort_unstable();
+        feet.dedup();
+        self.feet = Some(feet);
+        Ok(())
+    }
+
+    /// The feet (see [`Plan::set_feet`]), in node order.
+    pub fn feet(&self) -> Vec<usize> {
+        if let Some(feet) = &self.feet {
+            return feet.clone();
+        }
+        let mut degree = vec![0u32; self.node_count()];
+        for i in 0..self.limbs.len() {
+            degree[self.start_node(i)] += 1;
+            degree[self.end_node(i)] += 1;
+        }
+        (0..self.node_count())
+            .filter(|&n| degree[n] == 1 && n != self.head)
+            .collect()
+    }
+
+    /// Gives the figure a front: it faces the way from node `back` to node
+    /// `front` (horizontally), as a Vertebrate faces along its backbone
+    /// towards its head. The heading measure follows it.
+    pub fn set_front(&mut self, back: usize, front: usize) -> Result<(), String> {
+        let n = self.node_count();
+        if back >= n || front >= n || back == front {
+            return Err(format!("nodes {back} and {front} cannot give a front"));
+        }
+        self.front = Some((back, front));
+        Ok(())
+    }
+
+    /// The (back, front) nodes of a figure with a front (see
+    /// [`Plan::set_front`]).
+    pub fn front(&self) -> Option<(usize, usize)> {
+        self.front
     }
 
     /// 2D or 3D.

@@ -57,7 +57,7 @@ pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 /// than a turn in 10 s, and at 3 or 4 some populations still did (5: 16 of
 /// seeds 1-16 under a turn with at least 3 units of travel). Raising travel
 /// or lowering flip breeds tumblers again.
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05];
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05, 0.0, 0.0, 0.0];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -329,7 +329,7 @@ mod tests {
         assert_eq!(m.gene_index("splay"), Some(gene::AMPLITUDE - 1));
         assert_eq!(m.gene_index("segment2-angle"), Some(gene::SPLAY - 1));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
-        assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        assert_eq!(ids, articulated::fitness::IDS[..term::COUNT]);
         let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
         assert_eq!(weights, WEIGHTS);
         assert_eq!(m.view.kind, phenotype_api::ViewKind::PLANE);

@@ -56,7 +56,7 @@ pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
 /// travel is 3 units or more with flip at most 1 and head-up at least 0.6
 /// on 7 of seeds 1-10 and 7 of seeds 11-20 (seeds 1, 2, 3: travel 3.06,
 /// 4.36, 3.92; flip .70, .57, .48; head-up .92, .87, .93).
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05];
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.0, 0.0, 0.0];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -182,7 +182,7 @@ export_species!(Figure2d);
 mod tests {
     use super::*;
     use articulated::{checks, term, SUBSTEP};
-    use phenotype_api::{testing, Capabilities, GeneKind, Phenotype, Rng};
+    use phenotype_api::{testing, Capabilities, DrawList, GeneKind, Phenotype, Rng};
 
     /// Genes for given sines (amplitude as a fraction of the maximum,
     /// ratio gene, phase gene), frequency gene, scan delay 0 and rate 1.
@@ -241,7 +241,7 @@ mod tests {
         assert_eq!(m.gene_index("scan-rate"), Some(gene::SCAN + 1));
         assert_eq!(m.gene_index("right-knee-phase"), Some(12));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
-        assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        assert_eq!(ids, articulated::fitness::IDS[..term::COUNT]);
         assert_eq!(m.fitness[term::TRAVEL].default_weight, 1.0);
         assert_eq!(m.view.kind, phenotype_api::ViewKind::PLANE);
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
@@ -356,39 +356,59 @@ mod tests {
     #[test]
     fn alternating_legs_walk_upright_and_a_still_figure_does_not_move() {
         let mut w = figure(&stepper());
-        // Per foot (nodes 3 and 5): time on the ground, how far it slid
-        // there, and how often it lifted off.
-        let (mut down, mut slid, mut lifts) = ([0.0f32; 2], [0.0f32; 2], [0u32; 2]);
-        let mut last = [None::<f32>; 2];
         for _ in 0..1200 {
             w.advance(SUBSTEP);
-            for (k, node) in [3, 5].into_iter().enumerate() {
-                let p = w.body().nodes()[node];
-                if p.y < 0.003 {
-                    down[k] += SUBSTEP;
-                    slid[k] += last[k].map_or(0.0, |x| (p.x - x).abs());
-                    last[k] = Some(p.x);
-                } else {
-                    lifts[k] += u32::from(last[k].is_some());
-                    last[k] = None;
-                }
-            }
         }
         let t = w.terms();
         assert!(t[term::TRAVEL] > 3.0, "{t:?}");
         assert!(t[term::FLIP] < 0.25, "{t:?}");
         assert!(t[term::HEAD_UP] > 0.9 && t[term::HEAD_BUMP] == 0.0, "{t:?}");
-        // It steps: both feet lift off again and again, each carries the
-        // figure for a good part of the time, and they hold, not skate.
-        for k in 0..2 {
+        // It steps: both feet (nodes 3 and 5) lift off again and again,
+        // each carries the figure for a good part of the time, and they
+        // hold, not skate; nothing but the feet touches the ground.
+        let g = w.gait();
+        assert_eq!(g.feet().iter().map(|f| f.node).collect::<Vec<_>>(), [3, 5]);
+        for (k, foot) in g.feet().iter().enumerate() {
             assert!(
-                lifts[k] >= 8 && down[k] > 2.0,
-                "foot {k}: {lifts:?} {down:?}"
+                foot.lift_offs() >= 8 && g.duty(k) > 0.2 && g.stepping(k),
+                "foot {k}: {foot:?}, duty {}",
+                g.duty(k)
             );
         }
-        assert!(
-            slid[0] + slid[1] < 0.5 * t[term::TRAVEL],
-            "slid {slid:?} {t:?}"
+        // (Measured: each foot slides 0.28 of the travel while down, when
+        // down means within 0.02 of the ground: the feet skim low.)
+        assert!(t[term::FOOT_SLIP] < 0.35 * t[term::TRAVEL], "{t:?}");
+        assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
+        assert!(t[term::DRAG] < 0.01, "{t:?}");
+        // Its footprints are on the ground, under the ground line: stances
+        // of both feet, each drawn as a red streak, since each slides a
+        // little (measured: 0.06-0.08 units a stance for one foot, 0.24-0.38
+        // for the other).
+        let mut out = DrawList::new();
+        w.draw(&mut out);
+        let ground = |rgb: Rgba| {
+            out.commands()
+                .iter()
+                .filter(|c| (c.color.r, c.color.g, c.color.b) == (rgb.r, rgb.g, rgb.b))
+                .filter(|c| {
+                    out.points_of(c)
+                        .is_some_and(|p| p.iter().all(|p| p.y < 0.0))
+                })
+                .count()
+        };
+        let (skids, planted) = (
+            ground(articulated::draw::SKID),
+            ground(articulated::draw::PRINT),
+        );
+        // (Measured: 11 red marks in the 3-unit view, a streak and a dot
+        // each for the stances in it, the oldest dot out of the view.)
+        assert!(skids >= 8 && planted == 0, "{skids} {planted}");
+        assert_eq!(
+            g.prints()
+                .map(|p| p.foot)
+                .collect::<std::collections::BTreeSet<_>>()
+                .len(),
+            2
         );
 
         let mut still = figure(&genes(0.5, [(0.0, 0.5, 0.0); 4]));

@@ -63,7 +63,7 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// shuffled on feet that never left the ground (a still body costs no flip);
 /// holding the head up favours figures that stand on their legs and step.
 /// Raising travel or lowering flip breeds tumblers again.
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05];
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.0, 0.0, 0.0];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -371,7 +371,7 @@ mod tests {
         assert_eq!(m.gene_index("yaw-phase-high"), Some(gene::SCAN - 1));
         assert_eq!(m.gene_index("scan-rate"), Some(gene::SCAN + 1));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
-        assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        assert_eq!(ids, articulated::fitness::IDS[..term::COUNT]);
         let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
         assert_eq!(weights, WEIGHTS);
         assert_eq!(m.view.kind, phenotype_api::ViewKind::SPACE);

@@ -57,7 +57,10 @@ pub const SEGMENT: f32 = 0.3;
 /// travel is 3 units or more with flip under 1 on 7 of seeds 1-10
 /// (seeds 1, 2, 3: travel 3.79, 4.32, 3.93; flip 0.11, 0.13, 0.59). At 5
 /// the populations mostly stood still (1 of 10).
-pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05];
+pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 0.0, 0.0, 0.0];
+
+/// The heading's default weight.
+pub const HEADING_WEIGHT: f32 = 0.0;
 
 /// The base frequency's range, Hz: brisker than the shared 0.3 to 1.5 (as
 /// stick figure 2D's). Legs of one 0.3-unit segment stride short, so the
@@ -271,6 +274,7 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
     // The limb pairs: pair k on the rear end of body segment k, or, when the
     // body is too short, on the left limb of pair k - body_segments.
     let mut first_left = Vec::with_capacity(limb_pairs);
+    let mut feet = Vec::with_capacity(2 * limb_pairs);
     for k in 0..limb_pairs {
         let host = if k < body_segments {
             spine[k]
@@ -313,9 +317,14 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
                 }
             }
         }
+        feet.extend(parents.map(|limb| plan.end_node(limb)));
     }
     // The head: the front end of the backbone.
     plan.set_head(0)?;
+    // It stands on its limbs' tips (a backbone's end is a tail, not a foot)
+    // and faces along its first body segment, towards the head.
+    plan.set_feet(&feet)?;
+    plan.set_front(plan.end_node(spine[0]), 0)?;
     Ok(Vertebrate {
         plan,
         roles,
@@ -414,7 +423,7 @@ impl Species for Vertebrates {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let m = Manifest::new("vertebrates", "Vertebrates", "1.1.0")
+        let m = Manifest::new("vertebrates", "Vertebrates", "1.2.0")
             .explanation(&format!(
                 "3D animals built on a segmented, bilaterally symmetric plan, the most complex \
                  articulated figures of the Character Evolution Tool. A backbone of one to four \
@@ -485,7 +494,7 @@ impl Species for Vertebrates {
                 "veer on/off switch (on from 0.5)",
                 switch,
             ));
-        declare_figure(m, WEIGHTS)
+        articulated::declare_front(declare_figure(m, WEIGHTS), HEADING_WEIGHT)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -584,7 +593,7 @@ mod tests {
             assert_eq!(m.gene_index(id), Some(at), "{id}");
         }
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
-        assert_eq!(ids, ["travel", "head-up", "gesture", "flip", "head-bump"]);
+        assert_eq!(ids, articulated::fitness::IDS);
         assert_eq!(m.view.kind, phenotype_api::ViewKind::SPACE);
     }
 
@@ -943,29 +952,10 @@ mod tests {
             front.iter().chain(hind).copied().collect()
         };
         assert_eq!(feet, [3, 4, 5, 6]);
-        // Per foot: time on the ground, how far it slid there, and how
-        // often it lifted off.
-        // Time down counted in substeps: a float sum of 1/120s drifts.
-        let (mut down, mut slid, mut lifts) = ([0u32; 4], [0.0f32; 4], [0u32; 4]);
-        let mut last = [None::<glam::Vec3>; 4];
         let mut lowest_up = 1.0f32;
         for _ in 0..1200 {
             q.advance(articulated::SUBSTEP);
             lowest_up = lowest_up.min((q.body().orientation() * glam::Vec3::Y).y);
-            for (k, &node) in feet.iter().enumerate() {
-                let p = q.body().nodes()[node];
-                if p.y < 0.003 {
-                    down[k] += 1;
-                    slid[k] += last[k].map_or(0.0, |x| {
-                        let d = p - x;
-                        (d.x * d.x + d.z * d.z).sqrt()
-                    });
-                    last[k] = Some(p);
-                } else {
-                    lifts[k] += u32::from(last[k].is_some());
-                    last[k] = None;
-                }
-            }
         }
         let t = q.terms();
         assert!(t[term::TRAVEL] > 3.0, "{t:?}");
@@ -978,14 +968,26 @@ mod tests {
         // It steps: every foot lifts off again and again and carries the
         // animal a good part of the time, and the feet hold, not skate.
         // (Measured: three feet down 3.1-3.2 s of the 10, the fourth 2.0.)
-        for k in 0..4 {
+        let g = q.gait();
+        assert_eq!(g.feet().iter().map(|f| f.node).collect::<Vec<_>>(), feet);
+        for (k, foot) in g.feet().iter().enumerate() {
             assert!(
-                lifts[k] >= 8 && down[k] as f32 * articulated::SUBSTEP >= 1.75,
-                "foot {k}: {lifts:?} {down:?}"
+                foot.lift_offs() >= 8 && g.duty(k) * g.time() >= 1.75 && g.stepping(k),
+                "foot {k}: {foot:?}, duty {}",
+                g.duty(k)
             );
         }
-        let total: f32 = slid.iter().sum();
-        assert!(total < 0.4 * t[term::TRAVEL], "slid {slid:?} {t:?}");
+        // Down meaning within 0.02 of the ground, the feet skim low: each
+        // slides about a quarter of the travel while down (measured 0.25 of
+        // it, the median of the four).
+        assert!(t[term::FOOT_SLIP] < 0.3 * t[term::TRAVEL], "{t:?}");
+        assert!(t[term::DRAG] < 0.01, "{t:?}");
+        assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
+        // And it walks sideways, a crab: its backbone lies along x (head
+        // forward), and it travels along -z. The heading says so.
+        let moved = q.body().position() - q.start();
+        assert!(moved.z.abs() > 4.0 * moved.x.abs(), "{moved:?}");
+        assert!(t[term::HEADING] < 0.1, "{t:?}");
     }
 
     #[test]

@@ -1,0 +1,553 @@
+//! The gait report: how well the articulated species' default weights breed
+//! walkers that step, over many seeds.
+//!
+//! ```sh
+//! cargo run --release -p cet-e2e --bin gait-report -- [--species ID]... [--seeds 1-10]
+//!     [--population 100] [--generations 30] [--threads T]
+//! ```
+//!
+//! For each species and seed it runs the real `cet evolve` (the release
+//! binary and plugin files, built first) with the species' default weights
+//! and reads its log's last generation:
+//!
+//! - the population's mean travel, flip and head-up;
+//! - the best individual's slip (its `foot-slip` term, the median over its
+//!   feet that touched the ground, over its travel), the share of those
+//!   feet that step, its drag and (Vertebrates) heading;
+//! - whether that seed meets issue 22's targets, and each species' pass
+//!   rate.
+//!
+//! Then, for stick figure 2D and the Vertebrates, how well a drawn gesture
+//! is learnt: for each of the three committed strokes
+//! (`tests/fixtures/gestures/`: a bobbing head, a sweep across the view, a
+//! loop) and each seed, `cet evolve --gesture FILE --weight gesture=1
+//! --weight travel=0`, population 60, 20 generations, with the default
+//! algorithm (or `--gesture-algorithm`), and prints:
+//!
+//! - the population's mean gesture term in generation 0 and 20, and the
+//!   rise;
+//! - the *yardstick*, the same for every algorithm: per individual (its
+//!   plugin loaded in process, through the host's loader), the mean
+//!   distance between its head's path and the stroke, after the best start
+//!   and pace within the scanning genes' range (a delay of 0 to 4 s, half
+//!   to twice the pace), each path taken about its own mean point (the
+//!   shape of the motion, not where it happens: direction and speed match at
+//!   a distance). Its population mean in generation 0 and 20, and the fall;
+//! - the same run with the motion scanning genes frozen at their neutral
+//!   values (no delay, the pace it was drawn at): its final mean gesture
+//!   term, which the free genes should reach.
+//!
+//! Arguments after `--` go to every `cet evolve` of the gait part (to try
+//! other weights: `-- --weight foot-slip=2`). `--only gait` or `--only
+//! gesture` runs one part.
+
+use std::{
+    path::{Path, PathBuf},
+    process::Command,
+};
+
+use cet::{
+    engine::STEP_DT,
+    genotype::Population,
+    plugin::{loader::open_in_process, Species},
+};
+use cet_e2e::read_log;
+use phenotype_api::Gesture;
+
+/// A species the report knows.
+struct Walker {
+    id: &'static str,
+    package: &'static str,
+    /// Held to head-up ≥ 0.6 (the upright biped).
+    head_up: bool,
+    /// Has a front: held to heading ≥ 0.7.
+    front: bool,
+}
+
+const WALKERS: [Walker; 4] = [
+    Walker {
+        id: "figure2d",
+        package: "species-figure2d",
+        head_up: true,
+        front: false,
+    },
+    Walker {
+        id: "figure2d-morph",
+        package: "species-figure2d-morph",
+        head_up: false,
+        front: false,
+    },
+    Walker {
+        id: "figure3d-morph",
+        package: "species-figure3d-morph",
+        head_up: false,
+        front: false,
+    },
+    Walker {
+        id: "vertebrates",
+        package: "species-vertebrates",
+        head_up: false,
+        front: true,
+    },
+];
+
+struct Options {
+    species: Vec<String>,
+    seeds: Vec<u64>,
+    population: usize,
+    generations: usize,
+    threads: Option<String>,
+    extra: Vec<String>,
+    only: Option<String>,
+    algorithm: Option<String>,
+}
+
+fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
+    let mut seeds = Vec::new();
+    for part in s.split(',') {
+        let bad = || format!("--seeds `{s}`: expected e.g. 1-10 or 1,4,7");
+        if let Some((a, b)) = part.split_once('-') {
+            let (a, b): (u64, u64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+            seeds.extend(a..=b);
+        } else {
+            seeds.push(part.parse().map_err(|_| bad())?);
+        }
+    }
+    Ok(seeds)
+}
+
+fn options() -> Result<Options, String> {
+    let mut o = Options {
+        species: Vec::new(),
+        seeds: (1..=10).collect(),
+        population: 100,
+        generations: 30,
+        threads: None,
+        extra: Vec::new(),
+        only: None,
+        algorithm: None,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = || args.next().ok_or(format!("{a} needs a value"));
+        match a.as_str() {
+            "--species" => o.species.push(value()?),
+            "--seeds" => o.seeds = parse_seeds(&value()?)?,
+            "--population" => {
+                o.population = value()?.parse().map_err(|e| format!("--population: {e}"))?
+            }
+            "--generations" => {
+                o.generations = value()?
+                    .parse()
+                    .map_err(|e| format!("--generations: {e}"))?
+            }
+            "--threads" => o.threads = Some(value()?),
+            "--only" => o.only = Some(value()?),
+            "--gesture-algorithm" => o.algorithm = Some(value()?),
+            // Anything after `--` goes to every `cet evolve` (weights, say).
+            "--" => o.extra.extend(args.by_ref()),
+            other => return Err(format!("unknown option `{other}`")),
+        }
+    }
+    Ok(o)
+}
+
+/// Builds the release `cet` and the four species' plugins; returns the
+/// folder they are in.
+fn build() -> Result<PathBuf, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let dir = exe
+        .parent()
+        .ok_or("the report binary has no folder")?
+        .to_path_buf();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(cet_e2e::workspace_root())
+        .args(["build", "--release", "-p", "cet"]);
+    for w in &WALKERS {
+        cmd.args(["-p", w.package]);
+    }
+    let status = cmd.status().map_err(|e| format!("cargo: {e}"))?;
+    if !status.success() {
+        return Err("building cet and the plugins failed".into());
+    }
+    Ok(dir)
+}
+
+/// What one seed's run gave.
+struct Run {
+    travel: f64,
+    flip: f64,
+    head_up: f64,
+    best_travel: f64,
+    /// The best's median slip over its travel.
+    slip: f64,
+    /// The share of the best's grounded feet that step.
+    stepping: f64,
+    drag: f64,
+    heading: Option<f64>,
+}
+
+impl Run {
+    fn passes(&self, w: &Walker) -> bool {
+        self.travel >= 3.0
+            && self.flip <= 1.0
+            && (!w.head_up || self.head_up >= 0.6)
+            && self.slip <= 0.25
+            && self.stepping >= 0.5
+            && self.drag <= 0.1
+            && (!w.front || self.heading.is_some_and(|h| h >= 0.7))
+    }
+}
+
+fn run(cet: &Path, plugins: &Path, w: &Walker, seed: u64, o: &Options) -> Result<Run, String> {
+    let tmp = tempfile::tempdir().map_err(|e| e.to_string())?;
+    let log = tmp.path().join("log.csv");
+    let mut cmd = Command::new(cet);
+    cmd.arg("--plugins-only")
+        .arg("--plugins")
+        .arg(plugins)
+        .args(["evolve", "--species", w.id])
+        .args(["--population", &o.population.to_string()])
+        .args(["--generations", &o.generations.to_string()])
+        .args(["--seed", &seed.to_string()])
+        .arg("--log")
+        .arg(&log)
+        .args(&o.extra);
+    if let Some(t) = &o.threads {
+        cmd.args(["--threads", t]);
+    }
+    let output = cmd.output().map_err(|e| format!("cet: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "cet evolve failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
+    }
+    let (header, rows) = read_log(&log);
+    let last = rows.last().ok_or("an empty log")?;
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .map(|i| last[i])
+            .ok_or(format!("no column {name}"))
+    };
+    let best_travel = col("best_travel")?;
+    Ok(Run {
+        travel: col("mean_travel")?,
+        flip: col("mean_flip")?,
+        head_up: col("mean_head-up")?,
+        best_travel,
+        slip: col("best_foot-slip")? / best_travel.max(1e-3),
+        stepping: col("best_stepping")?,
+        drag: col("best_drag")?,
+        heading: if w.front {
+            Some(col("best_heading")?)
+        } else {
+            None
+        },
+    })
+}
+
+fn main() -> std::process::ExitCode {
+    match report() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gait-report: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn report() -> Result<(), String> {
+    let o = options()?;
+    let dir = build()?;
+    let cet = dir.join(format!("cet{}", std::env::consts::EXE_SUFFIX));
+    if o.only.as_deref() != Some("gesture") {
+        gait_report(&cet, &dir, &o)?;
+    }
+    if o.only.as_deref() != Some("gait") {
+        gesture_report(&cet, &dir, &o)?;
+    }
+    Ok(())
+}
+
+fn gait_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
+    println!(
+        "population {}, {} generations, seeds {:?}, default weights{}",
+        o.population,
+        o.generations,
+        o.seeds,
+        if o.extra.is_empty() {
+            String::new()
+        } else {
+            format!(" and {}", o.extra.join(" "))
+        }
+    );
+    println!(
+        "species         seed | mean travel  flip head-up | best travel slip/travel stepping drag heading | pass"
+    );
+    let mut summary = Vec::new();
+    for w in WALKERS
+        .iter()
+        .filter(|w| o.species.is_empty() || o.species.iter().any(|s| s == w.id))
+    {
+        let mut passed = 0;
+        for &seed in &o.seeds {
+            let r = run(cet, dir, w, seed, o)?;
+            let pass = r.passes(w);
+            passed += usize::from(pass);
+            println!(
+                "{:<15} {:>4} | {:>11.2} {:>5.2} {:>7.2} | {:>11.2} {:>11.2} {:>8.2} {:>4.2} {:>7} | {}",
+                w.id,
+                seed,
+                r.travel,
+                r.flip,
+                r.head_up,
+                r.best_travel,
+                r.slip,
+                r.stepping,
+                r.drag,
+                r.heading.map_or("-".into(), |h| format!("{h:.2}")),
+                if pass { "yes" } else { "no" },
+            );
+        }
+        summary.push((w.id, passed));
+    }
+    println!();
+    for (id, passed) in summary {
+        println!("{id}: {passed} of {} seeds pass", o.seeds.len());
+    }
+    Ok(())
+}
+
+/// The strokes of the gesture part, by file stem.
+const STROKES: [&str; 3] = ["bob", "sweep", "loop"];
+
+/// `cet evolve` of a gesture run: returns the log's mean gesture term in
+/// the first and the last generation.
+#[allow(clippy::too_many_arguments)]
+fn gesture_run(
+    cet: &Path,
+    plugins: &Path,
+    id: &str,
+    seed: u64,
+    stroke: &Path,
+    o: &Options,
+    generations: usize,
+    frozen: bool,
+    out: &Path,
+) -> Result<(f64, f64), String> {
+    let log = out.with_extension("csv");
+    let mut cmd = Command::new(cet);
+    cmd.arg("--plugins-only")
+        .arg("--plugins")
+        .arg(plugins)
+        .args(["evolve", "--species", id, "--population", "60"])
+        .args(["--generations", &generations.to_string()])
+        .args(["--seed", &seed.to_string()])
+        .args(["--weight", "gesture=1", "--weight", "travel=0"])
+        .arg("--gesture")
+        .arg(stroke)
+        .arg("--log")
+        .arg(&log)
+        .arg("--out")
+        .arg(out);
+    if let Some(a) = &o.algorithm {
+        cmd.args(["--gesture-algorithm", a]);
+    }
+    if frozen {
+        cmd.args([
+            "--freeze-gene",
+            "scan-delay=0",
+            "--freeze-gene",
+            "scan-rate=1",
+        ]);
+    }
+    if let Some(t) = &o.threads {
+        cmd.args(["--threads", t]);
+    }
+    let output = cmd.output().map_err(|e| format!("cet: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "cet evolve failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
+    }
+    let (header, rows) = read_log(&log);
+    let col = header
+        .iter()
+        .position(|h| h == "mean_gesture")
+        .ok_or("no mean_gesture column")?;
+    match (rows.first(), rows.last()) {
+        (Some(a), Some(b)) => Ok((a[col], b[col])),
+        _ => Err("an empty log".into()),
+    }
+}
+
+/// The yardstick (see the module doc) for one recorded head path, sampled
+/// every `STEP_DT` from the first step on, against `stroke`.
+pub fn yardstick(head: &[(f32, f32)], stroke: &Gesture) -> f32 {
+    const DELAYS: usize = 40;
+    const RATES: [f32; 5] = [
+        0.5,
+        std::f32::consts::FRAC_1_SQRT_2,
+        1.0,
+        std::f32::consts::SQRT_2,
+        2.0,
+    ];
+    let duration = stroke.duration();
+    let end = head.len() as f32 * STEP_DT;
+    // The stroke every 0.05 s of its own time, about its mean point.
+    let taus: Vec<f32> = (0..=(duration / 0.05).round() as usize)
+        .map(|k| (k as f32 * 0.05).min(duration))
+        .collect();
+    let points: Vec<(f32, f32)> = taus.iter().filter_map(|&t| stroke.at(t)).collect();
+    if points.len() != taus.len() || points.is_empty() {
+        return f32::NAN;
+    }
+    let centre = |p: &[(f32, f32)]| {
+        let n = p.len() as f32;
+        let (x, y) = p.iter().fold((0.0, 0.0), |(x, y), q| (x + q.0, y + q.1));
+        (x / n, y / n)
+    };
+    let sc = centre(&points);
+    let mut best = f32::INFINITY;
+    for d in 0..=DELAYS {
+        let delay = d as f32 * 0.1;
+        for rate in RATES {
+            if delay + duration / rate > end {
+                continue;
+            }
+            let at: Vec<(f32, f32)> = taus
+                .iter()
+                .map(|&tau| {
+                    let t = delay + tau / rate;
+                    let k = ((t / STEP_DT).round() as usize).clamp(1, head.len()) - 1;
+                    head[k]
+                })
+                .collect();
+            let hc = centre(&at);
+            let mean = at
+                .iter()
+                .zip(&points)
+                .map(|(h, s)| ((h.0 - hc.0) - (s.0 - sc.0)).hypot((h.1 - hc.1) - (s.1 - sc.1)))
+                .sum::<f32>()
+                / at.len() as f32;
+            best = best.min(mean);
+        }
+    }
+    best
+}
+
+/// The population mean of the yardstick over the individuals of `file`,
+/// each simulated for the species' duration with the stroke set.
+fn mean_yardstick(species: &Species, file: &Path, stroke: &Gesture) -> Result<f64, String> {
+    let population = Population::load(file, species.manifest()).map_err(|e| e.to_string())?;
+    let steps = (species.manifest().default_duration / STEP_DT).round() as usize;
+    let mut sum = 0.0;
+    let mut n = 0usize;
+    for ind in &population.individuals {
+        let Ok(mut p) = species.build(&ind.genes, 0) else {
+            continue;
+        };
+        if p.set_gesture(stroke).is_err() {
+            continue;
+        }
+        let mut head = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            if p.step(STEP_DT).is_err() {
+                break;
+            }
+            match p.head() {
+                Ok(Some(h)) => head.push(stroke.project(h)),
+                _ => break,
+            }
+        }
+        if head.len() == steps {
+            let y = yardstick(&head, stroke);
+            if y.is_finite() {
+                sum += f64::from(y);
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        return Err(format!(
+            "{}: no individual could be measured",
+            file.display()
+        ));
+    }
+    Ok(sum / n as f64)
+}
+
+fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
+    let strokes = cet_e2e::workspace_root().join("tests/fixtures/gestures");
+    println!();
+    println!(
+        "gestures: population 60, 20 generations, --weight gesture=1 --weight travel=0, algorithm {}",
+        o.algorithm.as_deref().unwrap_or("default")
+    );
+    println!(
+        "species      stroke seed | gesture gen 0 -> 20  rise | yardstick gen 0 -> 20  fall | frozen scan | pass"
+    );
+    let mut summary = Vec::new();
+    for (id, package) in [
+        ("figure2d", "species_figure2d"),
+        ("vertebrates", "species_vertebrates"),
+    ] {
+        if !(o.species.is_empty() || o.species.iter().any(|s| s == id)) {
+            continue;
+        }
+        let file = dir.join(cet_e2e::library_file_name(package));
+        let species = open_in_process(&file).map_err(|e| e.to_string())?;
+        for stroke_name in STROKES {
+            let stroke_file = strokes.join(format!("{stroke_name}-{id}.toml"));
+            let mut stroke = cet::gesture_file::load(&stroke_file)?;
+            if let Some(a) = &o.algorithm {
+                stroke.algorithm = cet::gesture_file::parse_algorithm(a)?;
+            }
+            let mut passed = 0;
+            let (mut free_sum, mut frozen_sum) = (0.0, 0.0);
+            for &seed in &o.seeds {
+                let tmp = tempfile::tempdir().map_err(|e| e.to_string())?;
+                let (first_file, last_file, frozen_file) = (
+                    tmp.path().join("first.toml"),
+                    tmp.path().join("last.toml"),
+                    tmp.path().join("frozen.toml"),
+                );
+                gesture_run(cet, dir, id, seed, &stroke_file, o, 0, false, &first_file)?;
+                let (first, last) =
+                    gesture_run(cet, dir, id, seed, &stroke_file, o, 20, false, &last_file)?;
+                let (_, frozen) =
+                    gesture_run(cet, dir, id, seed, &stroke_file, o, 20, true, &frozen_file)?;
+                let y0 = mean_yardstick(&species, &first_file, &stroke)?;
+                let y1 = mean_yardstick(&species, &last_file, &stroke)?;
+                let rise = last / first.max(1e-6);
+                let fall = 1.0 - y1 / y0.max(1e-9);
+                let pass = rise >= 1.5 && fall >= 0.3;
+                passed += usize::from(pass);
+                free_sum += last;
+                frozen_sum += frozen;
+                println!(
+                    "{id:<12} {stroke_name:>6} {seed:>4} | {first:>7.3} -> {last:>6.3} {rise:>5.2} | {y0:>9.3} -> {y1:>6.3} {:>4.0}% | {frozen:>11.3} | {}",
+                    100.0 * fall,
+                    if pass { "yes" } else { "no" }
+                );
+            }
+            summary.push((id, stroke_name, passed, free_sum, frozen_sum));
+        }
+    }
+    println!();
+    let n = o.seeds.len() as f64;
+    for (id, stroke, passed, free, frozen) in summary {
+        println!(
+            "{id} {stroke}: {passed} of {} seeds pass; final mean gesture {:.3} with free scanning genes, {:.3} frozen",
+            o.seeds.len(),
+            free / n,
+            frozen / n
+        );
+    }
+    Ok(())
+}
