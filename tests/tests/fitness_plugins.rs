@@ -67,7 +67,7 @@ fn fitness_plugins_apply_to_the_species_that_have_what_they_need() {
             .map(|f| f.as_str().expect("an id").to_owned())
             .collect()
     };
-    // The 3D figure: its own five, then head, skeleton plugins (not the
+    // The 3D figure: its own eight, then head, skeleton plugins (not the
     // plane-only symmetry), in load order.
     assert_eq!(
         terms("figure3d-morph"),
@@ -77,6 +77,9 @@ fn fitness_plugins_apply_to_the_species_that_have_what_they_need() {
             "gesture",
             "flip",
             "head-bump",
+            "foot-slip",
+            "drag",
+            "stepping",
             "reference-motion",
             "stay-in-frame",
             "upright"

@@ -174,6 +174,22 @@ fn build() -> Result<PathBuf, String> {
     Ok(dir)
 }
 
+/// Runs a `cet evolve` command (with `--threads` when asked for) to its
+/// end; its error output is the error.
+fn evolve(mut cmd: Command, o: &Options) -> Result<(), String> {
+    if let Some(t) = &o.threads {
+        cmd.args(["--threads", t]);
+    }
+    let output = cmd.output().map_err(|e| format!("cet: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "cet evolve failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
+    }
+    Ok(())
+}
+
 /// What one seed's run gave.
 struct Run {
     travel: f64,
@@ -214,16 +230,7 @@ fn run(cet: &Path, plugins: &Path, w: &Walker, seed: u64, o: &Options) -> Result
         .arg("--log")
         .arg(&log)
         .args(&o.extra);
-    if let Some(t) = &o.threads {
-        cmd.args(["--threads", t]);
-    }
-    let output = cmd.output().map_err(|e| format!("cet: {e}"))?;
-    if !output.status.success() {
-        return Err(format!(
-            "cet evolve failed: {}",
-            String::from_utf8_lossy(&output.stderr)
-        ));
-    }
+    evolve(cmd, o)?;
     let (header, rows) = read_log(&log);
     let last = rows.last().ok_or("an empty log")?;
     let col = |name: &str| {
@@ -365,16 +372,7 @@ fn gesture_run(
             "scan-rate=1",
         ]);
     }
-    if let Some(t) = &o.threads {
-        cmd.args(["--threads", t]);
-    }
-    let output = cmd.output().map_err(|e| format!("cet: {e}"))?;
-    if !output.status.success() {
-        return Err(format!(
-            "cet evolve failed: {}",
-            String::from_utf8_lossy(&output.stderr)
-        ));
-    }
+    evolve(cmd, o)?;
     let (header, rows) = read_log(&log);
     let col = header
         .iter()
