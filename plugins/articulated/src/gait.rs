@@ -22,7 +22,8 @@
 //!   tail or walks on its knees drags;
 //! - *heading*, for a figure with a front ([`Plan::front`]), is the share
 //!   of its travel that goes within 45° of the way it faces, measured over
-//!   windows of [`HEADING_WINDOW`] so a stride's sway does not count.
+//!   windows of [`HEADING_WINDOW`] so a stride's sway does not count (out
+//!   of at least [`HEADING_PATH`] units, so shivering in place earns none).
 //!
 //! The most recent stances are kept as footprints ([`Print`]: where a foot
 //! came down and where it lifted), which the figure draws on the ground:
@@ -53,6 +54,9 @@ pub const HEADING_WINDOW: f64 = 0.5;
 /// Travel within this angle (radians) of the way the figure faces is
 /// head-first.
 pub const HEADING_CONE: f32 = std::f32::consts::FRAC_PI_4;
+
+/// The heading's share is out of at least this many units of travel.
+pub const HEADING_PATH: f64 = 1.0;
 
 /// How many footprints are kept (the oldest go first).
 pub const PRINTS: usize = 48;
@@ -344,14 +348,12 @@ impl Gait {
 
     /// For a figure with a front: the share of its travel (over whole
     /// [`HEADING_WINDOW`]s) that went within [`HEADING_CONE`] of the way it
-    /// faced, 0 to 1 (0 before it moved). `None` without a front.
+    /// faced, 0 to 1, out of at least [`HEADING_PATH`] units: a figure that
+    /// only shivers in place cannot earn it by shivering forwards (it did,
+    /// as soon as the heading was weighted). `None` without a front.
     pub fn heading(&self) -> Option<f32> {
         self.front?;
-        Some(if self.path > 0.0 {
-            (self.head_first / self.path) as f32
-        } else {
-            0.0
-        })
+        Some((self.head_first / self.path.max(HEADING_PATH)) as f32)
     }
 
     /// The kept footprints, oldest first.
@@ -479,6 +481,14 @@ mod tests {
         plan.set_front(0, 1).unwrap();
         let mut g = Gait::new(&plan);
         assert_eq!(g.heading(), Some(0.0));
+        // A shiver forwards and back earns a little, not all.
+        let mut shiver = Gait::new(&plan);
+        for k in 0..200 {
+            let x = if (k / 50) % 2 == 0 { 0.01 } else { 0.0 };
+            let c = Vec3::new(x, 0.0, 0.0);
+            shiver.observe(&[c, c + Vec3::X * 0.5, c + Vec3::Z * 0.5], c, 0.01);
+        }
+        assert!(shiver.heading().is_some_and(|h| h < 0.05), "{:?}", shiver.heading());
         // Two seconds forward, then one sideways (along +z).
         let h = 0.01;
         let mut c = Vec3::ZERO;
