@@ -285,9 +285,9 @@ fn a_gesture_saved_from_the_window_loads_back_and_cet_evolve_reads_it() {
     ]);
 }
 
-#[test]
-fn a_gesture_drawn_into_a_window_is_kept_with_its_timing() {
-    let (mut h, _dir) = figure_harness();
+/// Draws a stroke into window 3 with the gesture tool, as a user drags the
+/// mouse: left to right and upwards, over about 2/3 s.
+fn draw_a_stroke(h: &mut Harness<'static, CetApp>) {
     h.get_by_label("Draw gesture").click();
     h.run_steps(2);
     let rect = h.get_by_label("individual 3").rect();
@@ -299,9 +299,74 @@ fn a_gesture_drawn_into_a_window_is_kept_with_its_timing() {
         h.hover_at(start + egui::vec2(k as f32 * 6.0, -(k as f32) * 2.0));
         h.run_steps(2);
     }
-    let end = start + egui::vec2(120.0, -40.0);
-    h.drop_at(end);
+    h.drop_at(start + egui::vec2(120.0, -40.0));
     h.run_steps(2);
+}
+
+/// Issue 22: a stroke drawn in the window scores the population exactly as
+/// `cet evolve --gesture` scores it with the same stroke saved as a file.
+#[test]
+fn a_drawn_gesture_scores_as_cet_evolve_scores_its_file() {
+    let (mut h, dir) = figure_harness();
+    draw_a_stroke(&mut h);
+    let (stroke, population) = (dir.path().join("drawn.toml"), dir.path().join("pop.toml"));
+    {
+        let s = &mut h.state_mut().session;
+        assert!(
+            s.state().unwrap().settings.gesture.is_some(),
+            "a stroke was drawn"
+        );
+        assert!(s.save_gesture(&stroke), "{:?}", s.notices());
+        assert!(s.save(&population), "{:?}", s.notices());
+        // The window's clock, shortened, evaluates the population.
+        s.update_settings(|st| st.duration = 2.0);
+        s.set_running(true);
+        let mut ticks = 0;
+        while !s.judging() {
+            s.tick(1.0 / 60.0);
+            ticks += 1;
+            assert!(ticks < 300, "the clock never ran out");
+        }
+        s.settle();
+    }
+    let manifest = h.state().session.species().unwrap().manifest().clone();
+    let gesture_term = manifest
+        .fitness
+        .iter()
+        .position(|f| f.id.as_str() == "gesture")
+        .unwrap();
+    let history = &h.state().session.state().unwrap().history;
+    let window = history.last().expect("the clock evaluated").mean_terms[gesture_term];
+    assert!(window > 0.0, "the drawn stroke was scored: {window}");
+    let log = dir.path().join("log.csv");
+    let plugins = dir.path().to_str().unwrap();
+    cet_e2e::cet_ok(&[
+        "--plugins-only",
+        "--plugins",
+        plugins,
+        "evolve",
+        "--species",
+        "figure2d",
+        "--init",
+        population.to_str().unwrap(),
+        "--generations",
+        "0",
+        "--duration",
+        "2",
+        "--gesture",
+        stroke.to_str().unwrap(),
+        "--log",
+        log.to_str().unwrap(),
+    ]);
+    let (header, rows) = cet_e2e::read_log(&log);
+    let col = header.iter().position(|c| c == "mean_gesture").unwrap();
+    assert_eq!(rows[0][col] as f32, window, "cet evolve against the window");
+}
+
+#[test]
+fn a_gesture_drawn_into_a_window_is_kept_with_its_timing() {
+    let (mut h, _dir) = figure_harness();
+    draw_a_stroke(&mut h);
     let gesture = h.state().session.state().unwrap().settings.gesture.clone();
     let gesture = gesture.expect("the stroke became the gesture");
     assert!(

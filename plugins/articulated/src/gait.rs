@@ -488,7 +488,11 @@ mod tests {
             let c = Vec3::new(x, 0.0, 0.0);
             shiver.observe(&[c, c + Vec3::X * 0.5, c + Vec3::Z * 0.5], c, 0.01);
         }
-        assert!(shiver.heading().is_some_and(|h| h < 0.05), "{:?}", shiver.heading());
+        assert!(
+            shiver.heading().is_some_and(|h| h < 0.05),
+            "{:?}",
+            shiver.heading()
+        );
         // Two seconds forward, then one sideways (along +z).
         let h = 0.01;
         let mut c = Vec3::ZERO;
