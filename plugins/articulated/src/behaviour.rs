@@ -11,11 +11,11 @@
 //!   ground (hopping, bouncing).
 //!
 //! The feet are the plan's ([`Plan::feet`]: unless the species names them,
-//! its extremities other than the head), in the rest shape ordered from the front (+x) back: the front
-//! half are the front feet, the rest the hind ones. A biped's front foot is
-//! the leg that stands forward at rest; a Vertebrate's front feet are its
-//! foremost limbs' tips (and a lone tail tip is a hind foot); a figure with
-//! one extremity besides the head has only a front foot.
+//! its extremities other than the head), in the rest shape ordered from the
+//! front (+x) back: the front half are the front feet, the rest the hind
+//! ones. A biped's front foot is the leg that stands forward at rest; a
+//! Vertebrate's front feet are its foremost limbs' tips (its tail is not a
+//! foot); a figure with one foot has only a front foot.
 
 use glam::Vec3;
 use phenotype_api::Manifest;

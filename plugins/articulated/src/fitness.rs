@@ -60,11 +60,12 @@ pub const IDS: [&str; term::ALL] = [
 /// winners rolled), so a walker's rocking costs a little and a roller's
 /// rolling a lot, while the user can still breed tumblers by lowering it.
 ///
-/// The gait terms: a unit of foot slip costs what a unit of travel earns,
-/// so a skater's travel is worth nothing and a walker keeps what its
-/// planted feet pushed it; lying on the ground the whole time costs three
-/// units; a figure all of whose feet step earns one.
-pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05, 1.0, 3.0, 1.0];
+/// The gait terms weigh 0 for now: weighted (foot slip 1, so that a
+/// skater's travel is worth nothing; drag 2 or 3; stepping 1) they breed
+/// figures that step but barely travel in 30 generations (the gait report,
+/// `cargo run --release -p cet-e2e --bin gait-report`, measures it). Users
+/// can weigh them in.
+pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05, 0.0, 0.0, 0.0];
 
 /// The head counts as touching the ground below this height.
 pub const HEAD_TOUCH: f32 = 0.02;

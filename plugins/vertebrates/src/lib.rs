@@ -59,7 +59,8 @@ pub const SEGMENT: f32 = 0.3;
 /// the populations mostly stood still (1 of 10).
 pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 0.0, 0.0, 0.0];
 
-/// The heading's default weight.
+/// The heading's default weight: 0, as the other gait terms' (see
+/// `articulated::fitness::DEFAULT_WEIGHTS`).
 pub const HEADING_WEIGHT: f32 = 0.0;
 
 /// The base frequency's range, Hz: brisker than the shared 0.3 to 1.5 (as
