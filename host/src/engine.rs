@@ -207,18 +207,14 @@ impl Evaluated {
             .collect();
         let n = ok.len() as f64;
         let mean = ok.iter().map(|(_, s)| *s as f64).sum::<f64>() / n;
-        let best = ok.iter().map(|(_, s)| *s).fold(f32::NAN, f32::max);
+        // The best individual, the last of equals as `cet export
+        // --individual best` picks it from the saved population.
+        let fittest = ok.iter().max_by(|a, b| a.1.total_cmp(&b.1));
+        let best = fittest.map_or(f32::NAN, |(_, s)| *s);
         let mean_terms = (0..term_count)
             .map(|t| (ok.iter().map(|(v, _)| v[t] as f64).sum::<f64>() / n) as f32)
             .collect();
-        // The first of the best, as the genotype file's `best` picks it.
-        let best_terms = ok
-            .iter()
-            .fold(None::<&(Vec<f32>, f32)>, |b, o| match b {
-                Some(b) if b.1 >= o.1 => Some(b),
-                _ => Some(o),
-            })
-            .map_or_else(|| vec![f32::NAN; term_count], |(v, _)| v.clone());
+        let best_terms = fittest.map_or_else(|| vec![f32::NAN; term_count], |(v, _)| v.clone());
         Stats {
             generation: self.generation,
             mean: mean as f32,

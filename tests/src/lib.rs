@@ -412,6 +412,21 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// Starts `session`'s biological clock, of `seconds`, and ticks it at 60
+/// frames a second until it runs out and the generation is being evaluated
+/// (then `settle` waits for it). Panics if it has not run out after twice
+/// its duration.
+pub fn run_out_clock(session: &mut cet::session::Session, seconds: f32) {
+    session.set_running(true);
+    let most = (2.0 * seconds * 60.0).ceil() as usize + 60;
+    let mut ticks = 0;
+    while !session.judging() {
+        session.tick(1.0 / 60.0);
+        ticks += 1;
+        assert!(ticks < most, "the clock of {seconds} s never ran out");
+    }
+}
+
 /// Parses a `cet evolve --log` CSV into its header and rows.
 pub fn read_log(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = fs::read_to_string(path).expect("the log exists");

@@ -320,13 +320,7 @@ fn a_drawn_gesture_scores_as_cet_evolve_scores_its_file() {
         assert!(s.save(&population), "{:?}", s.notices());
         // The window's clock, shortened, evaluates the population.
         s.update_settings(|st| st.duration = 2.0);
-        s.set_running(true);
-        let mut ticks = 0;
-        while !s.judging() {
-            s.tick(1.0 / 60.0);
-            ticks += 1;
-            assert!(ticks < 300, "the clock never ran out");
-        }
+        cet_e2e::run_out_clock(s, 2.0);
         s.settle();
     }
     let manifest = h.state().session.species().unwrap().manifest().clone();
@@ -339,26 +333,22 @@ fn a_drawn_gesture_scores_as_cet_evolve_scores_its_file() {
     let window = history.last().expect("the clock evaluated").mean_terms[gesture_term];
     assert!(window > 0.0, "the drawn stroke was scored: {window}");
     let log = dir.path().join("log.csv");
-    let plugins = dir.path().to_str().unwrap();
-    cet_e2e::cet_ok(&[
-        "--plugins-only",
-        "--plugins",
-        plugins,
-        "evolve",
-        "--species",
+    let size = h.state().session.population().unwrap().len();
+    let (header, rows) = cet_e2e::evolve(
+        dir.path(),
         "figure2d",
-        "--init",
-        population.to_str().unwrap(),
-        "--generations",
-        "0",
-        "--duration",
-        "2",
-        "--gesture",
-        stroke.to_str().unwrap(),
-        "--log",
-        log.to_str().unwrap(),
-    ]);
-    let (header, rows) = cet_e2e::read_log(&log);
+        size,
+        0,
+        &[
+            "--init",
+            cet_e2e::arg(&population),
+            "--duration",
+            "2",
+            "--gesture",
+            cet_e2e::arg(&stroke),
+        ],
+        &log,
+    );
     let col = header.iter().position(|c| c == "mean_gesture").unwrap();
     assert_eq!(rows[0][col] as f32, window, "cet evolve against the window");
 }

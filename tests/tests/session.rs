@@ -37,13 +37,7 @@ fn the_session_breeds_undoes_and_runs_its_clock_without_a_window() {
         st.duration = 0.5;
         st.weights = vec![0.0, 1.0];
     });
-    s.set_running(true);
-    let mut ticks = 0;
-    while !s.judging() {
-        s.tick(1.0 / 60.0);
-        ticks += 1;
-        assert!(ticks < 120, "the clock of 0.5 s never ran out");
-    }
+    cet_e2e::run_out_clock(&mut s, 0.5);
     // The worker evaluates; the windows go on moving meanwhile.
     assert_eq!(s.population().map(|p| p.generation), Some(bred.generation));
     assert_eq!(s.live().len(), 12);
@@ -154,15 +148,7 @@ fn the_users_action_during_an_evaluation_wins_over_it() {
     let mut s = Session::new(Catalog::load(&path), path, 5).expect("a session");
     assert!(s.select_id("tree"));
     s.update_settings(|st| st.duration = 0.25);
-    let run_out = |s: &mut Session| {
-        s.set_running(true);
-        let mut ticks = 0;
-        while !s.judging() {
-            s.tick(1.0 / 60.0);
-            ticks += 1;
-            assert!(ticks < 120, "the clock never ran out");
-        }
-    };
+    let run_out = |s: &mut Session| cet_e2e::run_out_clock(s, 0.25);
     run_out(&mut s);
     let generation = s.population().map(|p| p.generation);
     s.new_generation();

@@ -135,17 +135,7 @@ pub fn space(figure: &Figure, out: &mut DrawList) {
         if slid {
             out.line3([a[0], 0.003, a[1]], [b[0], 0.003, b[1]], c, 0.01);
         }
-        out.polygon3(
-            (0..6).map(|k| {
-                let t = k as f32 * std::f32::consts::TAU / 6.0;
-                [
-                    a[0] + 0.025 * libm::cosf(t),
-                    0.003,
-                    a[1] + 0.025 * libm::sinf(t),
-                ]
-            }),
-            c,
-        );
+        flat_disc(out, [a[0], 0.003, a[1]], 0.025, 6, c);
     }
     // The shadow: every limb flattened onto the ground, just above it.
     let flat = |p: Vec3| [p.x, 0.002, p.z];
@@ -155,13 +145,7 @@ pub fn space(figure: &Figure, out: &mut DrawList) {
     }
     let h = figure.head_world();
     let r = style.head_radius;
-    out.polygon3(
-        (0..8).map(|k| {
-            let a = k as f32 * std::f32::consts::TAU / 8.0;
-            [h.x + r * libm::cosf(a), 0.002, h.z + r * libm::sinf(a)]
-        }),
-        SHADOW,
-    );
+    flat_disc(out, [h.x, 0.002, h.z], r, 8, SHADOW);
     for i in 0..plan.limbs().len() {
         let (a, b) = (nodes[plan.start_node(i)], nodes[plan.end_node(i)]);
         out.line3(point(a), point(b), style.limb, style.width);
@@ -170,6 +154,22 @@ pub fn space(figure: &Figure, out: &mut DrawList) {
         out.disc3(point(*n), 0.5 * style.width, style.limb);
     }
     out.disc3(point(h), r, style.head);
+}
+
+/// A disc lying on the ground (a polygon of `sides` in the horizontal
+/// plane through `centre`), where `disc3` would face the camera.
+fn flat_disc(out: &mut DrawList, centre: [f32; 3], radius: f32, sides: usize, color: Rgba) {
+    out.polygon3(
+        (0..sides).map(|k| {
+            let a = k as f32 * std::f32::consts::TAU / sides as f32;
+            [
+                centre[0] + radius * libm::cosf(a),
+                centre[1],
+                centre[2] + radius * libm::sinf(a),
+            ]
+        }),
+        color,
+    );
 }
 
 /// `v` rounded to the nearest grid line.

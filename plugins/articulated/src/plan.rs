@@ -392,6 +392,16 @@ mod tests {
         p.set_head(2).unwrap();
         assert_eq!(p.head(), 2);
         assert!(p.validate().is_ok());
+        // Feet: the extremities but the head, unless named; never the head
+        // or a node that is not there. A front needs two nodes.
+        assert_eq!(p.feet(), [3]);
+        assert!(p.set_feet(&[2]).is_err() && p.set_feet(&[4]).is_err());
+        p.set_feet(&[3, 1, 3]).unwrap();
+        assert_eq!(p.feet(), [1, 3]);
+        assert_eq!(p.front(), None);
+        assert!(p.set_front(1, 1).is_err() && p.set_front(0, 4).is_err());
+        p.set_front(0, 2).unwrap();
+        assert_eq!(p.front(), Some((0, 2)));
         assert!(Plan::new(Dim::Planar, 1.0).validate().is_err());
         assert!(Plan::new(Dim::Planar, 0.0).validate().is_err());
         // Joint names: defaults, chosen ones, and the ones refused.

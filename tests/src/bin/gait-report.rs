@@ -62,6 +62,8 @@ struct Walker {
     head_up: bool,
     /// Has a front: held to heading ≥ 0.7.
     front: bool,
+    /// Has strokes in `tests/fixtures/gestures/` (the gesture part).
+    strokes: bool,
 }
 
 const WALKERS: [Walker; 4] = [
@@ -70,24 +72,28 @@ const WALKERS: [Walker; 4] = [
         package: "species-figure2d",
         head_up: true,
         front: false,
+        strokes: true,
     },
     Walker {
         id: "figure2d-morph",
         package: "species-figure2d-morph",
         head_up: false,
         front: false,
+        strokes: false,
     },
     Walker {
         id: "figure3d-morph",
         package: "species-figure3d-morph",
         head_up: false,
         front: false,
+        strokes: false,
     },
     Walker {
         id: "vertebrates",
         package: "species-vertebrates",
         head_up: false,
         front: true,
+        strokes: true,
     },
 ];
 
@@ -100,6 +106,15 @@ struct Options {
     extra: Vec<String>,
     only: Option<String>,
     algorithm: Option<String>,
+}
+
+impl Options {
+    /// The walkers asked for (all without `--species`).
+    fn walkers(&self) -> impl Iterator<Item = &'static Walker> + '_ {
+        WALKERS
+            .iter()
+            .filter(|w| self.species.is_empty() || self.species.iter().any(|s| s == w.id))
+    }
 }
 
 fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
@@ -296,10 +311,7 @@ fn gait_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
         "species         seed | mean travel  flip head-up | best travel slip/travel stepping drag heading | pass"
     );
     let mut summary = Vec::new();
-    for w in WALKERS
-        .iter()
-        .filter(|w| o.species.is_empty() || o.species.iter().any(|s| s == w.id))
-    {
+    for w in o.walkers() {
         let mut passed = 0;
         for &seed in &o.seeds {
             let r = run(cet, dir, w, seed, o)?;
@@ -386,7 +398,7 @@ fn gesture_run(
 
 /// The yardstick (see the module doc) for one recorded head path, sampled
 /// every `STEP_DT` from the first step on, against `stroke`.
-pub fn yardstick(head: &[(f32, f32)], stroke: &Gesture) -> f32 {
+fn yardstick(head: &[(f32, f32)], stroke: &Gesture) -> f32 {
     const DELAYS: usize = 40;
     const RATES: [f32; 5] = [
         0.5,
@@ -491,14 +503,9 @@ fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
         "species      stroke seed | gesture gen 0 -> 20  rise | yardstick gen 0 -> 20  fall | frozen scan | pass"
     );
     let mut summary = Vec::new();
-    for (id, package) in [
-        ("figure2d", "species_figure2d"),
-        ("vertebrates", "species_vertebrates"),
-    ] {
-        if !(o.species.is_empty() || o.species.iter().any(|s| s == id)) {
-            continue;
-        }
-        let file = dir.join(cet_e2e::library_file_name(package));
+    for w in o.walkers().filter(|w| w.strokes) {
+        let id = w.id;
+        let file = dir.join(cet_e2e::library_file_name(&w.package.replace('-', "_")));
         let species = open_in_process(&file).map_err(|e| e.to_string())?;
         for stroke_name in STROKES {
             let stroke_file = strokes.join(format!("{stroke_name}-{id}.toml"));
