@@ -316,8 +316,9 @@ pub struct EvolveArgs {
     /// with a `gesture` fitness.
     #[arg(long, value_name = "FILE")]
     pub gesture: Option<PathBuf>,
-    /// How the gesture is compared: `direction-speed` or `distance`
-    /// [default: the file's, else direction-speed].
+    /// How the gesture is compared: `shape` (what the window draws with),
+    /// `direction-speed` or `distance` [default: the file's, else
+    /// direction-speed, as files from before `shape` meant].
     #[arg(long, value_name = "ALGORITHM", requires = "gesture")]
     pub gesture_algorithm: Option<String>,
     /// Hold a gene at a value for the whole run, as ID=VALUE (repeatable),

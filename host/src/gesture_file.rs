@@ -3,7 +3,9 @@
 //! these yet; [`save`] is the format it is to write.)
 //!
 //! ```toml
-//! algorithm = "direction-speed"   # or "distance"; optional
+//! algorithm = "shape"   # or "direction-speed" or "distance"; optional
+//!                       # (a file that names none means "direction-speed",
+//!                       # the default before "shape" existed)
 //! points = [[-0.5, 1.2, 0.0], [-0.4, 1.3, 0.05], [-0.3, 1.2, 0.1]]  # x, y, seconds
 //! # 3D species only, optional: the view plane the stroke was drawn on
 //! origin = [0.0, 0.0, 0.0]
@@ -40,6 +42,8 @@ struct GestureToml {
 pub fn algorithm_name(a: GestureAlgorithm) -> &'static str {
     if a == GestureAlgorithm::ABSOLUTE_DISTANCE {
         "distance"
+    } else if a == GestureAlgorithm::SHAPE {
+        "shape"
     } else {
         "direction-speed"
     }
@@ -50,8 +54,10 @@ pub fn parse_algorithm(name: &str) -> Result<GestureAlgorithm, String> {
     match name {
         "direction-speed" => Ok(GestureAlgorithm::DIRECTION_SPEED),
         "distance" => Ok(GestureAlgorithm::ABSOLUTE_DISTANCE),
+        "shape" => Ok(GestureAlgorithm::SHAPE),
         other => Err(format!(
-            "unknown gesture algorithm `{other}`: expected `direction-speed` or `distance`"
+            "unknown gesture algorithm `{other}`: expected `shape`, `direction-speed` or \
+             `distance`"
         )),
     }
 }
@@ -72,6 +78,7 @@ pub fn load(path: &Path) -> Result<Gesture, String> {
     let file: GestureToml = toml::from_str(&text).map_err(|e| at(e.to_string()))?;
     let algorithm = match &file.algorithm {
         Some(name) => parse_algorithm(name).map_err(at)?,
+        // Files from before `shape` keep the meaning they were written with.
         None => GestureAlgorithm::DIRECTION_SPEED,
     };
     if file.points.len() < 2 {
@@ -178,6 +185,22 @@ mod tests {
         let path = dir.path().join("stroke.toml");
         save(&path, &g).expect("saved");
         assert_eq!(load(&path), Ok(g));
+    }
+
+    #[test]
+    fn every_algorithm_has_a_name_that_reads_back() {
+        for a in [
+            GestureAlgorithm::SHAPE,
+            GestureAlgorithm::DIRECTION_SPEED,
+            GestureAlgorithm::ABSOLUTE_DISTANCE,
+        ] {
+            assert_eq!(parse_algorithm(algorithm_name(a)), Ok(a));
+        }
+        let (_d, path) = write("algorithm = \"shape\"\npoints = [[0, 1, 0], [0.1, 1.2, 0.05]]\n");
+        assert_eq!(
+            load(&path).map(|g| g.algorithm),
+            Ok(GestureAlgorithm::SHAPE)
+        );
     }
 
     #[test]

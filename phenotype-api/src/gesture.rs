@@ -41,6 +41,10 @@ impl GestureAlgorithm {
     /// Direction and speed of consecutive points compared, wherever the
     /// motion happens: a match at a distance counts.
     pub const DIRECTION_SPEED: Self = Self(1);
+    /// The shape of the head's path against the stroke's, each taken about
+    /// its own mean point: the head must move as the stroke does, in time
+    /// with it, but may do so anywhere. The default for strokes drawn now.
+    pub const SHAPE: Self = Self(2);
 }
 
 /// A gesture: the stroke, its view plane and the chosen comparison.

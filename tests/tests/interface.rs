@@ -376,6 +376,9 @@ fn a_gesture_drawn_into_a_window_is_kept_with_its_timing() {
         "{}",
         gesture.duration()
     );
+    // A stroke drawn now is compared by its shape (the comparison that
+    // learns: issue 22).
+    assert_eq!(gesture.algorithm, phenotype_api::GestureAlgorithm::SHAPE);
     // No fitness was given while drawing.
     assert_eq!(h.state().session.rating(3), 0.0);
     h.get_by_label("Clear gesture").click();

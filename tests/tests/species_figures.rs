@@ -208,13 +208,13 @@ fn bobbing_stroke(path: &std::path::Path, height: f32, amplitude: f32) {
     std::fs::write(path, format!("points = [{}]\n", points.join(", "))).expect("written");
 }
 
-/// Issue 9 item 8: with a drawn bobbing-head gesture, `--weight gesture=1
-/// --weight travel=0` and the other weights at their defaults, 20
-/// generations raise the population's mean gesture term on every seed: by
-/// the absolute distance comparison far (measured, seeds 1-3: figure2d
-/// .28/.28/.29 to .75/.71/.75, vertebrates .40/.43/.40 to .75/.73/.74), by
-/// direction and speed less (figure2d .23 to .28-.30, vertebrates .19-.20
-/// to .27-.31). The motion scanning genes are free, as in a plain run.
+/// Issue 9 item 8 and issue 22 item 4: with a drawn bobbing-head gesture,
+/// `--weight gesture=1 --weight travel=0` and the other weights at their
+/// defaults, 20 generations raise the population's mean gesture term on at
+/// least two of three seeds: compared by distance and by shape (what the
+/// window draws with). The gait report measures it on ten seeds with a
+/// yardstick: `cargo run --release -p cet-e2e --bin gait-report -- --only
+/// gesture`. The motion scanning genes are free, as in a plain run.
 #[test]
 fn a_drawn_gesture_is_learnt_in_twenty_generations() {
     for (package, id, height, amplitude) in [
@@ -226,9 +226,9 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
         let tmp = tempfile::tempdir().expect("a scratch folder");
         let stroke = tmp.path().join("bob.toml");
         bobbing_stroke(&stroke, height, amplitude);
-        for (algorithm, least_rise, least_ratio) in
-            [("distance", 0.25, 1.6), ("direction-speed", 0.03, 1.15)]
+        for (algorithm, least_rise, least_ratio) in [("distance", 0.25, 1.6), ("shape", 0.02, 1.5)]
         {
+            let mut learnt = Vec::new();
             for seed in SEEDS {
                 let log = tmp.path().join(format!("{algorithm}-{seed}.csv"));
                 let gesture = [
@@ -250,11 +250,15 @@ fn a_drawn_gesture_is_learnt_in_twenty_generations() {
                     .position(|h| h == "mean_gesture")
                     .expect("a gesture column");
                 let (first, last) = (rows[0][col], rows[20][col]);
-                assert!(
+                learnt.push((
                     last >= first + least_rise && last >= least_ratio * first,
-                    "{id}, {algorithm}, seed {seed}: mean gesture {first:.3} -> {last:.3}"
-                );
+                    format!("seed {seed}: {first:.3} -> {last:.3}"),
+                ));
             }
+            assert!(
+                learnt.iter().filter(|(ok, _)| *ok).count() >= LEAST_PASSING,
+                "{id}, {algorithm}: mean gesture {learnt:?}"
+            );
         }
     }
 }

@@ -53,7 +53,7 @@ pub fn gesture_term(mut figure: Figure, gesture: &Gesture, seconds: f32) -> f32 
 
 /// A figure's own head path, drawn as a gesture, must score high for a
 /// fresh twin of it (which moves the same), and clearly higher than for
-/// `other` (a figure that moves otherwise), with both algorithms. `make`
+/// `other` (a figure that moves otherwise), with every algorithm. `make`
 /// must build the same figure each time, with scan delay 0 and rate 1.
 pub fn gesture_follows(
     make: impl Fn() -> Figure,
@@ -62,6 +62,7 @@ pub fn gesture_follows(
     for algorithm in [
         GestureAlgorithm::ABSOLUTE_DISTANCE,
         GestureAlgorithm::DIRECTION_SPEED,
+        GestureAlgorithm::SHAPE,
     ] {
         let seconds = 3.0;
         let stroke = head_stroke(&mut make(), seconds, algorithm);

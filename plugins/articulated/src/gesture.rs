@@ -16,6 +16,16 @@
 //!   direction (1 to 0 for 0 to 180 degrees apart) times their agreement in
 //!   speed (`1 - |a - b| / (a + b)`), averaged over the samples. Where it
 //!   happens does not matter: a match at a distance counts.
+//! - [`GestureAlgorithm::SHAPE`], the default for strokes drawn now: the
+//!   head's path against the moving point's, each about its own mean point
+//!   (the root mean square of their difference, less its mean), over the
+//!   stroke's own spread about its mean: reported as `exp(-(rms difference /
+//!   rms spread)²)`, so 1 is the stroke's motion exactly, a head held still
+//!   scores `1/e` (0.37) and one that moves against the stroke less. It
+//!   learns where direction-and-speed does not: velocities sampled every
+//!   [`SAMPLE`] are mostly the jolts of a gait, and the absolute distance
+//!   asks a figure to be where the stroke was drawn, which a sweep across
+//!   the view starting a step away never is.
 //!
 //! Either is multiplied by the fraction of the stroke that was read before
 //! the evaluation ended, so a figure cannot score by having only an instant
@@ -33,6 +43,9 @@ pub const MAX_DELAY: f32 = 4.0;
 
 /// The scan rate spans `[1 / MAX_RATE, MAX_RATE]`, evenly on a log scale.
 pub const MAX_RATE: f32 = 2.0;
+
+/// The smallest stroke spread the shape comparison divides by, in scales.
+const SHAPE_FLOOR: f32 = 0.05;
 
 /// Below this speed (in scales per second) a motion has no direction.
 const STILL: f32 = 0.05;
@@ -101,6 +114,51 @@ pub struct GestureScorer {
     anchor: Option<(Vec2, Vec2, f32)>,
     difference: f64,
     samples: u32,
+    shape: ShapeSums,
+}
+
+/// Time-weighted sums of the head-minus-stroke difference `d` and of the
+/// stroke `s` as read, for [`GestureAlgorithm::SHAPE`]: each path's spread
+/// about its mean is `E|x|² - |E x|²`, so one pass suffices.
+#[derive(Debug, Clone, Copy, Default)]
+struct ShapeSums {
+    weight: f64,
+    d: [f64; 2],
+    dd: f64,
+    s: [f64; 2],
+    ss: f64,
+}
+
+impl ShapeSums {
+    fn add(&mut self, d: Vec2, s: Vec2, h: f32) {
+        let (d, s, h) = (d.as_dvec2(), s.as_dvec2(), f64::from(h));
+        self.weight += h;
+        self.d[0] += d.x * h;
+        self.d[1] += d.y * h;
+        self.dd += d.length_squared() * h;
+        self.s[0] += s.x * h;
+        self.s[1] += s.y * h;
+        self.ss += s.length_squared() * h;
+    }
+
+    /// The spread (root mean square about the mean) of the sums `x`, `xx`.
+    fn spread(&self, x: [f64; 2], xx: f64) -> f64 {
+        let w = self.weight;
+        let mean2 = (x[0] / w).powi(2) + (x[1] / w).powi(2);
+        (xx / w - mean2).max(0.0).sqrt()
+    }
+
+    /// `exp(-(spread of d / spread of s)²)`, 0 when nothing was read. A
+    /// stroke that barely moves (a tap) is measured against a spread of at
+    /// least `floor`, so its ratio cannot explode.
+    fn matched(&self, floor: f64) -> f32 {
+        if self.weight <= 0.0 {
+            return 0.0;
+        }
+        let difference = self.spread(self.d, self.dd);
+        let stroke = self.spread(self.s, self.ss).max(floor);
+        (-(difference / stroke).powi(2)).exp() as f32
+    }
 }
 
 impl GestureScorer {
@@ -118,6 +176,7 @@ impl GestureScorer {
             anchor: None,
             difference: 0.0,
             samples: 0,
+            shape: ShapeSums::default(),
         }
     }
 
@@ -163,7 +222,9 @@ impl GestureScorer {
         let (hx, hy) = g.project(point);
         let (head, stroke) = (Vec2::new(hx, hy), Vec2::new(sx, sy));
         self.scanned = self.scanned.max(tau);
-        if g.algorithm == GestureAlgorithm::DIRECTION_SPEED {
+        if g.algorithm == GestureAlgorithm::SHAPE {
+            self.shape.add(head - stroke, stroke, h);
+        } else if g.algorithm == GestureAlgorithm::DIRECTION_SPEED {
             match self.anchor {
                 None => self.anchor = Some((head, stroke, self.clock)),
                 Some((h0, s0, c0)) => {
@@ -194,7 +255,9 @@ impl GestureScorer {
         } else {
             1.0
         };
-        let matched = if g.algorithm == GestureAlgorithm::DIRECTION_SPEED {
+        let matched = if g.algorithm == GestureAlgorithm::SHAPE {
+            self.shape.matched(f64::from(SHAPE_FLOOR * self.scale))
+        } else if g.algorithm == GestureAlgorithm::DIRECTION_SPEED {
             if self.samples == 0 {
                 return 0.0;
             }
@@ -309,6 +372,33 @@ mod tests {
             (x + 5.0, y - 3.0)
         });
         assert!(far_abs < 0.1, "{far_abs}");
+    }
+
+    #[test]
+    fn the_shape_matches_anywhere_but_only_in_time() {
+        let g = arc(GestureAlgorithm::SHAPE);
+        let far = score(Scan::default(), &g, 3.0, |t| {
+            let (x, y) = follow(t);
+            (x + 5.0, y - 3.0)
+        });
+        let still = score(Scan::default(), &g, 3.0, |_| (0.2, 0.3));
+        let backwards = score(Scan::default(), &g, 3.0, |t| {
+            let (x, y) = follow(t);
+            (-x, -y)
+        });
+        // The same path a second late: the shape, out of time.
+        let late = score(Scan::default(), &g, 3.0, |t| follow((t - 1.0).max(0.0)));
+        assert!(far > 0.99, "{far}");
+        assert!((still - (-1.0f32).exp()).abs() < 0.01, "{still}");
+        assert!(backwards < 0.05, "{backwards}");
+        assert!(late < 0.8 && late > backwards, "{late}");
+        // The scanning genes put it back in time.
+        let scan = Scan {
+            delay: 1.0,
+            rate: 1.0,
+        };
+        let rescanned = score(scan, &g, 4.0, |t| follow((t - 1.0).max(0.0)));
+        assert!(rescanned > 0.99, "{rescanned}");
     }
 
     #[test]

@@ -22,7 +22,8 @@
 //! (`tests/fixtures/gestures/`: a bobbing head, a sweep across the view, a
 //! loop) and each seed, `cet evolve --gesture FILE --weight gesture=1
 //! --weight travel=0`, population 60, 20 generations, with the default
-//! algorithm (or `--gesture-algorithm`), and prints:
+//! algorithm (the files name `shape`, the comparison the window draws new
+//! strokes with; `--gesture-algorithm` tries another), and prints:
 //!
 //! - the population's mean gesture term in generation 0 and 20, and the
 //!   rise;
@@ -33,6 +34,10 @@
 //!   to twice the pace), each path taken about its own mean point (the
 //!   shape of the motion, not where it happens: direction and speed match at
 //!   a distance). Its population mean in generation 0 and 20, and the fall;
+//!   and whether the final mean beats a head held still (whose yardstick is
+//!   the stroke's own spread). A population that learnt only to stand still
+//!   can meet the rise and the fall against a wildly moving generation 0,
+//!   so this column says whether it follows the stroke at all;
 //! - the same run with the motion scanning genes frozen at their neutral
 //!   values (no delay, the pace it was drawn at): its final mean gesture
 //!   term, which the free genes should reach.
@@ -497,10 +502,10 @@ fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
     println!();
     println!(
         "gestures: population 60, 20 generations, --weight gesture=1 --weight travel=0, algorithm {}",
-        o.algorithm.as_deref().unwrap_or("default")
+        o.algorithm.as_deref().unwrap_or("the files' (shape)")
     );
     println!(
-        "species      stroke seed | gesture gen 0 -> 20  rise | yardstick gen 0 -> 20  fall | frozen scan | pass"
+        "species      stroke seed | gesture gen 0 -> 20  rise | yardstick gen 0 -> 20  fall | frozen scan | pass | beats still"
     );
     let mut summary = Vec::new();
     for w in o.walkers().filter(|w| w.strokes) {
@@ -513,7 +518,12 @@ fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
             if let Some(a) = &o.algorithm {
                 stroke.algorithm = cet::gesture_file::parse_algorithm(a)?;
             }
-            let mut passed = 0;
+            // A head held still scores the stroke's own spread: a
+            // population that only learnt to stand still gets there
+            // without following anything.
+            let steps = (species.manifest().default_duration / STEP_DT).round() as usize;
+            let still = f64::from(yardstick(&vec![(0.0, 0.0); steps], &stroke));
+            let (mut passed, mut beat) = (0, 0);
             let (mut free_sum, mut frozen_sum) = (0.0, 0.0);
             for &seed in &o.seeds {
                 let tmp = tempfile::tempdir().map_err(|e| e.to_string())?;
@@ -533,22 +543,25 @@ fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
                 let fall = 1.0 - y1 / y0.max(1e-9);
                 let pass = rise >= 1.5 && fall >= 0.3;
                 passed += usize::from(pass);
+                beat += usize::from(y1 < still);
                 free_sum += last;
                 frozen_sum += frozen;
                 println!(
-                    "{id:<12} {stroke_name:>6} {seed:>4} | {first:>7.3} -> {last:>6.3} {rise:>5.2} | {y0:>9.3} -> {y1:>6.3} {:>4.0}% | {frozen:>11.3} | {}",
+                    "{id:<12} {stroke_name:>6} {seed:>4} | {first:>7.3} -> {last:>6.3} {rise:>5.2} | {y0:>9.3} -> {y1:>6.3} {:>4.0}% | {frozen:>11.3} | {:>4} | {}",
                     100.0 * fall,
-                    if pass { "yes" } else { "no" }
+                    if pass { "yes" } else { "no" },
+                    if y1 < still { "yes" } else { "no" }
                 );
             }
-            summary.push((id, stroke_name, passed, free_sum, frozen_sum));
+            summary.push((id, stroke_name, passed, beat, still, free_sum, frozen_sum));
         }
     }
     println!();
     let n = o.seeds.len() as f64;
-    for (id, stroke, passed, free, frozen) in summary {
+    for (id, stroke, passed, beat, still, free, frozen) in summary {
         println!(
-            "{id} {stroke}: {passed} of {} seeds pass; final mean gesture {:.3} with free scanning genes, {:.3} frozen",
+            "{id} {stroke}: {passed} of {} seeds pass; final mean gesture {:.3} with free scanning genes, {:.3} frozen; \
+             {beat} end nearer the stroke than a head held still (yardstick {still:.3})",
             o.seeds.len(),
             free / n,
             frozen / n

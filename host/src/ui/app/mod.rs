@@ -238,7 +238,7 @@ impl CetApp {
             genomes: BTreeSet::new(),
             asexual_tool: false,
             gesture_tool: false,
-            gesture_algorithm: GestureAlgorithm::DIRECTION_SPEED,
+            gesture_algorithm: GestureAlgorithm::SHAPE,
             stroke: None,
             dialog: None,
             export: ExportChoice::default(),

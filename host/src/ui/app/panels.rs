@@ -440,7 +440,19 @@ impl CetApp {
         );
         ui.horizontal(|ui| {
             ui.label("Compare by");
+            // A loaded file or a restored session brings its own algorithm.
+            if let Some(g) = &state.settings.gesture {
+                self.gesture_algorithm = g.algorithm;
+            }
             let before = self.gesture_algorithm;
+            ui.selectable_value(
+                &mut self.gesture_algorithm,
+                GestureAlgorithm::SHAPE,
+                "shape",
+            )
+            .on_hover_text(
+                "The head moves as the stroke does, in time with it, anywhere in the view",
+            );
             ui.selectable_value(
                 &mut self.gesture_algorithm,
                 GestureAlgorithm::DIRECTION_SPEED,
