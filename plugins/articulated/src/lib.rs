@@ -82,7 +82,7 @@ pub use gesture::{GestureScorer, Scan};
 pub use kinematics::Pose;
 pub use motor::{
     amplitude_gene, amplitude_gene_to, declare_series, frequency_gene, frequency_gene_over,
-    phase_gene, ratio_gene, Clock, Ratio, Series, Sine, FREQUENCY,
+    phase_gene, ratio_gene, Clock, Ratio, Series, Sine, Way, FREQUENCY,
 };
 pub use physics::{Body, Params};
 pub use plan::{Dim, Limb, Plan};

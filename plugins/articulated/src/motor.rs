@@ -116,8 +116,34 @@ impl Ratio {
     }
 }
 
+/// Which way a joint may swing from its rest angle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Way {
+    /// Either side of rest: the whole wave.
+    #[default]
+    Both,
+    /// Only to positive angles: the negative half of the wave holds the
+    /// joint at rest, as a knee that straightens and bends but never
+    /// bends backwards.
+    Positive,
+    /// Only to negative angles (see [`Way::Positive`]).
+    Negative,
+}
+
+impl Way {
+    /// `angle`, limited to this way.
+    fn limit(self, angle: f32) -> f32 {
+        match self {
+            Way::Both => angle,
+            Way::Positive => angle.max(0.0),
+            Way::Negative => angle.min(0.0),
+        }
+    }
+}
+
 /// One sinusoidal joint-angle motion: `amplitude * sin(2π F ratio t + phase)`
-/// radians added to the joint's rest angle.
+/// radians added to the joint's rest angle (only its half one way, for a
+/// joint that swings only [`Way::Positive`] or [`Way::Negative`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sine {
     /// Half the swing, radians (0: the angle stays at rest).
@@ -126,6 +152,8 @@ pub struct Sine {
     pub ratio: Ratio,
     /// Phase offset, radians.
     pub phase: f32,
+    /// Which way the joint swings.
+    pub way: Way,
 }
 
 impl Sine {
@@ -134,6 +162,7 @@ impl Sine {
         amplitude: 0.0,
         ratio: Ratio::One,
         phase: 0.0,
+        way: Way::Both,
     };
 
     /// A sine of this amplitude, ratio and phase.
@@ -142,7 +171,14 @@ impl Sine {
             amplitude,
             ratio,
             phase,
+            way: Way::Both,
         }
+    }
+
+    /// The same sine, swinging only `way` from rest.
+    pub const fn one_way(mut self, way: Way) -> Self {
+        self.way = way;
+        self
     }
 
     /// The angle offset at `t` seconds for base frequency `frequency` (Hz).
@@ -150,7 +186,9 @@ impl Sine {
         if self.amplitude == 0.0 {
             return 0.0;
         }
-        self.amplitude * libm::sinf(TAU * frequency * self.ratio.factor() * t + self.phase)
+        self.way.limit(
+            self.amplitude * libm::sinf(TAU * frequency * self.ratio.factor() * t + self.phase),
+        )
     }
 
     /// The sine and cosine of the phase, for [`Sine::at_clock`].
@@ -162,7 +200,7 @@ impl Sine {
     /// `phase` from [`Sine::phase_sin_cos`]: no trigonometry per joint.
     pub fn at_clock(&self, clock: &Clock, phase: (f32, f32)) -> f32 {
         let (s, c) = clock.sin_cos(self.ratio);
-        self.amplitude * (s * phase.1 + c * phase.0)
+        self.way.limit(self.amplitude * (s * phase.1 + c * phase.0))
     }
 }
 

@@ -118,6 +118,23 @@ impl Default for Params {
     }
 }
 
+impl Params {
+    /// Feet that grip: the defaults with the limbs pushing against the
+    /// ground up to 10 units per second (not 3) and friction 2 (not 1), so a
+    /// foot sweeping back under a running figure stays planted instead of
+    /// sliding. Stick figure 2D's evolved walkers slid 0.19 to 0.58 of their
+    /// travel with the defaults and 0.05 to 0.39 with these (gait report,
+    /// seeds 1-10, the gait terms weighed). The other species keep the
+    /// defaults their weights were tuned under until they are tuned again.
+    pub fn planted() -> Self {
+        Self {
+            friction: 2.0,
+            max_push: 10.0,
+            ..Self::default()
+        }
+    }
+}
+
 /// Limbs are rods with some thickness: this much inertia per unit mass about
 /// every axis keeps a straight figure from having none about its length.
 const INERTIA_FLOOR: f32 = 0.002;

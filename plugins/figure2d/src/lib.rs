@@ -16,7 +16,9 @@
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
-use articulated::{declare_figure, term, Dim, Figure, Limb, Plan, Ratio, Scan, Sine, Style};
+use articulated::{
+    declare_figure, term, Dim, Figure, Limb, Params, Plan, Ratio, Scan, Sine, Style, Way,
+};
 use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
 
 /// The picture space: the figure stands at x = 0 on the ground line y = 0;
@@ -44,19 +46,24 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// the physics of the time).
 pub const MAX_KNEE_DEGREES: f32 = 40.0;
 
-/// The base frequency's range, Hz: from a walk to a quick trot. Brisker
-/// than the shared default (0.3 to 1.5 Hz): the evolved
-/// walkers of the wider range all climbed to its top, and the slow half
-/// bred shufflers.
-pub const FREQUENCY: (f32, f32) = (0.8, 2.5);
+/// The base frequency's range, Hz: from a slow walk to a run. Brisker
+/// than the shared default (0.3 to 1.5 Hz), whose slow half bred
+/// shufflers; slower than the 0.8 to 2.5 Hz of the knees that bent both
+/// ways, whose fastest gaits rocked (with the gait terms weighed, seeds
+/// 1-10: mean flip 1.0 to 1.4 turns on 8; 0.5 to 1.2 Hz bred shufflers
+/// that slid).
+pub const FREQUENCY: (f32, f32) = (0.6, 1.6);
 
-/// The default fitness weights: travel, head-up 0.5, gesture, flip 3 and
-/// head bumps 0.05. With flip at 1, fast gaits that rock and fall won
-/// (seeds 1-10 at generation 30: mean flip above 1 on three); at 3, mean
-/// travel is 3 units or more with flip at most 1 and head-up at least 0.6
-/// on 7 of seeds 1-10 and 7 of seeds 11-20 (seeds 1, 2, 3: travel 3.06,
-/// 4.36, 3.92; flip .70, .57, .48; head-up .92, .87, .93).
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.0, 0.0, 0.0];
+/// The default fitness weights: travel, head-up 0.5, gesture, flip 3.5,
+/// head bumps 0.05, and the gait terms: foot slip 1 (a unit of sliding
+/// costs what a unit of travel earns, so skating earns nothing), drag 2,
+/// stepping 1. Flip is bistable against the fast gaits' rocking: at 3 the
+/// population's mean flip ended 1.0 to 1.4 turns on 8 of seeds 1-10; at
+/// 3.75 and more, more runs settled on slow gaits that slid; at 3.5 (gait
+/// report, seeds 1-10, generation 30) 6 of 10 seeds meet every target of
+/// issue 22 (the best's slip 0.05 to 0.10 of its travel on those), the
+/// others miss by a mean flip of 1.04 to 1.08 or, once, a slip of 0.39.
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.5, 0.05, 1.0, 2.0, 1.0];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -84,6 +91,14 @@ pub const JOINTS: [(&str, &str); 4] = [
 /// The skeleton's joint names: the root (the pelvis), then the limbs in
 /// plan order (torso, then each leg's thigh and shin, left first).
 pub const JOINT_NAMES: [&str; 6] = ["pelvis", "torso", "thigh_l", "shin_l", "thigh_r", "shin_r"];
+
+/// Which way the knees bend: the shin folds back under the thigh, and the
+/// other half of its sine holds the leg straight. A knee that bent both
+/// ways shortened the leg twice a swing, once while it carried the figure,
+/// and the evolved walkers dragged a foot instead (seeds 1-10, with the
+/// gait terms weighed: the best's slip 0.19 to 0.58 of its travel against
+/// 0.05 to 0.39, mean travel 1.8 to 11 against 4.4 to 13).
+pub const KNEE: Way = Way::Negative;
 
 /// The stick figure 2D species.
 pub struct Figure2d;
@@ -113,7 +128,8 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
         )?;
         p.add_named(
             names[3 + 2 * side],
-            Limb::new(Some(thigh), SHIN, 0.0, 0.0).pitching(joint_sine(genes, 2 * side + 1)),
+            Limb::new(Some(thigh), SHIN, 0.0, 0.0)
+                .pitching(joint_sine(genes, 2 * side + 1).one_way(KNEE)),
         )?;
     }
     p.set_head(p.end_node(torso))?;
@@ -124,7 +140,7 @@ impl Species for Figure2d {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new("figure2d", "Stick figure 2D", "1.0.0")
+        let mut m = Manifest::new("figure2d", "Stick figure 2D", "1.1.0")
             .explanation(&format!(
                 "The simplest of the articulated figures: a stick figure of five limbs, a torso \
                  with the head on top and two legs of two segments each, seen from the side. Its \
@@ -172,7 +188,12 @@ impl Species for Figure2d {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(40, 90, 170), BOUNDS);
-        Figure::new(plan(genes)?, Scan::from_genes(genes, gene::SCAN), style)
+        Figure::with_params(
+            plan(genes)?,
+            Scan::from_genes(genes, gene::SCAN),
+            style,
+            Params::planted(),
+        )
     }
 }
 
@@ -300,7 +321,7 @@ mod tests {
             ]
         );
         assert_eq!(
-            checks::skeleton_follows(&mut figure(&stepper()), 5.0),
+            checks::skeleton_follows(&mut figure(&bounder()), 5.0),
             Ok(())
         );
         assert_eq!(checks::skeletons_follow::<Figure2d>(6, 5.0), Ok(()));
@@ -309,11 +330,12 @@ mod tests {
     #[test]
     fn descriptors_are_in_range_and_tell_genomes_apart() {
         assert_eq!(checks::descriptors_vary::<Figure2d>(6, 10.0), Ok(()));
-        // The stepper walks on alternate feet, upright, mostly grounded.
-        let mut w = figure(&stepper());
+        // The bounder, upright, touches down with both feet, one foot more
+        // (measured by the gait: duty 0.25 and 0.08).
+        let mut w = figure(&bounder());
         testing::run(&mut w, 10.0);
         let d = w.descriptors();
-        assert!(d[0] > 0.2 && d[1] > 0.2, "{d:?}");
+        assert!(d[0].max(d[1]) > 0.15 && d[0].min(d[1]) > 0.02, "{d:?}");
         assert!(d[2] > 0.9, "{d:?}");
         assert_eq!(w.behaviour().feet(), (&[3][..], &[5][..]));
     }
@@ -343,47 +365,64 @@ mod tests {
         }
     }
 
-    /// A hand-built alternating gait (found by a search over hips in
-    /// antiphase, knees free): the legs take turns, each foot planted while
-    /// it sweeps back and lifted while it swings forward.
-    fn stepper() -> Vec<f32> {
-        from_old(&[
-            0.655, 0.507, 0.5, 0.846, 0.689, 0.5, 0.280, 0.507, 0.5, 0.346, 0.647, 0.5, 0.903, 0.0,
-            0.5,
-        ])
+    /// Seed 1's best after 30 generations of 100 at the default weights
+    /// (genes rounded to three places): hips almost still, knees kicking
+    /// at 1.4 Hz, it bounds along upright, in the air 6 s of 10.
+    fn bounder() -> Vec<f32> {
+        vec![
+            0.833, 0.019, 0.898, 0.688, 0.118, 0.09, 0.889, 0.056, 0.87, 0.731, 0.902, 0.95, 0.737,
+            0.384, 0.043,
+        ]
     }
 
     #[test]
-    fn alternating_legs_walk_upright_and_a_still_figure_does_not_move() {
-        let mut w = figure(&stepper());
+    fn an_evolved_bounder_hops_on_planted_feet_and_a_still_figure_does_not_move() {
+        let mut w = figure(&bounder());
+        let (mut airborne, mut hops, mut was_up) = (0.0, 0, false);
         for _ in 0..1200 {
             w.advance(SUBSTEP);
+            let low = w
+                .body()
+                .nodes()
+                .iter()
+                .map(|n| n.y)
+                .fold(f32::INFINITY, f32::min);
+            let up = low > 0.02;
+            if up {
+                airborne += SUBSTEP;
+            }
+            hops += usize::from(up && !was_up);
+            was_up = up;
         }
+        // (Measured: 6.1 s in the air, 30 hops, travel 22, flip 1.33.)
+        assert!(
+            airborne > 4.0 && hops >= 20,
+            "{airborne} s in the air, {hops} hops"
+        );
         let t = w.terms();
-        assert!(t[term::TRAVEL] > 3.0, "{t:?}");
-        assert!(t[term::FLIP] < 0.25, "{t:?}");
+        assert!(t[term::TRAVEL] > 15.0, "{t:?}");
+        assert!(t[term::FLIP] < 2.0, "{t:?}");
         assert!(t[term::HEAD_UP] > 0.9 && t[term::HEAD_BUMP] == 0.0, "{t:?}");
-        // It steps: both feet (nodes 3 and 5) lift off again and again,
-        // each carries the figure for a good part of the time, and they
-        // hold, not skate; nothing but the feet touches the ground.
+        // It steps: both feet (nodes 3 and 5) lift off again and again and
+        // hold while down; nothing but the feet touches the ground.
         let g = w.gait();
         assert_eq!(g.feet().iter().map(|f| f.node).collect::<Vec<_>>(), [3, 5]);
         for (k, foot) in g.feet().iter().enumerate() {
             assert!(
-                foot.lift_offs() >= 8 && g.duty(k) > 0.2 && g.stepping(k),
+                foot.lift_offs() >= 8 && g.duty(k) > 0.05 && g.stepping(k),
                 "foot {k}: {foot:?}, duty {}",
                 g.duty(k)
             );
         }
-        // (Measured: each foot slides 0.28 of the travel while down, when
-        // down means within 0.02 of the ground: the feet skim low.)
-        assert!(t[term::FOOT_SLIP] < 0.35 * t[term::TRAVEL], "{t:?}");
+        // (Measured: the median foot slides 1.4 units in all, 0.06 of the
+        // travel.)
+        assert!(t[term::FOOT_SLIP] < 0.1 * t[term::TRAVEL], "{t:?}");
         assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
         assert!(t[term::DRAG] < 0.01, "{t:?}");
-        // Its footprints are on the ground, under the ground line: stances
-        // of both feet, each drawn as a red streak, since each slides a
-        // little (measured: 0.06-0.08 units a stance for one foot, 0.24-0.38
-        // for the other).
+        // Its footprints are on the ground, under the ground line, and
+        // short: each stance slides a few hundredths of a unit as the foot
+        // lands at speed (drawn as a short red streak past 0.03), never a
+        // skater's long trail.
         let mut out = DrawList::new();
         w.draw(&mut out);
         let ground = |rgb: Rgba| {
@@ -400,9 +439,12 @@ mod tests {
             ground(articulated::draw::SKID),
             ground(articulated::draw::PRINT),
         );
-        // (Measured: 11 red marks in the 3-unit view, a streak and a dot
-        // each for the stances in it, the oldest dot out of the view.)
-        assert!(skids >= 8 && planted == 0, "{skids} {planted}");
+        assert!(skids + planted >= 8, "{skids} {planted}");
+        let mut slides: Vec<f32> = g.prints().map(|p| p.from.distance(p.to)).collect();
+        slides.sort_by(f32::total_cmp);
+        // (Measured: 37 stances, median 0.06, longest 0.29.)
+        let (median, longest) = (slides[slides.len() / 2], slides[slides.len() - 1]);
+        assert!(median < 0.1 && longest < 0.5, "stances slid {slides:?}");
         assert_eq!(
             g.prints()
                 .map(|p| p.foot)
@@ -415,40 +457,6 @@ mod tests {
         testing::run(&mut still, 10.0);
         assert!(still.terms()[term::TRAVEL] < 1e-3);
         assert!(w.tracker().time() > 9.9 && (w.time() - 10.0).abs() < 2.0 * f64::from(SUBSTEP));
-    }
-
-    #[test]
-    fn a_quick_kicking_rhythm_hops_along_upright() {
-        // Found by a random search for upright figures often in the air:
-        // the knees kick at twice the base frequency.
-        let hopper = [
-            0.803, 0.973, 0.737, 0.701, 0.060, 0.828, 0.004, 0.618, 0.884, 0.221, 0.084, 0.226,
-            0.966, 0.0, 0.5,
-        ];
-        let mut f = figure(&from_old(&hopper));
-        let (mut airborne, mut hops, mut was_up) = (0.0, 0, false);
-        for _ in 0..1200 {
-            f.advance(SUBSTEP);
-            let low = f
-                .body()
-                .nodes()
-                .iter()
-                .map(|n| n.y)
-                .fold(f32::INFINITY, f32::min);
-            let up = low > 0.02;
-            if up {
-                airborne += SUBSTEP;
-            }
-            hops += usize::from(up && !was_up);
-            was_up = up;
-        }
-        let t = f.terms();
-        assert!(
-            airborne > 2.0 && hops >= 10,
-            "{airborne} s in the air, {hops} hops"
-        );
-        assert!(t[term::HEAD_UP] > 0.6 && t[term::HEAD_BUMP] == 0.0, "{t:?}");
-        assert!(t[term::TRAVEL] > 1.0, "{t:?}");
     }
 
     #[test]
