@@ -122,14 +122,20 @@ impl Params {
     /// Feet that grip: the defaults with the limbs pushing against the
     /// ground up to 10 units per second (not 3) and friction 2 (not 1), so a
     /// foot sweeping back under a running figure stays planted instead of
-    /// sliding. Stick figure 2D's evolved walkers slid 0.19 to 0.58 of their
-    /// travel with the defaults and 0.05 to 0.39 with these (gait report,
-    /// seeds 1-10, the gait terms weighed). The other species keep the
-    /// defaults their weights were tuned under until they are tuned again.
+    /// sliding, and rotation damped at 1.5 per second (not 0.4), so a
+    /// bounding figure rocks less. Stick figure 2D's evolved walkers slid
+    /// 0.19 to 0.58 of their travel with the defaults and 0.05 to 0.39 with
+    /// the grip (gait report, seeds 1-10, the gait terms weighed). Seeds
+    /// 1-20 meeting every target: 7 with the grip alone, 10 with the
+    /// damping too and the rhythm slowed to 1.3 Hz at most (the damping
+    /// alone, at 1.6 Hz, bred faster gaits that rocked: 4). The other species keep
+    /// the defaults their weights were tuned under until they are tuned
+    /// again.
     pub fn planted() -> Self {
         Self {
             friction: 2.0,
             max_push: 10.0,
+            angular_damping: 1.5,
             ..Self::default()
         }
     }

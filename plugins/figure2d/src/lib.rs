@@ -46,23 +46,25 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// the physics of the time).
 pub const MAX_KNEE_DEGREES: f32 = 40.0;
 
-/// The base frequency's range, Hz: from a slow walk to a run. Brisker
-/// than the shared default (0.3 to 1.5 Hz), whose slow half bred
-/// shufflers; slower than the 0.8 to 2.5 Hz of the knees that bent both
-/// ways, whose fastest gaits rocked (with the gait terms weighed, seeds
-/// 1-10: mean flip 1.0 to 1.4 turns on 8; 0.5 to 1.2 Hz bred shufflers
-/// that slid).
-pub const FREQUENCY: (f32, f32) = (0.6, 1.6);
+/// The base frequency's range, Hz. Brisker than the shared default (0.3 to
+/// 1.5 Hz), whose slow half bred shufflers; slower than the 0.8 to 2.5 Hz
+/// of the knees that bent both ways: evolution drives the rhythm to the top
+/// of the range, and the fastest bounders rock (with the gait terms
+/// weighed and `Params::planted`, seeds 1-20: 10 meet every target of
+/// issue 22 at 0.6 to 1.3 Hz, 4 at 0.6 to 1.6 Hz, where mean flip ended
+/// 1.02 to 1.10 turns on 12).
+pub const FREQUENCY: (f32, f32) = (0.6, 1.3);
 
 /// The default fitness weights: travel, head-up 0.5, gesture, flip 3.5,
 /// head bumps 0.05, and the gait terms: foot slip 1 (a unit of sliding
 /// costs what a unit of travel earns, so skating earns nothing), drag 2,
-/// stepping 1. Flip is bistable against the fast gaits' rocking: at 3 the
-/// population's mean flip ended 1.0 to 1.4 turns on 8 of seeds 1-10; at
-/// 3.75 and more, more runs settled on slow gaits that slid; at 3.5 (gait
-/// report, seeds 1-10, generation 30) 6 of 10 seeds meet every target of
-/// issue 22 (the best's slip 0.05 to 0.10 of its travel on those), the
-/// others miss by a mean flip of 1.04 to 1.08 or, once, a slip of 0.39.
+/// stepping 1. Flip is bistable against the fast gaits' rocking: at 3 more
+/// populations ended just over a turn, at 3.75 and more, more runs settled
+/// on slow gaits that slid. Gait report, seeds 1-20, generation 30: 10 meet
+/// every target of issue 22 (the best's slip 0.05 to 0.21 of its travel on
+/// those); of the others, five are fast (mean travel 8.6 to 14) and miss by
+/// a mean flip of 1.01 to 1.10, four are slow (mean travel 1.6 to 2.2) and
+/// one's best slid 0.26 of its travel.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.5, 0.05, 1.0, 2.0, 1.0];
 
 /// Gene indices, in genome order.
@@ -331,7 +333,7 @@ mod tests {
     fn descriptors_are_in_range_and_tell_genomes_apart() {
         assert_eq!(checks::descriptors_vary::<Figure2d>(6, 10.0), Ok(()));
         // The bounder, upright, touches down with both feet, one foot more
-        // (measured by the gait: duty 0.25 and 0.08).
+        // (measured by the gait: duty 0.28 and 0.19).
         let mut w = figure(&bounder());
         testing::run(&mut w, 10.0);
         let d = w.descriptors();
@@ -365,13 +367,14 @@ mod tests {
         }
     }
 
-    /// Seed 1's best after 30 generations of 100 at the default weights
+    /// Seed 7's best after 30 generations of 100 at the default weights
     /// (genes rounded to three places): hips almost still, knees kicking
-    /// at 1.4 Hz, it bounds along upright, in the air 6 s of 10.
+    /// at 1.2 Hz, it bounds along upright on both feet, in the air 4.8 s
+    /// of 10.
     fn bounder() -> Vec<f32> {
         vec![
-            0.833, 0.019, 0.898, 0.688, 0.118, 0.09, 0.889, 0.056, 0.87, 0.731, 0.902, 0.95, 0.737,
-            0.384, 0.043,
+            0.870, 0.014, 0.834, 0.583, 0.060, 0.927, 0.410, 0.138, 0.839, 0.510, 0.990, 0.770,
+            0.367, 0.368, 0.264,
         ]
     }
 
@@ -394,12 +397,12 @@ mod tests {
             hops += usize::from(up && !was_up);
             was_up = up;
         }
-        // (Measured: 6.1 s in the air, 30 hops, travel 22, flip 1.33.)
+        // (Measured: 4.8 s in the air, 30 hops, travel 21.5, flip 1.41.)
+        let t = w.terms();
         assert!(
             airborne > 4.0 && hops >= 20,
             "{airborne} s in the air, {hops} hops"
         );
-        let t = w.terms();
         assert!(t[term::TRAVEL] > 15.0, "{t:?}");
         assert!(t[term::FLIP] < 2.0, "{t:?}");
         assert!(t[term::HEAD_UP] > 0.9 && t[term::HEAD_BUMP] == 0.0, "{t:?}");
@@ -414,9 +417,9 @@ mod tests {
                 g.duty(k)
             );
         }
-        // (Measured: the median foot slides 1.4 units in all, 0.06 of the
+        // (Measured: the median foot slides 3.0 units in all, 0.14 of the
         // travel.)
-        assert!(t[term::FOOT_SLIP] < 0.1 * t[term::TRAVEL], "{t:?}");
+        assert!(t[term::FOOT_SLIP] < 0.2 * t[term::TRAVEL], "{t:?}");
         assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
         assert!(t[term::DRAG] < 0.01, "{t:?}");
         // Its footprints are on the ground, under the ground line, and
@@ -442,9 +445,9 @@ mod tests {
         assert!(skids + planted >= 8, "{skids} {planted}");
         let mut slides: Vec<f32> = g.prints().map(|p| p.from.distance(p.to)).collect();
         slides.sort_by(f32::total_cmp);
-        // (Measured: 37 stances, median 0.06, longest 0.29.)
+        // (Measured: 45 stances, median 0.10, longest 0.31.)
         let (median, longest) = (slides[slides.len() / 2], slides[slides.len() - 1]);
-        assert!(median < 0.1 && longest < 0.5, "stances slid {slides:?}");
+        assert!(median < 0.15 && longest < 0.5, "stances slid {slides:?}");
         assert_eq!(
             g.prints()
                 .map(|p| p.foot)
