@@ -128,9 +128,10 @@ impl Params {
     /// the grip (gait report, seeds 1-10, the gait terms weighed). Seeds
     /// 1-20 meeting every target: 7 with the grip alone, 10 with the
     /// damping too and the rhythm slowed to 1.3 Hz at most (the damping
-    /// alone, at 1.6 Hz, bred faster gaits that rocked: 4). The other species keep
-    /// the defaults their weights were tuned under until they are tuned
-    /// again.
+    /// alone, at 1.6 Hz, bred faster gaits that rocked: 4). Stick figure
+    /// 2D, variable morphology, uses it too (11 of 20, against 8). The 3D
+    /// species keep the defaults their weights were tuned under: with these
+    /// and the gait terms weighed their populations barely travelled.
     pub fn planted() -> Self {
         Self {
             friction: 2.0,

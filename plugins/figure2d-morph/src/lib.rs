@@ -56,8 +56,13 @@ pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 /// as they go: at the shared weight 1 evolution bred rockers turning more
 /// than a turn in 10 s, and at 3 or 4 some populations still did (5: 16 of
 /// seeds 1-16 under a turn with at least 3 units of travel). Raising travel
-/// or lowering flip breeds tumblers again.
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05, 0.0, 0.0, 0.0];
+/// or lowering flip breeds tumblers again. The gait terms weigh as stick
+/// figure 2D's (foot slip 1, drag 2, stepping 1), with its feet that grip
+/// (`Params::planted`): gait report, generation 30, 11 of seeds 1-20 meet
+/// every target of issue 22, against 8 with the default physics and the
+/// gait terms at 0 (whose best slid up to 0.49 of its travel); at the
+/// window's population of 12, 2 of seeds 1-10 walk either way.
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05, 1.0, 2.0, 1.0];
 
 /// Gene indices, in genome order.
 pub mod gene {
@@ -165,7 +170,7 @@ impl Species for Figure2dMorph {
         let mut m = Manifest::new(
             "figure2d-morph",
             "Stick figure 2D, variable morphology",
-            "2.0.0",
+            "2.1.0",
         )
         .explanation(&format!(
             "2D stick figures whose bodies evolve along with their motion. A torso carries \
@@ -260,7 +265,12 @@ impl Species for Figure2dMorph {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(30, 130, 90), BOUNDS);
-        Figure::new(plan(genes)?, Scan::from_genes(genes, gene::SCAN), style)
+        Figure::with_params(
+            plan(genes)?,
+            Scan::from_genes(genes, gene::SCAN),
+            style,
+            articulated::Params::planted(),
+        )
     }
 }
 
