@@ -348,18 +348,25 @@ mod tests {
         assert!((near - 1.0 / 1.6).abs() < 0.02, "{near}");
     }
 
-    #[test]
-    fn direction_and_speed_match_at_a_distance() {
-        let g = arc(GestureAlgorithm::DIRECTION_SPEED);
-        let far = score(Scan::default(), &g, 3.0, |t| {
+    /// The scores of the stroke traced far away, of a still head and of the
+    /// stroke traced backwards.
+    fn far_still_backwards(g: &Gesture) -> (f32, f32, f32) {
+        let far = score(Scan::default(), g, 3.0, |t| {
             let (x, y) = follow(t);
             (x + 5.0, y - 3.0)
         });
-        let still = score(Scan::default(), &g, 3.0, |_| (0.2, 0.3));
-        let backwards = score(Scan::default(), &g, 3.0, |t| {
+        let still = score(Scan::default(), g, 3.0, |_| (0.2, 0.3));
+        let backwards = score(Scan::default(), g, 3.0, |t| {
             let (x, y) = follow(t);
             (-x, -y)
         });
+        (far, still, backwards)
+    }
+
+    #[test]
+    fn direction_and_speed_match_at_a_distance() {
+        let g = arc(GestureAlgorithm::DIRECTION_SPEED);
+        let (far, still, backwards) = far_still_backwards(&g);
         let slow = score(Scan::default(), &g, 3.0, |t| follow(t * 0.5));
         assert!(far > 0.97, "{far}");
         assert!(still < 0.55, "{still}");
@@ -377,15 +384,7 @@ mod tests {
     #[test]
     fn the_shape_matches_anywhere_but_only_in_time() {
         let g = arc(GestureAlgorithm::SHAPE);
-        let far = score(Scan::default(), &g, 3.0, |t| {
-            let (x, y) = follow(t);
-            (x + 5.0, y - 3.0)
-        });
-        let still = score(Scan::default(), &g, 3.0, |_| (0.2, 0.3));
-        let backwards = score(Scan::default(), &g, 3.0, |t| {
-            let (x, y) = follow(t);
-            (-x, -y)
-        });
+        let (far, still, backwards) = far_still_backwards(&g);
         // The same path a second late: the shape, out of time.
         let late = score(Scan::default(), &g, 3.0, |t| follow((t - 1.0).max(0.0)));
         assert!(far > 0.99, "{far}");
