@@ -124,8 +124,9 @@ impl Params {
     /// foot sweeping back under a running figure stays planted instead of
     /// sliding, and rotation damped at 1.5 per second (not 0.4), so a
     /// bounding figure rocks less. Stick figure 2D's evolved walkers slid
-    /// 0.19 to 0.58 of their travel with the defaults and 0.05 to 0.39 with
-    /// the grip (gait report, seeds 1-10, the gait terms weighed). Seeds
+    /// 0.19 to 0.58 of their travel with the defaults and 0.05 to 0.32 with
+    /// the grip (gait report, seeds 1-10, one-way knees, the gait terms
+    /// weighed, 0.8 to 2.5 Hz). Seeds
     /// 1-20 meeting every target: 7 with the grip alone, 10 with the
     /// damping too and the rhythm slowed to 1.3 Hz at most (the damping
     /// alone, at 1.6 Hz, bred faster gaits that rocked: 4). Stick figure

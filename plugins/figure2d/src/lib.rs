@@ -97,9 +97,10 @@ pub const JOINT_NAMES: [&str; 6] = ["pelvis", "torso", "thigh_l", "shin_l", "thi
 /// Which way the knees bend: the shin folds back under the thigh, and the
 /// other half of its sine holds the leg straight. A knee that bent both
 /// ways shortened the leg twice a swing, once while it carried the figure,
-/// and the evolved walkers dragged a foot instead (seeds 1-10, with the
-/// gait terms weighed: the best's slip 0.19 to 0.58 of its travel against
-/// 0.05 to 0.39, mean travel 1.8 to 11 against 4.4 to 13).
+/// and the evolved walkers dragged a foot instead (seeds 1-10, feet that
+/// grip, the gait terms weighed, 0.8 to 2.5 Hz: the best's slip 0.16 to
+/// 0.42 of its travel and the mean travel 1.2 to 2.7 with knees both ways,
+/// 0.05 to 0.32 and 2.2 to 15 one way).
 pub const KNEE: Way = Way::Negative;
 
 /// The stick figure 2D species.
