@@ -39,8 +39,8 @@ pub const HIP_SPREAD: f32 = 0.2;
 /// The largest hip swing, radians either side of rest (60 degrees).
 pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 
-/// The largest knee swing, degrees either side of straight: 40, less than
-/// the hips' 60. Wider knee swings mostly fold the legs under the figure;
+/// The largest knee bend, degrees from straight (a knee bends one way:
+/// [`KNEE`]): 40, less than the hips' 60. Wider knee swings mostly fold the legs under the figure;
 /// with them the population's mean travel at generation 30 reached 3 units
 /// on fewer runs (seeds 1-10: 5 of 10, against 9 of 10 at 40 degrees, with
 /// the physics of the time).
@@ -148,8 +148,10 @@ impl Species for Figure2d {
                 "The simplest of the articulated figures: a stick figure of five limbs, a torso \
                  with the head on top and two legs of two segments each, seen from the side. Its \
                  shape never changes; only its rhythm does. Each of its four joints (the hips and \
-                 the knees) swings back and forth on a sine function whose amplitude, frequency \
-                 and phase are genes. Frequency sets the base rhythm; each joint runs at that \
+                 the knees) swings on a sine function whose amplitude, frequency and phase are \
+                 genes: the hips back and forth, the knees only one way, bending the shin back \
+                 for half the wave and holding the leg straight for the other half, as knees \
+                 do. Frequency sets the base rhythm; each joint runs at that \
                  rhythm, half of it or twice it, so every dance step repeats. Gravity, momentum \
                  and friction do the rest: a leg that sweeps back while its foot is on the \
                  ground pushes the figure forward, a quick kick makes it hop, a bad rhythm makes \
@@ -171,7 +173,11 @@ impl Species for Figure2d {
                         &format!("{label} amplitude"),
                         widest,
                     )
-                    .doc("How far the joint swings either side of rest")
+                    .doc(if id.ends_with("knee") {
+                        "How far the knee bends back from straight"
+                    } else {
+                        "How far the joint swings either side of rest"
+                    })
                 })
                 .gene(articulated::ratio_gene(
                     &format!("{id}-frequency"),
