@@ -60,11 +60,12 @@ pub const IDS: [&str; term::ALL] = [
 /// winners rolled), so a walker's rocking costs a little and a roller's
 /// rolling a lot, while the user can still breed tumblers by lowering it.
 ///
-/// The gait terms weigh 0 for now: weighted (foot slip 1, so that a
-/// skater's travel is worth nothing; drag 2 or 3; stepping 1) they breed
-/// figures that step but barely travel in 30 generations (the gait report,
-/// `cargo run --release -p cet-e2e --bin gait-report`, measures it). Users
-/// can weigh them in.
+/// The gait terms weigh 0 here. Weighted (foot slip 1, so that a skater's
+/// travel is worth nothing; drag 2; stepping 1) under the default physics
+/// they breed figures that step but barely travel in 30 generations; the 2D
+/// species weigh them with feet that grip (`Params::planted`), the 3D ones
+/// do not yet (the gait report, `cargo run --release -p cet-e2e --bin
+/// gait-report`, measures it). Users can weigh them in.
 pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05, 0.0, 0.0, 0.0];
 
 /// The head counts as touching the ground below this height.
@@ -79,19 +80,24 @@ pub const SCAN_GENE_IDS: [&str; 2] = crate::gesture::Scan::GENE_IDS;
 
 /// The paragraph about fitness and scanning that every species' explanation
 /// ends with.
-pub const EXPLANATION: &str = "Five fitness functions can drive automatic evolution. Travel \
+pub const EXPLANATION: &str = "Its fitness functions can drive automatic evolution. Travel \
     rewards the horizontal distance between where a figure starts and where it is at the end of \
     the evaluation: it breeds walkers, crawlers, hoppers and rollers. Head up rewards keeping the \
     head high (its mean height over the figure's reach). Gesture rewards a head whose motion \
-    follows the stroke you draw: either its position against a point moving along the stroke \
-    (absolute distance), or its direction and speed (direction/speed, which also counts a match \
-    somewhere else in the window). Flip penalises rotation of the whole body (turns accumulated \
-    over the evaluation), and head bump penalises every time the head hits the ground. The last \
-    two genes are the motion scanning genes: Scan delay sets when the gesture starts being read \
-    (0 to 4 seconds after it is set) and Scan rate how fast it is read (half to twice the pace \
-    it was drawn at), so a figure whose head does the right thing later, or slower, can still \
-    match. The physics is qualitative: gravity, momentum, friction and damping act on a body that \
-    only its own joints can bend; the ground changes only its overall velocity and spin.";
+    follows the stroke you draw: by its shape (the head moving as the stroke does, in time with \
+    it, anywhere in the view), by its direction and speed, or by its distance from a point moving \
+    along the stroke. Flip penalises rotation of the whole body (turns accumulated over the \
+    evaluation), and head bump penalises every time the head hits the ground. Three judge the \
+    feet: foot slip penalises feet that slide along the ground while down (skating), drag \
+    penalises knees, body or head lying on the ground, and stepping rewards feet that lift off \
+    again and again; the footprints on the ground show them, a dot where a foot planted, a red \
+    streak where it slid. A figure with a front also has heading, which rewards travelling the \
+    way it faces. The last two genes are the motion scanning genes: Scan delay sets when \
+    the gesture starts being read (0 to 4 seconds after it is set) and Scan rate how fast it is \
+    read (half to twice the pace it was drawn at), so a figure whose head does the right thing \
+    later, or slower, can still match. The physics is qualitative: gravity, momentum, friction \
+    and damping act on a body that only its own joints can bend; the ground changes only its \
+    overall velocity and spin.";
 
 /// Appends the shared fitness functions (all but the heading) with these
 /// default weights (usually [`DEFAULT_WEIGHTS`]).

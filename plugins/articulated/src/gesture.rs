@@ -6,7 +6,7 @@
 //! set when that reading starts (a delay after the gesture is set) and how
 //! fast the point moves (a rate: 2 reads a two-second stroke in one second),
 //! so figures whose head motion resembles the stroke, but later or at another
-//! pace, can still be recognised. Two comparisons:
+//! pace, can still be recognised. Three comparisons:
 //!
 //! - [`GestureAlgorithm::ABSOLUTE_DISTANCE`]: the head against the moving
 //!   point, distances accumulated; reported as `1 / (1 + mean distance /
@@ -21,13 +21,16 @@
 //!   (the root mean square of their difference, less its mean), over the
 //!   stroke's own spread about its mean: reported as `exp(-(rms difference /
 //!   rms spread)²)`, so 1 is the stroke's motion exactly, a head held still
-//!   scores `1/e` (0.37) and one that moves against the stroke less. It
-//!   learns where direction-and-speed does not: velocities sampled every
-//!   [`SAMPLE`] are mostly the jolts of a gait, and the absolute distance
-//!   asks a figure to be where the stroke was drawn, which a sweep across
-//!   the view starting a step away never is.
+//!   scores `1/e` (0.37) and one that moves against the stroke less. Its
+//!   population mean rises in 20 generations where direction-and-speed's
+//!   barely did (gait report: 1.2 to 7 times, against 1.1 to 1.3):
+//!   velocities sampled every [`SAMPLE`] are mostly the jolts of a gait, and
+//!   the absolute distance asks a figure to be where the stroke was drawn,
+//!   which a sweep across the view starting a step away never is. (A rise
+//!   is not yet a match: against a small bobbing stroke, populations that
+//!   learn to hold the head still rise too.)
 //!
-//! Either is multiplied by the fraction of the stroke that was read before
+//! Each is multiplied by the fraction of the stroke that was read before
 //! the evaluation ended, so a figure cannot score by having only an instant
 //! of the gesture read. With no gesture the reward is 0.
 

@@ -9,11 +9,13 @@
 //!   (yaw and pitch; pitch only in 2D), and the head;
 //! - [`kinematics`]: forward kinematics, the same code in 2D and 3D;
 //! - [`motor`]: the motor program, one sine per joint angle at the figure's
-//!   base frequency, half or double it (so every motion is periodic), and
-//!   appendix B's periodic series generator;
+//!   base frequency, half or double it (so every motion is periodic), either
+//!   way from rest or, as a knee, one way only; and appendix B's periodic
+//!   series generator;
 //! - [`physics`]: appendix C's qualitative physics, with the four collision
-//!   responses to the ground;
-//! - [`gesture`]: the gesture reward's two comparisons and the two motion
+//!   responses to the ground, and its constants (the defaults, and
+//!   [`Params::planted`] for feet that grip);
+//! - [`gesture`]: the gesture reward's three comparisons and the two motion
 //!   scanning genes;
 //! - [`fitness`]: the shared fitness functions and their manifest
 //!   entries;

@@ -464,6 +464,8 @@ fn mean_yardstick(species: &Species, file: &Path, stroke: &Gesture) -> Result<f6
     let mut sum = 0.0;
     let mut n = 0usize;
     for ind in &population.individuals {
+        // Phenotype seed 0: the articulated species ignore it (their figures
+        // are not random), so this is the run `cet evolve` scored.
         let Ok(mut p) = species.build(&ind.genes, 0) else {
             continue;
         };
