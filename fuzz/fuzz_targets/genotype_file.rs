@@ -5,16 +5,16 @@
 
 use cet::genotype::Population;
 use libfuzzer_sys::fuzz_target;
-use phenotype_api::{FitnessInfo, Manifest};
+use phenotype_api::{FitnessInfo, GeneInfo, Manifest};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
     let manifest = Manifest::new("tree", "Tree", "1.0.0")
-        .gene("x", "X", "")
-        .gene("y", "Y", "")
-        .gene("angle1", "Angle 1", "")
+        .gene(GeneInfo::real("x", "X", 0.0, 1.0))
+        .gene(GeneInfo::real("y", "Y", 0.0, 1.0))
+        .gene(GeneInfo::angle("angle1", "Angle 1", 0.0, 90.0))
         .fitness(FitnessInfo::reward("space-filling", "Space filling", 1.0, ""));
     if let Ok(p) = Population::from_toml(text, &manifest) {
         assert!(p.individuals.iter().all(|i| i.genes.len() == 3

@@ -14,8 +14,8 @@ use std::{
 use phenotype_api::{DrawList, Gesture, GestureAlgorithm, GesturePoint};
 
 use crate::{
-    engine::STEP_DT,
     genotype::Population,
+    plugin::STEP_DT,
     plugin::{open_species, Attached, DrawLimits, Fault, FitnessPlugin, Phenotype, Species},
     seed::{self, Stream},
 };

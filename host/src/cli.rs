@@ -47,7 +47,7 @@ pub struct Cli {
         long,
         global = true,
         value_name = "MIB",
-        default_value_t = crate::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB
+        default_value_t = crate::plugin::parent::DEFAULT_MEMORY_LIMIT_MB
     )]
     pub plugin_memory_mb: u64,
     /// Seconds a species' process may take to answer the window (one
@@ -113,7 +113,7 @@ pub enum Command {
         #[arg(long)]
         probe: bool,
         /// Address-space limit, in MiB.
-        #[arg(long, default_value_t = crate::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB)]
+        #[arg(long, default_value_t = crate::plugin::parent::DEFAULT_MEMORY_LIMIT_MB)]
         memory_limit_mb: u64,
         /// A fitness plugin to attach to the species (repeatable, in order).
         #[arg(long = "fitness")]
@@ -348,11 +348,11 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         progress,
     }) = &cli.command
     {
-        let attachments = crate::plugin::isolation::Attachments {
+        let attachments = crate::plugin::Attachments {
             files: fitness.clone(),
             settings: fitness_settings,
         };
-        let code = crate::plugin::isolation::serve(
+        let code = crate::plugin::child::serve(
             file,
             *probe,
             *memory_limit_mb,
@@ -365,7 +365,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         let binary = std::env::current_exe()
             .map_err(|e| format!("cannot find this cet binary to run plugins with: {e}"))?;
         let display_deadline = match cli.plugin_deadline {
-            None => crate::plugin::stage::DISPLAY_DEADLINE,
+            None => crate::plugin::parent::stage::DISPLAY_DEADLINE,
             Some(d) if d.is_finite() && d > 0.0 && d <= 3600.0 => {
                 std::time::Duration::from_secs_f32(d)
             }
@@ -375,7 +375,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
                 ))
             }
         };
-        crate::plugin::isolation::enable_with(crate::plugin::isolation::Isolation {
+        crate::plugin::parent::enable_with(crate::plugin::parent::Isolation {
             binary,
             memory_limit_mb: cli.plugin_memory_mb,
             display_deadline,
@@ -404,7 +404,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             path,
             seed,
             deadline,
-        }) => match crate::plugin::isolation::isolation() {
+        }) => match crate::plugin::parent::isolation() {
             Some(isolation) => {
                 let mut forward: Vec<String> = Vec::new();
                 for p in &cli.plugins {
@@ -631,16 +631,16 @@ fn capability_names(s: &Species) -> Vec<&'static str> {
 /// a child that crashes, exits or hangs on one is stopped and the fault is
 /// reported with the genome it was checking.
 fn check_plugin_isolated(
-    isolation: &crate::plugin::isolation::Isolation,
+    isolation: &crate::plugin::parent::Isolation,
     path: &Path,
     seed: u64,
     deadline: Option<f32>,
     forward: &[String],
 ) -> Result<ExitCode, String> {
-    use crate::plugin::isolation::Probed;
+    use crate::plugin::parent::probe::Probed;
     use std::io::BufRead;
     // Loading is checked first, in a probe with its own deadline.
-    let probed = crate::plugin::isolation::probe(isolation, path).map_err(|e| e.to_string())?;
+    let probed = crate::plugin::parent::probe::probe(isolation, path).map_err(|e| e.to_string())?;
     let deadline = match deadline {
         Some(d) if d.is_finite() && d > 0.0 => d,
         Some(d) => {
@@ -717,7 +717,7 @@ fn check_plugin_isolated(
     Err(format!(
         "{}: the plugin {} while checking {checking}",
         path.display(),
-        crate::plugin::isolation::describe_exit(status)
+        crate::plugin::parent::describe_exit(status)
     ))
 }
 
@@ -1123,7 +1123,10 @@ fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
         dark: !args.light,
     };
     options.check(&species)?;
-    let seed = crate::engine::phenotype_seed(args.seed, generation, index);
+    // The seed it was evaluated with, if the file says; else its place's.
+    let seed = individual
+        .seed
+        .unwrap_or_else(|| crate::engine::phenotype_seed(args.seed, generation, index));
     let bar = ProgressBar::new(options.timing.frames() as u64);
     bar.set_style(
         ProgressStyle::with_template("{msg:10} {bar:30} {pos}/{len} frames")
@@ -1182,7 +1185,7 @@ fn engine_for(species: &Species, run: &RunArgs) -> Result<Engine, String> {
     // Without --deadline the species' own sandbox serves, whose deadline
     // follows the clock (5 s plus twice the evaluation).
     if let (Some(isolation), Origin::File(file), Some(deadline)) = (
-        crate::plugin::isolation::isolation(),
+        crate::plugin::parent::isolation(),
         species.origin(),
         deadline,
     ) {
@@ -1194,7 +1197,7 @@ fn engine_for(species: &Species, run: &RunArgs) -> Result<Engine, String> {
         let sandbox = Sandbox::new(
             isolation,
             file,
-            crate::plugin::isolation::Attachments::of(species),
+            crate::plugin::Attachments::of(species),
             std::time::Duration::from_secs_f32(deadline),
         );
         engine = engine.with_sandbox(Arc::new(sandbox));

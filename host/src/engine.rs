@@ -14,12 +14,9 @@ use rayon::prelude::*;
 use crate::{
     ga::{self, GaParams},
     genotype::Population,
-    plugin::{isolation::Job, Fault, Sandbox, Species},
+    plugin::{evaluate, Fault, Job, Measured, Sandbox, Species, STEP_DT},
     seed::{self, Stream},
 };
-
-/// The fixed simulation time step, seconds.
-pub const STEP_DT: f32 = 1.0 / 60.0;
 
 /// The engine's settings, all user-adjustable.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,69 +95,6 @@ pub fn weighted_score(manifest: &Manifest, weights: &[f32], terms: &[f32]) -> Re
 /// seeded `run_seed` is built with: in evaluation, on screen and in exports.
 pub fn phenotype_seed(run_seed: u64, generation: u32, index: usize) -> u64 {
     seed::derive(run_seed, Stream::Phenotype, generation as u64, index as u64)
-}
-
-/// What one evaluation measured: the raw fitness terms and, for species
-/// that declare behaviour descriptors, where the behaviour lies (each in
-/// `[0, 1]`; empty otherwise).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Measured {
-    /// Raw fitness terms, in manifest order.
-    pub terms: Vec<f32>,
-    /// Behaviour descriptor, in manifest order.
-    pub descriptor: Vec<f32>,
-}
-
-impl Measured {
-    /// These measurements if they have `terms` terms and `descriptors`
-    /// descriptors, all finite (descriptors clamped into `[0, 1]`), as a
-    /// phenotype in this process would; otherwise a fault.
-    pub fn checked(mut self, terms: usize, descriptors: usize) -> Result<Self, Fault> {
-        let bad = |problem: String| Fault::BadOutput {
-            call: "fitness",
-            problem,
-        };
-        if self.terms.len() != terms || self.descriptor.len() != descriptors {
-            return Err(bad(format!(
-                "the plugin's process measured {} terms and {} descriptors, the species declares \
-                 {terms} and {descriptors}",
-                self.terms.len(),
-                self.descriptor.len()
-            )));
-        }
-        if let Some(i) = self.terms.iter().position(|v| !v.is_finite()) {
-            return Err(bad(format!("term {i} is {}", self.terms[i])));
-        }
-        if self.descriptor.iter().any(|v| !v.is_finite()) {
-            return Err(bad("a descriptor is not finite".into()));
-        }
-        for v in &mut self.descriptor {
-            *v = v.clamp(0.0, 1.0);
-        }
-        Ok(self)
-    }
-}
-
-/// Builds a phenotype, hands it the gesture (if any), steps it `steps` times
-/// and returns its raw terms and descriptor.
-pub fn evaluate(
-    species: &Species,
-    genes: &[f32],
-    seed: u64,
-    steps: usize,
-    gesture: Option<&Gesture>,
-) -> Result<Measured, Fault> {
-    let mut phenotype = species.build_measured(genes, seed, steps as f32 * STEP_DT, STEP_DT)?;
-    if let Some(g) = gesture {
-        phenotype.set_gesture(g)?;
-    }
-    for _ in 0..steps {
-        phenotype.step(STEP_DT)?;
-    }
-    let mut terms = vec![0.0; species.fitness_count()];
-    phenotype.fitness(&mut terms)?;
-    let descriptor = phenotype.descriptor()?;
-    Ok(Measured { terms, descriptor })
 }
 
 /// One individual's evaluation: its raw terms and weighted score, or the fault.
@@ -316,14 +250,37 @@ impl Engine {
         phenotype_seed(self.run_seed, generation, index)
     }
 
-    /// Evaluates every individual of `population` in parallel and records each
-    /// one's score as its last fitness.
+    /// The seed individual `index` of `population` is built with: the one it
+    /// carries ([`crate::genotype::Individual::seed`]), else the seed of its
+    /// place.
+    pub fn seed_of(&self, population: &Population, index: usize) -> u64 {
+        population
+            .individuals
+            .get(index)
+            .and_then(|i| i.seed)
+            .unwrap_or_else(|| self.phenotype_seed(population.generation, index))
+    }
+
+    /// Gives every individual of `population` that carries no seed yet the
+    /// seed of its place, which it keeps from then on.
+    pub fn stamp_seeds(&self, population: &mut Population) {
+        let generation = population.generation;
+        for (i, ind) in population.individuals.iter_mut().enumerate() {
+            ind.seed
+                .get_or_insert_with(|| phenotype_seed(self.run_seed, generation, i));
+        }
+    }
+
+    /// Evaluates every individual of `population` in parallel with the seed
+    /// each carries (stamped first where missing, [`Self::stamp_seeds`]) and
+    /// records each one's score as its last fitness.
     pub fn evaluate(
         &self,
         species: &Species,
         population: &mut Population,
         settings: &Settings,
     ) -> Evaluated {
+        self.stamp_seeds(population);
         let manifest = species.manifest();
         let steps = settings.steps();
         let weights = &settings.weights;
@@ -348,7 +305,9 @@ impl Engine {
                 .enumerate()
                 .map(|(i, ind)| Job {
                     genes: ind.genes.clone(),
-                    seed: self.phenotype_seed(generation, i),
+                    seed: ind
+                        .seed
+                        .unwrap_or_else(|| self.phenotype_seed(generation, i)),
                     steps,
                     gesture: gesture.cloned(),
                 })
@@ -371,7 +330,9 @@ impl Engine {
                     .par_iter()
                     .enumerate()
                     .map(|(i, ind)| {
-                        let seed = self.phenotype_seed(generation, i);
+                        let seed = ind
+                            .seed
+                            .unwrap_or_else(|| self.phenotype_seed(generation, i));
                         evaluate(species, &ind.genes, seed, steps, gesture)
                     })
                     .collect()
@@ -451,6 +412,7 @@ impl Engine {
             &mut rng,
         );
         population.replace_generation(offspring);
+        self.stamp_seeds(population);
     }
 
     /// Checks that settings fit a species.

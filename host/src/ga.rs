@@ -256,6 +256,7 @@ pub fn breed(
             parents,
             generation,
             fitness: None,
+            seed: None,
         });
     }
     offspring

@@ -202,6 +202,7 @@ mod tests {
             parents: parents.to_vec(),
             generation,
             fitness: Some(id as f32),
+            seed: None,
         }
     }
 

@@ -14,6 +14,7 @@
 //! parents = [402, 417]
 //! generation = 20
 //! fitness = 1.25
+//! seed = "0x9e3779b97f4a7c15"
 //! genes = [0.5, 0.25, 0.1, 0.9, 0.3, 0.6, 0.75, 0.2]
 //!
 //! # The fitness weights the population was scored with, when known: the
@@ -26,7 +27,10 @@
 //! ```
 //!
 //! Genes are listed by id, so a species may reorder its genes without breaking
-//! saved files. Loading checks everything before anything changes; saving
+//! saved files. `seed` (optional) is the phenotype seed the individual was
+//! evaluated with, as 16 hexadecimal digits (a TOML integer cannot hold every
+//! `u64`); a file without it still loads, its individuals taking the seed of
+//! their place in the generation as before. Loading checks everything before anything changes; saving
 //! writes a temporary file beside the target and renames it over, so a crash
 //! never leaves half a file.
 
@@ -67,6 +71,14 @@ pub struct Individual {
     pub generation: u32,
     /// Its last fitness, if it has been evaluated or rated.
     pub fitness: Option<f32>,
+    /// The phenotype seed it is built with, on screen, in evaluation and in
+    /// exports alike: stamped by the engine when it takes its place in a
+    /// generation ([`crate::engine::Engine::stamp_seeds`]) and kept from then
+    /// on, so that sorting or moving it never changes what it replays.
+    /// `None` until then (and in files from before seeds were saved): it
+    /// then takes the seed of its place, `phenotype_seed(run, generation,
+    /// index)`.
+    pub seed: Option<u64>,
 }
 
 /// The population of one species.
@@ -137,6 +149,7 @@ impl Population {
                 parents: Vec::new(),
                 generation: 0,
                 fitness: None,
+                seed: None,
             })
             .collect();
         Self {
@@ -243,6 +256,7 @@ impl Population {
                     parents: i.parents.clone(),
                     generation: i.generation,
                     fitness: i.fitness.map(short_f64),
+                    seed: i.seed.map(|s| format!("{s:#018x}")),
                     genes: i.genes.iter().copied().map(short_f64).collect(),
                     descriptor: descriptors
                         .get(k)
@@ -358,12 +372,19 @@ impl Population {
                 }
                 f => f.map(|f| f as f32),
             };
+            let seed = match &ind.seed {
+                None => None,
+                Some(text) => Some(parse_seed(text).ok_or_else(|| {
+                    format!("{at}: seed is \"{text}\", expected 0x and up to 16 hexadecimal digits")
+                })?),
+            };
             individuals.push(Individual {
                 id: ind.id,
                 genes,
                 parents: ind.parents.clone(),
                 generation: ind.generation,
                 fitness,
+                seed,
             });
         }
         let max_id = individuals.iter().map(|i| i.id).max().unwrap_or(0);
@@ -443,10 +464,22 @@ struct IndividualRepr {
     generation: u32,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     fitness: Option<f64>,
+    /// The phenotype seed, `0x` and hexadecimal digits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    seed: Option<String>,
     genes: Vec<f64>,
     /// An archive elite's behaviour descriptor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     descriptor: Option<Vec<f64>>,
+}
+
+/// A seed as files write it: `0x` and 1 to 16 hexadecimal digits.
+fn parse_seed(text: &str) -> Option<u64> {
+    let digits = text.strip_prefix("0x")?;
+    if digits.is_empty() || digits.len() > 16 {
+        return None;
+    }
+    u64::from_str_radix(digits, 16).ok()
 }
 
 /// The `f64` whose shortest text is the `f32`'s shortest text ("0.1", not
@@ -598,6 +631,28 @@ mod tests {
         let p = population();
         let back = Population::from_toml(&p.to_toml(), &manifest()).unwrap();
         assert_eq!(back, p);
+    }
+
+    #[test]
+    fn seeds_round_trip_and_files_without_them_still_load() {
+        let mut p = population();
+        p.individuals[0].seed = Some(u64::MAX);
+        p.individuals[3].seed = Some(0x2a);
+        let text = p.to_toml();
+        assert!(text.contains("seed = \"0xffffffffffffffff\""), "{text}");
+        assert_eq!(Population::from_toml(&text, &manifest()).unwrap(), p);
+        // An older file: no seeds at all.
+        let old: String = text
+            .lines()
+            .filter(|l| !l.starts_with("seed"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let back = Population::from_toml(&old, &manifest()).unwrap();
+        assert!(back.individuals.iter().all(|i| i.seed.is_none()));
+        // A seed that is not one names the individual and the field.
+        let bad = text.replace("\"0x000000000000002a\"", "\"42\"");
+        let err = Population::from_toml(&bad, &manifest()).unwrap_err();
+        assert!(err.to_string().contains("seed is \"42\""), "{err}");
     }
 
     #[test]

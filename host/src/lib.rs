@@ -13,9 +13,12 @@ pub mod ga;
 pub mod genealogy;
 pub mod genotype;
 pub mod gesture_file;
-pub mod plugin;
 pub mod seed;
 pub mod session;
 #[cfg(feature = "gui")]
 pub mod ui;
 pub mod view;
+
+/// Plugins: finding, loading and checking them, and running them here or
+/// in child processes (the `cet-plugin` crate, below everything else here).
+pub use cet_plugin as plugin;

@@ -12,11 +12,11 @@ use std::{
 };
 
 use cet::{
-    engine::{evaluate, Engine, Settings, STEP_DT},
+    engine::{Engine, Settings},
     explore::{explore, Budget},
     ga::{self, GaParams, Selector},
     genotype::Population,
-    plugin::{Catalog, Origin, PluginPath, Species},
+    plugin::{evaluate, Catalog, Origin, PluginPath, Species, STEP_DT},
     seed::{self, Stream},
 };
 
@@ -124,9 +124,9 @@ fn main() {
         .iter()
         .map(|p| Catalog::load(&PluginPath::only(&[cet_e2e::plugin(p)])))
         .collect();
-    cet::plugin::isolation::enable(
+    cet::plugin::parent::enable(
         artifacts.cet.clone(),
-        cet::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB,
+        cet::plugin::parent::DEFAULT_MEMORY_LIMIT_MB,
     );
     for (package, here) in packages.iter().zip(&here) {
         // Loaded with isolation on: this one runs in its own process.

@@ -41,7 +41,7 @@ fn main() {
         .collect();
     if args.iter().any(|a| a == ISOLATED) {
         let binary = cet_e2e::artifacts().cet.clone();
-        cet::plugin::isolation::enable(binary, cet::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB);
+        cet::plugin::parent::enable(binary, cet::plugin::parent::DEFAULT_MEMORY_LIMIT_MB);
         for row in measure(&only) {
             println!("{row}");
         }

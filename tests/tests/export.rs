@@ -219,7 +219,7 @@ fn trajectory(
         )
         .unwrap();
     let mut steps = 0usize;
-    let dt = cet::engine::STEP_DT;
+    let dt = cet::plugin::STEP_DT;
     let limits = cet::plugin::DrawLimits::default();
     (0..(seconds * fps).round() as usize)
         .map(|k| {

@@ -173,3 +173,61 @@ fn the_users_action_during_an_evaluation_wins_over_it() {
     }
     assert_eq!(s.population().map(|p| p.generation), generation);
 }
+
+/// What a preview shows is the run that was scored (issue 23): every
+/// individual carries the phenotype seed it was evaluated with, and a
+/// phenotype built from it for display moves frame for frame as the
+/// evaluated one did and measures the same terms, wherever the
+/// individual sits. The species is seeded (its swarm starts at random),
+/// so the old preview seed, the individual's id, replays another run.
+#[test]
+fn a_seeded_species_preview_replays_its_evaluation_frame_for_frame() {
+    use cet::plugin::{evaluate, DrawLimits, STEP_DT};
+    let dir = cet_e2e::plugin_folder(&["species-swarm"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let mut s = Session::new(Catalog::load(&path), path, 11).expect("a session");
+    assert!(s.select_id("swarm"));
+    s.update_settings(|st| st.duration = 0.5);
+    cet_e2e::run_out_clock(&mut s, 0.5);
+    s.tick(1.0 / 60.0);
+    s.settle();
+    let species = s.species().expect("swarm").clone();
+    let weights = s.state().expect("state").settings.weights.clone();
+    let steps = (0.5 / STEP_DT).round() as usize;
+    let scored = s
+        .past_generations()
+        .last()
+        .expect("a generation was scored")
+        .clone();
+    let mut other_runs = 0;
+    // Reversed: where an individual sits does not change what it replays.
+    for ind in scored.individuals.iter().rev() {
+        let fitness = ind.fitness.expect("scored");
+        let seed = s.replay_seed(ind);
+        assert_eq!(Some(seed), ind.seed, "#{} carries its seed", ind.id);
+        let measured = evaluate(&species, &ind.genes, seed, steps, None).expect("evaluates");
+        let score = cet::engine::weighted_score(species.manifest(), &weights, &measured.terms)
+            .expect("a score");
+        assert_eq!(score, fitness, "#{} replays the scored run", ind.id);
+        // Frame for frame: the preview's phenotype against a measured one.
+        let limits = DrawLimits::default();
+        let mut shown = species.build(&ind.genes, seed).expect("builds");
+        let mut evaluated = species
+            .build_measured(&ind.genes, seed, 0.5, STEP_DT)
+            .expect("builds");
+        let (mut a, mut b) = (Default::default(), Default::default());
+        for step in 0..steps {
+            shown.step(STEP_DT).expect("steps");
+            evaluated.step(STEP_DT).expect("steps");
+            shown.draw(&mut a, &limits).expect("draws");
+            evaluated.draw(&mut b, &limits).expect("draws");
+            assert!(a == b, "#{} differs at step {step}", ind.id);
+        }
+        let old = evaluate(&species, &ind.genes, ind.id, steps, None).expect("evaluates");
+        other_runs += usize::from(old.terms != measured.terms);
+    }
+    assert!(
+        other_runs > 0,
+        "the id as a seed replays the same runs: not a seeded species"
+    );
+}

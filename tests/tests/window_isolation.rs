@@ -15,9 +15,9 @@ use egui_kittest::Harness;
 const DEADLINE: Duration = Duration::from_secs(2);
 
 fn isolate() {
-    cet::plugin::isolation::enable_with(cet::plugin::isolation::Isolation {
+    cet::plugin::parent::enable_with(cet::plugin::parent::Isolation {
         binary: artifacts().cet.clone(),
-        memory_limit_mb: cet::plugin::isolation::DEFAULT_MEMORY_LIMIT_MB,
+        memory_limit_mb: cet::plugin::parent::DEFAULT_MEMORY_LIMIT_MB,
         display_deadline: DEADLINE,
     });
 }

@@ -175,6 +175,7 @@ mod tests {
                 parents: Vec::new(),
                 generation: 0,
                 fitness: Some(score),
+                seed: None,
             },
             descriptor: descriptor.to_vec(),
             score,

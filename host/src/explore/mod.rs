@@ -148,6 +148,7 @@ pub fn explore(
                     parents,
                     generation: batch_number,
                     fitness: None,
+                    seed: None,
                 });
             }
             pop

@@ -7,7 +7,7 @@ use glam::Vec3;
 use phenotype_api::{DrawList, Gesture, Joint, Point3, Rotation, View};
 
 use crate::{
-    engine::STEP_DT,
+    plugin::STEP_DT,
     plugin::{DrawLimits, Fault, Species},
     view,
 };

@@ -19,7 +19,7 @@ use phenotype_api::Gesture;
 pub mod autosave;
 
 use crate::{
-    engine::{Engine, Settings, Stats, STEP_DT},
+    engine::{Engine, Settings, Stats},
     explore::{
         novelty::{self, Novelty},
         Archive, Budget, Progress,
@@ -27,6 +27,7 @@ use crate::{
     ga::{self, GaParams},
     genealogy::FamilyTree,
     genotype::{Library, Population},
+    plugin::STEP_DT,
     plugin::{Catalog, DrawLimits, Drawing, Fault, Phenotype, PluginPath, Rescan, Species, Stage},
     seed::{self, Stream},
 };
@@ -486,7 +487,7 @@ impl Session {
                 drawing: Drawing::default(),
             };
         };
-        let seed = self.engine.phenotype_seed(pop.generation, index);
+        let seed = self.engine.seed_of(pop, index);
         let gesture = self.state().and_then(|s| s.settings.gesture.clone());
         let built = species.build(&ind.genes, seed).and_then(|mut p| {
             if let Some(g) = &gesture {
@@ -517,6 +518,9 @@ impl Session {
             self.live.clear();
             return;
         }
+        // What the grid shows is what it replays: each individual keeps the
+        // seed it is first shown with, wherever it moves.
+        self.stamp_seeds();
         // The old phenotypes go once the new ones are built, so that an
         // isolated species keeps its process from generation to generation.
         // A loaded file may hold more individuals than the interface shows.
@@ -540,6 +544,7 @@ impl Session {
         let Some(species) = self.species().cloned() else {
             return;
         };
+        self.stamp_seeds();
         let live = self.build_live(&species, index);
         let faulted = live.fault.is_some();
         if let Some(slot) = self.live.get_mut(index) {
@@ -547,6 +552,36 @@ impl Session {
             self.undrawn = true;
         }
         self.record_faults(faulted as usize);
+    }
+
+    /// Stamps the shown population's individuals that carry no seed yet
+    /// ([`Engine::stamp_seeds`]).
+    fn stamp_seeds(&mut self) {
+        let engine = self.engine.clone();
+        if let Some(pop) = self
+            .species()
+            .map(|s| s.id().to_owned())
+            .and_then(|id| self.library.get_mut(&id))
+        {
+            engine.stamp_seeds(pop);
+        }
+    }
+
+    /// The phenotype seed `individual` replays with: the one it carries;
+    /// for one kept from before seeds were (an old autosave), the seed of
+    /// its place in the current or a kept generation; else its
+    /// generation's first place.
+    pub fn replay_seed(&self, individual: &crate::genotype::Individual) -> u64 {
+        if let Some(seed) = individual.seed {
+            return seed;
+        }
+        let generations = self.population().into_iter().chain(self.past_generations());
+        for pop in generations {
+            if let Some(k) = pop.individuals.iter().position(|i| i.id == individual.id) {
+                return self.engine.phenotype_seed(pop.generation, k);
+            }
+        }
+        self.engine.phenotype_seed(individual.generation, 0)
     }
 
     fn record_faults(&mut self, n: usize) {
@@ -1055,9 +1090,13 @@ impl Session {
         let Some(id) = self.species().map(|s| s.id().to_owned()) else {
             return false;
         };
-        let Some(fresh) =
-            self.replace_last(&id, "Bring back from history", old.genes, vec![old.id])
-        else {
+        let Some(fresh) = self.replace_last(
+            &id,
+            "Bring back from history",
+            old.genes,
+            vec![old.id],
+            old.seed,
+        ) else {
             return false;
         };
         self.notify(
@@ -1072,17 +1111,22 @@ impl Session {
 
     /// Puts `genes` in place of the last individual of `species`' population
     /// under a fresh id (undoable as `action`), shows it, and returns the id.
+    /// `seed` is the phenotype seed it was evaluated with, so that it
+    /// replays the same motion here (`None`: the seed of its new place).
     fn replace_last(
         &mut self,
         species: &str,
         action: &'static str,
         genes: Vec<f32>,
         parents: Vec<u64>,
+        seed: Option<u64>,
     ) -> Option<u64> {
         self.checkpoint(action, None);
         let pop = self.library.get_mut(species)?;
         let fresh = pop.fresh_id();
         let generation = pop.generation;
+        let index = pop.individuals.len().checked_sub(1)?;
+        let seed = seed.unwrap_or_else(|| self.engine.phenotype_seed(generation, index));
         let slot = pop.individuals.last_mut()?;
         *slot = crate::genotype::Individual {
             id: fresh,
@@ -1090,8 +1134,8 @@ impl Session {
             parents,
             generation,
             fitness: None,
+            seed: Some(seed),
         };
-        let index = pop.individuals.len() - 1;
         self.rebuild_one(index);
         Some(fresh)
     }
@@ -1372,10 +1416,11 @@ impl Session {
             .as_ref()
             .and_then(|e| e.archive.as_ref())
             .and_then(|a| a.elites().map(|(_, e)| e).find(|e| e.individual.id == id))
-            .map(|e| e.individual.genes.clone())
+            .map(|e| (e.individual.genes.clone(), e.individual.seed))
         else {
             return false;
         };
+        let (elite, seed) = elite;
         // Into the explored species, shown now if it was not.
         let Some(species) = self.exploration.as_ref().map(|e| e.species.clone()) else {
             return false;
@@ -1383,9 +1428,13 @@ impl Session {
         if self.species().is_none_or(|s| s.id() != species) && !self.select_id(&species) {
             return false;
         }
-        let Some(fresh) =
-            self.replace_last(&species, "Adopt an explored individual", elite, Vec::new())
-        else {
+        let Some(fresh) = self.replace_last(
+            &species,
+            "Adopt an explored individual",
+            elite,
+            Vec::new(),
+            seed,
+        ) else {
             return false;
         };
         self.notify(
@@ -1519,7 +1568,7 @@ impl Session {
         }
         let genes = ind.genes.clone();
         let id = ind.id;
-        let seed = self.engine.phenotype_seed(pop.generation, index);
+        let seed = self.engine.seed_of(pop, index);
         let gesture = self.state().and_then(|s| s.settings.gesture.clone());
         let path = path.to_path_buf();
         let (tx, rx) = std::sync::mpsc::channel();

@@ -52,8 +52,8 @@ use std::{
 };
 
 use cet::{
-    engine::STEP_DT,
     genotype::Population,
+    plugin::STEP_DT,
     plugin::{loader::open_in_process, Species},
 };
 use cet_e2e::read_log;

@@ -123,7 +123,7 @@ impl CetApp {
             }
             ui.vertical(|ui| {
                 let elite = archive_elite(&self.session, hovered);
-                let label = elite.as_ref().map(|(id, _)| format!("elite {id}"));
+                let label = elite.as_ref().map(|e| format!("elite {}", e.id));
                 super::preview::live_preview(
                     ui,
                     &mut self.preview,
@@ -149,13 +149,13 @@ impl CetApp {
 }
 
 /// The genes of elite `id` of the running exploration, if any.
-pub(super) fn archive_elite(session: &Session, id: Option<u64>) -> Option<(u64, Vec<f32>)> {
+pub(super) fn archive_elite(session: &Session, id: Option<u64>) -> Option<super::preview::Hovered> {
     let id = id?;
     let (archive, _) = session.exploration()?;
     archive?
         .elites()
         .find(|(_, e)| e.individual.id == id)
-        .map(|(_, e)| (id, e.individual.genes.clone()))
+        .map(|(_, e)| super::preview::Hovered::of(session, &e.individual))
 }
 
 /// Coverage (%) and QD-score of an exploration over its evaluations.

@@ -58,9 +58,10 @@ impl CetApp {
             .members
             .iter()
             .map(|m| {
-                m.individual
-                    .as_ref()
-                    .map(|i| Preview::new(species, i.id, &i.genes, format!("#{}", i.id)))
+                m.individual.as_ref().map(|i| {
+                    let seed = self.session.replay_seed(i);
+                    Preview::new(species, i.id, &i.genes, seed, format!("#{}", i.id))
+                })
             })
             .collect();
         Some(FamilyView {

@@ -525,6 +525,7 @@ impl CetApp {
         let mut clicked = None;
         // The hovered individual runs live in its tooltip.
         let (slot, limits) = (&mut self.history_preview, &self.session.limits());
+        let session = &self.session;
         ui.horizontal_wrapped(|ui| {
             for (k, ind) in generation.individuals.iter().enumerate() {
                 let text = match ind.fitness {
@@ -539,7 +540,7 @@ impl CetApp {
                         lineage(&ind.parents)
                     ));
                     let label = format!("#{} of generation {}", ind.id, ind.generation);
-                    let hovered = Some((ind.id, ind.genes.clone()));
+                    let hovered = Some(super::preview::Hovered::of(session, ind));
                     super::preview::live_preview(
                         ui,
                         slot,

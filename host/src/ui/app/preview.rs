@@ -4,7 +4,8 @@
 
 use super::*;
 
-/// One genome built as a phenotype (its id as the phenotype seed) and
+/// One individual built as a phenotype with the seed it was evaluated with
+/// ([`Session::replay_seed`]), so that it replays the scored run, and
 /// stepped in real time wherever it is shown.
 pub(super) struct Preview {
     pub(super) id: u64,
@@ -21,16 +22,36 @@ pub(super) struct Preview {
     fit: Option<phenotype_api::Bounds>,
 }
 
+/// What a live preview shows: an individual's id, genes and the phenotype
+/// seed it replays with.
+pub(super) struct Hovered {
+    pub(super) id: u64,
+    pub(super) genes: Vec<f32>,
+    pub(super) seed: u64,
+}
+
+impl Hovered {
+    /// `individual` as the session replays it.
+    pub(super) fn of(session: &Session, individual: &crate::genotype::Individual) -> Self {
+        Self {
+            id: individual.id,
+            genes: individual.genes.clone(),
+            seed: session.replay_seed(individual),
+        }
+    }
+}
+
 impl Preview {
-    /// Builds `genes` of individual `id` of `species` (display only: no
-    /// fitness plugins run), labelled `label`.
+    /// Builds `genes` of individual `id` of `species` with phenotype seed
+    /// `seed` (display only: no fitness plugins run), labelled `label`.
     pub(super) fn new(
         species: &crate::plugin::Species,
         id: u64,
         genes: &[f32],
+        seed: u64,
         label: String,
     ) -> Self {
-        let (phenotype, fault) = match species.build(genes, id) {
+        let (phenotype, fault) = match species.build(genes, seed) {
             Ok(p) => (Some(p), None),
             Err(f) => (None, Some(f.to_string())),
         };
@@ -62,15 +83,15 @@ impl Preview {
         if let Some(p) = &mut self.phenotype {
             self.accumulator += dt;
             let mut steps = 0;
-            while self.accumulator >= crate::engine::STEP_DT {
-                self.accumulator -= crate::engine::STEP_DT;
+            while self.accumulator >= crate::plugin::STEP_DT {
+                self.accumulator -= crate::plugin::STEP_DT;
                 steps += 1;
             }
             // One message per frame that moved, for a species in its own
             // process.
             if steps > 0 || self.drawing.is_none() {
                 let drawing = self.drawing.get_or_insert_with(Default::default);
-                let step = crate::engine::STEP_DT;
+                let step = crate::plugin::STEP_DT;
                 if let Err(f) = p.advance(steps, step, limits, drawing) {
                     self.fault = Some(f.to_string());
                     self.phenotype = None;
@@ -120,22 +141,22 @@ impl Preview {
     }
 }
 
-/// A square `side` points wide in which the individual last hovered (`id`
-/// and genes) runs live; `slot` keeps it from frame to frame, `label` names
-/// it in the corner.
+/// A square `side` points wide in which the individual last hovered (its
+/// id, genes and phenotype seed) runs live; `slot` keeps it from frame to
+/// frame, `label` names it in the corner.
 pub(super) fn live_preview(
     ui: &mut egui::Ui,
     slot: &mut Option<Preview>,
     limits: &DrawLimits,
     species: &crate::plugin::Species,
-    hovered: Option<(u64, Vec<f32>)>,
+    hovered: Option<Hovered>,
     side: f32,
     label: Option<String>,
 ) {
-    if let Some((id, genes)) = hovered {
+    if let Some(Hovered { id, genes, seed }) = hovered {
         if slot.as_ref().is_none_or(|p| p.id != id) {
             let label = label.unwrap_or_else(|| format!("#{id}"));
-            *slot = Some(Preview::new(species, id, &genes, label));
+            *slot = Some(Preview::new(species, id, &genes, seed, label));
         }
     }
     let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());

@@ -19,11 +19,11 @@ use phenotype_api::{
     Joint, Manifest, Point3, Rotation, ViewKind,
 };
 
-use super::{
+use crate::{
     fitness::{Attached, Evaluators, Exposed},
-    isolation::{Attachments, Isolation, Sandbox},
     output::{cap_draw_list, check_draw_list, DrawLimits},
-    stage::{Answer, Call, Drawing, Stage},
+    parent::{Isolation, Sandbox, Stage},
+    protocol::{Answer, Attachments, Call, Drawing},
 };
 
 /// Where a species came from.
@@ -473,7 +473,7 @@ fn unexpected(call: &'static str, answer: &Answer) -> Fault {
         call,
         problem: format!(
             "the plugin's process answered {}",
-            super::stage::brief(answer)
+            crate::protocol::brief(answer)
         ),
     }
 }

@@ -1,9 +1,9 @@
 //! The phenotypes on screen, in their species' own process.
 //!
 //! With isolation on, the interface never calls a species' code itself. Each
-//! species gets a *stage*: a plugin host (see [`super::isolation`]) that
+//! species gets a *stage*: a plugin host (see [`super`]) that
 //! holds the phenotypes the windows show, by handle. The host side is
-//! [`Stage`]; a [`super::Phenotype`] of an isolated species is a handle into
+//! [`Stage`]; a [`crate::Phenotype`] of an isolated species is a handle into
 //! it, so every caller (the grid, the previews, export) works unchanged.
 //! The grid's frame is one message for all its windows: [`Stage::frame`]
 //! builds the phenotypes not built yet, steps every one and returns every
@@ -26,6 +26,9 @@
 //! phenotype again from its genes, seed and gesture, so the other windows go
 //! on (from the start of their motion).
 
+//!
+//! The child's side of a stage is [`crate::child::shown`].
+
 use std::{
     collections::HashMap,
     path::{Path, PathBuf},
@@ -33,341 +36,30 @@ use std::{
     time::Duration,
 };
 
-use phenotype_api::{DrawList, Gesture, Joint, Manifest, Point3, Rotation};
-use serde::{Deserialize, Serialize};
+use phenotype_api::{Gesture, Manifest};
 
-use super::{
-    isolation::{
-        handshake, Attachments, HostProcess, Isolation, Reply, Request, Silence, WireFault,
-    },
+use super::{probe::handshake, HostProcess, Isolation, Silence};
+use crate::protocol::brief;
+use crate::{
     progress::Progress,
-    DrawLimits, Fault, Phenotype, Species,
+    protocol::{
+        Answer, Attachments, BuildOrder, Call, Reply, Request, StageReply, StageRequest, WireFault,
+        PROGRESS_CALLS,
+    },
+    DrawLimits, Drawing, Fault,
 };
 
 /// How long the child may take to answer one message of the interface
 /// before it is stopped as hung.
 pub const DISPLAY_DEADLINE: Duration = Duration::from_secs(5);
 
-/// What one phenotype showed after a frame: its checked drawing, the
-/// warning if it was capped, and its head.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Drawing {
-    /// The drawing, checked and capped.
-    pub list: DrawList,
-    /// Why it was capped, if it was.
-    pub warning: Option<String>,
-    /// The tracked point, if the species has one.
-    pub head: Option<Point3>,
-}
-
-/// How to build one phenotype.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub(crate) struct BuildOrder {
-    /// The host's name for it.
-    handle: u64,
-    genes: Vec<f32>,
-    seed: u64,
-    /// The user's gesture, handed over once it is built.
-    gesture: Option<Gesture>,
-}
-
-/// A message from the interface to a stage's child.
-#[derive(Debug, Serialize, Deserialize)]
-pub(crate) enum StageRequest {
-    /// Drop these phenotypes (no answer).
-    Forget(Vec<u64>),
-    /// Build `builds`, then step each of `handles` `steps` times by `dt`
-    /// and draw it.
-    Frame {
-        /// Phenotypes to build first.
-        builds: Vec<BuildOrder>,
-        /// Which phenotypes, in the order of the answer.
-        handles: Vec<u64>,
-        /// Steps per phenotype (0 draws only).
-        steps: u32,
-        /// Seconds per step.
-        dt: f32,
-        /// The drawing limits.
-        limits: DrawLimits,
-    },
-    /// One call on one phenotype (built first, if `build` says how).
-    Call {
-        /// The phenotype to build first, if it is not yet.
-        build: Option<BuildOrder>,
-        /// The phenotype.
-        handle: u64,
-        /// The call.
-        call: Call,
-    },
-}
-
-/// A single call on a phenotype: the entry points of [`Phenotype`].
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub(crate) enum Call {
-    /// Advance by this many seconds.
-    Step(f32),
-    /// Draw within these limits.
-    Draw(DrawLimits),
-    /// The tracked point.
-    Head,
-    /// Hand it a gesture.
-    SetGesture(Gesture),
-    /// The joint hierarchy.
-    Skeleton,
-    /// The pose of a skeleton of this many joints.
-    Pose(usize),
-    /// The behaviour descriptors.
-    Descriptor,
-    /// The species' own fitness terms (this many).
-    Fitness(usize),
-}
-
-impl Call {
-    fn name(&self) -> &'static str {
-        match self {
-            Call::Step(_) => "step",
-            Call::Draw(_) => "draw",
-            Call::Head => "head",
-            Call::SetGesture(_) => "set_gesture",
-            Call::Skeleton => "skeleton",
-            Call::Pose(_) => "pose",
-            Call::Descriptor => "descriptor",
-            Call::Fitness(_) => "fitness",
-        }
-    }
-}
-
-/// A stage child's answer.
-#[derive(Debug, Serialize, Deserialize)]
-pub(crate) enum StageReply {
-    /// Per handle of the frame, its drawing or its fault (a faulted
-    /// phenotype is dropped).
-    Framed(Vec<Result<Drawing, WireFault>>),
-    /// The answer to a [`StageRequest::Call`].
-    Answer(Result<Answer, WireFault>),
-}
-
-/// What a single call returned.
-#[derive(Debug, Serialize, Deserialize)]
-pub(crate) enum Answer {
-    /// Nothing (step, set_gesture).
-    Done,
-    /// A drawing.
-    Drawing(Drawing),
-    /// The tracked point.
-    Head(Option<Point3>),
-    /// The joints.
-    Skeleton(Option<Vec<Joint>>),
-    /// The root position and the joint rotations.
-    Pose(Point3, Vec<Rotation>),
-    /// Numbers (descriptors, fitness terms).
-    Values(Vec<f32>),
-}
-
-/// The calls a stage's progress file names (by index + 1).
-const PROGRESS_CALLS: [&str; 11] = [
-    "build",
-    "drop",
-    "step",
-    "draw",
-    "head",
-    "set_gesture",
-    "skeleton",
-    "pose",
-    "descriptor",
-    "fitness",
-    "",
-];
-
-// ---- the child ---------------------------------------------------------------
-
-/// The child's side: the phenotypes it holds for the interface.
-pub(super) struct Shown<'a> {
-    species: &'a Species,
-    phenotypes: HashMap<u64, Phenotype>,
-    progress: Option<&'a Progress>,
-}
-
-impl<'a> Shown<'a> {
-    /// Phenotypes of `species`, telling the host which one it calls through
-    /// `progress` (when given).
-    pub(super) fn new(species: &'a Species, progress: Option<&'a Progress>) -> Self {
-        Self {
-            species,
-            phenotypes: HashMap::new(),
-            progress,
-        }
-    }
-
-    /// Records that `call` of `handle` (or, with `None`, nothing) is
-    /// being made.
-    fn mark(&self, handle: Option<u64>, call: &str) {
-        mark(self.progress, handle, call);
-    }
-
-    /// Builds one phenotype (replacing any of that handle).
-    fn build(&mut self, order: BuildOrder) -> Result<(), WireFault> {
-        self.mark(Some(order.handle), "build");
-        let built = self
-            .species
-            .build(&order.genes, order.seed)
-            .and_then(|mut p| {
-                if let Some(g) = &order.gesture {
-                    p.set_gesture(g)?;
-                }
-                Ok(p)
-            });
-        match built {
-            Ok(p) => {
-                self.phenotypes.insert(order.handle, p);
-                Ok(())
-            }
-            Err(f) => Err(WireFault::from(&f)),
-        }
-    }
-
-    /// Serves one request; `None` for those without an answer.
-    pub(super) fn serve(&mut self, request: StageRequest) -> Option<StageReply> {
-        let reply = match request {
-            StageRequest::Forget(handles) => {
-                for h in handles {
-                    self.mark(Some(h), "drop");
-                    self.phenotypes.remove(&h);
-                }
-                self.mark(None, "");
-                return None;
-            }
-            StageRequest::Frame {
-                builds,
-                handles,
-                steps,
-                dt,
-                limits,
-            } => {
-                let mut failed = HashMap::new();
-                for order in builds {
-                    let h = order.handle;
-                    if let Err(e) = self.build(order) {
-                        failed.insert(h, e);
-                    }
-                }
-                let out = handles
-                    .into_iter()
-                    .map(|h| match failed.remove(&h) {
-                        Some(e) => Err(e),
-                        None => self.frame_one(h, steps, dt, &limits),
-                    })
-                    .collect();
-                StageReply::Framed(out)
-            }
-            StageRequest::Call {
-                build,
-                handle,
-                call,
-            } => {
-                let built = match build {
-                    Some(order) => self.build(order),
-                    None => Ok(()),
-                };
-                StageReply::Answer(built.and_then(|()| {
-                    self.mark(Some(handle), call.name());
-                    let answer = match self.phenotypes.get_mut(&handle) {
-                        Some(p) => answer(p, call),
-                        None => Err(Fault::Plugin {
-                            call: call.name(),
-                            message: "no such phenotype in the plugin's process".into(),
-                        }),
-                    };
-                    answer.map_err(|f| WireFault::from(&f))
-                }))
-            }
-        };
-        self.mark(None, "");
-        Some(reply)
-    }
-
-    /// Steps and draws phenotype `h`; a faulted one is dropped (its drop
-    /// blamed on it too).
-    fn frame_one(
-        &mut self,
-        h: u64,
-        steps: u32,
-        dt: f32,
-        limits: &DrawLimits,
-    ) -> Result<Drawing, WireFault> {
-        let progress = self.progress;
-        let mark = |call| mark(progress, Some(h), call);
-        let Some(p) = self.phenotypes.get_mut(&h) else {
-            return Err(WireFault::from(&Fault::Plugin {
-                call: "step",
-                message: "no such phenotype in the plugin's process".into(),
-            }));
-        };
-        let mut d = Drawing::default();
-        mark("step");
-        let mut r = (0..steps).try_for_each(|_| p.step(dt));
-        if r.is_ok() {
-            mark("draw");
-            r = p.draw(&mut d.list, limits).map(|w| d.warning = w);
-        }
-        if r.is_ok() {
-            mark("head");
-            r = p.head().map(|head| d.head = head);
-        }
-        if r.is_err() {
-            mark("drop");
-            self.phenotypes.remove(&h);
-        }
-        r.map(|()| d).map_err(|f| WireFault::from(&f))
-    }
-}
-
-/// Records in `progress` (if any) that `call` of `handle` (or, with
-/// `None`, nothing) is being made.
-fn mark(progress: Option<&Progress>, handle: Option<u64>, call: &str) {
-    if let Some(p) = progress {
-        let k = PROGRESS_CALLS.iter().position(|c| *c == call);
-        p.set_call(handle, k.map_or(0, |k| k as u64 + 1));
-    }
-}
-
-fn answer(p: &mut Phenotype, call: Call) -> Result<Answer, Fault> {
-    Ok(match call {
-        Call::Step(dt) => {
-            p.step(dt)?;
-            Answer::Done
-        }
-        Call::Draw(limits) => {
-            let mut d = Drawing::default();
-            d.warning = p.draw(&mut d.list, &limits)?;
-            Answer::Drawing(d)
-        }
-        Call::Head => Answer::Head(p.head()?),
-        Call::SetGesture(g) => {
-            p.set_gesture(&g)?;
-            Answer::Done
-        }
-        Call::Skeleton => Answer::Skeleton(p.skeleton()?),
-        Call::Pose(joints) => {
-            let (root, rotations) = p.pose(joints)?;
-            Answer::Pose(root, rotations)
-        }
-        Call::Descriptor => Answer::Values(p.descriptor()?),
-        Call::Fitness(n) => {
-            let mut out = vec![0.0; n];
-            p.fitness(&mut out)?;
-            Answer::Values(out)
-        }
-    })
-}
-
 impl Drawing {
     /// The checks every plugin drawing gets in the host: capped to
     /// `limits`, every point finite, a finite head.
     fn checked(mut self, limits: &DrawLimits) -> Result<Self, Fault> {
-        let warning = super::species::check_drawing(&mut self.list, limits)?;
+        let warning = crate::species::check_drawing(&mut self.list, limits)?;
         self.warning = warning.or(self.warning);
-        self.head = super::species::check_head(self.head)?;
+        self.head = crate::species::check_head(self.head)?;
         Ok(self)
     }
 }
@@ -536,7 +228,7 @@ impl Stage {
         )
         .map_err(|e| start_fault(&e.to_string()))?;
         match handshake(&mut process, &self.file).map_err(|e| start_fault(&e.reason))? {
-            super::isolation::Probed::Species(m, _) if *m == self.manifest => {}
+            super::probe::Probed::Species(m, _) if *m == self.manifest => {}
             _ => {
                 return Err(start_fault(
                     "the plugin file changed since it was loaded (rescan the plugins to load \
@@ -841,16 +533,6 @@ fn protocol_fault(call: &'static str, reply: &StageReply) -> Fault {
     Fault::BadOutput {
         call,
         problem: format!("the plugin's process answered {}", brief(reply)),
-    }
-}
-
-/// A message as the start of its debug form: a garbled answer can be
-/// megabytes of drawings, too long for a fault on a window.
-pub(super) fn brief(message: &impl std::fmt::Debug) -> String {
-    let text = format!("{message:?}");
-    match text.char_indices().nth(160) {
-        Some((cut, _)) => format!("{}...", &text[..cut]),
-        None => text,
     }
 }
 

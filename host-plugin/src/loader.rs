@@ -185,8 +185,8 @@ impl Catalog {
         }
         // With isolation, every file is first probed in its own process, all
         // at once.
-        if let Some(isolation) = super::isolation::isolation() {
-            super::isolation::probe_all(isolation, &files);
+        if let Some(isolation) = crate::parent::isolation() {
+            crate::parent::probe::probe_all(isolation, &files);
         }
         for f in files {
             catalog.load_file(&f);
@@ -576,16 +576,16 @@ pub fn open_plugin(file: &Path) -> Result<Plugin, LoadError> {
     // A plugin is then never loaded here: its code runs only in children
     // (a species' stage and sandbox, see `super::stage`), so replacing its
     // file leaves nothing of the old one mapped.
-    if let Some(isolation) = super::isolation::isolation() {
+    if let Some(isolation) = crate::parent::isolation() {
         if file.exists() {
             let invalid = |reason| LoadError::new(file, LoadErrorKind::InvalidManifest, reason);
-            return match super::isolation::probe(isolation, file)? {
-                super::isolation::Probed::Species(manifest, notes) => {
+            return match crate::parent::probe::probe(isolation, file)? {
+                crate::parent::probe::Probed::Species(manifest, notes) => {
                     Species::apart(*manifest, notes, file, isolation)
                         .map(Plugin::Species)
                         .map_err(invalid)
                 }
-                super::isolation::Probed::Fitness(manifest) => {
+                crate::parent::probe::Probed::Fitness(manifest) => {
                     FitnessPlugin::apart(*manifest, file.to_path_buf())
                         .map(Plugin::Fitness)
                         .map_err(invalid)
