@@ -19,7 +19,7 @@ use phenotype_api::Gesture;
 pub mod autosave;
 
 use crate::{
-    engine::{Engine, Settings, Stats},
+    engine::{Engine, Run, Scored, Settings, Stats},
     explore::{
         novelty::{self, Novelty},
         Archive, Budget, Progress,
@@ -196,22 +196,9 @@ struct Judging {
     handle: thread::JoinHandle<Judged>,
 }
 
-/// What the worker hands back: the population with the engine's scores,
-/// the evaluation, its statistics and the novelty archive carried on.
-type Judged = (Population, crate::engine::Evaluated, Stats, Novelty);
-
-/// Copies of what a worker thread needs to evaluate the shown species, so
-/// the window goes on with its own.
-struct Work {
-    species: Arc<Species>,
-    id: String,
-    settings: Settings,
-    population: Population,
-    /// The worker carries the novelty archive on; the window's copy stays
-    /// as it was (novelty only ever looks back, so that costs little).
-    novelty: Novelty,
-    engine: Engine,
-}
+/// What the worker hands back: the run, its population with the engine's
+/// scores and its novelty archive carried on, and the evaluation.
+type Judged = (Run, Scored);
 
 /// An exploration (MAP-Elites) running in the background.
 struct Exploration {
@@ -904,21 +891,12 @@ impl Session {
     /// windows go on moving; a hundred vertebrates take a good part of a
     /// second), then [`Self::poll_judging`] breeds the next generation.
     fn start_judging(&mut self) {
-        let Some(Work {
-            species,
-            id,
-            settings,
-            mut population,
-            mut novelty,
-            engine,
-        }) = self.work()
-        else {
+        let Some((id, mut run)) = self.work() else {
             return;
         };
         let handle = thread::spawn(move || {
-            let (evaluated, stats, _) =
-                engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
-            (population, evaluated, stats, novelty)
+            let scored = run.evaluate();
+            (run, scored)
         });
         self.judging = Some(Judging {
             species: id,
@@ -926,18 +904,21 @@ impl Session {
         });
     }
 
-    /// What a worker needs to evaluate the shown species.
-    fn work(&self) -> Option<Work> {
+    /// A copy of the shown species' run for a worker thread, so the window
+    /// goes on with its own. The worker carries the novelty archive on; the
+    /// window's copy stays as it was (novelty only ever looks back, so that
+    /// costs little).
+    fn work(&self) -> Option<(String, Run)> {
         let species = self.species()?.clone();
         let id = species.id().to_owned();
-        Some(Work {
-            settings: self.states.get(&id)?.settings.clone(),
-            population: self.library.get(&id)?.clone(),
-            novelty: self.novelty.get(&id).cloned().unwrap_or_default(),
-            engine: self.engine.clone(),
+        let run = Run::new(
+            self.engine.clone(),
             species,
-            id,
-        })
+            self.states.get(&id)?.settings.clone(),
+            self.library.get(&id)?.clone(),
+            self.novelty.get(&id).cloned().unwrap_or_default(),
+        );
+        Some((id, run))
     }
 
     /// Whether the engine is evaluating a generation whose clock ran out.
@@ -979,7 +960,7 @@ impl Session {
             return;
         };
         let id = judging.species;
-        let Ok((mut pop, evaluated, stats, novelty)) = judging.handle.join() else {
+        let Ok((mut run, scored)) = judging.handle.join() else {
             // Stopped: the clock, already run out, would start it again at
             // once.
             if let Some(state) = self.states.get_mut(&id) {
@@ -1001,21 +982,21 @@ impl Session {
             return;
         };
         let shown = self.species().is_some_and(|s| s.id() == id);
+        let stats = scored.stats.clone();
         if shown {
             self.checkpoint("Evolution's generation", None);
         }
         let Some(state) = self.states.get(&id).cloned() else {
             return;
         };
-        self.novelty.insert(id.clone(), novelty);
-        self.past.remember(&id, pop.clone());
-        self.engine.breed(
-            &species,
-            &mut pop,
-            &state.settings,
-            &evaluated,
-            &state.user_fitness,
-        );
+        self.past.remember(&id, run.population.clone());
+        // Bred as the species is now, with the settings and ratings given
+        // while it was evaluated.
+        run.species = species;
+        run.settings = state.settings;
+        run.breed(&scored, &state.user_fitness);
+        self.novelty.insert(id.clone(), run.novelty);
+        let pop = run.population;
         let size = pop.len();
         self.library.set(pop);
         if let Some(s) = self.states.get_mut(&id) {
@@ -1029,7 +1010,7 @@ impl Session {
                     "generation {}: {} evaluations faulted{}",
                     stats.generation,
                     stats.faults,
-                    evaluated.first_fault_note()
+                    scored.evaluated.first_fault_note()
                 ),
             );
         }
@@ -1264,15 +1245,7 @@ impl Session {
             return;
         }
         self.checkpoint("Background evolution", None);
-        let Some(Work {
-            species,
-            id,
-            settings,
-            mut population,
-            mut novelty,
-            engine,
-        }) = self.work()
-        else {
+        let Some((id, mut run)) = self.work() else {
             return;
         };
         let stop = Arc::new(AtomicBool::new(false));
@@ -1280,11 +1253,13 @@ impl Session {
         let flag = Arc::clone(&stop);
         let handle = thread::spawn(move || {
             while !flag.load(Ordering::Relaxed) {
-                let (evaluated, stats, _) =
-                    engine.evaluate_generation(&species, &mut population, &settings, &mut novelty);
-                let scored = population.clone();
-                engine.breed(&species, &mut population, &settings, &evaluated, &[]);
-                if tx.send((stats, scored, population.clone())).is_err() {
+                let scored = run.evaluate();
+                let evaluated = run.population.clone();
+                run.breed(&scored, &[]);
+                if tx
+                    .send((scored.stats, evaluated, run.population.clone()))
+                    .is_err()
+                {
                     break;
                 }
             }

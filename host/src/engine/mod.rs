@@ -6,10 +6,13 @@
 //! derived from the run seed, the generation and its index, and results are
 //! combined in index order, so a run is bit-identical on any thread count.
 
+mod run;
+
 use std::sync::Arc;
 
 use phenotype_api::{Gesture, Manifest};
 use rayon::prelude::*;
+pub use run::{Run, Scored};
 
 use crate::{
     ga::{self, GaParams},

@@ -1,0 +1,274 @@
+//! The `cet` command line: the clap types and the dispatch here, one
+//! module per subcommand.
+
+mod check_plugin;
+mod csv_log;
+mod evolve;
+mod explore;
+mod export;
+mod gui;
+mod run_args;
+mod species_list;
+
+pub use evolve::EvolveArgs;
+pub use explore::ExploreArgs;
+pub use export::ExportArgs;
+pub use gui::GuiArgs;
+pub use run_args::RunArgs;
+
+use std::{fmt::Write as _, path::PathBuf, process::ExitCode, sync::Arc};
+
+use clap::{Parser, Subcommand};
+
+use check_plugin::{check_plugin, check_plugin_isolated};
+use evolve::evolve;
+use explore::explore;
+use export::export;
+use gui::gui;
+use species_list::list_species;
+
+use crate::plugin::{Catalog, PluginPath, Species};
+
+/// The Character Evolution Tool: evolve animated characters with a genetic
+/// algorithm, guided by fitness functions and by you.
+#[derive(Debug, Parser)]
+#[command(name = "cet", version, about, long_about = None)]
+pub struct Cli {
+    /// Where to look for species plugins (repeatable). Searched before
+    /// CET_PLUGIN_PATH and the folder of the cet executable.
+    #[arg(long = "plugins", value_name = "DIR", global = true)]
+    pub plugins: Vec<PathBuf>,
+
+    /// Search only the --plugins folders: not CET_PLUGIN_PATH, not the
+    /// executable's folder.
+    #[arg(long, global = true)]
+    pub plugins_only: bool,
+
+    /// Run plugins inside this process instead of each in its own (to debug
+    /// a plugin in a debugger; a crashing plugin then takes cet down).
+    #[arg(long, global = true)]
+    pub in_process: bool,
+
+    /// The memory limit of each plugin's process, in MiB.
+    #[arg(
+        long,
+        global = true,
+        value_name = "MIB",
+        default_value_t = crate::plugin::parent::DEFAULT_MEMORY_LIMIT_MB
+    )]
+    pub plugin_memory_mb: u64,
+    /// Seconds a species' process may take to answer the window (one
+    /// frame of every window, one build) before it is stopped as hung and
+    /// the phenotype it was running faulted [default: 5]
+    #[arg(long, global = true, value_name = "SECONDS")]
+    pub plugin_deadline: Option<f32>,
+
+    /// A fitness plugin's setting, as PLUGIN.SETTING=VALUE (repeatable), e.g.
+    /// `reference-motion.file=walk.toml`. `cet species` lists the settings.
+    #[arg(
+        long = "fitness-setting",
+        value_name = "PLUGIN.SETTING=VALUE",
+        global = true
+    )]
+    pub fitness_settings: Vec<String>,
+
+    /// The command; none opens the interface.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the loaded species and every plugin that failed to load.
+    Species {
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Load one plugin file and check it thoroughly: manifest, phenotypes
+    /// built from random and extreme genomes, every output.
+    CheckPlugin {
+        /// The plugin's shared library.
+        path: PathBuf,
+        /// Seed for the random genomes.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Seconds a genome's check may run without finishing before the
+        /// plugin is stopped as hung [default: 5 + twice the evaluation
+        /// duration].
+        #[arg(long, value_name = "SECONDS")]
+        deadline: Option<f32>,
+    },
+    /// Evolve a species headless, as fast as the machine allows.
+    Evolve(EvolveArgs),
+    /// Explore a species' behaviours: MAP-Elites over its behaviour
+    /// descriptors, keeping the best individual of every kind of behaviour.
+    Explore(ExploreArgs),
+    /// Export an individual as pictures (gif, apng, png, svg) or skeletal
+    /// animation (bvh, gltf) for use in other tools.
+    Export(ExportArgs),
+    /// Open the interface (the default when no command is given).
+    Gui(GuiArgs),
+    /// Internal: host one plugin file for a cet process (see
+    /// `plugin::isolation`).
+    #[command(hide = true)]
+    PluginHost {
+        /// The plugin's shared library.
+        file: PathBuf,
+        /// Report the manifest and exit.
+        #[arg(long)]
+        probe: bool,
+        /// Address-space limit, in MiB.
+        #[arg(long, default_value_t = crate::plugin::parent::DEFAULT_MEMORY_LIMIT_MB)]
+        memory_limit_mb: u64,
+        /// A fitness plugin to attach to the species (repeatable, in order).
+        #[arg(long = "fitness")]
+        fitness: Vec<PathBuf>,
+        /// The file through which the host tells which phenotype it is
+        /// calling (a display host's).
+        #[arg(long)]
+        progress: Option<PathBuf>,
+    },
+}
+
+/// `--fitness-setting PLUGIN.SETTING=VALUE` flags as (plugin, setting, value).
+fn parse_fitness_settings(given: &[String]) -> Result<Vec<(String, String, String)>, String> {
+    given
+        .iter()
+        .map(|g| {
+            let parsed = g.split_once('=').and_then(|(key, value)| {
+                let (plugin, setting) = key.split_once('.')?;
+                Some((
+                    plugin.trim().to_owned(),
+                    setting.trim().to_owned(),
+                    value.to_owned(),
+                ))
+            });
+            parsed.ok_or_else(|| {
+                format!("--fitness-setting `{g}` is not of the form PLUGIN.SETTING=VALUE")
+            })
+        })
+        .collect()
+}
+
+/// Loads every plugin on `path` and applies the fitness plugin settings.
+fn load_catalog(
+    path: &PluginPath,
+    settings: &[(String, String, String)],
+) -> Result<Catalog, String> {
+    let mut catalog = Catalog::load(path);
+    if !settings.is_empty() {
+        catalog.set_fitness_settings(settings.to_vec())?;
+    }
+    Ok(catalog)
+}
+
+/// Runs the command line; the error text is printed by `main`.
+pub fn run(cli: Cli) -> Result<ExitCode, String> {
+    let fitness_settings = parse_fitness_settings(&cli.fitness_settings)?;
+    if let Some(Command::PluginHost {
+        file,
+        probe,
+        memory_limit_mb,
+        fitness,
+        progress,
+    }) = &cli.command
+    {
+        let attachments = crate::plugin::Attachments {
+            files: fitness.clone(),
+            settings: fitness_settings,
+        };
+        let code = crate::plugin::child::serve(
+            file,
+            *probe,
+            *memory_limit_mb,
+            &attachments,
+            progress.as_deref(),
+        );
+        return Ok(ExitCode::from(u8::try_from(code).unwrap_or(1)));
+    }
+    if !cli.in_process {
+        let binary = std::env::current_exe()
+            .map_err(|e| format!("cannot find this cet binary to run plugins with: {e}"))?;
+        let display_deadline = match cli.plugin_deadline {
+            None => crate::plugin::parent::stage::DISPLAY_DEADLINE,
+            Some(d) if d.is_finite() && d > 0.0 && d <= 3600.0 => {
+                std::time::Duration::from_secs_f32(d)
+            }
+            Some(d) => {
+                return Err(format!(
+                    "--plugin-deadline {d} must be a number of seconds above 0, at most 3600"
+                ))
+            }
+        };
+        crate::plugin::parent::enable_with(crate::plugin::parent::Isolation {
+            binary,
+            memory_limit_mb: cli.plugin_memory_mb,
+            display_deadline,
+        });
+    }
+    let path = if cli.plugins_only {
+        PluginPath::only(&cli.plugins)
+    } else {
+        PluginPath::from_env(&cli.plugins)
+    };
+    let cli_path = path.clone();
+    match cli.command {
+        None => gui(
+            path,
+            &fitness_settings,
+            &GuiArgs {
+                frames: 30,
+                ..GuiArgs::default()
+            },
+        ),
+        Some(Command::Gui(args)) => gui(path, &fitness_settings, &args),
+        Some(Command::Species { json }) => {
+            list_species(&load_catalog(&path, &fitness_settings)?, json)
+        }
+        Some(Command::CheckPlugin {
+            path,
+            seed,
+            deadline,
+        }) => match crate::plugin::parent::isolation() {
+            Some(isolation) => {
+                let mut forward: Vec<String> = Vec::new();
+                for p in &cli.plugins {
+                    forward.push("--plugins".into());
+                    forward.push(p.display().to_string());
+                }
+                if cli.plugins_only {
+                    forward.push("--plugins-only".into());
+                }
+                check_plugin_isolated(isolation, &path, seed, deadline, &forward)
+            }
+            None => check_plugin(&path, seed, &load_catalog(&cli_path, &fitness_settings)?),
+        },
+        Some(Command::Evolve(args)) => evolve(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::Export(args)) => export(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::Explore(args)) => explore(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+/// The loaded species `id`, or an error listing what is loaded and what
+/// failed to.
+fn find_species(catalog: &Catalog, id: &str) -> Result<Arc<Species>, String> {
+    if let Some(s) = catalog.get(id) {
+        return Ok(Arc::clone(s));
+    }
+    let ids: Vec<&str> = catalog.species().iter().map(|s| s.id()).collect();
+    let mut msg = format!(
+        "no species `{id}` is loaded (loaded: {})",
+        if ids.is_empty() {
+            "none".to_owned()
+        } else {
+            ids.join(", ")
+        }
+    );
+    for e in catalog.errors() {
+        let _ = write!(msg, "\n  {e}");
+    }
+    Err(msg)
+}
