@@ -168,7 +168,9 @@ fn draw_tree(
         }
     }
     let view_of_species = species.manifest().view;
-    let dt = ui.input(|i| i.stable_dt).clamp(0.0, 0.1);
+    let dt = ui
+        .input(|i| i.stable_dt)
+        .clamp(0.0, crate::session::clock::MAX_FRAME_SECONDS);
     let mut bring_back = None;
     for (i, member) in view.tree.members.iter().enumerate() {
         let Some(place) = view.places.get(i) else {

@@ -338,7 +338,9 @@ impl CetApp {
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.frame += 1;
-        let dt = ctx.input(|i| i.stable_dt).clamp(0.0, 0.1);
+        let dt = ctx
+            .input(|i| i.stable_dt)
+            .clamp(0.0, crate::session::clock::MAX_FRAME_SECONDS);
         if self.session.background_running() {
             // Any click anywhere stops background evolution.
             if ctx.input(|i| i.pointer.any_pressed()) {

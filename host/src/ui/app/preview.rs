@@ -17,7 +17,7 @@ pub(super) struct Preview {
     drawing: Option<crate::plugin::Drawing>,
     scratch: Vec<glam::Vec2>,
     target: Option<Vec3>,
-    accumulator: f32,
+    stepping: crate::session::clock::FixedStep,
     /// A plane picture's area shown, grown to what it drew.
     fit: Option<phenotype_api::Bounds>,
 }
@@ -63,7 +63,7 @@ impl Preview {
             drawing: None,
             scratch: Vec::new(),
             target: None,
-            accumulator: 0.0,
+            stepping: Default::default(),
             fit: None,
         }
     }
@@ -81,12 +81,7 @@ impl Preview {
         let painter = painter.with_clip_rect(rect.intersect(painter.clip_rect()));
         painter.rect_filled(rect, 4.0, Color32::from_gray(24));
         if let Some(p) = &mut self.phenotype {
-            self.accumulator += dt;
-            let mut steps = 0;
-            while self.accumulator >= crate::plugin::STEP_DT {
-                self.accumulator -= crate::plugin::STEP_DT;
-                steps += 1;
-            }
+            let steps = self.stepping.advance(dt);
             // One message per frame that moved, for a species in its own
             // process.
             if steps > 0 || self.drawing.is_none() {
@@ -172,6 +167,8 @@ pub(super) fn live_preview(
         );
         return;
     };
-    let dt = ui.input(|i| i.stable_dt).clamp(0.0, 0.1);
+    let dt = ui
+        .input(|i| i.stable_dt)
+        .clamp(0.0, crate::session::clock::MAX_FRAME_SECONDS);
     preview.show(&painter, rect, &species.manifest().view, limits, dt);
 }

@@ -1,0 +1,245 @@
+//! The session on disk: autosave every [`AUTOSAVE_INTERVAL`] and on drop,
+//! restore at start (see [`autosave`] for the files).
+
+use std::path::PathBuf;
+
+use super::{
+    autosave::{self, Snapshot, SpeciesEntry, Store},
+    past::{HISTORY_DEPTH, PAST_WRITES_PER_SAVE},
+    Session, SpeciesState, MAX_INTERFACE_POPULATION,
+};
+use crate::{engine::Settings, explore::novelty, genotype::Population};
+
+impl Session {
+    // ---- autosave -----------------------------------------------------------
+
+    /// Saves the session into `folder` from now on, every
+    /// [`AUTOSAVE_INTERVAL`] seconds when something changed and on quit;
+    /// with `restore`, first brings back the session saved there (each
+    /// species' population, settings, ratings, gesture and graph, and the
+    /// species shown). A saved species whose file is bad is named in a
+    /// notice and starts afresh; the rest is restored.
+    pub fn enable_autosave(&mut self, folder: PathBuf, restore: bool) {
+        let store = Store::new(folder);
+        // Only what happens from now on is to be saved.
+        self.past.unsaved.clear();
+        self.past.saving = true;
+        if restore {
+            match store.read() {
+                Ok(Some(file)) => self.restore(&store, file),
+                Ok(None) => {}
+                Err(e) => self.notify(true, format!("the saved session was not restored: {e}")),
+            }
+        }
+        // The history of a species not restored (a fresh session, or one
+        // the session file does not list) would mix with the new one.
+        let keep: Vec<String> = self
+            .past
+            .next
+            .keys()
+            .chain(self.unloaded.keys())
+            .cloned()
+            .collect();
+        store.clear_past_except(&keep);
+        self.store = Some(store);
+    }
+
+    pub(super) fn restore(&mut self, store: &Store, file: autosave::SessionFile) {
+        for (id, entry) in file.species {
+            let Some(species) = self.catalog.get(&id).cloned() else {
+                self.unloaded.insert(id, entry);
+                continue;
+            };
+            let manifest = species.manifest();
+            let path = store.path(&format!("{id}.toml"));
+            if let Err(e) = self.library.load_file(&path, manifest) {
+                self.notify(true, format!("{e}; `{id}` starts with a new population"));
+            }
+            let mut settings = Settings::for_species(manifest);
+            settings.population_size = entry.population_size.clamp(1, MAX_INTERFACE_POPULATION);
+            if (0.0..=1.0).contains(&entry.mutation_rate) {
+                settings.mutation_rate = entry.mutation_rate;
+            }
+            if entry.duration.is_finite() && entry.duration > 0.0 {
+                settings.duration = entry.duration;
+            }
+            settings.user_weight = entry.user_weight.clamp(0.0, 1.0);
+            for (f, w) in manifest.fitness.iter().zip(settings.weights.iter_mut()) {
+                if let Some(v) = entry.weights.get(f.id.as_str()).filter(|v| v.is_finite()) {
+                    *w = v.max(0.0);
+                }
+            }
+            if manifest.fitness_index(novelty::ID).is_none() {
+                if let Some(v) = entry.weights.get(novelty::ID).filter(|v| v.is_finite()) {
+                    settings.novelty_weight = v.clamp(0.0, 5.0);
+                }
+            }
+            let gesture_path = store.path(&format!("{id}-gesture.toml"));
+            if gesture_path.exists() {
+                match crate::gesture_file::load(&gesture_path) {
+                    Ok(g) => settings.gesture = Some(g),
+                    Err(e) => self.notify(true, format!("the saved gesture was not restored: {e}")),
+                }
+            }
+            let (past, problems) = store.read_past(&id, manifest);
+            if let Some(p) = problems.first() {
+                let more = problems.len() - 1;
+                let text = if more > 0 {
+                    format!("{p} (and {more} more): left out of `{id}`'s history")
+                } else {
+                    format!("{p}: left out of `{id}`'s history")
+                };
+                self.notify(true, text);
+            }
+            let next = past.last().map_or(0, |(last, _)| last.saturating_add(1));
+            self.past.next.insert(id.clone(), next);
+            let skip = past.len().saturating_sub(HISTORY_DEPTH);
+            self.past.generations.insert(
+                id.clone(),
+                past.into_iter().skip(skip).map(|(_, p)| p).collect(),
+            );
+            let mut ratings = entry.ratings.clone();
+            let n = self.library.get(&id).map_or(0, Population::len);
+            ratings.resize(n, 0.0);
+            for r in &mut ratings {
+                *r = if r.is_finite() {
+                    r.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+            }
+            self.states.insert(
+                id.clone(),
+                SpeciesState {
+                    settings,
+                    user_fitness: ratings,
+                    running: false,
+                    clock: 0.0,
+                    history: entry.history.clone(),
+                    faults: 0,
+                },
+            );
+        }
+        let shown = file
+            .shown
+            .and_then(|id| self.catalog.species().iter().position(|s| s.id() == id));
+        if let Some(i) = shown.or(self.current) {
+            self.select(i);
+        }
+        self.notify(false, "restored the last session");
+    }
+
+    /// Everything the session would write now.
+    pub(super) fn snapshot(&self) -> Result<Snapshot, String> {
+        let mut snapshot = Snapshot::new();
+        let mut file = autosave::SessionFile {
+            format: autosave::FORMAT,
+            shown: self.species().map(|s| s.id().to_owned()),
+            species: self.unloaded.clone(),
+        };
+        for (id, state) in &self.states {
+            let Some(species) = self.catalog.get(id) else {
+                continue;
+            };
+            // During background evolution its latest generation is what
+            // there is to keep.
+            let population = match &self.background {
+                Some(bg) if &bg.species == id => bg.latest.as_ref().or(self.library.get(id)),
+                _ => self.library.get(id),
+            };
+            let Some(population) = population else {
+                continue;
+            };
+            let mut population = population.clone();
+            population.weights = crate::genotype::term_weights(species, &state.settings.weights);
+            snapshot.insert(format!("{id}.toml"), Some(population.to_toml()));
+            let s = &state.settings;
+            let gesture = match &s.gesture {
+                Some(g) => Some(crate::gesture_file::to_toml(g)?),
+                None => None,
+            };
+            snapshot.insert(format!("{id}-gesture.toml"), gesture);
+            file.species.insert(
+                id.clone(),
+                SpeciesEntry {
+                    population_size: s.population_size,
+                    mutation_rate: s.mutation_rate,
+                    duration: s.duration,
+                    user_weight: s.user_weight,
+                    weights: species
+                        .manifest()
+                        .fitness
+                        .iter()
+                        .zip(&s.weights)
+                        .map(|(f, w)| (f.id.to_string(), *w))
+                        .chain(
+                            (s.novelty_weight > 0.0)
+                                .then(|| (novelty::ID.to_owned(), s.novelty_weight)),
+                        )
+                        .collect(),
+                    ratings: state.user_fitness.clone(),
+                    history: state.history.clone(),
+                },
+            );
+        }
+        let text = toml::to_string(&file).map_err(|e| e.to_string())?;
+        snapshot.insert("session.toml".to_owned(), Some(text));
+        Ok(snapshot)
+    }
+
+    /// Writes the earlier generations kept since the last save, one file
+    /// each (at most [`PAST_WRITES_PER_SAVE`] per species, the latest),
+    /// numbers them on, and removes the files past [`HISTORY_DEPTH`].
+    pub(super) fn save_past(&mut self) -> Result<usize, String> {
+        let Some(store) = &self.store else {
+            return Ok(0);
+        };
+        let unsaved = std::mem::take(&mut self.past.unsaved);
+        let mut per_species: Vec<(String, Vec<Population>)> = Vec::new();
+        for (id, population) in unsaved {
+            match per_species.iter_mut().find(|(s, _)| *s == id) {
+                Some((_, list)) => list.push(population),
+                None => per_species.push((id, vec![population])),
+            }
+        }
+        let mut written = 0;
+        let mut failure = None;
+        for (id, list) in per_species {
+            let next = self.past.next.entry(id.clone()).or_insert(0);
+            let skip = list.len().saturating_sub(PAST_WRITES_PER_SAVE);
+            *next = next.saturating_add(skip as u64);
+            for population in &list[skip..] {
+                if let Err(e) = store.write_past(&id, *next, population) {
+                    failure.get_or_insert(e);
+                    break;
+                }
+                *next = next.saturating_add(1);
+                written += 1;
+            }
+            store.prune_past(&id, next.saturating_sub(HISTORY_DEPTH as u64));
+        }
+        failure.map_or(Ok(written), Err)
+    }
+
+    /// Saves what changed since the last save, now (the timer and quitting
+    /// call this). A failure is shown once as a notice and tried again later.
+    pub fn autosave_now(&mut self) {
+        self.since_save = 0.0;
+        if self.store.is_none() {
+            return;
+        }
+        let result = self
+            .snapshot()
+            .and_then(|snap| match &mut self.store {
+                Some(store) => store.write(&snap),
+                None => Ok(0),
+            })
+            .and_then(|_| self.save_past());
+        if let Err(e) = result {
+            let text = format!("autosave failed: {e}");
+            if self.notices.last().map(|n| &n.text) != Some(&text) {
+                self.notify(true, text);
+            }
+        }
+    }
+}
