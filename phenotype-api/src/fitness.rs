@@ -197,6 +197,33 @@ impl FitnessManifest {
         self
     }
 
+    /// Declares every term `slots` declared as this plugin's functions, in
+    /// order, so that `out[handle]` in [`crate::Evaluator::finish`] fills the
+    /// slot of the function the handle was declared with (see
+    /// [`crate::Declared`]).
+    ///
+    /// Panics if the plugin already declares functions (the handles count
+    /// from the first slot), or if `slots` declared genes or descriptors,
+    /// which a fitness plugin has none of.
+    pub fn declare<T>(mut self, slots: &crate::Declared<T>) -> Self {
+        let d = slots.declarations();
+        if !d.genes().is_empty() || !d.descriptors().is_empty() {
+            panic!(
+                "FitnessManifest::declare: the slots declare genes or descriptors, which only a \
+                 species has"
+            );
+        }
+        if !self.functions.is_empty() {
+            panic!(
+                "FitnessManifest::declare: the plugin already declares {} functions; declare \
+                 them all through the slots, so that their handles count from the first slot",
+                self.functions.len()
+            );
+        }
+        self.functions.extend(d.terms().iter().cloned());
+        self
+    }
+
     /// Declares a setting with its default value.
     pub fn setting(mut self, id: &str, label: &str, default: &str, doc: &str) -> Self {
         self.settings.push(SettingInfo {

@@ -9,11 +9,25 @@
 //!
 //! ```
 //! use phenotype_api::{
-//!     export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
-//!     Species, View,
+//!     export_species, Bounds, Declared, DrawList, FitnessInfo, Gene, GeneInfo, Genes, Manifest,
+//!     Phenotype, Rgba, Species, Term, View,
 //! };
 //!
 //! pub struct Pulse;
+//!
+//! /// The genes and fitness terms, each declared once: the declaration
+//! /// returns the handle `build` and `fitness` use.
+//! pub struct Slots {
+//!     radius: Gene<f32>,
+//!     rate: Gene<f32>,
+//!     growth: Term,
+//! }
+//!
+//! pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+//!     radius: d.gene(GeneInfo::real("radius", "Radius", 0.1, 0.9).doc("Size of the disc")),
+//!     rate: d.gene(GeneInfo::real("rate", "Rate", 0.2, 2.0).unit("Hz").doc("Breaths per second")),
+//!     growth: d.term(FitnessInfo::reward("growth", "Growth", 1.0, "Mean radius over time")),
+//! });
 //!
 //! pub struct PulsePhenotype {
 //!     radius: f32,
@@ -28,17 +42,15 @@
 //!     fn manifest() -> Manifest {
 //!         Manifest::new("pulse", "Pulse", "1.0.0")
 //!             .explanation("A disc that breathes. Genes set its size and its rate.")
-//!             .gene(GeneInfo::real("radius", "Radius", 0.1, 0.9).doc("Size of the disc"))
-//!             .gene(GeneInfo::real("rate", "Rate", 0.2, 2.0).unit("Hz").doc("Breaths per second"))
-//!             .fitness(FitnessInfo::reward("growth", "Growth", 1.0, "Mean radius over time"))
+//!             .declare(&SLOTS)
 //!             .duration(3.0)
 //!             .view(View::plane(Bounds::new(-1.0, -1.0, 1.0, 1.0)))
 //!     }
 //!
 //!     fn build(genes: &Genes<'_>, _seed: u64) -> Result<PulsePhenotype, String> {
 //!         Ok(PulsePhenotype {
-//!             radius: genes.value(0),
-//!             rate: genes.value(1),
+//!             radius: genes.get(SLOTS.radius),
+//!             rate: genes.get(SLOTS.rate),
 //!             time: 0.0,
 //!             grown: 0.0,
 //!         })
@@ -54,7 +66,7 @@
 //!         out.disc([0.0, 0.0], self.current(), Rgba::rgb(200, 80, 40));
 //!     }
 //!     fn fitness(&self, terms: &mut [f32]) {
-//!         terms[0] = self.grown / self.time.max(1e-6);
+//!         terms[SLOTS.growth] = self.grown / self.time.max(1e-6);
 //!     }
 //! }
 //!
@@ -82,10 +94,17 @@
 //! kind ([`GeneKind`]: continuous, logarithmic, integer, choice, angle, other
 //! cyclic quantity, toggle), a range in real units, a unit and a one-line doc. That
 //! declaration is the gene table: the phenotype reads each gene in its real
-//! units through [`Genes`] (`value`, `radians`, `int`, `choice`, `toggle`),
-//! and the host's sliders show the same values, so no range is written
-//! twice. The GA mutates by kind: angles and cyclic genes wrap around,
-//! bounded genes reflect at their ends, toggles flip.
+//! units through [`Genes`], and the host's sliders show the same values, so
+//! no range is written twice. The GA mutates by kind: angles and cyclic
+//! genes wrap around, bounded genes reflect at their ends, toggles flip.
+//!
+//! Declare genes, fitness terms and descriptors through a [`Declared`]
+//! static (see [`Declarations`]): each declaration returns a handle
+//! ([`Gene`], [`Term`], [`Descriptor`]), [`Manifest::declare`] lists them in
+//! that order, `genes.get(handle)` reads a gene in its units and
+//! `terms[handle]` / `out[handle]` fill a slot, so no position is written by
+//! hand. The older positional style (`.gene(..)` in the manifest, then
+//! `genes.value(i)`, `terms[0]`) still compiles and loads the same.
 //!
 //! ## Drawing
 //!
@@ -98,7 +117,8 @@
 //! ## Fitness
 //!
 //! Declare each automatic fitness function with [`FitnessInfo::reward`] or
-//! [`FitnessInfo::penalty`] and report its *raw magnitude* in
+//! [`FitnessInfo::penalty`] (through [`Declarations::term`], which gives
+//! its slot's [`Term`]) and report its *raw magnitude* in
 //! [`Phenotype::fitness`]; the host applies the sign and the user's weights.
 //!
 //! ## Gestures
@@ -198,6 +218,7 @@ mod rng;
 mod sdk;
 mod sdk_fitness;
 mod skeleton;
+mod slots;
 pub mod testing;
 
 pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
@@ -213,6 +234,7 @@ pub use rng::Rng;
 pub use sdk::{module_of, Genes, Phenotype, Species};
 pub use sdk_fitness::{fitness_module_of, Evaluator, FitnessPlugin};
 pub use skeleton::{validate_skeleton, Joint, Rotation, NO_PARENT};
+pub use slots::{Declarations, Declared, Descriptor, Gene, GeneValue, Term};
 
 /// Items the export macro's expansion needs; not part of the public API.
 #[doc(hidden)]

@@ -737,6 +737,42 @@ impl Manifest {
         self.capability(Capabilities::DESCRIPTORS)
     }
 
+    /// Appends everything `slots` declared: its genes, fitness terms and
+    /// descriptors, in declaration order (and [`Capabilities::DESCRIPTORS`]
+    /// if it declared any), so that each handle is the position of its own
+    /// declaration. The way to declare a species' slots by name (see
+    /// [`crate::Declared`]).
+    ///
+    /// Panics if the manifest already has genes, fitness functions or
+    /// descriptors: the handles count from the first slot, so anything
+    /// declared before them would shift every one. Declare them all in the
+    /// slots, or none (the older `.gene(..)` style).
+    pub fn declare<T>(mut self, slots: &crate::Declared<T>) -> Self {
+        let d = slots.declarations();
+        let already = [
+            (self.genes.len(), "gene"),
+            (self.fitness.len(), "fitness function"),
+            (self.descriptors.len(), "descriptor"),
+        ];
+        for (n, what) in already {
+            if n > 0 {
+                let s = if n == 1 { "" } else { "s" };
+                panic!(
+                    "Manifest::declare: the manifest already declares {n} {what}{s}; declare every \
+                     gene, fitness term and descriptor through the slots, so that their handles \
+                     count from the first slot"
+                );
+            }
+        }
+        self.genes.extend(d.genes().iter().cloned());
+        self.fitness.extend(d.terms().iter().cloned());
+        self.descriptors.extend(d.descriptors().iter().cloned());
+        if !self.descriptors.is_empty() {
+            self = self.capability(Capabilities::DESCRIPTORS);
+        }
+        self
+    }
+
     /// Appends a fitness function.
     pub fn fitness(mut self, info: FitnessInfo) -> Self {
         self.fitness.push(info);

@@ -20,6 +20,7 @@ use crate::{
     gesture::Gesture,
     manifest::{GeneInfo, GeneKind, Manifest},
     skeleton::{Joint, Rotation},
+    slots::{Gene, GeneValue},
 };
 
 /// A species: its manifest, and how to build a phenotype from genes.
@@ -56,8 +57,10 @@ pub trait Phenotype: Send + 'static {
     fn draw(&self, out: &mut DrawList);
 
     /// Writes each declared fitness term's raw value, as measured so far, into
-    /// `terms` (one slot per `Manifest::fitness` entry, in order, zeroed). Report
-    /// the magnitude only: the host applies reward or penalty and the weights.
+    /// `terms` (one slot per `Manifest::fitness` entry, in order, zeroed):
+    /// `terms[handle] = value` with the [`crate::Term`] its declaration
+    /// returned. Report the magnitude only: the host applies reward or
+    /// penalty and the weights.
     fn fitness(&self, terms: &mut [f32]) {
         let _ = terms;
     }
@@ -77,8 +80,10 @@ pub trait Phenotype: Send + 'static {
     }
 
     /// Writes the behaviour descriptors declared with
-    /// [`Manifest::descriptor`] (one slot each, in order, zeroed), each in
-    /// `[0, 1]`, for what the phenotype did so far. Called at the end of an
+    /// [`crate::Declarations::descriptor`] or [`Manifest::descriptor`] (one
+    /// slot each, in order, zeroed; `out[handle] = value` with the
+    /// [`crate::Descriptor`] handle), each in `[0, 1]`, for what the
+    /// phenotype did so far. Called at the end of an
     /// evaluation; the default leaves them at 0.
     fn descriptor(&self, out: &mut [f32]) {
         let _ = out;
@@ -104,7 +109,11 @@ pub trait Phenotype: Send + 'static {
 ///
 /// The genome stores every gene as an `f32` in `[0, 1]`; the manifest's
 /// [`GeneInfo`] for each gene says what that stands for, and these readers
-/// apply it, so ranges are declared once, in the manifest:
+/// apply it, so ranges are declared once, in the manifest. Read a gene
+/// through the handle its declaration returned ([`Genes::get`], see
+/// [`crate::Declared`]); the readers by index (`value`, `int`, `choice`,
+/// `toggle`, `radians`, `unit`) are the older, positional style, kept for
+/// code that computes positions (a block of genes per limb):
 ///
 /// ```
 /// use phenotype_api::{GeneInfo, Genes};
@@ -205,6 +214,28 @@ impl<'a> Genes<'a> {
     /// A toggle gene: on or off.
     pub fn toggle(&self, i: usize) -> bool {
         self.value(i) > 0.5
+    }
+
+    /// The gene `gene` was declared for, in its declared units: `f32` for
+    /// real, angle, cyclic and logarithmic genes, `i32` for integers, the
+    /// index for choices, on or off for toggles (see [`crate::Gene`]). The
+    /// same number the positional readers (`value`, `int`, `choice`,
+    /// `toggle`) give for the gene's index.
+    pub fn get<T: GeneValue>(&self, gene: Gene<T>) -> T {
+        let i = gene.index();
+        T::read(self.info(i), self.unit(i))
+    }
+
+    /// A gene declared in degrees, in radians, rounding once (see
+    /// [`Genes::radians`]).
+    pub fn get_radians(&self, gene: Gene<f32>) -> f32 {
+        self.radians(gene.index())
+    }
+
+    /// The gene's stored value in `[0, 1]` (see [`Genes::unit`]): for
+    /// species that scale a gene themselves.
+    pub fn get_unit<T>(&self, gene: Gene<T>) -> f32 {
+        self.unit(gene.index())
     }
 }
 
@@ -401,6 +432,62 @@ mod tests {
                 assert_eq!(genes.radians(i).to_bits(), (lo + (hi - lo) * u).to_bits());
             }
         }
+    }
+
+    /// A species declared through slots, read the way the host reads it:
+    /// the cached gene table of the exported entry point, and the handles.
+    mod declared {
+        use crate::{Declared, DrawList, FitnessInfo, Gene, GeneInfo, Genes, Manifest, Term};
+
+        pub struct Slots {
+            pub first: Gene<f32>,
+            pub second: Gene<i32>,
+            pub third: Gene<f32>,
+            pub score: Term,
+        }
+
+        pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+            first: d.gene(GeneInfo::real("first", "First", 0.0, 1.0)),
+            second: d.gene(GeneInfo::integer("second", "Second", 10, 20)),
+            third: d.gene(GeneInfo::real("third", "Third", 100.0, 200.0)),
+            score: d.term(FitnessInfo::reward("score", "Score", 1.0, "")),
+        });
+
+        pub struct Kind;
+        pub struct Built(pub [f32; 3]);
+
+        impl crate::Species for Kind {
+            type Phenotype = Built;
+            fn manifest() -> Manifest {
+                Manifest::new("declared", "Declared", "1.0.0").declare(&SLOTS)
+            }
+            fn build(genes: &Genes<'_>, _seed: u64) -> Result<Built, String> {
+                Ok(Built([
+                    genes.get(SLOTS.first),
+                    genes.get(SLOTS.second) as f32,
+                    genes.get(SLOTS.third),
+                ]))
+            }
+        }
+
+        impl crate::Phenotype for Built {
+            fn step(&mut self, _dt: f32) {}
+            fn draw(&self, _out: &mut DrawList) {}
+            fn fitness(&self, terms: &mut [f32]) {
+                terms[SLOTS.score] = self.0[2];
+            }
+        }
+    }
+
+    #[test]
+    fn a_declared_species_reads_each_gene_through_the_hosts_table() {
+        use declared::*;
+        let table = gene_table::<Kind>();
+        let Ok(built) = Kind::build(&Genes::new(table, &[0.25, 1.0, 0.5]), 0) else {
+            panic!("builds");
+        };
+        assert_eq!(built.0, [0.25, 20.0, 150.0]);
+        assert_eq!(crate::testing::fitness(&built, 1), [150.0]);
     }
 
     #[test]

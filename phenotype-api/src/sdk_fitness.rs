@@ -46,7 +46,9 @@ pub trait Evaluator: Send + 'static {
     fn observe(&mut self, observation: &Observation<'_>);
 
     /// Writes one raw value per declared function (one slot each, in
-    /// order, zeroed) for what was observed so far. Report magnitudes only:
+    /// order, zeroed; `out[handle] = value` with the [`crate::Term`] from
+    /// [`crate::FitnessManifest::declare`]'s slots) for what was observed
+    /// so far. Report magnitudes only:
     /// the host applies reward or penalty and the weights. May be called
     /// more than once.
     fn finish(&self, ending: &Ending<'_>, out: &mut [f32]);
