@@ -6,9 +6,10 @@
 //! The parts:
 //!
 //! 1. [`FitnessPlugin::manifest`]: the functions (id, label, reward or
-//!    penalty, default weight, one line of doc), what they need from a
-//!    phenotype ([`Needs`]: the head, the pose, the picture, the species'
-//!    own terms, the behaviour descriptor) and any settings;
+//!    penalty, default weight, one line of doc; each declared once in a
+//!    [`Declared`] static, which hands back its slot's [`Term`]), what they
+//!    need from a phenotype ([`Needs`]: the head, the pose, the picture, the
+//!    species' own terms, the behaviour descriptor) and any settings;
 //! 2. [`FitnessPlugin::begin`]: one evaluator per phenotype, told about
 //!    the species ([`Context`]: its view, skeleton, terms, your settings);
 //! 3. [`Evaluator::observe`]: called after every step with what the
@@ -22,9 +23,21 @@
 //! it.
 
 use phenotype_api::{
-    export_fitness, Context, Ending, Evaluator, FitnessInfo, FitnessManifest, FitnessPlugin,
-    Needs, Observation,
+    export_fitness, Context, Declared, Ending, Evaluator, FitnessInfo, FitnessManifest,
+    FitnessPlugin, Needs, Observation, Term,
 };
+
+/// The plugin's functions, each declared once: the declaration returns the
+/// handle of its slot in `finish`'s `out`, so no position is written by
+/// hand. Function ids must be unique across every loaded plugin.
+static HEAD_BOB: Declared<Term> = Declared::new(|d| {
+    d.term(FitnessInfo::reward(
+        "head-bob",
+        "Head bob",
+        0.0,
+        "Standard deviation of the head's height, in view units",
+    ))
+});
 
 /// The plugin: a unit struct; its functions are the trait's.
 pub struct Plugin;
@@ -51,13 +64,8 @@ impl FitnessPlugin for Plugin {
             // Applies to every species with a tracked head (the stick
             // figures, vertebrates, balls, swarm, microworld).
             .needs(Needs::HEAD)
-            // Function ids must be unique across every loaded plugin.
-            .function(FitnessInfo::reward(
-                "head-bob",
-                "Head bob",
-                0.0,
-                "Standard deviation of the head's height, in view units",
-            ))
+            // The functions `HEAD_BOB` declares, in its order.
+            .declare(&HEAD_BOB)
     }
 
     fn begin(_context: &Context) -> Result<HeadBob, String> {
@@ -80,8 +88,8 @@ impl Evaluator for HeadBob {
     }
 
     fn finish(&self, _ending: &Ending<'_>, out: &mut [f32]) {
-        // One slot per declared function, in order. Values must be finite.
-        out[0] = if self.seen < 2 {
+        // `out[handle]` fills that function's slot. Values must be finite.
+        out[*HEAD_BOB] = if self.seen < 2 {
             0.0
         } else {
             let n = f64::from(self.seen);
@@ -108,7 +116,7 @@ mod tests {
         }
         let mut out = [0.0];
         e.finish(&Ending::empty(), &mut out);
-        out[0]
+        out[*HEAD_BOB]
     }
 
     #[test]

@@ -4,8 +4,10 @@
 //! firefly circling on an epicycle (a circle riding on a circle), leaving a
 //! trail. Change it into your own. The parts:
 //!
-//! 1. the genes: what the GA evolves, each declared once in the manifest
-//!    with its kind, range and unit (the gene table);
+//! 1. the slots: the genes (what the GA evolves, each with its kind, range
+//!    and unit: the gene table), the fitness terms and the behaviour
+//!    descriptors, each declared once; every declaration returns the handle
+//!    the rest of the code uses, so no position is written by hand;
 //! 2. [`Species::manifest`]: what the tool shows users about the species;
 //! 3. [`Species::build`]: genes + seed -> a phenotype;
 //! 4. [`Phenotype`]: `step` (animate), `draw` (primitives), `fitness`
@@ -14,21 +16,61 @@
 //! 5. `export_species!`: the one line that makes this a plugin.
 
 use phenotype_api::{
-    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
-    Phenotype, Rgba, Rng, Species, View,
+    export_species, Bounds, Capabilities, Declared, Descriptor, DrawList, FitnessInfo, Gene,
+    GeneInfo, Genes, Manifest, Phenotype, Rgba, Rng, Species, Term, View,
 };
 
-/// The gene indices, in genome order (the order of `.gene(...)` in the
-/// manifest). Keep ids in the manifest stable once people have saved genotype
-/// files: files refer to genes by id.
-mod gene {
-    pub const RADIUS: usize = 0;
-    pub const SPEED: usize = 1;
-    pub const EPICYCLE: usize = 2;
-    pub const RATIO: usize = 3;
-    pub const HUE: usize = 4;
-    pub const SIZE: usize = 5;
+/// Everything the firefly declares, by name: its genes (a `Gene<f32>` reads
+/// a number in its declared units, a `Gene<i32>` a whole number), its
+/// fitness term and its behaviour descriptors.
+struct Slots {
+    radius: Gene<f32>,
+    speed: Gene<f32>,
+    epicycle: Gene<f32>,
+    ratio: Gene<i32>,
+    hue: Gene<f32>,
+    size: Gene<f32>,
+    coverage: Term,
+    reach: Descriptor,
+    loopiness: Descriptor,
 }
+
+/// The declarations, made once (the first time they are needed) and in the
+/// order written here: that order is the genome's, the fitness slots' and
+/// the descriptor slots'. Keep ids stable once people have saved genotype
+/// files (files refer to genes by id), and add new genes at the end.
+static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    // The gene table: one declaration per gene, with its kind, range and
+    // unit. The tool's sliders show these values, the GA mutates by kind
+    // (angles and hues wrap around, bounded genes do not), and `build`
+    // reads them back with `genes.get(SLOTS.radius)`.
+    radius: d.gene(GeneInfo::real("radius", "Radius", 0.1, 0.7).doc("Size of the big circle")),
+    speed: d.gene(
+        GeneInfo::real("speed", "Speed", 0.05, 0.6)
+            .unit("turns/s")
+            .doc("How fast the big circle turns"),
+    ),
+    epicycle: d.gene(
+        GeneInfo::real("epicycle", "Epicycle", 0.0, 0.3)
+            .doc("Size of the small circle riding on it"),
+    ),
+    ratio: d.gene(
+        GeneInfo::integer("ratio", "Ratio", 2, 7)
+            .doc("How many times faster the small circle turns"),
+    ),
+    hue: d.gene(GeneInfo::cyclic("hue", "Hue", 0.0, 360.0).unit("°").doc("Colour of the firefly")),
+    size: d.gene(GeneInfo::real("size", "Size", 0.02, 0.08).doc("Size of the firefly itself")),
+    coverage: d.term(FitnessInfo::reward(
+        "coverage",
+        "Coverage",
+        1.0,
+        "Fraction of the picture the trail has visited (0 to 1)",
+    )),
+    // Behaviour descriptors: numbers in [0, 1] saying what kind of firefly
+    // this was, so exploration keeps one of every kind.
+    reach: d.descriptor("reach", "Reach", "0: stays at the centre, 1: reaches the edge"),
+    loopiness: d.descriptor("loopiness", "Loopiness", "0: plain circle, 1: big loops"),
+});
 
 /// The picture space: `[-1, 1]` on both axes, y up.
 const BOUNDS: Bounds = Bounds::new(-1.0, -1.0, 1.0, 1.0);
@@ -69,36 +111,9 @@ impl Species for Firefly {
                  its size. The coverage fitness rewards fireflies whose trail visits \
                  much of the picture.",
             )
-            // The gene table: one declaration per gene, with its kind, range
-            // and unit. The tool's sliders show these values, the GA mutates
-            // by kind (angles and hues wrap around, bounded genes do not),
-            // and `build` reads them back with `genes.value(i)`.
-            .gene(GeneInfo::real("radius", "Radius", 0.1, 0.7).doc("Size of the big circle"))
-            .gene(
-                GeneInfo::real("speed", "Speed", 0.05, 0.6)
-                    .unit("turns/s")
-                    .doc("How fast the big circle turns"),
-            )
-            .gene(
-                GeneInfo::real("epicycle", "Epicycle", 0.0, 0.3)
-                    .doc("Size of the small circle riding on it"),
-            )
-            .gene(
-                GeneInfo::integer("ratio", "Ratio", 2, 7)
-                    .doc("How many times faster the small circle turns"),
-            )
-            .gene(GeneInfo::cyclic("hue", "Hue", 0.0, 360.0).unit("°").doc("Colour of the firefly"))
-            .gene(GeneInfo::real("size", "Size", 0.02, 0.08).doc("Size of the firefly itself"))
-            .fitness(FitnessInfo::reward(
-                "coverage",
-                "Coverage",
-                1.0,
-                "Fraction of the picture the trail has visited (0 to 1)",
-            ))
-            // Behaviour descriptors: numbers in [0, 1] saying what kind of
-            // firefly this was, so exploration keeps one of every kind.
-            .descriptor("reach", "Reach", "0: stays at the centre, 1: reaches the edge")
-            .descriptor("loopiness", "Loopiness", "0: plain circle, 1: big loops")
+            // The genes, the fitness term and the descriptors, in the
+            // order `SLOTS` declares them (so the handles are their slots).
+            .declare(&SLOTS)
             // It tracks a point: the gesture tool can make it follow a stroke.
             .capability(Capabilities::HEAD)
             .duration(6.0)
@@ -106,20 +121,21 @@ impl Species for Firefly {
     }
 
     fn build(genes: &Genes<'_>, seed: u64) -> Result<FireflyPhenotype, String> {
-        // Each gene in its declared units: `value` for numbers, `int`,
-        // `choice`, `toggle` and `radians` for the other kinds.
-        let radius = genes.value(gene::RADIUS);
-        let epicycle = genes.value(gene::EPICYCLE);
+        // Each gene in its declared units, typed by its handle: `f32` for
+        // numbers, `i32` for integers (`usize` choices, `bool` toggles;
+        // `genes.get_radians` for a gene declared in degrees).
+        let radius = genes.get(SLOTS.radius);
+        let epicycle = genes.get(SLOTS.epicycle);
         // Everything random comes from the seed, so the same genes and seed
         // always give the same firefly.
         let phase = Rng::new(seed).range(0.0, std::f32::consts::TAU);
         Ok(FireflyPhenotype {
             radius,
-            speed: genes.value(gene::SPEED),
+            speed: genes.get(SLOTS.speed),
             epicycle,
-            ratio: genes.int(gene::RATIO) as f32,
-            color: Rgba::from_hsv(genes.value(gene::HUE) / 360.0, 0.8, 1.0),
-            size: genes.value(gene::SIZE),
+            ratio: genes.get(SLOTS.ratio) as f32,
+            color: Rgba::from_hsv(genes.get(SLOTS.hue) / 360.0, 0.8, 1.0),
+            size: genes.get(SLOTS.size),
             phase,
             time: 0.0,
             trail: vec![[0.0, 0.0]; TRAIL],
@@ -165,10 +181,10 @@ impl Phenotype for FireflyPhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        // One slot per fitness function in the manifest, in that order.
-        // Report the raw value; the tool applies the weights.
+        // `terms[handle]` fills the slot of the term that handle was
+        // declared with. Report the raw value; the tool applies the weights.
         let covered = self.visited.iter().filter(|v| **v).count();
-        terms[0] = covered as f32 / (GRID * GRID) as f32;
+        terms[SLOTS.coverage] = covered as f32 / (GRID * GRID) as f32;
     }
 
     fn head(&self) -> Option<phenotype_api::Point3> {
@@ -178,11 +194,11 @@ impl Phenotype for FireflyPhenotype {
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        // One slot per `.descriptor(...)` in the manifest, each in [0, 1].
-        // These two follow from the genes; a species whose behaviour emerges
-        // (a walker, a swarm) would measure them while stepping.
-        out[0] = ((self.radius + self.epicycle) / 1.0).min(1.0);
-        out[1] = (self.epicycle / (self.radius + self.epicycle).max(1e-6)).min(1.0);
+        // One slot per declared descriptor, each in [0, 1]. These two
+        // follow from the genes; a species whose behaviour emerges (a
+        // walker, a swarm) would measure them while stepping.
+        out[SLOTS.reach] = ((self.radius + self.epicycle) / 1.0).min(1.0);
+        out[SLOTS.loopiness] = (self.epicycle / (self.radius + self.epicycle).max(1e-6)).min(1.0);
     }
 }
 
@@ -206,7 +222,8 @@ mod tests {
         let mut wide = testing::build::<Firefly>(&[1.0, 0.5, 1.0, 0.5, 0.5, 0.5], 1);
         testing::run(&mut small, 6.0);
         testing::run(&mut wide, 6.0);
-        let (s, w) = (testing::fitness(&small, 1)[0], testing::fitness(&wide, 1)[0]);
+        let coverage = |p: &FireflyPhenotype| testing::fitness(p, 1)[SLOTS.coverage.index()];
+        let (s, w) = (coverage(&small), coverage(&wide));
         assert!(w > s, "wide {w} should beat small {s}");
     }
 
