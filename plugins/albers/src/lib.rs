@@ -17,8 +17,8 @@
 #![warn(missing_docs)]
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
-    Species, View,
+    export_species, Bounds, Declared, Descriptor, DrawList, FitnessInfo, Gene, GeneInfo, Genes,
+    Manifest, Phenotype, Rgba, Species, Term, View,
 };
 
 /// The picture space, a square; the outermost square fills it.
@@ -35,31 +35,43 @@ const REGIONS: [(&str, &str, &str); SQUARES] = [
     ("inner", "Inner", "innermost square"),
 ];
 
-/// Gene indices, in genome order.
-pub mod gene {
-    /// First of the colour genes: region `k`'s red, green and blue are
-    /// `3k`, `3k + 1` and `3k + 2`, outermost region first.
-    pub const COLORS: usize = 0;
+/// The painting's genes, its fitness term and its behaviour descriptors,
+/// each declared once, in [`SLOTS`]: the manifest lists them in that order
+/// and each handle is its slot.
+pub struct Slots {
+    /// Region `k`'s red, green and blue, 0 to 255, outermost region first.
+    pub colors: [[Gene<i32>; 3]; SQUARES],
     /// Size of the innermost square relative to the outermost.
-    pub const SCALE: usize = 12;
+    pub scale: Gene<f32>,
     /// How far each square drops inside its parent.
-    pub const OFFSET: usize = 13;
-    /// Number of genes.
-    pub const COUNT: usize = 14;
+    pub offset: Gene<f32>,
+    /// The contrast reward.
+    pub contrast: Term,
+    /// Area-weighted mean CIELAB lightness.
+    pub lightness: Descriptor,
+    /// Area-weighted mean CIELAB chroma.
+    pub colourfulness: Descriptor,
+    /// Innermost square's lightness against the outer panel's.
+    pub glow: Descriptor,
 }
+
+/// Number of genes.
+pub const GENES: usize = 3 * SQUARES + 2;
+
+/// Number of behaviour descriptors.
+pub const DESCRIPTORS: usize = 3;
 
 /// Smallest and largest inner-square side, as a fraction of the panel:
 /// 0.4 (Albers' 4 tenths) sits in the middle of the range.
 const INNER_MIN: f32 = 0.15;
 const INNER_MAX: f32 = 0.65;
 
-/// The gene table, in genome order (see [`gene`]): the one place each
-/// gene's range is written.
-pub fn gene_table() -> Vec<GeneInfo> {
-    let mut genes = Vec::with_capacity(gene::COUNT);
-    for (id, label, doc) in REGIONS {
-        for (channel, name) in [("r", "red"), ("g", "green"), ("b", "blue")] {
-            genes.push(
+/// The declarations (see [`Slots`]): the one place each gene's range is
+/// written.
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    colors: REGIONS.map(|(id, label, doc)| {
+        [("r", "red"), ("g", "green"), ("b", "blue")].map(|(channel, name)| {
+            d.gene(
                 GeneInfo::integer(
                     &format!("{id}-{channel}"),
                     &format!("{label} {name}"),
@@ -67,19 +79,41 @@ pub fn gene_table() -> Vec<GeneInfo> {
                     255,
                 )
                 .doc(&format!("Amount of {name} in the {doc}")),
-            );
-        }
-    }
-    genes.push(
+            )
+        })
+    }),
+    scale: d.gene(
         GeneInfo::real("scale", "Scale", INNER_MIN, INNER_MAX)
             .doc("Side of the innermost square over the panel's (Albers' is 0.4)"),
-    );
-    genes.push(GeneInfo::real("offset", "Offset", 0.0, 1.0).doc(
+    ),
+    offset: d.gene(GeneInfo::real("offset", "Offset", 0.0, 1.0).doc(
         "How far each square drops inside the one around it: 0 centred, 0.5 Albers', 1 \
          resting on its bottom edge",
-    ));
-    genes
-}
+    )),
+    contrast: d.term(FitnessInfo::reward(
+        "contrast",
+        "Contrast",
+        1.0,
+        "Mean CIELAB difference between adjacent squares / 100 (black against white is 1)",
+    )),
+    lightness: d.descriptor(
+        "lightness",
+        "Lightness",
+        "How light the painting looks, by area: 0 all black, 1 all white (CIELAB L*)",
+    ),
+    colourfulness: d.descriptor(
+        "colourfulness",
+        "Colourfulness",
+        "How vivid its colours are, by area: 0 greys, 1 the most saturated sRGB colours \
+         (CIELAB chroma over 134)",
+    ),
+    glow: d.descriptor(
+        "glow",
+        "Glow",
+        "Innermost square against the outer panel: 0 a black centre on white, 0.5 equally \
+         light, 1 a white centre on black",
+    ),
+});
 
 /// The Homage to the Square species.
 pub struct Albers;
@@ -101,17 +135,18 @@ pub struct AlbersPhenotype {
     squares: [Square; SQUARES],
     /// The contrast fitness, computed once at build.
     contrast: f32,
-    /// The behaviour descriptors (see [`descriptor`]), computed once at build.
-    descriptors: [f32; descriptor::COUNT],
+    /// The behaviour descriptors, in slot order, computed once at build.
+    descriptors: [f32; DESCRIPTORS],
 }
 
 impl AlbersPhenotype {
     /// Paints the picture the genes describe.
     pub fn paint(genes: &Genes<'_>) -> Self {
-        let inner = genes.value(gene::SCALE);
+        let s = &*SLOTS;
+        let inner = genes.get(s.scale);
         // Drop 0 centres each square in its parent, 0.5 is Albers' (bottom
         // margin half the side margin), 1 rests it on its parent's bottom edge.
-        let drop = genes.value(gene::OFFSET);
+        let drop = genes.get(s.offset);
         let panel = BOUNDS.max_x - BOUNDS.min_x;
         // Sides shrink by equal steps, as in Albers' tenths.
         let step = panel * (1.0 - inner) / (SQUARES - 1) as f32;
@@ -127,7 +162,7 @@ impl AlbersPhenotype {
             }
             // Channels are declared 0 to 255; the clamp only keeps a
             // mis-declared table from wrapping.
-            let byte = |i: usize| genes.int(gene::COLORS + 3 * k + i).clamp(0, 255) as u8;
+            let byte = |i: usize| genes.get(s.colors[k][i]).clamp(0, 255) as u8;
             Square {
                 min: [center[0] - side / 2.0, center[1] - side / 2.0],
                 max: [center[0] + side / 2.0, center[1] + side / 2.0],
@@ -175,24 +210,15 @@ pub fn contrast(squares: &[Square]) -> f32 {
     sum / n as f32 / 100.0
 }
 
-/// The behaviour descriptors' slots, in the order the manifest declares them.
-///
-/// A painting does not move, so its behaviour is how it looks. Its shape
-/// hardly varies (four nested squares), so these describe its colour in the
-/// three ways a viewer of Albers' series tells paintings apart: dark or
-/// light, greyish or vivid, and whether the centre glows out of a dark
-/// surround or sinks into a light one. Hue is left out: it is cyclic, and a
-/// map axis needs ends.
-pub mod descriptor {
-    /// Area-weighted mean CIELAB lightness.
-    pub const LIGHTNESS: usize = 0;
-    /// Area-weighted mean CIELAB chroma.
-    pub const COLOURFULNESS: usize = 1;
-    /// Innermost square's lightness against the outer panel's.
-    pub const GLOW: usize = 2;
-    /// Number of descriptors.
-    pub const COUNT: usize = 3;
-}
+// The behaviour descriptors ([`Slots::lightness`], `colourfulness` and
+// `glow`).
+//
+// A painting does not move, so its behaviour is how it looks. Its shape
+// hardly varies (four nested squares), so these describe its colour in the
+// three ways a viewer of Albers' series tells paintings apart: dark or
+// light, greyish or vivid, and whether the centre glows out of a dark
+// surround or sinks into a light one. Hue is left out: it is cyclic, and a
+// map axis needs ends.
 
 /// The chroma that counts as fully vivid: about the largest an sRGB colour
 /// reaches (pure blue, 133.8).
@@ -203,7 +229,7 @@ const MAX_CHROMA: f32 = 134.0;
 /// (L* / 100) and colourfulness (chroma / [`MAX_CHROMA`]) averaged over the
 /// visible area of each region (a square minus the one inside it), and glow,
 /// `0.5 + (L*_inner - L*_outer) / 200`.
-pub fn describe(squares: &[Square]) -> [f32; descriptor::COUNT] {
+pub fn describe(squares: &[Square]) -> [f32; DESCRIPTORS] {
     let area = |s: &Square| (s.max[0] - s.min[0]) * (s.max[1] - s.min[1]);
     let (mut total, mut light, mut chroma) = (0.0f32, 0.0f32, 0.0f32);
     for (k, s) in squares.iter().enumerate() {
@@ -225,7 +251,12 @@ pub fn describe(squares: &[Square]) -> [f32; descriptor::COUNT] {
             0.0
         }
     };
-    [mean(light, 100.0), mean(chroma, MAX_CHROMA), glow].map(|d| {
+    let s = &*SLOTS;
+    let mut out = [0.0; DESCRIPTORS];
+    out[s.lightness] = mean(light, 100.0);
+    out[s.colourfulness] = mean(chroma, MAX_CHROMA);
+    out[s.glow] = glow;
+    out.map(|d| {
         if d.is_finite() {
             d.clamp(0.0, 1.0)
         } else {
@@ -274,30 +305,7 @@ impl Species for Albers {
              Albers' own proportions). The contrast fitness rewards neighbouring squares whose \
              colours differ strongly, as the eye sees them.",
         )
-        .genes(gene_table())
-        .fitness(FitnessInfo::reward(
-            "contrast",
-            "Contrast",
-            1.0,
-            "Mean CIELAB difference between adjacent squares / 100 (black against white is 1)",
-        ))
-        .descriptor(
-            "lightness",
-            "Lightness",
-            "How light the painting looks, by area: 0 all black, 1 all white (CIELAB L*)",
-        )
-        .descriptor(
-            "colourfulness",
-            "Colourfulness",
-            "How vivid its colours are, by area: 0 greys, 1 the most saturated sRGB colours \
-             (CIELAB chroma over 134)",
-        )
-        .descriptor(
-            "glow",
-            "Glow",
-            "Innermost square against the outer panel: 0 a black centre on white, 0.5 equally \
-             light, 1 a white centre on black",
-        )
+        .declare(&SLOTS)
         .duration(1.0)
         .view(View::plane(BOUNDS))
     }
@@ -321,15 +329,12 @@ impl Phenotype for AlbersPhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let Some(t) = terms.first_mut() {
-            *t = self.contrast;
-        }
+        terms[SLOTS.contrast] = self.contrast;
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (o, d) in out.iter_mut().zip(self.descriptors) {
-            *o = d;
-        }
+        // Already in slot order (see `describe`).
+        out.copy_from_slice(&self.descriptors);
     }
 }
 
@@ -345,7 +350,7 @@ mod tests {
     }
 
     fn random_genes(rng: &mut Rng) -> Vec<f32> {
-        testing::random_genes(rng, gene::COUNT)
+        testing::random_genes(rng, GENES)
     }
 
     /// Genes with the given region colours (bytes) and placement genes.
@@ -365,15 +370,16 @@ mod tests {
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "albers");
         assert_eq!(m.name.as_str(), "Homage to the Square");
-        assert_eq!(m.genes.len(), gene::COUNT);
+        assert_eq!(m.genes.len(), GENES);
+        assert_eq!(m.descriptors.len(), DESCRIPTORS);
         let ids: Vec<&str> = m.genes.iter().map(|g| g.id.as_str()).collect();
         assert_eq!(&ids[..4], ["outer-r", "outer-g", "outer-b", "second-r"]);
         assert_eq!(
             &ids[9..],
             ["inner-r", "inner-g", "inner-b", "scale", "offset"]
         );
-        assert_eq!(m.gene_index("scale"), Some(gene::SCALE));
-        assert_eq!(m.gene_index("offset"), Some(gene::OFFSET));
+        assert_eq!(m.gene_index("scale"), Some(SLOTS.scale.index()));
+        assert_eq!(m.gene_index("offset"), Some(SLOTS.offset.index()));
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
         assert_eq!(m.fitness.len(), 1);
         assert_eq!(m.fitness[0].id.as_str(), "contrast");
@@ -442,7 +448,7 @@ mod tests {
     #[test]
     fn every_genome_draws_finite_rects_inside_the_picture() {
         let mut rng = Rng::new(5);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
         genomes.extend((0..500).map(|_| random_genes(&mut rng)));
         for g in &genomes {
             let mut p = build(g);
@@ -459,7 +465,8 @@ mod tests {
             let mut terms = [0.0f32];
             p.fitness(&mut terms);
             assert!(
-                terms[0].is_finite() && (0.0..3.0).contains(&terms[0]),
+                terms[SLOTS.contrast].is_finite()
+                    && (0.0..3.0).contains(&terms[SLOTS.contrast]),
                 "{g:?}"
             );
         }
@@ -490,11 +497,11 @@ mod tests {
         let p = build(&with_colors([k, w, k, w], 0.2, 0.9));
         let mut terms = [0.0f32];
         p.fitness(&mut terms);
-        assert_eq!(terms[0], p.contrast());
+        assert_eq!(terms[SLOTS.contrast], p.contrast());
     }
 
-    fn descriptors_of(p: &AlbersPhenotype) -> [f32; descriptor::COUNT] {
-        let mut d = [0.0; descriptor::COUNT];
+    fn descriptors_of(p: &AlbersPhenotype) -> [f32; DESCRIPTORS] {
+        let mut d = [0.0; DESCRIPTORS];
         p.descriptor(&mut d);
         d
     }
@@ -514,14 +521,14 @@ mod tests {
             let u = random_genes(&mut rng);
             let p = build(&u);
             let side = |s: &Square| s.max[0] - s.min[0];
-            let inner = 0.15 + (0.65 - 0.15) * u[gene::SCALE];
+            let inner = 0.15 + (0.65 - 0.15) * u[SLOTS.scale.index()];
             assert!((side(&p.squares()[SQUARES - 1]) / 2.0 - inner).abs() < 1e-6);
-            let drop = u[gene::OFFSET] * (2.0 - 2.0 * inner) / 3.0 / 2.0;
+            let drop = u[SLOTS.offset.index()] * (2.0 - 2.0 * inner) / 3.0 / 2.0;
             let centre = |s: &Square| (s.min[1] + s.max[1]) / 2.0;
             assert!((centre(&p.squares()[1]) + drop).abs() < 1e-6);
             for (k, s) in p.squares().iter().enumerate() {
                 let byte = |i: usize| {
-                    let v = u[gene::COLORS + 3 * k + i];
+                    let v = u[SLOTS.colors[k][i].index()];
                     let old = (v * 255.0).round();
                     let new = ((v * 256.0).floor()).min(255.0);
                     assert!((new - old).abs() <= 1.0);
@@ -538,9 +545,9 @@ mod tests {
         let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
         assert_eq!(ids, ["lightness", "colourfulness", "glow"]);
         let mut rng = Rng::new(23);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
         genomes.extend((0..300).map(|_| random_genes(&mut rng)));
-        let all: Vec<[f32; descriptor::COUNT]> = genomes
+        let all: Vec<[f32; DESCRIPTORS]> = genomes
             .iter()
             .map(|g| {
                 let mut p = build(g);
@@ -567,15 +574,15 @@ mod tests {
         assert!(close(d([w; SQUARES], 0.5), [1.0, 0.0, 0.5]));
         // A white centre glows out of black; the outer panel is most of the area.
         let glowing = d([k, k, k, w], 0.5);
-        assert!((glowing[descriptor::GLOW] - 1.0).abs() < 1e-3);
-        assert!(glowing[descriptor::LIGHTNESS] < 0.2);
-        assert!(d([w, w, w, k], 0.5)[descriptor::GLOW] < 1e-3);
+        assert!((glowing[SLOTS.glow] - 1.0).abs() < 1e-3);
+        assert!(glowing[SLOTS.lightness] < 0.2);
+        assert!(d([w, w, w, k], 0.5)[SLOTS.glow] < 1e-3);
         // A bigger inner square shows more of its colour.
-        assert!(d([k, k, k, w], 1.0)[descriptor::LIGHTNESS] > glowing[descriptor::LIGHTNESS]);
+        assert!(d([k, k, k, w], 1.0)[SLOTS.lightness] > glowing[SLOTS.lightness]);
         // Saturated colours are vivid, greys are not, whatever their lightness.
         let vivid = d([[255, 0, 0], [0, 0, 255], [0, 255, 0], [255, 0, 255]], 0.5);
-        assert!(vivid[descriptor::COLOURFULNESS] > 0.6, "{vivid:?}");
-        assert!(d([[128; 3], w, k, [60; 3]], 0.5)[descriptor::COLOURFULNESS] < 1e-3);
+        assert!(vivid[SLOTS.colourfulness] > 0.6, "{vivid:?}");
+        assert!(d([[128; 3], w, k, [60; 3]], 0.5)[SLOTS.colourfulness] < 1e-3);
     }
 
     /// Prints the spread of each descriptor over random paintings (run with
@@ -584,10 +591,10 @@ mod tests {
     #[ignore]
     fn print_descriptor_distribution() {
         let mut rng = Rng::new(1);
-        let mut d: Vec<[f32; descriptor::COUNT]> = (0..2000)
+        let mut d: Vec<[f32; DESCRIPTORS]> = (0..2000)
             .map(|_| descriptors_of(&build(&random_genes(&mut rng))))
             .collect();
-        for k in 0..descriptor::COUNT {
+        for k in 0..DESCRIPTORS {
             d.sort_by(|a, b| a[k].total_cmp(&b[k]));
             let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
                 .iter()

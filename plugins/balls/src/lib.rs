@@ -24,8 +24,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
-    Phenotype, Point3, Rgba, Rng, Species, View,
+    export_species, Bounds, Capabilities, Declared, Descriptor, DrawList, FitnessInfo, Gene,
+    GeneInfo, Genes, Manifest, Phenotype, Point3, Rgba, Rng, Species, Term, View,
 };
 
 /// The picture space, in metres, y up: the floor is y = 0, the walls'
@@ -86,43 +86,56 @@ const SQUASH_TIME: f32 = 0.12;
 /// Points of each drawn ellipse.
 const ELLIPSE_POINTS: usize = 20;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// Every gene, fitness term and behaviour descriptor of the species, by
+/// name: each is declared once, in [`SLOTS`], and the manifest lists them
+/// in that order, so a handle is its slot.
+pub struct Slots {
     /// Number of balls.
-    pub const BALLS: usize = 0;
+    pub balls: Gene<i32>,
     /// Ball radius.
-    pub const SIZE: usize = 1;
+    pub size: Gene<f32>,
     /// How much the balls' radii differ.
-    pub const SIZE_SPREAD: usize = 2;
+    pub size_spread: Gene<f32>,
     /// Hue of the first ball.
-    pub const HUE: usize = 3;
+    pub hue: Gene<f32>,
     /// How far the other balls' hues step from it.
-    pub const HUE_SPREAD: usize = 4;
+    pub hue_spread: Gene<f32>,
     /// Fraction of the speed kept at a bounce.
-    pub const ELASTICITY: usize = 5;
+    pub elasticity: Gene<f32>,
     /// Floor friction.
-    pub const FRICTION: usize = 6;
+    pub friction: Gene<f32>,
     /// Strength of gravity.
-    pub const GRAVITY: usize = 7;
+    pub gravity: Gene<f32>,
     /// When a ball jumps: see [`crate::trigger`].
-    pub const TRIGGER: usize = 8;
+    pub trigger: Gene<usize>,
     /// How high a jump goes.
-    pub const POWER: usize = 9;
+    pub power: Gene<f32>,
     /// Seconds between timed jumps.
-    pub const PERIOD: usize = 10;
+    pub period: Gene<f32>,
     /// Angle of a jump from the vertical.
-    pub const ANGLE: usize = 11;
+    pub angle: Gene<f32>,
     /// Which way an angled jump goes: see [`crate::side`].
-    pub const SIDE: usize = 12;
+    pub side: Gene<usize>,
     /// How much the balls are out of step with each other.
-    pub const STAGGER: usize = 13;
+    pub stagger: Gene<f32>,
     /// Squash and stretch of the drawing.
-    pub const SQUASH: usize = 14;
+    pub squash: Gene<f32>,
     /// Length of the trail.
-    pub const TRAIL: usize = 15;
-    /// Number of genes.
-    pub const COUNT: usize = 16;
+    pub trail: Gene<i32>,
+    /// The `height` fitness term.
+    pub height: Term,
+    /// The `distance` fitness term.
+    pub distance: Term,
+    /// The `airborne` behaviour descriptor.
+    pub airborne: Descriptor,
+    /// The `sideways` behaviour descriptor.
+    pub sideways: Descriptor,
+    /// The `tempo` behaviour descriptor.
+    pub tempo: Descriptor,
 }
+
+/// Number of genes.
+pub const GENES: usize = 16;
 
 /// When a ball jumps (the `trigger` gene).
 pub mod trigger {
@@ -154,29 +167,41 @@ pub mod side {
     pub const COUNT: usize = 4;
 }
 
-/// The gene declarations, in genome order: the one place each gene's range
-/// and unit are written ([`BallParams::from_genes`] reads them back).
-pub fn gene_table() -> [GeneInfo; gene::COUNT] {
-    [
-        GeneInfo::integer("balls", "Balls", 1, MAX_BALLS as i32).doc("How many balls"),
+/// The declarations, in genome (and slot) order: the one place each
+/// gene's range and unit are written (see [`Slots`]).
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    balls: d.gene(GeneInfo::integer("balls", "Balls", 1, MAX_BALLS as i32).doc("How many balls")),
+    size: d.gene(
         GeneInfo::real("size", "Size", 0.06, 0.2)
             .unit("m")
             .doc("Mean ball radius"),
-        GeneInfo::real("size-spread", "Size spread", 0.0, 0.5).doc(
-            "How much the balls' radii differ, as a fraction of the mean either way (0: all alike)",
-        ),
+    ),
+    size_spread: d.gene(GeneInfo::real("size-spread", "Size spread", 0.0, 0.5).doc(
+        "How much the balls' radii differ, as a fraction of the mean either way (0: all alike)",
+    )),
+    hue: d.gene(
         GeneInfo::cyclic("hue", "Hue", 0.0, 1.0)
             .doc("Colour of the first ball, as a share of the way round the colour wheel"),
+    ),
+    hue_spread: d.gene(
         GeneInfo::real("hue-spread", "Hue spread", 0.0, 0.3).doc(
             "Hue step from each ball to the next, as a share of the colour wheel (0: all alike)",
         ),
+    ),
+    elasticity: d.gene(
         GeneInfo::real("elasticity", "Elasticity", 0.2, 0.92)
             .doc("Fraction of its speed a ball keeps at a bounce: low is dead, high a superball"),
-        GeneInfo::real("friction", "Friction", 0.0, 1.0)
-            .doc("Floor friction, from ice (0) to sticky (1): brakes sideways motion on the floor"),
+    ),
+    friction: d
+        .gene(GeneInfo::real("friction", "Friction", 0.0, 1.0).doc(
+            "Floor friction, from ice (0) to sticky (1): brakes sideways motion on the floor",
+        )),
+    gravity: d.gene(
         GeneInfo::real("gravity", "Gravity", 0.4, 1.6)
             .unit("g")
             .doc("Strength of gravity: low is floaty and slow, high heavy and quick"),
+    ),
+    trigger: d.gene(
         GeneInfo::choice(
             "trigger",
             "Trigger",
@@ -184,30 +209,73 @@ pub fn gene_table() -> [GeneInfo; gene::COUNT] {
         )
         .doc(
             "When a ball jumps: on a timer, on every landing, at the top of each hop, once \
-             settled, or at random",
+         settled, or at random",
         ),
+    ),
+    power: d.gene(
         GeneInfo::real("power", "Power", 0.05, 1.6)
             .unit("m")
             .doc("How high a jump from rest rises, whatever the gravity"),
+    ),
+    period: d.gene(
         GeneInfo::real("period", "Period", 0.3, 3.0)
             .unit("s")
             .doc("Seconds between timed jumps (the mean, for random ones)"),
-        // Not an angle gene: -10 and 60 degrees are far apart in meaning,
-        // so mutation must not wrap from one to the other.
-        GeneInfo::real("angle", "Angle", -10.0, 60.0).unit("°").doc(
-            "Jump angle from straight up; below 0° a jump is vertical, so vertical jumpers \
-                 are common",
-        ),
+    ),
+    // Not an angle gene: -10 and 60 degrees are far apart in meaning,
+    // so mutation must not wrap from one to the other.
+    angle: d.gene(GeneInfo::real("angle", "Angle", -10.0, 60.0).unit("°").doc(
+        "Jump angle from straight up; below 0° a jump is vertical, so vertical jumpers \
+             are common",
+    )),
+    side: d.gene(
         GeneInfo::choice("side", "Side", &["onward", "alternate", "random", "centre"])
             .doc("Which way angled jumps go: onward, alternating, at random or back to the middle"),
+    ),
+    stagger: d.gene(
         GeneInfo::real("stagger", "Stagger", 0.0, 1.0)
             .doc("0: the balls start and jump together; 1: evenly out of step"),
+    ),
+    squash: d.gene(
         GeneInfo::real("squash", "Squash", 0.0, 1.0)
             .doc("Squash on impact and stretch in flight, from rigid (0) to rubbery (1)"),
+    ),
+    trail: d.gene(
         GeneInfo::integer("trail", "Trail", 0, MAX_TRAIL as i32)
             .doc("Length of the trail each ball leaves, in samples (0: none)"),
-    ]
-}
+    ),
+    height: d.term(FitnessInfo::reward(
+        "height",
+        "Height",
+        1.0,
+        "Mean height of the balls' bottoms over the floor during the evaluation, / 1.5 m",
+    )),
+    distance: d.term(FitnessInfo::reward(
+        "distance",
+        "Distance",
+        1.0,
+        "Horizontal travel (every sideways movement, either way) per ball per second, \
+         / 4 m/s",
+    )),
+    airborne: d.descriptor(
+        "airborne",
+        "Airborne",
+        "Share of the time the balls spent off the floor: 0 resting or rolling, 1 always \
+         in flight",
+    ),
+    sideways: d.descriptor(
+        "sideways",
+        "Sideways",
+        "Share of the balls' movement that was horizontal: 0 straight up and down, 1 \
+         rolling or sliding",
+    ),
+    tempo: d.descriptor(
+        "tempo",
+        "Tempo",
+        "How often the balls land: 0 never, 1/2 one and a half times a second, towards 1 \
+         a rapid patter of hops",
+    ),
+});
 
 /// The bouncing balls species.
 pub struct Balls;
@@ -256,24 +324,24 @@ impl BallParams {
         // exactly vertical, so straight-up jumpers are common, not a
         // measure-zero accident. Degrees to radians as `* PI / 180`, the
         // arithmetic of the 0.1 API, so stored genes jump exactly as before.
-        let angle = genes.value(gene::ANGLE).max(0.0) * PI / 180.0;
+        let angle = genes.get(SLOTS.angle).max(0.0) * PI / 180.0;
         Self {
-            count: genes.int(gene::BALLS) as usize,
-            radius: genes.value(gene::SIZE),
-            size_spread: genes.value(gene::SIZE_SPREAD),
-            hue: genes.value(gene::HUE),
-            hue_spread: genes.value(gene::HUE_SPREAD),
-            elasticity: genes.value(gene::ELASTICITY),
-            friction: genes.value(gene::FRICTION),
-            gravity: EARTH_GRAVITY * genes.value(gene::GRAVITY),
-            trigger: genes.choice(gene::TRIGGER),
-            jump_height: genes.value(gene::POWER),
-            period: genes.value(gene::PERIOD),
+            count: genes.get(SLOTS.balls) as usize,
+            radius: genes.get(SLOTS.size),
+            size_spread: genes.get(SLOTS.size_spread),
+            hue: genes.get(SLOTS.hue),
+            hue_spread: genes.get(SLOTS.hue_spread),
+            elasticity: genes.get(SLOTS.elasticity),
+            friction: genes.get(SLOTS.friction),
+            gravity: EARTH_GRAVITY * genes.get(SLOTS.gravity),
+            trigger: genes.get(SLOTS.trigger),
+            jump_height: genes.get(SLOTS.power),
+            period: genes.get(SLOTS.period),
             angle,
-            side: genes.choice(gene::SIDE),
-            stagger: genes.value(gene::STAGGER),
-            squash: genes.value(gene::SQUASH),
-            trail: genes.int(gene::TRAIL) as usize,
+            side: genes.get(SLOTS.side),
+            stagger: genes.get(SLOTS.stagger),
+            squash: genes.get(SLOTS.squash),
+            trail: genes.get(SLOTS.trail) as usize,
         }
     }
 
@@ -703,40 +771,9 @@ impl Species for Balls {
                  up every horizontal movement, either way, so running back and forth between the \
                  walls counts as travel.",
             )
-            .genes(gene_table())
+            .declare(&SLOTS)
             // The first ball is the tracked point for the gesture tool.
             .capability(Capabilities::HEAD)
-            .descriptor(
-                "airborne",
-                "Airborne",
-                "Share of the time the balls spent off the floor: 0 resting or rolling, 1 always \
-                 in flight",
-            )
-            .descriptor(
-                "sideways",
-                "Sideways",
-                "Share of the balls' movement that was horizontal: 0 straight up and down, 1 \
-                 rolling or sliding",
-            )
-            .descriptor(
-                "tempo",
-                "Tempo",
-                "How often the balls land: 0 never, 1/2 one and a half times a second, towards 1 \
-                 a rapid patter of hops",
-            )
-            .fitness(FitnessInfo::reward(
-                "height",
-                "Height",
-                1.0,
-                "Mean height of the balls' bottoms over the floor during the evaluation, / 1.5 m",
-            ))
-            .fitness(FitnessInfo::reward(
-                "distance",
-                "Distance",
-                1.0,
-                "Horizontal travel (every sideways movement, either way) per ball per second, \
-                 / 4 m/s",
-            ))
             .duration(8.0)
             .view(View::plane(BOUNDS))
     }
@@ -870,21 +907,14 @@ impl Phenotype for BallsPhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let Some(t) = terms.get_mut(0) {
-            *t = self.height();
-        }
-        if let Some(t) = terms.get_mut(1) {
-            *t = self.distance();
-        }
+        terms[SLOTS.height] = self.height();
+        terms[SLOTS.distance] = self.distance();
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (slot, v) in out
-            .iter_mut()
-            .zip([self.airborne(), self.sideways(), self.tempo()])
-        {
-            *slot = v;
-        }
+        out[SLOTS.airborne] = self.airborne();
+        out[SLOTS.sideways] = self.sideways();
+        out[SLOTS.tempo] = self.tempo();
     }
 
     fn head(&self) -> Option<Point3> {
@@ -902,7 +932,7 @@ mod tests {
 
     /// Mid-range genes with some set: `(gene index, value)`.
     fn genes_with(set: &[(usize, f32)]) -> Vec<f32> {
-        let mut g = vec![0.5; gene::COUNT];
+        let mut g = vec![0.5; GENES];
         for &(i, v) in set {
             g[i] = v;
         }
@@ -937,12 +967,12 @@ mod tests {
         let m = Balls::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "balls");
-        assert_eq!(m.genes.len(), gene::COUNT);
-        assert_eq!(m.gene_index("trigger"), Some(gene::TRIGGER));
-        assert_eq!(m.gene_index("power"), Some(gene::POWER));
-        assert_eq!(m.gene_index("trail"), Some(gene::TRAIL));
-        assert_eq!(m.genes[gene::TRIGGER].choices.len(), trigger::COUNT);
-        assert_eq!(m.genes[gene::SIDE].choices.len(), side::COUNT);
+        assert_eq!(m.genes.len(), GENES);
+        assert_eq!(m.gene_index("trigger"), Some(SLOTS.trigger.index()));
+        assert_eq!(m.gene_index("power"), Some(SLOTS.power.index()));
+        assert_eq!(m.gene_index("trail"), Some(SLOTS.trail.index()));
+        assert_eq!(m.genes[SLOTS.trigger.index()].choices.len(), trigger::COUNT);
+        assert_eq!(m.genes[SLOTS.side.index()].choices.len(), side::COUNT);
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, ["height", "distance"]);
@@ -958,21 +988,21 @@ mod tests {
     #[test]
     fn every_genome_stays_in_the_room_and_in_view() {
         let mut rng = Rng::new(3);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-        genomes.extend((0..120).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+        genomes.extend((0..120).map(|_| testing::random_genes(&mut rng, GENES)));
         // Every trigger with the strongest, most elastic, floatiest jumps.
         for t in 0..trigger::COUNT {
             genomes.push(genes_with(&[
-                (gene::TRIGGER, choice(t, trigger::COUNT)),
-                (gene::POWER, 1.0),
-                (gene::ELASTICITY, 1.0),
-                (gene::GRAVITY, 0.0),
-                (gene::FRICTION, 0.0),
-                (gene::ANGLE, 1.0),
-                (gene::BALLS, 1.0),
-                (gene::SIZE, 1.0),
-                (gene::SIZE_SPREAD, 1.0),
-                (gene::SQUASH, 1.0),
+                (SLOTS.trigger.index(), choice(t, trigger::COUNT)),
+                (SLOTS.power.index(), 1.0),
+                (SLOTS.elasticity.index(), 1.0),
+                (SLOTS.gravity.index(), 0.0),
+                (SLOTS.friction.index(), 0.0),
+                (SLOTS.angle.index(), 1.0),
+                (SLOTS.balls.index(), 1.0),
+                (SLOTS.size.index(), 1.0),
+                (SLOTS.size_spread.index(), 1.0),
+                (SLOTS.squash.index(), 1.0),
             ]));
         }
         let eps = 1e-4;
@@ -1009,11 +1039,11 @@ mod tests {
         for t in 0..trigger::COUNT {
             let genes = |power: f32| {
                 genes_with(&[
-                    (gene::TRIGGER, choice(t, trigger::COUNT)),
-                    (gene::POWER, power),
-                    (gene::ANGLE, 0.0),
-                    (gene::ELASTICITY, 0.3),
-                    (gene::PERIOD, 0.2),
+                    (SLOTS.trigger.index(), choice(t, trigger::COUNT)),
+                    (SLOTS.power.index(), power),
+                    (SLOTS.angle.index(), 0.0),
+                    (SLOTS.elasticity.index(), 0.3),
+                    (SLOTS.period.index(), 0.2),
                 ])
             };
             let soft = mean_terms(&genes(0.1), 10.0)[0];
@@ -1024,7 +1054,10 @@ mod tests {
 
     #[test]
     fn height_is_the_mean_bottom_height_over_time() {
-        let g = genes_with(&[(gene::BALLS, 0.6), (gene::TRIGGER, choice(1, 5))]);
+        let g = genes_with(&[
+            (SLOTS.balls.index(), 0.6),
+            (SLOTS.trigger.index(), choice(1, 5)),
+        ]);
         let mut p = testing::build::<Balls>(&g, 5);
         let mut sum = 0.0f64;
         let steps = 300;
@@ -1036,14 +1069,14 @@ mod tests {
         }
         let expected = (sum / steps as f64) as f32 / HEIGHT_SCALE;
         assert!((p.height() - expected).abs() < 1e-3, "{}", p.height());
-        assert_eq!(testing::fitness(&p, 2)[0], p.height());
+        assert_eq!(testing::fitness(&p, 2)[SLOTS.height.index()], p.height());
         // A single dead ball dropped onto a sticky floor ends up resting at 0.
         let dead = genes_with(&[
-            (gene::BALLS, 0.0),
-            (gene::ELASTICITY, 0.0),
-            (gene::TRIGGER, choice(trigger::TIMER, 5)),
-            (gene::PERIOD, 1.0),
-            (gene::POWER, 0.0),
+            (SLOTS.balls.index(), 0.0),
+            (SLOTS.elasticity.index(), 0.0),
+            (SLOTS.trigger.index(), choice(trigger::TIMER, 5)),
+            (SLOTS.period.index(), 1.0),
+            (SLOTS.power.index(), 0.0),
         ]);
         let mut q = testing::build::<Balls>(&dead, 1);
         testing::run(&mut q, 60.0);
@@ -1053,9 +1086,9 @@ mod tests {
     #[test]
     fn distance_accumulates_sideways_travel_either_way() {
         let g = genes_with(&[
-            (gene::ANGLE, 1.0),
-            (gene::SIDE, choice(side::ALTERNATE, side::COUNT)),
-            (gene::TRIGGER, choice(trigger::LANDING, 5)),
+            (SLOTS.angle.index(), 1.0),
+            (SLOTS.side.index(), choice(side::ALTERNATE, side::COUNT)),
+            (SLOTS.trigger.index(), choice(trigger::LANDING, 5)),
         ]);
         let mut p = testing::build::<Balls>(&g, 9);
         let n = p.count();
@@ -1077,18 +1110,18 @@ mod tests {
         // Alternating hops go back and forth: travel counts, net progress would not.
         assert!(travel > 5.0 * net.abs(), "{travel} vs {net}");
         assert!(p.distance() > 0.2, "{}", p.distance());
-        assert_eq!(testing::fitness(&p, 2)[1], p.distance());
+        assert_eq!(testing::fitness(&p, 2)[SLOTS.distance.index()], p.distance());
     }
 
     #[test]
     fn angled_slippery_jumpers_travel_further_than_vertical_ones() {
         let genes = |angle: f32| {
             genes_with(&[
-                (gene::ANGLE, angle),
-                (gene::FRICTION, 0.1),
-                (gene::SIDE, choice(side::ONWARD, side::COUNT)),
-                (gene::TRIGGER, choice(trigger::TIMER, 5)),
-                (gene::PERIOD, 0.2),
+                (SLOTS.angle.index(), angle),
+                (SLOTS.friction.index(), 0.1),
+                (SLOTS.side.index(), choice(side::ONWARD, side::COUNT)),
+                (SLOTS.trigger.index(), choice(trigger::TIMER, 5)),
+                (SLOTS.period.index(), 0.2),
             ])
         };
         let vertical = mean_terms(&genes(0.0), 10.0)[1];
@@ -1112,7 +1145,7 @@ mod tests {
         };
         let mut rng = Rng::new(23);
         let found: Vec<[f32; 3]> = (0..6)
-            .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
+            .map(|k| describe(&testing::random_genes(&mut rng, GENES), k))
             .collect();
         // Every descriptor tells random rooms apart.
         let spread = testing::descriptor_spread(&found).unwrap_or_else(|e| panic!("{e}"));
@@ -1122,10 +1155,13 @@ mod tests {
         // Straight-up jumpers move vertically, slippery angled ones sideways.
         let jumper = |angle: f32| {
             genes_with(&[
-                (gene::ANGLE, angle),
-                (gene::FRICTION, 0.1),
-                (gene::TRIGGER, choice(trigger::TIMER, trigger::COUNT)),
-                (gene::PERIOD, 0.2),
+                (SLOTS.angle.index(), angle),
+                (SLOTS.friction.index(), 0.1),
+                (
+                    SLOTS.trigger.index(),
+                    choice(trigger::TIMER, trigger::COUNT),
+                ),
+                (SLOTS.period.index(), 0.2),
             ])
         };
         let [_, vertical, _] = describe(&jumper(0.0), 1);
@@ -1137,11 +1173,14 @@ mod tests {
         // A dead ball with the weakest jump, once every three seconds (the
         // longest period): seldom aloft, a slow tempo.
         let dead = genes_with(&[
-            (gene::BALLS, 0.0),
-            (gene::ELASTICITY, 0.0),
-            (gene::POWER, 0.0),
-            (gene::TRIGGER, choice(trigger::TIMER, trigger::COUNT)),
-            (gene::PERIOD, 1.0),
+            (SLOTS.balls.index(), 0.0),
+            (SLOTS.elasticity.index(), 0.0),
+            (SLOTS.power.index(), 0.0),
+            (
+                SLOTS.trigger.index(),
+                choice(trigger::TIMER, trigger::COUNT),
+            ),
+            (SLOTS.period.index(), 1.0),
         ]);
         let mut p = testing::build::<Balls>(&dead, 1);
         testing::run(&mut p, 60.0);
@@ -1154,7 +1193,7 @@ mod tests {
         let mut rng = Rng::new(11);
         let pictures: Vec<_> = (0..4)
             .map(|k| {
-                let g = testing::random_genes(&mut rng, gene::COUNT);
+                let g = testing::random_genes(&mut rng, GENES);
                 let mut p = testing::build::<Balls>(&g, k);
                 testing::run(&mut p, 2.0);
                 testing::draw(&p)

@@ -31,8 +31,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
-    Phenotype, Point3, Rgba, Rng, Species, View,
+    export_species, Bounds, Capabilities, Declared, Descriptor, DrawList, FitnessInfo, Gene,
+    GeneInfo, Genes, Manifest, Phenotype, Point3, Rgba, Rng, Species, Term, View,
 };
 
 /// The arena spans `[-HALF, HALF]` on both axes and wraps around.
@@ -101,80 +101,147 @@ pub const MAX_PEN: usize = 160;
 /// A pen sample is taken every this many steps.
 pub const PEN_EVERY: u32 = 3;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// Every gene, fitness term and behaviour descriptor of the species, by
+/// name: each is declared once, in [`SLOTS`], and the manifest lists them
+/// in that order, so a handle is its slot.
+pub struct Slots {
     /// Walking speed.
-    pub const SPEED: usize = 0;
+    pub speed: Gene<f32>,
     /// Fastest turn.
-    pub const TURN: usize = 1;
+    pub turn: Gene<f32>,
     /// How far it smells food.
-    pub const SMELL: usize = 2;
+    pub smell: Gene<f32>,
     /// How strongly it turns toward food.
-    pub const APPETITE: usize = 3;
+    pub appetite: Gene<f32>,
     /// How far it notices predators.
-    pub const ALERTNESS: usize = 4;
+    pub alertness: Gene<f32>,
     /// How strongly it turns away from predators.
-    pub const FEAR: usize = 5;
+    pub fear: Gene<f32>,
     /// Random turning.
-    pub const WANDER: usize = 6;
+    pub wander: Gene<f32>,
     /// Half-width of the field of view in which it notices food.
-    pub const VISION: usize = 7;
+    pub vision: Gene<f32>,
     /// Speed boost while fleeing.
-    pub const PANIC: usize = 8;
+    pub panic: Gene<f32>,
     /// Body size.
-    pub const SIZE: usize = 9;
+    pub size: Gene<f32>,
     /// Shell colour.
-    pub const HUE: usize = 10;
+    pub hue: Gene<f32>,
     /// Length of the pen trail.
-    pub const PEN: usize = 11;
+    pub pen: Gene<i32>,
     /// Pen colour.
-    pub const PEN_HUE: usize = 12;
+    pub pen_hue: Gene<f32>,
     /// Shell pattern.
-    pub const PATTERN: usize = 13;
-    /// Number of genes.
-    pub const COUNT: usize = 14;
+    pub pattern: Gene<usize>,
+    /// The `food` fitness term.
+    pub food: Term,
+    /// The `eaten` fitness term.
+    pub eaten: Term,
+    /// The `roaming` behaviour descriptor.
+    pub roaming: Descriptor,
+    /// The `winding` behaviour descriptor.
+    pub winding: Descriptor,
+    /// The `fleeing` behaviour descriptor.
+    pub fleeing: Descriptor,
 }
 
-/// The gene declarations, in genome order: the one place each gene's range
-/// and unit are written ([`TurtleParams::from_genes`] reads them back).
-/// Lengths are in arena half-widths (the arena is 2 across).
-pub fn gene_table() -> [GeneInfo; gene::COUNT] {
-    [
+/// Number of genes.
+pub const GENES: usize = 14;
+
+/// The declarations, in genome (and slot) order: the one place each
+/// gene's range and unit are written (see [`Slots`]).
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    speed: d.gene(
         GeneInfo::real("speed", "Speed", 0.1, 0.55)
             .doc("Walking speed, in arena half-widths a second"),
+    ),
+    turn: d.gene(
         GeneInfo::real("turn", "Turning rate", 0.5, 8.0)
             .unit("rad/s")
             .doc("Fastest turn"),
+    ),
+    smell: d.gene(
         GeneInfo::real("smell", "Smell", 0.1, 1.2)
             .doc("How far it smells food, in arena half-widths"),
+    ),
+    appetite: d.gene(
         GeneInfo::real("appetite", "Appetite", 0.0, 1.0)
             .doc("How strongly it turns toward the food it smells (0: ignores it)"),
+    ),
+    alertness: d.gene(
         GeneInfo::real("alertness", "Alertness", 0.1, 1.0)
             .doc("How far away it notices a predator, all round, in arena half-widths"),
+    ),
+    fear: d.gene(
         GeneInfo::real("fear", "Fear", 0.0, 1.0)
             .doc("How strongly it turns away from a predator it notices (0: not at all)"),
+    ),
+    wander: d.gene(
         GeneInfo::real("wander", "Wander", 0.0, 3.0)
             .unit("rad/√s")
             .doc("Random turning (0: straight lines)"),
-        // Not an angle gene: a narrow and an all-round view are far apart
-        // in meaning, so mutation must not wrap from one to the other.
+    ),
+    // Not an angle gene: a narrow and an all-round view are far apart
+    // in meaning, so mutation must not wrap from one to the other.
+    vision: d.gene(
         GeneInfo::real("vision", "Vision", 20.0, 180.0)
             .unit("°")
             .doc("Half-width of the field of view in which it notices food"),
+    ),
+    panic: d.gene(
         GeneInfo::real("panic", "Panic", 1.0, 1.6)
             .unit("×")
             .doc("Speed factor while fleeing a predator"),
-        GeneInfo::real("size", "Size", 0.03, 0.06).doc("Body radius, in arena half-widths"),
+    ),
+    size: d
+        .gene(GeneInfo::real("size", "Size", 0.03, 0.06).doc("Body radius, in arena half-widths")),
+    hue: d.gene(
         GeneInfo::cyclic("hue", "Hue", 0.0, 1.0)
             .doc("Shell colour, as a share of the way round the colour wheel"),
+    ),
+    pen: d.gene(
         GeneInfo::integer("pen", "Pen", 0, MAX_PEN as i32)
             .doc("Length of the trail its pen draws, in samples (0: pen up)"),
+    ),
+    pen_hue: d.gene(
         GeneInfo::cyclic("pen-hue", "Pen colour", 0.0, 1.0)
             .doc("Colour of the pen, as a share of the way round the colour wheel"),
+    ),
+    pattern: d.gene(
         GeneInfo::choice("pattern", "Pattern", &["plain", "spots", "ring", "stripes"])
             .doc("Shell pattern"),
-    ]
-}
+    ),
+    food: d.term(FitnessInfo::reward(
+        "food",
+        "Food",
+        1.0,
+        "Bits of food eaten per second, / 1.5 (one and a half bits a second scores 1)",
+    )),
+    eaten: d.term(FitnessInfo::penalty(
+        "eaten",
+        "Eaten",
+        1.0,
+        "Times caught by a predator per second, / 0.1 (one catch every ten seconds \
+         scores 1)",
+    )),
+    roaming: d.descriptor(
+        "roaming",
+        "Roaming",
+        "Share of the arena (an 8 by 8 grid of cells) the turtle walked in: 0 a \
+         homebody, 1 everywhere",
+    ),
+    winding: d.descriptor(
+        "winding",
+        "Winding",
+        "How much its path winds: 1 minus the mean ratio of net displacement to path \
+         length over two-second stretches; 0 straight lines, towards 1 circling",
+    ),
+    fleeing: d.descriptor(
+        "fleeing",
+        "Fleeing",
+        "Share of its free time spent fleeing a predator: 0 never, 1 always",
+    ),
+});
 
 /// The microworld species.
 pub struct Microworld;
@@ -217,22 +284,22 @@ impl TurtleParams {
     /// declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
         Self {
-            speed: genes.value(gene::SPEED),
-            turn_rate: genes.value(gene::TURN),
-            smell: genes.value(gene::SMELL),
-            appetite: genes.value(gene::APPETITE),
-            alertness: genes.value(gene::ALERTNESS),
-            fear: genes.value(gene::FEAR),
-            wander: genes.value(gene::WANDER),
+            speed: genes.get(SLOTS.speed),
+            turn_rate: genes.get(SLOTS.turn),
+            smell: genes.get(SLOTS.smell),
+            appetite: genes.get(SLOTS.appetite),
+            alertness: genes.get(SLOTS.alertness),
+            fear: genes.get(SLOTS.fear),
+            wander: genes.get(SLOTS.wander),
             // Degrees to radians as `* PI / 180`, the arithmetic of the 0.1
             // API, so stored genes see exactly as before.
-            vision: genes.value(gene::VISION) * PI / 180.0,
-            panic: genes.value(gene::PANIC),
-            size: genes.value(gene::SIZE),
-            hue: genes.value(gene::HUE),
-            pen: genes.int(gene::PEN) as usize,
-            pen_hue: genes.value(gene::PEN_HUE),
-            pattern: genes.choice(gene::PATTERN),
+            vision: genes.get(SLOTS.vision) * PI / 180.0,
+            panic: genes.get(SLOTS.panic),
+            size: genes.get(SLOTS.size),
+            hue: genes.get(SLOTS.hue),
+            pen: genes.get(SLOTS.pen) as usize,
+            pen_hue: genes.get(SLOTS.pen_hue),
+            pattern: genes.get(SLOTS.pattern),
         }
     }
 }
@@ -726,39 +793,9 @@ impl Species for Microworld {
                  food fitness rewards bits eaten per second; the eaten fitness penalises catches \
                  per second.",
             )
-            .genes(gene_table())
+            .declare(&SLOTS)
             // The turtle is the tracked point for the gesture tool.
             .capability(Capabilities::HEAD)
-            .descriptor(
-                "roaming",
-                "Roaming",
-                "Share of the arena (an 8 by 8 grid of cells) the turtle walked in: 0 a \
-                 homebody, 1 everywhere",
-            )
-            .descriptor(
-                "winding",
-                "Winding",
-                "How much its path winds: 1 minus the mean ratio of net displacement to path \
-                 length over two-second stretches; 0 straight lines, towards 1 circling",
-            )
-            .descriptor(
-                "fleeing",
-                "Fleeing",
-                "Share of its free time spent fleeing a predator: 0 never, 1 always",
-            )
-            .fitness(FitnessInfo::reward(
-                "food",
-                "Food",
-                1.0,
-                "Bits of food eaten per second, / 1.5 (one and a half bits a second scores 1)",
-            ))
-            .fitness(FitnessInfo::penalty(
-                "eaten",
-                "Eaten",
-                1.0,
-                "Times caught by a predator per second, / 0.1 (one catch every ten seconds \
-                 scores 1)",
-            ))
             .duration(30.0)
             .view(View::plane(BOUNDS))
     }
@@ -906,21 +943,14 @@ impl Phenotype for MicroworldPhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let Some(t) = terms.get_mut(0) {
-            *t = self.food_score();
-        }
-        if let Some(t) = terms.get_mut(1) {
-            *t = self.eaten_score();
-        }
+        terms[SLOTS.food] = self.food_score();
+        terms[SLOTS.eaten] = self.eaten_score();
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (slot, v) in out
-            .iter_mut()
-            .zip([self.roaming(), self.winding(), self.fleeing()])
-        {
-            *slot = v;
-        }
+        out[SLOTS.roaming] = self.roaming();
+        out[SLOTS.winding] = self.winding();
+        out[SLOTS.fleeing] = self.fleeing();
     }
 
     fn head(&self) -> Option<Point3> {
@@ -937,7 +967,7 @@ mod tests {
 
     /// Mid-range genes with some set: `(gene index, value)`.
     fn genes_with(set: &[(usize, f32)]) -> Vec<f32> {
-        let mut g = vec![0.5; gene::COUNT];
+        let mut g = vec![0.5; GENES];
         for &(i, v) in set {
             g[i] = v;
         }
@@ -962,10 +992,10 @@ mod tests {
         let m = Microworld::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "microworld");
-        assert_eq!(m.genes.len(), gene::COUNT);
-        assert_eq!(m.gene_index("appetite"), Some(gene::APPETITE));
-        assert_eq!(m.gene_index("fear"), Some(gene::FEAR));
-        assert_eq!(m.gene_index("pattern"), Some(gene::PATTERN));
+        assert_eq!(m.genes.len(), GENES);
+        assert_eq!(m.gene_index("appetite"), Some(SLOTS.appetite.index()));
+        assert_eq!(m.gene_index("fear"), Some(SLOTS.fear.index()));
+        assert_eq!(m.gene_index("pattern"), Some(SLOTS.pattern.index()));
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, ["food", "eaten"]);
@@ -981,8 +1011,8 @@ mod tests {
     #[test]
     fn every_genome_stays_in_the_arena_and_in_view() {
         let mut rng = Rng::new(8);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-        genomes.extend((0..60).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+        genomes.extend((0..60).map(|_| testing::random_genes(&mut rng, GENES)));
         for (k, g) in genomes.iter().enumerate() {
             let mut p = testing::build::<Microworld>(g, k as u64);
             for _ in 0..40 {
@@ -1005,14 +1035,14 @@ mod tests {
     fn the_world_is_fixed_by_the_seed_not_by_the_turtle() {
         // Two very different turtles in the same world: same food at the start
         // and the same predators' starting places; another seed, another world.
-        let a = testing::build::<Microworld>(&[0.1; gene::COUNT], 4);
-        let b = testing::build::<Microworld>(&[0.9; gene::COUNT], 4);
+        let a = testing::build::<Microworld>(&[0.1; GENES], 4);
+        let b = testing::build::<Microworld>(&[0.9; GENES], 4);
         assert_eq!(a.food(), b.food());
         assert!((0..PREDATORS).all(|i| a.predator(i) == b.predator(i)));
-        let c = testing::build::<Microworld>(&[0.1; gene::COUNT], 5);
+        let c = testing::build::<Microworld>(&[0.1; GENES], 5);
         assert_ne!(a.food(), c.food());
         // Food reappears: there are always FOOD_COUNT bits inside the arena.
-        let mut p = testing::build::<Microworld>(&genes_with(&[(gene::APPETITE, 1.0)]), 4);
+        let mut p = testing::build::<Microworld>(&genes_with(&[(SLOTS.appetite.index(), 1.0)]), 4);
         testing::run(&mut p, 20.0);
         assert!(p.food_eaten() > 0);
         assert_eq!(p.food().len(), FOOD_COUNT);
@@ -1020,8 +1050,8 @@ mod tests {
 
     #[test]
     fn a_turtle_that_steers_toward_food_eats_more() {
-        let hungry = genes_with(&[(gene::APPETITE, 1.0), (gene::FEAR, 0.0)]);
-        let blind = genes_with(&[(gene::APPETITE, 0.0), (gene::FEAR, 0.0)]);
+        let hungry = genes_with(&[(SLOTS.appetite.index(), 1.0), (SLOTS.fear.index(), 0.0)]);
+        let blind = genes_with(&[(SLOTS.appetite.index(), 0.0), (SLOTS.fear.index(), 0.0)]);
         let (fed, _) = totals(&hungry, 8, 20.0);
         let (starved, _) = totals(&blind, 8, 20.0);
         assert!(fed > 2 * starved, "{fed} vs {starved}");
@@ -1035,8 +1065,8 @@ mod tests {
 
     #[test]
     fn a_turtle_that_flees_predators_is_caught_less() {
-        let brave = genes_with(&[(gene::FEAR, 0.0), (gene::ALERTNESS, 0.8)]);
-        let wary = genes_with(&[(gene::FEAR, 1.0), (gene::ALERTNESS, 0.8)]);
+        let brave = genes_with(&[(SLOTS.fear.index(), 0.0), (SLOTS.alertness.index(), 0.8)]);
+        let wary = genes_with(&[(SLOTS.fear.index(), 1.0), (SLOTS.alertness.index(), 0.8)]);
         let (_, bold) = totals(&brave, 8, 30.0);
         let (_, shy) = totals(&wary, 8, 30.0);
         assert!(bold >= 4, "{bold}");
@@ -1064,7 +1094,7 @@ mod tests {
         };
         let mut rng = Rng::new(29);
         let found: Vec<[f32; 3]> = (0..6)
-            .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
+            .map(|k| describe(&testing::random_genes(&mut rng, GENES), k))
             .collect();
         // Every descriptor tells random turtles apart.
         let spread = testing::descriptor_spread(&found).unwrap_or_else(|e| panic!("{e}"));
@@ -1074,16 +1104,16 @@ mod tests {
         // A fast straight walker roams further and winds less than a slow
         // wanderer; a fearful, alert turtle flees, a fearless one never.
         let straight = genes_with(&[
-            (gene::SPEED, 1.0),
-            (gene::WANDER, 0.0),
-            (gene::APPETITE, 0.0),
-            (gene::FEAR, 0.0),
+            (SLOTS.speed.index(), 1.0),
+            (SLOTS.wander.index(), 0.0),
+            (SLOTS.appetite.index(), 0.0),
+            (SLOTS.fear.index(), 0.0),
         ]);
         let wanderer = genes_with(&[
-            (gene::SPEED, 0.0),
-            (gene::WANDER, 1.0),
-            (gene::APPETITE, 0.0),
-            (gene::FEAR, 0.0),
+            (SLOTS.speed.index(), 0.0),
+            (SLOTS.wander.index(), 1.0),
+            (SLOTS.appetite.index(), 0.0),
+            (SLOTS.fear.index(), 0.0),
         ]);
         let [roam_s, wind_s, flee_s] = describe(&straight, 3);
         let [roam_w, wind_w, _] = describe(&wanderer, 3);
@@ -1093,7 +1123,7 @@ mod tests {
             "{wind_s} vs {wind_w}"
         );
         assert_eq!(flee_s, 0.0);
-        let wary = genes_with(&[(gene::FEAR, 1.0), (gene::ALERTNESS, 1.0)]);
+        let wary = genes_with(&[(SLOTS.fear.index(), 1.0), (SLOTS.alertness.index(), 1.0)]);
         assert!(describe(&wary, 3)[2] > 0.3);
     }
 
@@ -1118,7 +1148,7 @@ mod tests {
         let mut food = Vec::new();
         let mut eaten = Vec::new();
         for k in 0..200 {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let mut p = testing::build::<Microworld>(&g, k);
             testing::run(&mut p, 20.0);
             let t = testing::fitness(&p, 2);

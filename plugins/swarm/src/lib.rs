@@ -27,8 +27,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, Capabilities, DrawList, FitnessInfo, GeneInfo, Genes, Manifest,
-    Phenotype, Point3, Rgba, Rng, Species, View,
+    export_species, Bounds, Capabilities, Declared, Descriptor, DrawList, FitnessInfo, Gene,
+    GeneInfo, Genes, Manifest, Phenotype, Point3, Rgba, Rng, Species, Term, View,
 };
 
 /// The world spans `[-HALF, HALF]` on both axes and wraps around.
@@ -71,84 +71,153 @@ pub const MAX_ORBIT: f32 = 0.8;
 /// 2 radians a second and scores 1/2.
 pub const TURNING_HALF: f32 = 2.0;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// Every gene, fitness term and behaviour descriptor of the species, by
+/// name: each is declared once, in [`SLOTS`], and the manifest lists them
+/// in that order, so a handle is its slot.
+pub struct Slots {
     /// Number of bits.
-    pub const BITS: usize = 0;
+    pub bits: Gene<i32>,
     /// Pull toward the neighbours' centre.
-    pub const COHESION: usize = 1;
+    pub cohesion: Gene<f32>,
     /// Push away from neighbours too close.
-    pub const SEPARATION: usize = 2;
+    pub separation: Gene<f32>,
     /// Turn to the neighbours' mean heading.
-    pub const ALIGNMENT: usize = 3;
+    pub alignment: Gene<f32>,
     /// How far a bit sees its neighbours.
-    pub const RANGE: usize = 4;
+    pub range: Gene<f32>,
     /// Personal space, as a fraction of the range.
-    pub const SPACE: usize = 5;
+    pub space: Gene<f32>,
     /// Cruising speed.
-    pub const SPEED: usize = 6;
+    pub speed: Gene<f32>,
     /// How fast a bit answers the forces.
-    pub const AGILITY: usize = 7;
+    pub agility: Gene<f32>,
     /// Random wander.
-    pub const NOISE: usize = 8;
+    pub noise: Gene<f32>,
     /// Pull of the attractor.
-    pub const ATTRACTOR: usize = 9;
+    pub attractor: Gene<f32>,
     /// How fast the attractor moves.
-    pub const ORBIT: usize = 10;
+    pub orbit: Gene<f32>,
     /// Base colour.
-    pub const HUE: usize = 11;
+    pub hue: Gene<f32>,
     /// Spread of colours across the bits.
-    pub const PALETTE: usize = 12;
+    pub palette: Gene<f32>,
     /// Bit size.
-    pub const SIZE: usize = 13;
+    pub size: Gene<f32>,
     /// Bit shape.
-    pub const SHAPE: usize = 14;
+    pub shape: Gene<usize>,
     /// Tail length.
-    pub const TAIL: usize = 15;
-    /// Number of genes.
-    pub const COUNT: usize = 16;
+    pub tail: Gene<f32>,
+    /// The `coherence` fitness term.
+    pub coherence: Term,
+    /// The `compactness` fitness term.
+    pub compactness: Term,
+    /// The `milling` behaviour descriptor.
+    pub milling: Descriptor,
+    /// The `spacing` behaviour descriptor.
+    pub spacing: Descriptor,
+    /// The `turning` behaviour descriptor.
+    pub turning: Descriptor,
 }
 
-/// The gene declarations, in genome order: the one place each gene's range
-/// and unit are written ([`SwarmParams::from_genes`] reads them back).
-/// Lengths are in world units (the world is 2 across); the force weights
-/// are in units of the cruising speed.
-pub fn gene_table() -> [GeneInfo; gene::COUNT] {
-    [
+/// Number of genes.
+pub const GENES: usize = 16;
+
+/// The declarations, in genome (and slot) order: the one place each
+/// gene's range and unit are written (see [`Slots`]).
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    bits: d.gene(
         GeneInfo::integer("bits", "Bits", MIN_BITS as i32, MAX_BITS as i32).doc("How many bits"),
+    ),
+    cohesion: d.gene(
         GeneInfo::real("cohesion", "Cohesion", 0.0, 2.5)
             .doc("Pull toward the centre of the neighbours in range"),
+    ),
+    separation: d.gene(
         GeneInfo::real("separation", "Separation", 0.0, 2.5)
             .doc("Push away from neighbours inside the personal space"),
+    ),
+    alignment: d.gene(
         GeneInfo::real("alignment", "Alignment", 0.0, 2.5)
             .doc("Turn toward the neighbours' mean heading"),
+    ),
+    range: d.gene(
         GeneInfo::real("range", "Range", 0.06, 0.4)
             .doc("How far a bit sees its neighbours, in world units (the world is 2 across)"),
+    ),
+    space: d.gene(
         GeneInfo::real("space", "Personal space", 0.15, 0.7)
             .unit("× range")
             .doc("Radius inside which separation acts, as a fraction of the range"),
+    ),
+    speed: d.gene(
         GeneInfo::real("speed", "Speed", 0.15, 0.6).doc("Cruising speed, in world units a second"),
+    ),
+    agility: d.gene(
         GeneInfo::real("agility", "Agility", 0.5, 6.0)
             .unit("/s")
             .doc("How quickly a bit answers the forces"),
-        GeneInfo::real("noise", "Noise", 0.0, 1.5).doc("Random wander"),
+    ),
+    noise: d.gene(GeneInfo::real("noise", "Noise", 0.0, 1.5).doc("Random wander")),
+    attractor: d.gene(
         GeneInfo::real("attractor", "Attractor", 0.0, MAX_ATTRACTOR)
             .doc("Pull toward the moving attractor"),
+    ),
+    orbit: d.gene(
         GeneInfo::real("orbit", "Orbit", 0.0, MAX_ORBIT)
             .unit("rad/s")
             .doc("How fast the attractor moves along its looping path (0: it stands still)"),
+    ),
+    hue: d.gene(
         GeneInfo::cyclic("hue", "Hue", 0.0, 1.0)
             .doc("Base colour of the bits, as a share of the way round the colour wheel"),
+    ),
+    palette: d.gene(
         GeneInfo::real("palette", "Palette", 0.0, 0.5).doc(
             "How much the bits' colours differ, as a share of the colour wheel (0: one colour)",
         ),
-        GeneInfo::real("size", "Size", 0.006, 0.02).doc("Size of a bit, in world units"),
+    ),
+    size: d.gene(GeneInfo::real("size", "Size", 0.006, 0.02).doc("Size of a bit, in world units")),
+    shape: d.gene(
         GeneInfo::choice("shape", "Shape", &["dots", "darts", "streaks"]).doc("Shape of a bit"),
+    ),
+    tail: d.gene(
         GeneInfo::real("tail", "Tail", 1.5, 4.0)
             .unit("×")
             .doc("Length of a dart or streak, in multiples of its size"),
-    ]
-}
+    ),
+    coherence: d.term(FitnessInfo::reward(
+        "coherence",
+        "Coherence",
+        1.0,
+        "How aligned the bits move: the length of the mean of their unit velocities (0 \
+         random, 1 all the same way), averaged over the evaluation",
+    )),
+    compactness: d.term(FitnessInfo::reward(
+        "compactness",
+        "Compactness",
+        1.0,
+        "How tight the group is: 1 - mean distance to the centroid / 0.765 (0 evenly \
+         scattered, 1 all in one spot), averaged over the evaluation",
+    )),
+    milling: d.descriptor(
+        "milling",
+        "Milling",
+        "How much the bits circle their centre, all the same way (their mean angular \
+         momentum about the centroid): 0 none, 1 a perfect mill",
+    ),
+    spacing: d.descriptor(
+        "spacing",
+        "Spacing",
+        "How spread out each bit's neighbours are within its range: 0 piled on top of \
+         each other, 1 as far apart as if scattered at random",
+    ),
+    turning: d.descriptor(
+        "turning",
+        "Turning",
+        "How much the bits turn: 0 gliding straight on, 1/2 two radians a second, \
+         towards 1 jittery zigzags",
+    ),
+});
 
 /// The swarm species.
 pub struct Swarm;
@@ -193,26 +262,26 @@ pub struct SwarmParams {
 impl SwarmParams {
     /// Reads a genome, each gene in the units [`Swarm::manifest`] declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
-        let range = genes.value(gene::RANGE);
+        let range = genes.get(SLOTS.range);
         Self {
-            count: genes.int(gene::BITS) as usize,
-            cohesion: genes.value(gene::COHESION),
-            separation: genes.value(gene::SEPARATION),
-            alignment: genes.value(gene::ALIGNMENT),
+            count: genes.get(SLOTS.bits) as usize,
+            cohesion: genes.get(SLOTS.cohesion),
+            separation: genes.get(SLOTS.separation),
+            alignment: genes.get(SLOTS.alignment),
             range,
             // The gene is a fraction of the range, so personal space scales
             // with it.
-            space: range * genes.value(gene::SPACE),
-            speed: genes.value(gene::SPEED),
-            agility: genes.value(gene::AGILITY),
-            noise: genes.value(gene::NOISE),
-            attractor: genes.value(gene::ATTRACTOR),
-            orbit: genes.value(gene::ORBIT),
-            hue: genes.value(gene::HUE),
-            palette: genes.value(gene::PALETTE),
-            size: genes.value(gene::SIZE),
-            shape: genes.choice(gene::SHAPE),
-            tail: genes.value(gene::TAIL),
+            space: range * genes.get(SLOTS.space),
+            speed: genes.get(SLOTS.speed),
+            agility: genes.get(SLOTS.agility),
+            noise: genes.get(SLOTS.noise),
+            attractor: genes.get(SLOTS.attractor),
+            orbit: genes.get(SLOTS.orbit),
+            hue: genes.get(SLOTS.hue),
+            palette: genes.get(SLOTS.palette),
+            size: genes.get(SLOTS.size),
+            shape: genes.get(SLOTS.shape),
+            tail: genes.get(SLOTS.tail),
         }
     }
 }
@@ -753,41 +822,9 @@ impl Species for Swarm {
                  fitness rewards a tight group (1 minus the mean distance to the swarm's centre \
                  over that of bits scattered evenly, averaged over the evaluation).",
             )
-            .genes(gene_table())
+            .declare(&SLOTS)
             // The swarm's centroid is the tracked point for the gesture tool.
             .capability(Capabilities::HEAD)
-            .descriptor(
-                "milling",
-                "Milling",
-                "How much the bits circle their centre, all the same way (their mean angular \
-                 momentum about the centroid): 0 none, 1 a perfect mill",
-            )
-            .descriptor(
-                "spacing",
-                "Spacing",
-                "How spread out each bit's neighbours are within its range: 0 piled on top of \
-                 each other, 1 as far apart as if scattered at random",
-            )
-            .descriptor(
-                "turning",
-                "Turning",
-                "How much the bits turn: 0 gliding straight on, 1/2 two radians a second, \
-                 towards 1 jittery zigzags",
-            )
-            .fitness(FitnessInfo::reward(
-                "coherence",
-                "Coherence",
-                1.0,
-                "How aligned the bits move: the length of the mean of their unit velocities (0 \
-                 random, 1 all the same way), averaged over the evaluation",
-            ))
-            .fitness(FitnessInfo::reward(
-                "compactness",
-                "Compactness",
-                1.0,
-                "How tight the group is: 1 - mean distance to the centroid / 0.765 (0 evenly \
-                 scattered, 1 all in one spot), averaged over the evaluation",
-            ))
             .duration(8.0)
             .view(View::plane(BOUNDS))
     }
@@ -852,21 +889,14 @@ impl Phenotype for SwarmPhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let Some(t) = terms.get_mut(0) {
-            *t = self.coherence();
-        }
-        if let Some(t) = terms.get_mut(1) {
-            *t = self.compactness();
-        }
+        terms[SLOTS.coherence] = self.coherence();
+        terms[SLOTS.compactness] = self.compactness();
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (slot, v) in out
-            .iter_mut()
-            .zip([self.milling(), self.spacing(), self.turning()])
-        {
-            *slot = v;
-        }
+        out[SLOTS.milling] = self.milling();
+        out[SLOTS.spacing] = self.spacing();
+        out[SLOTS.turning] = self.turning();
     }
 
     fn head(&self) -> Option<Point3> {
@@ -884,7 +914,7 @@ mod tests {
 
     /// Mid-range genes with some set: `(gene index, value)`.
     fn genes_with(set: &[(usize, f32)]) -> Vec<f32> {
-        let mut g = vec![0.5; gene::COUNT];
+        let mut g = vec![0.5; GENES];
         for &(i, v) in set {
             g[i] = v;
         }
@@ -910,10 +940,10 @@ mod tests {
         let m = Swarm::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "swarm");
-        assert_eq!(m.genes.len(), gene::COUNT);
-        assert_eq!(m.gene_index("bits"), Some(gene::BITS));
-        assert_eq!(m.gene_index("alignment"), Some(gene::ALIGNMENT));
-        assert_eq!(m.gene_index("tail"), Some(gene::TAIL));
+        assert_eq!(m.genes.len(), GENES);
+        assert_eq!(m.gene_index("bits"), Some(SLOTS.bits.index()));
+        assert_eq!(m.gene_index("alignment"), Some(SLOTS.alignment.index()));
+        assert_eq!(m.gene_index("tail"), Some(SLOTS.tail.index()));
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, ["coherence", "compactness"]);
@@ -928,8 +958,8 @@ mod tests {
     #[test]
     fn every_genome_stays_in_the_world_and_in_view() {
         let mut rng = Rng::new(21);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-        genomes.extend((0..16).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+        genomes.extend((0..16).map(|_| testing::random_genes(&mut rng, GENES)));
         for (k, g) in genomes.iter().enumerate() {
             let mut p = testing::build::<Swarm>(g, k as u64);
             let n = p.count();
@@ -956,7 +986,7 @@ mod tests {
 
     #[test]
     fn the_neighbour_grid_finds_exactly_the_bits_in_range() {
-        let mut p = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 1.0)]), 3);
+        let mut p = testing::build::<Swarm>(&genes_with(&[(SLOTS.bits.index(), 1.0)]), 3);
         testing::run(&mut p, 1.0);
         p.grid.rebuild(&p.pos);
         let n = p.count();
@@ -993,7 +1023,7 @@ mod tests {
 
     #[test]
     fn polarisation_and_compactness_measure_what_they_say() {
-        let mut p = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 0.0)]), 1);
+        let mut p = testing::build::<Swarm>(&genes_with(&[(SLOTS.bits.index(), 0.0)]), 1);
         let n = p.count();
         // All the same way: polarisation 1. Half one way, half the other: 0.
         p.vel.iter_mut().for_each(|v| *v = [0.3, 0.4]);
@@ -1021,7 +1051,7 @@ mod tests {
         assert!((p.compactness_now() - expected).abs() < 0.03);
         // Evenly scattered over the world: compactness near 0.
         let mut rng = Rng::new(4);
-        let mut big = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 1.0)]), 1);
+        let mut big = testing::build::<Swarm>(&genes_with(&[(SLOTS.bits.index(), 1.0)]), 1);
         for q in big.pos.iter_mut() {
             *q = [rng.range(-HALF, HALF), rng.range(-HALF, HALF)];
         }
@@ -1055,7 +1085,7 @@ mod tests {
         };
         let mut rng = Rng::new(31);
         let found: Vec<[f32; 3]> = (0..6)
-            .map(|k| describe(&testing::random_genes(&mut rng, gene::COUNT), k))
+            .map(|k| describe(&testing::random_genes(&mut rng, GENES), k))
             .collect();
         // Every descriptor tells random swarms apart.
         let spread = testing::descriptor_spread(&found).unwrap_or_else(|e| panic!("{e}"));
@@ -1064,7 +1094,7 @@ mod tests {
         }
         // Milling: a ring circling its centre is a mill, the same ring
         // flying one way is not.
-        let mut p = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 0.0)]), 1);
+        let mut p = testing::build::<Swarm>(&genes_with(&[(SLOTS.bits.index(), 0.0)]), 1);
         let n = p.count();
         for i in 0..n {
             let a = TAU * i as f32 / n as f32;
@@ -1076,7 +1106,7 @@ mod tests {
         assert!(p.milling_now() < 0.01, "{}", p.milling_now());
         // Spacing: bits piled into one spot against bits scattered evenly.
         let spacing = |spread: f32| {
-            let mut p = testing::build::<Swarm>(&genes_with(&[(gene::BITS, 1.0)]), 1);
+            let mut p = testing::build::<Swarm>(&genes_with(&[(SLOTS.bits.index(), 1.0)]), 1);
             let mut rng = Rng::new(5);
             for q in p.pos.iter_mut() {
                 *q = [rng.range(-spread, spread), rng.range(-spread, spread)];
@@ -1088,17 +1118,17 @@ mod tests {
         assert!(piled < 0.05 && scattered > 0.7, "{piled} vs {scattered}");
         // Turning: noisy bits zigzag, quiet ones with nothing to answer glide.
         let quiet = [
-            (gene::COHESION, 0.0),
-            (gene::SEPARATION, 0.0),
-            (gene::ALIGNMENT, 0.0),
-            (gene::ATTRACTOR, 0.0),
+            (SLOTS.cohesion.index(), 0.0),
+            (SLOTS.separation.index(), 0.0),
+            (SLOTS.alignment.index(), 0.0),
+            (SLOTS.attractor.index(), 0.0),
         ];
         let glide = describe(
-            &genes_with(&[&quiet[..], &[(gene::NOISE, 0.0)]].concat()),
+            &genes_with(&[&quiet[..], &[(SLOTS.noise.index(), 0.0)]].concat()),
             2,
         )[2];
         let zigzag = describe(
-            &genes_with(&[&quiet[..], &[(gene::NOISE, 1.0)]].concat()),
+            &genes_with(&[&quiet[..], &[(SLOTS.noise.index(), 1.0)]].concat()),
             2,
         )[2];
         assert!(glide < 0.01 && zigzag > 0.3, "{glide} vs {zigzag}");
@@ -1108,10 +1138,10 @@ mod tests {
     fn strong_alignment_scores_more_coherence_than_none() {
         let genes = |alignment: f32| {
             genes_with(&[
-                (gene::ALIGNMENT, alignment),
-                (gene::ATTRACTOR, 0.0),
-                (gene::NOISE, 0.3),
-                (gene::BITS, 0.4),
+                (SLOTS.alignment.index(), alignment),
+                (SLOTS.attractor.index(), 0.0),
+                (SLOTS.noise.index(), 0.3),
+                (SLOTS.bits.index(), 0.4),
             ])
         };
         let none = mean_terms(&genes(0.0), 8.0)[0];
@@ -1124,11 +1154,11 @@ mod tests {
     fn cohesion_and_an_attractor_make_a_tighter_swarm() {
         let genes = |cohesion: f32, attractor: f32| {
             genes_with(&[
-                (gene::COHESION, cohesion),
-                (gene::ATTRACTOR, attractor),
-                (gene::SEPARATION, 0.2),
-                (gene::NOISE, 0.3),
-                (gene::BITS, 0.4),
+                (SLOTS.cohesion.index(), cohesion),
+                (SLOTS.attractor.index(), attractor),
+                (SLOTS.separation.index(), 0.2),
+                (SLOTS.noise.index(), 0.3),
+                (SLOTS.bits.index(), 0.4),
             ])
         };
         let loose = mean_terms(&genes(0.0, 0.0), 8.0)[1];
@@ -1143,7 +1173,7 @@ mod tests {
         let mut rng = Rng::new(17);
         let pictures: Vec<_> = (0..4)
             .map(|k| {
-                let g = testing::random_genes(&mut rng, gene::COUNT);
+                let g = testing::random_genes(&mut rng, GENES);
                 let mut p = testing::build::<Swarm>(&g, k);
                 testing::run(&mut p, 1.0);
                 (p.count(), testing::draw(&p))
@@ -1169,7 +1199,7 @@ mod tests {
         let mut coh = Vec::new();
         let mut comp = Vec::new();
         for k in 0..40 {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let mut p = testing::build::<Swarm>(&g, k);
             testing::run(&mut p, 8.0);
             let t = testing::fitness(&p, 2);
@@ -1186,10 +1216,10 @@ mod tests {
         }
         for bits in [0.0, 0.5, 1.0] {
             let g = genes_with(&[
-                (gene::BITS, bits),
-                (gene::COHESION, 1.0),
-                (gene::ALIGNMENT, 1.0),
-                (gene::ATTRACTOR, 1.0),
+                (SLOTS.bits.index(), bits),
+                (SLOTS.cohesion.index(), 1.0),
+                (SLOTS.alignment.index(), 1.0),
+                (SLOTS.attractor.index(), 1.0),
             ]);
             let mut p = testing::build::<Swarm>(&g, 1);
             let t0 = std::time::Instant::now();

@@ -17,8 +17,8 @@
 use std::f32::consts::FRAC_PI_2;
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
-    Species, View,
+    export_species, Bounds, Declared, Descriptor, DrawList, FitnessInfo, Gene, GeneInfo, Genes,
+    Manifest, Phenotype, Rgba, Species, Term, View,
 };
 
 /// The picture space (y up). The space-filling fitness only counts vertices
@@ -46,27 +46,104 @@ pub const MAX_LEVELS: i32 = 10;
 /// spread-out 10-level tree (S = 100 000) 1.0.
 pub const SPACE_FILLING_DECADES: f64 = 5.0;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// The tree's genes in the thesis' order, its fitness term and its
+/// behaviour descriptors, each declared once, in [`SLOTS`]: the manifest
+/// lists them in that order and each handle is its slot.
+pub struct Slots {
     /// Trunk base x.
-    pub const X: usize = 0;
+    pub x: Gene<f32>,
     /// Trunk base y.
-    pub const Y: usize = 1;
-    /// Left branching angle.
-    pub const ANGLE1: usize = 2;
-    /// Right branching angle.
-    pub const ANGLE2: usize = 3;
+    pub y: Gene<f32>,
+    /// Left branching angle, degrees.
+    pub angle1: Gene<f32>,
+    /// Right branching angle, degrees.
+    pub angle2: Gene<f32>,
     /// Trunk length.
-    pub const SIZE: usize = 4;
+    pub size: Gene<f32>,
     /// Recursion depth.
-    pub const LEVELS: usize = 5;
+    pub levels: Gene<i32>,
     /// Branch length ratio per level.
-    pub const LENGTH_RATIO: usize = 6;
+    pub length_ratio: Gene<f32>,
     /// Trunk line width.
-    pub const THICKNESS: usize = 7;
-    /// Number of genes.
-    pub const COUNT: usize = 8;
+    pub thickness: Gene<f32>,
+    /// The space-filling reward.
+    pub space_filling: Term,
+    /// Width of the whole tree over its width plus its height.
+    pub width: Descriptor,
+    /// Whether the crown rises or hangs.
+    pub rise: Descriptor,
+    /// Which side the crown leans to.
+    pub lean: Descriptor,
 }
+
+/// The declarations (see [`Slots`]): the one place each gene's range is
+/// written. Lengths are in view units, the picture being 2 wide.
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    x: d.gene(GeneInfo::real("x", "X", -0.8, 0.8).doc("Horizontal position of the trunk's base")),
+    y: d.gene(
+        GeneInfo::real("y", "Y", -1.0, 0.5)
+            .doc("Vertical position of the trunk's base (-1 is the bottom edge)"),
+    ),
+    // Bounded, not cyclic: 0 and 135 degrees are opposite shapes, so
+    // mutation must reflect at the ends rather than wrap.
+    angle1: d.gene(
+        GeneInfo::real("angle1", "Angle 1", 0.0, MAX_ANGLE_DEGREES)
+            .unit("°")
+            .doc("Counter-clockwise turn of every left branch from its parent"),
+    ),
+    angle2: d.gene(
+        GeneInfo::real("angle2", "Angle 2", 0.0, MAX_ANGLE_DEGREES)
+            .unit("°")
+            .doc("Clockwise turn of every right branch from its parent"),
+    ),
+    size: d.gene(
+        GeneInfo::real("size", "Size", 0.05, 0.6).doc("Length of the trunk, in picture half-widths"),
+    ),
+    levels: d.gene(
+        GeneInfo::integer("levels", "Levels", 1, MAX_LEVELS)
+            .doc("How many times the tree forks (1 is a bare trunk)"),
+    ),
+    length_ratio: d.gene(
+        GeneInfo::real("length-ratio", "Length ratio", 0.5, 0.9)
+            .doc("Each level's branch length over its parent's"),
+    ),
+    thickness: d.gene(
+        GeneInfo::real("thickness", "Thickness", 0.004, 0.05)
+            .doc("Width of the trunk's line, in picture half-widths; branches taper from it"),
+    ),
+    space_filling: d.term(FitnessInfo::reward(
+        "space-filling",
+        "Space filling",
+        1.0,
+        "Sum S of the distances between every pair of tree vertices inside the picture, \
+         reported as log10(1 + S) / 5: a bare trunk under 0.05, a middling random tree \
+         0.15 to 0.75, a bushy tree filling the frame 1 or a little more",
+    )),
+    width: d.descriptor(
+        "width",
+        "Width",
+        "The tree's width over its width plus height: 0 a bare upright trunk, 0.5 as \
+         wide as tall, 1 flat",
+    ),
+    rise: d.descriptor(
+        "rise",
+        "Rise",
+        "Where the crown grows from the trunk's tip: 0 hanging straight down, 0.5 level, \
+         1 straight up",
+    ),
+    lean: d.descriptor(
+        "lean",
+        "Lean",
+        "Which side of the trunk's tip the crown grows: 0 all left, 0.5 balanced, 1 all \
+         right",
+    ),
+});
+
+/// Number of genes.
+pub const GENES: usize = 8;
+
+/// Number of behaviour descriptors.
+pub const DESCRIPTORS: usize = 3;
 
 /// The largest branching angle, in degrees: beyond it branches fold back
 /// onto their parents and the tree stops reading as a tree.
@@ -102,47 +179,21 @@ pub struct TreeParams {
 }
 
 impl TreeParams {
-    /// Reads a genome as a shape, each gene in the units [`gene_table`]
+    /// Reads a genome as a shape, each gene in the units [`SLOTS`]
     /// declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
+        let s = &*SLOTS;
         Self {
-            base: [genes.value(gene::X), genes.value(gene::Y)],
+            base: [genes.get(s.x), genes.get(s.y)],
             // Declared in degrees (a bounded range, not a full turn), used in radians.
-            angle1: genes.value(gene::ANGLE1).to_radians(),
-            angle2: genes.value(gene::ANGLE2).to_radians(),
-            size: genes.value(gene::SIZE),
-            levels: genes.int(gene::LEVELS) as u32,
-            length_ratio: genes.value(gene::LENGTH_RATIO),
-            thickness: genes.value(gene::THICKNESS),
+            angle1: genes.get(s.angle1).to_radians(),
+            angle2: genes.get(s.angle2).to_radians(),
+            size: genes.get(s.size),
+            levels: genes.get(s.levels) as u32,
+            length_ratio: genes.get(s.length_ratio),
+            thickness: genes.get(s.thickness),
         }
     }
-}
-
-/// The gene table, in genome order (see [`gene`]): the one place each
-/// gene's range is written. Lengths are in view units, the picture being 2
-/// wide.
-pub fn gene_table() -> [GeneInfo; gene::COUNT] {
-    [
-        GeneInfo::real("x", "X", -0.8, 0.8).doc("Horizontal position of the trunk's base"),
-        GeneInfo::real("y", "Y", -1.0, 0.5)
-            .doc("Vertical position of the trunk's base (-1 is the bottom edge)"),
-        // Bounded, not cyclic: 0 and 135 degrees are opposite shapes, so
-        // mutation must reflect at the ends rather than wrap.
-        GeneInfo::real("angle1", "Angle 1", 0.0, MAX_ANGLE_DEGREES)
-            .unit("°")
-            .doc("Counter-clockwise turn of every left branch from its parent"),
-        GeneInfo::real("angle2", "Angle 2", 0.0, MAX_ANGLE_DEGREES)
-            .unit("°")
-            .doc("Clockwise turn of every right branch from its parent"),
-        GeneInfo::real("size", "Size", 0.05, 0.6)
-            .doc("Length of the trunk, in picture half-widths"),
-        GeneInfo::integer("levels", "Levels", 1, MAX_LEVELS)
-            .doc("How many times the tree forks (1 is a bare trunk)"),
-        GeneInfo::real("length-ratio", "Length ratio", 0.5, 0.9)
-            .doc("Each level's branch length over its parent's"),
-        GeneInfo::real("thickness", "Thickness", 0.004, 0.05)
-            .doc("Width of the trunk's line, in picture half-widths; branches taper from it"),
-    ]
 }
 
 /// One branch: a segment and the generation it belongs to (0 = trunk).
@@ -168,8 +219,8 @@ pub struct TreePhenotype {
     raw: f64,
     /// Its normalised value, see [`normalise_space_filling`].
     space_filling: f32,
-    /// The behaviour descriptors (see [`descriptor`]), computed once at build.
-    descriptors: [f32; descriptor::COUNT],
+    /// The behaviour descriptors, in slot order, computed once at build.
+    descriptors: [f32; DESCRIPTORS],
 }
 
 impl TreePhenotype {
@@ -245,27 +296,18 @@ impl TreePhenotype {
     }
 }
 
-/// The behaviour descriptors' slots, in the order the manifest declares them.
-///
-/// A tree does not move, so its behaviour is its form: these say how it
-/// spreads, in ways a user would call different shapes (a tall spire
-/// against a flat umbrella, a crown that rises against one that weeps or
-/// curls back down, a tree blown to the left against one blown to the
-/// right). None of them measures size, which the fitness already rewards,
-/// and none depends on where the trunk stands (genes X and Y).
-pub mod descriptor {
-    /// Width of the whole tree over its width plus its height.
-    pub const WIDTH: usize = 0;
-    /// Whether the crown rises or hangs.
-    pub const RISE: usize = 1;
-    /// Which side the crown leans to.
-    pub const LEAN: usize = 2;
-    /// Number of descriptors.
-    pub const COUNT: usize = 3;
-}
+// The behaviour descriptors ([`Slots::width`], `rise` and `lean`).
+//
+// A tree does not move, so its behaviour is its form: these say how it
+// spreads, in ways a user would call different shapes (a tall spire
+// against a flat umbrella, a crown that rises against one that weeps or
+// curls back down, a tree blown to the left against one blown to the
+// right). None of them measures size, which the fitness already rewards,
+// and none depends on where the trunk stands (genes X and Y).
 
 /// The descriptors of the tree whose vertices are `vertices` (the root,
-/// the trunk's tip, then the crown's branch points), each in `[0, 1]`.
+/// the trunk's tip, then the crown's branch points), each in `[0, 1]`, in
+/// slot order.
 ///
 /// Width is the bounding box's width over width plus height (0 a bare
 /// trunk, 0.5 as wide as tall, 1 flat; random trees reach about 0.65, the
@@ -277,8 +319,10 @@ pub mod descriptor {
 /// measured from the trunk's tip rather than the root because the trunk,
 /// the longest line, would otherwise make every tree rise. A bare trunk has
 /// no crown: it counts as rising straight up, leaning nowhere.
-pub fn describe(vertices: &[[f32; 2]]) -> [f32; descriptor::COUNT] {
-    let mut out = [0.0, 1.0, 0.5];
+pub fn describe(vertices: &[[f32; 2]]) -> [f32; DESCRIPTORS] {
+    let s = &*SLOTS;
+    let mut out = [0.0; DESCRIPTORS];
+    (out[s.width], out[s.rise], out[s.lean]) = (0.0, 1.0, 0.5);
     let Some(&root) = vertices.first() else {
         return out;
     };
@@ -291,7 +335,7 @@ pub fn describe(vertices: &[[f32; 2]]) -> [f32; descriptor::COUNT] {
     }
     let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
     if w + h > 0.0 {
-        out[descriptor::WIDTH] = w / (w + h);
+        out[s.width] = w / (w + h);
     }
     if let [_, tip, crown @ ..] = vertices {
         // f64 sums: a 10-level crown has a thousand points.
@@ -303,8 +347,8 @@ pub fn describe(vertices: &[[f32; 2]]) -> [f32; descriptor::COUNT] {
             dist += x.hypot(y);
         }
         if dist > 0.0 {
-            out[descriptor::RISE] = (0.5 + 0.5 * dy / dist) as f32;
-            out[descriptor::LEAN] = (0.5 + 0.5 * dx / dist) as f32;
+            out[s.rise] = (0.5 + 0.5 * dy / dist) as f32;
+            out[s.lean] = (0.5 + 0.5 * dx / dist) as f32;
         }
     }
     out.map(|d| {
@@ -358,33 +402,7 @@ impl Species for Tree {
                  fitness adds up the distances between every pair of branch points inside the \
                  picture, so it rewards big, bushy trees that spread out to fill the frame.",
             )
-            .genes(gene_table())
-            .fitness(FitnessInfo::reward(
-                "space-filling",
-                "Space filling",
-                1.0,
-                "Sum S of the distances between every pair of tree vertices inside the picture, \
-                 reported as log10(1 + S) / 5: a bare trunk under 0.05, a middling random tree \
-                 0.15 to 0.75, a bushy tree filling the frame 1 or a little more",
-            ))
-            .descriptor(
-                "width",
-                "Width",
-                "The tree's width over its width plus height: 0 a bare upright trunk, 0.5 as \
-                 wide as tall, 1 flat",
-            )
-            .descriptor(
-                "rise",
-                "Rise",
-                "Where the crown grows from the trunk's tip: 0 hanging straight down, 0.5 level, \
-                 1 straight up",
-            )
-            .descriptor(
-                "lean",
-                "Lean",
-                "Which side of the trunk's tip the crown grows: 0 all left, 0.5 balanced, 1 all \
-                 right",
-            )
+            .declare(&SLOTS)
             .duration(1.0)
             .view(View::plane(BOUNDS))
     }
@@ -414,15 +432,12 @@ impl Phenotype for TreePhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let Some(t) = terms.first_mut() {
-            *t = self.space_filling;
-        }
+        terms[SLOTS.space_filling] = self.space_filling;
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (o, d) in out.iter_mut().zip(self.descriptors) {
-            *o = d;
-        }
+        // Already in slot order (see `describe`).
+        out.copy_from_slice(&self.descriptors);
     }
 }
 
@@ -438,13 +453,13 @@ mod tests {
     }
 
     fn random_genes(rng: &mut Rng) -> Vec<f32> {
-        testing::random_genes(rng, gene::COUNT)
+        testing::random_genes(rng, GENES)
     }
 
     /// Genes as the values they stand for (angles in radians): the inverse
     /// of `from_genes`, through the declared gene table.
     fn genes_for(x: f32, y: f32, a1: f32, a2: f32, size: f32, levels: u32, ratio: f32) -> Vec<f32> {
-        let table = gene_table();
+        let table = SLOTS.declarations().genes();
         let values = [
             x,
             y,
@@ -484,7 +499,8 @@ mod tests {
                 "thickness"
             ]
         );
-        assert_eq!(m.genes.len(), gene::COUNT);
+        assert_eq!(m.genes.len(), GENES);
+        assert_eq!(m.descriptors.len(), DESCRIPTORS);
         assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
         assert_eq!(m.fitness.len(), 1);
         assert_eq!(m.fitness[0].id.as_str(), "space-filling");
@@ -498,8 +514,9 @@ mod tests {
         // must still grow the same tree (the angles up to rounding, as they
         // are now declared in degrees).
         let m = Tree::manifest();
-        assert_eq!(m.genes[gene::LEVELS].kind, phenotype_api::GeneKind::INTEGER);
-        for i in [gene::ANGLE1, gene::ANGLE2] {
+        let s = &*SLOTS;
+        assert_eq!(m.genes[s.levels.index()].kind, phenotype_api::GeneKind::INTEGER);
+        for i in [s.angle1.index(), s.angle2.index()] {
             assert_eq!(m.genes[i].kind, phenotype_api::GeneKind::CONTINUOUS);
             assert_eq!(m.genes[i].unit.as_str(), "°");
         }
@@ -507,26 +524,23 @@ mod tests {
         for _ in 0..200 {
             let u = random_genes(&mut rng);
             let p = TreeParams::from_genes(&Genes::new(&m.genes, &u));
-            let range = |i: usize, lo: f32, hi: f32| lo + (hi - lo) * u[i];
-            assert_eq!(
-                p.base,
-                [range(gene::X, -0.8, 0.8), range(gene::Y, -1.0, 0.5)]
-            );
-            for (got, i) in [(p.angle1, gene::ANGLE1), (p.angle2, gene::ANGLE2)] {
-                assert!((got - range(i, 0.0, 0.75 * std::f32::consts::PI)).abs() < 1e-6);
+            let range = |g: Gene<f32>, lo: f32, hi: f32| lo + (hi - lo) * u[g.index()];
+            assert_eq!(p.base, [range(s.x, -0.8, 0.8), range(s.y, -1.0, 0.5)]);
+            for (got, g) in [(p.angle1, s.angle1), (p.angle2, s.angle2)] {
+                assert!((got - range(g, 0.0, 0.75 * std::f32::consts::PI)).abs() < 1e-6);
             }
-            assert_eq!(p.size, range(gene::SIZE, 0.05, 0.6));
-            let levels = 1 + ((u[gene::LEVELS] * 10.0).floor() as u32).min(9);
+            assert_eq!(p.size, range(s.size, 0.05, 0.6));
+            let levels = 1 + ((u[s.levels.index()] * 10.0).floor() as u32).min(9);
             assert_eq!(p.levels, levels);
-            assert_eq!(p.length_ratio, range(gene::LENGTH_RATIO, 0.5, 0.9));
-            assert_eq!(p.thickness, range(gene::THICKNESS, 0.004, 0.05));
+            assert_eq!(p.length_ratio, range(s.length_ratio, 0.5, 0.9));
+            assert_eq!(p.thickness, range(s.thickness, 0.004, 0.05));
         }
     }
 
     #[test]
     fn every_genome_draws_its_whole_tree_in_finite_lines_and_fitness() {
         let mut rng = Rng::new(42);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
         genomes.extend((0..300).map(|_| random_genes(&mut rng)));
         for g in &genomes {
             let mut p = build(g);
@@ -543,7 +557,8 @@ mod tests {
             }
             let mut terms = [0.0f32];
             p.fitness(&mut terms);
-            assert!(terms[0].is_finite() && terms[0] >= 0.0, "{g:?}");
+            let t = terms[SLOTS.space_filling];
+            assert!(t.is_finite() && t >= 0.0, "{g:?}");
             assert!(p.vertices().len() <= 1 << MAX_LEVELS);
         }
     }
@@ -612,7 +627,7 @@ mod tests {
         assert!((p.space_filling() - expected).abs() < 1e-5);
         let mut terms = [0.0f32];
         p.fitness(&mut terms);
-        assert_eq!(terms[0], p.space_filling());
+        assert_eq!(terms[SLOTS.space_filling], p.space_filling());
         // Asymmetry: the two tips are not mirror images.
         assert!((hand[2][0] + hand[3][0]).abs() > 0.01);
     }
@@ -653,8 +668,8 @@ mod tests {
         assert_eq!(bushy.vertices().len(), 1 << 10);
     }
 
-    fn descriptors_of(p: &TreePhenotype) -> [f32; descriptor::COUNT] {
-        let mut d = [0.0; descriptor::COUNT];
+    fn descriptors_of(p: &TreePhenotype) -> [f32; DESCRIPTORS] {
+        let mut d = [0.0; DESCRIPTORS];
         p.descriptor(&mut d);
         d
     }
@@ -668,9 +683,9 @@ mod tests {
             .capabilities
             .contains(phenotype_api::Capabilities::DESCRIPTORS));
         let mut rng = Rng::new(17);
-        let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
+        let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
         genomes.extend((0..300).map(|_| random_genes(&mut rng)));
-        let all: Vec<[f32; descriptor::COUNT]> = genomes
+        let all: Vec<[f32; DESCRIPTORS]> = genomes
             .iter()
             .map(|g| {
                 let mut p = build(g);
@@ -697,18 +712,18 @@ mod tests {
         let narrow = descriptors_of(&build(&genes_for(0.0, -0.8, 0.3, 0.3, 0.3, 6, 0.7)));
         let wide = descriptors_of(&build(&genes_for(0.0, -0.8, 1.2, 1.2, 0.3, 6, 0.7)));
         for d in [narrow, wide] {
-            assert!((d[descriptor::LEAN] - 0.5).abs() < 1e-4, "{d:?}");
+            assert!((d[SLOTS.lean] - 0.5).abs() < 1e-4, "{d:?}");
         }
-        assert!(wide[descriptor::WIDTH] > narrow[descriptor::WIDTH] + 0.1);
-        assert!(wide[descriptor::RISE] < narrow[descriptor::RISE] - 0.1);
+        assert!(wide[SLOTS.width] > narrow[SLOTS.width] + 0.1);
+        assert!(wide[SLOTS.rise] < narrow[SLOTS.rise] - 0.1);
         // Branches hanging down past the horizontal on both sides.
         let weeping = descriptors_of(&build(&genes_for(0.0, 0.0, 2.2, 2.2, 0.3, 2, 0.7)));
-        assert!(weeping[descriptor::RISE] < 0.3, "{weeping:?}");
+        assert!(weeping[SLOTS.rise] < 0.3, "{weeping:?}");
         // Left branches turning further than right ones lean the crown left.
         let left = descriptors_of(&build(&genes_for(0.0, -0.8, 1.2, 0.1, 0.3, 6, 0.7)));
         let right = descriptors_of(&build(&genes_for(0.0, -0.8, 0.1, 1.2, 0.3, 6, 0.7)));
-        assert!(left[descriptor::LEAN] < 0.4 && right[descriptor::LEAN] > 0.6);
-        assert!((left[descriptor::LEAN] + right[descriptor::LEAN] - 1.0).abs() < 1e-3);
+        assert!(left[SLOTS.lean] < 0.4 && right[SLOTS.lean] > 0.6);
+        assert!((left[SLOTS.lean] + right[SLOTS.lean] - 1.0).abs() < 1e-3);
         // Where the trunk stands is not form.
         let moved = descriptors_of(&build(&genes_for(0.5, -0.2, 1.2, 0.1, 0.3, 6, 0.7)));
         for (a, b) in moved.iter().zip(left) {
@@ -722,10 +737,10 @@ mod tests {
     #[ignore]
     fn print_descriptor_distribution() {
         let mut rng = Rng::new(1);
-        let mut d: Vec<[f32; descriptor::COUNT]> = (0..2000)
+        let mut d: Vec<[f32; DESCRIPTORS]> = (0..2000)
             .map(|_| descriptors_of(&build(&random_genes(&mut rng))))
             .collect();
-        for k in 0..descriptor::COUNT {
+        for k in 0..DESCRIPTORS {
             d.sort_by(|a, b| a[k].total_cmp(&b[k]));
             let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
                 .iter()
