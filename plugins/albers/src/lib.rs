@@ -465,8 +465,7 @@ mod tests {
             let mut terms = [0.0f32];
             p.fitness(&mut terms);
             assert!(
-                terms[SLOTS.contrast].is_finite()
-                    && (0.0..3.0).contains(&terms[SLOTS.contrast]),
+                terms[SLOTS.contrast].is_finite() && (0.0..3.0).contains(&terms[SLOTS.contrast]),
                 "{g:?}"
             );
         }

@@ -40,8 +40,8 @@
 use std::f32::consts::TAU;
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba, Rng,
-    Species, View,
+    export_species, Bounds, Declared, Descriptor, DrawList, FitnessInfo, Gene, GeneInfo, Genes,
+    Manifest, Phenotype, Rgba, Rng, Species, Term, View,
 };
 
 /// The picture space (y up): an interface panel.
@@ -77,37 +77,51 @@ pub const PANEL: Rgba = Rgba::rgb(200, 202, 206);
 /// second can hold at the host's 60 steps a second.
 const RING: usize = 64;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// Every gene, fitness term and behaviour descriptor of the species, by
+/// name: each is declared once, in [`SLOTS`], and the manifest lists them
+/// in that order, so a handle is its slot.
+pub struct Slots {
     /// Number of rectangles.
-    pub const RECTS: usize = 0;
+    pub rects: Gene<i32>,
     /// Size.
-    pub const SIZE: usize = 1;
+    pub size: Gene<f32>,
     /// Width over height.
-    pub const ASPECT: usize = 2;
-    /// On colour: red, green, blue at `ON`, `ON + 1`, `ON + 2`.
-    pub const ON: usize = 3;
-    /// Off colour: red, green, blue at `OFF`, `OFF + 1`, `OFF + 2`.
-    pub const OFF: usize = 6;
+    pub aspect: Gene<f32>,
+    /// On colour: red, green, blue.
+    pub on: [Gene<i32>; 3],
+    /// Off colour: red, green, blue.
+    pub off: [Gene<i32>; 3],
     /// Blink rate.
-    pub const RATE: usize = 9;
+    pub rate: Gene<f32>,
     /// Share of each cycle spent on.
-    pub const DUTY: usize = 10;
+    pub duty: Gene<f32>,
     /// Phase offset between rectangles.
-    pub const STAGGER: usize = 11;
+    pub stagger: Gene<f32>,
     /// Still, drift, jitter or orbit.
-    pub const MOTION: usize = 12;
+    pub motion: Gene<usize>,
     /// Motion speed.
-    pub const SPEED: usize = 13;
+    pub speed: Gene<f32>,
     /// Motion range.
-    pub const EXTENT: usize = 14;
+    pub extent: Gene<f32>,
     /// How far apart the rectangles' homes are.
-    pub const SPREAD: usize = 15;
+    pub spread: Gene<f32>,
     /// Turn of the ring of homes.
-    pub const TURN: usize = 16;
-    /// Number of genes.
-    pub const COUNT: usize = 17;
+    pub turn: Gene<f32>,
+    /// The attention reward.
+    pub attention: Term,
+    /// The flash-rate penalty.
+    pub flash_rate: Term,
+    /// Descriptor `blink`: blink rate as shown.
+    pub blink: Descriptor,
+    /// Descriptor `motion`: mean speed of the rectangles (named apart from
+    /// the motion gene).
+    pub moving: Descriptor,
+    /// Descriptor `coverage`: share of the panel the rectangles cover.
+    pub coverage: Descriptor,
 }
+
+/// Number of genes.
+pub const GENES: usize = 17;
 
 /// How the rectangles move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -152,29 +166,30 @@ pub struct BlinkerParams {
 }
 
 impl BlinkerParams {
-    /// Reads a genome, each gene in the units [`gene_table`] declares.
+    /// Reads a genome, each gene in the units [`SLOTS`] declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
-        let size = genes.value(gene::SIZE);
+        let s = &*SLOTS;
+        let size = genes.get(s.size);
         // The aspect gene is a power of 3, so square sits in the middle and
         // 1/3 and 3 are as far from it; the area depends on size alone.
-        let aspect = 3f32.powf(genes.value(gene::ASPECT));
+        let aspect = 3f32.powf(genes.get(s.aspect));
         // Channels are declared 0 to 255; the clamp only keeps a
         // mis-declared table from wrapping.
-        let byte = |i: usize| genes.int(i).clamp(0, 255) as u8;
-        let rgb = |i: usize| Rgba::rgb(byte(i), byte(i + 1), byte(i + 2));
+        let byte = |g: Gene<i32>| genes.get(g).clamp(0, 255) as u8;
+        let rgb = |[r, g, b]: [Gene<i32>; 3]| Rgba::rgb(byte(r), byte(g), byte(b));
         Self {
-            rects: genes.int(gene::RECTS).clamp(1, MAX_RECTS as i32) as usize,
+            rects: genes.get(s.rects).clamp(1, MAX_RECTS as i32) as usize,
             half: [size * aspect.sqrt(), size / aspect.sqrt()],
-            on: rgb(gene::ON),
-            off: rgb(gene::OFF),
-            rate: genes.value(gene::RATE),
-            duty: genes.value(gene::DUTY),
-            stagger: genes.value(gene::STAGGER),
-            motion: MOTIONS[genes.choice(gene::MOTION).min(MOTIONS.len() - 1)],
-            speed: genes.value(gene::SPEED),
-            extent: genes.value(gene::EXTENT),
-            spread: genes.value(gene::SPREAD),
-            turn: genes.radians(gene::TURN),
+            on: rgb(s.on),
+            off: rgb(s.off),
+            rate: genes.get(s.rate),
+            duty: genes.get(s.duty),
+            stagger: genes.get(s.stagger),
+            motion: MOTIONS[genes.get(s.motion).min(MOTIONS.len() - 1)],
+            speed: genes.get(s.speed),
+            extent: genes.get(s.extent),
+            spread: genes.get(s.spread),
+            turn: genes.get_radians(s.turn),
         }
     }
 }
@@ -182,27 +197,29 @@ impl BlinkerParams {
 /// The motions, in the order of the motion gene's choices.
 const MOTIONS: [Motion; 4] = [Motion::Still, Motion::Drift, Motion::Jitter, Motion::Orbit];
 
-/// The gene table, in genome order (see [`gene`]): the one place each
-/// gene's range is written. Lengths are in view units, the panel being 2
-/// wide.
-pub fn gene_table() -> Vec<GeneInfo> {
-    let mut genes = vec![
+/// The declarations, in genome (and slot) order: the one place each gene's
+/// range is written. Lengths are in view units, the panel being 2 wide.
+pub static SLOTS: Declared<Slots> = Declared::new(|d| {
+    let rects = d.gene(
         GeneInfo::integer("rects", "Rectangles", 1, MAX_RECTS as i32)
             .doc("How many rectangles blink"),
+    );
+    let size = d.gene(
         GeneInfo::real("size", "Size", 0.06, 0.42)
             .doc("Size of each rectangle, in panel half-widths"),
-        GeneInfo::real("aspect", "Aspect", -1.0, 1.0).doc(
-            "Width over height as a power of 3: -1 three times as tall as wide, 0 square, 1 \
-             three times as wide",
-        ),
-    ];
-    for (state, label) in [("on", "On"), ("off", "Off")] {
-        for (channel, name, amount) in [
+    );
+    let aspect = d.gene(GeneInfo::real("aspect", "Aspect", -1.0, 1.0).doc(
+        "Width over height as a power of 3: -1 three times as tall as wide, 0 square, 1 \
+         three times as wide",
+    ));
+    let [on, off] = [("on", "On"), ("off", "Off")].map(|(state, label)| {
+        [
             ("r", "red", "Red"),
             ("g", "green", "Green"),
             ("b", "blue", "Blue"),
-        ] {
-            genes.push(
+        ]
+        .map(|(channel, name, amount)| {
+            d.gene(
                 GeneInfo::integer(
                     &format!("{state}-{channel}"),
                     &format!("{label} {name}"),
@@ -210,27 +227,78 @@ pub fn gene_table() -> Vec<GeneInfo> {
                     255,
                 )
                 .doc(&format!("{amount} of the {state} colour")),
-            );
-        }
+            )
+        })
+    });
+    Slots {
+        rects,
+        size,
+        aspect,
+        on,
+        off,
+        rate: d.gene(
+            GeneInfo::logarithmic("rate", "Blink rate", MIN_RATE, MAX_RATE)
+                .unit("Hz")
+                .doc("Flashes a second; each octave gets an equal share of the gene"),
+        ),
+        duty: d.gene(
+            GeneInfo::real("duty", "Duty cycle", 0.1, 0.9).doc("Share of each cycle spent on"),
+        ),
+        stagger: d.gene(
+            GeneInfo::real("stagger", "Stagger", 0.0, 1.0)
+                .doc("How far out of step the rectangles blink: 0 together, 1 evenly out of step"),
+        ),
+        motion: d.gene(
+            GeneInfo::choice("motion", "Motion", &["still", "drift", "jitter", "orbit"])
+                .doc("How the rectangles move around their homes"),
+        ),
+        speed: d.gene(
+            GeneInfo::real("speed", "Speed", 0.0, 1.0)
+                .doc("How fast they drift, jitter or orbit: 0 slowest, 1 fastest"),
+        ),
+        extent: d
+            .gene(GeneInfo::real("extent", "Extent", 0.0, 0.4).doc("How far they move from home")),
+        spread: d.gene(
+            GeneInfo::real("spread", "Spread", 0.0, 0.6)
+                .doc("How far the homes are from the centre, on a ring"),
+        ),
+        turn: d.gene(
+            GeneInfo::angle("turn", "Turn", 0.0, 360.0).doc("Angle of the first home on the ring"),
+        ),
+        attention: d.term(FitnessInfo::reward(
+            "attention",
+            "Attention",
+            1.0,
+            "On/off contrast (ln of the WCAG ratio over ln 21) times a rate score peaking at \
+         1.5 measured flashes a second (1 octave away 0.61, 2 octaves 0.14)",
+        )),
+        flash_rate: d.term(FitnessInfo::penalty(
+            "flash-rate",
+            "Flash rate",
+            1.0,
+            "WCAG 2.3.1: flashes in the worst one-second window above 3, over 3 (4 flashes \
+         0.33, 6 flashes 1, 12 flashes 3)",
+        )),
+        blink: d.descriptor(
+            "blink",
+            "Blink rate",
+            "Flashes a second as shown, on the rate gene's log scale: 0 no visible blinking \
+         (or 0.25 a second), 0.5 about 1.7, 1 twelve",
+        ),
+        moving: d.descriptor(
+            "motion",
+            "Motion",
+            "Mean speed of the rectangles: 0 still, 0.5 about 0.3 view units a second, \
+         nearing 1 for frantic jitter",
+        ),
+        coverage: d.descriptor(
+            "coverage",
+            "Coverage",
+            "Square root of the rectangles' total area over the panel's (overlaps counted \
+         twice): 0.06 one of the smallest, 0.84 four of the largest",
+        ),
     }
-    genes.extend([
-        GeneInfo::logarithmic("rate", "Blink rate", MIN_RATE, MAX_RATE)
-            .unit("Hz")
-            .doc("Flashes a second; each octave gets an equal share of the gene"),
-        GeneInfo::real("duty", "Duty cycle", 0.1, 0.9).doc("Share of each cycle spent on"),
-        GeneInfo::real("stagger", "Stagger", 0.0, 1.0)
-            .doc("How far out of step the rectangles blink: 0 together, 1 evenly out of step"),
-        GeneInfo::choice("motion", "Motion", &["still", "drift", "jitter", "orbit"])
-            .doc("How the rectangles move around their homes"),
-        GeneInfo::real("speed", "Speed", 0.0, 1.0)
-            .doc("How fast they drift, jitter or orbit: 0 slowest, 1 fastest"),
-        GeneInfo::real("extent", "Extent", 0.0, 0.4).doc("How far they move from home"),
-        GeneInfo::real("spread", "Spread", 0.0, 0.6)
-            .doc("How far the homes are from the centre, on a ring"),
-        GeneInfo::angle("turn", "Turn", 0.0, 360.0).doc("Angle of the first home on the ring"),
-    ]);
-    genes
-}
+});
 
 /// WCAG relative luminance of an sRGB colour, 0 (black) to 1 (white).
 pub fn luminance(c: Rgba) -> f32 {
@@ -437,8 +505,8 @@ impl BlinkerPhenotype {
         flash_penalty(self.worst_flashes)
     }
 
-    /// The behaviour descriptors so far: see [`descriptor`].
-    pub fn descriptors(&self) -> [f32; descriptor::COUNT] {
+    /// The behaviour descriptors so far, in slot order (see [`Slots`]).
+    pub fn descriptors(&self) -> [f32; DESCRIPTORS] {
         let n = self.active().len() as f32;
         let (rate, speed) = if self.time > 0.0 {
             (
@@ -458,7 +526,10 @@ impl BlinkerPhenotype {
         let [hw, hh] = self.params.half;
         let panel = (BOUNDS.max_x - BOUNDS.min_x) * (BOUNDS.max_y - BOUNDS.min_y);
         let coverage = (n * 4.0 * hw * hh / panel).sqrt();
-        [blink, motion, coverage].map(|d| {
+        let s = &*SLOTS;
+        let mut out = [0.0; DESCRIPTORS];
+        (out[s.blink], out[s.moving], out[s.coverage]) = (blink, motion, coverage);
+        out.map(|d| {
             if d.is_finite() {
                 d.clamp(0.0, 1.0)
             } else {
@@ -505,20 +576,13 @@ impl BlinkerPhenotype {
     }
 }
 
-/// The behaviour descriptors' slots, in the order the manifest declares them:
-/// how fast the rectangles are seen to blink, how much they move, and how
-/// much of the panel they cover, the three things that make one attention
-/// grabber look unlike another.
-pub mod descriptor {
-    /// Blink rate as shown.
-    pub const BLINK: usize = 0;
-    /// Mean speed of the rectangles.
-    pub const MOTION: usize = 1;
-    /// Share of the panel the rectangles cover.
-    pub const COVERAGE: usize = 2;
-    /// Number of descriptors.
-    pub const COUNT: usize = 3;
-}
+// The behaviour descriptors ([`Slots::blink`], `moving` and `coverage`):
+// how fast the rectangles are seen to blink, how much they move, and how
+// much of the panel they cover, the three things that make one attention
+// grabber look unlike another.
+
+/// Number of behaviour descriptors.
+pub const DESCRIPTORS: usize = 3;
 
 /// The mean speed (view units a second) at which the motion descriptor is
 /// one half: roughly the median speed of random blinkers that move, so that
@@ -556,39 +620,7 @@ impl Species for Blinkers {
                  3, over 3, so 4 flashes cost 0.33 and 12 flashes 3. Colour changes too faint \
                  to be flashes count for neither.",
             )
-            .genes(gene_table())
-            .fitness(FitnessInfo::reward(
-                "attention",
-                "Attention",
-                1.0,
-                "On/off contrast (ln of the WCAG ratio over ln 21) times a rate score peaking at \
-                 1.5 measured flashes a second (1 octave away 0.61, 2 octaves 0.14)",
-            ))
-            .fitness(FitnessInfo::penalty(
-                "flash-rate",
-                "Flash rate",
-                1.0,
-                "WCAG 2.3.1: flashes in the worst one-second window above 3, over 3 (4 flashes \
-                 0.33, 6 flashes 1, 12 flashes 3)",
-            ))
-            .descriptor(
-                "blink",
-                "Blink rate",
-                "Flashes a second as shown, on the rate gene's log scale: 0 no visible blinking \
-                 (or 0.25 a second), 0.5 about 1.7, 1 twelve",
-            )
-            .descriptor(
-                "motion",
-                "Motion",
-                "Mean speed of the rectangles: 0 still, 0.5 about 0.3 view units a second, \
-                 nearing 1 for frantic jitter",
-            )
-            .descriptor(
-                "coverage",
-                "Coverage",
-                "Square root of the rectangles' total area over the panel's (overlaps counted \
-                 twice): 0.06 one of the smallest, 0.84 four of the largest",
-            )
+            .declare(&SLOTS)
             .duration(5.0)
             .view(View::plane(BOUNDS))
     }
@@ -658,16 +690,13 @@ impl Phenotype for BlinkerPhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let [attention, flash_rate, ..] = terms {
-            *attention = self.attention();
-            *flash_rate = self.flash_rate();
-        }
+        terms[SLOTS.attention] = self.attention();
+        terms[SLOTS.flash_rate] = self.flash_rate();
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (o, d) in out.iter_mut().zip(self.descriptors()) {
-            *o = d;
-        }
+        // Already in slot order (see `descriptors`).
+        out.copy_from_slice(&self.descriptors());
     }
 }
 

@@ -12,16 +12,16 @@ fn rate_gene(hz: f32) -> f32 {
 /// A hand-built genome: `rects` still rectangles blinking at `hz` with this
 /// duty cycle between two colours.
 fn blinker(rects: usize, hz: f32, duty: f32, on: [u8; 3], off: [u8; 3]) -> Vec<f32> {
-    let mut g = vec![0.5; gene::COUNT];
-    g[gene::RECTS] = (rects as f32 - 0.5) / MAX_RECTS as f32;
+    let mut g = vec![0.5; GENES];
+    g[SLOTS.rects.index()] = (rects as f32 - 0.5) / MAX_RECTS as f32;
     for k in 0..3 {
-        g[gene::ON + k] = f32::from(on[k]) / 255.0;
-        g[gene::OFF + k] = f32::from(off[k]) / 255.0;
+        g[SLOTS.on[k].index()] = f32::from(on[k]) / 255.0;
+        g[SLOTS.off[k].index()] = f32::from(off[k]) / 255.0;
     }
-    g[gene::RATE] = rate_gene(hz);
-    g[gene::DUTY] = (duty - 0.1) / 0.8;
-    g[gene::STAGGER] = 0.0;
-    g[gene::MOTION] = 0.1;
+    g[SLOTS.rate.index()] = rate_gene(hz);
+    g[SLOTS.duty.index()] = (duty - 0.1) / 0.8;
+    g[SLOTS.stagger.index()] = 0.0;
+    g[SLOTS.motion.index()] = 0.1;
     g
 }
 
@@ -53,11 +53,11 @@ fn manifest_is_valid_and_complete() {
     let m = Blinkers::manifest();
     assert_eq!(m.validate(), Ok(()));
     assert_eq!(m.id.as_str(), "blinkers");
-    assert_eq!(m.genes.len(), gene::COUNT);
+    assert_eq!(m.genes.len(), GENES);
     assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
-    assert_eq!(m.gene_index("rate"), Some(gene::RATE));
-    assert_eq!(m.gene_index("off-b"), Some(gene::OFF + 2));
-    assert_eq!(m.gene_index("turn"), Some(gene::TURN));
+    assert_eq!(m.gene_index("rate"), Some(SLOTS.rate.index()));
+    assert_eq!(m.gene_index("off-b"), Some(SLOTS.off[2].index()));
+    assert_eq!(m.gene_index("turn"), Some(SLOTS.turn.index()));
     let f: Vec<(&str, Option<f32>)> = m
         .fitness
         .iter()
@@ -74,8 +74,8 @@ fn passes_the_sdk_checks_and_is_deterministic() {
 #[test]
 fn every_genome_draws_finite_rectangles_inside_the_panel() {
     let mut rng = Rng::new(8);
-    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-    genomes.extend((0..300).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+    let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+    genomes.extend((0..300).map(|_| testing::random_genes(&mut rng, GENES)));
     for (k, g) in genomes.iter().enumerate() {
         let mut p = testing::build::<Blinkers>(g, k as u64);
         for _ in 0..8 {
@@ -196,7 +196,7 @@ fn stagger_puts_rectangles_out_of_step() {
     let unison = testing::build::<Blinkers>(&g, 1);
     let r = rects(&unison);
     assert_eq!(r[0].2, r[1].2);
-    g[gene::STAGGER] = 0.999;
+    g[SLOTS.stagger.index()] = 0.999;
     let mut staggered = testing::build::<Blinkers>(&g, 1);
     testing::run(&mut staggered, 0.1);
     let r = rects(&staggered);
@@ -208,11 +208,11 @@ fn rectangles_move_as_their_motion_gene_says() {
     let centre =
         |r: &([f32; 2], [f32; 2], Rgba)| [(r.0[0] + r.1[0]) / 2.0, (r.0[1] + r.1[1]) / 2.0];
     let mut g = blinker(1, 1.0, 0.5, WHITE, BLACK);
-    g[gene::SIZE] = 0.0;
-    g[gene::SPREAD] = 0.0;
-    g[gene::EXTENT] = 1.0;
+    g[SLOTS.size.index()] = 0.0;
+    g[SLOTS.spread.index()] = 0.0;
+    g[SLOTS.extent.index()] = 1.0;
     for (motion, moves) in [(0, false), (1, true), (2, true), (3, true)] {
-        g[gene::MOTION] = (motion as f32 + 0.5) / 4.0;
+        g[SLOTS.motion.index()] = (motion as f32 + 0.5) / 4.0;
         let mut p = testing::build::<Blinkers>(&g, 4);
         let mut positions = Vec::new();
         for _ in 0..20 {
@@ -236,7 +236,7 @@ fn rectangles_move_as_their_motion_gene_says() {
         }
     }
     // Jitter comes from the seed.
-    g[gene::MOTION] = 2.5 / 4.0;
+    g[SLOTS.motion.index()] = 2.5 / 4.0;
     let mut a = testing::build::<Blinkers>(&g, 1);
     let mut b = testing::build::<Blinkers>(&g, 2);
     testing::run(&mut a, 0.5);
@@ -268,15 +268,15 @@ fn the_one_second_window_forgets_old_changes() {
 #[ignore]
 fn print_descriptor_distribution() {
     let mut rng = Rng::new(1);
-    let mut d: Vec<[f32; descriptor::COUNT]> = (0..1000)
+    let mut d: Vec<[f32; DESCRIPTORS]> = (0..1000)
         .map(|k| {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let mut p = testing::build::<Blinkers>(&g, k);
             testing::run(&mut p, 5.0);
             p.descriptors()
         })
         .collect();
-    for k in 0..descriptor::COUNT {
+    for k in 0..DESCRIPTORS {
         d.sort_by(|a, b| a[k].total_cmp(&b[k]));
         let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
             .iter()
@@ -294,38 +294,44 @@ fn the_gene_table_reads_genes_as_before() {
     // equal shares of the gene, where the old rounding put at most one level
     // of 255 elsewhere for some values).
     let m = Blinkers::manifest();
-    assert_eq!(m.genes[gene::TURN].kind, phenotype_api::GeneKind::ANGLE);
-    assert_eq!(m.genes[gene::MOTION].kind, phenotype_api::GeneKind::CHOICE);
+    assert_eq!(
+        m.genes[SLOTS.turn.index()].kind,
+        phenotype_api::GeneKind::ANGLE
+    );
+    assert_eq!(
+        m.genes[SLOTS.motion.index()].kind,
+        phenotype_api::GeneKind::CHOICE
+    );
     let mut rng = Rng::new(31);
     for _ in 0..300 {
-        let u = testing::random_genes(&mut rng, gene::COUNT);
+        let u = testing::random_genes(&mut rng, GENES);
         let p = BlinkerParams::from_genes(&Genes::new(&m.genes, &u));
         let range = |i: usize, lo: f32, hi: f32| lo + (hi - lo) * u[i];
         let share = |i: usize, n: usize| ((u[i] * n as f32).floor() as usize).min(n - 1);
-        assert_eq!(p.rects, 1 + share(gene::RECTS, MAX_RECTS));
-        let size = range(gene::SIZE, 0.06, 0.42);
-        let aspect = 3f32.powf(range(gene::ASPECT, -1.0, 1.0));
+        assert_eq!(p.rects, 1 + share(SLOTS.rects.index(), MAX_RECTS));
+        let size = range(SLOTS.size.index(), 0.06, 0.42);
+        let aspect = 3f32.powf(range(SLOTS.aspect.index(), -1.0, 1.0));
         assert_eq!(p.half, [size * aspect.sqrt(), size / aspect.sqrt()]);
-        let rgb = |i: usize| {
+        let rgb = |[r, g, b]: [Gene<i32>; 3]| {
             let byte = |v: f32| {
                 let new = (v * 256.0).floor().min(255.0);
                 assert!((new - (v * 255.0).round()).abs() <= 1.0);
                 new as u8
             };
-            Rgba::rgb(byte(u[i]), byte(u[i + 1]), byte(u[i + 2]))
+            Rgba::rgb(byte(u[r.index()]), byte(u[g.index()]), byte(u[b.index()]))
         };
-        assert_eq!((p.on, p.off), (rgb(gene::ON), rgb(gene::OFF)));
+        assert_eq!((p.on, p.off), (rgb(SLOTS.on), rgb(SLOTS.off)));
         // The log scale is computed with libm now: equal up to rounding.
-        let rate = MIN_RATE * (MAX_RATE / MIN_RATE).powf(u[gene::RATE]);
+        let rate = MIN_RATE * (MAX_RATE / MIN_RATE).powf(u[SLOTS.rate.index()]);
         assert!((p.rate - rate).abs() <= 1e-6 * rate, "{} vs {rate}", p.rate);
-        assert_eq!(p.duty, range(gene::DUTY, 0.1, 0.9));
-        assert_eq!(p.stagger, u[gene::STAGGER]);
+        assert_eq!(p.duty, range(SLOTS.duty.index(), 0.1, 0.9));
+        assert_eq!(p.stagger, u[SLOTS.stagger.index()]);
         let motions = [Motion::Still, Motion::Drift, Motion::Jitter, Motion::Orbit];
-        assert_eq!(p.motion, motions[share(gene::MOTION, 4)]);
-        assert_eq!(p.speed, u[gene::SPEED]);
-        assert_eq!(p.extent, range(gene::EXTENT, 0.0, 0.4));
-        assert_eq!(p.spread, range(gene::SPREAD, 0.0, 0.6));
-        assert!((p.turn - range(gene::TURN, 0.0, std::f32::consts::TAU)).abs() < 1e-5);
+        assert_eq!(p.motion, motions[share(SLOTS.motion.index(), 4)]);
+        assert_eq!(p.speed, u[SLOTS.speed.index()]);
+        assert_eq!(p.extent, range(SLOTS.extent.index(), 0.0, 0.4));
+        assert_eq!(p.spread, range(SLOTS.spread.index(), 0.0, 0.6));
+        assert!((p.turn - range(SLOTS.turn.index(), 0.0, std::f32::consts::TAU)).abs() < 1e-5);
     }
 }
 
@@ -335,14 +341,14 @@ fn descriptors_are_in_range_and_tell_random_blinkers_apart() {
     let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
     assert_eq!(ids, ["blink", "motion", "coverage"]);
     let mut rng = Rng::new(12);
-    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-    genomes.extend((0..200).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
-    let all: Vec<[f32; descriptor::COUNT]> = genomes
+    let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+    genomes.extend((0..200).map(|_| testing::random_genes(&mut rng, GENES)));
+    let all: Vec<[f32; DESCRIPTORS]> = genomes
         .iter()
         .enumerate()
         .map(|(k, g)| {
             let mut p = testing::build::<Blinkers>(g, k as u64);
-            let mut d = [0.0; descriptor::COUNT];
+            let mut d = [0.0; DESCRIPTORS];
             // Before any step, and after the default evaluation.
             p.descriptor(&mut d);
             assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
@@ -365,48 +371,42 @@ fn descriptors_are_in_range_and_tell_random_blinkers_apart() {
 fn descriptors_measure_blinking_motion_and_size_as_shown() {
     let d = |g: &[f32]| run(g, 5.0).descriptors();
     // Blink rate on the gene's log scale, as measured.
-    let slow = d(&blinker(1, 0.5, 0.5, WHITE, BLACK))[descriptor::BLINK];
-    let fast = d(&blinker(1, 8.0, 0.5, WHITE, BLACK))[descriptor::BLINK];
+    let slow = d(&blinker(1, 0.5, 0.5, WHITE, BLACK))[SLOTS.blink];
+    let fast = d(&blinker(1, 8.0, 0.5, WHITE, BLACK))[SLOTS.blink];
     for (got, hz) in [(slow, 0.5f32), (fast, 8.0)] {
         let want = (hz / MIN_RATE).ln() / (MAX_RATE / MIN_RATE).ln();
         assert!((got - want).abs() < 0.06, "{hz} Hz: {got} vs {want}");
     }
     // A faint blink still shows; two equal colours never do.
-    let faint = d(&blinker(1, 8.0, 0.5, [130; 3], [120; 3]))[descriptor::BLINK];
+    let faint = d(&blinker(1, 8.0, 0.5, [130; 3], [120; 3]))[SLOTS.blink];
     assert!((faint - fast).abs() < 1e-6);
-    assert_eq!(
-        d(&blinker(2, 8.0, 0.5, WHITE, WHITE))[descriptor::BLINK],
-        0.0
-    );
+    assert_eq!(d(&blinker(2, 8.0, 0.5, WHITE, WHITE))[SLOTS.blink], 0.0);
     // Still rectangles do not move; an orbit of radius 0.4 turning at
     // 0.3 + 2.7 × speed radians a second moves at 0.4 times that.
     let mut g = blinker(1, 1.0, 0.5, WHITE, BLACK);
-    g[gene::SIZE] = 0.0;
-    g[gene::SPREAD] = 0.0;
-    g[gene::EXTENT] = 1.0;
-    assert_eq!(d(&g)[descriptor::MOTION], 0.0);
-    g[gene::MOTION] = 3.5 / 4.0;
-    g[gene::SPEED] = 0.5;
+    g[SLOTS.size.index()] = 0.0;
+    g[SLOTS.spread.index()] = 0.0;
+    g[SLOTS.extent.index()] = 1.0;
+    assert_eq!(d(&g)[SLOTS.moving], 0.0);
+    g[SLOTS.motion.index()] = 3.5 / 4.0;
+    g[SLOTS.speed.index()] = 0.5;
     let speed = 0.4 * (0.3 + 2.7 * 0.5);
-    let orbit = d(&g)[descriptor::MOTION];
+    let orbit = d(&g)[SLOTS.moving];
     assert!(
         (orbit - speed / (speed + HALF_MOTION)).abs() < 0.01,
         "{orbit}"
     );
     // Jitter at full speed is the most motion.
-    g[gene::MOTION] = 2.5 / 4.0;
-    g[gene::SPEED] = 1.0;
-    assert!(d(&g)[descriptor::MOTION] > orbit);
+    g[SLOTS.motion.index()] = 2.5 / 4.0;
+    g[SLOTS.speed.index()] = 1.0;
+    assert!(d(&g)[SLOTS.moving] > orbit);
     // More and bigger rectangles cover more of the panel.
     let mut small = blinker(1, 1.0, 0.5, WHITE, BLACK);
-    small[gene::SIZE] = 0.0;
-    small[gene::ASPECT] = 0.5;
+    small[SLOTS.size.index()] = 0.0;
+    small[SLOTS.aspect.index()] = 0.5;
     let mut big = blinker(4, 1.0, 0.5, WHITE, BLACK);
-    big[gene::SIZE] = 1.0;
-    let (small, big) = (
-        d(&small)[descriptor::COVERAGE],
-        d(&big)[descriptor::COVERAGE],
-    );
+    big[SLOTS.size.index()] = 1.0;
+    let (small, big) = (d(&small)[SLOTS.coverage], d(&big)[SLOTS.coverage]);
     assert!(
         (small - 0.06).abs() < 1e-4 && (big - 0.84).abs() < 1e-4,
         "{small} {big}"

@@ -27,8 +27,8 @@
 #![warn(missing_docs)]
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba, Rng,
-    Species, View,
+    export_species, Bounds, Declared, Descriptor, DrawList, FitnessInfo, Gene, GeneInfo, Genes,
+    Manifest, Phenotype, Rgba, Rng, Species, Term, View,
 };
 
 pub mod lexicon;
@@ -63,87 +63,100 @@ const REVEAL_PER_LETTER: f32 = 0.015;
 /// The random factor on each word's delay lies in `1 ± REVEAL_JITTER`.
 const REVEAL_JITTER: f32 = 0.3;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// Every gene, fitness term and behaviour descriptor of the species, by
+/// name: each is declared once, in [`SLOTS`], and the manifest lists them
+/// in that order, so a handle is its slot.
+pub struct Slots {
     /// Statement, question or exclamation.
-    pub const KIND: usize = 0;
+    pub kind: Gene<usize>,
     /// Past, present or future.
-    pub const TENSE: usize = 1;
+    pub tense: Gene<usize>,
     /// Simple, progressive or perfect.
-    pub const ASPECT: usize = 2;
+    pub aspect: Gene<usize>,
     /// Affirmative or negative main clause.
-    pub const NEGATION: usize = 3;
+    pub negation: Gene<bool>,
     /// Time adverb (none or one matching the tense).
-    pub const TIME: usize = 4;
+    pub time: Gene<f32>,
     /// Subject: pronoun, name or noun phrase.
-    pub const SUBJECT_FORM: usize = 5;
+    pub subject_form: Gene<usize>,
     /// Subject singular or plural.
-    pub const SUBJECT_NUMBER: usize = 6;
+    pub subject_number: Gene<usize>,
     /// Which pronoun, when the subject is one.
-    pub const PRONOUN: usize = 7;
+    pub pronoun: Gene<f32>,
     /// Which name, when the subject is one.
-    pub const NAME: usize = 8;
+    pub name: Gene<usize>,
     /// The subject's determiner.
-    pub const DETERMINER: usize = 9;
+    pub determiner: Gene<f32>,
     /// Opinion adjective (none or one).
-    pub const OPINION: usize = 10;
+    pub opinion: Gene<f32>,
     /// Size adjective (none or one).
-    pub const SIZE: usize = 11;
+    pub size: Gene<f32>,
     /// Colour adjective (none or one).
-    pub const COLOUR: usize = 12;
+    pub colour: Gene<f32>,
     /// The subject's noun.
-    pub const NOUN: usize = 13;
+    pub noun: Gene<usize>,
     /// The subject's modifier: none, a prepositional phrase or a relative clause.
-    pub const MODIFIER: usize = 14;
+    pub modifier: Gene<usize>,
     /// Preposition of the subject's prepositional phrase.
-    pub const MODIFIER_PREPOSITION: usize = 15;
+    pub modifier_preposition: Gene<usize>,
     /// Noun of the subject's prepositional phrase.
-    pub const MODIFIER_NOUN: usize = 16;
+    pub modifier_noun: Gene<f32>,
     /// Verb of the subject's relative clause.
-    pub const RELATIVE_VERB: usize = 17;
+    pub relative_verb: Gene<usize>,
     /// Intransitive or transitive main verb.
-    pub const FRAME: usize = 18;
+    pub frame: Gene<usize>,
     /// The main verb.
-    pub const VERB: usize = 19;
+    pub verb: Gene<usize>,
     /// Object singular or plural.
-    pub const OBJECT_NUMBER: usize = 20;
+    pub object_number: Gene<usize>,
     /// The object's determiner.
-    pub const OBJECT_DETERMINER: usize = 21;
+    pub object_determiner: Gene<f32>,
     /// The object's adjective (none or one).
-    pub const OBJECT_ADJECTIVE: usize = 22;
+    pub object_adjective: Gene<f32>,
     /// The object's noun.
-    pub const OBJECT_NOUN: usize = 23;
+    pub object_noun: Gene<usize>,
     /// Manner adverb (none or one).
-    pub const ADVERB: usize = 24;
+    pub adverb: Gene<f32>,
     /// Place preposition (none or one).
-    pub const PLACE: usize = 25;
+    pub place: Gene<f32>,
     /// The place's determiner.
-    pub const PLACE_DETERMINER: usize = 26;
+    pub place_determiner: Gene<usize>,
     /// The place's noun.
-    pub const PLACE_NOUN: usize = 27;
+    pub place_noun: Gene<usize>,
     /// Conjunction of a second clause (none or one).
-    pub const CONJUNCTION: usize = 28;
+    pub conjunction: Gene<f32>,
     /// Second clause's subject: pronoun or noun phrase.
-    pub const CLAUSE_SUBJECT: usize = 29;
+    pub clause_subject: Gene<usize>,
     /// Second clause's subject singular or plural.
-    pub const CLAUSE_NUMBER: usize = 30;
+    pub clause_number: Gene<usize>,
     /// Second clause's pronoun or noun.
-    pub const CLAUSE_NOUN: usize = 31;
+    pub clause_noun: Gene<f32>,
     /// Second clause's determiner.
-    pub const CLAUSE_DETERMINER: usize = 32;
+    pub clause_determiner: Gene<f32>,
     /// Second clause's aspect.
-    pub const CLAUSE_ASPECT: usize = 33;
+    pub clause_aspect: Gene<usize>,
     /// Second clause's verb: intransitive or transitive.
-    pub const CLAUSE_FRAME: usize = 34;
+    pub clause_frame: Gene<usize>,
     /// Second clause's verb.
-    pub const CLAUSE_VERB: usize = 35;
+    pub clause_verb: Gene<usize>,
     /// Second clause's object singular or plural.
-    pub const CLAUSE_OBJECT_NUMBER: usize = 36;
+    pub clause_object_number: Gene<usize>,
     /// Second clause's object noun.
-    pub const CLAUSE_OBJECT_NOUN: usize = 37;
-    /// Number of genes.
-    pub const COUNT: usize = 38;
+    pub clause_object_noun: Gene<usize>,
+    /// The length reward.
+    pub length: Term,
+    /// Descriptor `tense`: the main clause's tense (named apart from the
+    /// tense gene).
+    pub main_tense: Descriptor,
+    /// Descriptor `description`: share of the describing words the grammar
+    /// allows.
+    pub description: Descriptor,
+    /// Descriptor `clauses`: number of clauses.
+    pub clauses: Descriptor,
 }
+
+/// Number of genes.
+pub const GENES: usize = 38;
 
 /// The sentence kinds, in the order of the kind gene's choices.
 const KINDS: [Kind; 3] = [Kind::Statement, Kind::Question, Kind::Exclamation];
@@ -162,8 +175,8 @@ const FRAMES: [&str; 2] = ["intransitive", "transitive"];
 // which list), so the lists must be as long as each other.
 const _: () = assert!(lexicon::INTRANSITIVE.len() == lexicon::TRANSITIVE.len());
 
-/// The gene table, in genome order (see [`gene`]): the one place each
-/// gene's meaning and range is written.
+/// The declarations, in genome (and slot) order: the one place each
+/// gene's meaning and range is written (see [`Slots`]).
 ///
 /// Genes that pick from one fixed list are choices labelled with that
 /// list's words. Two kinds of gene are not, because no declared kind says
@@ -174,7 +187,7 @@ const _: () = assert!(lexicon::INTRANSITIVE.len() == lexicon::TRANSITIVE.len());
 /// - picks from a list that depends on other genes (a pronoun from the
 ///   singular or the plural ones, a determiner for the noun's number): the
 ///   value is a position along whichever list applies.
-pub fn gene_table() -> Vec<GeneInfo> {
+pub static SLOTS: Declared<Slots> = Declared::new(|d| {
     use lexicon as lx;
     let nouns = |list: &[lexicon::Noun]| list.iter().map(|n| n.singular).collect::<Vec<_>>();
     let verbs = |list: &[lexicon::Verb]| list.iter().map(|v| v.base).collect::<Vec<_>>();
@@ -192,112 +205,210 @@ pub fn gene_table() -> Vec<GeneInfo> {
     let prepositions: Vec<&str> = lx::MODIFIER_PREPOSITIONS.iter().map(|p| p.0).collect();
     let choice = GeneInfo::choice;
     let share = |id: &str, label: &str| GeneInfo::real(id, label, 0.0, 1.0);
-    vec![
-        choice("kind", "Kind", &["statement", "question", "exclamation"])
-            .doc("Ends with a full stop, a question mark (and inverts) or an exclamation mark"),
-        choice("tense", "Tense", &["past", "present", "future"])
-            .doc("When the main clause happens"),
-        choice("aspect", "Aspect", &ASPECT_NAMES)
-            .doc("Simple (sings), progressive (is singing) or perfect (has sung)"),
-        GeneInfo::toggle("negation", "Negation").doc("A negative main clause (does not sing)"),
-        share("time", "Time adverb")
-            .doc("Lower half none, upper half an adverb matching the tense (yesterday, now, soon)"),
-        choice(
-            "subject-form",
-            "Subject form",
-            &["pronoun", "name", "noun phrase", "noun phrase"],
-        )
-        .doc("What the subject is (a noun phrase half the time)"),
-        choice("subject-number", "Subject number", &NUMBERS)
-            .doc("Number of a pronoun or noun phrase subject"),
-        share("pronoun", "Pronoun").doc(
-            "Which pronoun, when the subject is one: a position along I, you, he, she, it, or \
-             along we, you, they when plural",
+    Slots {
+        kind: d.gene(
+            choice("kind", "Kind", &["statement", "question", "exclamation"])
+                .doc("Ends with a full stop, a question mark (and inverts) or an exclamation mark")
         ),
-        choice("name", "Name", lx::NAMES).doc("Which name, when the subject is one"),
-        share("determiner", "Determiner").doc(
-            "The subject's determiner: a position along the singular ones (the, a, this...) or \
-             the plural ones (the, some, these...)",
+        tense: d.gene(
+            choice("tense", "Tense", &["past", "present", "future"])
+                .doc("When the main clause happens")
         ),
-        share("opinion", "Opinion adjective")
-            .doc("Lower half none, upper half an opinion adjective (clever, strange)"),
-        share("size", "Size adjective")
-            .doc("Lower half none, upper half a size adjective (tiny, enormous)"),
-        share("colour", "Colour adjective")
-            .doc("Lower half none, upper half a colour (red, silver)"),
-        choice("noun", "Noun", &nouns(lx::CREATURES)).doc("The subject's noun"),
-        choice(
-            "modifier",
-            "Modifier",
-            &["none", "phrase", "relative clause"],
-        )
-        .doc("What follows the subject's noun: a phrase (with a kite) or a clause (that sings)"),
-        choice(
-            "modifier-preposition",
-            "Modifier preposition",
-            &prepositions,
-        )
-        .doc(
-            "Preposition of the subject's phrase (with and without take a thing, the rest a place)",
+        aspect: d.gene(
+            choice("aspect", "Aspect", &ASPECT_NAMES)
+                .doc("Simple (sings), progressive (is singing) or perfect (has sung)")
         ),
-        share("modifier-noun", "Modifier noun").doc(
-            "Noun of the subject's phrase: a position along the things or the places, as the \
-             preposition wants",
+        negation: d.gene(
+            GeneInfo::toggle("negation", "Negation").doc("A negative main clause (does not sing)")
         ),
-        choice("relative-verb", "Relative verb", &verbs(lx::INTRANSITIVE))
-            .doc("Verb of the subject's relative clause (the next one if it is the main verb)"),
-        choice("frame", "Verb frame", &FRAMES)
-            .doc("Whether the main verb takes an object (sleeps, chases a kite)"),
-        choice("verb", "Verb", &paired).doc(
-            "The main verb: the first of the pair when intransitive, the second when transitive",
+        time: d.gene(
+            share("time", "Time adverb")
+                .doc("Lower half none, upper half an adverb matching the tense (yesterday, now, soon)")
         ),
-        choice("object-number", "Object number", &NUMBERS).doc("Number of the object"),
-        share("object-determiner", "Object determiner")
-            .doc("The object's determiner: a position along the ones for its number"),
-        share("object-adjective", "Object adjective")
-            .doc("Lower half none, upper half an adjective for the object (old, shiny)"),
-        choice("object-noun", "Object noun", &nouns(lx::THINGS)).doc("The object's noun"),
-        share("adverb", "Adverb").doc("Lower half none, upper half a manner adverb (quietly)"),
-        share("place", "Place")
-            .doc("Lower half none, upper half a place preposition (in, under, beyond...)"),
-        choice("place-determiner", "Place determiner", &determiners).doc("The place's determiner"),
-        choice("place-noun", "Place noun", &nouns(lx::PLACES)).doc("The place"),
-        share("conjunction", "Conjunction").doc(
-            "Lower half none, upper half a second clause (and, but, because, while...); a \
-             question or a present perfect swaps one that does not fit for one that does",
+        subject_form: d.gene(
+            choice(
+                "subject-form",
+                "Subject form",
+                &["pronoun", "name", "noun phrase", "noun phrase"],
+            )
+            .doc("What the subject is (a noun phrase half the time)")
         ),
-        choice(
-            "clause-subject",
-            "Clause subject",
-            &["pronoun", "noun phrase"],
-        )
-        .doc("Second clause's subject"),
-        choice("clause-number", "Clause number", &NUMBERS)
-            .doc("Number of the second clause's subject"),
-        share("clause-noun", "Clause noun").doc(
-            "Second clause's subject word: a position along the pronouns of its number, or the \
-             creatures",
+        subject_number: d.gene(
+            choice("subject-number", "Subject number", &NUMBERS)
+                .doc("Number of a pronoun or noun phrase subject")
         ),
-        share("clause-determiner", "Clause determiner")
-            .doc("Second clause's determiner: a position along the ones for its number"),
-        choice("clause-aspect", "Clause aspect", &ASPECT_NAMES)
-            .doc("Second clause's aspect (time clauses stay simple)"),
-        choice("clause-frame", "Clause frame", &FRAMES)
-            .doc("Whether the second clause's verb takes an object"),
-        choice("clause-verb", "Clause verb", &paired).doc(
-            "Second clause's verb: the first of the pair when intransitive, the second when \
-             transitive",
+        pronoun: d.gene(
+            share("pronoun", "Pronoun").doc(
+                "Which pronoun, when the subject is one: a position along I, you, he, she, it, or \
+                 along we, you, they when plural",
+            )
         ),
-        choice("clause-object-number", "Clause object number", &NUMBERS)
-            .doc("Number of the second clause's object"),
-        choice(
-            "clause-object-noun",
-            "Clause object noun",
-            &nouns(lx::THINGS),
-        )
-        .doc("Second clause's object noun"),
-    ]
-}
+        name: d.gene(
+            choice("name", "Name", lx::NAMES).doc("Which name, when the subject is one")
+        ),
+        determiner: d.gene(
+            share("determiner", "Determiner").doc(
+                "The subject's determiner: a position along the singular ones (the, a, this...) or \
+                 the plural ones (the, some, these...)",
+            )
+        ),
+        opinion: d.gene(
+            share("opinion", "Opinion adjective")
+                .doc("Lower half none, upper half an opinion adjective (clever, strange)")
+        ),
+        size: d.gene(
+            share("size", "Size adjective")
+                .doc("Lower half none, upper half a size adjective (tiny, enormous)")
+        ),
+        colour: d.gene(
+            share("colour", "Colour adjective")
+                .doc("Lower half none, upper half a colour (red, silver)")
+        ),
+        noun: d.gene(
+            choice("noun", "Noun", &nouns(lx::CREATURES)).doc("The subject's noun")
+        ),
+        modifier: d.gene(
+            choice(
+                "modifier",
+                "Modifier",
+                &["none", "phrase", "relative clause"],
+            )
+            .doc("What follows the subject's noun: a phrase (with a kite) or a clause (that sings)")
+        ),
+        modifier_preposition: d.gene(
+            choice(
+                "modifier-preposition",
+                "Modifier preposition",
+                &prepositions,
+            )
+            .doc(
+                "Preposition of the subject's phrase (with and without take a thing, the rest a place)",
+            )
+        ),
+        modifier_noun: d.gene(
+            share("modifier-noun", "Modifier noun").doc(
+                "Noun of the subject's phrase: a position along the things or the places, as the \
+                 preposition wants",
+            )
+        ),
+        relative_verb: d.gene(
+            choice("relative-verb", "Relative verb", &verbs(lx::INTRANSITIVE))
+                .doc("Verb of the subject's relative clause (the next one if it is the main verb)")
+        ),
+        frame: d.gene(
+            choice("frame", "Verb frame", &FRAMES)
+                .doc("Whether the main verb takes an object (sleeps, chases a kite)")
+        ),
+        verb: d.gene(
+            choice("verb", "Verb", &paired).doc(
+                "The main verb: the first of the pair when intransitive, the second when transitive",
+            )
+        ),
+        object_number: d.gene(
+            choice("object-number", "Object number", &NUMBERS).doc("Number of the object")
+        ),
+        object_determiner: d.gene(
+            share("object-determiner", "Object determiner")
+                .doc("The object's determiner: a position along the ones for its number")
+        ),
+        object_adjective: d.gene(
+            share("object-adjective", "Object adjective")
+                .doc("Lower half none, upper half an adjective for the object (old, shiny)")
+        ),
+        object_noun: d.gene(
+            choice("object-noun", "Object noun", &nouns(lx::THINGS)).doc("The object's noun")
+        ),
+        adverb: d.gene(
+            share("adverb", "Adverb").doc("Lower half none, upper half a manner adverb (quietly)")
+        ),
+        place: d.gene(
+            share("place", "Place")
+                .doc("Lower half none, upper half a place preposition (in, under, beyond...)")
+        ),
+        place_determiner: d.gene(
+            choice("place-determiner", "Place determiner", &determiners).doc("The place's determiner")
+        ),
+        place_noun: d.gene(
+            choice("place-noun", "Place noun", &nouns(lx::PLACES)).doc("The place")
+        ),
+        conjunction: d.gene(
+            share("conjunction", "Conjunction").doc(
+                "Lower half none, upper half a second clause (and, but, because, while...); a \
+                 question or a present perfect swaps one that does not fit for one that does",
+            )
+        ),
+        clause_subject: d.gene(
+            choice(
+                "clause-subject",
+                "Clause subject",
+                &["pronoun", "noun phrase"],
+            )
+            .doc("Second clause's subject")
+        ),
+        clause_number: d.gene(
+            choice("clause-number", "Clause number", &NUMBERS)
+                .doc("Number of the second clause's subject")
+        ),
+        clause_noun: d.gene(
+            share("clause-noun", "Clause noun").doc(
+                "Second clause's subject word: a position along the pronouns of its number, or the \
+                 creatures",
+            )
+        ),
+        clause_determiner: d.gene(
+            share("clause-determiner", "Clause determiner")
+                .doc("Second clause's determiner: a position along the ones for its number")
+        ),
+        clause_aspect: d.gene(
+            choice("clause-aspect", "Clause aspect", &ASPECT_NAMES)
+                .doc("Second clause's aspect (time clauses stay simple)")
+        ),
+        clause_frame: d.gene(
+            choice("clause-frame", "Clause frame", &FRAMES)
+                .doc("Whether the second clause's verb takes an object")
+        ),
+        clause_verb: d.gene(
+            choice("clause-verb", "Clause verb", &paired).doc(
+                "Second clause's verb: the first of the pair when intransitive, the second when \
+                 transitive",
+            )
+        ),
+        clause_object_number: d.gene(
+            choice("clause-object-number", "Clause object number", &NUMBERS)
+                .doc("Number of the second clause's object")
+        ),
+        clause_object_noun: d.gene(
+            choice(
+                "clause-object-noun",
+                "Clause object noun",
+                &nouns(lx::THINGS),
+            )
+            .doc("Second clause's object noun")
+        ),
+        length: d.term(FitnessInfo::reward(
+            "length",
+            "Length",
+            1.0,
+            "Words in the sentence over 29, the most this grammar makes (2 words 0.07, 29 words 1)",
+        )),
+        main_tense: d.descriptor(
+            "tense",
+            "Tense",
+            "When the main clause happens: 0 past, 0.5 present, 1 future",
+        ),
+        description: d.descriptor(
+            "description",
+            "Description",
+            "Adjectives and adverbs over the most the grammar allows (6): 0 bare, 1 every one",
+        ),
+        clauses: d.descriptor(
+            "clauses",
+            "Clauses",
+            "Clauses beyond the main one: 0 a simple sentence, 0.5 one more (a relative or a \
+             second clause), 1 both",
+        ),
+    }
+});
 
 /// Statement, question or exclamation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -481,10 +592,10 @@ pub fn starts_with_vowel_sound(word: &str) -> bool {
     w.starts_with(['a', 'e', 'i', 'o', 'u'])
 }
 
-/// Gene `i` (declared as a real number from 0 to 1) as an item of `list`,
+/// The gene (declared as a real number from 0 to 1) as an item of `list`,
 /// or `None` over the lower [`NONE_SHARE`] of its range.
-fn optional<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> Option<T> {
-    let u = genes.unit(i);
+fn optional<T: Copy>(genes: &Genes<'_>, gene: Gene<f32>, list: &[T]) -> Option<T> {
+    let u = genes.get_unit(gene);
     if u < NONE_SHARE || list.is_empty() {
         return None;
     }
@@ -492,18 +603,18 @@ fn optional<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> Option<T> {
     list.get(k.min(list.len() - 1)).copied()
 }
 
-/// Choice gene `i` as an item of `list`, the list its choices were
+/// A choice gene as an item of `list`, the list its choices were
 /// declared from (never empty: the lexicon's lists are consts).
-fn pick<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> T {
-    list[genes.choice(i).min(list.len() - 1)]
+fn pick<T: Copy>(genes: &Genes<'_>, gene: Gene<usize>, list: &[T]) -> T {
+    list[genes.get(gene).min(list.len() - 1)]
 }
 
-/// Gene `i` (declared as a real number from 0 to 1) as an item of `list`,
+/// The gene (declared as a real number from 0 to 1) as an item of `list`,
 /// each item an equal share: for genes whose list depends on other genes,
 /// which no single declared choice can name.
-fn share<T: Copy>(genes: &Genes<'_>, i: usize, list: &[T]) -> T {
+fn share<T: Copy>(genes: &Genes<'_>, gene: Gene<f32>, list: &[T]) -> T {
     let n = list.len();
-    let k = (genes.unit(i) * n as f32).floor() as usize;
+    let k = (genes.get_unit(gene) * n as f32).floor() as usize;
     list[k.min(n - 1)]
 }
 
@@ -633,13 +744,13 @@ impl Composer {
 
 /// A determiner token for a noun of this number, from gene `i` (a share
 /// of the singular or the plural determiners).
-fn determiner(genes: &Genes<'_>, i: usize, plural: bool) -> Token {
+fn determiner(genes: &Genes<'_>, gene: Gene<f32>, plural: bool) -> Token {
     let list = if plural {
         lexicon::PLURAL_DETERMINERS
     } else {
         lexicon::SINGULAR_DETERMINERS
     };
-    determiner_token(share(genes, i, list))
+    determiner_token(share(genes, gene, list))
 }
 
 /// The token of a determiner (the article's `a` or `an` is settled later,
@@ -656,12 +767,12 @@ fn determiner_token(text: &'static str) -> Token {
 /// Composes the sentence the genes describe. Everything comes from the
 /// genes: the same genes always give the same sentence.
 pub fn compose(genes: &Genes<'_>) -> Sentence {
-    let kind = pick(genes, gene::KIND, &KINDS);
-    let tense = pick(genes, gene::TENSE, &TENSES);
-    let aspect = pick(genes, gene::ASPECT, &ASPECTS);
-    let negated = genes.toggle(gene::NEGATION);
+    let kind = pick(genes, SLOTS.kind, &KINDS);
+    let tense = pick(genes, SLOTS.tense, &TENSES);
+    let aspect = pick(genes, SLOTS.aspect, &ASPECTS);
+    let negated = genes.get(SLOTS.negation);
     let inverted = kind == Kind::Question;
-    let time = optional(genes, gene::TIME, lexicon::time_adverbs(tense));
+    let time = optional(genes, SLOTS.time, lexicon::time_adverbs(tense));
 
     let mut c = Composer {
         tokens: Vec::with_capacity(40),
@@ -676,14 +787,14 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
     }
 
     // The main clause's subject and verb.
-    let verb_frame = genes.choice(gene::FRAME);
+    let verb_frame = genes.get(SLOTS.frame);
     let verb = if verb_frame == 0 {
-        pick(genes, gene::VERB, lexicon::INTRANSITIVE)
+        pick(genes, SLOTS.verb, lexicon::INTRANSITIVE)
     } else {
-        pick(genes, gene::VERB, lexicon::TRANSITIVE)
+        pick(genes, SLOTS.verb, lexicon::TRANSITIVE)
     };
-    let plural = genes.choice(gene::SUBJECT_NUMBER) == 1;
-    let form = genes.choice(gene::SUBJECT_FORM);
+    let plural = genes.get(SLOTS.subject_number) == 1;
+    let form = genes.get(SLOTS.subject_form);
     let subject = match form {
         0 => {
             let list = if plural {
@@ -691,10 +802,10 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
             } else {
                 lexicon::SINGULAR_PRONOUNS
             };
-            let (text, agr) = share(genes, gene::PRONOUN, list);
+            let (text, agr) = share(genes, SLOTS.pronoun, list);
             Subject::Pronoun(text, agr)
         }
-        1 => Subject::Name(pick(genes, gene::NAME, lexicon::NAMES)),
+        1 => Subject::Name(pick(genes, SLOTS.name, lexicon::NAMES)),
         _ => Subject::Phrase(plural),
     };
     let agr = subject.agreement();
@@ -709,36 +820,36 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
         Subject::Pronoun(text, agr) => c.push(text, Tag::Pronoun(agr)),
         Subject::Name(text) => c.push(text, Tag::Name),
         Subject::Phrase(plural) => {
-            let det = determiner(genes, gene::DETERMINER, plural);
+            let det = determiner(genes, SLOTS.determiner, plural);
             let adjectives: Vec<&'static str> = [
-                optional(genes, gene::OPINION, lexicon::OPINION),
-                optional(genes, gene::SIZE, lexicon::SIZE),
-                optional(genes, gene::COLOUR, lexicon::COLOUR),
+                optional(genes, SLOTS.opinion, lexicon::OPINION),
+                optional(genes, SLOTS.size, lexicon::SIZE),
+                optional(genes, SLOTS.colour, lexicon::COLOUR),
             ]
             .into_iter()
             .flatten()
             .collect();
-            let noun = pick(genes, gene::NOUN, lexicon::CREATURES);
+            let noun = pick(genes, SLOTS.noun, lexicon::CREATURES);
             let head = c.noun_phrase(det, &adjectives, noun, plural);
-            match genes.choice(gene::MODIFIER) {
+            match genes.get(SLOTS.modifier) {
                 1 => {
                     // "with a kite", "from the harbour": companions take an
                     // article, places "the".
                     let (prep, companion) = pick(
                         genes,
-                        gene::MODIFIER_PREPOSITION,
+                        SLOTS.modifier_preposition,
                         lexicon::MODIFIER_PREPOSITIONS,
                     );
                     c.push(prep, Tag::Preposition);
                     if companion {
-                        let noun = share(genes, gene::MODIFIER_NOUN, lexicon::THINGS);
+                        let noun = share(genes, SLOTS.modifier_noun, lexicon::THINGS);
                         let article = Token {
                             text: lexicon::ARTICLE,
                             tag: Tag::Article,
                         };
                         c.noun_phrase(article, &[], noun, false);
                     } else {
-                        let noun = share(genes, gene::MODIFIER_NOUN, lexicon::PLACES);
+                        let noun = share(genes, SLOTS.modifier_noun, lexicon::PLACES);
                         let the = Token {
                             text: "the",
                             tag: Tag::Determiner,
@@ -751,7 +862,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
                     c.push("that", Tag::Relative);
                     // Never the main verb itself ("the owls that sing sing").
                     let list = lexicon::INTRANSITIVE;
-                    let mut k = genes.choice(gene::RELATIVE_VERB).min(list.len() - 1);
+                    let mut k = genes.get(SLOTS.relative_verb).min(list.len() - 1);
                     if list[k].base == verb.base {
                         k = (k + 1) % list.len();
                     }
@@ -801,23 +912,23 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
 
     // The rest of the verb phrase.
     if verb_frame == 1 {
-        let plural = genes.choice(gene::OBJECT_NUMBER) == 1;
-        let det = determiner(genes, gene::OBJECT_DETERMINER, plural);
-        let adjective = optional(genes, gene::OBJECT_ADJECTIVE, lexicon::OBJECT_ADJECTIVES);
-        let noun = pick(genes, gene::OBJECT_NOUN, lexicon::THINGS);
+        let plural = genes.get(SLOTS.object_number) == 1;
+        let det = determiner(genes, SLOTS.object_determiner, plural);
+        let adjective = optional(genes, SLOTS.object_adjective, lexicon::OBJECT_ADJECTIVES);
+        let noun = pick(genes, SLOTS.object_noun, lexicon::THINGS);
         c.noun_phrase(det, adjective.as_slice(), noun, plural);
     }
-    if let Some(adverb) = optional(genes, gene::ADVERB, lexicon::MANNER) {
+    if let Some(adverb) = optional(genes, SLOTS.adverb, lexicon::MANNER) {
         c.push(adverb, Tag::Adverb);
     }
-    if let Some(prep) = optional(genes, gene::PLACE, lexicon::PLACE_PREPOSITIONS) {
+    if let Some(prep) = optional(genes, SLOTS.place, lexicon::PLACE_PREPOSITIONS) {
         c.push(prep, Tag::Preposition);
         let det = determiner_token(pick(
             genes,
-            gene::PLACE_DETERMINER,
+            SLOTS.place_determiner,
             lexicon::SINGULAR_DETERMINERS,
         ));
-        let noun = pick(genes, gene::PLACE_NOUN, lexicon::PLACES);
+        let noun = pick(genes, SLOTS.place_noun, lexicon::PLACES);
         c.noun_phrase(det, &[], noun, false);
     }
     if let (Some(t), true) = (time, inverted) {
@@ -825,7 +936,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
     }
 
     // A second clause.
-    if let Some(conj) = optional(genes, gene::CONJUNCTION, lexicon::CONJUNCTIONS) {
+    if let Some(conj) = optional(genes, SLOTS.conjunction, lexicon::CONJUNCTIONS) {
         // A question cannot be coordinated with a statement: it takes a
         // subordinate clause instead ("Did the fox sleep because...?"). And
         // "has sung when the owl sleeps" mixes a finished present with a
@@ -838,10 +949,10 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
         };
         let conj = match conj {
             lexicon::Conjunction::Coordinating(_) if inverted => {
-                lexicon::Conjunction::Subordinating(share(genes, gene::CONJUNCTION, allowed))
+                lexicon::Conjunction::Subordinating(share(genes, SLOTS.conjunction, allowed))
             }
             lexicon::Conjunction::Subordinating((_, true)) if present_perfect => {
-                lexicon::Conjunction::Subordinating(share(genes, gene::CONJUNCTION, allowed))
+                lexicon::Conjunction::Subordinating(share(genes, SLOTS.conjunction, allowed))
             }
             _ => conj,
         };
@@ -868,26 +979,26 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
                 }
             }
         };
-        let plural = genes.choice(gene::CLAUSE_NUMBER) == 1;
-        let (head, agr) = if genes.choice(gene::CLAUSE_SUBJECT) == 0 {
+        let plural = genes.get(SLOTS.clause_number) == 1;
+        let (head, agr) = if genes.get(SLOTS.clause_subject) == 0 {
             let list = if plural {
                 lexicon::PLURAL_PRONOUNS
             } else {
                 lexicon::SINGULAR_PRONOUNS
             };
-            let (text, agr) = share(genes, gene::CLAUSE_NOUN, list);
+            let (text, agr) = share(genes, SLOTS.clause_noun, list);
             (c.push(text, Tag::Pronoun(agr)), agr)
         } else {
-            let det = determiner(genes, gene::CLAUSE_DETERMINER, plural);
-            let noun = share(genes, gene::CLAUSE_NOUN, lexicon::CREATURES);
+            let det = determiner(genes, SLOTS.clause_determiner, plural);
+            let noun = share(genes, SLOTS.clause_noun, lexicon::CREATURES);
             let head = c.noun_phrase(det, &[], noun, plural);
             (head, Agreement { person: 3, plural })
         };
-        let transitive = genes.choice(gene::CLAUSE_FRAME) == 1;
+        let transitive = genes.get(SLOTS.clause_frame) == 1;
         let verb = if transitive {
-            pick(genes, gene::CLAUSE_VERB, lexicon::TRANSITIVE)
+            pick(genes, SLOTS.clause_verb, lexicon::TRANSITIVE)
         } else {
-            pick(genes, gene::CLAUSE_VERB, lexicon::INTRANSITIVE)
+            pick(genes, SLOTS.clause_verb, lexicon::INTRANSITIVE)
         };
         let finite = c.tokens.len();
         let words = verb_chain(verb, agr, clause_tense, clause_aspect, false, false);
@@ -904,8 +1015,8 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
             verb,
         });
         if transitive {
-            let plural = genes.choice(gene::CLAUSE_OBJECT_NUMBER) == 1;
-            let noun = pick(genes, gene::CLAUSE_OBJECT_NOUN, lexicon::THINGS);
+            let plural = genes.get(SLOTS.clause_object_number) == 1;
+            let noun = pick(genes, SLOTS.clause_object_noun, lexicon::THINGS);
             let the = Token {
                 text: "the",
                 tag: Tag::Determiner,
@@ -930,7 +1041,7 @@ pub fn compose(genes: &Genes<'_>) -> Sentence {
 
 /// The second clause's aspect gene.
 fn pick_aspect(genes: &Genes<'_>) -> Aspect {
-    pick(genes, gene::CLAUSE_ASPECT, &ASPECTS)
+    pick(genes, SLOTS.clause_aspect, &ASPECTS)
 }
 
 /// The main clause's subject before it is written out.
@@ -951,23 +1062,17 @@ impl Subject {
     }
 }
 
-/// The behaviour descriptors' slots, in the order the manifest declares them.
-///
-/// The sentence is the behaviour (the typing rhythm is only how it is
-/// shown), so these describe the whole sentence, whatever has appeared so
-/// far: when it happens, how richly it describes, and how it is built, the
-/// differences a reader notices first. None is its length, which the
-/// fitness already rewards.
-pub mod descriptor {
-    /// The main clause's tense.
-    pub const TENSE: usize = 0;
-    /// Share of the describing words the grammar allows.
-    pub const DESCRIPTION: usize = 1;
-    /// Number of clauses.
-    pub const CLAUSES: usize = 2;
-    /// Number of descriptors.
-    pub const COUNT: usize = 3;
-}
+// The behaviour descriptors ([`Slots::main_tense`], `description` and
+// `clauses`).
+//
+// The sentence is the behaviour (the typing rhythm is only how it is
+// shown), so these describe the whole sentence, whatever has appeared so
+// far: when it happens, how richly it describes, and how it is built, the
+// differences a reader notices first. None is its length, which the
+// fitness already rewards.
+
+/// Number of behaviour descriptors.
+pub const DESCRIPTORS: usize = 3;
 
 /// The most describing words (adjectives and adverbs) a sentence can have:
 /// opinion, size and colour adjectives on the subject, one on the object, a
@@ -982,7 +1087,7 @@ pub const MAX_CLAUSES: usize = 3;
 /// (past 0, present 0.5, future 1), its adjectives and adverbs over
 /// [`MAX_DESCRIBING`], and its clauses beyond the first over the most
 /// there can be beyond it (0 simple, 1 a relative and a second clause).
-pub fn describe(sentence: &Sentence) -> [f32; descriptor::COUNT] {
+pub fn describe(sentence: &Sentence) -> [f32; DESCRIPTORS] {
     let tense = match sentence.clauses.first().map(|c| c.tense) {
         Some(Tense::Past) => 0.0,
         Some(Tense::Present) | None => 0.5,
@@ -994,12 +1099,12 @@ pub fn describe(sentence: &Sentence) -> [f32; descriptor::COUNT] {
         .filter(|t| matches!(t.tag, Tag::Adjective | Tag::Adverb))
         .count();
     let clauses = sentence.clauses.len().saturating_sub(1);
-    [
-        tense,
-        describing as f32 / MAX_DESCRIBING as f32,
-        clauses as f32 / (MAX_CLAUSES - 1) as f32,
-    ]
-    .map(|d| d.clamp(0.0, 1.0))
+    let s = &*SLOTS;
+    let mut out = [0.0; DESCRIPTORS];
+    out[s.main_tense] = tense;
+    out[s.description] = describing as f32 / MAX_DESCRIBING as f32;
+    out[s.clauses] = clauses as f32 / (MAX_CLAUSES - 1) as f32;
+    out.map(|d| d.clamp(0.0, 1.0))
 }
 
 /// The sentences species.
@@ -1018,8 +1123,8 @@ pub struct SentencePhenotype {
     shown: usize,
     time: f32,
     length: f32,
-    /// The behaviour descriptors (see [`descriptor`]), computed once at build.
-    descriptors: [f32; descriptor::COUNT],
+    /// The behaviour descriptors, in slot order, computed once at build.
+    descriptors: [f32; DESCRIPTORS],
 }
 
 impl SentencePhenotype {
@@ -1100,8 +1205,9 @@ impl Species for Sentences {
     type Phenotype = SentencePhenotype;
 
     fn manifest() -> Manifest {
-        Manifest::new("sentences", "Sentences", "1.0.0").explanation(
-            "Random English sentences that are always grammatical: the only behavior objects \
+        Manifest::new("sentences", "Sentences", "1.0.0")
+            .explanation(
+                "Random English sentences that are always grammatical: the only behavior objects \
              made of words instead of pictures. The genes choose the structure and every word: \
              statement, question or exclamation; past, present or future; simple, progressive \
              (is singing) or perfect (has sung); negative or not; a time adverb that fits the \
@@ -1117,32 +1223,10 @@ impl Species for Sentences {
              seed only sets the typing rhythm with which its words appear. The length fitness \
              rewards longer, more elaborate sentences: the number of words over the most this \
              grammar can make (29), so two-word sentences score 0.07 and the longest 1.",
-        )
-        .genes(gene_table())
-        .fitness(FitnessInfo::reward(
-            "length",
-            "Length",
-            1.0,
-            "Words in the sentence over 29, the most this grammar makes (2 words 0.07, 29 words 1)",
-        ))
-        .descriptor(
-            "tense",
-            "Tense",
-            "When the main clause happens: 0 past, 0.5 present, 1 future",
-        )
-        .descriptor(
-            "description",
-            "Description",
-            "Adjectives and adverbs over the most the grammar allows (6): 0 bare, 1 every one",
-        )
-        .descriptor(
-            "clauses",
-            "Clauses",
-            "Clauses beyond the main one: 0 a simple sentence, 0.5 one more (a relative or a \
-             second clause), 1 both",
-        )
-        .duration(1.0)
-        .view(View::text(BOUNDS))
+            )
+            .declare(&SLOTS)
+            .duration(1.0)
+            .view(View::text(BOUNDS))
     }
 
     fn build(genes: &Genes<'_>, seed: u64) -> Result<SentencePhenotype, String> {
@@ -1164,15 +1248,12 @@ impl Phenotype for SentencePhenotype {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let Some(t) = terms.first_mut() {
-            *t = self.length;
-        }
+        terms[SLOTS.length] = self.length;
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (o, d) in out.iter_mut().zip(self.descriptors) {
-            *o = d;
-        }
+        // Already in slot order (see `describe`).
+        out.copy_from_slice(&self.descriptors);
     }
 }
 

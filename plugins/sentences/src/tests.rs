@@ -23,36 +23,35 @@ const NONE: f32 = 0.25;
 /// The plainest genome: a present simple statement, every option off,
 /// subject the pronoun `she`, verb `sleep`.
 fn plain() -> Vec<f32> {
-    let mut g = vec![0.0; gene::COUNT];
-    g[gene::KIND] = choose(0, 3);
-    g[gene::TENSE] = choose(1, 3);
-    g[gene::ASPECT] = choose(0, 3);
-    g[gene::NEGATION] = choose(0, 2);
-    g[gene::SUBJECT_FORM] = choose(0, 4);
-    g[gene::SUBJECT_NUMBER] = choose(0, 2);
-    g[gene::PRONOUN] = choose(3, 5);
-    g[gene::FRAME] = choose(0, 2);
-    g[gene::VERB] = choose(0, lexicon::INTRANSITIVE.len());
+    let mut g = vec![0.0; GENES];
+    g[SLOTS.kind.index()] = choose(0, 3);
+    g[SLOTS.tense.index()] = choose(1, 3);
+    g[SLOTS.aspect.index()] = choose(0, 3);
+    g[SLOTS.negation.index()] = choose(0, 2);
+    g[SLOTS.subject_form.index()] = choose(0, 4);
+    g[SLOTS.subject_number.index()] = choose(0, 2);
+    g[SLOTS.pronoun.index()] = choose(3, 5);
+    g[SLOTS.frame.index()] = choose(0, 2);
+    g[SLOTS.verb.index()] = choose(0, lexicon::INTRANSITIVE.len());
     for i in [
-        gene::TIME,
-        gene::OPINION,
-        gene::SIZE,
-        gene::COLOUR,
-        gene::OBJECT_ADJECTIVE,
-        gene::ADVERB,
-        gene::PLACE,
-        gene::CONJUNCTION,
+        SLOTS.time.index(),
+        SLOTS.opinion.index(),
+        SLOTS.size.index(),
+        SLOTS.colour.index(),
+        SLOTS.object_adjective.index(),
+        SLOTS.adverb.index(),
+        SLOTS.place.index(),
+        SLOTS.conjunction.index(),
     ] {
         g[i] = NONE;
     }
-    g[gene::MODIFIER] = choose(0, 3);
+    g[SLOTS.modifier.index()] = choose(0, 3);
     g
 }
 
 /// The gene table, built once for all the tests' compositions.
 fn table() -> &'static [GeneInfo] {
-    static TABLE: std::sync::OnceLock<Vec<GeneInfo>> = std::sync::OnceLock::new();
-    TABLE.get_or_init(gene_table)
+    SLOTS.declarations().genes()
 }
 
 fn say(genes: &[f32]) -> String {
@@ -69,13 +68,13 @@ fn manifest_is_valid_and_complete() {
     assert_eq!(m.validate(), Ok(()));
     assert_eq!(m.id.as_str(), "sentences");
     assert_eq!(m.view.kind, phenotype_api::ViewKind::TEXT);
-    assert_eq!(m.genes.len(), gene::COUNT);
+    assert_eq!(m.genes.len(), GENES);
     assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
     assert_eq!(
         m.gene_index("clause-object-noun"),
-        Some(gene::CLAUSE_OBJECT_NOUN)
+        Some(SLOTS.clause_object_noun.index())
     );
-    assert_eq!(m.gene_index("place-noun"), Some(gene::PLACE_NOUN));
+    assert_eq!(m.gene_index("place-noun"), Some(SLOTS.place_noun.index()));
     assert_eq!(m.fitness.len(), 1);
     assert_eq!(m.fitness[0].id.as_str(), "length");
     assert_eq!(m.fitness[0].sense.sign(), Some(1.0));
@@ -93,7 +92,7 @@ fn hand_built_genomes_say_exactly_what_they_should() {
     assert_eq!(say(&g), "She sleeps.");
 
     let mut g = plain();
-    g[gene::PRONOUN] = choose(0, 5);
+    g[SLOTS.pronoun.index()] = choose(0, 5);
     for (tense, aspect, expected) in [
         (1, 1, "I am sleeping."),
         (1, 2, "I have slept."),
@@ -102,96 +101,96 @@ fn hand_built_genomes_say_exactly_what_they_should() {
         (2, 1, "I will be sleeping."),
         (2, 2, "I will have slept."),
     ] {
-        g[gene::TENSE] = choose(tense, 3);
-        g[gene::ASPECT] = choose(aspect, 3);
+        g[SLOTS.tense.index()] = choose(tense, 3);
+        g[SLOTS.aspect.index()] = choose(aspect, 3);
         assert_eq!(say(&g), expected);
     }
-    g[gene::PRONOUN] = choose(1, 5);
-    g[gene::TENSE] = choose(0, 3);
-    g[gene::ASPECT] = choose(1, 3);
+    g[SLOTS.pronoun.index()] = choose(1, 5);
+    g[SLOTS.tense.index()] = choose(0, 3);
+    g[SLOTS.aspect.index()] = choose(1, 3);
     assert_eq!(say(&g), "You were sleeping.");
 
     // A negative past question with a plural noun phrase and an object.
     let mut g = plain();
-    g[gene::KIND] = choose(1, 3);
-    g[gene::TENSE] = choose(0, 3);
-    g[gene::NEGATION] = choose(1, 2);
-    g[gene::SUBJECT_FORM] = choose(3, 4);
-    g[gene::SUBJECT_NUMBER] = choose(1, 2);
-    g[gene::DETERMINER] = choose(0, lexicon::PLURAL_DETERMINERS.len());
-    g[gene::NOUN] = choose(0, lexicon::CREATURES.len());
-    g[gene::FRAME] = choose(1, 2);
-    g[gene::VERB] = choose(0, lexicon::TRANSITIVE.len());
-    g[gene::OBJECT_NUMBER] = choose(1, 2);
-    g[gene::OBJECT_DETERMINER] = choose(0, lexicon::PLURAL_DETERMINERS.len());
-    g[gene::OBJECT_ADJECTIVE] = some(0, lexicon::OBJECT_ADJECTIVES.len());
-    g[gene::OBJECT_NOUN] = choose(0, lexicon::THINGS.len());
+    g[SLOTS.kind.index()] = choose(1, 3);
+    g[SLOTS.tense.index()] = choose(0, 3);
+    g[SLOTS.negation.index()] = choose(1, 2);
+    g[SLOTS.subject_form.index()] = choose(3, 4);
+    g[SLOTS.subject_number.index()] = choose(1, 2);
+    g[SLOTS.determiner.index()] = choose(0, lexicon::PLURAL_DETERMINERS.len());
+    g[SLOTS.noun.index()] = choose(0, lexicon::CREATURES.len());
+    g[SLOTS.frame.index()] = choose(1, 2);
+    g[SLOTS.verb.index()] = choose(0, lexicon::TRANSITIVE.len());
+    g[SLOTS.object_number.index()] = choose(1, 2);
+    g[SLOTS.object_determiner.index()] = choose(0, lexicon::PLURAL_DETERMINERS.len());
+    g[SLOTS.object_adjective.index()] = some(0, lexicon::OBJECT_ADJECTIVES.len());
+    g[SLOTS.object_noun.index()] = choose(0, lexicon::THINGS.len());
     assert_eq!(say(&g), "Did the foxes not chase the old apples?");
 
     // A future main clause puts its time clause in the present.
     let mut g = plain();
-    g[gene::TENSE] = choose(2, 3);
-    g[gene::TIME] = some(0, 4);
-    g[gene::SUBJECT_FORM] = choose(2, 4);
-    g[gene::DETERMINER] = choose(0, lexicon::SINGULAR_DETERMINERS.len());
-    g[gene::NOUN] = choose(0, lexicon::CREATURES.len());
-    g[gene::CONJUNCTION] = some(5, lexicon::CONJUNCTIONS.len());
-    g[gene::CLAUSE_SUBJECT] = choose(1, 2);
-    g[gene::CLAUSE_NUMBER] = choose(0, 2);
-    g[gene::CLAUSE_DETERMINER] = choose(0, lexicon::SINGULAR_DETERMINERS.len());
-    g[gene::CLAUSE_NOUN] = choose(1, lexicon::CREATURES.len());
-    g[gene::CLAUSE_ASPECT] = choose(2, 3);
-    g[gene::CLAUSE_FRAME] = choose(0, 2);
-    g[gene::CLAUSE_VERB] = choose(1, lexicon::INTRANSITIVE.len());
+    g[SLOTS.tense.index()] = choose(2, 3);
+    g[SLOTS.time.index()] = some(0, 4);
+    g[SLOTS.subject_form.index()] = choose(2, 4);
+    g[SLOTS.determiner.index()] = choose(0, lexicon::SINGULAR_DETERMINERS.len());
+    g[SLOTS.noun.index()] = choose(0, lexicon::CREATURES.len());
+    g[SLOTS.conjunction.index()] = some(5, lexicon::CONJUNCTIONS.len());
+    g[SLOTS.clause_subject.index()] = choose(1, 2);
+    g[SLOTS.clause_number.index()] = choose(0, 2);
+    g[SLOTS.clause_determiner.index()] = choose(0, lexicon::SINGULAR_DETERMINERS.len());
+    g[SLOTS.clause_noun.index()] = choose(1, lexicon::CREATURES.len());
+    g[SLOTS.clause_aspect.index()] = choose(2, 3);
+    g[SLOTS.clause_frame.index()] = choose(0, 2);
+    g[SLOTS.clause_verb.index()] = choose(1, lexicon::INTRANSITIVE.len());
     assert_eq!(say(&g), "Tomorrow, the fox will sleep when the owl sings.");
     // ... but a reason clause keeps the future and its aspect.
-    g[gene::CONJUNCTION] = some(3, lexicon::CONJUNCTIONS.len());
+    g[SLOTS.conjunction.index()] = some(3, lexicon::CONJUNCTIONS.len());
     assert_eq!(
         say(&g),
         "Tomorrow, the fox will sleep because the owl will have sung."
     );
     // A question takes a subordinate clause even when the gene says "and".
-    g[gene::KIND] = choose(1, 3);
-    g[gene::CONJUNCTION] = some(0, lexicon::CONJUNCTIONS.len());
+    g[SLOTS.kind.index()] = choose(1, 3);
+    g[SLOTS.conjunction.index()] = some(0, lexicon::CONJUNCTIONS.len());
     let q = say(&g);
     assert!(q.starts_with("Will the fox sleep tomorrow "), "{q}");
     assert!(!q.contains(", and") && q.ends_with('?'), "{q}");
 
     // Articles follow the next word's sound, exceptions included.
     let mut g = plain();
-    g[gene::KIND] = choose(2, 3);
-    g[gene::SUBJECT_FORM] = choose(2, 4);
-    g[gene::DETERMINER] = choose(1, lexicon::SINGULAR_DETERMINERS.len());
+    g[SLOTS.kind.index()] = choose(2, 3);
+    g[SLOTS.subject_form.index()] = choose(2, 4);
+    g[SLOTS.determiner.index()] = choose(1, lexicon::SINGULAR_DETERMINERS.len());
     let unicorn = lexicon::CREATURES
         .iter()
         .position(|n| n.singular == "unicorn")
         .unwrap();
-    g[gene::NOUN] = choose(unicorn, lexicon::CREATURES.len());
+    g[SLOTS.noun.index()] = choose(unicorn, lexicon::CREATURES.len());
     assert_eq!(say(&g), "A unicorn sleeps!");
     let honest = index_of(lexicon::OPINION, "honest");
-    g[gene::OPINION] = some(honest, lexicon::OPINION.len());
+    g[SLOTS.opinion.index()] = some(honest, lexicon::OPINION.len());
     assert_eq!(say(&g), "An honest unicorn sleeps!");
-    g[gene::OPINION] = NONE;
+    g[SLOTS.opinion.index()] = NONE;
     let enormous = index_of(lexicon::SIZE, "enormous");
-    g[gene::SIZE] = some(enormous, lexicon::SIZE.len());
-    g[gene::COLOUR] = some(index_of(lexicon::COLOUR, "red"), lexicon::COLOUR.len());
+    g[SLOTS.size.index()] = some(enormous, lexicon::SIZE.len());
+    g[SLOTS.colour.index()] = some(index_of(lexicon::COLOUR, "red"), lexicon::COLOUR.len());
     assert_eq!(say(&g), "An enormous red unicorn sleeps!");
-    g[gene::MODIFIER] = choose(1, 3);
-    g[gene::MODIFIER_PREPOSITION] = choose(0, lexicon::MODIFIER_PREPOSITIONS.len());
+    g[SLOTS.modifier.index()] = choose(1, 3);
+    g[SLOTS.modifier_preposition.index()] = choose(0, lexicon::MODIFIER_PREPOSITIONS.len());
     let umbrella = lexicon::THINGS
         .iter()
         .position(|n| n.singular == "umbrella")
         .unwrap();
-    g[gene::MODIFIER_NOUN] = choose(umbrella, lexicon::THINGS.len());
+    g[SLOTS.modifier_noun.index()] = choose(umbrella, lexicon::THINGS.len());
     assert_eq!(say(&g), "An enormous red unicorn with an umbrella sleeps!");
     // A relative clause agrees with its head noun.
-    g[gene::SUBJECT_NUMBER] = choose(1, 2);
-    g[gene::DETERMINER] = choose(0, lexicon::PLURAL_DETERMINERS.len());
-    g[gene::MODIFIER] = choose(2, 3);
-    g[gene::RELATIVE_VERB] = choose(1, lexicon::INTRANSITIVE.len());
+    g[SLOTS.subject_number.index()] = choose(1, 2);
+    g[SLOTS.determiner.index()] = choose(0, lexicon::PLURAL_DETERMINERS.len());
+    g[SLOTS.modifier.index()] = choose(2, 3);
+    g[SLOTS.relative_verb.index()] = choose(1, lexicon::INTRANSITIVE.len());
     assert_eq!(say(&g), "The enormous red unicorns that sing sleep!");
-    g[gene::SUBJECT_NUMBER] = choose(0, 2);
-    g[gene::DETERMINER] = choose(0, lexicon::SINGULAR_DETERMINERS.len());
+    g[SLOTS.subject_number.index()] = choose(0, 2);
+    g[SLOTS.determiner.index()] = choose(0, lexicon::SINGULAR_DETERMINERS.len());
     assert_eq!(say(&g), "The enormous red unicorn that sings sleeps!");
 }
 
@@ -491,11 +490,11 @@ fn check_grammar(genes: &[f32]) -> Result<(), String> {
 #[test]
 fn thousands_of_random_genomes_are_all_grammatical() {
     let mut rng = Rng::new(2024);
-    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT], plain()];
-    genomes.extend((0..RANDOM_SENTENCES).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+    let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES], plain()];
+    genomes.extend((0..RANDOM_SENTENCES).map(|_| testing::random_genes(&mut rng, GENES)));
     // Bucket edges, where rounding could pick a neighbour.
     for edge in [0.499_999, 0.5, 0.500_001, 0.333_333, 0.666_667, 0.999_999] {
-        genomes.push(vec![edge; gene::COUNT]);
+        genomes.push(vec![edge; GENES]);
     }
     let mut kinds = [0usize; 3];
     let mut longest = 0;
@@ -516,7 +515,7 @@ fn thousands_of_random_genomes_are_all_grammatical() {
 fn random_sentences_vary() {
     let mut rng = Rng::new(3);
     let texts: std::collections::HashSet<String> = (0..500)
-        .map(|_| say(&testing::random_genes(&mut rng, gene::COUNT)))
+        .map(|_| say(&testing::random_genes(&mut rng, GENES)))
         .collect();
     assert!(texts.len() > 495, "{}", texts.len());
 }
@@ -549,27 +548,27 @@ fn the_vowel_rule_knows_the_lexicons_exceptions() {
 /// A genome for the longest sentence the grammar makes.
 fn longest() -> Vec<f32> {
     let mut g = plain();
-    g[gene::TENSE] = choose(2, 3);
-    g[gene::ASPECT] = choose(2, 3);
-    g[gene::NEGATION] = choose(1, 2);
-    g[gene::TIME] = some(2, 4);
-    g[gene::SUBJECT_FORM] = choose(3, 4);
+    g[SLOTS.tense.index()] = choose(2, 3);
+    g[SLOTS.aspect.index()] = choose(2, 3);
+    g[SLOTS.negation.index()] = choose(1, 2);
+    g[SLOTS.time.index()] = some(2, 4);
+    g[SLOTS.subject_form.index()] = choose(3, 4);
     for i in [
-        gene::OPINION,
-        gene::SIZE,
-        gene::COLOUR,
-        gene::OBJECT_ADJECTIVE,
+        SLOTS.opinion.index(),
+        SLOTS.size.index(),
+        SLOTS.colour.index(),
+        SLOTS.object_adjective.index(),
     ] {
         g[i] = 0.9;
     }
-    g[gene::MODIFIER] = choose(1, 3);
-    g[gene::FRAME] = choose(1, 2);
-    g[gene::ADVERB] = 0.9;
-    g[gene::PLACE] = 0.9;
-    g[gene::CONJUNCTION] = some(3, lexicon::CONJUNCTIONS.len());
-    g[gene::CLAUSE_SUBJECT] = choose(1, 2);
-    g[gene::CLAUSE_ASPECT] = choose(2, 3);
-    g[gene::CLAUSE_FRAME] = choose(1, 2);
+    g[SLOTS.modifier.index()] = choose(1, 3);
+    g[SLOTS.frame.index()] = choose(1, 2);
+    g[SLOTS.adverb.index()] = 0.9;
+    g[SLOTS.place.index()] = 0.9;
+    g[SLOTS.conjunction.index()] = some(3, lexicon::CONJUNCTIONS.len());
+    g[SLOTS.clause_subject.index()] = choose(1, 2);
+    g[SLOTS.clause_aspect.index()] = choose(2, 3);
+    g[SLOTS.clause_frame.index()] = choose(1, 2);
     g
 }
 
@@ -590,10 +589,10 @@ fn length_counts_words_over_the_longest_possible() {
     let mut g = plain();
     let mut last = testing::build::<Sentences>(&g, 1).length();
     for (i, v) in [
-        (gene::ADVERB, 0.9),
-        (gene::PLACE, 0.9),
-        (gene::TIME, 0.9),
-        (gene::CONJUNCTION, 0.9),
+        (SLOTS.adverb.index(), 0.9),
+        (SLOTS.place.index(), 0.9),
+        (SLOTS.time.index(), 0.9),
+        (SLOTS.conjunction.index(), 0.9),
     ] {
         g[i] = v;
         let now = testing::build::<Sentences>(&g, 1).length();
@@ -654,8 +653,8 @@ fn the_seed_changes_the_rhythm_never_the_sentence() {
 #[test]
 fn every_genome_draws_one_finite_text_inside_the_picture() {
     let mut rng = Rng::new(9);
-    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-    genomes.extend((0..200).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+    let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+    genomes.extend((0..200).map(|_| testing::random_genes(&mut rng, GENES)));
     for (k, g) in genomes.iter().enumerate() {
         let mut p = testing::build::<Sentences>(g, k as u64);
         for _ in 0..3 {
@@ -682,42 +681,45 @@ fn the_gene_table_reads_genes_as_before() {
     use phenotype_api::GeneKind;
     let m = Sentences::manifest();
     let choices = [
-        (gene::KIND, 3),
-        (gene::TENSE, 3),
-        (gene::ASPECT, 3),
-        (gene::SUBJECT_FORM, 4),
-        (gene::SUBJECT_NUMBER, 2),
-        (gene::NAME, lexicon::NAMES.len()),
-        (gene::NOUN, lexicon::CREATURES.len()),
-        (gene::MODIFIER, 3),
+        (SLOTS.kind.index(), 3),
+        (SLOTS.tense.index(), 3),
+        (SLOTS.aspect.index(), 3),
+        (SLOTS.subject_form.index(), 4),
+        (SLOTS.subject_number.index(), 2),
+        (SLOTS.name.index(), lexicon::NAMES.len()),
+        (SLOTS.noun.index(), lexicon::CREATURES.len()),
+        (SLOTS.modifier.index(), 3),
         (
-            gene::MODIFIER_PREPOSITION,
+            SLOTS.modifier_preposition.index(),
             lexicon::MODIFIER_PREPOSITIONS.len(),
         ),
-        (gene::RELATIVE_VERB, lexicon::INTRANSITIVE.len()),
-        (gene::FRAME, 2),
-        (gene::VERB, lexicon::INTRANSITIVE.len()),
-        (gene::VERB, lexicon::TRANSITIVE.len()),
-        (gene::OBJECT_NUMBER, 2),
-        (gene::OBJECT_NOUN, lexicon::THINGS.len()),
-        (gene::PLACE_DETERMINER, lexicon::SINGULAR_DETERMINERS.len()),
-        (gene::PLACE_NOUN, lexicon::PLACES.len()),
-        (gene::CLAUSE_SUBJECT, 2),
-        (gene::CLAUSE_NUMBER, 2),
-        (gene::CLAUSE_ASPECT, 3),
-        (gene::CLAUSE_FRAME, 2),
-        (gene::CLAUSE_VERB, lexicon::INTRANSITIVE.len()),
-        (gene::CLAUSE_VERB, lexicon::TRANSITIVE.len()),
-        (gene::CLAUSE_OBJECT_NUMBER, 2),
-        (gene::CLAUSE_OBJECT_NOUN, lexicon::THINGS.len()),
+        (SLOTS.relative_verb.index(), lexicon::INTRANSITIVE.len()),
+        (SLOTS.frame.index(), 2),
+        (SLOTS.verb.index(), lexicon::INTRANSITIVE.len()),
+        (SLOTS.verb.index(), lexicon::TRANSITIVE.len()),
+        (SLOTS.object_number.index(), 2),
+        (SLOTS.object_noun.index(), lexicon::THINGS.len()),
+        (
+            SLOTS.place_determiner.index(),
+            lexicon::SINGULAR_DETERMINERS.len(),
+        ),
+        (SLOTS.place_noun.index(), lexicon::PLACES.len()),
+        (SLOTS.clause_subject.index(), 2),
+        (SLOTS.clause_number.index(), 2),
+        (SLOTS.clause_aspect.index(), 3),
+        (SLOTS.clause_frame.index(), 2),
+        (SLOTS.clause_verb.index(), lexicon::INTRANSITIVE.len()),
+        (SLOTS.clause_verb.index(), lexicon::TRANSITIVE.len()),
+        (SLOTS.clause_object_number.index(), 2),
+        (SLOTS.clause_object_noun.index(), lexicon::THINGS.len()),
     ];
     let old = |u: f32, n: usize| ((u * n as f32).floor() as usize).min(n - 1);
     let mut rng = Rng::new(41);
     let mut genomes: Vec<Vec<f32>> = (0..500)
-        .map(|_| testing::random_genes(&mut rng, gene::COUNT))
+        .map(|_| testing::random_genes(&mut rng, GENES))
         .collect();
     for edge in [0.0, 0.333_333, 0.499_999, 0.5, 0.666_667, 0.999_999, 1.0] {
-        genomes.push(vec![edge; gene::COUNT]);
+        genomes.push(vec![edge; GENES]);
     }
     for (i, n) in choices {
         let g = &m.genes[i];
@@ -726,13 +728,13 @@ fn the_gene_table_reads_genes_as_before() {
             assert_eq!(Genes::new(&m.genes, u).choice(i), old(u[i], n), "{}", g.id);
         }
     }
-    assert_eq!(m.genes[gene::NEGATION].kind, GeneKind::TOGGLE);
+    assert_eq!(m.genes[SLOTS.negation.index()].kind, GeneKind::TOGGLE);
     for u in &genomes {
-        let negated = Genes::new(&m.genes, u).toggle(gene::NEGATION);
-        assert_eq!(negated, old(u[gene::NEGATION], 2) == 1);
+        let negated = Genes::new(&m.genes, u).toggle(SLOTS.negation.index());
+        assert_eq!(negated, old(u[SLOTS.negation.index()], 2) == 1);
     }
     for (i, g) in m.genes.iter().enumerate() {
-        if i == gene::NEGATION || choices.iter().any(|&(k, _)| k == i) {
+        if i == SLOTS.negation.index() || choices.iter().any(|&(k, _)| k == i) {
             continue;
         }
         assert_eq!(
@@ -746,16 +748,16 @@ fn the_gene_table_reads_genes_as_before() {
         }
     }
     // Choice labels name the words they pick.
-    let verb = &m.genes[gene::VERB];
+    let verb = &m.genes[SLOTS.verb.index()];
     assert_eq!(verb.display(0.0), "sleep / chase");
-    assert_eq!(m.genes[gene::NOUN].display(0.0), "fox");
-    assert_eq!(m.genes[gene::PLACE_DETERMINER].display(0.2), "a/an");
+    assert_eq!(m.genes[SLOTS.noun.index()].display(0.0), "fox");
+    assert_eq!(m.genes[SLOTS.place_determiner.index()].display(0.2), "a/an");
 }
 
-fn descriptors_of(genes: &[f32]) -> [f32; descriptor::COUNT] {
+fn descriptors_of(genes: &[f32]) -> [f32; DESCRIPTORS] {
     let mut p = testing::build::<Sentences>(genes, 3);
     testing::run(&mut p, 1.0);
-    let mut d = [0.0; descriptor::COUNT];
+    let mut d = [0.0; DESCRIPTORS];
     p.descriptor(&mut d);
     d
 }
@@ -766,9 +768,9 @@ fn descriptors_are_in_range_and_tell_random_sentences_apart() {
     let ids: Vec<&str> = m.descriptors.iter().map(|d| d.id.as_str()).collect();
     assert_eq!(ids, ["tense", "description", "clauses"]);
     let mut rng = Rng::new(6);
-    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-    genomes.extend((0..500).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
-    let all: Vec<[f32; descriptor::COUNT]> = genomes.iter().map(|g| descriptors_of(g)).collect();
+    let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+    genomes.extend((0..500).map(|_| testing::random_genes(&mut rng, GENES)));
+    let all: Vec<[f32; DESCRIPTORS]> = genomes.iter().map(|g| descriptors_of(g)).collect();
     for (d, g) in all.iter().zip(&genomes) {
         assert!(d.iter().all(|v| (0.0..=1.0).contains(v)), "{d:?} {g:?}");
     }
@@ -779,9 +781,9 @@ fn descriptors_are_in_range_and_tell_random_sentences_apart() {
     }
     // Over many, every value each descriptor can take turns up.
     for (k, steps) in [
-        (descriptor::TENSE, 2),
-        (descriptor::DESCRIPTION, MAX_DESCRIBING),
-        (descriptor::CLAUSES, MAX_CLAUSES - 1),
+        (SLOTS.main_tense.index(), 2),
+        (SLOTS.description.index(), MAX_DESCRIBING),
+        (SLOTS.clauses.index(), MAX_CLAUSES - 1),
     ] {
         for step in 0..=steps {
             let v = step as f32 / steps as f32;
@@ -802,17 +804,17 @@ fn descriptors_read_the_sentence() {
     let long = descriptors_of(&longest());
     assert_eq!(long, [1.0, 1.0, 0.5]);
     let mut g = plain();
-    g[gene::TENSE] = choose(0, 3);
-    g[gene::ADVERB] = 0.9;
-    g[gene::SUBJECT_FORM] = choose(2, 4);
-    g[gene::MODIFIER] = choose(2, 3);
-    g[gene::CONJUNCTION] = 0.9;
+    g[SLOTS.tense.index()] = choose(0, 3);
+    g[SLOTS.adverb.index()] = 0.9;
+    g[SLOTS.subject_form.index()] = choose(2, 4);
+    g[SLOTS.modifier.index()] = choose(2, 3);
+    g[SLOTS.conjunction.index()] = 0.9;
     let d = descriptors_of(&g);
     assert_eq!(d, [0.0, 1.0 / MAX_DESCRIBING as f32, 1.0], "{}", say(&g));
     // The seed changes nothing but the rhythm, and the descriptors describe
     // the whole sentence from the start.
     let first = testing::build::<Sentences>(&g, 99);
-    let mut at_once = [0.0; descriptor::COUNT];
+    let mut at_once = [0.0; DESCRIPTORS];
     first.descriptor(&mut at_once);
     assert_eq!(at_once, d);
 }
@@ -823,7 +825,7 @@ fn descriptors_read_the_sentence() {
 fn print_examples() {
     let mut rng = Rng::new(7);
     for _ in 0..40 {
-        println!("{}", say(&testing::random_genes(&mut rng, gene::COUNT)));
+        println!("{}", say(&testing::random_genes(&mut rng, GENES)));
     }
     println!("{}", say(&longest()));
 }

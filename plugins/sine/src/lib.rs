@@ -33,8 +33,8 @@
 use std::f32::consts::{PI, TAU};
 
 use phenotype_api::{
-    export_species, Bounds, DrawList, FitnessInfo, GeneInfo, Genes, Manifest, Phenotype, Rgba,
-    Species, View,
+    export_species, Bounds, Declared, Descriptor, DrawList, FitnessInfo, Gene, GeneInfo, Genes,
+    Manifest, Phenotype, Rgba, Species, View,
 };
 
 /// The picture space (y up).
@@ -90,32 +90,48 @@ const MIRROR_AXES: usize = 90;
 /// The symmetry measure reflects every this many of the curve's samples.
 const SYMMETRY_STRIDE: usize = 4;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// Every gene, fitness term and behaviour descriptor of the species, by
+/// name: each is declared once, in [`SLOTS`], and the manifest lists them
+/// in that order, so a handle is its slot.
+pub struct Slots {
     /// Sum, product or nested.
-    pub const COMBINE: usize = 0;
+    pub combine: Gene<usize>,
     /// Cartesian or polar.
-    pub const FRAME: usize = 1;
-    /// First of the sine genes: axis `a`'s term `k` has frequency, amplitude
-    /// and phase at `TERMS_START + 9a + 3k`, `+ 1` and `+ 2`.
-    pub const TERMS_START: usize = 2;
+    pub frame: Gene<usize>,
+    /// Each axis' sines (x or radius first), each sine's three genes.
+    pub sines: [[SineGenes; TERMS]; 2],
     /// Phase drift speed.
-    pub const DRIFT: usize = 20;
+    pub drift: Gene<f32>,
     /// Line hue.
-    pub const HUE: usize = 21;
+    pub hue: Gene<f32>,
     /// Hue change along the curve.
-    pub const HUE_SPREAD: usize = 22;
+    pub hue_spread: Gene<f32>,
     /// Line width.
-    pub const WIDTH: usize = 23;
-    /// Number of genes.
-    pub const COUNT: usize = 24;
-
-    /// The gene of axis `axis`'s term `term`, `field` 0 frequency, 1
-    /// amplitude, 2 phase.
-    pub const fn term(axis: usize, term: usize, field: usize) -> usize {
-        TERMS_START + 9 * axis + 3 * term + field
-    }
+    pub width: Gene<f32>,
+    /// The intricacy reward.
+    pub intricacy: phenotype_api::Term,
+    /// The symmetry reward.
+    pub symmetry: phenotype_api::Term,
+    /// How long and thin the curve is.
+    pub elongation: Descriptor,
+    /// How much the curve turns along its length.
+    pub curl: Descriptor,
+    /// How much of the ink changes over time.
+    pub morph: Descriptor,
 }
+
+/// The three genes of one sine.
+pub struct SineGenes {
+    /// Whole turns per turn of the curve.
+    pub frequency: Gene<i32>,
+    /// Amplitude, 0 to 1.
+    pub amplitude: Gene<f32>,
+    /// Phase, radians.
+    pub phase: Gene<f32>,
+}
+
+/// Number of genes.
+pub const GENES: usize = 24;
 
 /// How an axis' three sines combine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -172,29 +188,32 @@ impl SineParams {
     /// declares.
     pub fn from_genes(genes: &Genes<'_>) -> Self {
         let terms = std::array::from_fn(|axis| {
-            std::array::from_fn(|k| Term {
-                frequency: genes.int(gene::term(axis, k, 0)) as f32,
-                amplitude: genes.value(gene::term(axis, k, 1)),
-                phase: genes.value(gene::term(axis, k, 2)),
+            std::array::from_fn(|k| {
+                let sine = &SLOTS.sines[axis][k];
+                Term {
+                    frequency: genes.get(sine.frequency) as f32,
+                    amplitude: genes.get(sine.amplitude),
+                    phase: genes.get(sine.phase),
+                }
             })
         });
         // `get` rather than indexing: a choice index comes from the genes.
         let combine = [Combine::Sum, Combine::Product, Combine::Nested]
-            .get(genes.choice(gene::COMBINE))
+            .get(genes.get(SLOTS.combine))
             .copied()
             .unwrap_or(Combine::Sum);
         let frame = [Frame::Cartesian, Frame::Polar]
-            .get(genes.choice(gene::FRAME))
+            .get(genes.get(SLOTS.frame))
             .copied()
             .unwrap_or(Frame::Cartesian);
         Self {
             combine,
             frame,
             terms,
-            drift: genes.value(gene::DRIFT),
-            hue: genes.value(gene::HUE),
-            hue_spread: genes.value(gene::HUE_SPREAD),
-            width: genes.value(gene::WIDTH),
+            drift: genes.get(SLOTS.drift),
+            hue: genes.get(SLOTS.hue),
+            hue_spread: genes.get(SLOTS.hue_spread),
+            width: genes.get(SLOTS.width),
         }
     }
 
@@ -506,77 +525,118 @@ pub fn symmetry(points: &[[f32; 2]], field: &DistanceField) -> f32 {
     (-best / SYMMETRY_SCALE).exp()
 }
 
-/// The gene declarations, in genome order: the one place each gene's range
-/// and unit are written ([`SineParams::from_genes`] reads them back).
-pub fn gene_table() -> Vec<GeneInfo> {
-    let mut genes = vec![
-        GeneInfo::choice("combine", "Combine", &["sum", "product", "nested"]).doc(
-            "How each axis' sines combine: a sum, a product (amplitude modulation) or nested \
+/// The declarations, in genome (and slot) order: the one place each gene's
+/// range and unit are written ([`SineParams::from_genes`] reads them back).
+pub static SLOTS: Declared<Slots> =
+    Declared::new(|d| Slots {
+        combine: d.gene(
+            GeneInfo::choice("combine", "Combine", &["sum", "product", "nested"]).doc(
+                "How each axis' sines combine: a sum, a product (amplitude modulation) or nested \
              (phase modulation)",
+            ),
         ),
-        GeneInfo::choice("frame", "Frame", &["cartesian", "polar"])
-            .doc("Cartesian (x and y) or polar (radius and bent angle)"),
-    ];
-    for (axis, name) in [("x", "x / radius"), ("y", "y / angle")] {
-        let upper = axis.to_uppercase();
-        for k in 1..=TERMS {
-            let role = if k == 1 {
-                "sets the axis' extent (polar angle: how much it bends)"
-            } else {
-                "says how strongly this sine acts"
-            };
-            genes.push(
-                GeneInfo::integer(
-                    &format!("{axis}{k}-frequency"),
-                    &format!("{upper} frequency {k}"),
-                    1,
-                    MAX_FREQUENCY,
-                )
-                .doc(&format!(
-                    "Sine {k} of the {name} axis: whole turns per turn of the curve"
-                )),
-            );
-            genes.push(
-                GeneInfo::real(
-                    &format!("{axis}{k}-amplitude"),
-                    &format!("{upper} amplitude {k}"),
-                    0.0,
-                    1.0,
-                )
-                .doc(&format!(
-                    "Sine {k} of the {name} axis: its amplitude {role}"
-                )),
-            );
-            // Radians, as the curve uses them: 0 and a full turn are the
-            // same phase, so the gene wraps.
-            genes.push(
-                GeneInfo::cyclic(
-                    &format!("{axis}{k}-phase"),
-                    &format!("{upper} phase {k}"),
-                    0.0,
-                    TAU,
-                )
-                .unit("rad")
-                .doc(&format!("Sine {k} of the {name} axis: its phase")),
-            );
-        }
-    }
-    genes.extend([
-        GeneInfo::real("drift", "Drift", 0.0, 0.5)
-            .unit("rad/s")
-            .doc("Speed of the phases' slow drift (0: the curve stands still)"),
-        GeneInfo::cyclic("hue", "Hue", 0.0, 1.0).doc(
+        frame: d.gene(
+            GeneInfo::choice("frame", "Frame", &["cartesian", "polar"])
+                .doc("Cartesian (x and y) or polar (radius and bent angle)"),
+        ),
+        sines: [("x", "x / radius"), ("y", "y / angle")].map(|(axis, name)| {
+            let upper = axis.to_uppercase();
+            let mut k = 0;
+            [(); TERMS].map(|()| {
+                k += 1;
+                let role = if k == 1 {
+                    "sets the axis' extent (polar angle: how much it bends)"
+                } else {
+                    "says how strongly this sine acts"
+                };
+                SineGenes {
+                    frequency: d.gene(
+                        GeneInfo::integer(
+                            &format!("{axis}{k}-frequency"),
+                            &format!("{upper} frequency {k}"),
+                            1,
+                            MAX_FREQUENCY,
+                        )
+                        .doc(&format!(
+                            "Sine {k} of the {name} axis: whole turns per turn of the curve"
+                        )),
+                    ),
+                    amplitude: d.gene(
+                        GeneInfo::real(
+                            &format!("{axis}{k}-amplitude"),
+                            &format!("{upper} amplitude {k}"),
+                            0.0,
+                            1.0,
+                        )
+                        .doc(&format!(
+                            "Sine {k} of the {name} axis: its amplitude {role}"
+                        )),
+                    ),
+                    // Radians, as the curve uses them: 0 and a full turn are the
+                    // same phase, so the gene wraps.
+                    phase: d.gene(
+                        GeneInfo::cyclic(
+                            &format!("{axis}{k}-phase"),
+                            &format!("{upper} phase {k}"),
+                            0.0,
+                            TAU,
+                        )
+                        .unit("rad")
+                        .doc(&format!("Sine {k} of the {name} axis: its phase")),
+                    ),
+                }
+            })
+        }),
+        drift: d.gene(
+            GeneInfo::real("drift", "Drift", 0.0, 0.5)
+                .unit("rad/s")
+                .doc("Speed of the phases' slow drift (0: the curve stands still)"),
+        ),
+        hue: d.gene(GeneInfo::cyclic("hue", "Hue", 0.0, 1.0).doc(
             "Colour of the line at the curve's start, as a share of the way round the colour wheel",
-        ),
+        )),
         // Not cyclic: no change and a full rainbow are far apart in meaning.
-        GeneInfo::real("hue-spread", "Hue spread", 0.0, 1.0).doc(
+        hue_spread: d.gene(GeneInfo::real("hue-spread", "Hue spread", 0.0, 1.0).doc(
             "Hue change along the curve, in turns of the colour wheel: none to a full rainbow",
+        )),
+        width: d.gene(
+            GeneInfo::real("width", "Width", 0.004, 0.03)
+                .doc("Line width, in the picture's half-widths"),
         ),
-        GeneInfo::real("width", "Width", 0.004, 0.03)
-            .doc("Line width, in the picture's half-widths"),
-    ]);
-    genes
-}
+        intricacy: d.term(FitnessInfo::reward(
+            "intricacy",
+            "Intricacy",
+            1.0,
+            "Share of a 64x64 grid's cells the curve passes through, times 5, averaged over \
+         time (a circle about 0.3, a dense knot 2)",
+        )),
+        symmetry: d.term(FitnessInfo::reward(
+            "symmetry",
+            "Symmetry",
+            1.0,
+            "exp(-d / 0.025), d the mean distance from the curve's best mirror image (90 \
+         axes through the centre, or the half turn) to the curve, averaged over time (1 \
+         perfect)",
+        )),
+        elongation: d.descriptor(
+            "elongation",
+            "Elongation",
+            "How long and thin the curve is (1 minus the ratio of its narrowest to its widest \
+         spread): 0 as wide every way, towards 1 a line",
+        ),
+        curl: d.descriptor(
+            "curl",
+            "Curl",
+            "How much the curve turns along its length, log2 of its turns / 5: 0 a single \
+         loop, 1 thirty-two turns or more",
+        ),
+        morph: d.descriptor(
+            "morph",
+            "Morph",
+            "Share of the ink that changes from one quarter-second measurement to the next: 0 \
+         standing still, towards 1 always changing shape",
+        ),
+    });
 
 /// How elongated the points are: 1 minus the ratio of the smaller to the
 /// larger principal axis variance (the eigenvalues of their covariance). 0
@@ -807,40 +867,7 @@ impl Species for Sine {
                  scores 1, a mismatch of half a percent of the picture 0.67, a lopsided curve \
                  under 0.2.",
             )
-            .genes(gene_table())
-            .descriptor(
-                "elongation",
-                "Elongation",
-                "How long and thin the curve is (1 minus the ratio of its narrowest to its widest \
-                 spread): 0 as wide every way, towards 1 a line",
-            )
-            .descriptor(
-                "curl",
-                "Curl",
-                "How much the curve turns along its length, log2 of its turns / 5: 0 a single \
-                 loop, 1 thirty-two turns or more",
-            )
-            .descriptor(
-                "morph",
-                "Morph",
-                "Share of the ink that changes from one quarter-second measurement to the next: 0 \
-                 standing still, towards 1 always changing shape",
-            )
-            .fitness(FitnessInfo::reward(
-                "intricacy",
-                "Intricacy",
-                1.0,
-                "Share of a 64x64 grid's cells the curve passes through, times 5, averaged over \
-                 time (a circle about 0.3, a dense knot 2)",
-            ))
-            .fitness(FitnessInfo::reward(
-                "symmetry",
-                "Symmetry",
-                1.0,
-                "exp(-d / 0.025), d the mean distance from the curve's best mirror image (90 \
-                 axes through the centre, or the half turn) to the curve, averaged over time (1 \
-                 perfect)",
-            ))
+            .declare(&SLOTS)
             .duration(3.0)
             .view(View::plane(BOUNDS))
     }
@@ -878,19 +905,14 @@ impl Phenotype for SinePhenotype {
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (slot, v) in out
-            .iter_mut()
-            .zip([self.elongation(), self.curl(), self.morph()])
-        {
-            *slot = v;
-        }
+        out[SLOTS.elongation] = self.elongation();
+        out[SLOTS.curl] = self.curl();
+        out[SLOTS.morph] = self.morph();
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        if let [intricacy, symmetry, ..] = terms {
-            *intricacy = self.intricacy();
-            *symmetry = self.symmetry();
-        }
+        terms[SLOTS.intricacy] = self.intricacy();
+        terms[SLOTS.symmetry] = self.symmetry();
     }
 }
 

@@ -9,17 +9,17 @@ type AxisGenes = [(i32, f32, f32); TERMS];
 
 /// A genome from scaled values (the inverse of `from_genes`).
 fn genes_for(combine: usize, frame: usize, axes: [AxisGenes; 2], drift: f32) -> Vec<f32> {
-    let mut g = vec![0.5; gene::COUNT];
-    g[gene::COMBINE] = (combine as f32 + 0.5) / 3.0;
-    g[gene::FRAME] = (frame as f32 + 0.5) / 2.0;
+    let mut g = vec![0.5; GENES];
+    g[SLOTS.combine.index()] = (combine as f32 + 0.5) / 3.0;
+    g[SLOTS.frame.index()] = (frame as f32 + 0.5) / 2.0;
     for (a, axis) in axes.iter().enumerate() {
         for (k, &(f, amp, phase)) in axis.iter().enumerate() {
-            g[gene::term(a, k, 0)] = (f as f32 - 0.5) / MAX_FREQUENCY as f32;
-            g[gene::term(a, k, 1)] = amp;
-            g[gene::term(a, k, 2)] = phase;
+            g[SLOTS.sines[a][k].frequency.index()] = (f as f32 - 0.5) / MAX_FREQUENCY as f32;
+            g[SLOTS.sines[a][k].amplitude.index()] = amp;
+            g[SLOTS.sines[a][k].phase.index()] = phase;
         }
     }
-    g[gene::DRIFT] = drift / 0.5;
+    g[SLOTS.drift.index()] = drift / 0.5;
     g
 }
 
@@ -50,8 +50,8 @@ fn knot() -> Vec<f32> {
 
 fn random_genomes(n: usize, seed: u64) -> Vec<Vec<f32>> {
     let mut rng = Rng::new(seed);
-    let mut genomes = vec![vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]];
-    genomes.extend((0..n).map(|_| testing::random_genes(&mut rng, gene::COUNT)));
+    let mut genomes = vec![vec![0.0; GENES], vec![1.0; GENES]];
+    genomes.extend((0..n).map(|_| testing::random_genes(&mut rng, GENES)));
     genomes
 }
 
@@ -66,12 +66,18 @@ fn manifest_is_valid_and_complete() {
     let m = Sine::manifest();
     assert_eq!(m.validate(), Ok(()));
     assert_eq!(m.id.as_str(), "sine");
-    assert_eq!(m.genes.len(), gene::COUNT);
+    assert_eq!(m.genes.len(), GENES);
     assert!(m.genes.iter().all(|g| !g.doc.is_empty()));
-    assert_eq!(m.gene_index("x1-frequency"), Some(gene::term(0, 0, 0)));
-    assert_eq!(m.gene_index("y3-phase"), Some(gene::term(1, 2, 2)));
-    assert_eq!(m.gene_index("drift"), Some(gene::DRIFT));
-    assert_eq!(m.gene_index("width"), Some(gene::WIDTH));
+    assert_eq!(
+        m.gene_index("x1-frequency"),
+        Some(SLOTS.sines[0][0].frequency.index())
+    );
+    assert_eq!(
+        m.gene_index("y3-phase"),
+        Some(SLOTS.sines[1][2].phase.index())
+    );
+    assert_eq!(m.gene_index("drift"), Some(SLOTS.drift.index()));
+    assert_eq!(m.gene_index("width"), Some(SLOTS.width.index()));
     let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
     assert_eq!(ids, ["intricacy", "symmetry"]);
     assert!(m.fitness.iter().all(|f| f.sense.sign() == Some(1.0)));
@@ -279,10 +285,10 @@ fn four_random_individuals_look_clearly_different() {
         "{similar} of {pairs} pairs look alike"
     );
     // Every combination and frame turns up, with many different widths.
-    let table = gene_table();
+    let table = SLOTS.declarations().genes();
     let params: Vec<SineParams> = genomes
         .iter()
-        .map(|g| SineParams::from_genes(&Genes::new(&table, g)))
+        .map(|g| SineParams::from_genes(&Genes::new(table, g)))
         .collect();
     for c in [Combine::Sum, Combine::Product, Combine::Nested] {
         for f in [Frame::Cartesian, Frame::Polar] {
@@ -313,16 +319,17 @@ fn descriptors_are_in_range_differ_and_mean_what_they_say() {
         assert!(*s > 0.1, "descriptor {i}: {found:?}");
     }
     // A still circle: round, one smooth loop, unchanging.
-    let [round, loop_curl, still] = describe(&circle());
+    let circle = describe(&circle());
+    let [round, loop_curl, still] = [SLOTS.elongation, SLOTS.curl, SLOTS.morph].map(|d| circle[d]);
     assert!(
         round < 0.01 && loop_curl < 0.01 && still == 0.0,
         "{round} {loop_curl} {still}"
     );
     // A line drawn back and forth is as long and thin as it gets.
     let x = [(1, 1.0, 0.0), (1, 0.0, 0.0), (1, 0.0, 0.0)];
-    assert!(describe(&genes_for(0, 0, [x, x], 0.0))[0] > 0.99);
+    assert!(describe(&genes_for(0, 0, [x, x], 0.0))[SLOTS.elongation] > 0.99);
     // A knot curls far more than a circle; a drifting curve morphs.
-    assert!(describe(&knot())[1] > 0.5);
+    assert!(describe(&knot())[SLOTS.curl] > 0.5);
     let drifting = genes_for(
         0,
         0,
@@ -332,7 +339,7 @@ fn descriptors_are_in_range_differ_and_mean_what_they_say() {
         ],
         0.4,
     );
-    assert!(describe(&drifting)[2] > 0.1);
+    assert!(describe(&drifting)[SLOTS.morph] > 0.1);
     // The helpers on hand-built points.
     let square = [
         [0.5, 0.5],
@@ -369,9 +376,9 @@ fn fast_sine_matches_the_library_sine() {
 
 #[test]
 fn samples_in_a_row_are_the_samples_one_by_one() {
-    let table = gene_table();
+    let table = SLOTS.declarations().genes();
     for genes in random_genomes(60, 11) {
-        let params = SineParams::from_genes(&Genes::new(&table, &genes));
+        let params = SineParams::from_genes(&Genes::new(table, &genes));
         let mut row = vec![[0.0; 2]; 100];
         params.samples(300, 2.5, &mut row);
         for (j, p) in row.iter().enumerate() {

@@ -97,7 +97,8 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
             .doc("Clockwise turn of every right branch from its parent"),
     ),
     size: d.gene(
-        GeneInfo::real("size", "Size", 0.05, 0.6).doc("Length of the trunk, in picture half-widths"),
+        GeneInfo::real("size", "Size", 0.05, 0.6)
+            .doc("Length of the trunk, in picture half-widths"),
     ),
     levels: d.gene(
         GeneInfo::integer("levels", "Levels", 1, MAX_LEVELS)
@@ -515,7 +516,10 @@ mod tests {
         // are now declared in degrees).
         let m = Tree::manifest();
         let s = &*SLOTS;
-        assert_eq!(m.genes[s.levels.index()].kind, phenotype_api::GeneKind::INTEGER);
+        assert_eq!(
+            m.genes[s.levels.index()].kind,
+            phenotype_api::GeneKind::INTEGER
+        );
         for i in [s.angle1.index(), s.angle2.index()] {
             assert_eq!(m.genes[i].kind, phenotype_api::GeneKind::CONTINUOUS);
             assert_eq!(m.genes[i].unit.as_str(), "°");
