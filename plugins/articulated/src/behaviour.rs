@@ -18,7 +18,7 @@
 //! foot); a figure with one foot has only a front foot.
 
 use glam::Vec3;
-use phenotype_api::Manifest;
+use phenotype_api::{Declarations, Descriptor, Manifest};
 
 use crate::fitness::Tracker;
 use crate::kinematics::Pose;
@@ -45,33 +45,50 @@ pub const IDS: [&str; index::COUNT] = ["front-feet", "hind-feet", "head-height",
 /// physics' contact margin, so a foot resting on the ground always counts.
 pub const TOUCH: f32 = 0.01;
 
-/// Appends the four descriptors (and so `Capabilities::DESCRIPTORS`).
-pub fn declare_descriptors(manifest: Manifest) -> Manifest {
-    manifest
-        .descriptor(
+/// The four descriptors (id, label, doc), in [`index`] order: the one
+/// place they are written, for [`declare_descriptors`] and [`declare_slots`]
+/// alike.
+pub fn infos() -> [(&'static str, &'static str, &'static str); index::COUNT] {
+    [
+        (
             IDS[index::FRONT_FEET],
             "Front feet down",
             "Fraction of the time a front foot touched the ground: 0 never (it crawled on its \
              body or flew), 1 always",
-        )
-        .descriptor(
+        ),
+        (
             IDS[index::HIND_FEET],
             "Hind feet down",
             "Fraction of the time a hind foot touched the ground: 0 never, 1 always (0 too for a \
              figure with no hind feet)",
-        )
-        .descriptor(
+        ),
+        (
             IDS[index::HEAD_HEIGHT],
             "Head height",
             "Mean height of the head over the figure's reach: 0 head on the ground, 1 held as \
              high as the body allows",
-        )
-        .descriptor(
+        ),
+        (
             IDS[index::AIRBORNE],
             "Airborne",
             "Fraction of the time no part of the figure touched the ground: 0 always grounded, \
              higher for hoppers and bouncers",
-        )
+        ),
+    ]
+}
+
+/// Appends the four descriptors (and so `Capabilities::DESCRIPTORS`): the
+/// older, positional way (see [`declare_slots`]).
+pub fn declare_descriptors(manifest: Manifest) -> Manifest {
+    infos()
+        .into_iter()
+        .fold(manifest, |m, (id, label, doc)| m.descriptor(id, label, doc))
+}
+
+/// Declares the four descriptors, returning each one's slot, in [`index`]
+/// order.
+pub fn declare_slots(d: &mut Declarations) -> [Descriptor; index::COUNT] {
+    infos().map(|(id, label, doc)| d.descriptor(id, label, doc))
 }
 
 /// The front and hind feet of `plan` (see the module doc), as nodes.

@@ -8,7 +8,8 @@
 
 use glam::{Quat, Vec3};
 use phenotype_api::{
-    Bounds, Capabilities, DrawList, Gesture, Joint, Manifest, Phenotype, Point3, Rgba, Rotation,
+    Bounds, Capabilities, Declarations, Descriptor, DrawList, Gesture, Joint, Manifest, Phenotype,
+    Point3, Rgba, Rotation, Term,
 };
 
 use crate::behaviour::{self, Behaviour};
@@ -78,6 +79,67 @@ pub fn declare_figure(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
         .capability(Capabilities::SKELETON)
 }
 
+/// The capabilities every [`Figure`] has: a head for the gesture tool and
+/// a skeleton. A species that declares through slots adds them itself
+/// ([`declare_figure`] does, for the older style).
+pub const CAPABILITIES: Capabilities =
+    Capabilities(Capabilities::HEAD.0 | Capabilities::SKELETON.0);
+
+/// The slots of the fitness terms and behaviour descriptors every
+/// articulated species shares, as its declarations gave them: what
+/// [`Figure::in_slots`] fills.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FigureSlots {
+    /// The shared terms, in [`term`] order.
+    pub terms: [Term; term::COUNT],
+    /// The heading's slot, for a species whose figures have a front.
+    pub heading: Option<Term>,
+    /// The four descriptors, in [`behaviour::index`] order.
+    pub descriptors: [Descriptor; behaviour::index::COUNT],
+}
+
+impl FigureSlots {
+    /// Declares the shared fitness terms with default weights `w` (see
+    /// [`fitness::DEFAULT_WEIGHTS`]) and the four behaviour descriptors.
+    /// Declare the species' own genes and then the motion scanning genes
+    /// ([`crate::Scan::declare`]) before, as [`declare_figure`] appends
+    /// them, so the genome keeps that order.
+    pub fn declare(d: &mut Declarations, w: [f32; term::COUNT]) -> Self {
+        Self {
+            terms: fitness::declare_terms(d, w),
+            heading: None,
+            descriptors: behaviour::declare_slots(d),
+        }
+    }
+
+    /// Declares the heading reward with this default weight, for a species
+    /// whose figures have a front: right after [`FigureSlots::declare`],
+    /// so it is the last term, as [`fitness::declare_front`] appends it.
+    pub fn with_front(mut self, d: &mut Declarations, weight: f32) -> Self {
+        self.heading = Some(d.term(fitness::heading_info(weight)));
+        self
+    }
+
+    /// Writes `values` (the figure's terms, in [`term`] order) into the
+    /// slots they were declared with.
+    fn fill_terms(&self, values: &[f32; term::ALL], out: &mut [f32]) {
+        for (slot, v) in self.terms.iter().zip(values) {
+            out[*slot] = *v;
+        }
+        if let Some(slot) = self.heading {
+            out[slot] = values[term::HEADING];
+        }
+    }
+
+    /// Writes `values` (the descriptors, in [`behaviour::index`] order)
+    /// into the slots they were declared with.
+    fn fill_descriptors(&self, values: &[f32; behaviour::index::COUNT], out: &mut [f32]) {
+        for (slot, v) in self.descriptors.iter().zip(values) {
+            out[*slot] = *v;
+        }
+    }
+}
+
 /// A living articulated figure.
 #[derive(Debug, Clone)]
 pub struct Figure {
@@ -95,6 +157,7 @@ pub struct Figure {
     camera_gain: f32,
     start: Vec3,
     style: Style,
+    slots: Option<FigureSlots>,
 }
 
 impl Figure {
@@ -132,7 +195,17 @@ impl Figure {
             start,
             style,
             plan,
+            slots: None,
         })
+    }
+
+    /// Fills the shared terms and descriptors into the slots their
+    /// declarations gave ([`FigureSlots::declare`]), instead of the older
+    /// positional order (the terms from slot 0 in [`term`] order, the
+    /// descriptors likewise).
+    pub fn in_slots(mut self, slots: FigureSlots) -> Self {
+        self.slots = Some(slots);
+        self
     }
 
     /// Lifts the figure `height` above the ground and turns it to
@@ -342,8 +415,14 @@ impl Phenotype for Figure {
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        for (slot, v) in terms.iter_mut().zip(self.terms()) {
-            *slot = v;
+        match &self.slots {
+            Some(slots) => slots.fill_terms(&self.terms(), terms),
+            // The older style: the terms in [`term`] order from slot 0.
+            None => {
+                for (slot, v) in terms.iter_mut().zip(self.terms()) {
+                    *slot = v;
+                }
+            }
         }
     }
 
@@ -356,8 +435,13 @@ impl Phenotype for Figure {
     }
 
     fn descriptor(&self, out: &mut [f32]) {
-        for (slot, v) in out.iter_mut().zip(self.descriptors()) {
-            *slot = v;
+        match &self.slots {
+            Some(slots) => slots.fill_descriptors(&self.descriptors(), out),
+            None => {
+                for (slot, v) in out.iter_mut().zip(self.descriptors()) {
+                    *slot = v;
+                }
+            }
         }
     }
 
@@ -393,5 +477,72 @@ mod tests {
         assert_eq!(m.fitness.len(), term::COUNT);
         assert_eq!(m.genes.len(), 3);
         assert!(m.genes.iter().skip(1).all(|g| !g.doc.is_empty()));
+    }
+}
+
+#[cfg(test)]
+mod slot_tests {
+    use super::*;
+    use crate::{Limb, Ratio, Sine};
+    use phenotype_api::{Declarations, FitnessInfo};
+
+    /// A torso on two swinging legs, walked for two seconds.
+    fn walked() -> Figure {
+        let mut plan = Plan::new(Dim::Planar, 1.0);
+        let torso = plan.add(Limb::new(None, 0.5, 0.0, 1.57)).unwrap();
+        for phase in [0.0, 3.0] {
+            let leg = Limb::new(None, 0.8, 0.0, -1.57).pitching(Sine::new(0.5, Ratio::One, phase));
+            plan.add(leg).unwrap();
+        }
+        plan.set_head(plan.end_node(torso)).unwrap();
+        let style = Style::new(Rgba::rgb(30, 60, 160), Bounds::new(-2.0, -0.5, 2.0, 2.5));
+        let mut f = Figure::new(plan, Scan::default(), style).unwrap();
+        for _ in 0..120 {
+            f.step(1.0 / 60.0);
+        }
+        f
+    }
+
+    #[test]
+    fn a_figure_in_slots_fills_the_slots_its_declarations_gave() {
+        // A species term declared before the shared ones shifts them all by
+        // one; the heading comes last.
+        let mut d = Declarations::new();
+        let own = d.term(FitnessInfo::reward("own", "Own", 1.0, ""));
+        let _ = d.descriptor("own", "Own", "");
+        let slots = FigureSlots::declare(&mut d, fitness::DEFAULT_WEIGHTS).with_front(&mut d, 1.0);
+        assert_eq!(own.index(), 0);
+        assert_eq!(slots.terms[term::TRAVEL].index(), 1);
+        assert_eq!(slots.heading.map(Term::index), Some(term::ALL));
+        assert_eq!(
+            d.terms()[1 + term::FLIP].id.as_str(),
+            fitness::IDS[term::FLIP]
+        );
+        assert_eq!(d.descriptors()[1].id.as_str(), behaviour::IDS[0]);
+
+        let figure = walked().in_slots(slots);
+        let values = figure.terms();
+        assert!(values[term::TRAVEL] != 0.0 && values[term::HEAD_UP] != 0.0);
+        let mut out = [-1.0; term::ALL + 1];
+        figure.fitness(&mut out);
+        assert_eq!(out[0], -1.0, "the species' own slot is left alone");
+        assert_eq!(&out[1..], &values[..]);
+        let mut descriptors = [-1.0; 5];
+        figure.descriptor(&mut descriptors);
+        assert_eq!(descriptors[0], -1.0);
+        assert_eq!(&descriptors[1..], &figure.descriptors()[..]);
+    }
+
+    #[test]
+    fn a_figure_without_slots_fills_them_in_order_as_before() {
+        let figure = walked();
+        let mut out = [0.0; term::COUNT];
+        figure.fitness(&mut out);
+        assert_eq!(&out[..], &figure.terms()[..term::COUNT]);
+        let mut d = Declarations::new();
+        let slots = FigureSlots::declare(&mut d, fitness::DEFAULT_WEIGHTS);
+        let mut named = [0.0; term::COUNT];
+        walked().in_slots(slots).fitness(&mut named);
+        assert_eq!(out, named);
     }
 }

@@ -7,7 +7,7 @@
 use std::f32::consts::TAU;
 
 use glam::Vec3;
-use phenotype_api::{FitnessInfo, Manifest};
+use phenotype_api::{Declarations, FitnessInfo, Manifest, Term};
 
 /// Fitness term indices, in manifest order.
 pub mod term {
@@ -99,63 +99,89 @@ pub const EXPLANATION: &str = "Its fitness functions can drive automatic evoluti
     and damping act on a body that only its own joints can bend; the ground changes only its \
     overall velocity and spin.";
 
-/// Appends the shared fitness functions (all but the heading) with these
-/// default weights (usually [`DEFAULT_WEIGHTS`]).
-pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
-    manifest
-        .fitness(FitnessInfo::reward(
+/// The shared fitness functions (all but the heading) with these default
+/// weights (usually [`DEFAULT_WEIGHTS`]), in [`term`] order: the one place
+/// they are written, for [`declare_fitness`] and [`declare_terms`] alike.
+pub fn infos(w: [f32; term::COUNT]) -> [FitnessInfo; term::COUNT] {
+    [
+        FitnessInfo::reward(
             IDS[term::TRAVEL],
             "Travel",
             w[term::TRAVEL],
             "Horizontal distance of the centre of mass from start to end, in units (a figure is \
-             about one unit tall)",
-        ))
-        .fitness(FitnessInfo::reward(
+         about one unit tall)",
+        ),
+        FitnessInfo::reward(
             IDS[term::HEAD_UP],
             "Head up",
             w[term::HEAD_UP],
             "Mean height of the head over the evaluation, divided by the figure's reach: 0 to 1",
-        ))
-        .fitness(FitnessInfo::reward(
+        ),
+        FitnessInfo::reward(
             IDS[term::GESTURE],
             "Gesture",
             w[term::GESTURE],
             "How well the head's motion follows the drawn gesture, 0 to 1; 0 without a gesture",
-        ))
-        .fitness(FitnessInfo::penalty(
+        ),
+        FitnessInfo::penalty(
             IDS[term::FLIP],
             "Flip",
             w[term::FLIP],
             "Accumulated angular velocity of the body: turns of rotation over the evaluation",
-        ))
-        .fitness(FitnessInfo::penalty(
+        ),
+        FitnessInfo::penalty(
             IDS[term::HEAD_BUMP],
             "Head bump",
             w[term::HEAD_BUMP],
             "Number of times the head hit the ground",
-        ))
-        .fitness(FitnessInfo::penalty(
+        ),
+        FitnessInfo::penalty(
             IDS[term::FOOT_SLIP],
             "Foot slip",
             w[term::FOOT_SLIP],
             "How far the feet slid along the ground while they were down (the median over the \
-             feet that touched it), in units: 0 for feet that plant and step, about the travel \
-             for feet that skate",
-        ))
-        .fitness(FitnessInfo::penalty(
+         feet that touched it), in units: 0 for feet that plant and step, about the travel \
+         for feet that skate",
+        ),
+        FitnessInfo::penalty(
             IDS[term::DRAG],
             "Drag",
             w[term::DRAG],
             "Share of the time a part that is not a foot (a knee, the body, a tail, the head) lay \
-             on the ground: 0 to 1",
-        ))
-        .fitness(FitnessInfo::reward(
+         on the ground: 0 to 1",
+        ),
+        FitnessInfo::reward(
             IDS[term::STEPPING],
             "Stepping",
             w[term::STEPPING],
             "Share of the feet that step: that lift off the ground at least once every two \
-             seconds, 0 to 1",
-        ))
+         seconds, 0 to 1",
+        ),
+    ]
+}
+
+/// Appends the shared fitness functions (all but the heading) with these
+/// default weights (usually [`DEFAULT_WEIGHTS`]): the older, positional
+/// way (see [`declare_terms`]).
+pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
+    infos(w).into_iter().fold(manifest, Manifest::fitness)
+}
+
+/// Declares the shared fitness functions (all but the heading) with these
+/// default weights, returning each one's slot, in [`term`] order.
+pub fn declare_terms(d: &mut Declarations, w: [f32; term::COUNT]) -> [Term; term::COUNT] {
+    infos(w).map(|info| d.term(info))
+}
+
+/// The heading reward with this default weight.
+pub fn heading_info(weight: f32) -> FitnessInfo {
+    FitnessInfo::reward(
+        IDS[term::HEADING],
+        "Heading",
+        weight,
+        "Share of the travel that went the way the figure faces (within 45 degrees of it), \
+         0 to 1",
+    )
 }
 
 /// Appends the heading reward with this default weight, for a species
@@ -163,13 +189,7 @@ pub fn declare_fitness(manifest: Manifest, w: [f32; term::COUNT]) -> Manifest {
 /// [`crate::Plan::set_front`]). Call it after [`declare_fitness`] (or
 /// [`crate::declare_figure`]): it is the last term.
 pub fn declare_front(manifest: Manifest, weight: f32) -> Manifest {
-    manifest.fitness(FitnessInfo::reward(
-        IDS[term::HEADING],
-        "Heading",
-        weight,
-        "Share of the travel that went the way the figure faces (within 45 degrees of it), \
-         0 to 1",
-    ))
+    manifest.fitness(heading_info(weight))
 }
 
 /// Appends the two motion scanning genes (read them with

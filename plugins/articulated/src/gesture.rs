@@ -35,7 +35,7 @@
 //! of the gesture read. With no gesture the reward is 0.
 
 use glam::Vec2;
-use phenotype_api::{GeneInfo, Genes, Gesture, GestureAlgorithm, Point3};
+use phenotype_api::{Declarations, Gene, GeneInfo, Genes, Gesture, GestureAlgorithm, Point3};
 
 /// Seconds between the velocity samples of the direction/speed comparison:
 /// long enough to smooth out the jolt of a single ground contact.
@@ -95,13 +95,41 @@ impl Scan {
         ]
     }
 
-    /// Reads the scan-delay gene at `first` and the scan-rate gene after it.
+    /// Reads the scan-delay gene at `first` and the scan-rate gene after it
+    /// (the older, positional way: see [`Scan::read`]).
     pub fn from_genes(genes: &Genes<'_>, first: usize) -> Self {
         Self {
             delay: genes.value(first),
             rate: genes.value(first + 1),
         }
     }
+
+    /// Declares the two motion scanning genes, delay then rate, and returns
+    /// their handles.
+    pub fn declare(d: &mut Declarations) -> ScanGenes {
+        let [delay, rate] = Self::genes();
+        ScanGenes {
+            delay: d.gene(delay),
+            rate: d.gene(rate),
+        }
+    }
+
+    /// Reads the two motion scanning genes [`Scan::declare`] declared.
+    pub fn read(genes: &Genes<'_>, scan: &ScanGenes) -> Self {
+        Self {
+            delay: genes.get(scan.delay),
+            rate: genes.get(scan.rate),
+        }
+    }
+}
+
+/// The handles of the two motion scanning genes (see [`Scan::declare`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScanGenes {
+    /// When the gesture starts being read, seconds.
+    pub delay: Gene<f32>,
+    /// How fast it is read, relative to the pace it was drawn at.
+    pub rate: Gene<f32>,
 }
 
 /// Compares a tracked point with a gesture as the figure moves.

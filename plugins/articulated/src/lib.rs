@@ -77,14 +77,14 @@ pub mod plan;
 pub mod skeleton;
 
 pub use behaviour::Behaviour;
-pub use figure::{declare_figure, Figure, Style, SUBSTEP};
+pub use figure::{declare_figure, Figure, FigureSlots, Style, CAPABILITIES, SUBSTEP};
 pub use fitness::{declare_fitness, declare_front, declare_scan_genes, term, Tracker};
 pub use gait::Gait;
-pub use gesture::{GestureScorer, Scan};
+pub use gesture::{GestureScorer, Scan, ScanGenes};
 pub use kinematics::Pose;
 pub use motor::{
     amplitude_gene, amplitude_gene_to, declare_series, frequency_gene, frequency_gene_over,
-    phase_gene, ratio_gene, Clock, Ratio, Series, Sine, Way, FREQUENCY,
+    phase_gene, ratio_gene, Clock, Ratio, Series, SeriesGenes, Sine, Way, FREQUENCY,
 };
 pub use physics::{Body, Params};
 pub use plan::{Dim, Limb, Plan};

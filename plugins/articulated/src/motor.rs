@@ -16,7 +16,7 @@
 use std::f32::consts::TAU;
 
 use glam::Vec4;
-use phenotype_api::{GeneInfo, Genes};
+use phenotype_api::{Declarations, Gene, GeneInfo, Genes};
 
 /// The shared default range of the base frequency gene, Hz: from a slow
 /// stroll to a brisk trot for a figure about a unit tall (stick figure 2D
@@ -113,6 +113,11 @@ impl Ratio {
     /// [`Ratio::from_unit`]).
     pub fn from_gene(genes: &Genes<'_>, index: usize) -> Self {
         Ratio::ALL[genes.choice(index).min(2)]
+    }
+
+    /// The ratio a [`ratio_gene`] declared through its handle reads.
+    pub fn read(genes: &Genes<'_>, gene: Gene<usize>) -> Self {
+        Ratio::ALL[genes.get(gene).min(2)]
     }
 }
 
@@ -331,6 +336,29 @@ impl Series {
         }
     }
 
+    /// Reads the five genes [`SeriesGenes::declare`] declared: `size`,
+    /// `start` and `step` as whole numbers, `low` and `high` in their
+    /// declared units.
+    pub fn read(genes: &Genes<'_>, series: &SeriesGenes) -> Self {
+        Self {
+            size: genes.get(series.size).max(1) as u32,
+            start: genes.get(series.start).max(0) as u32,
+            step: genes.get(series.step).max(0) as u32,
+            low: genes.get(series.low),
+            high: genes.get(series.high),
+        }
+    }
+
+    /// The same for a series whose low and high genes are declared in
+    /// degrees: its values in radians (read with [`Genes::get_radians`]).
+    pub fn read_radians(genes: &Genes<'_>, series: &SeriesGenes) -> Self {
+        Self {
+            low: genes.get_radians(series.low),
+            high: genes.get_radians(series.high),
+            ..Self::read(genes, series)
+        }
+    }
+
     /// The value for joint `index`, counting from 1 as the pseudo-code does.
     pub fn value(&self, index: usize) -> f32 {
         let size = u64::from(self.size.max(1));
@@ -343,6 +371,42 @@ impl Series {
     pub fn fill(&self, out: &mut [f32]) {
         for (i, slot) in out.iter_mut().enumerate() {
             *slot = self.value(i + 1);
+        }
+    }
+}
+
+/// The handles of one [`Series`]' five genes (read them with
+/// [`Series::read`] or [`Series::read_radians`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SeriesGenes {
+    /// The counter's period.
+    pub size: Gene<i32>,
+    /// The counter's starting value.
+    pub start: Gene<i32>,
+    /// What the counter adds per joint.
+    pub step: Gene<i32>,
+    /// The value at a count of 0.
+    pub low: Gene<f32>,
+    /// The value the count approaches at its top.
+    pub high: Gene<f32>,
+}
+
+impl SeriesGenes {
+    /// Declares the five genes [`declare_series`] describes, in its order.
+    pub fn declare(
+        d: &mut Declarations,
+        id: &str,
+        label: &str,
+        what: &str,
+        value: impl Fn(&str, &str) -> GeneInfo,
+    ) -> Self {
+        let [size, start, step, low, high] = declare_series(id, label, what, value);
+        Self {
+            size: d.gene(size),
+            start: d.gene(start),
+            step: d.gene(step),
+            low: d.gene(low),
+            high: d.gene(high),
         }
     }
 }
