@@ -24,10 +24,12 @@
 #![warn(missing_docs)]
 
 use articulated::{
-    amplitude_gene, declare_figure, declare_series, phase_gene, term, Dim, Figure, Limb, Plan,
-    Ratio, Scan, Series, Sine, Style,
+    amplitude_gene, phase_gene, term, Dim, Figure, FigureSlots, Limb, Plan, Ratio, Scan, ScanGenes,
+    Series, SeriesGenes, Sine, Style,
 };
-use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{
+    export_species, Bounds, Declared, Gene, GeneInfo, Genes, Manifest, Rgba, Species, View,
+};
 use std::f32::consts::FRAC_PI_2;
 
 /// The picture space; the view follows the figure as it travels.
@@ -64,33 +66,126 @@ pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 /// window's population of 12, 2 of seeds 1-10 walk either way.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05, 1.0, 2.0, 1.0];
 
-/// Gene indices, in genome order.
-pub mod gene {
-    use super::MAX_SEGMENTS;
-
+/// The figure's genes and the shared terms and descriptors, each declared
+/// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
+/// is its slot.
+pub struct Slots {
     /// How many legs hang from the hip.
-    pub const LEGS: usize = 0;
+    pub legs: Gene<i32>,
     /// How many limbs make a leg.
-    pub const SEGMENTS: usize = 1;
+    pub segments: Gene<i32>,
     /// Base frequency of the motor program.
-    pub const FREQUENCY: usize = 2;
-    /// The torso (the head's limb): length, then lean.
-    pub const TORSO: usize = 3;
-    /// The k-th limb of every leg: length, then angle, at `SEGMENT + 2 * k`.
-    pub const SEGMENT: usize = 5;
-    /// How far the legs fan out at the hip.
-    pub const SPLAY: usize = SEGMENT + 2 * MAX_SEGMENTS;
+    pub frequency: Gene<f32>,
+    /// The torso's (the head's limb's) length.
+    pub torso_length: Gene<f32>,
+    /// The torso's rest lean, degrees.
+    pub torso_lean: Gene<f32>,
+    /// The k-th limb of every leg.
+    pub limbs: [LimbGenes; MAX_SEGMENTS],
+    /// How far the legs fan out at the hip, degrees.
+    pub splay: Gene<f32>,
     /// The amplitude series' five genes.
-    pub const AMPLITUDE: usize = SPLAY + 1;
+    pub amplitude: SeriesGenes,
     /// The phase series' five genes.
-    pub const PHASE: usize = AMPLITUDE + 5;
+    pub phase: SeriesGenes,
     /// The frequency-ratio series' five genes.
-    pub const RATIO: usize = PHASE + 5;
-    /// Motion scanning genes: delay, then rate.
-    pub const SCAN: usize = RATIO + 5;
-    /// Number of genes.
-    pub const COUNT: usize = SCAN + 2;
+    pub ratio: SeriesGenes,
+    /// The motion scanning genes.
+    pub scan: ScanGenes,
+    /// The shared fitness terms and behaviour descriptors.
+    pub figure: FigureSlots,
 }
+
+/// The two genes of the k-th limb of every leg.
+pub struct LimbGenes {
+    /// Its length.
+    pub length: Gene<f32>,
+    /// Its rest angle (the first limb's from straight down, the others'
+    /// bend from the limb above), degrees.
+    pub angle: Gene<f32>,
+}
+
+/// Number of genes.
+pub const GENES: usize = 5 + 2 * MAX_SEGMENTS + 1 + 3 * Series::GENES + 2;
+
+/// The declarations, in genome (and slot) order: the body (legs, limbs per
+/// leg, base frequency, torso, each limb of a leg, splay), the three
+/// motion series, the two scanning genes, then the shared terms and
+/// descriptors.
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    legs: d.gene(
+        GeneInfo::integer("legs", "Legs", 1, MAX_LEGS as i32)
+            .doc("How many legs hang from the hip"),
+    ),
+    segments: d.gene(
+        GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
+            .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
+    ),
+    frequency: d.gene(articulated::frequency_gene("every joint")),
+    torso_length: d.gene(length_gene(
+        "torso-length",
+        "Torso length",
+        "Length of the torso, the limb that carries the head",
+    )),
+    torso_lean: d.gene(degrees_gene(
+        "torso-lean",
+        "Torso lean",
+        30.0,
+        "Rest lean of the torso from straight up (positive leans forward)",
+    )),
+    limbs: std::array::from_fn(|k| {
+        let n = k + 1;
+        LimbGenes {
+            length: d.gene(length_gene(
+                &format!("segment{k}-length"),
+                &format!("Leg limb {n} length"),
+                &format!("Length of limb {n} of every leg, counting from the hip"),
+            )),
+            angle: d.gene(if k == 0 {
+                degrees_gene(
+                    "segment0-angle",
+                    "Leg limb 1 angle",
+                    45.0,
+                    "Rest angle of every leg's first limb from straight down (positive forward), \
+                     before the leg's own angle",
+                )
+            } else {
+                degrees_gene(
+                    &format!("segment{k}-angle"),
+                    &format!("Leg limb {n} bend"),
+                    90.0,
+                    &format!("Rest bend of every leg's limb {n} from the limb above it"),
+                )
+            }),
+        }
+    }),
+    splay: d.gene(
+        GeneInfo::real("splay", "Leg splay", 0.0, 45.0)
+            .unit("°")
+            .doc(
+            "How far the legs fan out at the hip: the back leg turns this far back and the front \
+         leg this far forward, the others evenly between",
+        ),
+    ),
+    amplitude: SeriesGenes::declare(
+        d,
+        "amplitude",
+        "Amplitude",
+        "swing amplitude",
+        amplitude_gene,
+    ),
+    phase: SeriesGenes::declare(d, "phase", "Phase", "phase", phase_gene),
+    ratio: SeriesGenes::declare(
+        d,
+        "ratio",
+        "Frequency ratio",
+        "frequency ratio (the lower third half the base frequency, the middle equal, the top \
+         third twice)",
+        |id, label| GeneInfo::real(id, label, 0.0, 1.0),
+    ),
+    scan: Scan::declare(d),
+    figure: FigureSlots::declare(d, WEIGHTS),
+});
 
 /// The stick figure 2D species with variable morphology.
 pub struct Figure2dMorph;
@@ -98,12 +193,13 @@ pub struct Figure2dMorph;
 /// The body plan the genes describe. Joints count from the torso (1), then
 /// leg by leg from the hip down, for the periodic series.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let legs = genes.int(gene::LEGS).clamp(1, MAX_LEGS as i32) as usize;
-    let segments = genes.int(gene::SEGMENTS).clamp(1, MAX_SEGMENTS as i32) as usize;
-    let mut p = Plan::new(Dim::Planar, genes.value(gene::FREQUENCY));
-    let amplitude = Series::radians(genes, gene::AMPLITUDE);
-    let phase = Series::radians(genes, gene::PHASE);
-    let ratio = Series::from_genes(genes, gene::RATIO);
+    let s = &*SLOTS;
+    let legs = genes.get(s.legs).clamp(1, MAX_LEGS as i32) as usize;
+    let segments = genes.get(s.segments).clamp(1, MAX_SEGMENTS as i32) as usize;
+    let mut p = Plan::new(Dim::Planar, genes.get(s.frequency));
+    let amplitude = Series::read_radians(genes, &s.amplitude);
+    let phase = Series::read_radians(genes, &s.phase);
+    let ratio = Series::read(genes, &s.ratio);
     let motion = |joint: usize| {
         Sine::new(
             amplitude.value(joint),
@@ -116,13 +212,13 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
         "torso",
         Limb::new(
             None,
-            genes.value(gene::TORSO),
+            genes.get(s.torso_length),
             0.0,
-            FRAC_PI_2 + genes.radians(gene::TORSO + 1),
+            FRAC_PI_2 + genes.get_radians(s.torso_lean),
         )
         .pitching(motion(1)),
     )?;
-    let splay = genes.radians(gene::SPLAY);
+    let splay = genes.get_radians(s.splay);
     let mut joint = 2;
     for leg in 0..legs {
         // The legs fan out evenly, back to front, from -splay to +splay.
@@ -133,15 +229,15 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
         };
         let mut parent = None;
         for k in 0..segments {
-            let g = gene::SEGMENT + 2 * k;
+            let g = &s.limbs[k];
             // The first limb hangs from straight down, turned by its place
             // in the fan; the others bend from the limb above.
             let angle = if k == 0 {
-                -FRAC_PI_2 + genes.radians(g + 1) + fan
+                -FRAC_PI_2 + genes.get_radians(g.angle) + fan
             } else {
-                genes.radians(g + 1)
+                genes.get_radians(g.angle)
             };
-            let limb = Limb::new(parent, genes.value(g), 0.0, angle).pitching(motion(joint));
+            let limb = Limb::new(parent, genes.get(g.length), 0.0, angle).pitching(motion(joint));
             parent = Some(p.add_named(&format!("leg{leg}_{k}"), limb)?);
             joint += 1;
         }
@@ -167,7 +263,7 @@ impl Species for Figure2dMorph {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new(
+        Manifest::new(
             "figure2d-morph",
             "Stick figure 2D, variable morphology",
             "2.1.0",
@@ -190,87 +286,22 @@ impl Species for Figure2dMorph {
                  red flag marks where it started. {}",
             articulated::fitness::EXPLANATION
         ))
-        .gene(
-            GeneInfo::integer("legs", "Legs", 1, MAX_LEGS as i32)
-                .doc("How many legs hang from the hip"),
-        )
-        .gene(
-            GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
-                .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
-        )
-        .gene(articulated::frequency_gene("every joint"))
-        .gene(length_gene(
-            "torso-length",
-            "Torso length",
-            "Length of the torso, the limb that carries the head",
-        ))
-        .gene(degrees_gene(
-            "torso-lean",
-            "Torso lean",
-            30.0,
-            "Rest lean of the torso from straight up (positive leans forward)",
-        ));
-        for k in 0..MAX_SEGMENTS {
-            let n = k + 1;
-            m = m.gene(length_gene(
-                &format!("segment{k}-length"),
-                &format!("Leg limb {n} length"),
-                &format!("Length of limb {n} of every leg, counting from the hip"),
-            ));
-            m = m.gene(if k == 0 {
-                degrees_gene(
-                    "segment0-angle",
-                    "Leg limb 1 angle",
-                    45.0,
-                    "Rest angle of every leg's first limb from straight down (positive forward), \
-                     before the leg's own angle",
-                )
-            } else {
-                degrees_gene(
-                    &format!("segment{k}-angle"),
-                    &format!("Leg limb {n} bend"),
-                    90.0,
-                    &format!("Rest bend of every leg's limb {n} from the limb above it"),
-                )
-            });
-        }
-        m = m.gene(
-            GeneInfo::real("splay", "Leg splay", 0.0, 45.0)
-                .unit("°")
-                .doc(
-                    "How far the legs fan out at the hip: the back leg turns this far back \
-                     and the front leg this far forward, the others evenly between",
-                ),
-        );
-        m = m
-            .genes(declare_series(
-                "amplitude",
-                "Amplitude",
-                "swing amplitude",
-                amplitude_gene,
-            ))
-            .genes(declare_series("phase", "Phase", "phase", phase_gene))
-            .genes(declare_series(
-                "ratio",
-                "Frequency ratio",
-                "frequency ratio (the lower third half the base frequency, the middle equal, \
-                 the top third twice)",
-                |id, label| GeneInfo::real(id, label, 0.0, 1.0),
-            ));
-        declare_figure(m, WEIGHTS)
-            .duration(10.0)
-            .view(View::plane(BOUNDS))
+        .declare(&SLOTS)
+        .capability(articulated::CAPABILITIES)
+        .duration(10.0)
+        .view(View::plane(BOUNDS))
     }
 
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(30, 130, 90), BOUNDS);
-        Figure::with_params(
+        Ok(Figure::with_params(
             plan(genes)?,
-            Scan::from_genes(genes, gene::SCAN),
+            Scan::read(genes, &SLOTS.scan),
             style,
             articulated::Params::planted(),
-        )
+        )?
+        .in_slots(SLOTS.figure))
     }
 }
 
@@ -293,35 +324,45 @@ mod tests {
 
     /// A genome with the scanning genes at delay 0, rate 1.
     fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
-        g[gene::SCAN] = 0.0;
-        g[gene::SCAN + 1] = 0.5;
+        g[SLOTS.scan.delay.index()] = 0.0;
+        g[SLOTS.scan.rate.index()] = 0.5;
         g
     }
 
     fn random(seed: u64) -> Vec<f32> {
-        with_plain_scan(testing::random_genes(&mut Rng::new(seed), gene::COUNT))
+        with_plain_scan(testing::random_genes(&mut Rng::new(seed), GENES))
+    }
+
+    /// Sets a series' five genes: size, start, step, low, high.
+    fn set_series(g: &mut [f32], series: &SeriesGenes, values: [f32; 5]) {
+        let genes = [series.size, series.start, series.step];
+        for (gene, v) in genes.iter().zip(&values[..3]) {
+            g[gene.index()] = *v;
+        }
+        g[series.low.index()] = values[3];
+        g[series.high.index()] = values[4];
     }
 
     /// A biped: a torso up, two legs of a thigh and a shin splayed 15
     /// degrees either way; the legs in antiphase, each knee a quarter turn
     /// ahead of its hip.
     fn walker() -> Vec<f32> {
-        let mut g = vec![0.5; gene::COUNT];
+        let mut g = vec![0.5; GENES];
         let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        g[gene::LEGS] = 0.25; // 2 legs
-        g[gene::SEGMENTS] = 0.5; // 2 limbs each
-        g[gene::FREQUENCY] = 0.5;
-        g[gene::TORSO] = unit(0.6, LENGTH.0, LENGTH.1);
-        g[gene::SEGMENT] = unit(0.45, LENGTH.0, LENGTH.1);
-        g[gene::SEGMENT + 2] = unit(0.45, LENGTH.0, LENGTH.1);
-        g[gene::SPLAY] = unit(15.0, 0.0, 45.0);
+        g[SLOTS.legs.index()] = 0.25; // 2 legs
+        g[SLOTS.segments.index()] = 0.5; // 2 limbs each
+        g[SLOTS.frequency.index()] = 0.5;
+        g[SLOTS.torso_length.index()] = unit(0.6, LENGTH.0, LENGTH.1);
+        g[SLOTS.limbs[0].length.index()] = unit(0.45, LENGTH.0, LENGTH.1);
+        g[SLOTS.limbs[1].length.index()] = unit(0.45, LENGTH.0, LENGTH.1);
+        g[SLOTS.splay.index()] = unit(15.0, 0.0, 45.0);
         // Amplitude: every joint 30 degrees (size 1: all at low).
-        g[gene::AMPLITUDE..gene::AMPLITUDE + 5].copy_from_slice(&[0.0, 0.0, 0.0, 0.5, 0.5]);
+        set_series(&mut g, &SLOTS.amplitude, [0.0, 0.0, 0.0, 0.5, 0.5]);
         // Phase: size 4, step 1, from 0 to 360: quarter turns from joint to
         // joint.
-        g[gene::PHASE..gene::PHASE + 5].copy_from_slice(&[0.4, 0.0, 0.2, 0.0, 1.0]);
+        set_series(&mut g, &SLOTS.phase, [0.4, 0.0, 0.2, 0.0, 1.0]);
         // Ratio: all equal.
-        g[gene::RATIO..gene::RATIO + 5].copy_from_slice(&[0.0, 0.0, 0.0, 0.5, 0.5]);
+        set_series(&mut g, &SLOTS.ratio, [0.0, 0.0, 0.0, 0.5, 0.5]);
         with_plain_scan(g)
     }
 
@@ -330,14 +371,20 @@ mod tests {
         let m = Figure2dMorph::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "figure2d-morph");
-        assert_eq!(m.genes.len(), gene::COUNT);
+        assert_eq!(m.genes.len(), GENES);
         assert!(m.genes.len() <= phenotype_api::MAX_GENES);
-        assert_eq!(m.gene_index("amplitude-size"), Some(gene::AMPLITUDE));
-        assert_eq!(m.gene_index("phase-size"), Some(gene::PHASE));
-        assert_eq!(m.gene_index("ratio-high"), Some(gene::RATIO + 4));
-        assert_eq!(m.gene_index("scan-delay"), Some(gene::SCAN));
-        assert_eq!(m.gene_index("splay"), Some(gene::AMPLITUDE - 1));
-        assert_eq!(m.gene_index("segment2-angle"), Some(gene::SPLAY - 1));
+        assert_eq!(
+            m.gene_index("amplitude-size"),
+            Some(SLOTS.amplitude.size.index())
+        );
+        assert_eq!(m.gene_index("phase-size"), Some(SLOTS.phase.size.index()));
+        assert_eq!(m.gene_index("ratio-high"), Some(SLOTS.ratio.high.index()));
+        assert_eq!(m.gene_index("scan-delay"), Some(SLOTS.scan.delay.index()));
+        assert_eq!(m.gene_index("splay"), Some(SLOTS.splay.index()));
+        assert_eq!(
+            m.gene_index("segment2-angle"),
+            Some(SLOTS.limbs[2].angle.index())
+        );
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, articulated::fitness::IDS[..term::COUNT]);
         let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
@@ -405,7 +452,7 @@ mod tests {
         let mut rng = Rng::new(11);
         let mut counts = [0usize; MAX_LIMBS + 1];
         for _ in 0..500 {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let p = plan_of(&g);
             let n = p.limbs().len();
             assert!((MIN_LIMBS..=MAX_LIMBS).contains(&n));
@@ -454,8 +501,8 @@ mod tests {
         let mut w = figure(&walker());
         testing::run(&mut w, 10.0);
         let mut still = walker();
-        still[gene::AMPLITUDE + 3] = 0.0;
-        still[gene::AMPLITUDE + 4] = 0.0;
+        still[SLOTS.amplitude.low.index()] = 0.0;
+        still[SLOTS.amplitude.high.index()] = 0.0;
         let mut s = figure(&still);
         testing::run(&mut s, 10.0);
         assert!(s.terms()[term::TRAVEL] < 0.01, "{:?}", s.terms());

@@ -17,9 +17,9 @@
 use std::f32::consts::{FRAC_PI_2, PI};
 
 use articulated::{
-    declare_figure, term, Dim, Figure, Limb, Params, Plan, Ratio, Scan, Sine, Style, Way,
+    term, Dim, Figure, FigureSlots, Limb, Params, Plan, Ratio, Scan, ScanGenes, Sine, Style, Way,
 };
-use phenotype_api::{export_species, Bounds, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{export_species, Bounds, Declared, Gene, Genes, Manifest, Rgba, Species, View};
 
 /// The picture space: the figure stands at x = 0 on the ground line y = 0;
 /// the view follows it as it travels.
@@ -67,20 +67,73 @@ pub const FREQUENCY: (f32, f32) = (0.6, 1.3);
 /// one's best slid 0.26 of its travel.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.5, 0.05, 1.0, 2.0, 1.0];
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// The figure's genes and the shared terms and descriptors, each declared
+/// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
+/// is its slot.
+pub struct Slots {
     /// Base frequency of the motor program.
-    pub const FREQUENCY: usize = 0;
-    /// First gene of joint `j`'s sine (amplitude, then frequency ratio, then
-    /// phase): `JOINT + 3 * j`, joints in [`super::JOINTS`] order.
-    pub const JOINT: usize = 1;
-    /// Genes per joint.
-    pub const PER_JOINT: usize = 3;
-    /// Motion scanning genes: delay, then rate.
-    pub const SCAN: usize = 13;
-    /// Number of genes.
-    pub const COUNT: usize = 15;
+    pub frequency: Gene<f32>,
+    /// Each joint's sine, joints in [`JOINTS`] order.
+    pub joints: [JointGenes; 4],
+    /// The motion scanning genes.
+    pub scan: ScanGenes,
+    /// The shared fitness terms and behaviour descriptors.
+    pub figure: FigureSlots,
 }
+
+/// The three genes of one joint's sine.
+pub struct JointGenes {
+    /// How far it swings, degrees.
+    pub amplitude: Gene<f32>,
+    /// Its rhythm against the base frequency.
+    pub ratio: Gene<usize>,
+    /// Where in its swing it starts, degrees.
+    pub phase: Gene<f32>,
+}
+
+/// Number of genes: the base frequency, three per joint, the two scanning
+/// genes.
+pub const GENES: usize = 15;
+
+/// The declarations, in genome (and slot) order: the base frequency, each
+/// joint's amplitude, rhythm and phase, the two scanning genes, then the
+/// shared terms and descriptors.
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    frequency: d.gene(articulated::frequency_gene_over("every joint", FREQUENCY)),
+    joints: JOINTS.map(|(id, label)| {
+        let knee = id.ends_with("knee");
+        let widest = if knee {
+            MAX_KNEE_DEGREES
+        } else {
+            articulated::motor::MAX_AMPLITUDE_DEGREES
+        };
+        JointGenes {
+            amplitude: d.gene(
+                articulated::amplitude_gene_to(
+                    &format!("{id}-amplitude"),
+                    &format!("{label} amplitude"),
+                    widest,
+                )
+                .doc(if knee {
+                    "How far the knee bends back from straight"
+                } else {
+                    "How far the joint swings either side of rest"
+                }),
+            ),
+            ratio: d.gene(articulated::ratio_gene(
+                &format!("{id}-frequency"),
+                &format!("{label} frequency"),
+                "The joint's",
+            )),
+            phase: d.gene(
+                articulated::phase_gene(&format!("{id}-phase"), &format!("{label} phase"))
+                    .doc("Where in its swing the joint starts"),
+            ),
+        }
+    }),
+    scan: Scan::declare(d),
+    figure: FigureSlots::declare(d, WEIGHTS),
+});
 
 /// The four joints, in gene order: id stem and label stem.
 pub const JOINTS: [(&str, &str); 4] = [
@@ -108,18 +161,18 @@ pub struct Figure2d;
 
 /// Joint `j`'s sine from its three genes.
 fn joint_sine(genes: &Genes<'_>, j: usize) -> Sine {
-    let g = gene::JOINT + gene::PER_JOINT * j;
+    let joint = &SLOTS.joints[j];
     Sine::new(
-        genes.radians(g),
-        Ratio::from_gene(genes, g + 1),
-        genes.radians(g + 2),
+        genes.get_radians(joint.amplitude),
+        Ratio::read(genes, joint.ratio),
+        genes.get_radians(joint.phase),
     )
 }
 
 /// The body plan the genes describe: pelvis at the root, torso up, two
 /// two-segment legs down, head at the torso's top.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let mut p = Plan::new(Dim::Planar, genes.value(gene::FREQUENCY));
+    let mut p = Plan::new(Dim::Planar, genes.get(SLOTS.frequency));
     let names = JOINT_NAMES;
     p.set_root_name(names[0])?;
     let torso = p.add_named(names[1], Limb::new(None, TORSO, 0.0, FRAC_PI_2))?;
@@ -143,7 +196,7 @@ impl Species for Figure2d {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new("figure2d", "Stick figure 2D", "1.1.0")
+        Manifest::new("figure2d", "Stick figure 2D", "1.1.0")
             .explanation(&format!(
                 "The simplest of the articulated figures: a stick figure of five limbs, a torso \
                  with the head on top and two legs of two segments each, seen from the side. Its \
@@ -159,37 +212,8 @@ impl Species for Figure2d {
                  marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
-            .gene(articulated::frequency_gene_over("every joint", FREQUENCY));
-        for (id, label) in JOINTS {
-            m = m
-                .gene({
-                    let widest = if id.ends_with("knee") {
-                        MAX_KNEE_DEGREES
-                    } else {
-                        articulated::motor::MAX_AMPLITUDE_DEGREES
-                    };
-                    articulated::amplitude_gene_to(
-                        &format!("{id}-amplitude"),
-                        &format!("{label} amplitude"),
-                        widest,
-                    )
-                    .doc(if id.ends_with("knee") {
-                        "How far the knee bends back from straight"
-                    } else {
-                        "How far the joint swings either side of rest"
-                    })
-                })
-                .gene(articulated::ratio_gene(
-                    &format!("{id}-frequency"),
-                    &format!("{label} frequency"),
-                    "The joint's",
-                ))
-                .gene(
-                    articulated::phase_gene(&format!("{id}-phase"), &format!("{label} phase"))
-                        .doc("Where in its swing the joint starts"),
-                );
-        }
-        declare_figure(m, WEIGHTS)
+            .declare(&SLOTS)
+            .capability(articulated::CAPABILITIES)
             .duration(10.0)
             .view(View::plane(BOUNDS))
     }
@@ -197,12 +221,13 @@ impl Species for Figure2d {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(40, 90, 170), BOUNDS);
-        Figure::with_params(
+        Ok(Figure::with_params(
             plan(genes)?,
-            Scan::from_genes(genes, gene::SCAN),
+            Scan::read(genes, &SLOTS.scan),
             style,
             Params::planted(),
-        )
+        )?
+        .in_slots(SLOTS.figure))
     }
 }
 
@@ -231,10 +256,11 @@ mod tests {
     /// to it).
     fn from_old(old: &[f32]) -> Vec<f32> {
         let mut g = old.to_vec();
-        let hz = 0.3 + 1.2 * old[gene::FREQUENCY];
-        g[gene::FREQUENCY] = ((hz - FREQUENCY.0) / (FREQUENCY.1 - FREQUENCY.0)).clamp(0.0, 1.0);
+        let frequency = SLOTS.frequency.index();
+        let hz = 0.3 + 1.2 * old[frequency];
+        g[frequency] = ((hz - FREQUENCY.0) / (FREQUENCY.1 - FREQUENCY.0)).clamp(0.0, 1.0);
         for knee in [1, 3] {
-            let at = gene::JOINT + gene::PER_JOINT * knee;
+            let at = SLOTS.joints[knee].amplitude.index();
             g[at] = (old[at] * 60.0 / MAX_KNEE_DEGREES).min(1.0);
         }
         g
@@ -266,9 +292,9 @@ mod tests {
         let m = Figure2d::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "figure2d");
-        assert_eq!(m.genes.len(), gene::COUNT);
-        assert_eq!(m.gene_index("scan-delay"), Some(gene::SCAN));
-        assert_eq!(m.gene_index("scan-rate"), Some(gene::SCAN + 1));
+        assert_eq!(m.genes.len(), GENES);
+        assert_eq!(m.gene_index("scan-delay"), Some(SLOTS.scan.delay.index()));
+        assert_eq!(m.gene_index("scan-rate"), Some(SLOTS.scan.rate.index()));
         assert_eq!(m.gene_index("right-knee-phase"), Some(12));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, articulated::fitness::IDS[..term::COUNT]);
@@ -366,7 +392,7 @@ mod tests {
         // Joint frequencies: only F/2, F and 2F.
         let mut rng = Rng::new(5);
         for _ in 0..200 {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let p = plan_of(&g);
             for l in p.limbs() {
                 assert!([0.5, 1.0, 2.0].contains(&l.pitch_motion.ratio.factor()));
@@ -531,7 +557,7 @@ mod tests {
     #[test]
     fn extreme_genomes_stay_finite_and_above_ground() {
         // Extreme genomes for a long time: finite, on or above the ground.
-        for g in [vec![0.0; gene::COUNT], vec![1.0; gene::COUNT]] {
+        for g in [vec![0.0; GENES], vec![1.0; GENES]] {
             let mut f = figure(&g);
             testing::run(&mut f, 30.0);
             assert!(f.terms().iter().all(|t| t.is_finite()));

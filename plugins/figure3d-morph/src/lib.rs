@@ -27,10 +27,12 @@
 use std::f32::consts::{FRAC_PI_2, PI, TAU};
 
 use articulated::{
-    amplitude_gene, declare_figure, declare_series, phase_gene, term, Dim, Figure, Limb, Plan,
-    Ratio, Scan, Series, Sine, Style,
+    amplitude_gene, phase_gene, term, Dim, Figure, FigureSlots, Limb, Plan, Ratio, Scan, ScanGenes,
+    Series, SeriesGenes, Sine, Style,
 };
-use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{
+    export_species, Bounds, Declared, Gene, GeneInfo, Genes, Manifest, Rgba, Species, View,
+};
 
 /// The ground region (x by z) the camera frames at the start, and the size
 /// of the ground grid drawn around the figure.
@@ -65,40 +67,139 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// Raising travel or lowering flip breeds tumblers again.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.0, 0.0, 0.0];
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// The figure's genes and the shared terms and descriptors, each declared
+/// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
+/// is its slot.
+pub struct Slots {
     /// How many legs hang from the hip.
-    pub const LEGS: usize = 0;
+    pub legs: Gene<i32>,
     /// How many limbs make a leg.
-    pub const SEGMENTS: usize = 1;
+    pub segments: Gene<i32>,
     /// Base frequency of the motor program (the pitch motions').
-    pub const FREQUENCY: usize = 2;
+    pub frequency: Gene<f32>,
     /// The yaw motions' frequency relative to the pitch motions'.
-    pub const YAW_RATIO: usize = 3;
-    /// The torso (the head's limb): length, then lean.
-    pub const TORSO: usize = 4;
-    /// Where the ring of legs starts, turned about the vertical.
-    pub const TURN: usize = 6;
-    /// How far the legs lean out from straight down.
-    pub const SPLAY: usize = 7;
-    /// The first limb of every leg: its length.
-    pub const SEGMENT: usize = 8;
-    /// The k-th limb of every leg for k >= 1: length, then bend, at
-    /// `SEGMENT + 1 + 2 * (k - 1)`.
-    pub const PER_SEGMENT: usize = 2;
+    pub yaw_ratio: Gene<usize>,
+    /// The torso's (the head's limb's) length.
+    pub torso_length: Gene<f32>,
+    /// The torso's rest lean, degrees.
+    pub torso_lean: Gene<f32>,
+    /// Where the ring of legs starts, turned about the vertical, degrees.
+    pub turn: Gene<f32>,
+    /// How far the legs lean out from straight down, degrees.
+    pub splay: Gene<f32>,
+    /// The length of the first limb of every leg.
+    pub first_length: Gene<f32>,
+    /// The k-th limb of every leg for k >= 1 (`limbs[k - 1]`).
+    pub limbs: [LimbGenes; MAX_SEGMENTS - 1],
     /// The pitch amplitude series' five genes.
-    pub const PITCH_AMPLITUDE: usize = SEGMENT + 1 + PER_SEGMENT * (super::MAX_SEGMENTS - 1);
+    pub pitch_amplitude: SeriesGenes,
     /// The yaw amplitude series' five genes.
-    pub const YAW_AMPLITUDE: usize = PITCH_AMPLITUDE + 5;
+    pub yaw_amplitude: SeriesGenes,
     /// The pitch phase series' five genes.
-    pub const PITCH_PHASE: usize = YAW_AMPLITUDE + 5;
+    pub pitch_phase: SeriesGenes,
     /// The yaw phase series' five genes.
-    pub const YAW_PHASE: usize = PITCH_PHASE + 5;
-    /// Motion scanning genes: delay, then rate.
-    pub const SCAN: usize = YAW_PHASE + 5;
-    /// Number of genes.
-    pub const COUNT: usize = SCAN + 2;
+    pub yaw_phase: SeriesGenes,
+    /// The motion scanning genes.
+    pub scan: ScanGenes,
+    /// The shared fitness terms and behaviour descriptors.
+    pub figure: FigureSlots,
 }
+
+/// The two genes of a limb after the first of every leg.
+pub struct LimbGenes {
+    /// Its length.
+    pub length: Gene<f32>,
+    /// Its rest bend up or down from the limb above, degrees.
+    pub bend: Gene<f32>,
+}
+
+/// Number of genes.
+pub const GENES: usize = 9 + 2 * (MAX_SEGMENTS - 1) + 4 * Series::GENES + 2;
+
+/// The declarations, in genome (and slot) order: the body (legs, limbs per
+/// leg, rhythm, torso, the ring of legs, each limb of a leg), the four
+/// motion series, the two scanning genes, then the shared terms and
+/// descriptors.
+pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
+    legs: d.gene(
+        GeneInfo::integer("legs", "Legs", 1, MAX_LEGS as i32)
+            .doc("How many legs hang from the hip"),
+    ),
+    segments: d.gene(
+        GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
+            .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
+    ),
+    frequency: d.gene(articulated::frequency_gene("the pitch motions")),
+    yaw_ratio: d.gene(articulated::ratio_gene(
+        "yaw-frequency",
+        "Yaw frequency",
+        "The yaw motions'",
+    )),
+    torso_length: d.gene(length_gene(
+        "torso-length",
+        "Torso length",
+        "Length of the torso, the limb that carries the head",
+    )),
+    torso_lean: d.gene(degrees_gene(
+        "torso-lean",
+        "Torso lean",
+        -30.0,
+        30.0,
+        "Rest lean of the torso from straight up (positive leans forward, along x)",
+    )),
+    // A heading: -180 and 180 degrees are the same direction.
+    turn: d.gene(
+        GeneInfo::angle("legs-turn", "Legs turn", -180.0, 180.0)
+            .doc("Heading of the first leg around the hip; the others follow evenly"),
+    ),
+    splay: d.gene(degrees_gene(
+        "splay",
+        "Leg splay",
+        0.0,
+        60.0,
+        "How far every leg's first limb leans out from straight down",
+    )),
+    first_length: d.gene(length_gene(
+        "segment0-length",
+        "Leg limb 1 length",
+        "Length of the first limb of every leg, at the hip",
+    )),
+    limbs: std::array::from_fn(|i| {
+        let (k, n) = (i + 1, i + 2);
+        LimbGenes {
+            length: d.gene(length_gene(
+                &format!("segment{k}-length"),
+                &format!("Leg limb {n} length"),
+                &format!("Length of limb {n} of every leg, counting from the hip"),
+            )),
+            bend: d.gene(degrees_gene(
+                &format!("segment{k}-bend"),
+                &format!("Leg limb {n} bend"),
+                -90.0,
+                90.0,
+                &format!("Rest bend of every leg's limb {n} up or down from the limb above"),
+            )),
+        }
+    }),
+    pitch_amplitude: SeriesGenes::declare(
+        d,
+        "pitch-amplitude",
+        "Pitch amplitude",
+        "pitch swing amplitude",
+        amplitude_gene,
+    ),
+    yaw_amplitude: SeriesGenes::declare(
+        d,
+        "yaw-amplitude",
+        "Yaw amplitude",
+        "yaw swing amplitude",
+        amplitude_gene,
+    ),
+    pitch_phase: SeriesGenes::declare(d, "pitch-phase", "Pitch phase", "pitch phase", phase_gene),
+    yaw_phase: SeriesGenes::declare(d, "yaw-phase", "Yaw phase", "yaw phase", phase_gene),
+    scan: Scan::declare(d),
+    figure: FigureSlots::declare(d, WEIGHTS),
+});
 
 /// The stick figure 3D species with variable morphology.
 pub struct Figure3dMorph;
@@ -106,14 +207,15 @@ pub struct Figure3dMorph;
 /// The body plan the genes describe. Joints count from the torso (1), then
 /// leg by leg from the hip down, for the periodic series.
 pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
-    let legs = genes.int(gene::LEGS).clamp(1, MAX_LEGS as i32) as usize;
-    let segments = genes.int(gene::SEGMENTS).clamp(1, MAX_SEGMENTS as i32) as usize;
-    let mut p = Plan::new(Dim::Spatial, genes.value(gene::FREQUENCY));
-    let yaw_ratio = Ratio::from_gene(genes, gene::YAW_RATIO);
-    let pitch_amp = Series::radians(genes, gene::PITCH_AMPLITUDE);
-    let yaw_amp = Series::radians(genes, gene::YAW_AMPLITUDE);
-    let pitch_phase = Series::radians(genes, gene::PITCH_PHASE);
-    let yaw_phase = Series::radians(genes, gene::YAW_PHASE);
+    let s = &*SLOTS;
+    let legs = genes.get(s.legs).clamp(1, MAX_LEGS as i32) as usize;
+    let segments = genes.get(s.segments).clamp(1, MAX_SEGMENTS as i32) as usize;
+    let mut p = Plan::new(Dim::Spatial, genes.get(s.frequency));
+    let yaw_ratio = Ratio::read(genes, s.yaw_ratio);
+    let pitch_amp = Series::read_radians(genes, &s.pitch_amplitude);
+    let yaw_amp = Series::read_radians(genes, &s.yaw_amplitude);
+    let pitch_phase = Series::read_radians(genes, &s.pitch_phase);
+    let yaw_phase = Series::read_radians(genes, &s.yaw_phase);
     let moving = |limb: Limb, joint: usize| {
         limb.pitching(Sine::new(
             pitch_amp.value(joint),
@@ -132,15 +234,15 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
         moving(
             Limb::new(
                 None,
-                genes.value(gene::TORSO),
+                genes.get(s.torso_length),
                 0.0,
-                FRAC_PI_2 - genes.radians(gene::TORSO + 1),
+                FRAC_PI_2 - genes.get_radians(s.torso_lean),
             ),
             1,
         ),
     )?;
-    let turn = genes.radians(gene::TURN);
-    let down = -FRAC_PI_2 + genes.radians(gene::SPLAY);
+    let turn = genes.get_radians(s.turn);
+    let down = -FRAC_PI_2 + genes.get_radians(s.splay);
     let mut joint = 2;
     for leg in 0..legs {
         let mut parent = None;
@@ -149,10 +251,10 @@ pub fn plan(genes: &Genes<'_>) -> Result<Plan, String> {
             // the ring; the others bend from the limb above.
             let (length, yaw, pitch) = if k == 0 {
                 let heading = turn + TAU * leg as f32 / legs as f32;
-                (genes.value(gene::SEGMENT), heading, down)
+                (genes.get(s.first_length), heading, down)
             } else {
-                let g = gene::SEGMENT + 1 + gene::PER_SEGMENT * (k - 1);
-                (genes.value(g), 0.0, genes.radians(g + 1))
+                let g = &s.limbs[k - 1];
+                (genes.get(g.length), 0.0, genes.get_radians(g.bend))
             };
             let limb = moving(Limb::new(parent, length, yaw, pitch), joint);
             parent = Some(p.add_named(&format!("leg{leg}_{k}"), limb)?);
@@ -180,7 +282,7 @@ impl Species for Figure3dMorph {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let mut m = Manifest::new(
+        Manifest::new(
             "figure3d-morph",
             "Stick figure 3D, variable morphology",
             "2.0.0",
@@ -204,99 +306,19 @@ impl Species for Figure3dMorph {
                  red cross marks where it started. {}",
             articulated::fitness::EXPLANATION
         ))
-        .gene(
-            GeneInfo::integer("legs", "Legs", 1, MAX_LEGS as i32)
-                .doc("How many legs hang from the hip"),
-        )
-        .gene(
-            GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
-                .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
-        )
-        .gene(articulated::frequency_gene("the pitch motions"))
-        .gene(articulated::ratio_gene(
-            "yaw-frequency",
-            "Yaw frequency",
-            "The yaw motions'",
-        ))
-        .gene(length_gene(
-            "torso-length",
-            "Torso length",
-            "Length of the torso, the limb that carries the head",
-        ))
-        .gene(degrees_gene(
-            "torso-lean",
-            "Torso lean",
-            -30.0,
-            30.0,
-            "Rest lean of the torso from straight up (positive leans forward, along x)",
-        ))
-        // A heading: -180 and 180 degrees are the same direction.
-        .gene(
-            GeneInfo::angle("legs-turn", "Legs turn", -180.0, 180.0)
-                .doc("Heading of the first leg around the hip; the others follow evenly"),
-        )
-        .gene(degrees_gene(
-            "splay",
-            "Leg splay",
-            0.0,
-            60.0,
-            "How far every leg's first limb leans out from straight down",
-        ))
-        .gene(length_gene(
-            "segment0-length",
-            "Leg limb 1 length",
-            "Length of the first limb of every leg, at the hip",
-        ));
-        for k in 1..MAX_SEGMENTS {
-            let n = k + 1;
-            m = m
-                .gene(length_gene(
-                    &format!("segment{k}-length"),
-                    &format!("Leg limb {n} length"),
-                    &format!("Length of limb {n} of every leg, counting from the hip"),
-                ))
-                .gene(degrees_gene(
-                    &format!("segment{k}-bend"),
-                    &format!("Leg limb {n} bend"),
-                    -90.0,
-                    90.0,
-                    &format!("Rest bend of every leg's limb {n} up or down from the limb above"),
-                ));
-        }
-        m = m
-            .genes(declare_series(
-                "pitch-amplitude",
-                "Pitch amplitude",
-                "pitch swing amplitude",
-                amplitude_gene,
-            ))
-            .genes(declare_series(
-                "yaw-amplitude",
-                "Yaw amplitude",
-                "yaw swing amplitude",
-                amplitude_gene,
-            ))
-            .genes(declare_series(
-                "pitch-phase",
-                "Pitch phase",
-                "pitch phase",
-                phase_gene,
-            ))
-            .genes(declare_series(
-                "yaw-phase",
-                "Yaw phase",
-                "yaw phase",
-                phase_gene,
-            ));
-        declare_figure(m, WEIGHTS)
-            .duration(10.0)
-            .view(View::space(GROUND))
+        .declare(&SLOTS)
+        .capability(articulated::CAPABILITIES)
+        .duration(10.0)
+        .view(View::space(GROUND))
     }
 
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(170, 80, 40), GROUND);
-        Figure::new(plan(genes)?, Scan::from_genes(genes, gene::SCAN), style)
+        Ok(
+            Figure::new(plan(genes)?, Scan::read(genes, &SLOTS.scan), style)?
+                .in_slots(SLOTS.figure),
+        )
     }
 }
 
@@ -316,39 +338,49 @@ mod tests {
         plan(&Genes::new(&Figure3dMorph::manifest().genes, g)).unwrap()
     }
 
+    /// Sets a series' five genes: size, start, step, low, high.
+    fn set_series(g: &mut [f32], series: &SeriesGenes, values: [f32; 5]) {
+        let genes = [series.size, series.start, series.step];
+        for (gene, v) in genes.iter().zip(&values[..3]) {
+            g[gene.index()] = *v;
+        }
+        g[series.low.index()] = values[3];
+        g[series.high.index()] = values[4];
+    }
+
     fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
-        g[gene::SCAN] = 0.0;
-        g[gene::SCAN + 1] = 0.5;
+        g[SLOTS.scan.delay.index()] = 0.0;
+        g[SLOTS.scan.rate.index()] = 0.5;
         g
     }
 
     fn random(seed: u64) -> Vec<f32> {
-        with_plain_scan(testing::random_genes(&mut Rng::new(seed), gene::COUNT))
+        with_plain_scan(testing::random_genes(&mut Rng::new(seed), GENES))
     }
 
     /// A four-legged genome: the torso leans forward, four stilts lean out
     /// 20 degrees at the four diagonals, swinging in yaw and pitch with
     /// diagonal pairs together (a trot); yaw a quarter turn behind pitch.
     fn quadruped() -> Vec<f32> {
-        let mut g = vec![0.5; gene::COUNT];
+        let mut g = vec![0.5; GENES];
         let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        g[gene::LEGS] = 3.5 / 6.0; // 4 legs
-        g[gene::SEGMENTS] = 0.1; // of one limb
-        g[gene::FREQUENCY] = 0.5;
-        g[gene::YAW_RATIO] = 0.5;
-        g[gene::TORSO] = unit(0.5, LENGTH.0, LENGTH.1);
-        g[gene::TORSO + 1] = unit(20.0, -30.0, 30.0);
-        g[gene::TURN] = unit(45.0, -180.0, 180.0);
-        g[gene::SPLAY] = unit(20.0, 0.0, 60.0);
-        g[gene::SEGMENT] = unit(0.7, LENGTH.0, LENGTH.1);
+        g[SLOTS.legs.index()] = 3.5 / 6.0; // 4 legs
+        g[SLOTS.segments.index()] = 0.1; // of one limb
+        g[SLOTS.frequency.index()] = 0.5;
+        g[SLOTS.yaw_ratio.index()] = 0.5;
+        g[SLOTS.torso_length.index()] = unit(0.5, LENGTH.0, LENGTH.1);
+        g[SLOTS.torso_lean.index()] = unit(20.0, -30.0, 30.0);
+        g[SLOTS.turn.index()] = unit(45.0, -180.0, 180.0);
+        g[SLOTS.splay.index()] = unit(20.0, 0.0, 60.0);
+        g[SLOTS.first_length.index()] = unit(0.7, LENGTH.0, LENGTH.1);
         // Amplitudes: every joint 30 degrees in pitch and yaw.
-        for s in [gene::PITCH_AMPLITUDE, gene::YAW_AMPLITUDE] {
-            g[s..s + 5].copy_from_slice(&[0.0, 0.0, 0.0, 0.5, 0.5]);
+        for s in [&SLOTS.pitch_amplitude, &SLOTS.yaw_amplitude] {
+            set_series(&mut g, s, [0.0, 0.0, 0.0, 0.5, 0.5]);
         }
         // Phases: size 2, step 1: joints alternate 0 / 180 degrees, so legs
         // 1 and 3 (one diagonal) swing against legs 2 and 4.
-        g[gene::PITCH_PHASE..gene::PITCH_PHASE + 5].copy_from_slice(&[0.2, 0.0, 0.2, 0.0, 1.0]);
-        g[gene::YAW_PHASE..gene::YAW_PHASE + 5].copy_from_slice(&[0.2, 0.0, 0.2, 0.25, 1.0]);
+        set_series(&mut g, &SLOTS.pitch_phase, [0.2, 0.0, 0.2, 0.0, 1.0]);
+        set_series(&mut g, &SLOTS.yaw_phase, [0.2, 0.0, 0.2, 0.25, 1.0]);
         with_plain_scan(g)
     }
 
@@ -357,19 +389,22 @@ mod tests {
         let m = Figure3dMorph::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "figure3d-morph");
-        assert_eq!(m.genes.len(), gene::COUNT);
+        assert_eq!(m.genes.len(), GENES);
         assert!(m.genes.len() <= phenotype_api::MAX_GENES);
         assert_eq!(
             m.gene_index("pitch-amplitude-size"),
-            Some(gene::PITCH_AMPLITUDE)
+            Some(SLOTS.pitch_amplitude.size.index())
         );
         assert_eq!(
             m.gene_index("segment2-bend"),
-            Some(gene::PITCH_AMPLITUDE - 1)
+            Some(SLOTS.limbs[MAX_SEGMENTS - 2].bend.index())
         );
-        assert_eq!(m.gene_index("splay"), Some(gene::SPLAY));
-        assert_eq!(m.gene_index("yaw-phase-high"), Some(gene::SCAN - 1));
-        assert_eq!(m.gene_index("scan-rate"), Some(gene::SCAN + 1));
+        assert_eq!(m.gene_index("splay"), Some(SLOTS.splay.index()));
+        assert_eq!(
+            m.gene_index("yaw-phase-high"),
+            Some(SLOTS.yaw_phase.high.index())
+        );
+        assert_eq!(m.gene_index("scan-rate"), Some(SLOTS.scan.rate.index()));
         let ids: Vec<&str> = m.fitness.iter().map(|f| f.id.as_str()).collect();
         assert_eq!(ids, articulated::fitness::IDS[..term::COUNT]);
         let weights: Vec<f32> = m.fitness.iter().map(|f| f.default_weight).collect();
@@ -432,7 +467,7 @@ mod tests {
         let mut rng = Rng::new(12);
         let mut counts = [0usize; MAX_LIMBS + 1];
         for _ in 0..500 {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let p = plan_of(&g);
             let n = p.limbs().len();
             assert!((MIN_LIMBS..=MAX_LIMBS).contains(&n));
@@ -504,9 +539,9 @@ mod tests {
         let mut q = figure(&quadruped());
         testing::run(&mut q, 10.0);
         let mut still = quadruped();
-        for s in [gene::PITCH_AMPLITUDE, gene::YAW_AMPLITUDE] {
-            still[s + 3] = 0.0;
-            still[s + 4] = 0.0;
+        for s in [&SLOTS.pitch_amplitude, &SLOTS.yaw_amplitude] {
+            still[s.low.index()] = 0.0;
+            still[s.high.index()] = 0.0;
         }
         let mut s = figure(&still);
         testing::run(&mut s, 10.0);

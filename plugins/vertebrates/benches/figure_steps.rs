@@ -11,7 +11,7 @@ use std::{
 };
 
 use phenotype_api::{testing, Genes, Phenotype, Rng, Species};
-use species_vertebrates::{gene, grow, Vertebrates};
+use species_vertebrates::{grow, Vertebrates, GENES, SLOTS};
 
 /// Host steps per evaluation: the species' 10 s clock at 60 Hz.
 const STEPS: usize = 600;
@@ -47,14 +47,14 @@ fn steps_per_second(genomes: &[Vec<f32>]) -> f64 {
 /// moving in pitch and veer: 28 limbs, the most the genes can grow.
 fn largest() -> Vec<f32> {
     let mut rng = Rng::new(3);
-    let mut g = testing::random_genes(&mut rng, gene::COUNT);
-    for i in [gene::BODY_SEGMENTS, gene::LIMB_PAIRS, gene::LIMB_SEGMENTS] {
-        g[i] = 0.99;
+    let mut g = testing::random_genes(&mut rng, GENES);
+    for gene in [SLOTS.body_segments, SLOTS.limb_pairs, SLOTS.limb_segments] {
+        g[gene.index()] = 0.99;
     }
     // Switch series: low = high = 1, so every joint is on.
-    for s in [gene::PITCH_SWITCH, gene::VEER_SWITCH] {
-        g[s + 3] = 1.0;
-        g[s + 4] = 1.0;
+    for s in [&SLOTS.pitch_switch, &SLOTS.veer_switch] {
+        g[s.low.index()] = 1.0;
+        g[s.high.index()] = 1.0;
     }
     g
 }
@@ -66,7 +66,7 @@ fn main() {
     assert_eq!(v.plan.limbs().len(), 28, "the largest vertebrate");
     let mut rng = Rng::new(11);
     let random: Vec<Vec<f32>> = (0..64)
-        .map(|_| testing::random_genes(&mut rng, gene::COUNT))
+        .map(|_| testing::random_genes(&mut rng, GENES))
         .collect();
     let limbs: usize = random
         .iter()

@@ -32,10 +32,12 @@
 use std::f32::consts::{FRAC_PI_2, PI};
 
 use articulated::{
-    declare_figure, declare_series, phase_gene, Dim, Figure, Limb, Plan, Ratio, Scan, Series, Sine,
-    Style,
+    phase_gene, Dim, Figure, FigureSlots, Limb, Plan, Ratio, Scan, ScanGenes, Series, SeriesGenes,
+    Sine, Style,
 };
-use phenotype_api::{export_species, Bounds, GeneInfo, Genes, Manifest, Rgba, Species, View};
+use phenotype_api::{
+    export_species, Bounds, Declared, Gene, GeneInfo, Genes, Manifest, Rgba, Species, View,
+};
 
 /// The ground region (x by z) the camera frames at the start, and the size
 /// of the ground grid drawn around the figure: 4 units across (it was 5),
@@ -91,49 +93,54 @@ pub const MAX_LIMB_PAIRS: usize = 3;
 /// Segments per limb: 1 to 4.
 pub const MAX_LIMB_SEGMENTS: usize = 4;
 
-/// Gene indices, in genome order.
-pub mod gene {
+/// The animal's genes and the shared terms and descriptors, each declared
+/// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
+/// is its slot.
+pub struct Slots {
     /// Number of body segments.
-    pub const BODY_SEGMENTS: usize = 0;
+    pub body_segments: Gene<i32>,
     /// Pitch of the joints between body segments.
-    pub const BODY_PITCH: usize = 1;
+    pub body_pitch: Gene<f32>,
     /// Number of opposing limb pairs.
-    pub const LIMB_PAIRS: usize = 2;
+    pub limb_pairs: Gene<i32>,
     /// Pitch at the branch point of each limb pair.
-    pub const BRANCH_PITCH: usize = 3;
+    pub branch_pitch: Gene<f32>,
     /// Veer (yaw) at the branch point of each limb pair.
-    pub const BRANCH_VEER: usize = 4;
+    pub branch_veer: Gene<f32>,
     /// Change of the branch pitch from one pair to the next.
-    pub const PAIR_PITCH_CHANGE: usize = 5;
+    pub pair_pitch_change: Gene<f32>,
     /// Change of the branch veer from one pair to the next.
-    pub const PAIR_VEER_CHANGE: usize = 6;
+    pub pair_veer_change: Gene<f32>,
     /// Number of segments in a limb.
-    pub const LIMB_SEGMENTS: usize = 7;
+    pub limb_segments: Gene<i32>,
     /// Pitch of the joints between limb segments.
-    pub const LIMB_PITCH: usize = 8;
+    pub limb_pitch: Gene<f32>,
     /// Veer of the joints between limb segments.
-    pub const LIMB_VEER: usize = 9;
+    pub limb_veer: Gene<f32>,
     /// Base frequency of the motor program (the pitch motions').
-    pub const FREQUENCY: usize = 10;
+    pub frequency: Gene<f32>,
     /// Frequency of the veer motions relative to the pitch motions'.
-    pub const VEER_RATIO: usize = 11;
+    pub veer_ratio: Gene<usize>,
     /// Series: pitch amplitude (five genes).
-    pub const PITCH_AMPLITUDE: usize = 12;
+    pub pitch_amplitude: SeriesGenes,
     /// Series: veer amplitude.
-    pub const VEER_AMPLITUDE: usize = 17;
+    pub veer_amplitude: SeriesGenes,
     /// Series: pitch phase.
-    pub const PITCH_PHASE: usize = 22;
+    pub pitch_phase: SeriesGenes,
     /// Series: veer phase.
-    pub const VEER_PHASE: usize = 27;
+    pub veer_phase: SeriesGenes,
     /// Series: pitch on/off switch.
-    pub const PITCH_SWITCH: usize = 32;
+    pub pitch_switch: SeriesGenes,
     /// Series: veer on/off switch.
-    pub const VEER_SWITCH: usize = 37;
+    pub veer_switch: SeriesGenes,
     /// Motion scanning genes: delay, then rate.
-    pub const SCAN: usize = 42;
-    /// Number of genes.
-    pub const COUNT: usize = 44;
+    pub scan: ScanGenes,
+    /// The shared fitness terms and behaviour descriptors, and the heading.
+    pub figure: FigureSlots,
 }
+
+/// Number of genes.
+pub const GENES: usize = 44;
 
 /// The side of a limb.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -211,13 +218,13 @@ struct Motor {
 impl Motor {
     fn from_genes(genes: &Genes<'_>) -> Self {
         Self {
-            pitch_amp: Series::radians(genes, gene::PITCH_AMPLITUDE),
-            veer_amp: Series::radians(genes, gene::VEER_AMPLITUDE),
-            pitch_phase: Series::radians(genes, gene::PITCH_PHASE),
-            veer_phase: Series::radians(genes, gene::VEER_PHASE),
-            pitch_on: Series::from_genes(genes, gene::PITCH_SWITCH),
-            veer_on: Series::from_genes(genes, gene::VEER_SWITCH),
-            veer_ratio: Ratio::from_gene(genes, gene::VEER_RATIO),
+            pitch_amp: Series::read_radians(genes, &SLOTS.pitch_amplitude),
+            veer_amp: Series::read_radians(genes, &SLOTS.veer_amplitude),
+            pitch_phase: Series::read_radians(genes, &SLOTS.pitch_phase),
+            veer_phase: Series::read_radians(genes, &SLOTS.veer_phase),
+            pitch_on: Series::read(genes, &SLOTS.pitch_switch),
+            veer_on: Series::read(genes, &SLOTS.veer_switch),
+            veer_ratio: Ratio::read(genes, SLOTS.veer_ratio),
         }
     }
 
@@ -240,20 +247,21 @@ impl Motor {
 
 /// Grows the vertebrate the genes describe.
 pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
-    let count = |i: usize, max: usize| genes.int(i).clamp(1, max as i32) as usize;
-    let body_segments = count(gene::BODY_SEGMENTS, MAX_BODY_SEGMENTS);
-    let limb_pairs = count(gene::LIMB_PAIRS, MAX_LIMB_PAIRS);
-    let limb_segments = count(gene::LIMB_SEGMENTS, MAX_LIMB_SEGMENTS);
-    let body_pitch = genes.radians(gene::BODY_PITCH);
-    let branch_pitch = genes.radians(gene::BRANCH_PITCH);
-    let branch_veer = genes.radians(gene::BRANCH_VEER);
-    let pitch_change = genes.radians(gene::PAIR_PITCH_CHANGE);
-    let veer_change = genes.radians(gene::PAIR_VEER_CHANGE);
-    let limb_pitch = genes.radians(gene::LIMB_PITCH);
-    let limb_veer = genes.radians(gene::LIMB_VEER);
+    let s = &*SLOTS;
+    let count = |gene: Gene<i32>, max: usize| genes.get(gene).clamp(1, max as i32) as usize;
+    let body_segments = count(s.body_segments, MAX_BODY_SEGMENTS);
+    let limb_pairs = count(s.limb_pairs, MAX_LIMB_PAIRS);
+    let limb_segments = count(s.limb_segments, MAX_LIMB_SEGMENTS);
+    let body_pitch = genes.get_radians(s.body_pitch);
+    let branch_pitch = genes.get_radians(s.branch_pitch);
+    let branch_veer = genes.get_radians(s.branch_veer);
+    let pitch_change = genes.get_radians(s.pair_pitch_change);
+    let veer_change = genes.get_radians(s.pair_veer_change);
+    let limb_pitch = genes.get_radians(s.limb_pitch);
+    let limb_veer = genes.get_radians(s.limb_veer);
     let motor = Motor::from_genes(genes);
 
-    let mut plan = Plan::new(Dim::Spatial, genes.value(gene::FREQUENCY));
+    let mut plan = Plan::new(Dim::Spatial, genes.get(s.frequency));
     let mut roles = Vec::new();
     let mut joint = 0;
     // The backbone, from the head (the root) backwards along -x: the first
@@ -335,87 +343,140 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
     })
 }
 
-/// The ten morphology genes of appendix A, in its order. The joint
+/// The declarations, in genome (and slot) order: the ten morphology genes
+/// of appendix A, in its order, the two frequency genes, the six motion
+/// series, the two scanning genes, then the shared terms and descriptors
+/// and the heading. The joint
 /// angles are bounded (their ends are far apart in meaning), so they are
 /// real numbers in degrees, not cyclic angles.
-fn morphology_genes() -> [GeneInfo; 10] {
+pub static SLOTS: Declared<Slots> = Declared::new(|d| {
     let count = |id: &str, label: &str, max: usize, doc: &str| {
         GeneInfo::integer(id, label, 1, max as i32).doc(doc)
     };
     let degrees = |id: &str, label: &str, lo: f32, hi: f32, doc: &str| {
         GeneInfo::real(id, label, lo, hi).unit("°").doc(doc)
     };
-    [
-        count(
+    // A joint's motion is on where the switch series is at 0.5 or more.
+    let switch = |id: &str, label: &str| GeneInfo::real(id, label, 0.0, 1.0);
+    let swing = |id: &str, label: &str| articulated::amplitude_gene_to(id, label, SWING_DEGREES);
+    Slots {
+        body_segments: d.gene(count(
             "body-segments",
             "Body segments",
             MAX_BODY_SEGMENTS,
             "Segments in the backbone",
-        ),
-        degrees(
+        )),
+        body_pitch: d.gene(degrees(
             "body-pitch",
             "Body pitch",
             -45.0,
             45.0,
             "Pitch of the joints between body segments: negative down, positive up",
-        ),
-        count(
+        )),
+        limb_pairs: d.gene(count(
             "limb-pairs",
             "Limb pairs",
             MAX_LIMB_PAIRS,
             "Opposing pairs of limbs",
-        ),
-        degrees(
+        )),
+        branch_pitch: d.gene(degrees(
             "branch-pitch",
             "Branch pitch",
             BRANCH_PITCH.0,
             BRANCH_PITCH.1,
             "Pitch at which a limb pair branches off: -90 is straight down",
-        ),
-        degrees(
+        )),
+        branch_veer: d.gene(degrees(
             "branch-veer",
             "Branch veer",
             -60.0,
             60.0,
             "Veer at which a limb pair branches off, from sideways: negative forward, positive \
-             back",
-        ),
-        degrees(
+                 back",
+        )),
+        pair_pitch_change: d.gene(degrees(
             "pair-pitch-change",
             "Pair pitch change",
             -30.0,
             30.0,
             "How the branch pitch changes from one limb pair to the next",
-        ),
-        degrees(
+        )),
+        pair_veer_change: d.gene(degrees(
             "pair-veer-change",
             "Pair veer change",
             -45.0,
             45.0,
             "How the branch veer changes from one limb pair to the next",
-        ),
-        count(
+        )),
+        limb_segments: d.gene(count(
             "limb-segments",
             "Limb segments",
             MAX_LIMB_SEGMENTS,
             "Segments in every limb",
-        ),
-        degrees(
+        )),
+        limb_pitch: d.gene(degrees(
             "limb-pitch",
             "Limb pitch",
             -90.0,
             90.0,
             "Pitch of the joints between limb segments",
-        ),
-        degrees(
+        )),
+        limb_veer: d.gene(degrees(
             "limb-veer",
             "Limb veer",
             -60.0,
             60.0,
             "Veer of the joints between limb segments",
+        )),
+        frequency: d.gene(articulated::frequency_gene_over(
+            "the pitch motions",
+            FREQUENCY,
+        )),
+        veer_ratio: d.gene(articulated::ratio_gene(
+            "veer-frequency",
+            "Veer frequency",
+            "The veer motions'",
+        )),
+        pitch_amplitude: SeriesGenes::declare(
+            d,
+            "pitch-amplitude",
+            "Pitch amplitude",
+            "pitch swing",
+            swing,
         ),
-    ]
-}
+        veer_amplitude: SeriesGenes::declare(
+            d,
+            "veer-amplitude",
+            "Veer amplitude",
+            "veer swing",
+            swing,
+        ),
+        pitch_phase: SeriesGenes::declare(
+            d,
+            "pitch-phase",
+            "Pitch phase",
+            "pitch phase",
+            phase_gene,
+        ),
+        veer_phase: SeriesGenes::declare(d, "veer-phase", "Veer phase", "veer phase", phase_gene),
+        pitch_switch: SeriesGenes::declare(
+            d,
+            "pitch-switch",
+            "Pitch switch",
+            "pitch on/off switch (on from 0.5)",
+            switch,
+        ),
+        veer_switch: SeriesGenes::declare(
+            d,
+            "veer-switch",
+            "Veer switch",
+            "veer on/off switch (on from 0.5)",
+            switch,
+        ),
+        scan: Scan::declare(d),
+        figure: FigureSlots::declare(d, WEIGHTS).with_front(d, HEADING_WEIGHT),
+    }
+});
 
 /// The Vertebrates species.
 pub struct Vertebrates;
@@ -424,7 +485,7 @@ impl Species for Vertebrates {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        let m = Manifest::new("vertebrates", "Vertebrates", "1.2.0")
+        Manifest::new("vertebrates", "Vertebrates", "1.2.0")
             .explanation(&format!(
                 "3D animals built on a segmented, bilaterally symmetric plan, the most complex \
                  articulated figures of the Character Evolution Tool. A backbone of one to four \
@@ -446,56 +507,8 @@ impl Species for Vertebrates {
                  animal is and where its feet touch; the red cross marks where it started. {}",
                 articulated::fitness::EXPLANATION
             ))
-            .genes(morphology_genes())
-            .gene(articulated::frequency_gene_over(
-                "the pitch motions",
-                FREQUENCY,
-            ))
-            .gene(articulated::ratio_gene(
-                "veer-frequency",
-                "Veer frequency",
-                "The veer motions'",
-            ));
-        // A joint's motion is on where the switch series is at 0.5 or more.
-        let switch = |id: &str, label: &str| GeneInfo::real(id, label, 0.0, 1.0);
-        let m = m
-            .genes(declare_series(
-                "pitch-amplitude",
-                "Pitch amplitude",
-                "pitch swing",
-                |id, label| articulated::amplitude_gene_to(id, label, SWING_DEGREES),
-            ))
-            .genes(declare_series(
-                "veer-amplitude",
-                "Veer amplitude",
-                "veer swing",
-                |id, label| articulated::amplitude_gene_to(id, label, SWING_DEGREES),
-            ))
-            .genes(declare_series(
-                "pitch-phase",
-                "Pitch phase",
-                "pitch phase",
-                phase_gene,
-            ))
-            .genes(declare_series(
-                "veer-phase",
-                "Veer phase",
-                "veer phase",
-                phase_gene,
-            ))
-            .genes(declare_series(
-                "pitch-switch",
-                "Pitch switch",
-                "pitch on/off switch (on from 0.5)",
-                switch,
-            ))
-            .genes(declare_series(
-                "veer-switch",
-                "Veer switch",
-                "veer on/off switch (on from 0.5)",
-                switch,
-            ));
-        articulated::declare_front(declare_figure(m, WEIGHTS), HEADING_WEIGHT)
+            .declare(&SLOTS)
+            .capability(articulated::CAPABILITIES)
             .duration(10.0)
             .view(View::space(GROUND))
     }
@@ -503,10 +516,9 @@ impl Species for Vertebrates {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(120, 60, 150), GROUND);
-        Figure::new(
-            grow(genes)?.plan,
-            Scan::from_genes(genes, gene::SCAN),
-            style,
+        Ok(
+            Figure::new(grow(genes)?.plan, Scan::read(genes, &SLOTS.scan), style)?
+                .in_slots(SLOTS.figure),
         )
     }
 }
@@ -528,13 +540,13 @@ mod tests {
     }
 
     fn with_plain_scan(mut g: Vec<f32>) -> Vec<f32> {
-        g[gene::SCAN] = 0.0;
-        g[gene::SCAN + 1] = 0.5;
+        g[SLOTS.scan.delay.index()] = 0.0;
+        g[SLOTS.scan.rate.index()] = 0.5;
         g
     }
 
     fn random(seed: u64) -> Vec<f32> {
-        with_plain_scan(testing::random_genes(&mut Rng::new(seed), gene::COUNT))
+        with_plain_scan(testing::random_genes(&mut Rng::new(seed), GENES))
     }
 
     /// The gene value in the middle of integer `v`'s bucket of `lo..=hi`.
@@ -549,27 +561,38 @@ mod tests {
     /// joint is switched off.
     fn quadruped() -> Vec<f32> {
         let unit = |v: f32, lo: f32, hi: f32| (v - lo) / (hi - lo);
-        let mut g = vec![0.5; gene::COUNT];
-        g[gene::BODY_SEGMENTS] = count(2, 1, 4);
-        g[gene::LIMB_PAIRS] = count(2, 1, 3);
-        g[gene::BRANCH_PITCH] = unit(-70.0, BRANCH_PITCH.0, BRANCH_PITCH.1);
-        g[gene::LIMB_SEGMENTS] = count(1, 1, 4);
-        g[gene::FREQUENCY] = unit(1.02, FREQUENCY.0, FREQUENCY.1);
-        let set = |g: &mut Vec<f32>, at: usize, v: [f32; 5]| g[at..at + 5].copy_from_slice(&v);
+        let mut g = vec![0.5; GENES];
+        g[SLOTS.body_segments.index()] = count(2, 1, 4);
+        g[SLOTS.limb_pairs.index()] = count(2, 1, 3);
+        g[SLOTS.branch_pitch.index()] = unit(-70.0, BRANCH_PITCH.0, BRANCH_PITCH.1);
+        g[SLOTS.limb_segments.index()] = count(1, 1, 4);
+        g[SLOTS.frequency.index()] = unit(1.02, FREQUENCY.0, FREQUENCY.1);
+        let set = |g: &mut Vec<f32>, series: &SeriesGenes, v: [f32; 5]| {
+            let genes = [series.size, series.start, series.step];
+            for (gene, v) in genes.iter().zip(&v[..3]) {
+                g[gene.index()] = *v;
+            }
+            g[series.low.index()] = v[3];
+            g[series.high.index()] = v[4];
+        };
         // Amplitudes: pitch 15 degrees, veer 30 (size 1: all at low).
         let (pitch, veer) = (15.0 / SWING_DEGREES, 30.0 / SWING_DEGREES);
-        set(&mut g, gene::PITCH_AMPLITUDE, [0.0, 0.0, 0.0, pitch, pitch]);
-        set(&mut g, gene::VEER_AMPLITUDE, [0.0, 0.0, 0.0, veer, veer]);
+        set(
+            &mut g,
+            &SLOTS.pitch_amplitude,
+            [0.0, 0.0, 0.0, pitch, pitch],
+        );
+        set(&mut g, &SLOTS.veer_amplitude, [0.0, 0.0, 0.0, veer, veer]);
         // Phases: size 4, step 1: joint j at j quarter turns; veer three
         // quarters further on (start 3), i.e. a quarter behind the lift.
         let (four, one, three) = (count(4, 1, 8), count(1, 0, 7), count(3, 0, 7));
-        set(&mut g, gene::PITCH_PHASE, [four, 0.0, one, 0.0, 1.0]);
-        set(&mut g, gene::VEER_PHASE, [four, three, one, 0.0, 1.0]);
+        set(&mut g, &SLOTS.pitch_phase, [four, 0.0, one, 0.0, 1.0]);
+        set(&mut g, &SLOTS.veer_phase, [four, three, one, 0.0, 1.0]);
         // Switches: size 8, start 2, step 1: joint 1 counts 3/8 (off), the
         // legs 4/8 to 7/8 (on).
         let switch = [count(8, 1, 8), count(2, 0, 7), one, 0.0, 1.0];
-        set(&mut g, gene::PITCH_SWITCH, switch);
-        set(&mut g, gene::VEER_SWITCH, switch);
+        set(&mut g, &SLOTS.pitch_switch, switch);
+        set(&mut g, &SLOTS.veer_switch, switch);
         with_plain_scan(g)
     }
 
@@ -578,18 +601,18 @@ mod tests {
         let m = Vertebrates::manifest();
         assert_eq!(m.validate(), Ok(()));
         assert_eq!(m.id.as_str(), "vertebrates");
-        assert_eq!(m.genes.len(), gene::COUNT);
+        assert_eq!(m.genes.len(), GENES);
         assert!((40..=phenotype_api::MAX_GENES).contains(&m.genes.len()));
         for (id, at) in [
-            ("body-segments", gene::BODY_SEGMENTS),
-            ("limb-veer", gene::LIMB_VEER),
-            ("pitch-amplitude-size", gene::PITCH_AMPLITUDE),
-            ("veer-amplitude-size", gene::VEER_AMPLITUDE),
-            ("pitch-phase-size", gene::PITCH_PHASE),
-            ("veer-phase-size", gene::VEER_PHASE),
-            ("pitch-switch-size", gene::PITCH_SWITCH),
-            ("veer-switch-high", gene::SCAN - 1),
-            ("scan-delay", gene::SCAN),
+            ("body-segments", SLOTS.body_segments.index()),
+            ("limb-veer", SLOTS.limb_veer.index()),
+            ("pitch-amplitude-size", SLOTS.pitch_amplitude.size.index()),
+            ("veer-amplitude-size", SLOTS.veer_amplitude.size.index()),
+            ("pitch-phase-size", SLOTS.pitch_phase.size.index()),
+            ("veer-phase-size", SLOTS.veer_phase.size.index()),
+            ("pitch-switch-size", SLOTS.pitch_switch.size.index()),
+            ("veer-switch-high", SLOTS.veer_switch.high.index()),
+            ("scan-delay", SLOTS.scan.delay.index()),
         ] {
             assert_eq!(m.gene_index(id), Some(at), "{id}");
         }
@@ -680,7 +703,7 @@ mod tests {
         let mut seen_extra = 0;
         let mut seen = [[false; 5]; 3];
         for _ in 0..1000 {
-            let g = testing::random_genes(&mut rng, gene::COUNT);
+            let g = testing::random_genes(&mut rng, GENES);
             let v = grow_from(&g);
             let p = &v.plan;
             assert!((1..=MAX_BODY_SEGMENTS).contains(&v.body_segments));
@@ -834,8 +857,8 @@ mod tests {
         assert_eq!(left.pitch, right.pitch);
         // Switching the pitch series off stills every pitch motion only.
         let mut off = quadruped();
-        off[gene::PITCH_SWITCH + 3] = 0.0;
-        off[gene::PITCH_SWITCH + 4] = 0.0;
+        off[SLOTS.pitch_switch.low.index()] = 0.0;
+        off[SLOTS.pitch_switch.high.index()] = 0.0;
         let v = grow_from(&off);
         assert!(v
             .plan
@@ -862,9 +885,9 @@ mod tests {
         assert!(lowest_up > 0.8, "it stays on its feet: {lowest_up}");
         assert_eq!(q.terms()[term::HEAD_BUMP], 0.0);
         let mut still = quadruped();
-        for s in [gene::PITCH_SWITCH, gene::VEER_SWITCH] {
-            still[s + 3] = 0.0;
-            still[s + 4] = 0.0;
+        for s in [&SLOTS.pitch_switch, &SLOTS.veer_switch] {
+            still[s.low.index()] = 0.0;
+            still[s.high.index()] = 0.0;
         }
         let mut s = figure(&still);
         testing::run(&mut s, 10.0);
@@ -933,10 +956,13 @@ mod tests {
     fn from_old(old: &[f32]) -> Vec<f32> {
         let unit = |v: f32, (lo, hi): (f32, f32)| ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
         let mut g = old.to_vec();
-        g[gene::FREQUENCY] = unit(0.3 + 1.2 * old[gene::FREQUENCY], FREQUENCY);
-        g[gene::BRANCH_PITCH] = unit(-90.0 + 135.0 * old[gene::BRANCH_PITCH], BRANCH_PITCH);
-        for series in [gene::PITCH_AMPLITUDE, gene::VEER_AMPLITUDE] {
-            for at in [series + 3, series + 4] {
+        g[SLOTS.frequency.index()] = unit(0.3 + 1.2 * old[SLOTS.frequency.index()], FREQUENCY);
+        g[SLOTS.branch_pitch.index()] = unit(
+            -90.0 + 135.0 * old[SLOTS.branch_pitch.index()],
+            BRANCH_PITCH,
+        );
+        for series in [&SLOTS.pitch_amplitude, &SLOTS.veer_amplitude] {
+            for at in [series.low.index(), series.high.index()] {
                 g[at] = (old[at] * 60.0 / SWING_DEGREES).min(1.0);
             }
         }
