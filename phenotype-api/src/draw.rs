@@ -36,7 +36,8 @@ impl Rgba {
         Self { r, g, b, a: 255 }
     }
 
-    /// A colour with alpha.
+    /// A colour with alpha (0 transparent, 255 opaque): for fading trails
+    /// and overlaps.
     pub const fn new(r: u8, g: u8, b: u8, a: u8) -> Self {
         Self { r, g, b, a }
     }
@@ -272,7 +273,8 @@ mod points_serde {
 }
 
 impl DrawList {
-    /// An empty list.
+    /// An empty list. The host hands `draw` a cleared one; make your own
+    /// only in tests.
     pub fn new() -> Self {
         Self::default()
     }

@@ -179,13 +179,15 @@ impl FitnessManifest {
         }
     }
 
-    /// Sets the explanation.
+    /// Sets the explanation: the paragraph users read before weighting
+    /// the functions.
     pub fn explanation(mut self, text: &str) -> Self {
         self.explanation = text.into();
         self
     }
 
-    /// Adds needs.
+    /// Adds needs: the functions apply only to species that have all of
+    /// them.
     pub fn needs(mut self, needs: Needs) -> Self {
         self.needs = self.needs.with(needs);
         self

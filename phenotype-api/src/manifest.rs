@@ -615,7 +615,7 @@ impl Capabilities {
         self.0 & other.0 == other.0
     }
 
-    /// Both sets of flags.
+    /// Both sets of flags (what [`Manifest::capability`] adds).
     pub fn with(self, other: Self) -> Self {
         Self(self.0 | other.0)
     }
@@ -785,7 +785,8 @@ impl Manifest {
         self
     }
 
-    /// Sets the view.
+    /// Sets the view: how the host shows the phenotype (a plane, a 3D
+    /// space or text) and its picture space.
     pub fn view(mut self, view: View) -> Self {
         self.view = view;
         self

@@ -152,7 +152,7 @@ impl<'a> Genes<'a> {
         self.table
     }
 
-    /// Number of genes.
+    /// Number of genes (as many as the manifest declares).
     pub fn len(&self) -> usize {
         self.values.len()
     }

@@ -245,7 +245,8 @@ pub struct Declarations {
 }
 
 impl Declarations {
-    /// Nothing declared yet.
+    /// Nothing declared yet. [`Declared`] makes one for its function; make
+    /// your own only to test a declaration helper.
     pub fn new() -> Self {
         Self::default()
     }
@@ -318,8 +319,9 @@ impl Declarations {
 /// It dereferences to the handles (`SLOTS.size`), and
 /// [`crate::Manifest::declare`] takes the declarations. The function given
 /// to [`Declared::new`] must always declare the same list (no randomness,
-/// no global state): it runs once per process, and the host's copies of a
-/// plugin (the probe, the sandbox, the stage) each run it.
+/// no global state): it runs once per process, and the tool loads a plugin
+/// in several processes (one reads the manifest, others evaluate and draw),
+/// each of which runs it and must get the same slots.
 pub struct Declared<T> {
     declare: fn(&mut Declarations) -> T,
     made: OnceLock<(T, Declarations)>,
@@ -384,7 +386,11 @@ mod tests {
         size: d.gene(GeneInfo::real("size", "Size", 6.0, 20.0).unit("cm")),
         bend: d.gene(GeneInfo::real("bend", "Bend", 0.0, 135.0).unit("°")),
         legs: d.gene(GeneInfo::integer("legs", "Legs", 1, 8)),
-        shape: d.gene(GeneInfo::choice("shape", "Shape", &["disc", "square", "star"])),
+        shape: d.gene(GeneInfo::choice(
+            "shape",
+            "Shape",
+            &["disc", "square", "star"],
+        )),
         blink: d.gene(GeneInfo::toggle("blink", "Blink")),
         rate: d.gene(GeneInfo::logarithmic("rate", "Rate", 0.25, 16.0)),
         hue: d.gene(GeneInfo::cyclic("hue", "Hue", 0.0, 360.0)),
@@ -489,7 +495,9 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "gene `n` is declared as a continuous gene but its handle is a Gene<i32>")]
+    #[should_panic(
+        expected = "gene `n` is declared as a continuous gene but its handle is a Gene<i32>"
+    )]
     fn a_handle_of_the_wrong_kind_is_refused() {
         let mut d = Declarations::new();
         let _: Gene<i32> = d.gene(GeneInfo::real("n", "N", 1.0, 4.0));
