@@ -109,7 +109,7 @@ pub fn infos(w: [f32; term::COUNT]) -> [FitnessInfo; term::COUNT] {
             "Travel",
             w[term::TRAVEL],
             "Horizontal distance of the centre of mass from start to end, in units (a figure is \
-         about one unit tall)",
+             about one unit tall)",
         ),
         FitnessInfo::reward(
             IDS[term::HEAD_UP],
@@ -140,22 +140,22 @@ pub fn infos(w: [f32; term::COUNT]) -> [FitnessInfo; term::COUNT] {
             "Foot slip",
             w[term::FOOT_SLIP],
             "How far the feet slid along the ground while they were down (the median over the \
-         feet that touched it), in units: 0 for feet that plant and step, about the travel \
-         for feet that skate",
+             feet that touched it), in units: 0 for feet that plant and step, about the travel \
+             for feet that skate",
         ),
         FitnessInfo::penalty(
             IDS[term::DRAG],
             "Drag",
             w[term::DRAG],
             "Share of the time a part that is not a foot (a knee, the body, a tail, the head) lay \
-         on the ground: 0 to 1",
+             on the ground: 0 to 1",
         ),
         FitnessInfo::reward(
             IDS[term::STEPPING],
             "Stepping",
             w[term::STEPPING],
             "Share of the feet that step: that lift off the ground at least once every two \
-         seconds, 0 to 1",
+             seconds, 0 to 1",
         ),
     ]
 }

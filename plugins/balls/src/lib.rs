@@ -209,7 +209,7 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
         )
         .doc(
             "When a ball jumps: on a timer, on every landing, at the top of each hop, once \
-         settled, or at random",
+             settled, or at random",
         ),
     ),
     power: d.gene(
@@ -226,7 +226,7 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
     // so mutation must not wrap from one to the other.
     angle: d.gene(GeneInfo::real("angle", "Angle", -10.0, 60.0).unit("°").doc(
         "Jump angle from straight up; below 0° a jump is vertical, so vertical jumpers \
-             are common",
+         are common",
     )),
     side: d.gene(
         GeneInfo::choice("side", "Side", &["onward", "alternate", "random", "centre"])
@@ -1110,7 +1110,10 @@ mod tests {
         // Alternating hops go back and forth: travel counts, net progress would not.
         assert!(travel > 5.0 * net.abs(), "{travel} vs {net}");
         assert!(p.distance() > 0.2, "{}", p.distance());
-        assert_eq!(testing::fitness(&p, 2)[SLOTS.distance.index()], p.distance());
+        assert_eq!(
+            testing::fitness(&p, 2)[SLOTS.distance.index()],
+            p.distance()
+        );
     }
 
     #[test]

@@ -270,32 +270,32 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| {
             "Attention",
             1.0,
             "On/off contrast (ln of the WCAG ratio over ln 21) times a rate score peaking at \
-         1.5 measured flashes a second (1 octave away 0.61, 2 octaves 0.14)",
+             1.5 measured flashes a second (1 octave away 0.61, 2 octaves 0.14)",
         )),
         flash_rate: d.term(FitnessInfo::penalty(
             "flash-rate",
             "Flash rate",
             1.0,
             "WCAG 2.3.1: flashes in the worst one-second window above 3, over 3 (4 flashes \
-         0.33, 6 flashes 1, 12 flashes 3)",
+             0.33, 6 flashes 1, 12 flashes 3)",
         )),
         blink: d.descriptor(
             "blink",
             "Blink rate",
             "Flashes a second as shown, on the rate gene's log scale: 0 no visible blinking \
-         (or 0.25 a second), 0.5 about 1.7, 1 twelve",
+             (or 0.25 a second), 0.5 about 1.7, 1 twelve",
         ),
         moving: d.descriptor(
             "motion",
             "Motion",
             "Mean speed of the rectangles: 0 still, 0.5 about 0.3 view units a second, \
-         nearing 1 for frantic jitter",
+             nearing 1 for frantic jitter",
         ),
         coverage: d.descriptor(
             "coverage",
             "Coverage",
             "Square root of the rectangles' total area over the panel's (overlaps counted \
-         twice): 0.06 one of the smallest, 0.84 four of the largest",
+             twice): 0.06 one of the smallest, 0.84 four of the largest",
         ),
     }
 });

@@ -164,7 +164,7 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
             .unit("°")
             .doc(
             "How far the legs fan out at the hip: the back leg turns this far back and the front \
-         leg this far forward, the others evenly between",
+             leg this far forward, the others evenly between",
         ),
     ),
     amplitude: SeriesGenes::declare(

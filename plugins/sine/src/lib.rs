@@ -532,7 +532,7 @@ pub static SLOTS: Declared<Slots> =
         combine: d.gene(
             GeneInfo::choice("combine", "Combine", &["sum", "product", "nested"]).doc(
                 "How each axis' sines combine: a sum, a product (amplitude modulation) or nested \
-             (phase modulation)",
+                 (phase modulation)",
             ),
         ),
         frame: d.gene(
@@ -608,33 +608,33 @@ pub static SLOTS: Declared<Slots> =
             "Intricacy",
             1.0,
             "Share of a 64x64 grid's cells the curve passes through, times 5, averaged over \
-         time (a circle about 0.3, a dense knot 2)",
+             time (a circle about 0.3, a dense knot 2)",
         )),
         symmetry: d.term(FitnessInfo::reward(
             "symmetry",
             "Symmetry",
             1.0,
             "exp(-d / 0.025), d the mean distance from the curve's best mirror image (90 \
-         axes through the centre, or the half turn) to the curve, averaged over time (1 \
-         perfect)",
+             axes through the centre, or the half turn) to the curve, averaged over time (1 \
+             perfect)",
         )),
         elongation: d.descriptor(
             "elongation",
             "Elongation",
             "How long and thin the curve is (1 minus the ratio of its narrowest to its widest \
-         spread): 0 as wide every way, towards 1 a line",
+             spread): 0 as wide every way, towards 1 a line",
         ),
         curl: d.descriptor(
             "curl",
             "Curl",
             "How much the curve turns along its length, log2 of its turns / 5: 0 a single \
-         loop, 1 thirty-two turns or more",
+             loop, 1 thirty-two turns or more",
         ),
         morph: d.descriptor(
             "morph",
             "Morph",
             "Share of the ink that changes from one quarter-second measurement to the next: 0 \
-         standing still, towards 1 always changing shape",
+             standing still, towards 1 always changing shape",
         ),
     });
 

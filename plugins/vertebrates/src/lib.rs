@@ -392,7 +392,7 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| {
             -60.0,
             60.0,
             "Veer at which a limb pair branches off, from sideways: negative forward, positive \
-                 back",
+             back",
         )),
         pair_pitch_change: d.gene(degrees(
             "pair-pitch-change",
