@@ -221,9 +221,23 @@ impl<'a> Genes<'a> {
     /// index for choices, on or off for toggles (see [`crate::Gene`]). The
     /// same number the positional readers (`value`, `int`, `choice`,
     /// `toggle`) give for the gene's index.
+    ///
+    /// Panics (an error for this build, shown to the user) if the gene at
+    /// the handle's slot is of a kind the handle does not read: the handle
+    /// then comes from other declarations than this manifest's.
     pub fn get<T: GeneValue>(&self, gene: Gene<T>) -> T {
         let i = gene.index();
-        T::read(self.info(i), self.unit(i))
+        let info = self.info(i);
+        if !T::accepts(info.kind) {
+            panic!(
+                "gene {i} (`{}`) is a {} gene, but it was read through a {}: the handle was \
+                 declared for another manifest (declare this one with Manifest::declare)",
+                info.id,
+                info.kind.name().unwrap_or("unknown-kind"),
+                T::describe()
+            );
+        }
+        T::read(info, self.unit(i))
     }
 
     /// A gene declared in degrees, in radians, rounding once (see
@@ -488,6 +502,20 @@ mod tests {
         };
         assert_eq!(built.0, [0.25, 20.0, 150.0]);
         assert_eq!(crate::testing::fitness(&built, 1), [150.0]);
+    }
+
+    #[test]
+    #[should_panic(expected = "gene 1 (`b`) is a toggle gene, but it was read through a Gene<i32>")]
+    fn a_handle_from_other_declarations_is_refused_by_kind() {
+        use crate::Declarations;
+        let mut other = Declarations::new();
+        let _ = other.gene::<f32>(GeneInfo::real("a", "A", 0.0, 1.0));
+        let count = other.gene::<i32>(GeneInfo::integer("n", "N", 1, 4));
+        let table = [
+            GeneInfo::real("a", "A", 0.0, 1.0),
+            GeneInfo::toggle("b", "B"),
+        ];
+        let _ = Genes::new(&table, &[0.5, 0.5]).get(count);
     }
 
     #[test]
