@@ -16,8 +16,8 @@
 //! the motion counts and not where in the picture it happens.
 
 use phenotype_api::{
-    export_fitness, Context, Ending, Evaluator, FitnessInfo, FitnessManifest, FitnessPlugin, Needs,
-    Observation, Point3,
+    export_fitness, Context, Declared, Ending, Evaluator, FitnessInfo, FitnessManifest,
+    FitnessPlugin, Needs, Observation, Point3, Term,
 };
 use serde::Deserialize;
 
@@ -116,6 +116,17 @@ pub struct Measure {
     seen: u32,
 }
 
+/// The plugin's one function, the reference-motion reward, declared once: the handle is
+/// its slot in `finish`'s `out`.
+static REFERENCE_MOTION: Declared<Term> = Declared::new(|d| {
+    d.term(FitnessInfo::reward(
+        "reference-motion",
+        "Reference motion",
+        0.0,
+        "Mean closeness of the head to the reference trajectory, 0 to 1",
+    ))
+});
+
 impl FitnessPlugin for ReferenceMotion {
     type Evaluator = Measure;
 
@@ -128,12 +139,7 @@ impl FitnessPlugin for ReferenceMotion {
                  reference-motion.file=PATH.",
             )
             .needs(Needs::HEAD)
-            .function(FitnessInfo::reward(
-                "reference-motion",
-                "Reference motion",
-                0.0,
-                "Mean closeness of the head to the reference trajectory, 0 to 1",
-            ))
+            .declare(&REFERENCE_MOTION)
             .setting(
                 "file",
                 "Reference file",
@@ -200,7 +206,7 @@ impl Evaluator for Measure {
     }
 
     fn finish(&self, _: &Ending<'_>, out: &mut [f32]) {
-        out[0] = if self.seen == 0 {
+        out[*REFERENCE_MOTION] = if self.seen == 0 {
             0.0
         } else {
             (self.sum / f64::from(self.seen)) as f32
@@ -230,7 +236,7 @@ mod tests {
         }
         let mut out = [0.0];
         m.finish(&Ending::empty(), &mut out);
-        out[0]
+        out[*REFERENCE_MOTION]
     }
 
     fn bob(t: f32) -> (f32, f32) {

@@ -11,8 +11,8 @@
 //! head was outside it, 0 (always inside) to 1 (always outside).
 
 use phenotype_api::{
-    export_fitness, Bounds, Context, Ending, Evaluator, FitnessInfo, FitnessManifest,
-    FitnessPlugin, Needs, Observation, ViewKind,
+    export_fitness, Bounds, Context, Declared, Ending, Evaluator, FitnessInfo, FitnessManifest,
+    FitnessPlugin, Needs, Observation, Term, ViewKind,
 };
 
 /// The plugin.
@@ -27,6 +27,17 @@ pub struct Measure {
     outside: u32,
 }
 
+/// The plugin's one function, the out-of-frame penalty, declared once: the handle is
+/// its slot in `finish`'s `out`.
+static STAY_IN_FRAME: Declared<Term> = Declared::new(|d| {
+    d.term(FitnessInfo::penalty(
+        "stay-in-frame",
+        "Out of frame",
+        0.0,
+        "Share of the time the head was outside the view, 0 to 1",
+    ))
+});
+
 impl FitnessPlugin for StayInFrame {
     type Evaluator = Measure;
 
@@ -38,12 +49,7 @@ impl FitnessPlugin for StayInFrame {
                  travelling figures where the camera is.",
             )
             .needs(Needs::HEAD)
-            .function(FitnessInfo::penalty(
-                "stay-in-frame",
-                "Out of frame",
-                0.0,
-                "Share of the time the head was outside the view, 0 to 1",
-            ))
+            .declare(&STAY_IN_FRAME)
     }
 
     fn begin(context: &Context) -> Result<Measure, String> {
@@ -73,7 +79,7 @@ impl Evaluator for Measure {
     }
 
     fn finish(&self, _: &Ending<'_>, out: &mut [f32]) {
-        out[0] = if self.seen == 0 {
+        out[*STAY_IN_FRAME] = if self.seen == 0 {
             0.0
         } else {
             self.outside as f32 / self.seen as f32
@@ -101,7 +107,7 @@ mod tests {
         }
         let mut out = [0.0];
         m.finish(&Ending::empty(), &mut out);
-        assert_eq!(out[0], 0.5);
+        assert_eq!(out[*STAY_IN_FRAME], 0.5);
     }
 
     #[test]
@@ -113,7 +119,7 @@ mod tests {
         observe_head(&mut m, 0.0, 0.5, 3.0);
         let mut out = [0.0];
         m.finish(&Ending::empty(), &mut out);
-        assert_eq!(out[0], 0.5);
+        assert_eq!(out[*STAY_IN_FRAME], 0.5);
     }
 
     #[test]

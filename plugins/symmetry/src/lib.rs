@@ -13,8 +13,8 @@
 //! shape.
 
 use phenotype_api::{
-    export_fitness, Context, DrawList, Ending, Evaluator, FitnessInfo, FitnessManifest,
-    FitnessPlugin, Needs, Observation, Point3, Shape, Space,
+    export_fitness, Context, Declared, DrawList, Ending, Evaluator, FitnessInfo, FitnessManifest,
+    FitnessPlugin, Needs, Observation, Point3, Shape, Space, Term,
 };
 
 /// The plugin.
@@ -33,6 +33,17 @@ pub struct Measure {
     points: Vec<(f32, f32)>,
 }
 
+/// The plugin's one function, the symmetry reward, declared once: the handle is
+/// its slot in `finish`'s `out`.
+static SYMMETRY: Declared<Term> = Declared::new(|d| {
+    d.term(FitnessInfo::reward(
+        "symmetry",
+        "Symmetry",
+        0.0,
+        "Mean mirror symmetry of the picture about a vertical axis, 0 to 1",
+    ))
+});
+
 impl FitnessPlugin for Symmetry {
     type Evaluator = Measure;
 
@@ -45,12 +56,7 @@ impl FitnessPlugin for Symmetry {
                  scores nothing). Plane species only.",
             )
             .needs(Needs::PICTURE.with(Needs::PLANE))
-            .function(FitnessInfo::reward(
-                "symmetry",
-                "Symmetry",
-                0.0,
-                "Mean mirror symmetry of the picture about a vertical axis, 0 to 1",
-            ))
+            .declare(&SYMMETRY)
     }
 
     fn begin(_: &Context) -> Result<Measure, String> {
@@ -171,7 +177,7 @@ impl Evaluator for Measure {
     }
 
     fn finish(&self, _: &Ending<'_>, out: &mut [f32]) {
-        out[0] = if self.seen == 0 {
+        out[*SYMMETRY] = if self.seen == 0 {
             0.0
         } else {
             (self.sum / f64::from(self.seen)) as f32
@@ -193,7 +199,7 @@ mod tests {
         m.observe(&Observation::at(0.0).with_picture(&list));
         let mut out = [0.0];
         m.finish(&Ending::empty(), &mut out);
-        out[0]
+        out[*SYMMETRY]
     }
 
     #[test]

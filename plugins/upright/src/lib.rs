@@ -8,8 +8,8 @@
 //! walks without tipping scores close to 1.
 
 use phenotype_api::{
-    export_fitness, Context, Ending, Evaluator, FitnessInfo, FitnessManifest, FitnessPlugin, Needs,
-    Observation,
+    export_fitness, Context, Declared, Ending, Evaluator, FitnessInfo, FitnessManifest,
+    FitnessPlugin, Needs, Observation, Term,
 };
 
 /// The plugin.
@@ -22,6 +22,17 @@ pub struct Measure {
     seen: u32,
 }
 
+/// The plugin's one function, the upright reward, declared once: the handle is
+/// its slot in `finish`'s `out`.
+static UPRIGHT: Declared<Term> = Declared::new(|d| {
+    d.term(FitnessInfo::reward(
+        "upright",
+        "Upright",
+        0.0,
+        "Mean of (1 + cos tilt)/2 of the body, 1 never tilted, 0 upside down",
+    ))
+});
+
 impl FitnessPlugin for Upright {
     type Evaluator = Measure;
 
@@ -33,12 +44,7 @@ impl FitnessPlugin for Upright {
                  scores half, upside down nothing.",
             )
             .needs(Needs::POSE)
-            .function(FitnessInfo::reward(
-                "upright",
-                "Upright",
-                0.0,
-                "Mean of (1 + cos tilt)/2 of the body, 1 never tilted, 0 upside down",
-            ))
+            .declare(&UPRIGHT)
     }
 
     fn begin(_: &Context) -> Result<Measure, String> {
@@ -58,7 +64,7 @@ impl Evaluator for Measure {
     }
 
     fn finish(&self, _: &Ending<'_>, out: &mut [f32]) {
-        out[0] = if self.seen == 0 {
+        out[*UPRIGHT] = if self.seen == 0 {
             0.0
         } else {
             (self.sum / f64::from(self.seen)) as f32
@@ -80,7 +86,7 @@ mod tests {
         }
         let mut out = [0.0];
         m.finish(&Ending::empty(), &mut out);
-        out[0]
+        out[*UPRIGHT]
     }
 
     #[test]
