@@ -179,13 +179,15 @@ impl FitnessManifest {
         }
     }
 
-    /// Sets the explanation.
+    /// Sets the explanation: the paragraph users read before weighting
+    /// the functions.
     pub fn explanation(mut self, text: &str) -> Self {
         self.explanation = text.into();
         self
     }
 
-    /// Adds needs.
+    /// Adds needs: the functions apply only to species that have all of
+    /// them.
     pub fn needs(mut self, needs: Needs) -> Self {
         self.needs = self.needs.with(needs);
         self
@@ -194,6 +196,33 @@ impl FitnessManifest {
     /// Declares one more function.
     pub fn function(mut self, info: FitnessInfo) -> Self {
         self.functions.push(info);
+        self
+    }
+
+    /// Declares every term `slots` declared as this plugin's functions, in
+    /// order, so that `out[handle]` in [`crate::Evaluator::finish`] fills the
+    /// slot of the function the handle was declared with (see
+    /// [`crate::Declared`]).
+    ///
+    /// Panics if the plugin already declares functions (the handles count
+    /// from the first slot), or if `slots` declared genes or descriptors,
+    /// which a fitness plugin has none of.
+    pub fn declare<T>(mut self, slots: &crate::Declared<T>) -> Self {
+        let d = slots.declarations();
+        if !d.genes().is_empty() || !d.descriptors().is_empty() {
+            panic!(
+                "FitnessManifest::declare: the slots declare genes or descriptors, which only a \
+                 species has"
+            );
+        }
+        if !self.functions.is_empty() {
+            panic!(
+                "FitnessManifest::declare: the plugin already declares {} functions; declare \
+                 them all through the slots, so that their handles count from the first slot",
+                self.functions.len()
+            );
+        }
+        self.functions.extend(d.terms().iter().cloned());
         self
     }
 
