@@ -301,3 +301,37 @@ fn the_window_refuses_a_bad_init_file_before_it_opens() {
         assert!(err.contains(phrase), "{args:?}: {err}");
     }
 }
+
+/// `cet calibrate`: the quantiles of every term and descriptor of random
+/// trees, through the real plugin in its own process; the same seed gives
+/// the same numbers, and a bad sample count is refused with the reason.
+#[test]
+fn calibrate_reports_the_spread_of_every_term_and_descriptor() {
+    let args = [
+        "calibrate",
+        "--species",
+        "tree",
+        "--samples",
+        "60",
+        "--seed",
+        "3",
+        "--json",
+    ];
+    let out = cet_ok(&args);
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(doc["samples"], 60);
+    assert_eq!(doc["faults"], 0);
+    let space = doc["terms"]["space-filling"]
+        .as_array()
+        .expect("space filling's quantiles");
+    let q: Vec<f64> = space.iter().filter_map(|v| v.as_f64()).collect();
+    assert_eq!(q.len(), 7);
+    assert!(q.windows(2).all(|w| w[0] <= w[1]), "{q:?}");
+    assert!(q[6] > q[0], "random trees differ: {q:?}");
+    let descriptors = doc["descriptors"].as_object().expect("descriptors");
+    assert_eq!(descriptors.len(), 3, "{descriptors:?}");
+    assert_eq!(cet_ok(&args), out, "the same seed, the same numbers");
+    let bad = cet_e2e::cet(&["calibrate", "--species", "tree", "--samples", "0"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--samples 0 is outside"));
+}

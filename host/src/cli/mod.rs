@@ -1,6 +1,7 @@
 //! The `cet` command line: the clap types and the dispatch here, one
 //! module per subcommand.
 
+mod calibrate;
 mod check_plugin;
 mod csv_log;
 mod evolve;
@@ -10,6 +11,7 @@ mod gui;
 mod run_args;
 mod species_list;
 
+pub use calibrate::CalibrateArgs;
 pub use evolve::EvolveArgs;
 pub use explore::ExploreArgs;
 pub use export::ExportArgs;
@@ -20,6 +22,7 @@ use std::{fmt::Write as _, path::PathBuf, process::ExitCode, sync::Arc};
 
 use clap::{Parser, Subcommand};
 
+use calibrate::calibrate;
 use check_plugin::{check_plugin, check_plugin_isolated};
 use evolve::evolve;
 use explore::explore;
@@ -105,13 +108,16 @@ pub enum Command {
     /// Explore a species' behaviours: MAP-Elites over its behaviour
     /// descriptors, keeping the best individual of every kind of behaviour.
     Explore(ExploreArgs),
+    /// How a species' fitness terms and behaviour descriptors spread over
+    /// random genomes (quantiles), to set scales and weights by.
+    Calibrate(CalibrateArgs),
     /// Export an individual as pictures (gif, apng, png, svg) or skeletal
     /// animation (bvh, gltf) for use in other tools.
     Export(ExportArgs),
     /// Open the interface (the default when no command is given).
     Gui(GuiArgs),
     /// Internal: host one plugin file for a cet process (see
-    /// `plugin::isolation`).
+    /// `plugin::child`).
     #[command(hide = true)]
     PluginHost {
         /// The plugin's shared library.
@@ -248,6 +254,9 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Some(Command::Evolve(args)) => evolve(&load_catalog(&path, &fitness_settings)?, &args),
         Some(Command::Export(args)) => export(&load_catalog(&path, &fitness_settings)?, &args),
         Some(Command::Explore(args)) => explore(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::Calibrate(args)) => {
+            calibrate(&load_catalog(&path, &fitness_settings)?, &args)
+        }
         Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
     }
 }

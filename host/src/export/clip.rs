@@ -9,7 +9,7 @@ use phenotype_api::{DrawList, Gesture, Joint, Point3, Rotation, View};
 use crate::{
     plugin::STEP_DT,
     plugin::{DrawLimits, Fault, Species},
-    view,
+    view::framing::Framing,
 };
 
 /// What to record.
@@ -56,24 +56,17 @@ pub struct Clip {
     pub skeleton: Option<Vec<Joint>>,
     /// The frames, in time order.
     pub frames: Vec<Frame>,
+    /// How the whole clip is framed: a plane picture's area holds every
+    /// frame.
+    pub framing: Framing,
 }
 
 impl Clip {
     /// The view as the clip is shown: for a plane picture that draws past
     /// its declared space in any frame, the area that holds all of it (see
-    /// [`view::fit_plane`]); otherwise the species' view.
+    /// [`crate::view::fit_plane`]); otherwise the species' view.
     pub fn shown_view(&self) -> View {
-        let mut shown = self.view;
-        if self.view.kind == phenotype_api::ViewKind::PLANE {
-            let mut fit = None;
-            for f in &self.frames {
-                fit = Some(view::fit_plane(self.view.bounds, fit, &f.list));
-            }
-            if let Some(b) = fit {
-                shown.bounds = b;
-            }
-        }
-        shown
+        self.framing.shown(&self.view)
     }
 }
 
@@ -99,7 +92,8 @@ pub fn record(
     let count = timing.frames();
     let mut frames = Vec::with_capacity(count);
     let mut steps = 0usize;
-    let mut target = None;
+    let view = species.manifest().view;
+    let mut framing = Framing::default();
     for k in 0..count {
         let time = k as f32 / timing.fps;
         // Step until the simulation reaches the frame's time (to within
@@ -111,9 +105,7 @@ pub fn record(
         let mut list = DrawList::new();
         phenotype.draw(&mut list, &limits)?;
         let head = phenotype.head()?;
-        if let Some(seen) = view::camera_subject(head, &list) {
-            target = Some(view::follow(target, seen, 1.0 / timing.fps));
-        }
+        framing.update(&view, &list, head, 1.0 / timing.fps);
         let pose = match &skeleton {
             Some(joints) => Some(phenotype.pose(joints.len())?),
             None => None,
@@ -121,16 +113,17 @@ pub fn record(
         frames.push(Frame {
             time: steps as f32 * STEP_DT,
             list,
-            target: target.unwrap_or(Vec3::ZERO),
+            target: framing.target(),
             pose,
             head,
         });
         progress(k + 1);
     }
     Ok(Clip {
-        view: species.manifest().view,
+        view,
         timing,
         skeleton,
         frames,
+        framing,
     })
 }

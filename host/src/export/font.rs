@@ -62,30 +62,6 @@ impl Font {
         (placed, x)
     }
 
-    /// `text` broken into lines no wider than `width` pixels at `size`, at
-    /// spaces (a word longer than the width gets a line of its own).
-    pub fn wrap(&self, text: &str, size: f32, width: f32) -> Vec<String> {
-        let mut lines = Vec::new();
-        for paragraph in text.split('\n') {
-            let mut line = String::new();
-            for word in paragraph.split(' ') {
-                let candidate = if line.is_empty() {
-                    word.to_owned()
-                } else {
-                    format!("{line} {word}")
-                };
-                if !line.is_empty() && self.layout(&candidate, size).1 > width {
-                    lines.push(std::mem::take(&mut line));
-                    line = word.to_owned();
-                } else {
-                    line = candidate;
-                }
-            }
-            lines.push(line);
-        }
-        lines
-    }
-
     /// Traces `glyph` at `size` pixels with its origin at `(x, baseline)`
     /// (pixels, y down) into `pen`.
     pub fn outline(&self, glyph: GlyphId, size: f32, x: f32, baseline: f32, pen: &mut impl Pen) {

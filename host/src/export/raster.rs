@@ -1,15 +1,19 @@
-//! Frames as pixels, on the CPU: the marks the window paints
-//! ([`crate::view::marks`]) filled and stroked anti-aliased by tiny-skia,
-//! text traced from the window's font, over the window's backdrop.
+//! Frames as pixels, on the CPU: the raster backend of the painting
+//! pipeline ([`crate::view::canvas`]), the picture the window paints filled
+//! and stroked anti-aliased by tiny-skia, text traced from the window's
+//! font.
 
 use glam::{Vec2, Vec3};
-use phenotype_api::{Bounds, DrawList, Rgba, View, ViewKind};
+use phenotype_api::{Bounds, DrawList, Rgba, View};
 use tiny_skia::{
     Color, FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform,
 };
 
 use super::font::{Font, Pen};
-use crate::view::{for_each_mark, marks, Backdrop, Camera, Mark, Projection, Viewport};
+use crate::view::{
+    canvas::{self, Canvas, Picture},
+    Backdrop, Camera, Projection, Viewport,
+};
 
 /// Paints frames of one view at one size.
 pub struct Painter {
@@ -68,113 +72,90 @@ impl Painter {
     /// at `target`.
     pub fn paint(&mut self, list: &DrawList, target: Vec3) -> Pixmap {
         let projection = self.projection(target);
-        let mut pixmap = self.blank.clone();
-        pixmap.fill(opaque(self.backdrop.background));
-        match self.view.kind {
-            ViewKind::PLANE => {
-                let b = self.paper;
-                let a = projection.plane(b.min_x, b.min_y);
-                let c = projection.plane(b.max_x, b.max_y);
-                fill_rect(&mut pixmap, a, c, opaque(self.backdrop.paper));
-            }
-            ViewKind::TEXT => {
-                let vp = projection.viewport();
-                let m = Vec2::splat(3.0);
-                fill_rect(
-                    &mut pixmap,
-                    vp.min + m,
-                    vp.max - m,
-                    opaque(Backdrop::TEXT_PAPER),
-                );
-            }
-            _ => {}
-        }
-        let vp = projection.viewport();
-        let text_left = vp.min.x + marks::PARAGRAPH_MARGIN;
-        let text_width = vp.width() - 2.0 * marks::PARAGRAPH_MARGIN;
-        let text_bottom = vp.max.y - marks::PARAGRAPH_MARGIN;
-        let mut y = vp.min.y + marks::PARAGRAPH_MARGIN + marks::PARAGRAPH_TOP;
-        let font = self.font.as_ref();
-        let mut scratch = std::mem::take(&mut self.scratch);
-        for_each_mark(&projection, list, &mut scratch, |mark| match mark {
-            Mark::Stroke {
-                points,
-                width,
-                color,
-            } => {
-                if let Some(path) = path_through(points, false) {
-                    let stroke = Stroke {
-                        width,
-                        line_cap: LineCap::Butt,
-                        line_join: LineJoin::Round,
-                        ..Stroke::default()
-                    };
-                    pixmap.stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);
-                }
-            }
-            Mark::Fill { points, color } => {
-                if let Some(path) = path_through(points, true) {
-                    fill(&mut pixmap, &path, color);
-                }
-            }
-            Mark::Rect { a, b, color } => fill_rect(&mut pixmap, a, b, rgba(color)),
-            Mark::Circle {
-                center,
-                radius,
-                width,
-                color,
-            } => {
-                if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
-                    let stroke = Stroke {
-                        width,
-                        ..Stroke::default()
-                    };
-                    pixmap.stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);
-                }
-            }
-            Mark::Disc {
-                center,
-                radius,
-                color,
-            } => {
-                if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
-                    fill(&mut pixmap, &path, color);
-                }
-            }
-            Mark::Text {
-                anchor,
-                size,
-                color,
-                text,
-            } => {
-                if let Some(font) = font {
-                    let baseline = anchor.y + font.ascent(size);
-                    text_line(&mut pixmap, font, text, size, anchor.x, baseline, color);
-                }
-            }
-            Mark::Paragraph { size, color, text } => {
-                let Some(font) = font else {
-                    return;
-                };
-                let line_height = font.line_height(size);
-                for line in font.wrap(text, size, text_width) {
-                    if y > text_bottom {
-                        return;
-                    }
-                    let baseline = y + font.ascent(size);
-                    text_line(&mut pixmap, font, &line, size, text_left, baseline, color);
-                    y += line_height;
-                }
-                y += size * marks::PARAGRAPH_GAP;
-            }
-        });
-        self.scratch = scratch;
-        pixmap
+        let picture = Picture {
+            kind: self.view.kind,
+            paper: self.paper,
+            backdrop: self.backdrop,
+        };
+        let mut canvas = PixmapCanvas {
+            pixmap: self.blank.clone(),
+            font: self.font.as_ref(),
+        };
+        canvas::paint(&mut canvas, &picture, &projection, list, &mut self.scratch);
+        canvas.pixmap
     }
 }
 
-fn opaque([r, g, b]: [u8; 3]) -> Color {
-    Color::from_rgba8(r, g, b, 255)
+/// The raster backend of the painting pipeline: anti-aliased by
+/// tiny-skia, text traced from the window's font.
+struct PixmapCanvas<'a> {
+    pixmap: Pixmap,
+    font: Option<&'a Font>,
+}
+
+impl Canvas for PixmapCanvas<'_> {
+    fn stroke(&mut self, points: &[Vec2], width: f32, color: Rgba) {
+        if let Some(path) = path_through(points, false) {
+            let stroke = Stroke {
+                width,
+                line_cap: LineCap::Butt,
+                line_join: LineJoin::Round,
+                ..Stroke::default()
+            };
+            self.pixmap
+                .stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);
+        }
+    }
+
+    fn fill(&mut self, points: &[Vec2], color: Rgba) {
+        if let Some(path) = path_through(points, true) {
+            fill(&mut self.pixmap, &path, color);
+        }
+    }
+
+    fn rect(&mut self, a: Vec2, b: Vec2, color: Rgba) {
+        fill_rect(&mut self.pixmap, a, b, rgba(color));
+    }
+
+    fn circle(&mut self, center: Vec2, radius: f32, width: f32, color: Rgba) {
+        if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
+            let stroke = Stroke {
+                width,
+                ..Stroke::default()
+            };
+            self.pixmap
+                .stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);
+        }
+    }
+
+    fn disc(&mut self, center: Vec2, radius: f32, color: Rgba) {
+        if let Some(path) = PathBuilder::from_circle(center.x, center.y, radius) {
+            fill(&mut self.pixmap, &path, color);
+        }
+    }
+
+    fn text(&mut self, top_left: Vec2, size: f32, color: Rgba, text: &str) {
+        if let Some(font) = self.font {
+            let baseline = top_left.y + font.ascent(size);
+            text_line(
+                &mut self.pixmap,
+                font,
+                text,
+                size,
+                top_left.x,
+                baseline,
+                color,
+            );
+        }
+    }
+
+    fn text_width(&mut self, text: &str, size: f32) -> f32 {
+        self.font.map_or(0.0, |f| f.layout(text, size).1)
+    }
+
+    fn line_height(&mut self, size: f32) -> f32 {
+        self.font.map_or(size, |f| f.line_height(size))
+    }
 }
 
 fn rgba(c: Rgba) -> Color {

@@ -1,13 +1,18 @@
-//! One frame as SVG: the marks the window paints, as vector elements
-//! (text as `<text>` in the window's font family, so it stays editable).
+//! One frame as SVG: the SVG backend of the painting pipeline
+//! ([`crate::view::canvas`]), the picture the window paints as vector
+//! elements (text as `<text>` in the window's font family, so it stays
+//! editable).
 
 use std::fmt::Write as _;
 
 use glam::{Vec2, Vec3};
-use phenotype_api::{Bounds, DrawList, Rgba, View, ViewKind};
+use phenotype_api::{Bounds, DrawList, Rgba, View};
 
 use super::font::Font;
-use crate::view::{for_each_mark, marks, Backdrop, Camera, Mark, Projection, Viewport};
+use crate::view::{
+    canvas::{self, Canvas, Picture},
+    Backdrop, Camera, Projection, Viewport,
+};
 
 /// `list` as a `width` x `height` SVG document, seen as the window shows it
 /// (`view`'s bounds the area shown, `paper` a plane view's declared space).
@@ -22,126 +27,104 @@ pub fn frame(
 ) -> String {
     let (w, h) = (width as f32, height as f32);
     let projection = Projection::new(view, Viewport::sized(w, h), camera, target);
-    let mut out = String::new();
+    let mut canvas = SvgCanvas {
+        out: String::new(),
+        font: Font::window(),
+    };
     let _ = writeln!(
-        out,
+        canvas.out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}">"#
     );
-    let _ = writeln!(
-        out,
-        r#"<rect width="{width}" height="{height}" fill="{}"/>"#,
-        hex(backdrop.background)
-    );
-    match view.kind {
-        ViewKind::PLANE => {
-            let b = paper;
-            let (a, c) = (
-                projection.plane(b.min_x, b.min_y),
-                projection.plane(b.max_x, b.max_y),
-            );
-            rect(&mut out, a, c, &hex(backdrop.paper), 1.0);
-        }
-        ViewKind::TEXT => {
-            rect(
-                &mut out,
-                Vec2::splat(3.0),
-                Vec2::new(w - 3.0, h - 3.0),
-                &hex(Backdrop::TEXT_PAPER),
-                1.0,
-            );
-        }
-        _ => {}
+    let picture = Picture {
+        kind: view.kind,
+        paper,
+        backdrop,
+    };
+    canvas::paint(&mut canvas, &picture, &projection, list, &mut Vec::new());
+    canvas.out.push_str("</svg>\n");
+    canvas.out
+}
+
+/// The SVG backend of the painting pipeline: each mark an element.
+struct SvgCanvas {
+    out: String,
+    font: Option<Font>,
+}
+
+impl Canvas for SvgCanvas {
+    fn stroke(&mut self, points: &[Vec2], width: f32, color: Rgba) {
+        let _ = writeln!(
+            self.out,
+            r#"<polyline points="{}" fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{width:.2}" stroke-linejoin="round"/>"#,
+            point_list(points),
+            hex_of(color),
+            alpha(color)
+        );
     }
-    let font = Font::window();
-    let text_left = marks::PARAGRAPH_MARGIN;
-    let text_width = w - 2.0 * marks::PARAGRAPH_MARGIN;
-    let mut y = marks::PARAGRAPH_MARGIN + marks::PARAGRAPH_TOP;
-    let mut scratch = Vec::new();
-    for_each_mark(&projection, list, &mut scratch, |mark| match mark {
-        Mark::Stroke {
-            points,
-            width,
-            color,
-        } => {
-            let _ = writeln!(
-                out,
-                r#"<polyline points="{}" fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{width:.2}" stroke-linejoin="round"/>"#,
-                point_list(points),
-                hex_of(color),
-                alpha(color)
-            );
-        }
-        Mark::Fill { points, color } => {
-            let _ = writeln!(
-                out,
-                r#"<polygon points="{}" fill="{}" fill-opacity="{}"/>"#,
-                point_list(points),
-                hex_of(color),
-                alpha(color)
-            );
-        }
-        Mark::Rect { a, b, color } => rect(&mut out, a, b, &hex_of(color), alpha(color)),
-        Mark::Circle {
-            center,
-            radius,
-            width,
-            color,
-        } => {
-            let _ = writeln!(
-                out,
-                r#"<circle cx="{:.2}" cy="{:.2}" r="{radius:.2}" fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{width:.2}"/>"#,
-                center.x,
-                center.y,
-                hex_of(color),
-                alpha(color)
-            );
-        }
-        Mark::Disc {
-            center,
-            radius,
-            color,
-        } => {
-            let _ = writeln!(
-                out,
-                r#"<circle cx="{:.2}" cy="{:.2}" r="{radius:.2}" fill="{}" fill-opacity="{}"/>"#,
-                center.x,
-                center.y,
-                hex_of(color),
-                alpha(color)
-            );
-        }
-        Mark::Text {
-            anchor,
+
+    fn fill(&mut self, points: &[Vec2], color: Rgba) {
+        let _ = writeln!(
+            self.out,
+            r#"<polygon points="{}" fill="{}" fill-opacity="{}"/>"#,
+            point_list(points),
+            hex_of(color),
+            alpha(color)
+        );
+    }
+
+    fn rect(&mut self, a: Vec2, b: Vec2, color: Rgba) {
+        rect(&mut self.out, a, b, &hex_of(color), alpha(color));
+    }
+
+    fn circle(&mut self, center: Vec2, radius: f32, width: f32, color: Rgba) {
+        let _ = writeln!(
+            self.out,
+            r#"<circle cx="{:.2}" cy="{:.2}" r="{radius:.2}" fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{width:.2}"/>"#,
+            center.x,
+            center.y,
+            hex_of(color),
+            alpha(color)
+        );
+    }
+
+    fn disc(&mut self, center: Vec2, radius: f32, color: Rgba) {
+        let _ = writeln!(
+            self.out,
+            r#"<circle cx="{:.2}" cy="{:.2}" r="{radius:.2}" fill="{}" fill-opacity="{}"/>"#,
+            center.x,
+            center.y,
+            hex_of(color),
+            alpha(color)
+        );
+    }
+
+    fn text(&mut self, top_left: Vec2, size: f32, color: Rgba, text: &str) {
+        let ascent = self.font.as_ref().map_or(size * 0.93, |f| f.ascent(size));
+        text_element(
+            &mut self.out,
+            top_left.x,
+            top_left.y + ascent,
             size,
             color,
             text,
-        } => {
-            let ascent = font.as_ref().map_or(size * 0.93, |f| f.ascent(size));
-            text_element(&mut out, anchor.x, anchor.y + ascent, size, color, text);
-        }
-        Mark::Paragraph { size, color, text } => {
-            let Some(font) = font.as_ref() else {
-                return;
-            };
-            for line in font.wrap(text, size, text_width) {
-                if y > h - marks::PARAGRAPH_MARGIN {
-                    return;
-                }
-                text_element(
-                    &mut out,
-                    text_left,
-                    y + font.ascent(size),
-                    size,
-                    color,
-                    &line,
-                );
-                y += font.line_height(size);
-            }
-            y += size * marks::PARAGRAPH_GAP;
-        }
-    });
-    out.push_str("</svg>\n");
-    out
+        );
+    }
+
+    fn text_width(&mut self, text: &str, size: f32) -> f32 {
+        // Without the font's metrics a viewer's would differ anyway: guess
+        // half an em per character.
+        self.font
+            .as_ref()
+            .map_or(0.5 * size * text.chars().count() as f32, |f| {
+                f.layout(text, size).1
+            })
+    }
+
+    fn line_height(&mut self, size: f32) -> f32 {
+        self.font
+            .as_ref()
+            .map_or(1.2 * size, |f| f.line_height(size))
+    }
 }
 
 fn hex([r, g, b]: [u8; 3]) -> String {

@@ -1,21 +1,18 @@
-//! Renders a phenotype's [`DrawList`] into a window of the grid through a
-//! [`crate::view::Projection`] (the mapping exported pictures use too), text
-//! laid out by egui.
+//! The window's backend of the painting pipeline ([`crate::view::canvas`]):
+//! a picture painted with egui, through a [`crate::view::Projection`] (the
+//! mapping exported pictures use too), text measured and laid out by egui.
 //!
 //! A window's shapes are collected and handed to egui at once (each
 //! `Painter::add` takes the context's lock), and a polyline is one path with
 //! the points closer than [`MIN_STEP`] pixels to the last one dropped: a
 //! curve of a thousand samples in a window a hundred pixels wide is
 //! otherwise a thousand shapes, most of them shorter than a pixel.
-//!
-//! What is drawn where is decided once, in [`crate::view::marks`], for the
-//! window and exported pictures alike; this module only paints marks.
 
 use eframe::egui::{Color32, FontId, Painter, Pos2, Rect, Shape, Stroke};
 use glam::Vec2;
 use phenotype_api::{DrawList, Rgba};
 
-use crate::view::{for_each_mark, marks, Mark};
+use crate::view::canvas::{self, Canvas, Picture};
 pub use crate::view::{Camera, Projection, Viewport};
 
 /// The egui point of a view pixel.
@@ -66,89 +63,88 @@ fn thinned(points: &[Vec2]) -> Vec<Pos2> {
     out
 }
 
-/// Paints `list` into the window; text species lay their text out as
-/// paragraphs wrapped to the window. `scratch` is reused between frames.
-pub fn paint(painter: &Painter, projection: &Projection, list: &DrawList, scratch: &mut Vec<Vec2>) {
-    let vp = projection.viewport();
-    let text_area = Rect::from_min_max(pos(vp.min), pos(vp.max)).shrink(marks::PARAGRAPH_MARGIN);
-    let mut y = text_area.top() + marks::PARAGRAPH_TOP;
-    let mut shapes: Vec<Shape> = Vec::new();
-    for_each_mark(projection, list, scratch, |mark| match mark {
-        Mark::Stroke {
-            points,
-            width,
-            color: c,
-        } => {
-            let path = thinned(points);
-            let stroke = Stroke::new(width, color(c));
-            if let [a, b] = path[..] {
-                shapes.push(Shape::line_segment([a, b], stroke));
-            } else {
-                shapes.push(Shape::line(path, stroke));
-            }
+/// The canvas of one window: shapes gathered for one `Painter::extend`.
+struct EguiCanvas<'a> {
+    painter: &'a Painter,
+    shapes: Vec<Shape>,
+}
+
+impl Canvas for EguiCanvas<'_> {
+    fn stroke(&mut self, points: &[Vec2], width: f32, c: Rgba) {
+        let path = thinned(points);
+        let stroke = Stroke::new(width, color(c));
+        if let [a, b] = path[..] {
+            self.shapes.push(Shape::line_segment([a, b], stroke));
+        } else {
+            self.shapes.push(Shape::line(path, stroke));
         }
-        Mark::Fill { points, color: c } => {
-            let pts: Vec<Pos2> = points.iter().map(|p| pos(*p)).collect();
-            shapes.push(Shape::convex_polygon(pts, color(c), Stroke::NONE));
-        }
-        Mark::Rect { a, b, color: c } => {
-            shapes.push(Shape::rect_filled(
-                Rect::from_two_pos(pos(a), pos(b)),
-                0.0,
-                color(c),
-            ));
-        }
-        Mark::Circle {
-            center,
+    }
+
+    fn fill(&mut self, points: &[Vec2], c: Rgba) {
+        let pts: Vec<Pos2> = points.iter().map(|p| pos(*p)).collect();
+        self.shapes
+            .push(Shape::convex_polygon(pts, color(c), Stroke::NONE));
+    }
+
+    fn rect(&mut self, a: Vec2, b: Vec2, c: Rgba) {
+        self.shapes.push(Shape::rect_filled(
+            Rect::from_two_pos(pos(a), pos(b)),
+            0.0,
+            color(c),
+        ));
+    }
+
+    fn circle(&mut self, center: Vec2, radius: f32, width: f32, c: Rgba) {
+        self.shapes.push(Shape::circle_stroke(
+            pos(center),
             radius,
-            width,
-            color: c,
-        } => {
-            shapes.push(Shape::circle_stroke(
-                pos(center),
-                radius,
-                Stroke::new(width, color(c)),
-            ));
-        }
-        Mark::Disc {
-            center,
-            radius,
-            color: c,
-        } => {
-            shapes.push(Shape::circle_filled(pos(center), radius, color(c)));
-        }
-        Mark::Text {
-            anchor,
-            size,
-            color: c,
-            text,
-        } => {
-            let galley =
-                painter.layout_no_wrap(text.to_owned(), FontId::proportional(size), color(c));
-            shapes.push(Shape::galley(pos(anchor), galley, color(c)));
-        }
-        Mark::Paragraph {
-            size,
-            color: c,
-            text,
-        } => {
-            if y > text_area.bottom() {
-                return;
-            }
-            let galley = painter.layout(
-                text.to_owned(),
-                FontId::proportional(size),
-                color(c),
-                text_area.width(),
-            );
-            let h = galley.size().y;
-            shapes.push(Shape::galley(
-                Pos2::new(text_area.left(), y),
-                galley,
-                color(c),
-            ));
-            y += h + size * marks::PARAGRAPH_GAP;
-        }
-    });
-    painter.extend(shapes);
+            Stroke::new(width, color(c)),
+        ));
+    }
+
+    fn disc(&mut self, center: Vec2, radius: f32, c: Rgba) {
+        self.shapes
+            .push(Shape::circle_filled(pos(center), radius, color(c)));
+    }
+
+    fn text(&mut self, top_left: Vec2, size: f32, c: Rgba, text: &str) {
+        let galley =
+            self.painter
+                .layout_no_wrap(text.to_owned(), FontId::proportional(size), color(c));
+        self.shapes
+            .push(Shape::galley(pos(top_left), galley, color(c)));
+    }
+
+    fn text_width(&mut self, text: &str, size: f32) -> f32 {
+        // egui keeps laid-out text from frame to frame: measuring the same
+        // words again is a lookup.
+        self.painter
+            .layout_no_wrap(text.to_owned(), FontId::proportional(size), Color32::WHITE)
+            .size()
+            .x
+    }
+
+    fn line_height(&mut self, size: f32) -> f32 {
+        self.painter
+            .ctx()
+            .fonts_mut(|f| f.row_height(&FontId::proportional(size)))
+    }
+}
+
+/// Paints `list` as `picture` into the window through `projection`: its
+/// backdrop, its marks, a text species' paragraphs wrapped to the window.
+/// `scratch` is reused between frames.
+pub fn paint(
+    painter: &Painter,
+    picture: &Picture,
+    projection: &Projection,
+    list: &DrawList,
+    scratch: &mut Vec<Vec2>,
+) {
+    let mut canvas = EguiCanvas {
+        painter,
+        shapes: Vec::new(),
+    };
+    canvas::paint(&mut canvas, picture, projection, list, scratch);
+    painter.extend(canvas.shapes);
 }

@@ -5,6 +5,8 @@
 //!
 //! No egui here: screen points are [`Vec2`] pixels, y down.
 
+pub mod canvas;
+pub mod framing;
 pub mod marks;
 
 pub use marks::{for_each_mark, Mark};

@@ -584,25 +584,6 @@ mod tests {
         assert!(d([[128; 3], w, k, [60; 3]], 0.5)[SLOTS.colourfulness] < 1e-3);
     }
 
-    /// Prints the spread of each descriptor over random paintings (run with
-    /// `--ignored --nocapture`): quantiles 0, 5, 25, 50, 75, 95 and 100%.
-    #[test]
-    #[ignore]
-    fn print_descriptor_distribution() {
-        let mut rng = Rng::new(1);
-        let mut d: Vec<[f32; DESCRIPTORS]> = (0..2000)
-            .map(|_| descriptors_of(&build(&random_genes(&mut rng))))
-            .collect();
-        for k in 0..DESCRIPTORS {
-            d.sort_by(|a, b| a[k].total_cmp(&b[k]));
-            let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
-                .iter()
-                .map(|q| format!("{:.3}", d[((d.len() - 1) as f32 * q) as usize][k]))
-                .collect();
-            println!("descriptor {k}: {}", q.join(" "));
-        }
-    }
-
     #[test]
     fn lab_matches_reference_values() {
         let close = |a: [f32; 3], b: [f32; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.1);

@@ -261,31 +261,6 @@ fn the_one_second_window_forgets_old_changes() {
     assert_eq!(w.len, 0);
 }
 
-/// Prints the spread of each descriptor over random blinkers after the
-/// default 5 s (run with `--ignored --nocapture`): quantiles 0, 5, 25, 50,
-/// 75, 95 and 100%.
-#[test]
-#[ignore]
-fn print_descriptor_distribution() {
-    let mut rng = Rng::new(1);
-    let mut d: Vec<[f32; DESCRIPTORS]> = (0..1000)
-        .map(|k| {
-            let g = testing::random_genes(&mut rng, GENES);
-            let mut p = testing::build::<Blinkers>(&g, k);
-            testing::run(&mut p, 5.0);
-            p.descriptors()
-        })
-        .collect();
-    for k in 0..DESCRIPTORS {
-        d.sort_by(|a, b| a[k].total_cmp(&b[k]));
-        let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
-            .iter()
-            .map(|q| format!("{:.3}", d[((d.len() - 1) as f32 * q) as usize][k]))
-            .collect();
-        println!("descriptor {k}: {}", q.join(" "));
-    }
-}
-
 #[test]
 fn the_gene_table_reads_genes_as_before() {
     // The ranges moved from `from_genes` into the table; a stored genome

@@ -1138,30 +1138,4 @@ mod tests {
         assert!((angle_to(0.1, TAU - 0.1) + 0.2).abs() < 1e-5);
         assert!((turn_toward(0.0, 1.0, 0.25) - 0.25).abs() < 1e-6);
     }
-
-    /// Prints the terms of random turtles (run with `--ignored --nocapture`),
-    /// the evidence behind the scales.
-    #[test]
-    #[ignore]
-    fn print_random_terms() {
-        let mut rng = Rng::new(1);
-        let mut food = Vec::new();
-        let mut eaten = Vec::new();
-        for k in 0..200 {
-            let g = testing::random_genes(&mut rng, GENES);
-            let mut p = testing::build::<Microworld>(&g, k);
-            testing::run(&mut p, 20.0);
-            let t = testing::fitness(&p, 2);
-            food.push(t[0]);
-            eaten.push(t[1]);
-        }
-        for v in [&mut food, &mut eaten] {
-            v.sort_by(f32::total_cmp);
-            let mean = v.iter().sum::<f32>() / v.len() as f32;
-            println!(
-                "mean {mean:.3} q10 {:.3} q50 {:.3} q90 {:.3} max {:.3}",
-                v[20], v[100], v[180], v[199]
-            );
-        }
-    }
 }

@@ -818,14 +818,3 @@ fn descriptors_read_the_sentence() {
     first.descriptor(&mut at_once);
     assert_eq!(at_once, d);
 }
-
-/// Prints some random sentences (run with `--ignored --nocapture`).
-#[test]
-#[ignore]
-fn print_examples() {
-    let mut rng = Rng::new(7);
-    for _ in 0..40 {
-        println!("{}", say(&testing::random_genes(&mut rng, GENES)));
-    }
-    println!("{}", say(&longest()));
-}

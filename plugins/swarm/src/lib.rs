@@ -1189,43 +1189,4 @@ mod tests {
             }
         }
     }
-
-    /// Prints the terms of random swarms and the cost of a step (run with
-    /// `--ignored --nocapture`).
-    #[test]
-    #[ignore]
-    fn print_random_terms_and_cost() {
-        let mut rng = Rng::new(1);
-        let mut coh = Vec::new();
-        let mut comp = Vec::new();
-        for k in 0..40 {
-            let g = testing::random_genes(&mut rng, GENES);
-            let mut p = testing::build::<Swarm>(&g, k);
-            testing::run(&mut p, 8.0);
-            let t = testing::fitness(&p, 2);
-            coh.push(t[0]);
-            comp.push(t[1]);
-        }
-        for v in [&mut coh, &mut comp] {
-            v.sort_by(f32::total_cmp);
-            let mean = v.iter().sum::<f32>() / v.len() as f32;
-            println!(
-                "mean {mean:.3} q10 {:.3} q50 {:.3} q90 {:.3}",
-                v[4], v[20], v[36]
-            );
-        }
-        for bits in [0.0, 0.5, 1.0] {
-            let g = genes_with(&[
-                (SLOTS.bits.index(), bits),
-                (SLOTS.cohesion.index(), 1.0),
-                (SLOTS.alignment.index(), 1.0),
-                (SLOTS.attractor.index(), 1.0),
-            ]);
-            let mut p = testing::build::<Swarm>(&g, 1);
-            let t0 = std::time::Instant::now();
-            testing::run(&mut p, 5.0);
-            let per = t0.elapsed().as_secs_f64() / 300.0;
-            println!("{} bits: {:.1} us per step", p.count(), per * 1e6);
-        }
-    }
 }

@@ -734,40 +734,4 @@ mod tests {
             assert!((a - b).abs() < 1e-4, "{moved:?} {left:?}");
         }
     }
-
-    /// Prints the spread of each descriptor over random trees (run with
-    /// `--ignored --nocapture`): quantiles 0, 5, 25, 50, 75, 95 and 100%.
-    #[test]
-    #[ignore]
-    fn print_descriptor_distribution() {
-        let mut rng = Rng::new(1);
-        let mut d: Vec<[f32; DESCRIPTORS]> = (0..2000)
-            .map(|_| descriptors_of(&build(&random_genes(&mut rng))))
-            .collect();
-        for k in 0..DESCRIPTORS {
-            d.sort_by(|a, b| a[k].total_cmp(&b[k]));
-            let q: Vec<String> = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0]
-                .iter()
-                .map(|q| format!("{:.3}", d[((d.len() - 1) as f32 * q) as usize][k]))
-                .collect();
-            println!("descriptor {k}: {}", q.join(" "));
-        }
-    }
-
-    /// Prints the score distribution of random trees (run with `--ignored --nocapture`),
-    /// the evidence behind [`SPACE_FILLING_DECADES`].
-    #[test]
-    #[ignore]
-    fn print_score_distribution() {
-        let mut rng = Rng::new(1);
-        let mut s: Vec<f32> = (0..2000)
-            .map(|_| build(&random_genes(&mut rng)).space_filling_raw() as f32)
-            .collect();
-        s.sort_by(f32::total_cmp);
-        for q in [0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.95, 1.0] {
-            let i = ((s.len() - 1) as f32 * q) as usize;
-            let raw = f64::from(s[i]);
-            println!("q{q}: raw {raw:.3} -> {:.3}", normalise_space_filling(raw));
-        }
-    }
 }

@@ -26,16 +26,16 @@ impl CetApp {
         // Ids repeat across species: another species' fitted area is not
         // this one's.
         if self.cells_species.as_deref() != Some(species.id()) {
-            self.cells.iter_mut().for_each(|c| c.fit = None);
+            self.cells.iter_mut().for_each(|c| c.framed = None);
             self.cells_species = Some(species.id().to_owned());
         }
         if self.cells.len() != n {
             self.cells.resize_with(n, || Cell {
                 scratch: Vec::new(),
                 picture: None,
-                target: None,
                 warning: None,
-                fit: None,
+                framing: Framing::default(),
+                framed: None,
             });
         }
         let area = ui.available_rect_before_wrap();
@@ -70,7 +70,9 @@ impl CetApp {
     /// picture that drew past its declared space is shown whole); `None`
     /// before it was drawn, or for other views.
     pub fn shown_area(&self, index: usize) -> Option<phenotype_api::Bounds> {
-        self.cells.get(index)?.fit.map(|(_, b)| b)
+        let cell = self.cells.get(index)?;
+        cell.framed?;
+        cell.framing.fitted()
     }
 
     /// Makes orbiting one window move every window's camera (or not).
@@ -95,46 +97,23 @@ impl CetApp {
         });
         let painter = ui.painter_at(rect);
         let dark = ui.visuals().dark_mode;
-        let background = if dark {
-            Color32::from_gray(24)
-        } else {
-            Color32::from_gray(250)
-        };
-        painter.rect_filled(rect, 4.0, background);
+        let backdrop = Backdrop::for_theme(dark);
+        let [r, g, b] = backdrop.background;
+        painter.rect_filled(rect, 4.0, Color32::from_rgb(r, g, b));
         let thermo = Rect::from_min_max(rect.min, egui::pos2(rect.min.x + THERMOMETER, rect.max.y));
         let picture = Rect::from_min_max(egui::pos2(thermo.max.x + 2.0, rect.min.y), rect.max);
 
-        let target = self
-            .cells
-            .get(i)
-            .and_then(|c| c.target)
-            .unwrap_or(Vec3::ZERO);
-        if let Some(cell) = self.cells.get_mut(i) {
-            cell.picture = Some(picture);
-        }
-        let shown = self.cells.get(i).map_or(*view, |c| c.shown(view, id));
-        let projection = Projection::new(&shown, render::viewport(picture), camera, target);
-        match view.kind {
-            ViewKind::PLANE => {
-                // Show the picture space itself, so letterboxing reads as margin.
-                let b = view.bounds;
-                let space = Rect::from_two_pos(
-                    render::pos(projection.plane(b.min_x, b.min_y)),
-                    render::pos(projection.plane(b.max_x, b.max_y)),
-                );
-                let paper = if dark {
-                    Color32::from_gray(32)
-                } else {
-                    Color32::WHITE
-                };
-                painter.rect_filled(space, 0.0, paper);
+        let framing = match self.cells.get_mut(i) {
+            Some(cell) => {
+                cell.picture = Some(picture);
+                *cell.framing_for(id)
             }
-            // Text reads best as ink on paper, whatever the theme.
-            ViewKind::TEXT => {
-                painter.rect_filled(picture.shrink(3.0), 2.0, Color32::from_rgb(246, 243, 234));
-            }
-            _ => {}
-        }
+            None => Framing::default(),
+        };
+        let shown = framing.shown(view);
+        let projection =
+            Projection::new(&shown, render::viewport(picture), camera, framing.target());
+        let target = framing.target();
 
         // Interaction: the gesture tool records a stroke; otherwise a
         // thermometer drag sets the rating, holding elsewhere raises it, the
@@ -175,23 +154,31 @@ impl CetApp {
         // draws every window at once, in the species' own process when
         // isolated).
         let fault = self.session.live().get(i).and_then(|l| l.fault.clone());
-        if let (Some(live), Some(cell)) = (self.session.live().get(i), self.cells.get_mut(i)) {
-            if live.phenotype.is_some() {
-                let drawing = &live.drawing;
-                cell.warning = drawing.warning.clone();
-                cell.fit_to_drawing(view, id, &drawing.list);
-                if view.kind == ViewKind::SPACE {
-                    if let Some(seen) = view::camera_subject(drawing.head, &drawing.list) {
-                        cell.target = Some(view::follow(cell.target, seen, dt));
-                    }
+        let picture_of = Picture {
+            kind: view.kind,
+            paper: view.bounds,
+            backdrop,
+        };
+        if let Some(cell) = self.cells.get_mut(i) {
+            // A faulted window shows its backdrop with the fault over it.
+            let empty = DrawList::new();
+            let list = match self.session.live().get(i) {
+                Some(live) if live.phenotype.is_some() => {
+                    let drawing = &live.drawing;
+                    cell.warning = drawing.warning.clone();
+                    cell.framing_for(id)
+                        .update(view, &drawing.list, drawing.head, dt);
+                    &drawing.list
                 }
-                render::paint(
-                    &painter.with_clip_rect(picture),
-                    &projection,
-                    &drawing.list,
-                    &mut cell.scratch,
-                );
-            }
+                _ => &empty,
+            };
+            render::paint(
+                &painter.with_clip_rect(picture),
+                &picture_of,
+                &projection,
+                list,
+                &mut cell.scratch,
+            );
         }
 
         self.paint_gesture(&painter.with_clip_rect(picture), &projection, i);

@@ -23,7 +23,7 @@ use crate::{
     export::{Format, Options, Timing},
     plugin::DrawLimits,
     session::{Session, MAX_INTERFACE_POPULATION},
-    view,
+    view::{canvas::Picture, framing::Framing, Backdrop},
 };
 
 mod explore;
@@ -187,33 +187,22 @@ struct Cell {
     scratch: Vec<glam::Vec2>,
     /// Where the picture was painted last, in points.
     picture: Option<Rect>,
-    target: Option<Vec3>,
     /// Set when the last frame had to be capped.
     warning: Option<String>,
-    /// A plane picture's area shown (see [`view::fit_plane`]), for the
-    /// individual of this id.
-    fit: Option<(u64, phenotype_api::Bounds)>,
+    /// How the window frames its picture, and the individual it framed.
+    framing: Framing,
+    framed: Option<u64>,
 }
 
 impl Cell {
-    /// `view` as individual `id`'s window shows it: a plane picture that
-    /// drew past its declared space is shown whole.
-    fn shown(&self, view: &phenotype_api::View, id: u64) -> phenotype_api::View {
-        let mut shown = *view;
-        if view.kind == ViewKind::PLANE {
-            if let Some((_, b)) = self.fit.filter(|(of, _)| *of == id) {
-                shown.bounds = b;
-            }
+    /// The framing for individual `id`: a new individual in the window has
+    /// its picture's area fitted afresh (the camera goes on).
+    fn framing_for(&mut self, id: u64) -> &mut Framing {
+        if self.framed != Some(id) {
+            self.framing.new_picture();
+            self.framed = Some(id);
         }
-        shown
-    }
-
-    /// Grows the area shown to hold what was just drawn into `list`.
-    fn fit_to_drawing(&mut self, view: &phenotype_api::View, id: u64, list: &DrawList) {
-        if view.kind == ViewKind::PLANE {
-            let previous = self.fit.filter(|(of, _)| *of == id).map(|(_, b)| b);
-            self.fit = Some((id, view::fit_plane(view.bounds, previous, list)));
-        }
+        &mut self.framing
     }
 }
 

@@ -16,10 +16,8 @@ pub(super) struct Preview {
     /// The last frame's drawing (`None` before the first).
     drawing: Option<crate::plugin::Drawing>,
     scratch: Vec<glam::Vec2>,
-    target: Option<Vec3>,
     stepping: crate::session::clock::FixedStep,
-    /// A plane picture's area shown, grown to what it drew.
-    fit: Option<phenotype_api::Bounds>,
+    framing: Framing,
 }
 
 /// What a live preview shows: an individual's id, genes and the phenotype
@@ -62,9 +60,8 @@ impl Preview {
             fault,
             drawing: None,
             scratch: Vec::new(),
-            target: None,
             stepping: Default::default(),
-            fit: None,
+            framing: Framing::default(),
         }
     }
 
@@ -79,7 +76,9 @@ impl Preview {
         dt: f32,
     ) {
         let painter = painter.with_clip_rect(rect.intersect(painter.clip_rect()));
-        painter.rect_filled(rect, 4.0, Color32::from_gray(24));
+        let backdrop = Backdrop::for_theme(true);
+        let [r, g, b] = backdrop.background;
+        painter.rect_filled(rect, 4.0, Color32::from_rgb(r, g, b));
         if let Some(p) = &mut self.phenotype {
             let steps = self.stepping.advance(dt);
             // One message per frame that moved, for a species in its own
@@ -95,27 +94,26 @@ impl Preview {
             }
         }
         if let (Some(_), Some(drawing)) = (&self.phenotype, &self.drawing) {
-            {
-                let mut shown = *view;
-                if view.kind == ViewKind::PLANE {
-                    let fit = view::fit_plane(view.bounds, self.fit, &drawing.list);
-                    self.fit = Some(fit);
-                    shown.bounds = fit;
-                }
-                if view.kind == ViewKind::SPACE {
-                    if let Some(seen) = view::camera_subject(drawing.head, &drawing.list) {
-                        self.target = Some(view::follow(self.target, seen, dt));
-                    }
-                }
-                let camera = Camera::for_view(view);
-                let projection = Projection::new(
-                    &shown,
-                    render::viewport(rect),
-                    &camera,
-                    self.target.unwrap_or(Vec3::ZERO),
-                );
-                render::paint(&painter, &projection, &drawing.list, &mut self.scratch);
-            }
+            self.framing.update(view, &drawing.list, drawing.head, dt);
+            let camera = Camera::for_view(view);
+            let projection = Projection::new(
+                &self.framing.shown(view),
+                render::viewport(rect),
+                &camera,
+                self.framing.target(),
+            );
+            let picture = Picture {
+                kind: view.kind,
+                paper: view.bounds,
+                backdrop,
+            };
+            render::paint(
+                &painter,
+                &picture,
+                &projection,
+                &drawing.list,
+                &mut self.scratch,
+            );
         }
         if let Some(f) = &self.fault {
             painter.text(
