@@ -74,8 +74,6 @@ pub fn check_plugin(path: &Path, seed: u64) -> Result<Report, String> {
 /// The outcome of checking a fitness plugin.
 #[derive(Debug)]
 pub struct FitnessReport {
-    /// The plugin checked.
-    pub plugin: Arc<FitnessPlugin>,
     /// Per species it applies to: the species (with only this plugin
     /// attached) and every genome tried.
     pub checked: Vec<(Species, Vec<Trial>)>,
@@ -107,11 +105,7 @@ pub fn check_fitness(
         let trials = check_species(&with, run_seed);
         checked.push((with, trials));
     }
-    FitnessReport {
-        plugin,
-        checked,
-        unapplied,
-    }
+    FitnessReport { checked, unapplied }
 }
 
 /// Runs every check on a loaded species.

@@ -4,20 +4,20 @@
 
 #![deny(missing_docs)]
 
-pub mod check;
+mod check;
 pub mod cli;
 pub mod engine;
 pub mod explore;
-pub mod export;
+mod export;
 pub mod ga;
-pub mod genealogy;
+mod genealogy;
 pub mod genotype;
 pub mod gesture_file;
 pub mod seed;
 pub mod session;
 #[cfg(feature = "gui")]
 pub mod ui;
-pub mod view;
+mod view;
 
 /// Plugins: finding, loading and checking them, and running them here or
 /// in child processes (the `cet-plugin` crate, below everything else here).

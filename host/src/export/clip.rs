@@ -41,8 +41,6 @@ pub struct Frame {
     /// The root position and joint rotations, for species with a skeleton
     /// when a pose was asked for.
     pub pose: Option<(Point3, Vec<Rotation>)>,
-    /// The head, for species that track one.
-    pub head: Option<Point3>,
 }
 
 /// A recorded clip.
@@ -115,7 +113,6 @@ pub fn record(
             list,
             target: framing.target(),
             pose,
-            head,
         });
         progress(k + 1);
     }

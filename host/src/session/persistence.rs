@@ -14,7 +14,7 @@ impl Session {
     // ---- autosave -----------------------------------------------------------
 
     /// Saves the session into `folder` from now on, every
-    /// [`AUTOSAVE_INTERVAL`] seconds when something changed and on quit;
+    /// [`super::AUTOSAVE_INTERVAL`] seconds when something changed and on quit;
     /// with `restore`, first brings back the session saved there (each
     /// species' population, settings, ratings, gesture and graph, and the
     /// species shown). A saved species whose file is bad is named in a

@@ -1,4 +1,4 @@
-//! The window's backend of the painting pipeline ([`crate::view::canvas`]):
+//! The window's backend of the painting pipeline (`view::canvas`):
 //! a picture painted with egui, through a [`crate::view::Projection`] (the
 //! mapping exported pictures use too), text measured and laid out by egui.
 //!
