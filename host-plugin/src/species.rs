@@ -20,6 +20,7 @@ use phenotype_api::{
 };
 
 use crate::{
+    evaluation::{Job, Measured},
     fitness::{Attached, Evaluators, Exposed},
     output::{cap_draw_list, check_draw_list, DrawLimits},
     parent::{Isolation, Sandbox, Stage},
@@ -202,6 +203,45 @@ impl Species {
         match &self.backend {
             Backend::Apart { stage, .. } => Some(stage),
             Backend::Module(_) => None,
+        }
+    }
+
+    /// Evaluates `jobs` (each built, stepped and measured, see
+    /// [`crate::evaluate`]), results in job order: in this process on
+    /// `pool`'s threads, or, for a species whose code runs apart, in its
+    /// sandbox (`sandbox` instead, when given) with as many threads. The
+    /// one place that tells the two apart, so that callers never do.
+    ///
+    /// A child's word is not trusted: what it measured must have the shape
+    /// the manifest declares, finite, or it is the job's fault.
+    pub fn evaluate_all(
+        &self,
+        jobs: &[Job],
+        pool: &rayon::ThreadPool,
+        sandbox: Option<&Sandbox>,
+    ) -> Vec<Result<Measured, Fault>> {
+        use rayon::prelude::*;
+        let sandbox = sandbox.or(self.sandbox().map(|s| &**s));
+        match sandbox {
+            Some(sandbox) => {
+                let descriptors = if self.has(Capabilities::DESCRIPTORS) {
+                    self.manifest.descriptors.len()
+                } else {
+                    0
+                };
+                sandbox
+                    .evaluate(jobs, pool.current_num_threads(), &self.active_plugins())
+                    .into_iter()
+                    .map(|r| r.and_then(|m| m.checked(self.fitness_count(), descriptors)))
+                    .collect()
+            }
+            None => pool.install(|| {
+                jobs.par_iter()
+                    .map(|job| {
+                        crate::evaluate(self, &job.genes, job.seed, job.steps, job.gesture.as_ref())
+                    })
+                    .collect()
+            }),
         }
     }
 

@@ -11,13 +11,12 @@ mod run;
 use std::sync::Arc;
 
 use phenotype_api::{Gesture, Manifest};
-use rayon::prelude::*;
 pub use run::{Run, Scored};
 
 use crate::{
     ga::{self, GaParams},
     genotype::Population,
-    plugin::{evaluate, Fault, Job, Measured, Sandbox, Species, STEP_DT},
+    plugin::{Fault, Job, Sandbox, Species, STEP_DT},
     seed::{self, Stream},
 };
 
@@ -299,48 +298,21 @@ impl Engine {
             weighted = species.with_active_plugins(&active);
             &weighted
         };
-        // A species whose code runs apart is evaluated in its own sandbox
-        // unless this engine was given one.
-        let sandbox = self.sandbox.as_ref().or(species.sandbox());
-        let measured: Vec<Result<Measured, Fault>> = if let Some(sandbox) = sandbox {
-            let jobs: Vec<Job> = individuals
-                .iter()
-                .enumerate()
-                .map(|(i, ind)| Job {
-                    genes: ind.genes.clone(),
-                    seed: ind
-                        .seed
-                        .unwrap_or_else(|| self.phenotype_seed(generation, i)),
-                    steps,
-                    gesture: gesture.cloned(),
-                })
-                .collect();
-            // A child's word is not trusted: what it measured must have the
-            // shape the manifest declares, finite, before it is scored.
-            let descriptors = if species.has(phenotype_api::Capabilities::DESCRIPTORS) {
-                manifest.descriptors.len()
-            } else {
-                0
-            };
-            sandbox
-                .evaluate(&jobs, self.pool.current_num_threads(), &active)
-                .into_iter()
-                .map(|r| r.and_then(|m| m.checked(species.fitness_count(), descriptors)))
-                .collect()
-        } else {
-            self.pool.install(|| {
-                individuals
-                    .par_iter()
-                    .enumerate()
-                    .map(|(i, ind)| {
-                        let seed = ind
-                            .seed
-                            .unwrap_or_else(|| self.phenotype_seed(generation, i));
-                        evaluate(species, &ind.genes, seed, steps, gesture)
-                    })
-                    .collect()
+        let jobs: Vec<Job> = individuals
+            .iter()
+            .enumerate()
+            .map(|(i, ind)| Job {
+                genes: ind.genes.clone(),
+                seed: ind
+                    .seed
+                    .unwrap_or_else(|| self.phenotype_seed(generation, i)),
+                steps,
+                gesture: gesture.cloned(),
             })
-        };
+            .collect();
+        // Here or in the species' own process: the species knows (a
+        // sandbox given to this engine serves instead of the species' own).
+        let measured = species.evaluate_all(&jobs, &self.pool, self.sandbox.as_deref());
         let mut descriptors = Vec::with_capacity(measured.len());
         let outcomes: Vec<Outcome> = measured
             .into_iter()
