@@ -49,7 +49,7 @@ pub enum LoadErrorKind {
     /// A species with the same id is already loaded.
     DuplicateId,
     /// The plugin crashed, exited or hung while loading (in its own
-    /// process, see `plugin::isolation`).
+    /// process, see [`crate::parent`]).
     Crashed,
 }
 

@@ -65,7 +65,7 @@ pub enum Fault {
         /// What was wrong.
         problem: String,
     },
-    /// The plugin's process (see `plugin::isolation`) crashed, exited or
+    /// The plugin's process (see [`crate::parent`]) crashed, exited or
     /// hung and was stopped.
     #[error("{what}")]
     Process {
