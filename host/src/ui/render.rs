@@ -117,7 +117,8 @@ impl Canvas for EguiCanvas<'_> {
 
     fn text_width(&mut self, text: &str, size: f32) -> f32 {
         // egui keeps laid-out text from frame to frame: measuring the same
-        // words again is a lookup.
+        // word again is a lookup (cheaper than summing glyph widths under
+        // the fonts' lock, measured).
         self.painter
             .layout_no_wrap(text.to_owned(), FontId::proportional(size), Color32::WHITE)
             .size()

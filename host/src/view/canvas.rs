@@ -135,26 +135,28 @@ pub fn paint(
 }
 
 /// `text` broken into lines no wider than `width` (as `measure` measures a
-/// line), at spaces, each `\n` a break of its own. A word wider than the
-/// line stays whole on a line of its own.
+/// piece of text), at spaces, each `\n` a break of its own. A word wider
+/// than the line stays whole on a line of its own. A line's width is the
+/// sum of its words' and spaces' widths, so each word is measured once
+/// (the window measures every frame).
 pub fn wrap(text: &str, width: f32, mut measure: impl FnMut(&str) -> f32) -> Vec<String> {
+    let space = measure(" ");
     let mut lines = Vec::new();
     for paragraph in text.split('\n') {
         let mut line = String::new();
+        let mut used = 0.0;
         for word in paragraph.split(' ') {
+            let w = measure(word);
             if line.is_empty() {
                 line.push_str(word);
-                continue;
-            }
-            let fits = {
-                let candidate = format!("{line} {word}");
-                measure(&candidate) <= width
-            };
-            if fits {
+                used = w;
+            } else if used + space + w <= width {
                 line.push(' ');
                 line.push_str(word);
+                used += space + w;
             } else {
                 lines.push(std::mem::replace(&mut line, word.to_owned()));
+                used = w;
             }
         }
         lines.push(line);
