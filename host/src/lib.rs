@@ -17,6 +17,9 @@ pub mod seed;
 pub mod session;
 #[cfg(feature = "gui")]
 pub mod ui;
+// Parts of `view` only the window uses (screen-to-plane, framing) are
+// unused in the headless build (the fuzz targets).
+#[cfg_attr(not(feature = "gui"), allow(dead_code))]
 mod view;
 
 /// Plugins: finding, loading and checking them, and running them here or

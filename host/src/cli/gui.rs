@@ -4,6 +4,7 @@ use std::{path::PathBuf, process::ExitCode};
 
 use clap::Args;
 
+#[cfg(feature = "gui")]
 use super::load_catalog;
 use crate::plugin::PluginPath;
 
