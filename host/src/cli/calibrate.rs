@@ -17,6 +17,9 @@ use crate::{engine::Settings, plugin::Catalog};
 /// The quantiles printed, in percent.
 pub const QUANTILES: [u32; 7] = [0, 5, 25, 50, 75, 95, 100];
 
+/// A value at each of [`QUANTILES`], or none without a measurement.
+type Spread = Option<[f32; QUANTILES.len()]>;
+
 /// The most genomes one calibration evaluates.
 pub const MAX_SAMPLES: usize = 100_000;
 
@@ -45,7 +48,7 @@ pub struct CalibrateArgs {
 }
 
 /// The value at each of [`QUANTILES`] of `values` (empty: none).
-pub fn quantiles(values: &mut [f32]) -> Option<[f32; QUANTILES.len()]> {
+pub fn quantiles(values: &mut [f32]) -> Spread {
     if values.is_empty() {
         return None;
     }
@@ -92,7 +95,7 @@ pub(super) fn calibrate(catalog: &Catalog, args: &CalibrateArgs) -> Result<ExitC
         let mut v: Vec<f32> = rows.iter().filter_map(|r| r.get(k).copied()).collect();
         quantiles(&mut v)
     };
-    let terms: Vec<(String, Option<[f32; 7]>)> = manifest
+    let terms: Vec<(String, Spread)> = manifest
         .fitness
         .iter()
         .enumerate()
@@ -103,14 +106,14 @@ pub(super) fn calibrate(catalog: &Catalog, args: &CalibrateArgs) -> Result<ExitC
         .iter()
         .filter(|d| !d.is_empty())
         .collect();
-    let descriptors: Vec<(String, Option<[f32; 7]>)> = manifest
+    let descriptors: Vec<(String, Spread)> = manifest
         .descriptors
         .iter()
         .enumerate()
         .map(|(k, d)| (d.id.to_string(), column(k, &described)))
         .collect();
     if args.json {
-        let table = |rows: &[(String, Option<[f32; 7]>)]| {
+        let table = |rows: &[(String, Spread)]| {
             rows.iter()
                 .map(|(id, q)| {
                     // Each value as its shortest f32 text, not its f64 widening.
@@ -142,7 +145,7 @@ pub(super) fn calibrate(catalog: &Catalog, args: &CalibrateArgs) -> Result<ExitC
         );
         let header: Vec<String> = QUANTILES.iter().map(|q| format!("{q:>9}%")).collect();
         println!("{:<28}{}", "quantile", header.join(""));
-        let print = |kind: &str, rows: &[(String, Option<[f32; 7]>)]| {
+        let print = |kind: &str, rows: &[(String, Spread)]| {
             for (id, q) in rows {
                 let cells = match q {
                     Some(q) => q.iter().map(|v| format!("{v:>10.4}")).collect::<String>(),

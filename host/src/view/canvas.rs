@@ -126,7 +126,7 @@ pub fn paint(
                 if y > bottom {
                     return;
                 }
-                canvas.text(Vec2::new(left, y), size, color, &line);
+                canvas.text(Vec2::new(left, y), size, color, line);
                 y += line_height;
             }
             y += size * PARAGRAPH_GAP;
@@ -139,27 +139,30 @@ pub fn paint(
 /// than the line stays whole on a line of its own. A line's width is the
 /// sum of its words' and spaces' widths, so each word is measured once
 /// (the window measures every frame).
-pub fn wrap(text: &str, width: f32, mut measure: impl FnMut(&str) -> f32) -> Vec<String> {
+pub fn wrap(text: &str, width: f32, mut measure: impl FnMut(&str) -> f32) -> Vec<&str> {
     let space = measure(" ");
     let mut lines = Vec::new();
     for paragraph in text.split('\n') {
-        let mut line = String::new();
-        let mut used = 0.0;
+        // The line so far, as the byte range of `paragraph` it spans: lines
+        // are slices of the text, so wrapping allocates no strings.
+        let (mut start, mut end, mut used) = (0, 0, 0.0);
+        let mut offset = 0;
         for word in paragraph.split(' ') {
+            let at = offset;
+            offset += word.len() + 1;
             let w = measure(word);
-            if line.is_empty() {
-                line.push_str(word);
+            if at == start {
+                end = at + word.len();
                 used = w;
             } else if used + space + w <= width {
-                line.push(' ');
-                line.push_str(word);
+                end = at + word.len();
                 used += space + w;
             } else {
-                lines.push(std::mem::replace(&mut line, word.to_owned()));
-                used = w;
+                lines.push(&paragraph[start..end]);
+                (start, end, used) = (at, at + word.len(), w);
             }
         }
-        lines.push(line);
+        lines.push(&paragraph[start..end]);
     }
     lines
 }
