@@ -1,6 +1,8 @@
 //! Checks on what a plugin draws, before anything reaches a renderer.
 
-use phenotype_api::{DrawList, Shape};
+use phenotype_api::{DrawList, Point3, Shape};
+
+use crate::fault::Fault;
 
 /// The most a phenotype may draw in one frame. A frame over these limits is
 /// capped (its first primitives kept) with a warning, so a runaway plugin
@@ -79,6 +81,30 @@ pub fn check_draw_list(list: &DrawList) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Caps a drawing to `limits` and checks it (see [`crate::Phenotype::draw`]).
+pub(crate) fn check_drawing(
+    out: &mut DrawList,
+    limits: &DrawLimits,
+) -> Result<Option<String>, Fault> {
+    let warning = cap_draw_list(out, limits);
+    check_draw_list(out).map_err(|problem| Fault::BadOutput {
+        call: "draw",
+        problem,
+    })?;
+    Ok(warning)
+}
+
+/// A head must be a finite point.
+pub(crate) fn check_head(p: Option<Point3>) -> Result<Option<Point3>, Fault> {
+    match p {
+        Some(p) if !p.is_finite() => Err(Fault::BadOutput {
+            call: "head",
+            problem: format!("the point {p:?} is not finite"),
+        }),
+        other => Ok(other),
+    }
 }
 
 #[cfg(test)]

@@ -21,8 +21,9 @@ use phenotype_api::{
 
 use crate::{
     evaluation::{Job, Measured},
+    fault::Fault,
     fitness::{Attached, Evaluators, Exposed},
-    output::{cap_draw_list, check_draw_list, DrawLimits},
+    output::{check_drawing, check_head, DrawLimits},
     parent::{Isolation, Sandbox, Stage},
     protocol::{Answer, Attachments, Call, Drawing},
 };
@@ -42,45 +43,6 @@ impl fmt::Display for Origin {
             Origin::File(p) => write!(f, "{}", p.display()),
             Origin::Static(name) => write!(f, "<linked {name}>"),
         }
-    }
-}
-
-/// Something a plugin did wrong in one call: an error it returned, a panic it
-/// caught, or an output the host refused.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Fault {
-    /// The plugin returned an error (a caught panic included) from `call`.
-    #[error("{}", plugin_message(call, message))]
-    Plugin {
-        /// The entry point: build, step, draw, fitness or head.
-        call: &'static str,
-        /// The plugin's message.
-        message: String,
-    },
-    /// The plugin returned a value the host does not accept.
-    #[error("{call} returned bad output: {problem}")]
-    BadOutput {
-        /// The entry point.
-        call: &'static str,
-        /// What was wrong.
-        problem: String,
-    },
-    /// The plugin's process (see [`crate::parent`]) crashed, exited or
-    /// hung and was stopped.
-    #[error("{what}")]
-    Process {
-        /// What happened, as a sentence.
-        what: String,
-    },
-}
-
-/// The SDK's messages already start with the call ("step panicked: ...");
-/// other plugins' may not.
-fn plugin_message(call: &str, message: &str) -> String {
-    if message.starts_with(call) {
-        message.to_owned()
-    } else {
-        format!("{call}: {message}")
     }
 }
 
@@ -787,30 +749,6 @@ impl Phenotype {
             *r = Rotation::new(r.x, r.y, r.z, r.w);
         }
         Ok(())
-    }
-}
-
-/// Caps a drawing to `limits` and checks it (see [`Phenotype::draw`]).
-pub(super) fn check_drawing(
-    out: &mut DrawList,
-    limits: &DrawLimits,
-) -> Result<Option<String>, Fault> {
-    let warning = cap_draw_list(out, limits);
-    check_draw_list(out).map_err(|problem| Fault::BadOutput {
-        call: "draw",
-        problem,
-    })?;
-    Ok(warning)
-}
-
-/// A head must be a finite point.
-pub(super) fn check_head(p: Option<Point3>) -> Result<Option<Point3>, Fault> {
-    match p {
-        Some(p) if !p.is_finite() => Err(Fault::BadOutput {
-            call: "head",
-            problem: format!("the point {p:?} is not finite"),
-        }),
-        other => Ok(other),
     }
 }
 

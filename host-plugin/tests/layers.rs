@@ -1,6 +1,7 @@
 //! The process boundary holds in the code's shape: the parent's side
 //! (`src/parent/`) and the child's side (`src/child/`) never import each
-//! other; they meet only in `protocol`. (Cargo holds the crate's own layer:
+//! other; they meet only in `protocol`. The parent's side sits below the
+//! checked species and the frame pump that drive it. (Cargo holds the crate's own layer:
 //! it does not depend on `cet`, so it cannot import the engine, the session
 //! or the interface.)
 
@@ -59,4 +60,51 @@ fn the_child_side_never_imports_the_parent_side() {
 fn the_parent_side_never_imports_the_child_side() {
     let found = naming(&sources("parent"), "child");
     assert!(found.is_empty(), "{found:#?}");
+}
+
+#[test]
+fn the_parent_side_never_reaches_up_to_the_checked_species() {
+    let parent = sources("parent");
+    let mut found = Vec::new();
+    for module in ["species", "frames", "loader"] {
+        found.extend(naming(&parent, module));
+    }
+    // Through the crate root's re-exports too.
+    for name in ["Species", "Phenotype", "FramePump", "Catalog"] {
+        found.extend(naming_type(&parent, name));
+    }
+    assert!(found.is_empty(), "{found:#?}");
+}
+
+/// Lines of code in `files` that use the type `name` from the crate root
+/// (`crate::Species`, or `Species` inside a `use crate::{…}` list).
+fn naming_type(files: &[(String, String)], name: &str) -> Vec<String> {
+    files
+        .iter()
+        .flat_map(|(file, text)| {
+            let mut in_crate_use = false;
+            text.lines()
+                .enumerate()
+                .filter_map(|(n, l)| {
+                    let code = l.trim_start();
+                    if code.starts_with("//") {
+                        return None;
+                    }
+                    if code.starts_with("use crate::{") {
+                        in_crate_use = true;
+                    }
+                    let words = code
+                        .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+                        .collect::<Vec<_>>();
+                    let hit = words
+                        .iter()
+                        .any(|w| *w == format!("crate::{name}") || (in_crate_use && *w == name));
+                    if in_crate_use && code.contains("};") {
+                        in_crate_use = false;
+                    }
+                    hit.then(|| format!("{file}:{}: {}", n + 1, code))
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }

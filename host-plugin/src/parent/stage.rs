@@ -57,9 +57,9 @@ impl Drawing {
     /// The checks every plugin drawing gets in the host: capped to
     /// `limits`, every point finite, a finite head.
     fn checked(mut self, limits: &DrawLimits) -> Result<Self, Fault> {
-        let warning = crate::species::check_drawing(&mut self.list, limits)?;
+        let warning = crate::output::check_drawing(&mut self.list, limits)?;
         self.warning = warning.or(self.warning);
-        self.head = crate::species::check_head(self.head)?;
+        self.head = crate::output::check_head(self.head)?;
         Ok(self)
     }
 }

@@ -1,61 +1,31 @@
-//! The live grid and its frame pump: each window's phenotype, built from
-//! its individual with the seed it carries, stepped at the fixed step and
-//! drawn once a frame, here or (for a species in its own process) as one
-//! message to its stage from a worker thread; faults per window and the
-//! species' quarantine.
+//! The live grid: each window's phenotype, built from its individual with
+//! the seed it carries and stepped at the fixed step by the
+//! [`FramePump`](crate::plugin::FramePump); faults per window and the species' quarantine.
 
-use std::{
-    sync::{mpsc, Arc},
-    thread,
-};
-
-use super::{
-    Live, PendingFrame, Session, AUTOSAVE_INTERVAL, MAX_INTERFACE_POPULATION, MAX_OWED_STEPS,
-    SPECIES_FAULT_LIMIT,
-};
+use super::{Session, AUTOSAVE_INTERVAL, MAX_INTERFACE_POPULATION, SPECIES_FAULT_LIMIT};
 use crate::{
     genotype::Population,
-    plugin::{DrawLimits, Drawing, Species, Stage, STEP_DT},
+    plugin::{DrawLimits, Species, Window, STEP_DT},
 };
 
 impl Session {
     // ---- phenotypes -------------------------------------------------------
 
-    pub(super) fn build_live(&self, species: &Species, index: usize) -> Live {
+    pub(super) fn build_live(&self, species: &Species, index: usize) -> Window {
         let Some(pop) = self.population() else {
-            return Live {
-                phenotype: None,
-                fault: Some("no population".into()),
-                drawing: Drawing::default(),
-            };
+            return Window::faulted("no population");
         };
         let Some(ind) = pop.individuals.get(index) else {
-            return Live {
-                phenotype: None,
-                fault: Some("no individual".into()),
-                drawing: Drawing::default(),
-            };
+            return Window::faulted("no individual");
         };
         let seed = self.engine.seed_of(pop, index);
         let gesture = self.state().and_then(|s| s.settings.gesture.clone());
-        let built = species.build(&ind.genes, seed).and_then(|mut p| {
+        Window::new(species.build(&ind.genes, seed).and_then(|mut p| {
             if let Some(g) = &gesture {
                 p.set_gesture(g)?;
             }
             Ok(p)
-        });
-        match built {
-            Ok(p) => Live {
-                phenotype: Some(p),
-                fault: None,
-                drawing: Drawing::default(),
-            },
-            Err(f) => Live {
-                phenotype: None,
-                fault: Some(f.to_string()),
-                drawing: Drawing::default(),
-            },
-        }
+        }))
     }
 
     pub(super) fn rebuild_all(&mut self) {
@@ -77,12 +47,11 @@ impl Session {
             .population()
             .map_or(0, Population::len)
             .min(MAX_INTERFACE_POPULATION);
-        let live: Vec<Live> = (0..n).map(|i| self.build_live(&species, i)).collect();
+        let live: Vec<Window> = (0..n).map(|i| self.build_live(&species, i)).collect();
         let faults = live.iter().filter(|l| l.fault.is_some()).count();
         self.live = live;
-        self.undrawn = true;
         // A new generation starts where its clock does.
-        self.owed_steps = 0;
+        self.pump.restart();
         self.record_faults(faults);
         if let Some(state) = self.state_mut() {
             state.clock = 0.0;
@@ -98,7 +67,7 @@ impl Session {
         let faulted = live.fault.is_some();
         if let Some(slot) = self.live.get_mut(index) {
             *slot = live;
-            self.undrawn = true;
+            self.pump.redraw();
         }
         self.record_faults(faulted as usize);
     }
@@ -175,25 +144,17 @@ impl Session {
             return;
         }
         let steps = self.stepping.advance(dt);
-        if steps > 0 || self.undrawn {
+        if steps > 0 || self.pump.wants_frame() {
             self.advance(steps);
         }
     }
 
-    /// Steps every window's phenotype `steps` fixed steps and draws it,
-    /// then runs the clock. An isolated species' windows are stepped and
-    /// drawn by its own process, one message a frame, while this thread
-    /// paints the last frame's drawings: a hung plugin then never freezes
-    /// the interface, it only stops its windows until the deadline.
+    /// Steps every window's phenotype `steps` fixed steps and draws it
+    /// (through the [`FramePump`](crate::plugin::FramePump), here or in the species' own process),
+    /// then runs the clock.
     pub(super) fn advance(&mut self, steps: u32) {
-        let stage = self.live.iter().find_map(|l| {
-            let (stage, _) = l.phenotype.as_ref()?.stage_handle()?;
-            Some(stage.clone())
-        });
-        match stage {
-            Some(stage) => self.advance_apart(stage, steps),
-            None => self.advance_here(steps),
-        }
+        let faults = self.pump.advance(&mut self.live, steps, &self.limits);
+        self.record_faults(faults);
         for _ in 0..steps {
             let due = match self.state_mut() {
                 Some(state) if state.running => {
@@ -208,107 +169,10 @@ impl Session {
         }
     }
 
-    /// [`Self::advance`] for phenotypes in this process.
-    pub(super) fn advance_here(&mut self, steps: u32) {
-        self.undrawn = false;
-        self.frames_drawn += 1;
-        let limits = self.limits;
-        let mut faults = 0;
-        for live in &mut self.live {
-            if let Some(p) = &mut live.phenotype {
-                if let Err(f) = p.advance(steps, STEP_DT, &limits, &mut live.drawing) {
-                    live.fault = Some(f.to_string());
-                    live.phenotype = None;
-                    faults += 1;
-                }
-            }
-        }
-        self.record_faults(faults);
-    }
-
-    /// [`Self::advance`] for phenotypes in `stage`: collects the frame in
-    /// flight if it is done and, if none is in flight, sends the next with
-    /// every step owed since.
-    pub(super) fn advance_apart(&mut self, stage: Arc<Stage>, steps: u32) {
-        self.owed_steps = (self.owed_steps + steps).min(MAX_OWED_STEPS);
-        // A frame of another species (shown before a switch or a rescan) is
-        // not waited for.
-        if self
-            .frame
-            .as_ref()
-            .is_some_and(|f| !Arc::ptr_eq(&f.stage, &stage))
-        {
-            self.frame = None;
-        }
-        self.poll_frame();
-        if self.frame.is_some() || (self.owed_steps == 0 && !self.undrawn) {
-            return;
-        }
-        let owners: Vec<(usize, u64)> = self
-            .live
-            .iter()
-            .enumerate()
-            .filter_map(|(i, l)| Some((i, l.phenotype.as_ref()?.stage_handle()?.1)))
-            .collect();
-        let handles: Vec<u64> = owners.iter().map(|(_, h)| *h).collect();
-        let (tx, results) = mpsc::channel();
-        let (worker_stage, limits, n) = (stage.clone(), self.limits, self.owed_steps);
-        thread::spawn(move || {
-            let _ = tx.send(worker_stage.frame(&handles, n, STEP_DT, &limits));
-        });
-        self.frame = Some(PendingFrame {
-            stage,
-            owners,
-            results,
-        });
-        self.owed_steps = 0;
-        self.undrawn = false;
-    }
-
-    /// Takes the frame in flight's drawings and faults if it is done. A
-    /// window rebuilt meanwhile ignores its old phenotype's result.
-    pub(super) fn poll_frame(&mut self) {
-        let Some(pending) = &self.frame else {
-            return;
-        };
-        let results = match pending.results.try_recv() {
-            Ok(r) => Some(r),
-            Err(mpsc::TryRecvError::Empty) => return,
-            Err(mpsc::TryRecvError::Disconnected) => None,
-        };
-        let Some(pending) = self.frame.take() else {
-            return;
-        };
-        self.frames_drawn += 1;
-        let mut faults = 0;
-        for ((i, handle), result) in pending.owners.into_iter().zip(results.unwrap_or_default()) {
-            let Some(live) = self.live.get_mut(i) else {
-                continue;
-            };
-            let same = live
-                .phenotype
-                .as_ref()
-                .and_then(|p| p.stage_handle())
-                .is_some_and(|(s, h)| Arc::ptr_eq(s, &pending.stage) && h == handle);
-            if !same {
-                continue;
-            }
-            match result {
-                Ok(d) => live.drawing = d,
-                Err(f) => {
-                    live.fault = Some(f.to_string());
-                    live.phenotype = None;
-                    faults += 1;
-                }
-            }
-        }
-        self.record_faults(faults);
-    }
-
     /// How many frames of drawings have reached the windows: one per frame
     /// that stepped, unless an isolated species' process fell behind.
     pub fn frames_drawn(&self) -> u64 {
-        self.frames_drawn
+        self.pump.frames_drawn()
     }
 
     /// What a phenotype may draw per frame (the previews draw within it

@@ -4,10 +4,7 @@
 //! in `ui` only draws this and calls its methods, so the whole
 //! interface logic is testable headless.
 
-use std::{
-    collections::HashMap,
-    sync::{mpsc, Arc},
-};
+use std::{collections::HashMap, sync::Arc};
 
 pub mod autosave;
 mod background;
@@ -33,7 +30,7 @@ use crate::{
     engine::{Engine, Run, Scored, Settings, Stats},
     explore::{novelty::Novelty, Archive, Progress},
     genotype::{Library, Population},
-    plugin::{Catalog, DrawLimits, Drawing, Fault, Phenotype, PluginPath, Rescan, Species, Stage},
+    plugin::{Catalog, DrawLimits, FramePump, PluginPath, Rescan, Species, Window},
 };
 use autosave::{SpeciesEntry, Store};
 
@@ -49,28 +46,6 @@ pub const AUTOSAVE_INTERVAL: f32 = 2.0;
 /// A phenotype faulting this many times in one species quarantines the species
 /// until the user resets or loads a population.
 pub const SPECIES_FAULT_LIMIT: usize = 24;
-
-/// Most steps an isolated species' windows catch up by in one frame after
-/// their process was slow: beyond, the motion slows instead of jumping.
-const MAX_OWED_STEPS: u32 = 30;
-
-/// A frame in flight in an isolated species' process.
-struct PendingFrame {
-    stage: Arc<Stage>,
-    /// Per result: the window and its phenotype's handle in `stage`.
-    owners: Vec<(usize, u64)>,
-    results: mpsc::Receiver<Vec<Result<Drawing, Fault>>>,
-}
-
-/// One window's phenotype.
-pub struct Live {
-    /// The running phenotype; `None` once it faulted.
-    pub phenotype: Option<Phenotype>,
-    /// What went wrong, shown on the window.
-    pub fault: Option<String>,
-    /// What it drew after the last step (empty before its first frame).
-    pub drawing: Drawing,
-}
 
 /// What the interface keeps per species besides its population.
 #[derive(Debug, Clone)]
@@ -117,16 +92,9 @@ pub struct Session {
     library: Library,
     states: HashMap<String, SpeciesState>,
     current: Option<usize>,
-    live: Vec<Live>,
-    /// Set when a window's phenotype was built and has not drawn yet.
-    undrawn: bool,
-    /// The frame an isolated species' process is stepping and drawing.
-    frame: Option<PendingFrame>,
-    /// Steps taken by the clock that the windows of an isolated species
-    /// have not been stepped yet (a frame was in flight).
-    owed_steps: u32,
-    /// Frames of drawings that reached the windows.
-    frames_drawn: u64,
+    live: Vec<Window>,
+    /// Steps the windows and collects their drawings.
+    pump: FramePump,
     /// What a phenotype may draw per frame.
     limits: DrawLimits,
     /// Real time into the windows' fixed steps.
@@ -186,10 +154,7 @@ impl Session {
             states: HashMap::new(),
             current: None,
             live: Vec::new(),
-            undrawn: false,
-            frame: None,
-            owed_steps: 0,
-            frames_drawn: 0,
+            pump: FramePump::default(),
             limits: DrawLimits::default(),
             stepping: FixedStep::default(),
             background: None,
@@ -280,7 +245,7 @@ impl Session {
     }
 
     /// The windows' phenotypes, one per individual, in population order.
-    pub fn live(&self) -> &[Live] {
+    pub fn live(&self) -> &[Window] {
         &self.live
     }
 
