@@ -8,7 +8,9 @@
 //! curve of a thousand samples in a window a hundred pixels wide is
 //! otherwise a thousand shapes, most of them shorter than a pixel.
 
-use eframe::egui::{Color32, FontId, Painter, Pos2, Rect, Shape, Stroke};
+use std::sync::Arc;
+
+use eframe::egui::{self, Color32, FontId, Painter, Pos2, Rect, Shape, Stroke};
 use glam::Vec2;
 use phenotype_api::{DrawList, Rgba};
 
@@ -130,6 +132,88 @@ impl Canvas for EguiCanvas<'_> {
             .ctx()
             .fonts_mut(|f| f.row_height(&FontId::proportional(size)))
     }
+
+    fn wrap<'t>(&mut self, text: &'t str, size: f32, width: f32) -> Vec<&'t str> {
+        // The window wraps the same paragraphs every frame: their lines are
+        // kept (as byte ranges) in the context's memory between frames.
+        let key = WrapKey::new(text, size, width);
+        let id = egui::Id::unique(WRAP_CACHE);
+        let ctx = self.painter.ctx().clone();
+        let kept = ctx.data_mut(|d| {
+            d.get_temp_mut_or_default::<WrapCache>(id)
+                .lines
+                .get(&key)
+                .cloned()
+        });
+        let ranges = match kept {
+            Some(r) => r,
+            None => {
+                let lines = canvas::wrap(text, width, |t| self.text_width(t, size));
+                let ranges: Arc<[(usize, usize)]> = lines
+                    .iter()
+                    .map(|l| {
+                        let start = l.as_ptr() as usize - text.as_ptr() as usize;
+                        (start, start + l.len())
+                    })
+                    .collect();
+                ctx.data_mut(|d| {
+                    let cache = d.get_temp_mut_or_default::<WrapCache>(id);
+                    // Evolving text churns the keys: start again rather than grow.
+                    if cache.lines.len() >= WRAP_CACHE_ENTRIES {
+                        cache.lines.clear();
+                    }
+                    cache.lines.insert(key, ranges.clone());
+                });
+                ranges
+            }
+        };
+        ranges.iter().filter_map(|&(a, b)| text.get(a..b)).collect()
+    }
+
+    fn lines(&mut self, top_left: Vec2, size: f32, c: Rgba, lines: &[&str], _: f32) {
+        // One galley per paragraph (its rows are the font's row height, the
+        // line height), which egui keeps from frame to frame.
+        if lines.is_empty() {
+            return;
+        }
+        self.text(top_left, size, c, &lines.join("\n"));
+    }
+}
+
+/// Where the window keeps wrapped paragraphs in the context's memory.
+const WRAP_CACHE: &str = "cet-wrapped-paragraphs";
+
+/// Most paragraphs kept wrapped (a full grid of text windows holds a few
+/// hundred).
+const WRAP_CACHE_ENTRIES: usize = 4096;
+
+/// A paragraph as wrapped: its text (by hash and length), size and width.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+struct WrapKey {
+    hash: u64,
+    len: usize,
+    size: u32,
+    width: u32,
+}
+
+impl WrapKey {
+    fn new(text: &str, size: f32, width: f32) -> Self {
+        use std::hash::{BuildHasher, BuildHasherDefault};
+        let hash = BuildHasherDefault::<std::collections::hash_map::DefaultHasher>::default()
+            .hash_one(text);
+        Self {
+            hash,
+            len: text.len(),
+            size: size.to_bits(),
+            width: width.to_bits(),
+        }
+    }
+}
+
+/// Wrapped paragraphs: each one's lines as byte ranges of its text.
+#[derive(Clone, Default)]
+struct WrapCache {
+    lines: std::collections::HashMap<WrapKey, Arc<[(usize, usize)]>>,
 }
 
 /// Paints `list` as `picture` into the window through `projection`: its

@@ -39,6 +39,24 @@ pub trait Canvas {
     fn text_width(&mut self, text: &str, size: f32) -> f32;
     /// The distance from one wrapped line to the next at `size` pixels.
     fn line_height(&mut self, size: f32) -> f32;
+
+    /// `text` broken into lines no wider than `width` at `size` pixels
+    /// ([`wrap`] measured by [`Self::text_width`]). A backend that paints
+    /// the same paragraphs every frame may keep the lines between frames.
+    fn wrap<'t>(&mut self, text: &'t str, size: f32, width: f32) -> Vec<&'t str> {
+        wrap(text, width, |t| self.text_width(t, size))
+    }
+
+    /// Paints a paragraph's `lines`, the first with its top-left corner at
+    /// `top_left` and each `line_height` below the one before. A backend
+    /// may lay them out as one piece of text.
+    fn lines(&mut self, top_left: Vec2, size: f32, color: Rgba, lines: &[&str], line_height: f32) {
+        let mut at = top_left;
+        for line in lines {
+            self.text(at, size, color, line);
+            at.y += line_height;
+        }
+    }
 }
 
 /// What a picture is painted over: its view kind, the declared picture
@@ -122,13 +140,21 @@ pub fn paint(
                 return;
             }
             let line_height = canvas.line_height(size);
-            for line in wrap(text, width, |t| canvas.text_width(t, size)) {
-                if y > bottom {
-                    return;
-                }
-                canvas.text(Vec2::new(left, y), size, color, line);
+            let lines = canvas.wrap(text, size, width);
+            // As many lines as start above the bottom.
+            let top = y;
+            let mut fit = 0;
+            while fit < lines.len() && y <= bottom {
+                fit += 1;
                 y += line_height;
             }
+            canvas.lines(
+                Vec2::new(left, top),
+                size,
+                color,
+                &lines[..fit],
+                line_height,
+            );
             y += size * PARAGRAPH_GAP;
         }
     });
