@@ -343,6 +343,60 @@ impl DrawList {
         }
     }
 
+    /// The picture a fraction `t` (0 to 1) of the way from `self` to
+    /// `next`, when both draw the same things: the same commands with the
+    /// same shapes, spaces, point ranges and text. Points, widths, sizes
+    /// and colours are blended linearly. `None` when they differ (a shape
+    /// appeared, the text changed), since nothing lies between them then.
+    ///
+    /// For hosts: an export at a frame rate the fixed step does not divide
+    /// draws its frames between two steps. A phenotype never needs it.
+    pub fn blend(&self, next: &DrawList, t: f32) -> Option<DrawList> {
+        let same = self.commands.len() == next.commands.len()
+            && self.points.len() == next.points.len()
+            && self.text == next.text
+            && self
+                .commands
+                .iter()
+                .zip(next.commands.iter())
+                .all(|(a, b)| {
+                    (a.shape, a.space, a.first, a.count, a.text_start, a.text_len)
+                        == (b.shape, b.space, b.first, b.count, b.text_start, b.text_len)
+                });
+        if !same {
+            return None;
+        }
+        let mix = |a: f32, b: f32| a + (b - a) * t;
+        let byte = |a: u8, b: u8| mix(f32::from(a), f32::from(b)).round().clamp(0.0, 255.0) as u8;
+        let commands = self
+            .commands
+            .iter()
+            .zip(next.commands.iter())
+            .map(|(a, b)| DrawCommand {
+                color: Rgba::new(
+                    byte(a.color.r, b.color.r),
+                    byte(a.color.g, b.color.g),
+                    byte(a.color.b, b.color.b),
+                    byte(a.color.a, b.color.a),
+                ),
+                width: mix(a.width, b.width),
+                size: mix(a.size, b.size),
+                ..*a
+            })
+            .collect();
+        let points = self
+            .points
+            .iter()
+            .zip(next.points.iter())
+            .map(|(a, b)| Point3::new(mix(a.x, b.x), mix(a.y, b.y), mix(a.z, b.z)))
+            .collect();
+        Some(DrawList {
+            commands,
+            points,
+            text: self.text.clone(),
+        })
+    }
+
     /// True when nothing has been drawn.
     pub fn is_empty(&self) -> bool {
         self.commands.is_empty()
@@ -516,6 +570,29 @@ mod tests {
         );
         list.clear();
         assert!(list.is_empty() && list.points().is_empty() && list.text().is_empty());
+    }
+
+    #[test]
+    fn a_blend_lies_between_two_pictures_of_the_same_things_only() {
+        let picture = |x: f32, width: f32, text: &str| {
+            let mut list = DrawList::new();
+            list.line([x, 0.0], [x + 1.0, 2.0], Rgba::rgb(0, 100, 200), width);
+            list.text_at([0.0, x], 0.1, Rgba::BLACK, text);
+            list
+        };
+        let (a, b) = (picture(0.0, 1.0, "hi"), picture(4.0, 3.0, "hi"));
+        let mid = a.blend(&b, 0.25).expect("the same things");
+        assert_eq!(mid.points()[0], Point3::new(1.0, 0.0, 0.0));
+        assert_eq!(mid.points()[1], Point3::new(2.0, 2.0, 0.0));
+        assert_eq!(mid.commands()[0].width, 1.5);
+        assert_eq!(mid.text_of(&mid.commands()[1]), Some("hi"));
+        assert_eq!(a.blend(&b, 0.0).as_ref(), Some(&a));
+        assert_eq!(a.blend(&b, 1.0).as_ref(), Some(&b));
+        // Changed text, or a shape more: nothing lies between.
+        assert!(a.blend(&picture(4.0, 3.0, "ho"), 0.5).is_none());
+        let mut more = b.clone();
+        more.disc([0.0, 0.0], 1.0, Rgba::WHITE);
+        assert!(a.blend(&more, 0.5).is_none());
     }
 
     #[test]

@@ -628,3 +628,66 @@ fn bad_arguments_get_clear_errors_and_leave_files_alone() {
     );
     assert_eq!(std::fs::read(&keep).unwrap(), b"precious");
 }
+
+#[test]
+fn exports_at_rates_the_step_does_not_divide_are_evenly_timed() {
+    let dir = plugins(&["species-vertebrates"]);
+    for fps in ["24", "25", "30"] {
+        let rate: f64 = fps.parse().unwrap();
+        let glb = dir.path().join(format!("v{fps}.glb"));
+        let gif_path = dir.path().join(format!("v{fps}.gif"));
+        for (out, size) in [(&glb, None), (&gif_path, Some("64x48"))] {
+            let mut args = vec![
+                "--species",
+                "vertebrates",
+                "--seed",
+                "3",
+                "--individual",
+                "0",
+                "--seconds",
+                "2",
+                "--fps",
+                fps,
+                "--out",
+                arg(out),
+            ];
+            if let Some(s) = size {
+                args.extend(["--size", s]);
+            }
+            export_ok(dir.path(), &args);
+        }
+        // glTF: every sampler's key times are k / fps.
+        let (doc, buffers, _) = gltf::import(&glb).unwrap();
+        let anim = doc.animations().next().expect("an animation");
+        for channel in anim.channels() {
+            let reader = channel.reader(|b| Some(&buffers[b.index()]));
+            let times: Vec<f32> = reader.read_inputs().expect("key times").collect();
+            assert_eq!(times.len(), 2 * rate as usize);
+            for (k, t) in times.iter().enumerate() {
+                let want = k as f64 / rate;
+                assert!(
+                    (f64::from(*t) - want).abs() < 1e-5,
+                    "{fps} fps: key {k} at {t}, want {want}"
+                );
+            }
+        }
+        // GIF: whole hundredths, adding up to the frame times within one.
+        let decoder = gif::DecodeOptions::new()
+            .read_info(std::fs::File::open(&gif_path).unwrap())
+            .unwrap();
+        let mut shown = 0u32;
+        let mut k = 0;
+        for frame in decoder.into_iter() {
+            let frame = frame.unwrap();
+            let want = k as f64 / rate;
+            assert!(
+                (f64::from(shown) / 100.0 - want).abs() <= 0.01 + 1e-9,
+                "{fps} fps: GIF frame {k} shown at {shown} cs, want {want} s"
+            );
+            shown += u32::from(frame.delay);
+            k += 1;
+        }
+        assert_eq!(k, 2 * rate as usize);
+        assert!((f64::from(shown) / 100.0 - 2.0).abs() <= 0.01);
+    }
+}

@@ -272,10 +272,14 @@ fn encode(
                 pictures.push(painter.paint(&f.list, f.target));
                 progress(Phase::Encoding, k + 1, frames.len());
             }
+            let (mut times, end) = clip.times();
+            if options.format.is_still() {
+                times.drain(..times.len().saturating_sub(1));
+            }
             let mut bytes = Vec::new();
             match options.format {
-                Format::Gif => animation::write_gif(&mut bytes, &pictures, clip.timing.fps)?,
-                _ => animation::write_png(&mut bytes, &pictures, clip.timing.fps)?,
+                Format::Gif => animation::write_gif(&mut bytes, &pictures, &times, end)?,
+                _ => animation::write_png(&mut bytes, &pictures, &times, end)?,
             }
             Ok(bytes)
         }
