@@ -75,7 +75,14 @@ fn array(p: Point3) -> [f32; 3] {
 pub fn load(path: &Path) -> Result<Gesture, String> {
     let at = |what: String| format!("{}: {what}", path.display());
     let text = fs::read_to_string(path).map_err(|e| at(format!("cannot read it: {e}")))?;
-    let file: GestureToml = toml::from_str(&text).map_err(|e| at(e.to_string()))?;
+    from_toml(&text).map_err(at)
+}
+
+/// Reads and checks a gesture file's text ([`to_toml`]'s); the error says
+/// what is wrong.
+pub fn from_toml(text: &str) -> Result<Gesture, String> {
+    let at = |what: String| what;
+    let file: GestureToml = toml::from_str(text).map_err(|e| at(e.to_string()))?;
     let algorithm = match &file.algorithm {
         Some(name) => parse_algorithm(name).map_err(at)?,
         // Files from before `shape` keep the meaning they were written with.

@@ -861,11 +861,17 @@ fn an_individual_of_an_earlier_generation_comes_back_from_history() {
     let old = &first.individuals[3];
     h.get_by_label(&format!("#{}", old.id)).click();
     h.run_steps(3);
+    // It waits to be placed: nothing is replaced unasked.
+    assert_eq!(h.state().session.population().unwrap().len(), first.len());
+    h.get_by_label("Add to the grid").click();
+    h.run_steps(3);
     let now = h.state().session.population().unwrap().clone();
+    assert_eq!(now.len(), first.len() + 1, "added to the grid");
     let back = now.individuals.last().unwrap();
     assert_eq!(back.genes, old.genes);
     assert_eq!(back.parents, vec![old.id]);
     assert_eq!(now.generation, first.generation + 2);
+    assert!(h.query_by_label("Add to the grid").is_none(), "placed once");
     // Undo takes it away again.
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);
@@ -924,13 +930,20 @@ fn an_individuals_family_tree_shows_its_ancestors_and_one_comes_back() {
     h.run_steps(2);
     h.get_by_label("Bring back into the population").click();
     h.run_steps(2);
+    // The family window closes; the user picks the window: the first.
+    assert!(
+        h.state().family_members().is_empty(),
+        "the family window closed"
+    );
+    h.get_all_by_label("individual 0").next().unwrap().click();
+    h.run_steps(2);
     let back = h
         .state()
         .session
         .population()
         .unwrap()
         .individuals
-        .last()
+        .first()
         .unwrap()
         .clone();
     assert_eq!(back.genes, old.genes);

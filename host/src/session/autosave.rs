@@ -12,8 +12,9 @@
 //! A species' earlier generations (the History panel's, and what family
 //! trees reach) go in `<id>-history/`, one genotype file per generation
 //! numbered in the order they were kept (`00000042.toml`): each is written
-//! once, when it joins the history, and the oldest go as new ones come, so
-//! saving them costs one file per generation, never the whole history.
+//! once, when it joins the history, and a generation History thins out
+//! loses its file, so saving them costs one file per generation, never the
+//! whole history. Each species' favourites are `<id>-favourites.toml`.
 
 use std::{
     collections::{BTreeMap, HashMap},
@@ -53,6 +54,9 @@ pub struct SessionFile {
     /// Per species visited, by id.
     #[serde(default)]
     pub species: BTreeMap<String, SpeciesEntry>,
+    /// The folder the last export went to (where the next one starts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub export_folder: Option<PathBuf>,
 }
 
 /// What a session keeps of one species besides its population and gesture.
@@ -75,6 +79,10 @@ pub struct SpeciesEntry {
     /// The fitness graph.
     #[serde(default)]
     pub history: Vec<Stats>,
+    /// The numbers of the saved earlier generations that hold the user's
+    /// work (History never thins them out).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub kept_history: Vec<u64>,
 }
 
 /// Everything one save writes: file name (in the folder) to its text, or to
@@ -185,13 +193,10 @@ impl Store {
             .map_err(|e| format!("{}: cannot write it: {e}", path.display()))
     }
 
-    /// Removes `species`' earlier generations numbered below `first`.
-    pub fn prune_past(&self, species: &str, first: u64) {
-        for (number, path) in numbered(&self.past_folder(species)) {
-            if number < first {
-                let _ = fs::remove_file(path);
-            }
-        }
+    /// Removes `species`' earlier generation number `number`, if saved.
+    pub fn remove_past(&self, species: &str, number: u64) {
+        let path = self.past_folder(species).join(format!("{number:08}.toml"));
+        let _ = fs::remove_file(path);
     }
 
     /// `species`' saved earlier generations, oldest first, with their
@@ -291,7 +296,7 @@ mod tests {
     }
 
     #[test]
-    fn earlier_generations_are_one_file_each_and_the_oldest_go() {
+    fn earlier_generations_are_one_file_each_and_thinned_ones_go() {
         let dir = tempfile::tempdir().expect("a scratch folder");
         let store = Store::new(dir.path().join("session"));
         let manifest =
@@ -307,7 +312,9 @@ mod tests {
         for (n, p) in generations.iter().enumerate() {
             assert_eq!(store.write_past("s", n as u64, p), Ok(()));
         }
-        store.prune_past("s", 2);
+        store.remove_past("s", 0);
+        store.remove_past("s", 1);
+        store.remove_past("s", 1);
         let (kept, problems) = store.read_past("s", &manifest);
         assert!(problems.is_empty(), "{problems:?}");
         let numbers: Vec<u64> = kept.iter().map(|(n, _)| *n).collect();

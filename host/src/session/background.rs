@@ -2,13 +2,60 @@
 //! as fast as the machine allows) and exploration (MAP-Elites), each a
 //! [`Worker`] polled once a frame.
 
-use super::{worker::Worker, Background, Exploration, Session};
+use super::{past::Kept, worker::Worker, Background, Exploration, Incoming, Place, Session};
 use crate::{
     explore::{Archive, Budget, Progress},
     genotype::Population,
 };
 
+/// What evolves the shown species: one thing at a time. Starting one stops
+/// the others.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Activity {
+    /// Nothing: the windows run, the user rates and breeds by hand.
+    Idle,
+    /// The biological clock: a new generation each time it runs out.
+    Clock,
+    /// Background evolution: as fast as the machine allows, drawing off.
+    Background,
+    /// Exploration (MAP-Elites): the map instead of the windows.
+    Explore,
+}
+
 impl Session {
+    /// What is evolving now.
+    pub fn activity(&self) -> Activity {
+        if self.background.is_some() {
+            Activity::Background
+        } else if self.exploration.is_some() {
+            Activity::Explore
+        } else if self.state().is_some_and(|s| s.running) {
+            Activity::Clock
+        } else {
+            Activity::Idle
+        }
+    }
+
+    /// Stops whatever is evolving except `keep`, waiting for it to finish
+    /// its generation or batch, so that two never run (or show) at once.
+    pub(super) fn stop_others(&mut self, keep: Activity) {
+        if keep != Activity::Background && self.background.is_some() {
+            self.stop_background();
+            self.finish_background();
+        }
+        if keep != Activity::Explore && self.exploration.is_some() {
+            self.stop_explore();
+        }
+        if keep != Activity::Clock && self.state().is_some_and(|s| s.running) {
+            // The generation being judged is bred first: the clock's work
+            // so far is kept.
+            self.poll_judging(true);
+            if let Some(state) = self.state_mut() {
+                state.running = false;
+            }
+        }
+    }
+
     // ---- background evolution ---------------------------------------------
 
     /// Whether background evolution is running.
@@ -18,7 +65,7 @@ impl Session {
 
     /// Stops drawing and evolves the current species as fast as the machine
     /// allows on a worker thread; each generation's statistics join the
-    /// history (the graph).
+    /// history (the graph). Stops the clock and any exploration first.
     pub fn start_background(&mut self) {
         if self.background.is_some() || self.quarantined() {
             return;
@@ -26,6 +73,7 @@ impl Session {
         if self.species().is_none() {
             return;
         }
+        self.stop_others(Activity::Background);
         self.checkpoint("Background evolution", None);
         let Some((id, mut run)) = self.work() else {
             return;
@@ -45,11 +93,13 @@ impl Session {
             Err(e) => return self.notify(true, e),
         };
         self.live.clear();
+        let weighting = self.weighting();
         self.background = Some(Background {
             species: id,
             worker,
             latest: None,
             stopping: false,
+            weighting,
         });
     }
 
@@ -67,9 +117,16 @@ impl Session {
         };
         let mut stats = Vec::new();
         let id = bg.species.clone();
+        let weighting = bg.weighting.clone();
         for (s, scored, pop) in bg.worker.reports() {
             stats.push(s);
-            self.past.remember(&id, scored);
+            let kept = Kept {
+                weighting: weighting.clone(),
+                ..Kept::default()
+            };
+            let shelf = &self.shelf;
+            self.past
+                .remember(&id, scored, kept, |p| shelf.holds(&id, p));
             bg.latest = Some(pop);
         }
         if let Some(state) = self.states.get_mut(&id) {
@@ -79,12 +136,14 @@ impl Session {
 
     /// Starts exploring the current species (MAP-Elites over its behaviour
     /// descriptors, with its weights and clock, on every core) until
-    /// [`Self::stop_explore`]; phenotypes pause meanwhile.
+    /// [`Self::stop_explore`]; phenotypes pause meanwhile. Stops the clock
+    /// and background evolution first.
     pub fn start_explore(&mut self) {
         self.settle();
-        if self.background.is_some() || self.exploration.is_some() || self.quarantined() {
+        if self.exploration.is_some() || self.quarantined() {
             return;
         }
+        self.stop_others(Activity::Explore);
         let Some(species) = self.species().cloned() else {
             return;
         };
@@ -159,40 +218,48 @@ impl Session {
         self.rebuild_all();
     }
 
+    /// Elite `id` of the exploration's archive, ready to be placed, its
+    /// origin naming its cell's descriptor values.
+    pub fn incoming_elite(&self, id: u64) -> Option<Incoming> {
+        let exploration = self.exploration.as_ref()?;
+        let elite = exploration
+            .archive
+            .as_ref()?
+            .elites()
+            .map(|(_, e)| e)
+            .find(|e| e.individual.id == id)?;
+        let species = self.catalog.get(&exploration.species)?;
+        let cell = species
+            .manifest()
+            .descriptors
+            .iter()
+            .zip(&elite.descriptor)
+            .map(|(d, v)| format!("{} {v:.2}", d.label))
+            .collect::<Vec<_>>()
+            .join(", ");
+        Some(Incoming {
+            species: exploration.species.clone(),
+            genes: elite.individual.genes.clone(),
+            seed: elite.individual.seed,
+            id,
+            generation: elite.individual.generation,
+            fitness: Some(elite.score),
+            origin: format!("from Explore ({cell})"),
+            action: "Adopt an explored individual",
+        })
+    }
+
     /// Puts elite `id` of the exploration's archive into the population in
     /// place of its last individual (Undo takes it back).
     pub fn adopt_elite(&mut self, id: u64) -> bool {
-        let Some(elite) = self
-            .exploration
-            .as_ref()
-            .and_then(|e| e.archive.as_ref())
-            .and_then(|a| a.elites().map(|(_, e)| e).find(|e| e.individual.id == id))
-            .map(|e| (e.individual.genes.clone(), e.individual.seed))
-        else {
+        let Some(incoming) = self.incoming_elite(id) else {
             return false;
         };
-        let (elite, seed) = elite;
-        // Into the explored species, shown now if it was not.
-        let Some(species) = self.exploration.as_ref().map(|e| e.species.clone()) else {
-            return false;
-        };
-        if self.species().is_none_or(|s| s.id() != species) && !self.select_id(&species) {
-            return false;
-        }
-        let Some(fresh) = self.replace_last(
-            &species,
-            "Adopt an explored individual",
-            elite,
-            Vec::new(),
-            seed,
-        ) else {
-            return false;
-        };
-        self.notify(
-            false,
-            format!("explored elite {id} joined the population as #{fresh}"),
-        );
-        true
+        let last = self
+            .library
+            .get(&incoming.species)
+            .map_or(0, |p| p.len().saturating_sub(1));
+        self.place(&incoming, Place::Replace(last)).is_some()
     }
 
     /// Asks background evolution to stop after the generation in progress,
@@ -226,7 +293,14 @@ impl Session {
         }
         for (s, scored, pop) in bg.worker.reports() {
             stats.push(s);
-            self.past.remember(&bg.species, scored);
+            let kept = Kept {
+                weighting: bg.weighting.clone(),
+                ..Kept::default()
+            };
+            let shelf = &self.shelf;
+            let species = &bg.species;
+            self.past
+                .remember(species, scored, kept, |p| shelf.holds(species, p));
             latest = Some(pop);
         }
         let size = latest.as_ref().map_or(0, Population::len);

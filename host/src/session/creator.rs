@@ -23,6 +23,9 @@ impl Session {
         let Some(pop) = self.library.get_mut(&id) else {
             return;
         };
+        if let Some(ind) = pop.individuals.get(index) {
+            self.edited.insert(ind.id);
+        }
         let Some(slot) = pop
             .individuals
             .get_mut(index)
@@ -101,7 +104,14 @@ impl Session {
             }
         }
         pop.replace_generation(offspring);
-        self.past.remember(&id, before);
+        // Bred by hand: the user's work, never thinned out.
+        let kept = super::past::Kept {
+            protected: true,
+            ..Default::default()
+        };
+        let shelf = &self.shelf;
+        self.past
+            .remember(&id, before, kept, |p| shelf.holds(&id, p));
         if let Some(s) = self.states.get_mut(&id) {
             s.user_fitness = vec![0.0; size];
             s.clock = 0.0;

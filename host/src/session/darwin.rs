@@ -39,6 +39,11 @@ impl Session {
         }
         let size = s.population_size;
         let gesture_changed = before.gesture != s.gesture;
+        let reweighted = before.weights != s.weights || before.novelty_weight != s.novelty_weight;
+        // What changes a score has the shown generation scored again.
+        if reweighted || gesture_changed || before.duration != state.settings.duration {
+            self.rescore();
+        }
         if size != before.population_size {
             self.resize_population(&species, size);
         } else if gesture_changed {
@@ -83,10 +88,14 @@ impl Session {
     }
 
     /// Starts or stops the automatic evolution engine. Starting restarts the
-    /// biological clock with the current generation.
+    /// biological clock with the current generation, after stopping
+    /// background evolution and exploration.
     pub fn set_running(&mut self, running: bool) {
         if self.quarantined() {
             return;
+        }
+        if running {
+            self.stop_others(super::Activity::Clock);
         }
         let was = self.state().is_some_and(|s| s.running);
         if !running {
@@ -213,7 +222,20 @@ impl Session {
         let Some(state) = self.states.get(&id).cloned() else {
             return;
         };
-        self.past.remember(&id, run.population.clone());
+        // Rated or edited by hand while its clock ran: the user's work.
+        let touched = state.user_fitness.iter().any(|r| *r > 0.0)
+            || (run.population.individuals.iter()).any(|i| self.edited.contains(&i.id));
+        let kept = super::past::Kept {
+            weighting: Some((
+                run.settings.weights.iter().map(|w| w.to_bits()).collect(),
+                run.settings.novelty_weight.to_bits(),
+            )),
+            protected: touched,
+            number: None,
+        };
+        let shelf = &self.shelf;
+        self.past
+            .remember(&id, run.population.clone(), kept, |p| shelf.holds(&id, p));
         // Bred as the species is now, with the settings and ratings given
         // while it was evaluated.
         run.species = species;
@@ -270,81 +292,28 @@ impl Session {
     /// the last individual, under a fresh id with the old one as its
     /// parent. Undoable.
     pub fn bring_back(&mut self, past: usize, index: usize) -> bool {
-        let Some(old) = self
-            .past_generations()
-            .get(past)
-            .and_then(|p| p.individuals.get(index).map(|i| (i.clone(), p.generation)))
-        else {
+        let Some(incoming) = self.incoming_from_history(past, index) else {
             return false;
         };
-        let (old, generation) = old;
-        self.return_individual(old, generation)
+        self.place_last(&incoming)
     }
 
     /// Brings an ancestor from a family tree (see [`Self::family_tree`])
     /// back into the population, as [`Self::bring_back`] does. Undoable.
     pub fn bring_back_ancestor(&mut self, ancestor: &crate::genotype::Individual) -> bool {
-        self.return_individual(ancestor.clone(), ancestor.generation)
-    }
-
-    /// `old`, of `generation`, in place of the last individual under a
-    /// fresh id with the old one as its parent; a notice says so.
-    pub(super) fn return_individual(
-        &mut self,
-        old: crate::genotype::Individual,
-        generation: u32,
-    ) -> bool {
-        let Some(id) = self.species().map(|s| s.id().to_owned()) else {
+        let Some(incoming) = self.incoming_ancestor(ancestor) else {
             return false;
         };
-        let Some(fresh) = self.replace_last(
-            &id,
-            "Bring back from history",
-            old.genes,
-            vec![old.id],
-            old.seed,
-        ) else {
-            return false;
-        };
-        self.notify(
-            false,
-            format!(
-                "#{} of generation {generation} came back as #{fresh}",
-                old.id
-            ),
-        );
-        true
+        self.place_last(&incoming)
     }
 
-    /// Puts `genes` in place of the last individual of `species`' population
-    /// under a fresh id (undoable as `action`), shows it, and returns the id.
-    /// `seed` is the phenotype seed it was evaluated with, so that it
-    /// replays the same motion here (`None`: the seed of its new place).
-    pub(super) fn replace_last(
-        &mut self,
-        species: &str,
-        action: &'static str,
-        genes: Vec<f32>,
-        parents: Vec<u64>,
-        seed: Option<u64>,
-    ) -> Option<u64> {
-        self.checkpoint(action, None);
-        let pop = self.library.get_mut(species)?;
-        let fresh = pop.fresh_id();
-        let generation = pop.generation;
-        let index = pop.individuals.len().checked_sub(1)?;
-        let seed = seed.unwrap_or_else(|| self.engine.phenotype_seed(generation, index));
-        let slot = pop.individuals.last_mut()?;
-        *slot = crate::genotype::Individual {
-            id: fresh,
-            genes,
-            parents,
-            generation,
-            fitness: None,
-            seed: Some(seed),
-        };
-        self.rebuild_one(index);
-        Some(fresh)
+    /// Places `incoming` in place of the last window.
+    fn place_last(&mut self, incoming: &super::Incoming) -> bool {
+        let last = self
+            .library
+            .get(&incoming.species)
+            .map_or(0, |p| p.len().saturating_sub(1));
+        self.place(incoming, super::Place::Replace(last)).is_some()
     }
 
     /// Replaces the population with new random genes.

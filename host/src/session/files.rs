@@ -1,7 +1,7 @@
 //! Files the user saves and loads: populations, gestures, and exports
 //! (each on a [`Worker`] of its own).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::{worker::Worker, Session, MAX_INTERFACE_POPULATION};
 use crate::genotype::Population;
@@ -85,6 +85,9 @@ impl Session {
         let genes = ind.genes.clone();
         let id = ind.id;
         let seed = self.engine.seed_of(pop, index);
+        if let Some(folder) = path.parent().filter(|f| f.is_dir()) {
+            self.export_folder = Some(folder.to_path_buf());
+        }
         let gesture = self.state().and_then(|s| s.settings.gesture.clone());
         let path = path.to_path_buf();
         let spawned = Worker::start("cet-export", move |_| {
@@ -118,6 +121,30 @@ impl Session {
                 self.notify(true, format!("cannot start the export: {e}"));
                 false
             }
+        }
+    }
+
+    /// Where the export dialog starts: the folder of the last export
+    /// (saved with the session), else the user's Pictures, Documents or
+    /// home folder, never the working directory.
+    pub fn export_folder(&self) -> PathBuf {
+        if let Some(f) = self.export_folder.as_ref().filter(|f| f.is_dir()) {
+            return f.clone();
+        }
+        let home = std::env::var_os("HOME").map(PathBuf::from);
+        home.iter()
+            .flat_map(|h| [h.join("Pictures"), h.join("Documents"), h.clone()])
+            .find(|f| f.is_dir())
+            .unwrap_or_else(std::env::temp_dir)
+    }
+
+    /// The file name an export of individual `index` is offered:
+    /// `species-id-gGENERATION.ext`.
+    pub fn export_name(&self, index: usize, extension: &str) -> String {
+        let species = self.species().map_or("cet", |s| s.id());
+        match self.population().and_then(|p| p.individuals.get(index)) {
+            Some(ind) => format!("{species}-{}-g{}.{extension}", ind.id, ind.generation),
+            None => format!("{species}-{index}.{extension}"),
         }
     }
 

@@ -58,6 +58,54 @@ impl Session {
         }
     }
 
+    /// Rebuilds only the windows whose individual changed (its genes or
+    /// seed) since `before`, the population shown until now: Undo and Redo
+    /// leave the others running where they are.
+    pub(super) fn rebuild_changed(&mut self, before: Option<&Population>) {
+        let Some(species) = self.species().cloned() else {
+            self.live.clear();
+            return;
+        };
+        if self.quarantined() {
+            self.live.clear();
+            return;
+        }
+        self.stamp_seeds();
+        let Some(pop) = self.population() else {
+            self.live.clear();
+            return;
+        };
+        let n = pop.len().min(MAX_INTERFACE_POPULATION);
+        let unchanged: Vec<bool> = (0..n)
+            .map(|i| {
+                let was = before.and_then(|b| b.individuals.get(i));
+                let is = pop.individuals.get(i);
+                let running = self.live.get(i).is_some_and(|l| l.phenotype.is_some());
+                running
+                    && was
+                        .zip(is)
+                        .is_some_and(|(a, b)| a.genes == b.genes && a.seed == b.seed)
+            })
+            .collect();
+        let mut live = std::mem::take(&mut self.live);
+        live.truncate(n);
+        let mut faults = 0;
+        for (i, keep) in unchanged.into_iter().enumerate() {
+            if keep {
+                continue;
+            }
+            let window = self.build_live(&species, i);
+            faults += usize::from(window.fault.is_some());
+            match live.get_mut(i) {
+                Some(slot) => *slot = window,
+                None => live.push(window),
+            }
+        }
+        self.live = live;
+        self.pump.redraw();
+        self.record_faults(faults);
+    }
+
     pub(super) fn rebuild_one(&mut self, index: usize) {
         let Some(species) = self.species().cloned() else {
             return;
@@ -67,6 +115,10 @@ impl Session {
         let faulted = live.fault.is_some();
         if let Some(slot) = self.live.get_mut(index) {
             *slot = live;
+            self.pump.redraw();
+        } else if index == self.live.len() && index < MAX_INTERFACE_POPULATION {
+            // A window added to the grid.
+            self.live.push(live);
             self.pump.redraw();
         }
         self.record_faults(faulted as usize);
@@ -131,6 +183,7 @@ impl Session {
     pub fn tick(&mut self, dt: f32) {
         self.poll_exports();
         self.poll_judging(false);
+        self.poll_scoring();
         if self.exploration.is_some() {
             self.poll_exploration();
             return;

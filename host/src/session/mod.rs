@@ -11,17 +11,24 @@ mod background;
 pub mod clock;
 mod creator;
 mod darwin;
+mod favourites;
 mod files;
 mod grid;
 mod past;
 mod persistence;
+mod scoring;
 mod undo;
+mod undo_saved;
 mod worker;
 
+pub use background::Activity;
+pub use favourites::{Incoming, Place};
 use past::Past;
 pub use past::HISTORY_DEPTH;
+pub use scoring::Best;
 use undo::UndoStack;
 pub use undo::UNDO_DEPTH;
+pub use undo_saved::SAVED_UNDO_STEPS;
 
 use clock::FixedStep;
 use worker::Worker;
@@ -82,6 +89,8 @@ struct Background {
     latest: Option<Population>,
     /// A stop was asked for: the worker ends after its generation.
     stopping: bool,
+    /// The weights its generations are scored under.
+    weighting: Option<scoring::Weighting>,
 }
 
 /// The whole interface state.
@@ -119,6 +128,27 @@ pub struct Session {
     judging: Option<Judging>,
     /// What Undo brings back and what Redo does again.
     undo: UndoStack,
+    /// The shown generation being scored, if it is.
+    scoring: Option<scoring::Scoring>,
+    /// The last population scoring was started for (one try each).
+    scored_signature: Option<u64>,
+    /// Per species, the scores of its shown individuals under the current
+    /// weights, by id: with a hash of the genes they were scored with.
+    scores: HashMap<String, HashMap<u64, (u64, f32)>>,
+    /// A search for the best so far, if one runs.
+    best_search: Option<scoring::BestSearch>,
+    /// What the last search found, until the interface asks.
+    best_result: Option<Best>,
+    /// The folder the last export went to.
+    export_folder: Option<std::path::PathBuf>,
+    /// Every species' favourites.
+    shelf: favourites::Shelf,
+    /// Individuals whose genes the user edited by hand (History keeps
+    /// their generations).
+    edited: std::collections::HashSet<u64>,
+    /// Where individuals put into the population by hand came from
+    /// ("from Explore, ..."), by id, where their parents do not say it.
+    origins: HashMap<u64, String>,
 }
 
 /// A generation whose clock ran out, being evaluated on a worker thread
@@ -169,6 +199,15 @@ impl Session {
             exploration: None,
             judging: None,
             undo: UndoStack::default(),
+            scoring: None,
+            scored_signature: None,
+            scores: HashMap::new(),
+            best_search: None,
+            best_result: None,
+            export_folder: None,
+            origins: HashMap::new(),
+            shelf: favourites::Shelf::default(),
+            edited: Default::default(),
         };
         if !session.catalog.species().is_empty() {
             session.select(0);
@@ -259,7 +298,15 @@ impl Session {
         self.notices.clear();
     }
 
-    fn notify(&mut self, error: bool, text: impl Into<String>) {
+    /// Where individual `id` came from when it was put into the population
+    /// by hand (from Explore, back from History), as a phrase.
+    pub fn origin(&self, id: u64) -> Option<&str> {
+        self.origins.get(&id).map(String::as_str)
+    }
+
+    /// Shows the user a notice (an error when `error`); the last 20 are
+    /// kept.
+    pub fn notify(&mut self, error: bool, text: impl Into<String>) {
         self.notices.push(Notice {
             error,
             text: text.into(),

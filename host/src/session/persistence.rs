@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use super::{
     autosave::{self, Snapshot, SpeciesEntry, Store},
-    past::{HISTORY_DEPTH, PAST_WRITES_PER_SAVE},
+    past::{Kept, PAST_WRITES_PER_SAVE},
     Session, SpeciesState, MAX_INTERFACE_POPULATION,
 };
 use crate::{engine::Settings, explore::novelty, genotype::Population};
@@ -17,8 +17,9 @@ impl Session {
     /// [`super::AUTOSAVE_INTERVAL`] seconds when something changed and on quit;
     /// with `restore`, first brings back the session saved there (each
     /// species' population, settings, ratings, gesture and graph, and the
-    /// species shown). A saved species whose file is bad is named in a
-    /// notice and starts afresh; the rest is restored.
+    /// species shown, its favourites, its history and the last steps of
+    /// Undo). A saved species whose file is bad is named in a notice and
+    /// starts afresh; the rest is restored.
     pub fn enable_autosave(&mut self, folder: PathBuf, restore: bool) {
         let store = Store::new(folder);
         // Only what happens from now on is to be saved.
@@ -26,7 +27,10 @@ impl Session {
         self.past.saving = true;
         if restore {
             match store.read() {
-                Ok(Some(file)) => self.restore(&store, file),
+                Ok(Some(file)) => {
+                    self.restore(&store, file);
+                    self.restore_undo(&store);
+                }
                 Ok(None) => {}
                 Err(e) => self.notify(true, format!("the saved session was not restored: {e}")),
             }
@@ -45,6 +49,7 @@ impl Session {
     }
 
     pub(super) fn restore(&mut self, store: &Store, file: autosave::SessionFile) {
+        self.export_folder = file.export_folder.filter(|f| f.is_dir());
         for (id, entry) in file.species {
             let Some(species) = self.catalog.get(&id).cloned() else {
                 self.unloaded.insert(id, entry);
@@ -55,25 +60,20 @@ impl Session {
             if let Err(e) = self.library.load_file(&path, manifest) {
                 self.notify(true, format!("{e}; `{id}` starts with a new population"));
             }
-            let mut settings = Settings::for_species(manifest);
-            settings.population_size = entry.population_size.clamp(1, MAX_INTERFACE_POPULATION);
-            if (0.0..=1.0).contains(&entry.mutation_rate) {
-                settings.mutation_rate = entry.mutation_rate;
-            }
-            if entry.duration.is_finite() && entry.duration > 0.0 {
-                settings.duration = entry.duration;
-            }
-            settings.user_weight = entry.user_weight.clamp(0.0, 1.0);
-            for (f, w) in manifest.fitness.iter().zip(settings.weights.iter_mut()) {
-                if let Some(v) = entry.weights.get(f.id.as_str()).filter(|v| v.is_finite()) {
-                    *w = v.max(0.0);
+            let favourites = store.path(&format!("{id}-favourites.toml"));
+            if favourites.exists() {
+                match Population::load(&favourites, manifest) {
+                    Ok(shelf) => {
+                        self.shelf.by_species.insert(id.clone(), shelf);
+                    }
+                    Err(e) => {
+                        // Left as it is on disk, never overwritten.
+                        self.shelf.unreadable.insert(id.clone());
+                        self.notify(true, format!("{e}; `{id}`'s favourites are not shown"));
+                    }
                 }
             }
-            if manifest.fitness_index(novelty::ID).is_none() {
-                if let Some(v) = entry.weights.get(novelty::ID).filter(|v| v.is_finite()) {
-                    settings.novelty_weight = v.clamp(0.0, 5.0);
-                }
-            }
+            let mut settings = settings_from_entry(manifest, &entry);
             let gesture_path = store.path(&format!("{id}-gesture.toml"));
             if gesture_path.exists() {
                 match crate::gesture_file::load(&gesture_path) {
@@ -93,11 +93,22 @@ impl Session {
             }
             let next = past.last().map_or(0, |(last, _)| last.saturating_add(1));
             self.past.next.insert(id.clone(), next);
-            let skip = past.len().saturating_sub(HISTORY_DEPTH);
-            self.past.generations.insert(
-                id.clone(),
-                past.into_iter().skip(skip).map(|(_, p)| p).collect(),
-            );
+            // Every saved generation comes back with what protects it;
+            // thinning then applies as it did before the restart.
+            let kept = past
+                .iter()
+                .map(|(number, _)| Kept {
+                    weighting: None,
+                    protected: entry.kept_history.contains(number),
+                    number: Some(*number),
+                })
+                .collect();
+            self.past.kept.insert(id.clone(), kept);
+            self.past
+                .generations
+                .insert(id.clone(), past.into_iter().map(|(_, p)| p).collect());
+            let shelf = &self.shelf;
+            self.past.thin(&id, |p| shelf.holds(&id, p));
             let mut ratings = entry.ratings.clone();
             let n = self.library.get(&id).map_or(0, Population::len);
             ratings.resize(n, 0.0);
@@ -136,6 +147,7 @@ impl Session {
             format: autosave::FORMAT,
             shown: self.species().map(|s| s.id().to_owned()),
             species: self.unloaded.clone(),
+            export_folder: self.export_folder.clone(),
         };
         for (id, state) in &self.states {
             let Some(species) = self.catalog.get(id) else {
@@ -159,64 +171,57 @@ impl Session {
                 None => None,
             };
             snapshot.insert(format!("{id}-gesture.toml"), gesture);
-            file.species.insert(
-                id.clone(),
-                SpeciesEntry {
-                    population_size: s.population_size,
-                    mutation_rate: s.mutation_rate,
-                    duration: s.duration,
-                    user_weight: s.user_weight,
-                    weights: species
-                        .manifest()
-                        .fitness
-                        .iter()
-                        .zip(&s.weights)
-                        .map(|(f, w)| (f.id.to_string(), *w))
-                        .chain(
-                            (s.novelty_weight > 0.0)
-                                .then(|| (novelty::ID.to_owned(), s.novelty_weight)),
-                        )
-                        .collect(),
-                    ratings: state.user_fitness.clone(),
-                    history: state.history.clone(),
-                },
-            );
+            if !self.shelf.unreadable.contains(id) {
+                let shelf = self.shelf.by_species.get(id).map(Population::to_toml);
+                snapshot.insert(format!("{id}-favourites.toml"), shelf);
+            }
+            let mut entry = entry_of(species, state);
+            entry.kept_history = self
+                .past
+                .kept_of(id)
+                .iter()
+                .filter(|k| k.protected)
+                .filter_map(|k| k.number)
+                .collect();
+            file.species.insert(id.clone(), entry);
         }
+        self.snapshot_undo(&mut snapshot);
         let text = toml::to_string(&file).map_err(|e| e.to_string())?;
         snapshot.insert("session.toml".to_owned(), Some(text));
         Ok(snapshot)
     }
 
     /// Writes the earlier generations kept since the last save, one file
-    /// each (at most [`PAST_WRITES_PER_SAVE`] per species, the latest),
-    /// numbers them on, and removes the files past [`HISTORY_DEPTH`].
+    /// each under the number it was given (at most
+    /// [`PAST_WRITES_PER_SAVE`] per species, the latest: the others stay in
+    /// the running tool's history only), and removes the files of those
+    /// thinning dropped.
     pub(super) fn save_past(&mut self) -> Result<usize, String> {
         let Some(store) = &self.store else {
             return Ok(0);
         };
+        for (id, number) in std::mem::take(&mut self.past.dropped) {
+            store.remove_past(&id, number);
+        }
         let unsaved = std::mem::take(&mut self.past.unsaved);
-        let mut per_species: Vec<(String, Vec<Population>)> = Vec::new();
-        for (id, population) in unsaved {
+        let mut per_species: Vec<(String, Vec<(u64, Population)>)> = Vec::new();
+        for (id, number, population) in unsaved {
             match per_species.iter_mut().find(|(s, _)| *s == id) {
-                Some((_, list)) => list.push(population),
-                None => per_species.push((id, vec![population])),
+                Some((_, list)) => list.push((number, population)),
+                None => per_species.push((id, vec![(number, population)])),
             }
         }
         let mut written = 0;
         let mut failure = None;
         for (id, list) in per_species {
-            let next = self.past.next.entry(id.clone()).or_insert(0);
             let skip = list.len().saturating_sub(PAST_WRITES_PER_SAVE);
-            *next = next.saturating_add(skip as u64);
-            for population in &list[skip..] {
-                if let Err(e) = store.write_past(&id, *next, population) {
+            for (number, population) in &list[skip..] {
+                if let Err(e) = store.write_past(&id, *number, population) {
                     failure.get_or_insert(e);
                     break;
                 }
-                *next = next.saturating_add(1);
                 written += 1;
             }
-            store.prune_past(&id, next.saturating_sub(HISTORY_DEPTH as u64));
         }
         failure.map_or(Ok(written), Err)
     }
@@ -241,5 +246,56 @@ impl Session {
                 self.notify(true, text);
             }
         }
+    }
+}
+
+/// A species' settings as `entry` saved them (its gesture aside), each
+/// value checked: one out of range keeps the species' default.
+pub(super) fn settings_from_entry(
+    manifest: &phenotype_api::Manifest,
+    entry: &SpeciesEntry,
+) -> Settings {
+    let mut settings = Settings::for_species(manifest);
+    settings.population_size = entry.population_size.clamp(1, MAX_INTERFACE_POPULATION);
+    if (0.0..=1.0).contains(&entry.mutation_rate) {
+        settings.mutation_rate = entry.mutation_rate;
+    }
+    if entry.duration.is_finite() && entry.duration > 0.0 {
+        settings.duration = entry.duration;
+    }
+    settings.user_weight = entry.user_weight.clamp(0.0, 1.0);
+    for (f, w) in manifest.fitness.iter().zip(settings.weights.iter_mut()) {
+        if let Some(v) = entry.weights.get(f.id.as_str()).filter(|v| v.is_finite()) {
+            *w = v.max(0.0);
+        }
+    }
+    if manifest.fitness_index(novelty::ID).is_none() {
+        if let Some(v) = entry.weights.get(novelty::ID).filter(|v| v.is_finite()) {
+            settings.novelty_weight = v.clamp(0.0, 5.0);
+        }
+    }
+    settings
+}
+
+/// What a session file keeps of `state`, a state of `species` (its
+/// population and gesture aside).
+pub(super) fn entry_of(species: &crate::plugin::Species, state: &SpeciesState) -> SpeciesEntry {
+    let s = &state.settings;
+    SpeciesEntry {
+        population_size: s.population_size,
+        mutation_rate: s.mutation_rate,
+        duration: s.duration,
+        user_weight: s.user_weight,
+        weights: species
+            .manifest()
+            .fitness
+            .iter()
+            .zip(&s.weights)
+            .map(|(f, w)| (f.id.to_string(), *w))
+            .chain((s.novelty_weight > 0.0).then(|| (novelty::ID.to_owned(), s.novelty_weight)))
+            .collect(),
+        ratings: state.user_fitness.clone(),
+        history: state.history.clone(),
+        kept_history: Vec::new(),
     }
 }

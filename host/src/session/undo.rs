@@ -70,6 +70,17 @@ impl UndoStack {
         }
     }
 
+    /// The steps Undo and Redo would take, each oldest first.
+    pub(super) fn steps(&self) -> (&[Checkpoint], &[Checkpoint]) {
+        (&self.undo, &self.redo)
+    }
+
+    /// Replaces both stacks (a saved session's, oldest first).
+    pub(super) fn restore(&mut self, undo: Vec<Checkpoint>, redo: Vec<Checkpoint>) {
+        self.undo = undo;
+        self.redo = redo;
+    }
+
     /// What Undo would take back.
     pub(super) fn undo_action(&self) -> Option<&'static str> {
         self.undo.last().map(|c| c.action)
@@ -157,9 +168,11 @@ impl super::Session {
         let action = c.action;
         let mut state = c.state;
         state.running = false;
+        let before = self.population().cloned();
         self.library.set(c.population);
         self.states.insert(c.species, state);
-        self.rebuild_all();
+        // Calm: windows whose individual did not change keep running.
+        self.rebuild_changed(before.as_ref());
         self.notify(
             false,
             format!("{} {action}", if back { "undid" } else { "redid" }),

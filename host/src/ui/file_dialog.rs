@@ -103,7 +103,10 @@ impl FileDialog {
             Purpose::Export => "Export",
         };
         let mut result = None;
+        // Above every other window (genome, family, help), so nothing
+        // covers it.
         egui::Window::new(title)
+            .order(egui::Order::Foreground)
             .collapsible(false)
             .resizable(true)
             .default_width(420.0)

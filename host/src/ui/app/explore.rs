@@ -143,7 +143,9 @@ impl CetApp {
             labels.get(ay).copied().unwrap_or("-")
         ));
         if let Some(id) = picked {
-            self.session.adopt_elite(id);
+            // Nothing is replaced unasked: the elite waits to be placed
+            // (added here, or in a window picked once exploring stops).
+            self.placing = self.session.incoming_elite(id);
         }
     }
 }

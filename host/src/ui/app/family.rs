@@ -133,8 +133,9 @@ impl CetApp {
             }
         }
         if let Some(ancestor) = bring_back {
-            self.genomes.clear();
-            self.session.bring_back_ancestor(&ancestor);
+            self.placing = self.session.incoming_ancestor(&ancestor);
+            // Out of the way of the windows, one of which the user picks.
+            keep = false;
         }
         if keep {
             self.family = Some(view);

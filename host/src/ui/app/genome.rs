@@ -2,6 +2,9 @@
 
 use super::*;
 
+/// How wide a genome window opens.
+const GENOME_WIDTH: f32 = 280.0;
+
 impl CetApp {
     pub(super) fn genome_windows(&mut self, ctx: &egui::Context) {
         let Some(species) = self.session.species().cloned() else {
@@ -21,22 +24,33 @@ impl CetApp {
             };
             let mut keep = true;
             let mut family = None;
-            // It opens beside its individual, not in a corner.
-            let beside = self
-                .cells
-                .get(i)
-                .and_then(|c| c.picture)
-                .map_or(egui::pos2(240.0, 40.0), |r| {
-                    r.left_top() + Vec2::new(24.0, 24.0)
-                });
+            // It opens beside its individual (to the right, or to the left
+            // when there is no room), never over it.
+            let screen = ctx.content_rect();
+            let beside =
+                self.cells
+                    .get(i)
+                    .and_then(|c| c.picture)
+                    .map_or(egui::pos2(240.0, 40.0), |r| {
+                        let right = r.right() + 8.0;
+                        let x = if right + GENOME_WIDTH <= screen.right() {
+                            right
+                        } else {
+                            (r.left() - GENOME_WIDTH - 8.0).max(screen.left())
+                        };
+                        egui::pos2(x, r.top())
+                    });
             egui::Window::new(format!("Genome of #{}", ind.id))
                 .id(egui::Id::unique(("genome", i)))
                 .default_pos(beside)
                 .open(&mut keep)
                 .resizable(false)
-                .default_width(280.0)
+                .default_width(GENOME_WIDTH)
                 .show(ctx, |ui| {
-                    let parents = lineage(&ind.parents);
+                    let parents = self
+                        .session
+                        .origin(ind.id)
+                        .map_or_else(|| lineage(&ind.parents), str::to_owned);
                     ui.horizontal(|ui| {
                         ui.weak(format!("generation {} · {parents}", ind.generation));
                         if ui
@@ -53,12 +67,16 @@ impl CetApp {
                         .show(ui, |ui| {
                             for (g, info) in m.genes.iter().enumerate() {
                                 let mut v = ind.genes.get(g).copied().unwrap_or(0.0);
+                                let clamped = std::cell::RefCell::new(None);
                                 let changed = ui
-                                    .add(gene_slider(&mut v, info))
+                                    .add(gene_slider(&mut v, info, &clamped))
                                     .on_hover_text(gene_tooltip(info))
                                     .changed();
                                 if changed {
                                     self.session.set_gene(i, g, v);
+                                }
+                                if let Some(notice) = clamped.into_inner() {
+                                    self.session.notify(false, notice);
                                 }
                             }
                         });
@@ -119,8 +137,8 @@ impl CetApp {
                 .on_hover_text("Write this individual as a picture, an animation or a skeleton")
                 .clicked()
             {
-                let folder = std::env::current_dir().unwrap_or_default();
-                let name = format!("{}-{i}.{}", species.id(), self.export.format.extension());
+                let folder = self.session.export_folder();
+                let name = self.session.export_name(i, self.export.format.extension());
                 self.export_index = Some(i);
                 self.dialog = Some(FileDialog::new(Purpose::Export, folder, name));
             }
@@ -130,15 +148,62 @@ impl CetApp {
 
 /// A gene's slider: it edits the stored value in `[0, 1]` but shows and
 /// accepts the gene's meaning (`67.5°`, `3`, `square`, `on`), from the
-/// species' declaration.
+/// species' declaration. A typed number outside the gene's range is
+/// clamped into it, and `clamped` gets the notice that says so.
 pub(super) fn gene_slider<'a>(
     value: &'a mut f32,
     info: &'a phenotype_api::GeneInfo,
+    clamped: &'a std::cell::RefCell<Option<String>>,
 ) -> egui::Slider<'a> {
     egui::Slider::new(value, 0.0..=1.0)
         .text(info.label.as_str())
         .custom_formatter(move |v, _| info.display(v as f32))
-        .custom_parser(move |text| info.parse(text).ok().map(f64::from))
+        .custom_parser(move |text| {
+            let (v, notice) = parse_clamped(info, text)?;
+            if notice.is_some() {
+                *clamped.borrow_mut() = notice;
+            }
+            Some(f64::from(v))
+        })
+}
+
+/// `text` as a gene's stored value: what the gene's own parser reads, or a
+/// number outside its range clamped to the nearer end, with the notice
+/// that says so. `None` for text that is no value at all.
+pub(super) fn parse_clamped(
+    info: &phenotype_api::GeneInfo,
+    text: &str,
+) -> Option<(f32, Option<String>)> {
+    if let Ok(v) = info.parse(text) {
+        return Some((v, None));
+    }
+    let trimmed = text.trim();
+    let number = trimmed
+        .strip_suffix(info.unit.as_str())
+        .filter(|_| !info.unit.is_empty())
+        .unwrap_or(trimmed)
+        .trim();
+    let v: f32 = number.parse().ok().filter(|v: &f32| v.is_finite())?;
+    let kind = info.known_kind();
+    if matches!(
+        kind,
+        phenotype_api::GeneKind::CHOICE | phenotype_api::GeneKind::TOGGLE
+    ) {
+        return None;
+    }
+    let (lo, hi) = (info.min.min(info.max), info.min.max(info.max));
+    let mut inside = v.clamp(lo, hi);
+    if kind == phenotype_api::GeneKind::INTEGER {
+        inside = inside.round().clamp(lo, hi);
+    }
+    let stored = info.unit_of(inside);
+    let notice = format!(
+        "{}: {trimmed} is outside its range ({}), so it was set to {}",
+        info.label,
+        info.range_text(),
+        info.display(stored)
+    );
+    Some((stored, Some(notice)))
 }
 
 /// A gene's tooltip: its doc, then its range and unit.

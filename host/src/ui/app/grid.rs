@@ -2,7 +2,81 @@
 
 use super::*;
 
+/// The colour that marks the best scored window.
+pub const BEST_COLOR: Color32 = Color32::from_rgb(240, 190, 60);
+
+/// Paints a five-pointed star at `center`, `radius` to its tips: filled, or
+/// as an outline (the window's fonts have no star glyph).
+pub fn star(
+    painter: &egui::Painter,
+    center: egui::Pos2,
+    radius: f32,
+    filled: bool,
+    color: Color32,
+) {
+    let point = |k: usize| {
+        let r = if k.is_multiple_of(2) {
+            radius
+        } else {
+            radius * 0.45
+        };
+        let a = std::f32::consts::PI * (k as f32 / 5.0 - 0.5);
+        center + Vec2::new(a.cos(), a.sin()) * r
+    };
+    let outline: Vec<egui::Pos2> = (0..10).map(point).collect();
+    if filled {
+        // The inner pentagon and a triangle per tip: each convex.
+        let inner: Vec<egui::Pos2> = (0..5).map(|k| point(2 * k + 1)).collect();
+        painter.add(egui::Shape::convex_polygon(inner, color, Stroke::NONE));
+        for k in 0..5 {
+            let tip = vec![point((2 * k + 9) % 10), point(2 * k), point(2 * k + 1)];
+            painter.add(egui::Shape::convex_polygon(tip, color, Stroke::NONE));
+        }
+    } else {
+        painter.add(egui::Shape::closed_line(outline, Stroke::new(1.2, color)));
+    }
+}
+
+/// How long the window "Show the best so far" found stays outlined.
+const HIGHLIGHT_SECONDS: f64 = 4.0;
+
 impl CetApp {
+    /// While an individual waits to come back: what it is, and the ways to
+    /// place it (a window click replaces, the button adds), or cancel.
+    pub(super) fn placing_bar(&mut self, ui: &mut egui::Ui) {
+        let Some(incoming) = &self.placing else {
+            return;
+        };
+        let text = format!(
+            "Bringing back #{} ({}): click the window it should replace, or",
+            incoming.id, incoming.origin
+        );
+        let mut place = None;
+        let mut cancel = false;
+        egui::Frame::new()
+            .fill(Color32::from_rgb(60, 52, 20))
+            .inner_margin(4.0)
+            .corner_radius(4.0)
+            .show(ui, |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    ui.label(RichText::new(text).color(BEST_COLOR));
+                    if ui.button("Add to the grid").clicked() {
+                        place = Some(crate::session::Place::Add);
+                    }
+                    if ui.button("Cancel").on_hover_text("Escape").clicked() {
+                        cancel = true;
+                    }
+                });
+            });
+        if let Some(p) = place {
+            if let Some(incoming) = self.placing.take() {
+                self.session.place(&incoming, p);
+            }
+        } else if cancel {
+            self.placing = None;
+        }
+    }
+
     pub(super) fn grid(&mut self, ui: &mut egui::Ui, dt: f32) {
         let Some(species) = self.session.species().cloned() else {
             ui.centered_and_justified(|ui| {
@@ -45,20 +119,94 @@ impl CetApp {
             .population()
             .map(|p| p.individuals.iter().map(|i| i.id).collect())
             .unwrap_or_default();
-        for i in 0..n {
-            let (row, col) = (i / cols, i % cols);
+        // Sorting only changes where each window is placed: each keeps its
+        // individual, phenotype, camera and seed.
+        let order = self.order(n);
+        let best = self.session.best_shown();
+        for (slot, &i) in order.iter().enumerate() {
+            let (row, col) = (slot / cols, slot % cols);
             let min =
                 area.min + Vec2::new(col as f32 * (size.x + 8.0), row as f32 * (size.y + 8.0));
             let rect = Rect::from_min_size(min, size);
             let id = ids.get(i).copied().unwrap_or(i as u64);
             let before = cameras[i];
             self.cell(ui, i, id, rect, &view, &mut cameras[i], dt);
+            self.mark(ui, rect, id, best == Some(i));
             if self.cameras_together && cameras[i] != before {
                 let moved = cameras[i];
                 cameras.iter_mut().for_each(|c| *c = moved);
             }
         }
         self.cameras.insert(camera_key, cameras);
+    }
+
+    /// The population's indices in the order the grid places them: as
+    /// they are, or by score, best first, unscored last.
+    pub fn order(&self, n: usize) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..n).collect();
+        if self.sort_by_fitness {
+            let session = &self.session;
+            let score = |i: usize| {
+                session
+                    .score(i)
+                    .filter(|f| f.is_finite())
+                    .unwrap_or(f32::NEG_INFINITY)
+            };
+            // Stable: equal scores keep their order.
+            order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
+        }
+        order
+    }
+
+    /// Whether the grid is sorted by score.
+    pub fn sorted_by_fitness(&self) -> bool {
+        self.sort_by_fitness
+    }
+
+    /// Sorts the grid by score, best first (or shows it in population
+    /// order).
+    pub fn set_sort_by_fitness(&mut self, sorted: bool) {
+        self.sort_by_fitness = sorted;
+    }
+
+    /// Outlines the best scored window in gold, and the one "Show the best
+    /// so far" found (for a few seconds) in white.
+    fn mark(&mut self, ui: &mut egui::Ui, rect: Rect, id: u64, best: bool) {
+        let now = ui.input(|i| i.time);
+        let found = self
+            .highlight
+            .is_some_and(|(h, at)| h == id && now - at < HIGHLIGHT_SECONDS);
+        if best {
+            ui.painter().rect_stroke(
+                rect,
+                4.0,
+                Stroke::new(2.5, BEST_COLOR),
+                egui::StrokeKind::Inside,
+            );
+            let badge = egui::pos2(rect.right() - 6.0, rect.bottom() - 6.0);
+            let text = ui.painter().text(
+                badge,
+                egui::Align2::RIGHT_BOTTOM,
+                "best",
+                egui::FontId::proportional(11.0),
+                BEST_COLOR,
+            );
+            star(
+                ui.painter(),
+                egui::pos2(text.left() - 7.0, text.center().y),
+                5.5,
+                true,
+                BEST_COLOR,
+            );
+        }
+        if found {
+            ui.painter().rect_stroke(
+                rect.expand(2.0),
+                5.0,
+                Stroke::new(2.0, Color32::WHITE),
+                egui::StrokeKind::Outside,
+            );
+        }
     }
 
     /// The 3D camera of window `index` of species `species`, once shown.
@@ -126,9 +274,16 @@ impl CetApp {
                 if thermo.expand2(Vec2::new(3.0, 0.0)).contains(pos) {
                     let v = 1.0 - (pos.y - thermo.top()) / thermo.height();
                     self.session.set_rating(i, v);
-                } else if !self.asexual_tool {
+                } else if !self.asexual_tool && self.placing.is_none() {
                     self.session.hold(i, dt);
                 }
+            }
+        }
+        if response.clicked() {
+            if let Some(incoming) = self.placing.take() {
+                self.session
+                    .place(&incoming, crate::session::Place::Replace(i));
+                return;
             }
         }
         if self.asexual_tool && response.clicked() {
@@ -216,11 +371,7 @@ impl CetApp {
         // The id, its last fitness and the rating (once known) on a dark
         // tag, legible over any picture; generation and parents in the
         // tooltip.
-        let fitness = self
-            .session
-            .population()
-            .and_then(|p| p.individuals.get(i))
-            .and_then(|ind| ind.fitness);
+        let fitness = self.session.score(i);
         let tag_text = match (fitness, rating > 0.0) {
             (Some(f), true) => format!("#{id} · {f:.2} · rated {rating:.2}"),
             (Some(f), false) => format!("#{id} · {f:.2}"),
@@ -234,8 +385,11 @@ impl CetApp {
             .then(|| self.session.population().and_then(|p| p.individuals.get(i)))
             .flatten();
         if let Some(ind) = about {
-            let parents = lineage(&ind.parents);
-            let fitness = ind.fitness.map_or("not evaluated yet".to_owned(), |f| {
+            let parents = self
+                .session
+                .origin(ind.id)
+                .map_or_else(|| lineage(&ind.parents), str::to_owned);
+            let fitness = fitness.map_or("not evaluated yet".to_owned(), |f| {
                 format!("fitness {f:.4}")
             });
             response.clone().on_hover_text(format!(
@@ -274,6 +428,46 @@ impl CetApp {
             .put(button, egui::Button::new(RichText::new("genes").small()))
             .on_hover_text("Open this genome")
             .clicked();
+        // The pin, left of the buttons (beside "genes" in a small window).
+        let pinned = self.session.is_pinned(id);
+        let pin_x = if rect.width() >= 120.0 {
+            button.min.x - 46.0 - 24.0
+        } else {
+            button.min.x - 24.0
+        };
+        let pin_rect = Rect::from_min_size(egui::pos2(pin_x, button.min.y), Vec2::new(20.0, 16.0));
+        let pin = ui.allocate_rect(pin_rect, Sense::click());
+        pin.widget_info(|| {
+            egui::WidgetInfo::labeled(
+                egui::Role::Button,
+                true,
+                if pinned { "unpin" } else { "pin" },
+            )
+        });
+        let fill = if pin.hovered() {
+            Color32::from_gray(90)
+        } else {
+            Color32::from_gray(60)
+        };
+        ui.painter().rect_filled(pin_rect, 3.0, fill);
+        let color = if pinned {
+            BEST_COLOR
+        } else {
+            Color32::from_gray(200)
+        };
+        star(ui.painter(), pin_rect.center(), 6.0, pinned, color);
+        let pin = pin.on_hover_text(if pinned {
+            "Pinned: kept in Favourites whatever happens to the population; click to unpin"
+        } else {
+            "Pin: keep this individual in Favourites"
+        });
+        if pin.clicked() {
+            if pinned {
+                self.session.unpin(id);
+            } else {
+                self.session.pin(i);
+            }
+        }
         if toggled && !self.genomes.remove(&i) {
             self.genomes.insert(i);
         }

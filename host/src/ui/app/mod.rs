@@ -53,6 +53,14 @@ pub struct CetApp {
     cameras: HashMap<String, Vec<Camera>>,
     /// Orbiting or zooming one 3D window moves every window's camera.
     cameras_together: bool,
+    /// Whether the grid shows the best scored first.
+    sort_by_fitness: bool,
+    /// An individual coming back (from History, a family tree, Explore,
+    /// the favourites), waiting for the user to pick its window.
+    placing: Option<crate::session::Incoming>,
+    /// The individual "Show the best so far" found, outlined for a while:
+    /// its id and the time it was found.
+    highlight: Option<(u64, f64)>,
     genomes: BTreeSet<usize>,
     asexual_tool: bool,
     gesture_tool: bool,
@@ -74,6 +82,8 @@ pub struct CetApp {
     /// hovered there, running live.
     history_pick: Option<usize>,
     history_preview: Option<Preview>,
+    /// The hovered favourite's live preview.
+    favourite_preview: Option<Preview>,
     /// The open family tree window, if any.
     family: Option<family::FamilyView>,
     screenshot: Option<Screenshot>,
@@ -116,6 +126,26 @@ const HELP: &[(&str, &str)] = &[
         "evolve without drawing on every core; click anywhere to stop",
     ),
     (
+        "Explore",
+        "a map of kinds of behaviour, the best of each; click a cell to bring it into the population",
+    ),
+    (
+        "Fitness",
+        "each window's tag shows its score once evaluated; the best has a gold frame; Sort by fitness puts it first",
+    ),
+    (
+        "Show the best so far",
+        "finds the run's best under the current weights; one from History comes back in place of the last window",
+    ),
+    (
+        "Export",
+        "a window's genes button, Export…: GIF, APNG, PNG, SVG, or BVH and glTF for a skeleton; frames at exact 1/fps",
+    ),
+    (
+        "Start marker",
+        "the walkers' cross or flag marks where the figure started, the ticks along the ground every metre",
+    ),
+    (
         "Draw gesture",
         "then drag in a window: characters learn to follow the stroke",
     ),
@@ -133,6 +163,16 @@ const HELP: &[(&str, &str)] = &[
         "quit; the session is saved and comes back next time",
     ),
     ("F1", "this help"),
+    ("Escape", "closes this help and the file dialogs, cancels bringing one back"),
+];
+
+/// The first ten minutes, for an animator: an order of work.
+const FIRST_STEPS: &[&str] = &[
+    "Pick a species on the left; hold the mouse in the windows you like (their thermometers fill).",
+    "New generation (N) breeds from your ratings; repeat a few times.",
+    "Start evolution lets the fitness functions breed one generation per clock period; Background does it without drawing, as fast as the machine allows.",
+    "Stop, then Sort by fitness or Show the best so far to find the best.",
+    "Open its genes, choose a format and Export… it (BVH or glTF for rigging, GIF for review).",
 ];
 
 /// What the genome windows' Export... writes.
@@ -167,7 +207,6 @@ const RESCAN_SECONDS: f64 = 2.0;
 /// What the controls panel needs of the species' state each frame.
 struct Controls {
     settings: crate::engine::Settings,
-    running: bool,
 }
 
 /// A gesture being drawn into window `cell`, on its view plane.
@@ -224,6 +263,9 @@ impl CetApp {
             cells_species: None,
             cameras: HashMap::new(),
             cameras_together: false,
+            sort_by_fitness: false,
+            placing: None,
+            highlight: None,
             genomes: BTreeSet::new(),
             asexual_tool: false,
             gesture_tool: false,
@@ -237,6 +279,7 @@ impl CetApp {
             preview: None,
             history_pick: None,
             history_preview: None,
+            favourite_preview: None,
             family: None,
             screenshot: None,
             frame: 0,
@@ -268,6 +311,14 @@ impl CetApp {
         if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::F1)) {
             self.help = !self.help;
         }
+        // Escape closes the topmost of a file dialog and Help, typing or not.
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
+            if self.dialog.take().is_some() {
+                self.export_index = None;
+            } else if self.placing.take().is_none() {
+                self.help = false;
+            }
+        }
         if ctx.egui_wants_keyboard_input() {
             return;
         }
@@ -282,8 +333,11 @@ impl CetApp {
             let redo = i.consume_shortcut(&redo_z) || i.consume_shortcut(&redo_y);
             (redo, i.consume_shortcut(&undo))
         });
-        if redo && self.session.redo() || undo && self.session.undo() {
-            self.genomes.clear();
+        // Open genome windows stay open: Undo and Redo are calm.
+        if redo {
+            self.session.redo();
+        } else if undo {
+            self.session.undo();
         }
         let save = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::S);
         let open = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::O);
@@ -337,6 +391,13 @@ impl CetApp {
             }
         }
         self.session.tick(dt);
+        match self.session.best_found() {
+            Some(crate::session::Best::Shown { id, .. }) => {
+                self.highlight = Some((id, ctx.input(|i| i.time)));
+            }
+            Some(crate::session::Best::InHistory(incoming)) => self.placing = Some(incoming),
+            None => {}
+        }
         self.shortcuts(&ctx);
         // Watch the plugin folders: a plugin dropped in (or rebuilt) appears
         // without a restart.
@@ -358,6 +419,7 @@ impl CetApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls_panel(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| {
+            self.placing_bar(ui);
             if self.session.background_running() {
                 self.background_view(ui);
             } else if self.session.exploring() {
@@ -389,6 +451,11 @@ impl CetApp {
                         ui.end_row();
                     }
                 });
+                ui.separator();
+                ui.label(RichText::new("Your first ten minutes").strong());
+                for (k, step) in FIRST_STEPS.iter().enumerate() {
+                    ui.label(format!("{}. {step}", k + 1));
+                }
                 ui.separator();
                 ui.weak("The README and PHENOTYPES.md explain the species, the command line and how to write a species.");
             });

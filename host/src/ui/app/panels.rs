@@ -1,6 +1,7 @@
 //! The panels around the grid: the status bar, the species list with the plugins, and the controls (Darwin, Creator, Files) with the fitness graph.
 
 use super::*;
+use crate::session::Activity;
 
 impl CetApp {
     pub(super) fn status_bar(&mut self, ui: &mut egui::Ui) {
@@ -34,12 +35,18 @@ impl CetApp {
                     ui.label("no species loaded");
                 }
             }
-            if let Some(left) = self.session.countdown() {
+            // One running state at a time, named here.
+            let running = match (self.session.activity(), self.session.countdown()) {
+                (Activity::Clock, Some(left)) => {
+                    Some(format!("evolving: next generation in {left:.1} s"))
+                }
+                (Activity::Background, _) => Some("evolving in the background".to_owned()),
+                (Activity::Explore, _) => Some("exploring".to_owned()),
+                _ => None,
+            };
+            if let Some(text) = running {
                 ui.separator();
-                ui.label(
-                    RichText::new(format!("evolving: next generation in {left:.1} s"))
-                        .color(Color32::LIGHT_GREEN),
-                );
+                ui.label(RichText::new(text).color(Color32::LIGHT_GREEN));
             }
             if self.asexual_tool {
                 ui.separator();
@@ -198,7 +205,6 @@ impl CetApp {
         // every frame.
         let Some(state) = self.session.state().map(|st| Controls {
             settings: st.settings.clone(),
-            running: st.running,
         }) else {
             return;
         };
@@ -273,27 +279,44 @@ impl CetApp {
         if s != state.settings {
             self.session.update_settings(|t| *t = s);
         }
+        // Each button starts its way of evolving and stops the others; the
+        // one running reads "Stop".
+        let activity = self.session.activity();
         ui.horizontal(|ui| {
-            let label = if state.running {
+            let clock = activity == Activity::Clock;
+            let label = if clock {
                 "Stop evolution"
             } else {
                 "Start evolution"
             };
             if ui.button(label).clicked() {
-                self.session.set_running(!state.running);
+                self.session.set_running(!clock);
             }
+            let background = activity == Activity::Background;
+            let label = if background {
+                "Stop background"
+            } else {
+                "Background"
+            };
             if ui
-                .button("Background")
+                .button(label)
                 .on_hover_text(
                     "Evolve without drawing, as fast as possible; click anywhere to stop",
                 )
                 .clicked()
             {
-                self.session.start_background();
+                if background {
+                    self.session.stop_background();
+                } else {
+                    self.session.start_background();
+                }
             }
+            let exploring = activity == Activity::Explore;
+            // Not "Stop exploring": that is the map view's own button.
+            let label = if exploring { "Stop explore" } else { "Explore" };
             if !m.descriptors.is_empty()
                 && ui
-                    .add_enabled(!self.session.exploring(), egui::Button::new("Explore"))
+                    .button(label)
                     .on_hover_text(
                         "Quality-diversity search (MAP-Elites): keep the best individual of \
                          every kind of behaviour, shown as a map",
@@ -301,11 +324,44 @@ impl CetApp {
                     .clicked()
             {
                 self.genomes.clear();
-                self.session.start_explore();
+                if exploring {
+                    self.session.stop_explore();
+                } else {
+                    self.session.start_explore();
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            let mut sorted = self.sort_by_fitness;
+            if ui
+                .checkbox(&mut sorted, "Sort by fitness")
+                .on_hover_text("Place the best scored first (each window keeps its individual)")
+                .changed()
+            {
+                self.sort_by_fitness = sorted;
+            }
+            let looking = self.session.looking_for_best();
+            if ui
+                .add_enabled(!looking, egui::Button::new("Show the best so far"))
+                .on_hover_text(
+                    "Find the best individual of this run (on screen or in History) under \
+                     the current weights; one from History comes back in place of the last \
+                     window",
+                )
+                .clicked()
+            {
+                self.session.show_best();
+            }
+            if looking || self.session.scoring() {
+                ui.spinner();
             }
         });
         // Always there, so starting evolution moves nothing below it.
-        match self.session.countdown() {
+        match self
+            .session
+            .countdown()
+            .filter(|_| activity == Activity::Clock)
+        {
             Some(_) if self.session.judging() => {
                 ui.add(egui::ProgressBar::new(1.0).text("evaluating this generation…"));
             }
@@ -316,7 +372,12 @@ impl CetApp {
                 );
             }
             None => {
-                ui.add(egui::ProgressBar::new(0.0).text("evolution stopped"));
+                let text = match activity {
+                    Activity::Background => "evolving in the background",
+                    Activity::Explore => "exploring",
+                    _ => "evolution stopped",
+                };
+                ui.add(egui::ProgressBar::new(0.0).text(text));
             }
         }
         if ui
@@ -490,7 +551,72 @@ impl CetApp {
                 self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
             }
         });
+        self.favourites_panel(ui, &species);
         self.history_panel(ui, &species);
+    }
+
+    /// The favourites shelf of the shown species: each pinned individual
+    /// with its score; hover to watch it, click to bring it back, × to
+    /// unpin.
+    fn favourites_panel(&mut self, ui: &mut egui::Ui, species: &crate::plugin::Species) {
+        let favourites = self.session.favourites().to_vec();
+        ui.separator();
+        ui.heading("Favourites");
+        if favourites.is_empty() {
+            ui.weak(
+                RichText::new("Pin a window (the star at its top) to keep it here: nothing overwrites a favourite.")
+                    .small(),
+            );
+            return;
+        }
+        ui.weak(RichText::new("hover to watch, click to bring back, × to unpin").small());
+        let mut clicked = None;
+        let mut unpin = None;
+        let (slot, limits) = (&mut self.favourite_preview, &self.session.limits());
+        let session = &self.session;
+        ui.horizontal_wrapped(|ui| {
+            for ind in &favourites {
+                let text = match ind.fitness {
+                    Some(f) => format!("#{} {f:.2}", ind.id),
+                    None => format!("#{}", ind.id),
+                };
+                let r = ui.small_button(text).on_hover_ui(|ui| {
+                    ui.label(format!(
+                        "#{} · generation {} · {}",
+                        ind.id,
+                        ind.generation,
+                        lineage(&ind.parents)
+                    ));
+                    let label = format!("favourite #{}", ind.id);
+                    let hovered = Some(super::preview::Hovered::of(session, ind));
+                    super::preview::live_preview(
+                        ui,
+                        slot,
+                        limits,
+                        species,
+                        hovered,
+                        160.0,
+                        Some(label),
+                    );
+                });
+                if r.clicked() {
+                    clicked = Some(ind.id);
+                }
+                if ui
+                    .small_button("×")
+                    .on_hover_text(format!("Unpin #{}", ind.id))
+                    .clicked()
+                {
+                    unpin = Some(ind.id);
+                }
+            }
+        });
+        if let Some(id) = clicked {
+            self.placing = self.session.incoming_favourite(id);
+        }
+        if let Some(id) = unpin {
+            self.session.unpin(id);
+        }
     }
 
     /// Earlier generations of the shown species: pick one, hover an
@@ -557,8 +683,7 @@ impl CetApp {
             }
         });
         if let Some(k) = clicked {
-            self.genomes.clear();
-            self.session.bring_back(pick, k);
+            self.placing = self.session.incoming_from_history(pick, k);
         }
     }
 
