@@ -997,3 +997,148 @@ fn a_tree_that_grows_past_its_picture_space_is_shown_whole() {
         "{past} trees reach past their space, {inside} do not"
     );
 }
+
+/// Runs frames until every window shows a score.
+fn scored(h: &mut Harness<'static, CetApp>) {
+    for _ in 0..1500 {
+        h.run_steps(1);
+        let s = &h.state().session;
+        let n = s.population().map_or(0, |p| p.len());
+        if n > 0 && (0..n).all(|i| s.score(i).is_some()) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    panic!("the shown generation was never scored");
+}
+
+#[test]
+fn the_grid_shows_scores_sorts_by_them_and_finds_the_best() {
+    let (mut h, _dir) = harness();
+    scored(&mut h);
+    let n = h.state().session.population().unwrap().len();
+    let scores: Vec<f32> = (0..n)
+        .map(|i| h.state().session.score(i).unwrap())
+        .collect();
+    assert_eq!(h.state().order(n), (0..n).collect::<Vec<_>>());
+    h.get_by_label("Sort by fitness").click();
+    h.run_steps(2);
+    let order = h.state().order(n);
+    assert!(
+        order.windows(2).all(|w| scores[w[0]] >= scores[w[1]]),
+        "{order:?} by {scores:?}"
+    );
+    let best = h.state().session.best_shown().unwrap();
+    assert_eq!(order[0], best);
+    // Sorting moves windows, never individuals.
+    let before = genes(&h);
+    h.run_steps(2);
+    assert_eq!(genes(&h), before);
+    h.get_by_label("Show the best so far").click();
+    for _ in 0..500 {
+        h.run_steps(1);
+        if !h.state().session.looking_for_best() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let notices = h.state().session.notices();
+    assert!(
+        notices
+            .iter()
+            .any(|n| n.text.starts_with("the best so far is #")),
+        "{notices:?}"
+    );
+}
+
+#[test]
+fn a_pinned_window_stays_in_favourites_and_comes_back_where_asked() {
+    let (mut h, _dir) = harness();
+    let pinned = h.state().session.population().unwrap().individuals[3].clone();
+    h.get_all_by_label("pin").nth(3).unwrap().click();
+    h.run_steps(2);
+    assert!(h.state().session.is_pinned(pinned.id));
+    h.get_by_label("unpin");
+    h.get_by_label("Reset population").click();
+    h.run_steps(2);
+    assert!(h.state().session.is_pinned(pinned.id), "a reset keeps it");
+    // From the shelf, back into a window the user picks.
+    let score = h.state().session.favourites()[0].fitness;
+    let label = match score {
+        Some(f) => format!("#{} {f:.2}", pinned.id),
+        None => format!("#{}", pinned.id),
+    };
+    h.get_by_label(&label).click();
+    h.run_steps(2);
+    h.get_all_by_label("individual 5").next().unwrap().click();
+    h.run_steps(2);
+    let now = h.state().session.population().unwrap().clone();
+    assert_eq!(now.individuals[5].genes, pinned.genes);
+    assert_eq!(now.individuals[5].seed, pinned.seed);
+    assert!(h.query_by_label("Add to the grid").is_none());
+    // Unpinned from the shelf.
+    h.get_all_by_label("×").last().unwrap().click();
+    h.run_steps(2);
+    assert!(!h.state().session.is_pinned(pinned.id));
+}
+
+#[test]
+fn escape_closes_the_help_and_the_file_dialogs() {
+    let (mut h, _dir) = harness();
+    h.key_press(egui::Key::F1);
+    h.run_steps(2);
+    assert!(h.query_by_label("Ctrl+Z").is_some());
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(h.query_by_label("Ctrl+Z").is_none(), "Escape closed Help");
+    h.get_all_by_label("genes").nth(1).unwrap().click();
+    h.run_steps(2);
+    h.get_by_label("Export…").click();
+    h.run_steps(2);
+    // The offered name carries the species, the id and the generation.
+    let ind = h.state().session.population().unwrap().individuals[1].clone();
+    let name = format!("tree-{}-g{}.gif", ind.id, ind.generation);
+    let input = h.get_all_by_role(egui::Role::TextInput).next().unwrap();
+    assert_eq!(input.value().as_deref(), Some(name.as_str()));
+    assert!(h
+        .query_by_role_and_label(egui::Role::Button, "Export")
+        .is_some());
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(
+        h.query_by_role_and_label(egui::Role::Button, "Export")
+            .is_none(),
+        "Escape closed the dialog"
+    );
+}
+
+#[test]
+fn the_header_and_buttons_say_which_way_of_evolving_runs() {
+    let (mut h, _dir) = harness();
+    h.get_by_label("Start evolution").click();
+    h.run_steps(2);
+    assert!(h.query_by_label("Stop evolution").is_some());
+    h.get_by_label("Background").click();
+    h.run_steps(3);
+    assert!(h.state().session.background_running());
+    assert!(
+        !h.state().session.state().unwrap().running,
+        "the clock stopped"
+    );
+    assert!(h.query_by_label("Stop background").is_some());
+    assert!(h.query_by_label("Start evolution").is_some());
+    assert_eq!(
+        h.get_all_by_label("evolving in the background").count(),
+        2,
+        "the status bar and the progress bar say so"
+    );
+    h.get_by_label("Start evolution").click();
+    h.run_steps(3);
+    h.state_mut().session.settle();
+    h.run_steps(2);
+    assert!(
+        !h.state().session.background_running(),
+        "the clock stopped Background"
+    );
+    assert!(h.query_by_label("Stop evolution").is_some());
+}

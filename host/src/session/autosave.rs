@@ -57,6 +57,10 @@ pub struct SessionFile {
     /// The folder the last export went to (where the next one starts).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub export_folder: Option<PathBuf>,
+    /// Where individuals brought back by hand came from, by species and id
+    /// ("from Explore (...)", "back from generation 12").
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub origins: BTreeMap<String, BTreeMap<String, String>>,
 }
 
 /// What a session keeps of one species besides its population and gesture.

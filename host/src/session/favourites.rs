@@ -54,7 +54,8 @@ pub struct Incoming {
     /// Its score there, if known.
     pub fitness: Option<f32>,
     /// Where it comes from, as its genome window says it ("from Explore
-    /// (speed 0.31, height 0.72)", "back from generation 12 (#431)").
+    /// (speed 0.31, height 0.72)", "back from generation 12"); the window
+    /// adds its old id.
     pub origin: String,
     /// The undo step's name.
     pub action: &'static str,
@@ -148,7 +149,7 @@ impl Session {
             id: f.id,
             generation: f.generation,
             fitness: f.fitness,
-            origin: format!("a favourite (#{} of generation {})", f.id, f.generation),
+            origin: format!("a favourite from generation {}", f.generation),
             action: "Bring back a favourite",
         })
     }
@@ -164,7 +165,7 @@ impl Session {
             id: ind.id,
             generation: pop.generation,
             fitness: ind.fitness,
-            origin: format!("back from generation {} (#{})", pop.generation, ind.id),
+            origin: format!("back from generation {}", pop.generation),
             action: "Bring back from history",
         })
     }
@@ -179,8 +180,8 @@ impl Session {
             generation: ancestor.generation,
             fitness: ancestor.fitness,
             origin: format!(
-                "back from generation {} (#{}, from a family tree)",
-                ancestor.generation, ancestor.id
+                "back from generation {}, from a family tree",
+                ancestor.generation
             ),
             action: "Bring back from history",
         })
@@ -211,7 +212,10 @@ impl Session {
             incoming.seed,
             place,
         )?;
-        self.origins.insert(fresh, incoming.origin.clone());
+        self.origins
+            .entry(incoming.species.clone())
+            .or_default()
+            .insert(fresh, incoming.origin.clone());
         let verb = match place {
             Place::Add => "joined the grid",
             Place::Replace(_) => "took a window",

@@ -148,7 +148,9 @@ pub struct Session {
     edited: std::collections::HashSet<u64>,
     /// Where individuals put into the population by hand came from
     /// ("from Explore, ..."), by id, where their parents do not say it.
-    origins: HashMap<u64, String>,
+    /// By species, then id (ids repeat across species); saved with the
+    /// session.
+    origins: std::collections::BTreeMap<String, std::collections::BTreeMap<u64, String>>,
 }
 
 /// A generation whose clock ran out, being evaluated on a worker thread
@@ -205,7 +207,7 @@ impl Session {
             best_search: None,
             best_result: None,
             export_folder: None,
-            origins: HashMap::new(),
+            origins: Default::default(),
             shelf: favourites::Shelf::default(),
             edited: Default::default(),
         };
@@ -301,7 +303,8 @@ impl Session {
     /// Where individual `id` came from when it was put into the population
     /// by hand (from Explore, back from History), as a phrase.
     pub fn origin(&self, id: u64) -> Option<&str> {
-        self.origins.get(&id).map(String::as_str)
+        let species = self.species()?.id();
+        self.origins.get(species)?.get(&id).map(String::as_str)
     }
 
     /// Shows the user a notice (an error when `error`); the last 20 are

@@ -49,7 +49,15 @@ impl Session {
     }
 
     pub(super) fn restore(&mut self, store: &Store, file: autosave::SessionFile) {
-        self.export_folder = file.export_folder.filter(|f| f.is_dir());
+        self.export_folder = file.export_folder.clone().filter(|f| f.is_dir());
+        for (species, by_id) in &file.origins {
+            let kept = self.origins.entry(species.clone()).or_default();
+            for (id, origin) in by_id {
+                if let Ok(id) = id.parse() {
+                    kept.insert(id, origin.clone());
+                }
+            }
+        }
         for (id, entry) in file.species {
             let Some(species) = self.catalog.get(&id).cloned() else {
                 self.unloaded.insert(id, entry);
@@ -148,6 +156,14 @@ impl Session {
             shown: self.species().map(|s| s.id().to_owned()),
             species: self.unloaded.clone(),
             export_folder: self.export_folder.clone(),
+            origins: self
+                .origins
+                .iter()
+                .map(|(s, by_id)| {
+                    let by_id = by_id.iter().map(|(id, o)| (id.to_string(), o.clone()));
+                    (s.clone(), by_id.collect())
+                })
+                .collect(),
         };
         for (id, state) in &self.states {
             let Some(species) = self.catalog.get(id) else {

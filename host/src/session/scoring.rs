@@ -389,10 +389,7 @@ impl Session {
                     id: ind.id,
                     generation,
                     fitness: Some(fitness),
-                    origin: format!(
-                        "the best so far, back from generation {generation} (#{})",
-                        ind.id
-                    ),
+                    origin: format!("the best so far, from generation {generation}"),
                     action: "Bring back the best so far",
                 })
             }

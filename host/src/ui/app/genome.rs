@@ -47,10 +47,7 @@ impl CetApp {
                 .resizable(false)
                 .default_width(GENOME_WIDTH)
                 .show(ctx, |ui| {
-                    let parents = self
-                        .session
-                        .origin(ind.id)
-                        .map_or_else(|| lineage(&ind.parents), str::to_owned);
+                    let parents = provenance(&self.session, &ind);
                     ui.horizontal(|ui| {
                         ui.weak(format!("generation {} · {parents}", ind.generation));
                         if ui
@@ -213,5 +210,31 @@ pub(super) fn gene_tooltip(info: &phenotype_api::GeneInfo) -> String {
         range
     } else {
         format!("{}\n{range}", info.doc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_typed_value_outside_the_range_is_clamped_with_a_notice() {
+        let rate = phenotype_api::GeneInfo::real("rate", "Rate", 0.8, 2.5).unit("Hz");
+        let (v, notice) = parse_clamped(&rate, "9").expect("a number");
+        assert_eq!(rate.display(v), rate.display(rate.unit_of(2.5)));
+        let notice = notice.expect("a notice");
+        assert!(
+            notice.contains("Rate") && notice.contains("0.8"),
+            "{notice}"
+        );
+        let (v, notice) = parse_clamped(&rate, "1.2 Hz").expect("in range");
+        assert!((rate.value(v) - 1.2).abs() < 1e-4 && notice.is_none());
+        let (low, _) = parse_clamped(&rate, "-3").expect("a number");
+        assert_eq!(low, rate.unit_of(0.8));
+        assert!(parse_clamped(&rate, "fast").is_none(), "not a value at all");
+        let levels = phenotype_api::GeneInfo::integer("levels", "Levels", 1, 8);
+        let (v, notice) = parse_clamped(&levels, "12").expect("a number");
+        assert_eq!(levels.display(v), "8");
+        assert!(notice.is_some());
     }
 }

@@ -183,10 +183,11 @@ impl CetApp {
                 Stroke::new(2.5, BEST_COLOR),
                 egui::StrokeKind::Inside,
             );
-            let badge = egui::pos2(rect.right() - 6.0, rect.bottom() - 6.0);
+            // Bottom left: the pin has the bottom-right corner.
+            let badge = egui::pos2(rect.left() + THERMOMETER + 20.0, rect.bottom() - 6.0);
             let text = ui.painter().text(
                 badge,
-                egui::Align2::RIGHT_BOTTOM,
+                egui::Align2::LEFT_BOTTOM,
                 "best",
                 egui::FontId::proportional(11.0),
                 BEST_COLOR,
@@ -385,10 +386,7 @@ impl CetApp {
             .then(|| self.session.population().and_then(|p| p.individuals.get(i)))
             .flatten();
         if let Some(ind) = about {
-            let parents = self
-                .session
-                .origin(ind.id)
-                .map_or_else(|| lineage(&ind.parents), str::to_owned);
+            let parents = provenance(&self.session, ind);
             let fitness = fitness.map_or("not evaluated yet".to_owned(), |f| {
                 format!("fitness {f:.4}")
             });
@@ -428,14 +426,13 @@ impl CetApp {
             .put(button, egui::Button::new(RichText::new("genes").small()))
             .on_hover_text("Open this genome")
             .clicked();
-        // The pin, left of the buttons (beside "genes" in a small window).
         let pinned = self.session.is_pinned(id);
-        let pin_x = if rect.width() >= 120.0 {
-            button.min.x - 46.0 - 24.0
-        } else {
-            button.min.x - 24.0
-        };
-        let pin_rect = Rect::from_min_size(egui::pos2(pin_x, button.min.y), Vec2::new(20.0, 16.0));
+        // The pin sits in the bottom-right corner, clear of the tag and the
+        // buttons however narrow the window.
+        let pin_rect = Rect::from_min_size(
+            egui::pos2(rect.right() - 24.0, rect.bottom() - 20.0),
+            Vec2::new(20.0, 16.0),
+        );
         let pin = ui.allocate_rect(pin_rect, Sense::click());
         pin.widget_info(|| {
             egui::WidgetInfo::labeled(

@@ -489,6 +489,17 @@ pub fn grid_layout(area: Vec2, n: usize, gap: f32) -> (usize, Vec2) {
     best
 }
 
+/// Where `ind` came from, as its window says it: its lineage, or for one
+/// brought back by hand where from ("from Explore (...)", "back from
+/// generation 12 (#431)").
+fn provenance(session: &crate::session::Session, ind: &crate::genotype::Individual) -> String {
+    match (session.origin(ind.id), ind.parents.as_slice()) {
+        (Some(o), [old]) => format!("{o} (#{old})"),
+        (Some(o), _) => o.to_owned(),
+        (None, parents) => lineage(parents),
+    }
+}
+
 /// Where an individual came from, as the window says it: "random",
 /// "asexual from #4", "from #4 × #7".
 fn lineage(parents: &[u64]) -> String {

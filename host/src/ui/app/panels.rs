@@ -394,6 +394,9 @@ impl CetApp {
         let history = self.session.state().map_or(&empty, |st| &st.history);
         fitness_plot(ui, history, GRAPH_HEIGHT);
 
+        // Near the top: what the animator keeps is always in sight.
+        self.favourites_panel(ui, &species);
+
         ui.separator();
         ui.heading("Creator");
         ui.label(
@@ -551,7 +554,6 @@ impl CetApp {
                 self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
             }
         });
-        self.favourites_panel(ui, &species);
         self.history_panel(ui, &species);
     }
 
