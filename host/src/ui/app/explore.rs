@@ -65,6 +65,13 @@ impl CetApp {
             lo = lo.min(e.score);
             hi = hi.max(e.score);
         }
+        // The scale starts at the 5th percentile: a few very poor elites
+        // would otherwise paint every other cell the same red.
+        let mut scores: Vec<f32> = best.iter().flatten().map(|(s, _)| *s).collect();
+        scores.sort_by(f32::total_cmp);
+        if let Some(&p5) = scores.get(scores.len() / 20) {
+            lo = p5.min(hi);
+        }
         // The map on the left, the hovered elite and the graphs on the right.
         let panel = (ui.available_width() * 0.36).clamp(180.0, 360.0);
         let side = (ui.available_width() - panel - 12.0)
@@ -94,12 +101,15 @@ impl CetApp {
                         } else {
                             1.0
                         };
-                        let color = Color32::from_rgb(
-                            (40.0 + 215.0 * t) as u8,
-                            (60.0 + 120.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
-                            (200.0 * (1.0 - t)) as u8,
-                        );
-                        painter.rect_filled(r, 1.0, color);
+                        painter.rect_filled(r, 1.0, score_color(t));
+                        if t >= BEST_SHARE {
+                            painter.rect_stroke(
+                                r,
+                                1.0,
+                                Stroke::new(1.5, super::grid::BEST_COLOR),
+                                egui::StrokeKind::Inside,
+                            );
+                        }
                         if response.hovered() && response.hover_pos().is_some_and(|p| r.contains(p))
                         {
                             painter.rect_stroke(
@@ -136,11 +146,13 @@ impl CetApp {
                 explore_plot(ui, &progress, panel);
             });
         });
+        score_legend(ui, lo, hi, side.min(320.0));
         ui.weak(format!(
-            "{} across, {} up; colour: score, blue (low) to red (high); hover a cell to see its \
-             best elite run",
+            "{} across, {} up; colour: the cell's best score; gold outline: within {:.0}% of \
+             the best; hover a cell to see its best elite run",
             labels.get(ax).copied().unwrap_or("-"),
-            labels.get(ay).copied().unwrap_or("-")
+            labels.get(ay).copied().unwrap_or("-"),
+            100.0 * (1.0 - BEST_SHARE)
         ));
         if let Some(id) = picked {
             // Nothing is replaced unasked: the elite waits to be placed
@@ -148,6 +160,54 @@ impl CetApp {
             self.placing = self.session.incoming_elite(id);
         }
     }
+}
+
+/// Cells scoring at least this share of the way from the lowest to the
+/// best are outlined as among the best.
+const BEST_SHARE: f32 = 0.95;
+
+/// The map's colour for a score `t` of the way from the lowest (0, blue)
+/// to the best (1, red).
+fn score_color(t: f32) -> Color32 {
+    let t = t.clamp(0.0, 1.0);
+    Color32::from_rgb(
+        (40.0 + 215.0 * t) as u8,
+        (60.0 + 120.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+        (200.0 * (1.0 - t)) as u8,
+    )
+}
+
+/// The colour scale under the map: the gradient from the lowest score to
+/// the best, with both written at its ends and the best band outlined.
+fn score_legend(ui: &mut egui::Ui, lo: f32, hi: f32, width: f32) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return;
+    }
+    ui.horizontal(|ui| {
+        ui.label(egui::RichText::new(format!("{lo:.3} or less")).small());
+        let (rect, _) = ui.allocate_exact_size(Vec2::new(width, 12.0), Sense::hover());
+        let painter = ui.painter_at(rect);
+        let steps = 48;
+        for k in 0..steps {
+            let t = k as f32 / (steps - 1) as f32;
+            let x0 = rect.left() + rect.width() * k as f32 / steps as f32;
+            let x1 = rect.left() + rect.width() * (k + 1) as f32 / steps as f32;
+            let band =
+                Rect::from_min_max(egui::pos2(x0, rect.top()), egui::pos2(x1, rect.bottom()));
+            painter.rect_filled(band, 0.0, score_color(t));
+        }
+        let best = Rect::from_min_max(
+            egui::pos2(rect.left() + rect.width() * BEST_SHARE, rect.top()),
+            rect.max,
+        );
+        painter.rect_stroke(
+            best,
+            0.0,
+            Stroke::new(1.5, super::grid::BEST_COLOR),
+            egui::StrokeKind::Inside,
+        );
+        ui.label(egui::RichText::new(format!("{hi:.3} best")).small());
+    });
 }
 
 /// The genes of elite `id` of the running exploration, if any.

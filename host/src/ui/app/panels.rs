@@ -398,7 +398,10 @@ impl CetApp {
         self.favourites_panel(ui, &species);
 
         ui.separator();
-        ui.heading("Creator");
+        // Sections fold away, so the panel fits a 1280x800 screen.
+        egui::CollapsingHeader::new(RichText::new("Creator").heading())
+            .default_open(true)
+            .show(ui, |ui| {
         ui.label(
             RichText::new(
                 "Hold the mouse in a window to raise its fitness; drag its thermometer to set it.",
@@ -542,19 +545,25 @@ impl CetApp {
             );
         }
 
+            });
+
         ui.separator();
-        ui.heading("Files");
-        ui.horizontal(|ui| {
-            let name = format!("{}.toml", species.id());
-            let folder = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-            if ui.button("Save population…").clicked() {
-                self.dialog = Some(FileDialog::new(Purpose::Save, folder.clone(), name.clone()));
-            }
-            if ui.button("Load population…").clicked() {
-                self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
-            }
-        });
-        self.history_panel(ui, &species);
+        egui::CollapsingHeader::new(RichText::new("Files").heading())
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    let name = format!("{}.toml", species.id());
+                    let folder = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+                    if ui.button("Save population…").clicked() {
+                        self.dialog =
+                            Some(FileDialog::new(Purpose::Save, folder.clone(), name.clone()));
+                    }
+                    if ui.button("Load population…").clicked() {
+                        self.dialog = Some(FileDialog::new(Purpose::Load, folder, name));
+                    }
+                });
+                self.history_panel(ui, &species);
+            });
     }
 
     /// The favourites shelf of the shown species: each pinned individual

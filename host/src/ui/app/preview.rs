@@ -152,6 +152,9 @@ pub(super) fn live_preview(
             *slot = Some(Preview::new(species, id, &genes, seed, label));
         }
     }
+    // As wide as what is above it (a tooltip's label), so the picture
+    // fills its tooltip or frame rather than half of it.
+    let side = side.max(ui.min_rect().width());
     let (rect, _) = ui.allocate_exact_size(Vec2::splat(side), Sense::hover());
     let painter = ui.painter_at(rect);
     let Some(preview) = slot else {
