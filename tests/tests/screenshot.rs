@@ -206,12 +206,13 @@ fn an_exported_picture_looks_like_the_window() {
         let exported = image::open(&out).unwrap().to_rgb8();
         assert_eq!(exported.dimensions(), (w, h));
         // Leave out the window's own marks over the picture: the id tag and
-        // the genes button along the top, the border at the edges.
+        // the genes button along the top, the pin and the best badge along
+        // the bottom, the border (gold on the best) at the edges.
         let (mut diff, mut n) = (0u64, 0u64);
         let (mut ink_window, mut ink_export, mut ink_both) = (0u32, 0u32, 0u32);
         let backdrop = exported.get_pixel(w / 2, h - 6).0;
         let inked = |p: [u8; 3]| p.iter().zip(backdrop).any(|(a, b)| a.abs_diff(b) > 40);
-        for y in 24..h - 4 {
+        for y in 24..h - 24 {
             for x in 4..w - 4 {
                 let a = window.get_pixel(x0 + x, y0 + y).0;
                 let b = exported.get_pixel(x, y).0;
