@@ -572,8 +572,33 @@ fn export_from_a_genome_window_writes_the_individual_as_a_gif() {
         .read_info(std::fs::File::open(&file).unwrap())
         .unwrap();
     assert_eq!((decoder.width(), decoder.height()), (480, 360));
-    let frames = decoder.into_iter().count();
-    assert_eq!(frames, 125, "5 s at 25 fps");
+    let delays: Vec<u16> = decoder.into_iter().map(|f| f.unwrap().delay).collect();
+    assert_eq!(delays.len(), 125, "5 s at 25 fps");
+    assert!(delays.iter().all(|d| *d == 4), "evenly timed: {delays:?}");
+    // The next export starts in the folder this one went to.
+    h.get_by_label("Export…").click();
+    h.run_steps(2);
+    let folder = dir.path().display().to_string();
+    assert!(
+        h.query_by_label(&folder).is_some(),
+        "the dialog starts in {folder}"
+    );
+}
+
+#[test]
+fn a_genome_window_opens_beside_its_individual_not_over_it() {
+    let (mut h, _dir) = harness();
+    for i in [0usize, 2, 11] {
+        let id = h.state().session.population().unwrap().individuals[i].id;
+        h.get_all_by_label("genes").nth(i).unwrap().click();
+        h.run_steps(3);
+        let cell = h.get_by_label(&format!("individual {i}")).rect();
+        let window = h.get_by_label(&format!("Genome of #{id}")).rect();
+        let apart = window.left() >= cell.right() || window.right() <= cell.left();
+        assert!(apart, "window {i} at {cell:?}, its genome at {window:?}");
+        h.get_all_by_label("genes").nth(i).unwrap().click();
+        h.run_steps(2);
+    }
 }
 
 #[test]

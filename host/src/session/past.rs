@@ -7,7 +7,9 @@ use super::scoring::Weighting;
 use crate::genotype::Population;
 
 /// How many earlier generations of each species the History panel keeps
-/// besides those that hold the user's work or a pin (see [`Past`]).
+/// besides those that hold the user's work (ratings, hand edits, a
+/// generation bred by hand) or a pinned individual: past it, the clock's
+/// and Background's are thinned, every 2^k-th and the latest kept.
 pub const HISTORY_DEPTH: usize = 200;
 
 /// At most this many earlier generations of one species are written per

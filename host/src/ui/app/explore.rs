@@ -119,7 +119,7 @@ impl CetApp {
                                 egui::StrokeKind::Inside,
                             );
                             response.clone().on_hover_text(format!(
-                                "elite {id}: score {score:.4}\nclick to add it to the population"
+                                "elite {id}: score {score:.4}\nclick to bring it into the population (you pick its window)"
                             ));
                             hovered = Some(id);
                             if response.clicked() {
