@@ -242,6 +242,7 @@ impl Session {
             genes: elite.individual.genes.clone(),
             seed: elite.individual.seed,
             id,
+            parents: Vec::new(),
             generation: elite.individual.generation,
             fitness: Some(elite.score),
             origin: format!("from Explore ({cell})"),

@@ -226,10 +226,7 @@ impl Session {
         let touched = state.user_fitness.iter().any(|r| *r > 0.0)
             || (run.population.individuals.iter()).any(|i| self.edited.contains(&i.id));
         let kept = super::past::Kept {
-            weighting: Some((
-                run.settings.weights.iter().map(|w| w.to_bits()).collect(),
-                run.settings.novelty_weight.to_bits(),
-            )),
+            weighting: Some(super::scoring::weighting_of(&run.settings)),
             protected: touched,
             number: None,
         };

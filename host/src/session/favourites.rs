@@ -46,9 +46,12 @@ pub struct Incoming {
     pub genes: Vec<f32>,
     /// The phenotype seed it replays with.
     pub seed: Option<u64>,
-    /// Its id where it comes from (it gets a fresh one, with this as its
-    /// parent).
+    /// Its id where it comes from (it gets a fresh one).
     pub id: u64,
+    /// The parents it comes back with: its old id when that id means
+    /// something in this population's lineage (History, a family tree, the
+    /// favourites), none for an explored elite (Explore counts its own).
+    pub parents: Vec<u64>,
     /// Its generation there.
     pub generation: u32,
     /// Its score there, if known.
@@ -147,6 +150,7 @@ impl Session {
             genes: f.genes.clone(),
             seed: f.seed,
             id: f.id,
+            parents: vec![f.id],
             generation: f.generation,
             fitness: f.fitness,
             origin: format!("a favourite from generation {}", f.generation),
@@ -163,6 +167,7 @@ impl Session {
             genes: ind.genes.clone(),
             seed: ind.seed,
             id: ind.id,
+            parents: vec![ind.id],
             generation: pop.generation,
             fitness: ind.fitness,
             origin: format!("back from generation {}", pop.generation),
@@ -177,6 +182,7 @@ impl Session {
             genes: ancestor.genes.clone(),
             seed: ancestor.seed,
             id: ancestor.id,
+            parents: vec![ancestor.id],
             generation: ancestor.generation,
             fitness: ancestor.fitness,
             origin: format!(
@@ -199,16 +205,11 @@ impl Session {
         {
             return None;
         }
-        let parents = if incoming.origin.starts_with("from Explore") {
-            Vec::new()
-        } else {
-            vec![incoming.id]
-        };
         let fresh = self.put(
             &incoming.species,
             incoming.action,
             incoming.genes.clone(),
-            parents,
+            incoming.parents.clone(),
             incoming.seed,
             place,
         )?;

@@ -28,31 +28,12 @@ impl Session {
         }))
     }
 
+    /// Rebuilds every window (a new generation, a switch of species) and
+    /// starts the clock of the generation shown.
     pub(super) fn rebuild_all(&mut self) {
-        let Some(species) = self.species().cloned() else {
-            self.live.clear();
-            return;
-        };
-        if self.quarantined() {
-            self.live.clear();
-            return;
-        }
-        // What the grid shows is what it replays: each individual keeps the
-        // seed it is first shown with, wherever it moves.
-        self.stamp_seeds();
-        // The old phenotypes go once the new ones are built, so that an
-        // isolated species keeps its process from generation to generation.
-        // A loaded file may hold more individuals than the interface shows.
-        let n = self
-            .population()
-            .map_or(0, Population::len)
-            .min(MAX_INTERFACE_POPULATION);
-        let live: Vec<Window> = (0..n).map(|i| self.build_live(&species, i)).collect();
-        let faults = live.iter().filter(|l| l.fault.is_some()).count();
-        self.live = live;
+        self.rebuild_changed(None);
         // A new generation starts where its clock does.
         self.pump.restart();
-        self.record_faults(faults);
         if let Some(state) = self.state_mut() {
             state.clock = 0.0;
         }

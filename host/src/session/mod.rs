@@ -128,6 +128,8 @@ pub struct Session {
     judging: Option<Judging>,
     /// What Undo brings back and what Redo does again.
     undo: UndoStack,
+    /// The undo stack's files as last saved, with the stack's revision.
+    undo_files: std::cell::RefCell<undo_saved::SavedSteps>,
     /// The shown generation being scored, if it is.
     scoring: Option<scoring::Scoring>,
     /// The last population scoring was started for (one try each).
@@ -201,6 +203,7 @@ impl Session {
             exploration: None,
             judging: None,
             undo: UndoStack::default(),
+            undo_files: Default::default(),
             scoring: None,
             scored_signature: None,
             scores: HashMap::new(),
@@ -305,6 +308,19 @@ impl Session {
     pub fn origin(&self, id: u64) -> Option<&str> {
         let species = self.species()?.id();
         self.origins.get(species)?.get(&id).map(String::as_str)
+    }
+
+    /// One error notice for files a restore left out of `what`: the first
+    /// problem, and how many more there were.
+    pub(super) fn notify_left_out(&mut self, problems: &[String], what: &str) {
+        let Some(first) = problems.first() else {
+            return;
+        };
+        let text = match problems.len() - 1 {
+            0 => format!("{first}: left out of {what}"),
+            more => format!("{first} (and {more} more): left out of {what}"),
+        };
+        self.notify(true, text);
     }
 
     /// Shows the user a notice (an error when `error`); the last 20 are

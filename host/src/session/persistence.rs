@@ -90,15 +90,7 @@ impl Session {
                 }
             }
             let (past, problems) = store.read_past(&id, manifest);
-            if let Some(p) = problems.first() {
-                let more = problems.len() - 1;
-                let text = if more > 0 {
-                    format!("{p} (and {more} more): left out of `{id}`'s history")
-                } else {
-                    format!("{p}: left out of `{id}`'s history")
-                };
-                self.notify(true, text);
-            }
+            self.notify_left_out(&problems, &format!("`{id}`'s history"));
             let next = past.last().map_or(0, |(last, _)| last.saturating_add(1));
             self.past.next.insert(id.clone(), next);
             // Every saved generation comes back with what protects it;

@@ -83,21 +83,23 @@ fn signature(species: &str, pop: &Population) -> u64 {
     pop.generation.hash(&mut h);
     for ind in &pop.individuals {
         ind.id.hash(&mut h);
-        for g in &ind.genes {
-            g.to_bits().hash(&mut h);
-        }
+        genes_hash(&ind.genes).hash(&mut h);
     }
     h.finish()
+}
+
+/// The weights `settings` score under.
+pub(super) fn weighting_of(settings: &crate::engine::Settings) -> Weighting {
+    (
+        settings.weights.iter().map(|w| w.to_bits()).collect(),
+        settings.novelty_weight.to_bits(),
+    )
 }
 
 impl Session {
     /// The weights the shown species' scores are computed under now.
     pub(super) fn weighting(&self) -> Option<Weighting> {
-        let s = &self.state()?.settings;
-        Some((
-            s.weights.iter().map(|w| w.to_bits()).collect(),
-            s.novelty_weight.to_bits(),
-        ))
+        Some(weighting_of(&self.state()?.settings))
     }
 
     /// Collects a finished scoring and starts the next one when the shown
@@ -387,6 +389,7 @@ impl Session {
                     genes: ind.genes.clone(),
                     seed: ind.seed,
                     id: ind.id,
+                    parents: vec![ind.id],
                     generation,
                     fitness: Some(fitness),
                     origin: format!("the best so far, from generation {generation}"),

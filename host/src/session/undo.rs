@@ -27,6 +27,9 @@ pub(super) struct Checkpoint {
 pub(super) struct UndoStack {
     undo: Vec<Checkpoint>,
     redo: Vec<Checkpoint>,
+    /// Counts changes to either stack, so that saving can tell when its
+    /// files are still current.
+    revision: u64,
 }
 
 impl UndoStack {
@@ -44,6 +47,7 @@ impl UndoStack {
     /// A new action: `checkpoint` is what it changes, and what was undone
     /// can no longer be redone. At most [`UNDO_DEPTH`] are kept.
     pub(super) fn push(&mut self, checkpoint: Checkpoint) {
+        self.revision += 1;
         self.undo.push(checkpoint);
         if self.undo.len() > UNDO_DEPTH {
             self.undo.remove(0);
@@ -53,6 +57,7 @@ impl UndoStack {
 
     /// What Undo (`back`) or Redo would restore, taken off its stack.
     pub(super) fn take(&mut self, back: bool) -> Option<Checkpoint> {
+        self.revision += 1;
         if back {
             self.undo.pop()
         } else {
@@ -63,11 +68,17 @@ impl UndoStack {
     /// After [`Self::take`]: `now`, the state it replaces, goes on the
     /// other stack, so that the step can be travelled again.
     pub(super) fn keep(&mut self, back: bool, now: Checkpoint) {
+        self.revision += 1;
         if back {
             self.redo.push(now);
         } else {
             self.undo.push(now);
         }
+    }
+
+    /// Changes so far to either stack.
+    pub(super) fn revision(&self) -> u64 {
+        self.revision
     }
 
     /// The steps Undo and Redo would take, each oldest first.
@@ -77,6 +88,7 @@ impl UndoStack {
 
     /// Replaces both stacks (a saved session's, oldest first).
     pub(super) fn restore(&mut self, undo: Vec<Checkpoint>, redo: Vec<Checkpoint>) {
+        self.revision += 1;
         self.undo = undo;
         self.redo = redo;
     }

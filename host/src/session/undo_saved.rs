@@ -24,6 +24,10 @@ use super::{
 };
 use crate::genotype::Population;
 
+/// The undo stack's files as last saved (name and text each), with the
+/// stack's revision then.
+pub(super) type SavedSteps = Option<(u64, Vec<(String, String)>)>;
+
 /// How many steps of Undo (and of Redo) are saved with the session.
 pub const SAVED_UNDO_STEPS: usize = 20;
 
@@ -71,6 +75,15 @@ impl Session {
     /// Adds the undo stack's files to `snapshot`, and marks the step files
     /// no longer in it for removal.
     pub(super) fn snapshot_undo(&self, snapshot: &mut Snapshot) {
+        // Unchanged since the last save: the same files, without writing
+        // every step's population out again (saving runs every 2 s).
+        if let Some((revision, files)) = &*self.undo_files.borrow() {
+            if *revision == self.undo.revision() {
+                snapshot.extend(files.iter().map(|(n, t)| (n.clone(), Some(t.clone()))));
+                return;
+            }
+        }
+        let mut files = Vec::new();
         let (undo, redo) = self.undo.steps();
         let mut index = UndoIndex::default();
         let mut current = Vec::new();
@@ -85,7 +98,7 @@ impl Session {
                 let name = format!("undo-{:016x}.toml", h.finish());
                 names.push(name.clone());
                 current.push(name.clone());
-                snapshot.insert(name, Some(text));
+                files.push((name, text));
             }
         }
         if let Some(store) = &self.store {
@@ -102,8 +115,10 @@ impl Session {
             }
         }
         if let Ok(text) = toml::to_string(&index) {
-            snapshot.insert("undo.toml".to_owned(), Some(text));
+            files.push(("undo.toml".to_owned(), text));
         }
+        snapshot.extend(files.iter().map(|(n, t)| (n.clone(), Some(t.clone()))));
+        *self.undo_files.borrow_mut() = Some((self.undo.revision(), files));
     }
 
     fn step_text(&self, c: &Checkpoint) -> Option<String> {
@@ -153,15 +168,7 @@ impl Session {
         };
         let undo = read(&index.undo, self);
         let redo = read(&index.redo, self);
-        if let Some(p) = problems.first() {
-            let more = problems.len() - 1;
-            let text = if more > 0 {
-                format!("{p} (and {more} more): left out of Undo")
-            } else {
-                format!("{p}: left out of Undo")
-            };
-            self.notify(true, text);
-        }
+        self.notify_left_out(&problems, "Undo");
         self.undo.restore(undo, redo);
     }
 

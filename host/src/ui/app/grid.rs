@@ -145,15 +145,16 @@ impl CetApp {
     pub fn order(&self, n: usize) -> Vec<usize> {
         let mut order: Vec<usize> = (0..n).collect();
         if self.sort_by_fitness {
-            let session = &self.session;
-            let score = |i: usize| {
-                session
-                    .score(i)
-                    .filter(|f| f.is_finite())
-                    .unwrap_or(f32::NEG_INFINITY)
-            };
+            // Each score once (it hashes the genes), not once per comparison.
+            let scores: Vec<f32> = (0..n)
+                .map(|i| {
+                    (self.session.score(i))
+                        .filter(|f| f.is_finite())
+                        .unwrap_or(f32::NEG_INFINITY)
+                })
+                .collect();
             // Stable: equal scores keep their order.
-            order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
+            order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
         }
         order
     }

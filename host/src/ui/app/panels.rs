@@ -592,23 +592,8 @@ impl CetApp {
                     None => format!("#{}", ind.id),
                 };
                 let r = ui.small_button(text).on_hover_ui(|ui| {
-                    ui.label(format!(
-                        "#{} · generation {} · {}",
-                        ind.id,
-                        ind.generation,
-                        lineage(&ind.parents)
-                    ));
                     let label = format!("favourite #{}", ind.id);
-                    let hovered = Some(super::preview::Hovered::of(session, ind));
-                    super::preview::live_preview(
-                        ui,
-                        slot,
-                        limits,
-                        species,
-                        hovered,
-                        160.0,
-                        Some(label),
-                    );
+                    individual_tooltip(ui, session, slot, limits, species, ind, label);
                 });
                 if r.clicked() {
                     clicked = Some(ind.id);
@@ -670,23 +655,8 @@ impl CetApp {
                     None => format!("#{}", ind.id),
                 };
                 let r = ui.small_button(text).on_hover_ui(|ui| {
-                    ui.label(format!(
-                        "#{} · generation {} · {}",
-                        ind.id,
-                        ind.generation,
-                        lineage(&ind.parents)
-                    ));
                     let label = format!("#{} of generation {}", ind.id, ind.generation);
-                    let hovered = Some(super::preview::Hovered::of(session, ind));
-                    super::preview::live_preview(
-                        ui,
-                        slot,
-                        limits,
-                        species,
-                        hovered,
-                        160.0,
-                        Some(label),
-                    );
+                    individual_tooltip(ui, session, slot, limits, species, ind, label);
                 });
                 if r.clicked() {
                     clicked = Some(k);
@@ -718,6 +688,28 @@ impl CetApp {
             fitness_plot(ui, &state.history, height);
         }
     }
+}
+
+/// A History or Favourites button's tooltip: the individual's generation
+/// and lineage, and the individual running live under it (`slot` keeps
+/// it between frames), labelled `label`.
+fn individual_tooltip(
+    ui: &mut egui::Ui,
+    session: &Session,
+    slot: &mut Option<super::preview::Preview>,
+    limits: &DrawLimits,
+    species: &crate::plugin::Species,
+    ind: &crate::genotype::Individual,
+    label: String,
+) {
+    ui.label(format!(
+        "#{} · generation {} · {}",
+        ind.id,
+        ind.generation,
+        lineage(&ind.parents)
+    ));
+    let hovered = Some(super::preview::Hovered::of(session, ind));
+    super::preview::live_preview(ui, slot, limits, species, hovered, 160.0, Some(label));
 }
 
 pub(super) fn fitness_plot(ui: &mut egui::Ui, history: &[crate::engine::Stats], height: f32) {
