@@ -37,6 +37,7 @@ pub mod evaluation;
 pub mod fault;
 pub mod fitness;
 pub mod frames;
+pub mod jail;
 pub mod loader;
 pub mod output;
 pub mod parent;

@@ -7,9 +7,14 @@
 //! costs an atomic store, so evaluations need no message each to be
 //! watched.
 //!
+//! It is also where the jail's `SIGSYS` handler records a system call it
+//! caught ([`crate::jail::calls`]), so that `cet` can name it.
+//!
 //! Layout, in `u64` words: 0, the stage's phenotype handle + 1 (0: none);
-//! 1, its call (an index into the caller's list + 1); from 2 on, one word
-//! per evaluation thread, the job index + 1 (0: idle).
+//! 1, its call (an index into the caller's list + 1); 2, the last call the
+//! jail refused + 1; 3, how many it refused; 4, the call it stopped the
+//! process on + 1; from 5 on, one word per evaluation thread, the job
+//! index + 1 (0: idle).
 
 use std::{
     io::Write,
@@ -22,7 +27,9 @@ use memmap2::MmapMut;
 /// Evaluation threads the file has a word for; more share the last.
 pub const SLOTS: usize = 64;
 
-const WORDS: usize = 2 + SLOTS;
+const JAIL: usize = 2;
+const FIRST_SLOT: usize = 5;
+const WORDS: usize = FIRST_SLOT + SLOTS;
 
 /// A mapped progress file.
 pub struct Progress {
@@ -101,15 +108,41 @@ impl Progress {
     /// nothing).
     pub fn set_job(&self, slot: usize, job: Option<usize>) {
         let v = job.map_or(0, |j| j as u64 + 1);
-        self.word(2 + slot.min(SLOTS - 1))
+        self.word(FIRST_SLOT + slot.min(SLOTS - 1))
             .store(v, Ordering::Relaxed);
+    }
+
+    /// Records that the jail refused system call `call` (from its `SIGSYS`
+    /// handler: atomic stores only).
+    pub fn record_refused(&self, call: i64) {
+        self.word(JAIL).store(call as u64 + 1, Ordering::Relaxed);
+        self.word(JAIL + 1).fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Records that the jail stopped the process on system call `call`.
+    pub fn record_stopped(&self, call: i64) {
+        self.word(JAIL + 2)
+            .store(call as u64 + 1, Ordering::Relaxed);
+    }
+
+    /// How many calls the jail refused so far, and the last one.
+    pub fn refused(&self) -> (u64, Option<i64>) {
+        let last = self.word(JAIL).load(Ordering::Relaxed);
+        let count = self.word(JAIL + 1).load(Ordering::Relaxed);
+        (count, last.checked_sub(1).map(|c| c as i64))
+    }
+
+    /// The call the jail stopped the process on, if it did.
+    pub fn stopped(&self) -> Option<i64> {
+        let w = self.word(JAIL + 2).load(Ordering::Relaxed);
+        w.checked_sub(1).map(|c| c as i64)
     }
 
     /// Each evaluation thread's word (the job + 1, 0 for idle), for the
     /// first `threads` threads.
     pub fn job_words(&self, threads: usize) -> Vec<u64> {
         (0..threads.clamp(1, SLOTS))
-            .map(|k| self.word(2 + k).load(Ordering::Relaxed))
+            .map(|k| self.word(FIRST_SLOT + k).load(Ordering::Relaxed))
             .collect()
     }
 }
@@ -133,5 +166,18 @@ mod tests {
         child.set_call(None, 0);
         assert_eq!(parent.job_words(2), vec![0, 0]);
         assert_eq!(parent.call(), None);
+        assert_eq!((parent.refused(), parent.stopped()), ((0, None), None));
+        child.record_refused(41);
+        child.record_refused(53);
+        child.record_stopped(59);
+        assert_eq!(
+            (parent.refused(), parent.stopped()),
+            ((2, Some(53)), Some(59))
+        );
+        assert_eq!(
+            parent.job_words(2),
+            vec![0, 0],
+            "the jail's words are apart"
+        );
     }
 }

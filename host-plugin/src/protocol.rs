@@ -120,12 +120,27 @@ pub struct Attachments {
     pub files: Vec<PathBuf>,
     /// Their settings: (plugin id, setting id, value).
     pub settings: Vec<(String, String, String)>,
+    /// The species' data folder, when it declares one and it exists
+    /// ([`phenotype_api::Capabilities::DATA_FOLDER`]): the child may read
+    /// it and is told where it is.
+    pub data: Option<PathBuf>,
 }
 
 impl Attachments {
+    /// Only the data folder of the species in `file` with `manifest`.
+    pub fn data_of(file: &std::path::Path, manifest: &phenotype_api::Manifest) -> Self {
+        Self {
+            data: crate::jail::data_folder(file, manifest),
+            ..Self::default()
+        }
+    }
+
     /// What `species` has attached.
     pub fn of(species: &crate::Species) -> Self {
-        let mut a = Self::default();
+        let mut a = match species.origin() {
+            crate::Origin::File(file) => Self::data_of(file, species.manifest()),
+            _ => Self::default(),
+        };
         for attached in species.fitness_plugins() {
             a.files.push(attached.plugin.origin().clone());
             for (id, value) in &attached.settings {

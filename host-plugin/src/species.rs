@@ -136,7 +136,11 @@ impl Species {
         let probed = manifest.clone();
         let (manifest, more) = degrade_unknown(manifest);
         notes.extend(more);
-        let sandbox = Arc::new(Sandbox::scaled(isolation, file, Attachments::default()));
+        let sandbox = Arc::new(Sandbox::scaled(
+            isolation,
+            file,
+            Attachments::data_of(file, &manifest),
+        ));
         Ok(Self {
             own_terms: manifest.fitness.len(),
             manifest,

@@ -210,6 +210,7 @@
 #![deny(missing_docs)]
 
 pub mod abi;
+mod data;
 mod draw;
 pub mod fitness;
 mod gesture;
@@ -221,6 +222,7 @@ mod skeleton;
 mod slots;
 pub mod testing;
 
+pub use data::{data_folder, DATA_FOLDER_VAR};
 pub use draw::{DrawCommand, DrawList, Plane, Point3, Rgba, Shape, Space};
 pub use fitness::{
     Context, Ending, FitnessManifest, Needs, Observation, Setting, SettingInfo, PICTURE_RATE,

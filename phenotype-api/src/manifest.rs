@@ -609,6 +609,13 @@ impl Capabilities {
     /// The phenotype reports behaviour descriptors (`Phenotype::descriptor`,
     /// declared with [`Manifest::descriptor`]) for quality-diversity search.
     pub const DESCRIPTORS: Self = Self(4);
+    /// The species reads files shipped beside its plugin file, in a folder
+    /// named after it: `libmy_species.data/` beside `libmy_species.so`.
+    /// Plugins run jailed, able to read little more than their own file;
+    /// with this flag the host also lets the species read (never write)
+    /// that folder, and [`crate::data_folder`] says where it is. An older
+    /// host ignores the flag.
+    pub const DATA_FOLDER: Self = Self(8);
 
     /// Whether every flag of `other` is set.
     pub fn contains(self, other: Self) -> bool {

@@ -370,7 +370,30 @@ pub fn build_faulty_fitness(name: &str, fault: &str) -> PathBuf {
     )
 }
 
+/// Builds `tests/fixtures/jailbreak/lib.rs` (a species whose one gene picks
+/// a way out of its jail, see the file) with `TARGETS = targets` and
+/// returns the library's path (named `libfaulty_<name>`).
+pub fn build_jailbreak_plugin(name: &str, targets: &str) -> PathBuf {
+    build_fixture_with(
+        name,
+        "tests/fixtures/jailbreak/lib.rs",
+        ("TARGETS", targets),
+        ApiChange::None,
+    )
+}
+
 fn build_fixture(name: &str, source: &str, fault: &str, api: ApiChange) -> PathBuf {
+    build_fixture_with(name, source, ("FAULT", fault), api)
+}
+
+/// Builds the fixture `source` with its `const NAME: &str = "none";` set to
+/// `value`, against phenotype-api altered by `api`.
+fn build_fixture_with(
+    name: &str,
+    source: &str,
+    (constant, value): (&str, &str),
+    api: ApiChange,
+) -> PathBuf {
     let target = artifacts().dir.parent().expect("target/").join("fixtures");
     let root = target.join(name);
     let crate_dir = root.join("plugin");
@@ -389,8 +412,8 @@ fn build_fixture(name: &str, source: &str, fault: &str, api: ApiChange) -> PathB
     .expect("write plugin manifest");
     let src = fs::read_to_string(workspace_root().join(source)).expect("fixture");
     let src = src.replace(
-        "const FAULT: &str = \"none\";",
-        &format!("const FAULT: &str = {fault:?};"),
+        &format!("const {constant}: &str = \"none\";"),
+        &format!("const {constant}: &str = {value:?};"),
     );
     fs::write(crate_dir.join("src/lib.rs"), src).expect("write plugin source");
     let built = build_scratch(&crate_dir, name).join(library_file_name(&package));

@@ -19,6 +19,7 @@ fn isolate() {
         binary: artifacts().cet.clone(),
         memory_limit_mb: cet::plugin::parent::DEFAULT_MEMORY_LIMIT_MB,
         display_deadline: DEADLINE,
+        jail: true,
     });
 }
 

@@ -4,9 +4,10 @@
 //! story): it answers a probe with the manifest, evaluates batches of
 //! [`crate::Job`]s, and holds the window's phenotypes ([`shown`]).
 //!
-//! It runs with a memory limit, dies with its parent, and writes its
-//! protocol to the original standard output while whatever the plugin
-//! prints goes to standard error.
+//! It enters its jail ([`crate::jail`]) first, while it has one thread and
+//! before the plugin's library is opened; it runs with a memory limit, dies
+//! with its parent, and writes its protocol to the original standard output
+//! while whatever the plugin prints goes to standard error.
 
 pub mod shown;
 
@@ -28,17 +29,40 @@ use crate::{
 /// process exit code.
 ///
 /// `progress`, when given, is the file through which the child tells which
-/// phenotype it is calling (see [`crate::parent::stage`]).
+/// phenotype it is calling (see [`crate::parent::stage`]) and its jail
+/// records the calls it caught; `jail` is what it is jailed to.
 pub fn serve(
     file: &Path,
     probe: bool,
     memory_limit_mb: u64,
     attachments: &Attachments,
     progress: Option<&Path>,
+    jail: &crate::jail::Plan,
 ) -> i32 {
     limit_memory(memory_limit_mb);
-    die_with_parent();
     let mut out = protocol_output();
+    // Opened before the jail, which may not allow its folder; kept for the
+    // life of the process, since the jail's signal handler writes to it.
+    let progress: Option<&'static crate::progress::Progress> = progress
+        .and_then(crate::progress::Progress::open)
+        .map(|p| &*Box::leak(Box::new(p)));
+    #[cfg(all(
+        target_os = "linux",
+        any(target_arch = "x86_64", target_arch = "aarch64")
+    ))]
+    if let Some(p) = progress {
+        crate::jail::calls::report_to(p);
+    }
+    // Still one thread: the jail covers every thread started from here on.
+    if let Err(why) = crate::jail::enter(jail) {
+        let reply = Reply::LoadFailed {
+            kind: format!("{:?}", LoadErrorKind::Crashed),
+            reason: format!("{why}; the plugin was not loaded"),
+        };
+        let _ = send(&mut out, &reply);
+        return 1;
+    }
+    die_with_parent();
     let load_failed = |out: &mut Box<dyn Write + Send>, e: LoadError| {
         let reply = Reply::LoadFailed {
             kind: format!("{:?}", e.kind),
@@ -100,8 +124,7 @@ pub fn serve(
     let mut stdin = BufReader::new(std::io::stdin().lock());
     // Built once per thread count, not once per request.
     let mut pools: Vec<(usize, rayon::ThreadPool)> = Vec::new();
-    let progress = progress.and_then(crate::progress::Progress::open);
-    let mut shown = shown::Shown::new(&species, progress.as_ref());
+    let mut shown = shown::Shown::new(&species, progress);
     loop {
         let bytes = match crate::wire::read_bytes(&mut stdin) {
             Ok(Some(bytes)) => bytes,
@@ -144,7 +167,7 @@ pub fn serve(
                 .enumerate()
                 .map(|(i, job)| {
                     let slot = rayon::current_thread_index().unwrap_or(0);
-                    if let Some(p) = &progress {
+                    if let Some(p) = progress {
                         p.set_job(slot, Some(i));
                     }
                     let result = crate::evaluate(
@@ -155,7 +178,7 @@ pub fn serve(
                         job.gesture.as_ref(),
                     )
                     .map_err(|f| WireFault::from(&f));
-                    if let Some(p) = &progress {
+                    if let Some(p) = progress {
                         p.set_job(slot, None);
                     }
                     result

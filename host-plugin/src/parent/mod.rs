@@ -47,7 +47,10 @@ use std::{
     time::{Duration, Instant},
 };
 
-use crate::protocol::{Attachments, Reply, Request};
+use crate::{
+    progress::Progress,
+    protocol::{Attachments, Reply, Request},
+};
 
 /// How long a plugin may take to load and declare its manifest.
 pub const LOAD_DEADLINE: Duration = Duration::from_secs(10);
@@ -67,6 +70,26 @@ pub struct Isolation {
     pub memory_limit_mb: u64,
     /// How long a stage (the window's phenotypes) may take per message.
     pub display_deadline: Duration,
+    /// Whether children are jailed ([`crate::jail`]); `--no-jail` turns it
+    /// off. The layers this kernel lacks are off regardless.
+    pub jail: bool,
+}
+
+impl Isolation {
+    /// The layers of the jail each child enters.
+    pub fn jail_layers(&self) -> crate::jail::Layers {
+        if self.jail {
+            crate::jail::support().layers()
+        } else {
+            crate::jail::Layers::default()
+        }
+    }
+
+    /// The one line saying how plugins are jailed here.
+    pub fn jail_summary(&self) -> String {
+        let off = (!self.jail).then_some("--no-jail was given");
+        crate::jail::support().summary(off)
+    }
 }
 
 static ISOLATION: OnceLock<Isolation> = OnceLock::new();
@@ -79,6 +102,7 @@ pub fn enable(binary: PathBuf, memory_limit_mb: u64) {
         binary,
         memory_limit_mb,
         display_deadline: stage::DISPLAY_DEADLINE,
+        jail: true,
     });
 }
 
@@ -100,6 +124,13 @@ pub fn describe_exit(status: ExitStatus) -> String {
     {
         use std::os::unix::process::ExitStatusExt;
         if let Some(signal) = status.signal() {
+            if signal == libc::SIGSYS {
+                // Not a crash: the jail ended it, on a call it could not
+                // record (the plugin had blocked the signal).
+                return "was stopped by the plugin jail (SIGSYS) for a system call plugins may \
+                        not make (a program, a process, or another process' memory or signals)"
+                    .to_owned();
+            }
             let name = match signal {
                 libc::SIGSEGV => "SIGSEGV (invalid memory access)",
                 libc::SIGABRT => {
@@ -141,6 +172,15 @@ pub(super) struct HostProcess {
     child: Child,
     stdin: ChildStdin,
     replies: mpsc::Receiver<Result<Vec<u8>, String>>,
+    /// Its progress file, also where its jail records the calls it caught.
+    progress: Progress,
+    /// How many refusals of its jail have been reported.
+    refusals_seen: u64,
+    /// The plugin file, to name it.
+    file: PathBuf,
+    /// Its private scratch folder (its `HOME` and `TMPDIR`), removed as it
+    /// drops, after the child is gone.
+    _scratch: Option<tempfile::TempDir>,
 }
 
 /// Why a host stopped answering.
@@ -165,25 +205,44 @@ impl Silence {
 }
 
 impl HostProcess {
-    /// Starts a host for `file`; `progress` as in [`serve`].
+    /// Starts a jailed host for `file` (see [`crate::jail`]) with a fresh
+    /// progress file.
     pub(super) fn start(
         isolation: &Isolation,
         file: &Path,
         probe: bool,
         attachments: &Attachments,
-        progress: Option<&Path>,
     ) -> std::io::Result<Self> {
+        let progress = Progress::create()?;
+        let layers = isolation.jail_layers();
+        let scratch = if layers.is_none() {
+            None
+        } else {
+            Some(tempfile::Builder::new().prefix("cet-scratch-").tempdir()?)
+        };
+        let plan = crate::jail::Plan {
+            layers,
+            read: readable(file, attachments),
+            scratch: scratch.as_ref().map(|s| s.path().to_path_buf()),
+        };
         let mut cmd = Command::new(&isolation.binary);
         cmd.arg(HOST_COMMAND)
             .arg(file)
             .arg("--memory-limit-mb")
             .arg(isolation.memory_limit_mb.to_string())
-            .args(attachments.args());
+            .args(attachments.args())
+            .args(plan.args())
+            .arg("--progress")
+            .arg(progress.path());
         if probe {
             cmd.arg("--probe");
         }
-        if let Some(progress) = progress {
-            cmd.arg("--progress").arg(progress);
+        if !layers.is_none() {
+            cmd.env_clear()
+                .envs(crate::jail::child_environment(plan.scratch.as_deref()));
+        }
+        if let Some(data) = &attachments.data {
+            cmd.env(phenotype_api::DATA_FOLDER_VAR, data);
         }
         let mut child = cmd
             .stdin(Stdio::piped())
@@ -218,12 +277,50 @@ impl HostProcess {
             child,
             stdin,
             replies,
+            progress,
+            refusals_seen: 0,
+            file: file.to_path_buf(),
+            _scratch: scratch,
         })
+    }
+
+    /// Its progress file.
+    pub(super) fn progress(&self) -> &Progress {
+        &self.progress
+    }
+
+    /// Kills and reaps the child (if it still runs); its progress file
+    /// stays readable.
+    pub(super) fn kill(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    /// How the child ended, in words: the call its jail stopped it on, if
+    /// that is how, else its exit status.
+    fn ending(&self, status: ExitStatus) -> String {
+        match self.progress.stopped() {
+            Some(call) => format!("{}; its process was stopped", crate::jail::tried(call)),
+            None => describe_exit(status),
+        }
+    }
+
+    /// Reports the calls its jail refused since last asked, once each.
+    fn report_refusals(&mut self) {
+        let (count, last) = self.progress.refused();
+        if count > self.refusals_seen {
+            self.refusals_seen = count;
+            if let Some(call) = last {
+                crate::jail::notices::refused(&self.file, call);
+            }
+        }
     }
 
     /// The next message, within `deadline`.
     pub(super) fn next(&mut self, deadline: Duration) -> Result<Reply, Silence> {
-        match self.replies.recv_timeout(deadline) {
+        let message = self.replies.recv_timeout(deadline);
+        self.report_refusals();
+        match message {
             Ok(Ok(bytes)) => crate::wire::decode(&bytes).map_err(Silence::Garbled),
             Ok(Err(problem)) => Err(Silence::Garbled(problem)),
             Err(mpsc::RecvTimeoutError::Timeout) => Err(Silence::TimedOut(deadline)),
@@ -232,7 +329,7 @@ impl HostProcess {
                 let until = Instant::now() + Duration::from_secs(2);
                 loop {
                     match self.child.try_wait() {
-                        Ok(Some(status)) => return Err(Silence::Ended(describe_exit(status))),
+                        Ok(Some(status)) => return Err(Silence::Ended(self.ending(status))),
                         Ok(None) if Instant::now() < until => {
                             thread::sleep(Duration::from_millis(10))
                         }
@@ -258,7 +355,7 @@ impl HostProcess {
 
     fn ended(&mut self) -> Silence {
         match self.child.wait() {
-            Ok(status) => Silence::Ended(describe_exit(status)),
+            Ok(status) => Silence::Ended(self.ending(status)),
             Err(e) => Silence::Ended(format!("ended ({e})")),
         }
     }
@@ -267,7 +364,23 @@ impl HostProcess {
 /// Dropping a host kills it: no child outlives what it was started for.
 impl Drop for HostProcess {
     fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        self.kill();
+        self.report_refusals();
     }
+}
+
+/// What a host for `file` may read besides the system's: the plugin files
+/// (the originals, which the noexec fallback maps) and the files
+/// the user named in the fitness plugins' settings, each file alone.
+fn readable(file: &Path, attachments: &Attachments) -> Vec<PathBuf> {
+    let mut read = vec![file.to_path_buf()];
+    read.extend(attachments.files.iter().cloned());
+    read.extend(attachments.data.iter().cloned());
+    for (_, _, value) in &attachments.settings {
+        let named = Path::new(value.trim());
+        if !value.trim().is_empty() && named.is_file() {
+            read.push(named.to_path_buf());
+        }
+    }
+    read
 }

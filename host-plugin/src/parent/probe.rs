@@ -116,7 +116,7 @@ pub fn probe(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
 }
 
 fn probe_now(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
-    let mut host = HostProcess::start(isolation, file, true, &Attachments::default(), None)
+    let mut host = HostProcess::start(isolation, file, true, &Attachments::default())
         .map_err(|e| crashed(file, format!("cannot start a process for it: {e}")))?;
     // The host is killed as it drops.
     handshake(&mut host, file)

@@ -20,7 +20,7 @@ pub struct Sandbox {
     isolation: Isolation,
     file: PathBuf,
     attachments: Attachments,
-    host: Mutex<Option<(HostProcess, crate::progress::Progress)>>,
+    host: Mutex<Option<HostProcess>>,
     /// `None`: 5 s plus twice the evaluation's simulated time.
     deadline: Option<Duration>,
 }
@@ -131,20 +131,13 @@ impl Sandbox {
         let mut guard = self.host.lock().unwrap_or_else(|e| e.into_inner());
         if guard.is_none() {
             let started = |why: String| (Silence::Ended(why), batch.to_vec());
-            let progress = crate::progress::Progress::create()
-                .map_err(|e| started(format!("could not start (no progress file: {e})")))?;
-            let mut host = HostProcess::start(
-                &self.isolation,
-                &self.file,
-                false,
-                &self.attachments,
-                Some(progress.path()),
-            )
-            .map_err(|e| started(format!("could not start ({e})")))?;
+            let mut host =
+                HostProcess::start(&self.isolation, &self.file, false, &self.attachments)
+                    .map_err(|e| started(format!("could not start ({e})")))?;
             handshake(&mut host, &self.file).map_err(|e| started(e.reason))?;
-            *guard = Some((host, progress));
+            *guard = Some(host);
         }
-        let Some((host, progress)) = guard.as_mut() else {
+        let Some(host) = guard.as_mut() else {
             return Err((Silence::Ended("did not start".into()), batch.to_vec()));
         };
         let request = Request::Evaluate {
@@ -173,7 +166,7 @@ impl Sandbox {
                 Ok(other) => break Err(Silence::Garbled(crate::protocol::brief(&other))),
                 Err(Silence::TimedOut(_)) => {
                     let now = Instant::now();
-                    let words = progress.job_words(threads);
+                    let words = host.progress().job_words(threads);
                     let mut hung = now.duration_since(changed) > deadline;
                     for (w, (held, since)) in words.into_iter().zip(watched.iter_mut()) {
                         if w != *held {
@@ -194,12 +187,12 @@ impl Sandbox {
             Err(silence) => {
                 // Killed (as it drops) and reaped first: then its progress
                 // file says which evaluations were in flight.
-                let (host, progress) = match guard.take() {
-                    Some(taken) => taken,
-                    None => return Err((silence, batch.to_vec())),
+                let Some(mut host) = guard.take() else {
+                    return Err((silence, batch.to_vec()));
                 };
-                drop(host);
-                let mut in_flight: Vec<usize> = progress
+                host.kill();
+                let mut in_flight: Vec<usize> = host
+                    .progress()
                     .job_words(threads)
                     .into_iter()
                     .filter_map(|w| batch.get(usize::try_from(w.checked_sub(1)?).ok()?))

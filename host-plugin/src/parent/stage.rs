@@ -19,7 +19,7 @@
 //! [`Drawing`] once it arrives and checks it like any plugin output.
 //!
 //! A fault: before each call into the plugin the child writes the handle it
-//! is about to call, and which call, into its [`Progress`] file. When the child crashes, exits or misses the deadline, the
+//! is about to call, and which call, into its [`Progress`](crate::progress::Progress) file. When the child crashes, exits or misses the deadline, the
 //! stage kills it, reads that file, and blames that phenotype alone: it
 //! becomes a [`Fault`] naming what happened ("crashed with SIGSEGV during
 //! step"). The next message starts a fresh child, which builds every other
@@ -41,7 +41,6 @@ use phenotype_api::{Gesture, Manifest};
 use super::{probe::handshake, HostProcess, Isolation, Silence};
 use crate::protocol::brief;
 use crate::{
-    progress::Progress,
     protocol::{
         Answer, Attachments, BuildOrder, Call, Reply, Request, StageReply, StageRequest, WireFault,
         PROGRESS_CALLS,
@@ -127,10 +126,9 @@ impl Book {
     }
 }
 
-/// A running child and the file it reports its progress through.
+/// A running child (with the file it reports its progress through).
 struct Running {
     process: HostProcess,
-    progress: Progress,
     /// Which child this is ([`Book::epoch`]).
     epoch: u64,
 }
@@ -217,14 +215,11 @@ impl Stage {
         if child.is_some() {
             return Ok(());
         }
-        let progress =
-            Progress::create().map_err(|e| start_fault(&format!("no progress file ({e})")))?;
         let mut process = HostProcess::start(
             &self.isolation,
             &self.file,
             false,
-            &Attachments::default(),
-            Some(progress.path()),
+            &Attachments::data_of(&self.file, &self.manifest),
         )
         .map_err(|e| start_fault(&e.to_string()))?;
         match handshake(&mut process, &self.file).map_err(|e| start_fault(&e.reason))? {
@@ -243,11 +238,7 @@ impl Stage {
             book.forgotten.clear();
             book.epoch
         };
-        *child = Some(Running {
-            process,
-            progress,
-            epoch,
-        });
+        *child = Some(Running { process, epoch });
         Ok(())
     }
 
@@ -287,12 +278,12 @@ impl Stage {
         // The deadline is per call into the plugin: the progress file says
         // when the child moves on to the next.
         let outcome = outcome.and_then(|()| {
-            let mut seen = running.progress.call();
+            let mut seen = running.process.progress().call();
             let mut since = std::time::Instant::now();
             loop {
                 match running.process.next(WATCH_EVERY) {
                     Err(Silence::TimedOut(_)) => {
-                        let now = running.progress.call();
+                        let now = running.process.progress().call();
                         if now != seen {
                             (seen, since) = (now, std::time::Instant::now());
                         } else if since.elapsed() > self.deadline {
@@ -506,12 +497,10 @@ impl Stage {
 /// Kills the child and returns the phenotype it was calling, if any, and
 /// which call. Use [`Stage::stop`], which also retires the child's epoch.
 fn kill_child(child: &mut Option<Running>) -> Option<Culprit> {
-    let Running {
-        process, progress, ..
-    } = child.take()?;
+    let Running { mut process, .. } = child.take()?;
     // Killed and reaped first: then the file says where it stopped.
-    drop(process);
-    let (handle, call) = progress.call()?;
+    process.kill();
+    let (handle, call) = process.progress().call()?;
     let call = call
         .checked_sub(1)
         .and_then(|k| PROGRESS_CALLS.get(usize::try_from(k).ok()?))

@@ -15,7 +15,7 @@ pub(super) fn check_plugin_isolated(
     path: &Path,
     seed: u64,
     deadline: Option<f32>,
-    forward: &[String],
+    plugins: &crate::plugin::PluginPath,
 ) -> Result<ExitCode, String> {
     use crate::plugin::parent::probe::Probed;
     use std::io::BufRead;
@@ -35,11 +35,45 @@ pub(super) fn check_plugin_isolated(
             Probed::Fitness(_) => 60.0,
         },
     };
-    let mut child = std::process::Command::new(&isolation.binary)
-        .args(forward)
+    // The checker loads the plugin (and, for a fitness plugin, the species)
+    // in its own process: jailed like every plugin host, to reading the
+    // plugin folders and writing a scratch folder. The folders are passed
+    // explicitly, since its environment is cleared.
+    let layers = isolation.jail_layers();
+    if layers != crate::plugin::jail::Layers::ALL {
+        eprintln!("cet: warning: {}", isolation.jail_summary());
+    }
+    let scratch = tempfile::Builder::new()
+        .prefix("cet-scratch-")
+        .tempdir()
+        .map_err(|e| format!("cannot make the checker's scratch folder: {e}"))?;
+    let mut read = vec![path.to_path_buf()];
+    let mut forward: Vec<std::ffi::OsString> = vec!["--plugins-only".into()];
+    for (entry, _) in plugins.entries() {
+        read.push(entry.to_path_buf());
+        forward.push("--plugins".into());
+        forward.push(entry.into());
+    }
+    let plan = crate::plugin::jail::Plan {
+        layers,
+        read,
+        scratch: Some(scratch.path().to_path_buf()),
+    };
+    let mut command = std::process::Command::new(&isolation.binary);
+    command
+        .args(&forward)
         .args(["--in-process", "check-plugin"])
         .arg(path)
         .args(["--seed", &seed.to_string()])
+        .args(plan.args());
+    if !layers.is_none() {
+        command
+            .env_clear()
+            .envs(crate::plugin::jail::child_environment(
+                plan.scratch.as_deref(),
+            ));
+    }
+    let mut child = command
         .env(check::PROGRESS_VAR, "1")
         .stdout(std::process::Stdio::inherit())
         .stderr(std::process::Stdio::piped())
@@ -62,11 +96,23 @@ pub(super) fn check_plugin_isolated(
     });
     let mut checking = "loading".to_owned();
     let mut last_error = None;
+    let mut stopped_on = None;
     let limit = std::time::Duration::from_secs_f32(deadline);
     loop {
         match rx.recv_timeout(limit) {
             Ok(line) => match line.strip_prefix(check::PROGRESS_PREFIX) {
                 Some(genome) => checking = genome.to_owned(),
+                None if line.starts_with(crate::plugin::jail::ECHO_PREFIX) => {
+                    match crate::plugin::jail::parse_echo(&line) {
+                        Some((call, true)) => eprintln!(
+                            "cet: warning: {}: the plugin {}; refused (it saw EACCES and went on)",
+                            path.display(),
+                            crate::plugin::jail::tried(call)
+                        ),
+                        Some((call, false)) => stopped_on = Some(call),
+                        None => {}
+                    }
+                }
                 None => {
                     // The checker's own verdict: keep it for the end.
                     match line.strip_prefix("cet: error: ") {
@@ -90,6 +136,13 @@ pub(super) fn check_plugin_isolated(
     let status = child.wait().map_err(|e| format!("the checker: {e}"))?;
     if status.success() {
         return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(call) = stopped_on {
+        return Err(format!(
+            "{}: the plugin {} while checking {checking}; its process was stopped",
+            path.display(),
+            crate::plugin::jail::tried(call)
+        ));
     }
     if let Some(error) = last_error {
         return Err(error);

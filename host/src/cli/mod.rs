@@ -52,6 +52,13 @@ pub struct Cli {
     #[arg(long, global = true)]
     pub in_process: bool,
 
+    /// Run plugins' processes without their jail (to debug a plugin that
+    /// needs more than the jail allows). Plugins then run with your user's
+    /// rights: they can read and write your files, use the network and run
+    /// programs.
+    #[arg(long, global = true)]
+    pub no_jail: bool,
+
     /// The memory limit of each plugin's process, in MiB.
     #[arg(
         long,
@@ -102,6 +109,16 @@ pub enum Command {
         /// duration].
         #[arg(long, value_name = "SECONDS")]
         deadline: Option<f32>,
+        /// The jail's layers, for the checker child that `check-plugin`
+        /// starts (see `plugin::jail`).
+        #[arg(long, hide = true)]
+        jail: Option<String>,
+        /// A file or folder the jailed checker may read (repeatable).
+        #[arg(long = "read", hide = true)]
+        read: Vec<PathBuf>,
+        /// The jailed checker's scratch folder.
+        #[arg(long, hide = true)]
+        scratch: Option<PathBuf>,
     },
     /// Evolve a species headless, as fast as the machine allows.
     Evolve(EvolveArgs),
@@ -135,6 +152,15 @@ pub enum Command {
         /// calling (a display host's).
         #[arg(long)]
         progress: Option<PathBuf>,
+        /// The jail's layers (`files,calls`, `files`, `calls`, `none`).
+        #[arg(long, default_value = "none")]
+        jail: String,
+        /// A file or folder the jailed host may read (repeatable).
+        #[arg(long = "read")]
+        read: Vec<PathBuf>,
+        /// The jailed host's scratch folder, which it may read and write.
+        #[arg(long)]
+        scratch: Option<PathBuf>,
     },
 }
 
@@ -179,11 +205,20 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         memory_limit_mb,
         fitness,
         progress,
+        jail,
+        read,
+        scratch,
     }) = &cli.command
     {
+        let jail = crate::plugin::jail::Plan {
+            layers: crate::plugin::jail::Layers::parse(jail)?,
+            read: read.clone(),
+            scratch: scratch.clone(),
+        };
         let attachments = crate::plugin::Attachments {
             files: fitness.clone(),
             settings: fitness_settings,
+            data: None,
         };
         let code = crate::plugin::child::serve(
             file,
@@ -191,8 +226,16 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             *memory_limit_mb,
             &attachments,
             progress.as_deref(),
+            &jail,
         );
         return Ok(ExitCode::from(u8::try_from(code).unwrap_or(1)));
+    }
+    let checker = matches!(
+        &cli.command,
+        Some(Command::CheckPlugin { jail: Some(_), .. })
+    );
+    if cli.in_process && !checker {
+        eprintln!("cet: warning: {}", jail_summary());
     }
     if !cli.in_process {
         let binary = std::env::current_exe()
@@ -212,6 +255,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             binary,
             memory_limit_mb: cli.plugin_memory_mb,
             display_deadline,
+            jail: !cli.no_jail,
         });
     }
     let path = if cli.plugins_only {
@@ -237,19 +281,23 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             path,
             seed,
             deadline,
+            jail,
+            read,
+            scratch,
         }) => match crate::plugin::parent::isolation() {
-            Some(isolation) => {
-                let mut forward: Vec<String> = Vec::new();
-                for p in &cli.plugins {
-                    forward.push("--plugins".into());
-                    forward.push(p.display().to_string());
+            Some(isolation) => check_plugin_isolated(isolation, &path, seed, deadline, &cli_path),
+            None => {
+                if let Some(layers) = jail {
+                    // The checker child: jailed before any plugin is opened.
+                    let plan = crate::plugin::jail::Plan {
+                        layers: crate::plugin::jail::Layers::parse(&layers)?,
+                        read,
+                        scratch,
+                    };
+                    crate::plugin::jail::enter_echoing(&plan)?;
                 }
-                if cli.plugins_only {
-                    forward.push("--plugins-only".into());
-                }
-                check_plugin_isolated(isolation, &path, seed, deadline, &forward)
+                check_plugin(&path, seed, &load_catalog(&cli_path, &fitness_settings)?)
             }
-            None => check_plugin(&path, seed, &load_catalog(&cli_path, &fitness_settings)?),
         },
         Some(Command::Evolve(args)) => evolve(&load_catalog(&path, &fitness_settings)?, &args),
         Some(Command::Export(args)) => export(&load_catalog(&path, &fitness_settings)?, &args),
@@ -258,6 +306,16 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             calibrate(&load_catalog(&path, &fitness_settings)?, &args)
         }
         Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+/// The one line saying how plugins are jailed in this run.
+pub(crate) fn jail_summary() -> String {
+    match crate::plugin::parent::isolation() {
+        Some(isolation) => isolation.jail_summary(),
+        None => {
+            crate::plugin::jail::support().summary(Some("--in-process runs them inside cet itself"))
+        }
     }
 }
 

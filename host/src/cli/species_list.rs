@@ -27,6 +27,7 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
                     })).collect::<Vec<_>>(),
                     "notes": s.notes(),
                     "path": s.origin().to_string(),
+                    "may_read": may_read(s),
                 })
             })
             .collect();
@@ -69,6 +70,7 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
             "species": species,
             "fitness_plugins": fitness,
             "errors": errors,
+            "jail": super::jail_summary(),
         });
         out = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())? + "\n";
     } else {
@@ -91,6 +93,12 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
         }
         if catalog.species().is_empty() {
             out.push_str("no species loaded\n");
+        }
+        for s in catalog.species() {
+            let extra = may_read(s);
+            if extra.len() > 1 {
+                let _ = writeln!(out, "  {} may also read {}", s.id(), extra[1..].join(", "));
+            }
         }
         for p in catalog.fitness_plugins() {
             let m = p.manifest();
@@ -128,6 +136,13 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
         for e in catalog.errors() {
             let _ = writeln!(out, "{}: {e}", if e.is_note() { "note" } else { "error" });
         }
+        let reach = if crate::plugin::parent::isolation().is_some_and(|i| i.jail_layers().files) {
+            "; each plugin may read its own file, the system's libraries and what is listed \
+             above, and write only a scratch folder of its own"
+        } else {
+            ""
+        };
+        let _ = writeln!(out, "jail: {}{reach}", super::jail_summary());
     }
     print!("{out}");
     Ok(if catalog.species().is_empty() {
@@ -135,6 +150,26 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// What species `s`'s processes may read besides the system's libraries:
+/// its file, then its data folder, if it declares one, and the files named
+/// in the settings of the fitness plugins attached to it.
+fn may_read(s: &Species) -> Vec<String> {
+    let mut read = vec![s.origin().to_string()];
+    if let crate::plugin::Origin::File(file) = s.origin() {
+        if let Some(data) = crate::plugin::jail::data_folder(file, s.manifest()) {
+            read.push(format!("its data folder {}", data.display()));
+        }
+    }
+    for a in s.fitness_plugins() {
+        for (id, value) in &a.settings {
+            if !value.trim().is_empty() && std::path::Path::new(value.trim()).is_file() {
+                read.push(format!("{value} (named by {}.{id})", a.plugin.id()));
+            }
+        }
+    }
+    read
 }
 
 /// A gene as `cet species --json` lists it.
@@ -164,6 +199,7 @@ pub(super) fn capability_names(s: &Species) -> Vec<&'static str> {
         (Capabilities::HEAD, "head"),
         (Capabilities::SKELETON, "skeleton"),
         (Capabilities::DESCRIPTORS, "descriptors"),
+        (Capabilities::DATA_FOLDER, "data-folder"),
     ]
     .into_iter()
     .filter(|(c, _)| s.has(*c))
