@@ -249,6 +249,16 @@ impl Species {
         species
     }
 
+    /// How many of this species' phenotypes panicked while being dropped in
+    /// this process (the SDK catches and counts them): `None` when its
+    /// code runs apart, or its plugin predates the count.
+    pub fn drop_panics(&self) -> Option<u64> {
+        match &self.backend {
+            Backend::Module(module) => module.drop_panics().map(|count| count()),
+            Backend::Apart { .. } => None,
+        }
+    }
+
     /// The fitness plugins attached, in the order of their terms.
     pub fn fitness_plugins(&self) -> &[Attached] {
         &self.attached

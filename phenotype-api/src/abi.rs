@@ -175,6 +175,16 @@ pub struct SpeciesModule {
     /// step for step. The returned phenotype is owned by the host.
     #[sabi(last_prefix_field)]
     pub build: extern "C" fn(genes: RSlice<'_, f32>, seed: u64) -> RResult<PhenotypeBox, RString>,
+
+    /// How many of this plugin's phenotypes panicked while being dropped,
+    /// since it was loaded. A destructor cannot return an error, so the SDK
+    /// catches such a panic, says so once on standard error and counts it
+    /// here; `cet check-plugin` reads the count and fails the plugin.
+    ///
+    /// Called by the host from any thread, after it has dropped phenotypes.
+    /// Appended after `build` within the 0.2 series: the host finds it
+    /// missing in older plugins and treats their count as unknown.
+    pub drop_panics: extern "C" fn() -> u64,
 }
 
 impl RootModule for SpeciesModuleRef {

@@ -3,9 +3,13 @@
 
 use std::{
     any::TypeId,
+    cell::Cell,
     mem::ManuallyDrop,
     panic::{catch_unwind, AssertUnwindSafe},
-    sync::RwLock,
+    sync::{
+        atomic::{AtomicU64, Ordering},
+        RwLock,
+    },
 };
 
 use abi_stable::{
@@ -308,19 +312,54 @@ impl<P> Guarded<P> {
     }
 }
 
+/// How many phenotypes' destructors panicked ([`SpeciesModule::drop_panics`]).
+static DROP_PANICS: AtomicU64 = AtomicU64::new(0);
+
+thread_local! {
+    /// Whether this thread is running a phenotype's destructor.
+    static IN_DROP: Cell<bool> = const { Cell::new(false) };
+}
+
+extern "C" fn drop_panics_entry() -> u64 {
+    DROP_PANICS.load(Ordering::Relaxed)
+}
+
+/// Wraps the panic hook, once, so that the panics of destructors after the
+/// first are counted but not printed: a species whose every phenotype
+/// panics as it drops would otherwise print one backtrace per phenotype.
+fn quiet_repeated_drop_panics() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            let repeated = IN_DROP.with(Cell::get) && DROP_PANICS.load(Ordering::Relaxed) > 0;
+            if !repeated {
+                previous(info);
+            }
+        }));
+    });
+}
+
 impl<P> Drop for Guarded<P> {
     fn drop(&mut self) {
+        quiet_repeated_drop_panics();
         let inner = &mut self.0;
+        IN_DROP.with(|d| d.set(true));
         // SAFETY: `inner` is dropped exactly once, here, and never used
         // again: this is the wrapper's own destructor.
         let dropped = catch_unwind(AssertUnwindSafe(|| unsafe { ManuallyDrop::drop(inner) }));
+        IN_DROP.with(|d| d.set(false));
         if let Err(payload) = dropped {
-            // Nothing can return an error from a destructor: say it on
-            // stderr, where the tool's log goes, and carry on.
-            eprintln!(
-                "a phenotype's drop panicked (its resources may leak): {}",
-                panic_message(payload.as_ref())
-            );
+            // Nothing can return an error from a destructor: say it once on
+            // stderr, where the tool's log goes, count it for the checker
+            // and carry on.
+            if DROP_PANICS.fetch_add(1, Ordering::Relaxed) == 0 {
+                eprintln!(
+                    "a phenotype's drop panicked (its resources may leak; later ones are \
+                     counted, not printed): {}",
+                    panic_message(payload.as_ref())
+                );
+            }
         }
     }
 }
@@ -390,6 +429,7 @@ pub fn module_of<S: Species>() -> SpeciesModuleRef {
     SpeciesModule {
         manifest: manifest_entry::<S>,
         build: build_entry::<S>,
+        drop_panics: drop_panics_entry,
     }
     .leak_into_prefix()
 }

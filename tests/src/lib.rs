@@ -248,8 +248,8 @@ fn alter_api(api_dir: &Path, api: ApiChange) {
                 "src/abi.rs",
                 &[
                     (
-                        "RResult<PhenotypeBox, RString>,\n}",
-                        "RResult<PhenotypeBox, RString>,\n\n    /// Appended in a later 0.2.x.\n    \
+                        "pub drop_panics: extern \"C\" fn() -> u64,\n}",
+                        "pub drop_panics: extern \"C\" fn() -> u64,\n\n    /// Appended in a later 0.2.x.\n    \
                          pub extra_info: extern \"C\" fn() -> u32,\n}",
                     ),
                     (

@@ -129,11 +129,25 @@ fn a_faulty_species_does_not_stop_evolution_of_itself_or_others() {
 #[test]
 fn a_panic_in_a_phenotypes_drop_does_not_abort_the_tool() {
     let lib = build_faulty_plugin("panic-drop", "panic-drop", ApiChange::None);
-    // Every checked phenotype is dropped: the tool goes on and says so.
+    // Every checked phenotype is dropped: the checker fails the plugin and
+    // names it once, not once per phenotype.
     let out = cet(&["check-plugin", arg(&lib)]);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{err}");
-    assert!(err.contains("a phenotype's drop panicked"), "{err}");
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains("species `faulty`: ")
+            && err.contains("phenotypes panicked while being dropped"),
+        "{err}"
+    );
+    assert_eq!(
+        err.matches("a phenotype's drop panicked").count(),
+        1,
+        "{err}"
+    );
+    assert!(
+        err.matches("deliberate panic in drop").count() <= 2,
+        "{err}"
+    );
     let dir = lib.parent().expect("a folder");
     let out = cet(&[
         "--plugins-only",

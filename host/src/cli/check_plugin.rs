@@ -201,6 +201,16 @@ pub(super) fn check_plugin(path: &Path, seed: u64, catalog: &Catalog) -> Result<
         println!("(the first {terms} columns are fitness terms, the rest behaviour descriptors)");
     }
     let faults = report.faults().count();
+    // Dropping was checked too: every phenotype above was dropped.
+    if let Some(dropped) = report.species.drop_panics().filter(|&n| n > 0) {
+        return Err(format!(
+            "{}: species `{}`: {dropped} of its phenotypes panicked while being dropped (in \
+             Drop); the tool survives it, but what they held leaks and the panic is hidden \
+             from the user: make Drop infallible",
+            path.display(),
+            m.id
+        ));
+    }
     if let Some((label, frame)) = report
         .trials
         .iter()
