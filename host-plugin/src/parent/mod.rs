@@ -115,6 +115,15 @@ pub fn enable_with(isolation: Isolation) {
 pub fn isolation() -> Option<&'static Isolation> {
     ISOLATION.get()
 }
+/// The one line saying how plugins are jailed in this process: by the
+/// isolation's jail, or not at all when plugins run in-process.
+pub fn jail_summary() -> String {
+    match isolation() {
+        Some(isolation) => isolation.jail_summary(),
+        None => crate::jail::support().summary(Some("--in-process runs them inside cet itself")),
+    }
+}
+
 // ---- the parent ----------------------------------------------------------
 
 /// How a child ended, in words: "crashed with SIGSEGV (invalid memory

@@ -235,7 +235,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Some(Command::CheckPlugin { jail: Some(_), .. })
     );
     if cli.in_process && !checker {
-        eprintln!("cet: warning: {}", jail_summary());
+        eprintln!("cet: warning: {}", crate::plugin::parent::jail_summary());
     }
     if !cli.in_process {
         let binary = std::env::current_exe()
@@ -306,16 +306,6 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
             calibrate(&load_catalog(&path, &fitness_settings)?, &args)
         }
         Some(Command::PluginHost { .. }) => Ok(ExitCode::SUCCESS),
-    }
-}
-
-/// The one line saying how plugins are jailed in this run.
-pub(crate) fn jail_summary() -> String {
-    match crate::plugin::parent::isolation() {
-        Some(isolation) => isolation.jail_summary(),
-        None => {
-            crate::plugin::jail::support().summary(Some("--in-process runs them inside cet itself"))
-        }
     }
 }
 

@@ -70,7 +70,7 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
             "species": species,
             "fitness_plugins": fitness,
             "errors": errors,
-            "jail": super::jail_summary(),
+            "jail": crate::plugin::parent::jail_summary(),
         });
         out = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())? + "\n";
     } else {
@@ -142,7 +142,11 @@ pub(super) fn list_species(catalog: &Catalog, json: bool) -> Result<ExitCode, St
         } else {
             ""
         };
-        let _ = writeln!(out, "jail: {}{reach}", super::jail_summary());
+        let _ = writeln!(
+            out,
+            "jail: {}{reach}",
+            crate::plugin::parent::jail_summary()
+        );
     }
     print!("{out}");
     Ok(if catalog.species().is_empty() {

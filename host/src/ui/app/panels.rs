@@ -154,9 +154,30 @@ impl CetApp {
                 {
                     rescan = true;
                 }
+                // How plugins are jailed here, and what each may touch.
+                let jail = crate::plugin::parent::jail_summary();
+                let jailed = crate::plugin::parent::isolation().is_some_and(|i| i.jail_layers().files);
+                let color = if jail.starts_with("plugins are jailed") {
+                    Color32::GRAY
+                } else {
+                    Color32::from_rgb(255, 190, 90)
+                };
+                ui.label(RichText::new(jail).color(color).small());
+                let reach = |own: String| {
+                    if jailed {
+                        format!("{own}\nmay read: this file and the system's libraries; may write: a scratch folder of its own")
+                    } else {
+                        format!("{own}\nnot jailed: runs with your user's rights")
+                    }
+                };
                 for s in catalog.species() {
-                    ui.label(s.id().to_owned())
-                        .on_hover_text(s.origin().to_string());
+                    let mut touch = reach(s.origin().to_string());
+                    if let crate::plugin::Origin::File(file) = s.origin() {
+                        if let Some(data) = crate::plugin::jail::data_folder(file, s.manifest()) {
+                            touch.push_str(&format!("\nmay also read its data folder {}", data.display()));
+                        }
+                    }
+                    ui.label(s.id().to_owned()).on_hover_text(touch);
                     // What this host could not honour in a newer plugin.
                     for n in s.notes() {
                         ui.label(RichText::new(n).color(Color32::GRAY).small());
@@ -175,7 +196,10 @@ impl CetApp {
                             } else {
                                 applies.join(", ")
                             },
-                            p.origin().display()
+                            reach(format!(
+                                "{} (and any file named in its settings, read-only)",
+                                p.origin().display()
+                            ))
                         ));
                 }
                 for e in catalog.errors() {
