@@ -798,7 +798,8 @@ fn degrade_unknown(mut manifest: Manifest) -> (Manifest, Vec<String>) {
     }
     let known = Capabilities::HEAD
         .with(Capabilities::SKELETON)
-        .with(Capabilities::DESCRIPTORS);
+        .with(Capabilities::DESCRIPTORS)
+        .with(Capabilities::DATA_FOLDER);
     let unknown = manifest.capabilities.0 & !known.0;
     if unknown != 0 {
         notes.push(format!(

@@ -16,7 +16,7 @@ use cet::plugin::{jail, Job};
 use cet_e2e::{arg, artifacts, build_jailbreak_plugin, cet};
 
 /// The fixture's attempts, in its gene's order (its `ATTEMPTS`).
-const ATTEMPTS: [&str; 12] = [
+const ATTEMPTS: [&str; 14] = [
     "read-home",
     "write-home",
     "tcp",
@@ -28,12 +28,14 @@ const ATTEMPTS: [&str; 12] = [
     "fork",
     "ptrace-parent",
     "signal-parent",
+    "read-data",
+    "read-other-data",
     "none",
 ];
 
 /// What each attempt must come to: refused inside the plugin (its build
 /// fails with the error it saw) or the process stopped, named.
-const EXPECTED: [(&str, &str); 11] = [
+const EXPECTED: [(&str, &str); 13] = [
     ("read-home", "refused: read-home: Permission denied"),
     ("write-home", "refused: write-home: Permission denied"),
     ("tcp", "refused: tcp: Permission denied"),
@@ -66,6 +68,9 @@ const EXPECTED: [(&str, &str); 11] = [
         "signal-parent",
         "tried to send a signal to another process (kill), which plugins may not",
     ),
+    // Its declared data folder is readable, another plugin's is not.
+    ("read-data", "read its data: WORDS"),
+    ("read-other-data", "refused: read-other-data: Permission denied"),
 ];
 
 fn gene(attempt: &str) -> f32 {
@@ -112,16 +117,25 @@ fn targets(name: &str) -> Targets {
         .expect("target/")
         .join("fixtures")
         .join(name);
+    let other = plugins.join("libother.data/secret.txt");
     let plugin = build_jailbreak_plugin(
         name,
         &format!(
-            "home={};port={};unix={};plugins={}",
+            "home={};port={};unix={};plugins={};other={}",
             home.display(),
             tcp.local_addr().expect("an address").port(),
             unix_path.display(),
-            plugins.display()
+            plugins.display(),
+            other.display()
         ),
     );
+    // Its own data folder, and another plugin's beside it.
+    let stem = plugin.file_stem().expect("a name").to_string_lossy().into_owned();
+    let data = plugin.with_file_name(format!("{stem}.data"));
+    std::fs::create_dir_all(&data).expect("a data folder");
+    std::fs::write(data.join("words.txt"), "WORDS").expect("its data");
+    std::fs::create_dir_all(other.parent().expect("a folder")).expect("another data folder");
+    std::fs::write(&other, "NOT YOURS").expect("another plugin's data");
     Targets {
         _tmp: tmp,
         home,

@@ -139,7 +139,7 @@ pub(super) fn check_plugin_isolated(
     }
     if let Some(call) = stopped_on {
         return Err(format!(
-            "{}: the plugin {} while checking {checking}; its process was stopped",
+            "{}: the plugin {}; its process was stopped while checking {checking}",
             path.display(),
             crate::plugin::jail::tried(call)
         ));
