@@ -73,7 +73,11 @@ fn main() {
     let mut starts = (Vec::new(), Vec::new());
     for run in 0..RUNS {
         // Alternate which goes first: the first of a pair tends to be slower.
-        let order = if run % 2 == 0 { [true, false] } else { [false, true] };
+        let order = if run % 2 == 0 {
+            [true, false]
+        } else {
+            [false, true]
+        };
         for jail in order {
             let iso = if jail { &jailed } else { &free };
             let rate = throughput(iso, &file, genes);

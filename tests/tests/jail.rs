@@ -70,7 +70,10 @@ const EXPECTED: [(&str, &str); 13] = [
     ),
     // Its declared data folder is readable, another plugin's is not.
     ("read-data", "read its data: WORDS"),
-    ("read-other-data", "refused: read-other-data: Permission denied"),
+    (
+        "read-other-data",
+        "refused: read-other-data: Permission denied",
+    ),
 ];
 
 fn gene(attempt: &str) -> f32 {
@@ -130,7 +133,11 @@ fn targets(name: &str) -> Targets {
         ),
     );
     // Its own data folder, and another plugin's beside it.
-    let stem = plugin.file_stem().expect("a name").to_string_lossy().into_owned();
+    let stem = plugin
+        .file_stem()
+        .expect("a name")
+        .to_string_lossy()
+        .into_owned();
     let data = plugin.with_file_name(format!("{stem}.data"));
     std::fs::create_dir_all(&data).expect("a data folder");
     std::fs::write(data.join("words.txt"), "WORDS").expect("its data");
