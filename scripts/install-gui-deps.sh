@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Installs what the window and the tests need on a Debian machine with no GPU:
-# Xvfb and Mesa's software OpenGL (llvmpipe), and Node.js with the Khronos
-# glTF validator for the export tests. Does nothing when they are already
-# there.
+# Xvfb and Mesa's software OpenGL (llvmpipe), PostgreSQL's server binaries
+# (the team library's tests start a server of their own in a temporary
+# folder; nothing is set up system-wide), and Node.js with the Khronos glTF
+# validator for the export tests. Does nothing when they are already there.
 set -euo pipefail
 packages=(xvfb xauth libgl1 libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0
   libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon0 libxkbcommon-x11-0
-  libfontconfig1)
+  libfontconfig1 postgresql)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
