@@ -22,6 +22,9 @@ pub mod ui;
 #[cfg_attr(not(feature = "gui"), allow(dead_code))]
 mod view;
 
+/// The team library (its own crate): published characters in SQLite or
+/// PostgreSQL.
+pub use cet_library as library;
 /// Plugins: finding, loading and checking them, and running them here or
 /// in child processes (the `cet-plugin` crate, below everything else here).
 pub use cet_plugin as plugin;

@@ -102,9 +102,13 @@ impl Store {
                     .parse()
                     .map_err(|e: postgres::Error| unreachable(format!("a bad address: {e}")))?;
                 config.connect_timeout(Duration::from_secs(10));
-                let client = config
-                    .connect(postgres::NoTls)
-                    .map_err(|e| unreachable(e.to_string()))?;
+                let client = config.connect(postgres::NoTls).map_err(|e| {
+                    // The client's message is terse; its cause says why.
+                    let cause = std::error::Error::source(&e)
+                        .map(|c| format!(" ({c})"))
+                        .unwrap_or_default();
+                    unreachable(format!("{e}{cause}"))
+                })?;
                 Ok(Self::Postgres(Box::new(client)))
             }
         }

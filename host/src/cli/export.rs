@@ -82,68 +82,10 @@ pub(super) fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, S
         }
     };
     let size = parse_size(&args.size)?;
-    let best = args.individual.trim().eq_ignore_ascii_case("best");
-    let wanted: usize = if best {
-        0
-    } else {
-        args.individual.trim().parse().map_err(|_| {
-            format!(
-                "--individual `{}`: expected a number from 0 or `best`",
-                args.individual
-            )
-        })?
-    };
-    if best && args.init.is_none() {
-        return Err(
-            "--individual best needs --init FILE: a random population has no fitness yet".into(),
-        );
-    }
-    let (population, generation) = match &args.init {
-        Some(file) => {
-            let p = Population::load(file, manifest).map_err(|e| e.to_string())?;
-            let g = p.generation;
-            (p, g)
-        }
-        None => (
-            initial_population(
-                manifest,
-                wanted.saturating_add(1).min(MAX_POPULATION),
-                args.seed,
-            ),
-            0,
-        ),
-    };
-    let index = if best {
-        population
-            .individuals
-            .iter()
-            .enumerate()
-            .filter_map(|(i, ind)| ind.fitness.filter(|f| f.is_finite()).map(|f| (i, f)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(i, _)| i)
-            .ok_or_else(|| {
-                format!(
-                    "--individual best: {} records no fitness",
-                    args.init
-                        .as_ref()
-                        .map_or_else(String::new, |f| f.display().to_string())
-                )
-            })?
-    } else {
-        wanted
-    };
-    let Some(individual) = population.individuals.get(index) else {
-        return Err(format!(
-            "--individual {}: {} has {} individuals (0 to {})",
-            index,
-            args.init.as_ref().map_or_else(
-                || "the random population".to_owned(),
-                |f| f.display().to_string()
-            ),
-            population.len(),
-            population.len().saturating_sub(1)
-        ));
-    };
+    let (population, index) =
+        select_individual(manifest, args.init.as_deref(), &args.individual, args.seed)?;
+    let generation = population.generation;
+    let individual = &population.individuals[index];
     let gesture = match &args.gesture {
         Some(file) => Some(crate::gesture_file::load(file)?),
         None => None,
@@ -207,4 +149,65 @@ pub(super) fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
     Ok((w, h))
+}
+
+/// The individual `which` (`N` or `best`) of the genotype file `init`, or
+/// of the random population of `seed` without one: the population and its
+/// place in it.
+pub(super) fn select_individual(
+    manifest: &phenotype_api::Manifest,
+    init: Option<&std::path::Path>,
+    which: &str,
+    seed: u64,
+) -> Result<(Population, usize), String> {
+    let best = which.trim().eq_ignore_ascii_case("best");
+    let wanted: usize = if best {
+        0
+    } else {
+        which.trim().parse().map_err(|_| {
+            format!(
+                "--individual `{}`: expected a number from 0 or `best`",
+                which
+            )
+        })?
+    };
+    if best && init.is_none() {
+        return Err(
+            "--individual best needs --init FILE: a random population has no fitness yet".into(),
+        );
+    }
+    let population = match init {
+        Some(file) => Population::load(file, manifest).map_err(|e| e.to_string())?,
+        None => initial_population(manifest, wanted.saturating_add(1).min(MAX_POPULATION), seed),
+    };
+    let index = if best {
+        population
+            .individuals
+            .iter()
+            .enumerate()
+            .filter_map(|(i, ind)| ind.fitness.filter(|f| f.is_finite()).map(|f| (i, f)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+            .ok_or_else(|| {
+                format!(
+                    "--individual best: {} records no fitness",
+                    init.map_or_else(String::new, |f| f.display().to_string())
+                )
+            })?
+    } else {
+        wanted
+    };
+    if population.individuals.get(index).is_none() {
+        return Err(format!(
+            "--individual {}: {} has {} individuals (0 to {})",
+            index,
+            init.map_or_else(
+                || "the random population".to_owned(),
+                |f| f.display().to_string()
+            ),
+            population.len(),
+            population.len().saturating_sub(1)
+        ));
+    }
+    Ok((population, index))
 }

@@ -8,6 +8,7 @@ mod evolve;
 mod explore;
 mod export;
 mod gui;
+mod library;
 mod run_args;
 mod species_list;
 
@@ -16,6 +17,7 @@ pub use evolve::EvolveArgs;
 pub use explore::ExploreArgs;
 pub use export::ExportArgs;
 pub use gui::GuiArgs;
+pub use library::{LibraryArgs, LibraryCommand};
 pub use run_args::RunArgs;
 
 use std::{fmt::Write as _, path::PathBuf, process::ExitCode, sync::Arc};
@@ -133,6 +135,9 @@ pub enum Command {
     Export(ExportArgs),
     /// Open the interface (the default when no command is given).
     Gui(GuiArgs),
+    /// The team library: publish characters, browse the team's, pull,
+    /// follow lineages, rate (a SQLite file, or a team's PostgreSQL server).
+    Library(LibraryArgs),
     /// Internal: host one plugin file for a cet process (see
     /// `plugin::child`).
     #[command(hide = true)]
@@ -301,6 +306,9 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         },
         Some(Command::Evolve(args)) => evolve(&load_catalog(&path, &fitness_settings)?, &args),
         Some(Command::Export(args)) => export(&load_catalog(&path, &fitness_settings)?, &args),
+        Some(Command::Library(args)) => {
+            library::library(&args, || load_catalog(&path, &fitness_settings))
+        }
         Some(Command::Explore(args)) => explore(&load_catalog(&path, &fitness_settings)?, &args),
         Some(Command::Calibrate(args)) => {
             calibrate(&load_catalog(&path, &fitness_settings)?, &args)
