@@ -293,9 +293,31 @@ impl Library {
         let rows = self
             .store
             .query("SELECT id FROM entries ORDER BY created, id", &[])?;
-        let (mut copied, mut there) = (0, 0);
+        let mut entries = Vec::with_capacity(rows.len());
         for r in rows {
-            let e = self.load(&r[0].text()?)?;
+            entries.push(self.load(&r[0].text()?)?);
+        }
+        // Parents before children: two entries can share a millisecond.
+        let mut ordered: Vec<Entry> = Vec::with_capacity(entries.len());
+        while !entries.is_empty() {
+            let before = entries.len();
+            let mut k = 0;
+            while k < entries.len() {
+                let ready = entries[k].parent.as_ref().is_none_or(|p| {
+                    ordered.iter().any(|o| &o.id == p) || !entries.iter().any(|e| &e.id == p)
+                });
+                if ready {
+                    ordered.push(entries.remove(k));
+                } else {
+                    k += 1;
+                }
+            }
+            if entries.len() == before {
+                return Err(LibraryError::Database("a lineage that loops".into()));
+            }
+        }
+        let (mut copied, mut there) = (0, 0);
+        for e in ordered {
             let exists = !target
                 .store
                 .query(

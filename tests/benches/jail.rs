@@ -61,7 +61,7 @@ fn start_up(isolation: &Isolation, file: &std::path::Path) -> f64 {
 }
 
 fn main() {
-    let file = cet_e2e::artifacts().plugin("species_vertebrates");
+    let file = cet_e2e::plugin("species-vertebrates");
     let genes = match cet::plugin::open_in_process(&file) {
         Ok(s) => s.gene_count(),
         Err(e) => panic!("vertebrates: {e}"),

@@ -252,7 +252,7 @@ fn every_way_out_is_refused_or_stopped_and_named_and_the_rest_goes_on() {
     // The same species goes on in a fresh process, and so does one beside.
     let after = sandbox.evaluate(&[job("none"), job("none")], 2, &[]);
     assert!(after.iter().all(Result::is_ok), "{after:?}");
-    let sine = cet::plugin::open_species(&artifacts().plugin("species_sine")).expect("sine");
+    let sine = cet::plugin::open_species(&cet_e2e::plugin("species-sine")).expect("sine");
     let sine_jobs: Vec<Job> = (0..4)
         .map(|i| Job {
             genes: vec![0.5; sine.gene_count()],

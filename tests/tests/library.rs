@@ -32,8 +32,11 @@ impl Setup {
         let dir = tempfile::tempdir().expect("a folder");
         let plugins = dir.path().join("plugins");
         std::fs::create_dir(&plugins).expect("a plugin folder");
-        for stem in ["species_sine", "species_tree"] {
-            let from = artifacts().plugin(stem);
+        // Sine is built on demand; tree is one of the shipped artifacts.
+        for from in [
+            cet_e2e::plugin("species-sine"),
+            artifacts().plugin("species_tree"),
+        ] {
             let name = from.file_name().expect("a name").to_owned();
             std::fs::copy(&from, plugins.join(name)).expect("a plugin");
         }
