@@ -73,6 +73,9 @@ pub const DIE_MID_PUBLISH_VAR: &str = "CET_LIBRARY_DIE_MID_PUBLISH";
 pub struct Library {
     store: Store,
     location: Location,
+    /// Its schema version, read once it is migrated (tags are read from
+    /// where that version keeps them).
+    version: i64,
 }
 
 impl Library {
@@ -87,9 +90,11 @@ impl Library {
     pub fn open_at_version(location: &Location, version: i64) -> Result<Self> {
         let mut store = Store::open(location)?;
         schema::migrate(&mut store, version)?;
+        let version = schema::version(&mut store)?;
         Ok(Self {
             store,
             location: location.clone(),
+            version,
         })
     }
 
@@ -373,7 +378,7 @@ impl Library {
         let record: Record = serde_json::from_str(&r[10].text()?).map_err(|e| {
             LibraryError::Database(format!("entry {id}'s record cannot be read: {e}"))
         })?;
-        let tags = if schema::version(&mut self.store)? >= 2 {
+        let tags = if self.version >= 2 {
             self.store
                 .query(
                     "SELECT tag FROM entry_tags WHERE entry = $1 ORDER BY tag",

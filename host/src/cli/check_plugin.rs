@@ -105,9 +105,12 @@ pub(super) fn check_plugin_isolated(
                 None if line.starts_with(crate::plugin::jail::ECHO_PREFIX) => {
                     match crate::plugin::jail::parse_echo(&line) {
                         Some((call, true)) => eprintln!(
-                            "cet: warning: {}: the plugin {}; refused (it saw EACCES and went on)",
-                            path.display(),
-                            crate::plugin::jail::tried(call)
+                            "cet: warning: {}",
+                            crate::plugin::jail::notices::Refusal {
+                                file: path.to_path_buf(),
+                                call
+                            }
+                            .sentence()
                         ),
                         Some((call, false)) => stopped_on = Some(call),
                         None => {}

@@ -12,6 +12,31 @@ use crate::{
     plugin::Catalog,
 };
 
+/// The options of an export that say what to write: the clip, the
+/// picture and the file (shared by `cet export` and `cet library export`).
+#[derive(Debug, Clone, Args)]
+pub struct OutputOptions {
+    /// Seconds of animation (stills show the moment this many seconds in).
+    #[arg(long, default_value_t = 5.0)]
+    pub seconds: f32,
+    /// Frames per second.
+    #[arg(long, default_value_t = 25.0)]
+    pub fps: f32,
+    /// Picture size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "480x360", value_name = "WxH")]
+    pub size: String,
+    /// gif, apng, png, svg, bvh or gltf [default: from --out's extension;
+    /// .png is a still, .glb and .gltf are glTF].
+    #[arg(long)]
+    pub format: Option<String>,
+    /// Paint on the window's light theme instead of its dark one.
+    #[arg(long)]
+    pub light: bool,
+    /// The file to write.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+}
+
 /// Options of `cet export`.
 #[derive(Debug, Args)]
 pub struct ExportArgs {
@@ -30,40 +55,25 @@ pub struct ExportArgs {
     /// the --init file records.
     #[arg(long, default_value = "0", value_name = "N|best")]
     pub individual: String,
-    /// Seconds of animation (stills show the moment this many seconds in).
-    #[arg(long, default_value_t = 5.0)]
-    pub seconds: f32,
-    /// Frames per second.
-    #[arg(long, default_value_t = 25.0)]
-    pub fps: f32,
-    /// Picture size in pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "480x360", value_name = "WxH")]
-    pub size: String,
-    /// gif, apng, png, svg, bvh or gltf [default: from --out's extension;
-    /// .png is a still, .glb and .gltf are glTF].
-    #[arg(long)]
-    pub format: Option<String>,
-    /// Paint on the window's light theme instead of its dark one.
-    #[arg(long)]
-    pub light: bool,
+    /// What to write, and how.
+    #[command(flatten)]
+    pub output: OutputOptions,
     /// A gesture file to hand the phenotype (as `cet evolve --gesture`).
     #[arg(long, value_name = "FILE")]
     pub gesture: Option<PathBuf>,
-    /// The file to write.
-    #[arg(long, value_name = "FILE")]
-    pub out: PathBuf,
 }
 
 pub(super) fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, String> {
     use crate::export::{Format, Options, Phase, Timing};
     let species = find_species(catalog, &args.species)?;
     let manifest = species.manifest();
-    let format = match &args.format {
+    let format = match &args.output.format {
         Some(name) => name
             .parse::<Format>()
             .map_err(|e| format!("--format: {e}"))?,
         None => {
             let ext = args
+                .output
                 .out
                 .extension()
                 .and_then(|e| e.to_str())
@@ -75,13 +85,13 @@ pub(super) fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, S
                     format!(
                         "--out {}: cannot tell the format from the extension; give --format \
                          (gif, apng, png, svg, bvh or gltf)",
-                        args.out.display()
+                        args.output.out.display()
                     )
                 })?,
             }
         }
     };
-    let size = parse_size(&args.size)?;
+    let size = parse_size(&args.output.size)?;
     let (population, index) =
         select_individual(manifest, args.init.as_deref(), &args.individual, args.seed)?;
     let generation = population.generation;
@@ -93,12 +103,12 @@ pub(super) fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, S
     let options = Options {
         format,
         timing: Timing {
-            seconds: args.seconds,
-            fps: args.fps,
+            seconds: args.output.seconds,
+            fps: args.output.fps,
         },
         size,
         camera: None,
-        dark: !args.light,
+        dark: !args.output.light,
     };
     options.check(&species)?;
     // The seed it was evaluated with, if the file says; else its place's.
@@ -117,7 +127,7 @@ pub(super) fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, S
         seed,
         gesture.as_ref(),
         &options,
-        &args.out,
+        &args.output.out,
         |phase, done, total| {
             bar.set_length(total as u64);
             bar.set_position(done as u64);
@@ -130,7 +140,7 @@ pub(super) fn export(catalog: &Catalog, args: &ExportArgs) -> Result<ExitCode, S
     bar.finish_and_clear();
     eprintln!(
         "{}: {} frame{} of {} individual {} as {}, {} bytes in {:.2} s",
-        args.out.display(),
+        args.output.out.display(),
         summary.frames,
         if summary.frames == 1 { "" } else { "s" },
         species.id(),

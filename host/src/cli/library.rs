@@ -147,33 +147,10 @@ pub enum LibraryCommand {
         /// Its id (or the start of it).
         entry: String,
         /// The export's options (as `cet export`'s, without --species,
-        /// --init, --individual and --seed).
+        /// --init, --individual, --seed and --gesture).
         #[command(flatten)]
-        options: ExportOptions,
+        options: super::export::OutputOptions,
     },
-}
-
-/// `cet export`'s options that apply to an entry.
-#[derive(Debug, Args)]
-pub struct ExportOptions {
-    /// Seconds of animation.
-    #[arg(long, default_value_t = 5.0)]
-    pub seconds: f32,
-    /// Frames per second.
-    #[arg(long, default_value_t = 25.0)]
-    pub fps: f32,
-    /// Picture size in pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "480x360", value_name = "WxH")]
-    pub size: String,
-    /// gif, apng, png, svg, bvh or gltf [default: from --out's extension].
-    #[arg(long)]
-    pub format: Option<String>,
-    /// The window's light theme.
-    #[arg(long)]
-    pub light: bool,
-    /// The file to write.
-    #[arg(long, value_name = "FILE")]
-    pub out: PathBuf,
 }
 
 /// Who is using the library: `--author`, else the OS user.
@@ -411,13 +388,8 @@ pub(super) fn library(
                     init: Some(init),
                     seed: 0,
                     individual: "0".into(),
-                    seconds: options.seconds,
-                    fps: options.fps,
-                    size: options.size.clone(),
-                    format: options.format.clone(),
-                    light: options.light,
                     gesture,
-                    out: options.out.clone(),
+                    output: options.clone(),
                 },
             )
         }
