@@ -11,6 +11,7 @@ pub mod explore;
 mod export;
 pub mod ga;
 mod genealogy;
+pub mod sharing;
 pub mod genotype;
 pub mod gesture_file;
 pub mod seed;

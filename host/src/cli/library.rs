@@ -13,11 +13,10 @@ use clap::{Args, Subcommand};
 
 use super::find_species;
 use crate::{
-    genotype::{Individual, Population},
-    library::{
-        Entry, Filter, Library, Lineage, Location, NewEntry, PluginRef, Record, Replay, Thumbnail,
-    },
-    plugin::{Catalog, Species, STEP_DT},
+    genotype::Population,
+    library::{Entry, Filter, Library, Location, NewEntry, Thumbnail},
+    plugin::{Catalog, Species},
+    sharing::{self, Publication, Words},
 };
 
 /// Options of `cet library`.
@@ -153,16 +152,6 @@ pub enum LibraryCommand {
     },
 }
 
-/// Who is using the library: `--author`, else the OS user.
-fn member(given: Option<&str>) -> String {
-    given
-        .map(str::to_owned)
-        .or_else(|| std::env::var("USER").ok())
-        .or_else(|| std::env::var("LOGNAME").ok())
-        .filter(|s| !s.trim().is_empty())
-        .unwrap_or_else(|| "unknown".to_owned())
-}
-
 fn open(location: &Location) -> Result<Library, String> {
     Library::open(location).map_err(|e| e.to_string())
 }
@@ -174,7 +163,7 @@ pub(super) fn library(
     load: impl FnOnce() -> Result<Catalog, String>,
 ) -> Result<ExitCode, String> {
     let location = Location::chosen(args.library.as_deref());
-    let me = member(args.author.as_deref());
+    let me = sharing::member(args.author.as_deref());
     match &args.command {
         LibraryCommand::Publish {
             species,
@@ -202,20 +191,12 @@ pub(super) fn library(
                     gesture: gesture.as_deref(),
                     thumbnail: thumbnail.as_deref(),
                 },
-                NewEntry {
+                Words {
                     title: title.clone(),
                     author: me,
                     tags: tags.clone(),
                     notes: notes.clone(),
-                    species: String::new(),
-                    species_version: String::new(),
-                    plugin_hash: String::new(),
                     parent: parent.clone(),
-                    record: empty_record(),
-                    thumbnail: Thumbnail {
-                        format: String::new(),
-                        bytes: Vec::new(),
-                    },
                 },
             )?;
             let entry = lib.publish(new).map_err(|e| e.to_string())?;
@@ -271,7 +252,7 @@ pub(super) fn library(
                         e.title,
                         e.species,
                         e.author,
-                        stars(e),
+                        sharing::stars(e),
                         e.tags.join(", "),
                         if e.retracted { "  (retracted)" } else { "" },
                         if here.contains(&e.species) {
@@ -310,7 +291,7 @@ pub(super) fn library(
             let catalog = load()?;
             let species = find_species(&catalog, &e.species)
                 .map_err(|err| format!("entry {} cannot be pulled here: {err}", e.short_id()))?;
-            let replay = check_replay(&species, &e)?;
+            let replay = sharing::check_replay(&species, &e)?.message;
             let added = write_pulled(&species, &e, out)?;
             eprintln!("{replay}");
             println!(
@@ -344,7 +325,7 @@ pub(super) fn library(
             println!(
                 "rated {} {n} stars as {me}: now {}",
                 e.short_id(),
-                stars(&e)
+                sharing::stars(&e)
             );
             Ok(ExitCode::SUCCESS)
         }
@@ -406,29 +387,9 @@ struct Publishing<'a> {
     thumbnail: Option<&'a Path>,
 }
 
-fn empty_record() -> Record {
-    Record {
-        genes: Vec::new(),
-        gene_ids: Vec::new(),
-        lineage: Lineage {
-            id: 0,
-            generation: 0,
-            parents: Vec::new(),
-        },
-        replay: Replay {
-            terms: Vec::new(),
-            seed: 0,
-            duration: 0.0,
-            weights: Vec::new(),
-            gesture: None,
-            fitness_plugins: Vec::new(),
-        },
-    }
-}
-
-/// Fills `entry` with the individual's genes, lineage, replay and
-/// thumbnail: the individual is evaluated here, as the replay check will.
-fn prepare(species: &Species, p: &Publishing<'_>, mut entry: NewEntry) -> Result<NewEntry, String> {
+/// The entry for individual `p.individual` of `p.init`: evaluated here,
+/// as the replay check will.
+fn prepare(species: &Species, p: &Publishing<'_>, words: Words) -> Result<NewEntry, String> {
     let manifest = species.manifest();
     let (population, index) =
         super::export::select_individual(manifest, Some(p.init), p.individual, p.seed)?;
@@ -436,34 +397,13 @@ fn prepare(species: &Species, p: &Publishing<'_>, mut entry: NewEntry) -> Result
     let seed = ind
         .seed
         .unwrap_or_else(|| crate::engine::phenotype_seed(p.seed, population.generation, index));
-    let duration = p.duration.unwrap_or(manifest.default_duration);
-    if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {
-        return Err(format!("--duration {duration}: expected 0 to 3600 seconds"));
-    }
-    let gesture_text = match p.gesture {
+    let gesture = match p.gesture {
         Some(file) => Some(
             std::fs::read_to_string(file)
                 .map_err(|e| format!("{}: cannot read the gesture: {e}", file.display()))?,
         ),
         None => None,
     };
-    let replay = Replay {
-        terms: Vec::new(),
-        seed,
-        duration,
-        weights: weights(species, &population),
-        gesture: gesture_text,
-        fitness_plugins: species
-            .fitness_plugins()
-            .iter()
-            .map(|a| PluginRef {
-                id: a.plugin.id().to_owned(),
-                version: a.plugin.manifest().version.to_string(),
-                settings: a.settings.clone(),
-            })
-            .collect(),
-    };
-    let terms = evaluate(species, &ind.genes, &replay)?;
     let thumbnail = match p.thumbnail {
         Some(file) => {
             let bytes = std::fs::read(file)
@@ -477,25 +417,29 @@ fn prepare(species: &Species, p: &Publishing<'_>, mut entry: NewEntry) -> Result
             thumb
                 .validate()
                 .map_err(|e| format!("{}: {e}", file.display()))?;
-            thumb
+            Some(thumb)
         }
-        None => render_thumbnail(species, &ind.genes, seed, &replay)?,
+        None => None,
     };
-    entry.species = species.id().to_owned();
-    entry.species_version = manifest.version.to_string();
-    entry.plugin_hash = plugin_hash(species);
-    entry.record = Record {
-        genes: ind.genes.clone(),
-        gene_ids: manifest.genes.iter().map(|g| g.id.to_string()).collect(),
-        lineage: Lineage {
-            id: ind.id,
-            generation: u64::from(ind.generation),
-            parents: ind.parents.clone(),
+    sharing::new_entry(
+        &Publication {
+            species,
+            individual: ind,
+            seed,
+            duration: p.duration.unwrap_or(manifest.default_duration),
+            weights: weights(species, &population),
+            gesture,
+            thumbnail,
         },
-        replay: Replay { terms, ..replay },
-    };
-    entry.thumbnail = thumbnail;
-    Ok(entry)
+        words,
+    )
+    .map_err(|e| {
+        if e.starts_with("a clock of") {
+            format!("--duration: {e}")
+        } else {
+            e
+        }
+    })
 }
 
 /// The weights the population file records, else the species' defaults.
@@ -514,133 +458,12 @@ fn weights(species: &Species, population: &Population) -> Vec<(String, f32)> {
         .collect()
 }
 
-/// The raw fitness terms of `genes` under `replay`'s seed, clock and
-/// gesture, by term id.
-fn evaluate(
-    species: &Species,
-    genes: &[f32],
-    replay: &Replay,
-) -> Result<Vec<(String, f32)>, String> {
-    let gesture = match &replay.gesture {
-        Some(text) => Some(crate::gesture_file::from_toml(text)?),
-        None => None,
-    };
-    let steps = (replay.duration / STEP_DT).round() as usize;
-    // Every plugin weighted, so that each term is measured.
-    let measuring = species.with_active_plugins(&vec![true; species.fitness_plugins().len()]);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .map_err(|e| e.to_string())?;
-    let job = crate::plugin::Job {
-        genes: genes.to_vec(),
-        seed: replay.seed,
-        steps,
-        gesture,
-    };
-    let measured = measuring
-        .evaluate_all(std::slice::from_ref(&job), &pool, None)
-        .pop()
-        .ok_or("no evaluation came back")?
-        .map_err(|f| format!("the entry's individual faulted here: {f}"))?;
-    Ok(species
-        .manifest()
-        .fitness
-        .iter()
-        .map(|f| f.id.to_string())
-        .zip(measured.terms)
-        .collect())
-}
-
-/// Re-evaluates `e` and says whether it scores as it did.
-fn check_replay(species: &Species, e: &Entry) -> Result<String, String> {
-    let here = evaluate(species, &e.record.genes, &e.record.replay)?;
-    let mut differences = Vec::new();
-    for (id, stored) in &e.record.replay.terms {
-        match here.iter().find(|(h, _)| h == id) {
-            Some((_, now)) if (now - stored).abs() <= 1e-5 * stored.abs().max(1.0) => {}
-            Some((_, now)) => differences.push(format!("{id} {stored} when published, {now} here")),
-            None => differences.push(format!("{id} {stored} when published, not measured here")),
-        }
-    }
-    let hash = plugin_hash(species);
-    if differences.is_empty() {
-        return Ok(format!(
-            "replay: entry {} scores here as when published ({} terms)",
-            e.short_id(),
-            e.record.replay.terms.len()
-        ));
-    }
-    Ok(format!(
-        "warning: this character behaves differently here: {}. Published with {} {} (plugin \
-         {}), here {} {} (plugin {}){}",
-        differences.join("; "),
-        e.species,
-        e.species_version,
-        &e.plugin_hash[..12.min(e.plugin_hash.len())],
-        species.id(),
-        species.manifest().version,
-        &hash[..12.min(hash.len())],
-        plugins_compared(species, &e.record.replay.fitness_plugins)
-    ))
-}
-
-fn plugins_compared(species: &Species, then: &[PluginRef]) -> String {
-    let now: Vec<String> = species
-        .fitness_plugins()
-        .iter()
-        .map(|a| format!("{} {}", a.plugin.id(), a.plugin.manifest().version))
-        .collect();
-    let then: Vec<String> = then
-        .iter()
-        .map(|p| format!("{} {}", p.id, p.version))
-        .collect();
-    if now == then {
-        String::new()
-    } else {
-        format!(
-            "; fitness plugins then: {}, here: {}",
-            if then.is_empty() {
-                "none".into()
-            } else {
-                then.join(", ")
-            },
-            if now.is_empty() {
-                "none".into()
-            } else {
-                now.join(", ")
-            }
-        )
-    }
-}
-
 /// Writes `e` as an individual into the genotype file `out`: a new file,
 /// or added to one of the same species. Returns its place.
 fn write_pulled(species: &Species, e: &Entry, out: &Path) -> Result<usize, String> {
     let manifest = species.manifest();
-    let individual = Individual {
-        id: e.record.lineage.id,
-        genes: e.record.genes.clone(),
-        parents: e.record.lineage.parents.clone(),
-        generation: u32::try_from(e.record.lineage.generation).unwrap_or(u32::MAX),
-        fitness: None,
-        seed: Some(e.record.replay.seed),
-    };
-    if e.record.gene_ids.len() != manifest.genes.len()
-        || e.record
-            .gene_ids
-            .iter()
-            .zip(manifest.genes.iter())
-            .any(|(a, b)| a != b.id.as_str())
-    {
-        return Err(format!(
-            "entry {}'s genes ({}) are not those of {} {} here: nothing written",
-            e.short_id(),
-            e.record.gene_ids.join(", "),
-            species.id(),
-            manifest.version
-        ));
-    }
+    let individual =
+        sharing::individual_of(species, e).map_err(|err| format!("{err}: nothing written"))?;
     let mut population = if out.exists() {
         let p = Population::load(out, manifest).map_err(|err| {
             format!(
@@ -676,71 +499,6 @@ fn write_pulled(species: &Species, e: &Entry, out: &Path) -> Result<usize, Strin
     population.individuals.push(individual);
     population.save(out).map_err(|e| e.to_string())?;
     Ok(population.individuals.len() - 1)
-}
-
-/// A short GIF of the individual, as `cet export` makes it.
-fn render_thumbnail(
-    species: &Species,
-    genes: &[f32],
-    seed: u64,
-    replay: &Replay,
-) -> Result<Thumbnail, String> {
-    use crate::export::{Format, Options, Timing};
-    let folder = tempfile::tempdir().map_err(|e| e.to_string())?;
-    let file = folder.path().join("thumbnail.gif");
-    let gesture = match &replay.gesture {
-        Some(text) => Some(crate::gesture_file::from_toml(text)?),
-        None => None,
-    };
-    let options = Options {
-        format: Format::Gif,
-        timing: Timing {
-            seconds: 2.0,
-            fps: 12.5,
-        },
-        size: (160, 120),
-        camera: None,
-        dark: true,
-    };
-    crate::export::export(
-        species,
-        genes,
-        seed,
-        gesture.as_ref(),
-        &options,
-        &file,
-        |_, _, _| {},
-    )?;
-    let bytes = std::fs::read(&file).map_err(|e| e.to_string())?;
-    Ok(Thumbnail {
-        format: "gif".into(),
-        bytes,
-    })
-}
-
-/// The SHA-256 of the species' plugin file, in hex ("built-in" for one
-/// linked into cet).
-pub(crate) fn plugin_hash(species: &Species) -> String {
-    use sha2::Digest;
-    match species.origin() {
-        crate::plugin::Origin::File(file) => match std::fs::read(file) {
-            Ok(bytes) => sha2::Sha256::digest(&bytes)
-                .iter()
-                .fold(String::new(), |mut s, b| {
-                    let _ = write!(s, "{b:02x}");
-                    s
-                }),
-            Err(_) => "unreadable".into(),
-        },
-        _ => "built-in".into(),
-    }
-}
-
-fn stars(e: &Entry) -> String {
-    match e.mean_rating() {
-        Some(m) => format!("{m:.1}/5 ({})", e.ratings.len()),
-        None => "unrated".into(),
-    }
 }
 
 fn entry_json(e: &Entry) -> serde_json::Value {
@@ -788,7 +546,7 @@ fn describe(e: &Entry) -> String {
     if !e.notes.is_empty() {
         let _ = writeln!(s, "  notes: {}", e.notes);
     }
-    let _ = writeln!(s, "  rating: {}", stars(e));
+    let _ = writeln!(s, "  rating: {}", sharing::stars(e));
     let l = &e.record.lineage;
     let _ = writeln!(
         s,

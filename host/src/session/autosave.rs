@@ -61,6 +61,10 @@ pub struct SessionFile {
     /// ("from Explore (...)", "back from generation 12").
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub origins: BTreeMap<String, BTreeMap<String, String>>,
+    /// Which library entry individuals descend from, by species and id
+    /// (what a publish names as its parent).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub library_links: BTreeMap<String, BTreeMap<String, String>>,
 }
 
 /// What a session keeps of one species besides its population and gesture.

@@ -124,6 +124,7 @@ impl Session {
                 weighting: weighting.clone(),
                 ..Kept::default()
             };
+            super::team::inherit(&mut self.library_links, &id, &scored);
             let shelf = &self.shelf;
             self.past
                 .remember(&id, scored, kept, |p| shelf.holds(&id, p));
@@ -247,6 +248,7 @@ impl Session {
             fitness: Some(elite.score),
             origin: format!("from Explore ({cell})"),
             action: "Adopt an explored individual",
+            library: None,
         })
     }
 
@@ -298,6 +300,7 @@ impl Session {
                 weighting: bg.weighting.clone(),
                 ..Kept::default()
             };
+            super::team::inherit(&mut self.library_links, &bg.species, &scored);
             let shelf = &self.shelf;
             let species = &bg.species;
             self.past

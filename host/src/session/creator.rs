@@ -109,6 +109,7 @@ impl Session {
             protected: true,
             ..Default::default()
         };
+        super::team::inherit(&mut self.library_links, &id, &before);
         let shelf = &self.shelf;
         self.past
             .remember(&id, before, kept, |p| shelf.holds(&id, p));

@@ -230,6 +230,7 @@ impl Session {
             protected: touched,
             number: None,
         };
+        super::team::inherit(&mut self.library_links, &id, &run.population);
         let shelf = &self.shelf;
         self.past
             .remember(&id, run.population.clone(), kept, |p| shelf.holds(&id, p));

@@ -62,6 +62,9 @@ pub struct Incoming {
     pub origin: String,
     /// The undo step's name.
     pub action: &'static str,
+    /// The library entry it comes from (branched), if any: what is evolved
+    /// from it and published names that entry as its parent.
+    pub library: Option<String>,
 }
 
 /// Where an [`Incoming`] goes.
@@ -155,6 +158,7 @@ impl Session {
             fitness: f.fitness,
             origin: format!("a favourite from generation {}", f.generation),
             action: "Bring back a favourite",
+            library: None,
         })
     }
 
@@ -172,6 +176,7 @@ impl Session {
             fitness: ind.fitness,
             origin: format!("back from generation {}", pop.generation),
             action: "Bring back from history",
+            library: None,
         })
     }
 
@@ -190,6 +195,7 @@ impl Session {
                 ancestor.generation
             ),
             action: "Bring back from history",
+            library: None,
         })
     }
 
@@ -217,6 +223,12 @@ impl Session {
             .entry(incoming.species.clone())
             .or_default()
             .insert(fresh, incoming.origin.clone());
+        if let Some(entry) = &incoming.library {
+            self.library_links
+                .entry(incoming.species.clone())
+                .or_default()
+                .insert(fresh, entry.clone());
+        }
         let verb = match place {
             Place::Add => "joined the grid",
             Place::Replace(_) => "took a window",

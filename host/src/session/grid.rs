@@ -162,6 +162,7 @@ impl Session {
     /// Advances the live phenotypes by `dt` seconds of real time (in fixed
     /// steps) and runs the engine's biological clock.
     pub fn tick(&mut self, dt: f32) {
+        self.poll_team(dt);
         // Calls a plugin's jail refused (the plugin went on): named once.
         for refusal in crate::plugin::jail::notices::take() {
             self.notify(true, refusal.sentence());

@@ -17,6 +17,7 @@ mod grid;
 mod past;
 mod persistence;
 mod scoring;
+mod team;
 mod undo;
 mod undo_saved;
 mod worker;
@@ -26,6 +27,7 @@ pub use favourites::{Incoming, Place};
 use past::Past;
 pub use past::HISTORY_DEPTH;
 pub use scoring::Best;
+pub use team::{Connection, PublishForm, POLL_SECONDS};
 use undo::UndoStack;
 pub use undo::UNDO_DEPTH;
 pub use undo_saved::SAVED_UNDO_STEPS;
@@ -153,6 +155,11 @@ pub struct Session {
     /// By species, then id (ids repeat across species); saved with the
     /// session.
     origins: std::collections::BTreeMap<String, std::collections::BTreeMap<u64, String>>,
+    /// The team library, once opened.
+    team: Option<team::Team>,
+    /// Per species and id, the library entry an individual descends from
+    /// (saved with the session).
+    library_links: team::Links,
 }
 
 /// A generation whose clock ran out, being evaluated on a worker thread
@@ -213,6 +220,8 @@ impl Session {
             origins: Default::default(),
             shelf: favourites::Shelf::default(),
             edited: Default::default(),
+            team: None,
+            library_links: Default::default(),
         };
         if !session.catalog.species().is_empty() {
             session.select(0);

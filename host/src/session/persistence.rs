@@ -58,6 +58,14 @@ impl Session {
                 }
             }
         }
+        for (species, by_id) in &file.library_links {
+            let kept = self.library_links.entry(species.clone()).or_default();
+            for (id, entry) in by_id {
+                if let Ok(id) = id.parse() {
+                    kept.insert(id, entry.clone());
+                }
+            }
+        }
         for (id, entry) in file.species {
             let Some(species) = self.catalog.get(&id).cloned() else {
                 self.unloaded.insert(id, entry);
@@ -153,6 +161,14 @@ impl Session {
                 .iter()
                 .map(|(s, by_id)| {
                     let by_id = by_id.iter().map(|(id, o)| (id.to_string(), o.clone()));
+                    (s.clone(), by_id.collect())
+                })
+                .collect(),
+            library_links: self
+                .library_links
+                .iter()
+                .map(|(s, by_id)| {
+                    let by_id = by_id.iter().map(|(id, e)| (id.to_string(), e.clone()));
                     (s.clone(), by_id.collect())
                 })
                 .collect(),

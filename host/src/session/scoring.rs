@@ -394,6 +394,7 @@ impl Session {
                     fitness: Some(fitness),
                     origin: format!("the best so far, from generation {generation}"),
                     action: "Bring back the best so far",
+                    library: None,
                 })
             }
         };
