@@ -151,44 +151,46 @@ impl FamilyTree {
     /// widths between neighbours in a row: a layered layout with few
     /// crossings, ancestors above descendants.
     pub fn layout(&self, gap: f32) -> Vec<Place> {
-        let vertices: Vec<(u32, (f64, f64))> = (0..self.members.len() as u32)
-            .map(|i| (i, (1.0, 1.0)))
-            .collect();
-        let edges: Vec<(u32, u32)> = self
-            .links
-            .iter()
-            .map(|&(p, c)| (p as u32, c as u32))
-            .collect();
-        let config = rust_sugiyama::configure::Config {
-            vertex_spacing: f64::from(gap.max(0.0)),
-            ..Default::default()
-        };
-        let mut raw = vec![(0.0f64, 0.0f64); self.members.len()];
-        // The tree is connected, so this is one component.
-        for (component, _, _) in rust_sugiyama::from_vertices_and_edges(&vertices, &edges, &config)
-        {
-            for (v, xy) in component {
-                if let Some(slot) = raw.get_mut(v) {
-                    *slot = xy;
-                }
+        layered(self.members.len(), &self.links, gap)
+    }
+}
+
+/// Where each of `n` members of a connected family goes, given its
+/// `(parent, child)` links by index, with `gap` member widths between
+/// neighbours in a row: a layered layout with few crossings (Sugiyama's),
+/// parents above children. Family trees and the library's lineages across
+/// people are both drawn with it.
+pub fn layered(n: usize, links: &[(usize, usize)], gap: f32) -> Vec<Place> {
+    let vertices: Vec<(u32, (f64, f64))> = (0..n as u32).map(|i| (i, (1.0, 1.0))).collect();
+    let edges: Vec<(u32, u32)> = links.iter().map(|&(p, c)| (p as u32, c as u32)).collect();
+    let config = rust_sugiyama::configure::Config {
+        vertex_spacing: f64::from(gap.max(0.0)),
+        ..Default::default()
+    };
+    let mut raw = vec![(0.0f64, 0.0f64); n];
+    // The family is connected, so this is one component.
+    for (component, _, _) in rust_sugiyama::from_vertices_and_edges(&vertices, &edges, &config) {
+        for (v, xy) in component {
+            if let Some(slot) = raw.get_mut(v) {
+                *slot = xy;
             }
         }
-        // Rows from the distinct heights, top first; x from the left edge.
-        let mut heights: Vec<f64> = raw.iter().map(|&(_, y)| y).collect();
-        heights.sort_by(f64::total_cmp);
-        heights.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-        let left = raw.iter().map(|&(x, _)| x).fold(f64::INFINITY, f64::min);
-        let step = 1.0 + f64::from(gap.max(0.0));
-        raw.iter()
-            .map(|&(x, y)| Place {
-                x: ((x - left) / step * f64::from(1.0 + gap.max(0.0))) as f32,
-                row: heights
-                    .iter()
-                    .position(|h| (h - y).abs() < 1e-6)
-                    .unwrap_or(0),
-            })
-            .collect()
     }
+    // Rows from the distinct heights, top first; x from the left edge.
+    let mut heights: Vec<f64> = raw.iter().map(|&(_, y)| y).collect();
+    heights.sort_by(f64::total_cmp);
+    heights.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    let left = raw.iter().map(|&(x, _)| x).fold(f64::INFINITY, f64::min);
+    let step = 1.0 + f64::from(gap.max(0.0));
+    raw.iter()
+        .map(|&(x, y)| Place {
+            x: ((x - left) / step * f64::from(1.0 + gap.max(0.0))) as f32,
+            row: heights
+                .iter()
+                .position(|h| (h - y).abs() < 1e-6)
+                .unwrap_or(0),
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -11,11 +11,11 @@ pub mod explore;
 mod export;
 pub mod ga;
 mod genealogy;
-pub mod sharing;
 pub mod genotype;
 pub mod gesture_file;
 pub mod seed;
 pub mod session;
+pub mod sharing;
 #[cfg(feature = "gui")]
 pub mod ui;
 // Parts of `view` only the window uses (screen-to-plane, framing) are

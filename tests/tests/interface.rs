@@ -1167,3 +1167,178 @@ fn the_header_and_buttons_say_which_way_of_evolving_runs() {
     );
     assert!(h.query_by_label("Stop evolution").is_some());
 }
+
+/// Runs frames (with a little real time for the library's thread) until
+/// `done`, at most about 60 s of wall time.
+fn run_until(h: &mut Harness<'static, CetApp>, what: &str, done: impl Fn(&CetApp) -> bool) {
+    for _ in 0..3000 {
+        if done(h.state()) {
+            return;
+        }
+        h.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    panic!("{what}: {:?}", h.state().session.notices());
+}
+
+/// A harness over the tree species as `member` of the SQLite library
+/// `library`.
+fn team_harness(
+    plugins: &std::path::Path,
+    library: &std::path::Path,
+    member: &str,
+) -> Harness<'static, CetApp> {
+    let at = library.to_str().unwrap().to_owned();
+    let member = member.to_owned();
+    let mut h = cet_e2e::app(plugins, Some("tree"), 3, move |s| {
+        s.connect_library(cet::library::Location::parse(&at), member);
+    });
+    run_until(&mut h, "the library opens", |a| {
+        matches!(
+            a.session.library_connection(),
+            Some(cet::session::Connection::Open(_))
+        ) && !a.session.library_busy()
+    });
+    h
+}
+
+/// Publishes window `index` from its grid button with `title`.
+fn publish_from_grid(h: &mut Harness<'static, CetApp>, index: usize, title: &str) {
+    let before = h.state().session.library_entries().len();
+    h.get_all_by_label("publish").nth(index).unwrap().click();
+    h.run_steps(2);
+    h.get_by_role_and_label(egui::Role::TextInput, "Title")
+        .set_text_value_accesskit(title);
+    h.run_steps(1);
+    h.get_by_role_and_label(egui::Role::Button, "Publish")
+        .click();
+    h.run_steps(1);
+    run_until(h, "the entry is published", |a| {
+        a.session.library_entries().len() > before
+    });
+}
+
+#[test]
+fn the_library_window_branches_from_a_colleagues_entry_and_publishes_back_with_its_lineage() {
+    let plugins = tempfile::tempdir().unwrap();
+    copy_shipped_plugins(plugins.path());
+    let folder = tempfile::tempdir().unwrap();
+    let library = folder.path().join("team.sqlite");
+
+    // Ann publishes window 2 from its grid button.
+    let mut ann = team_harness(plugins.path(), &library, "ann");
+    let anns_genes = ann.state().session.population().unwrap().individuals[2]
+        .genes
+        .clone();
+    publish_from_grid(&mut ann, 2, "Ann's tree");
+    let anns = ann.state().session.library_entries()[0].clone();
+    assert_eq!(
+        (anns.title.as_str(), anns.author.as_str()),
+        ("Ann's tree", "ann")
+    );
+    assert_eq!(anns.record.genes, anns_genes);
+    assert!(anns.parent.is_none());
+    assert_eq!(&anns.thumbnail.bytes[..3], b"GIF");
+
+    // Bob opens the Library window: Ann's entry is there, thumbnail and all.
+    let mut bob = team_harness(plugins.path(), &library, "bob");
+    bob.get_by_label("Library…").click();
+    bob.run_steps(3);
+    assert!(bob.query_by_label("Ann's tree").is_some());
+    assert!(bob.query_by_label("thumbnail of Ann's tree").is_some());
+    // Filtering by another author hides it.
+    bob.get_by_role_and_label(egui::Role::TextInput, "Author")
+        .set_text_value_accesskit("cy");
+    bob.run_steps(2);
+    assert!(bob.query_by_label("Ann's tree").is_none());
+    bob.get_by_role_and_label(egui::Role::TextInput, "Author")
+        .set_text_value_accesskit("ann");
+    bob.run_steps(2);
+    assert!(bob.query_by_label("Ann's tree").is_some());
+
+    // Branch: checked to replay, then placed as any individual coming back.
+    let before = bob.state().session.population().unwrap().clone();
+    bob.get_by_label("Branch").click();
+    run_until(&mut bob, "the branched entry is offered", |a| {
+        a.session
+            .notices()
+            .iter()
+            .any(|n| n.text.contains("scores here as when published"))
+    });
+    bob.run_steps(2);
+    // The Library window steps out of the way of the windows.
+    assert!(bob.query_by_label("thumbnail of Ann's tree").is_none());
+    bob.get_by_label("Add to the grid").click();
+    bob.run_steps(2);
+    let pop = bob.state().session.population().unwrap().clone();
+    assert_eq!(pop.len(), before.len() + 1);
+    let branched = pop.individuals.last().unwrap().clone();
+    assert_eq!(branched.genes, anns.record.genes);
+    assert_eq!(
+        bob.state().session.library_link(branched.id),
+        Some(anns.id.as_str())
+    );
+    assert!(bob
+        .state()
+        .session
+        .origin(branched.id)
+        .is_some_and(|o| o.contains("Ann's tree") && o.contains("ann")));
+
+    // Evolved from it (a generation bred from it alone), then published:
+    // the child links back to Ann's entry.
+    let last = pop.len() - 1;
+    bob.state_mut().session.set_rating(last, 0.9);
+    bob.get_by_label("New generation").click();
+    bob.run_steps(3);
+    let child = bob.state().session.population().unwrap().individuals[0].clone();
+    assert_eq!(child.parents, vec![branched.id]);
+    publish_from_grid(&mut bob, 0, "Bob's tree");
+    let bobs = bob.state().session.library_entries()[0].clone();
+    assert_eq!(bobs.author, "bob");
+    assert_eq!(bobs.parent.as_deref(), Some(anns.id.as_str()));
+    assert_eq!(bobs.record.genes, child.genes);
+
+    // The lineage view names both authors.
+    bob.get_by_label("Library…").click();
+    bob.run_steps(3);
+    bob.get_all_by_label("Lineage").next().unwrap().click();
+    run_until(&mut bob, "the lineage arrives", |a| {
+        a.session
+            .library_lineage()
+            .is_some_and(|(_, l)| l.len() == 2)
+    });
+    bob.run_steps(2);
+    assert!(bob.query_by_label("lineage Ann's tree by ann").is_some());
+    assert!(bob.query_by_label("lineage Bob's tree by bob").is_some());
+
+    // Undo takes the branch back like any other placing.
+    bob.get_by_label("Undo").click();
+    bob.run_steps(2);
+    bob.get_by_label("Undo").click();
+    bob.run_steps(2);
+    assert_eq!(bob.state().session.population().unwrap(), &before);
+
+    // Ann's window hears of Bob's entry by polling, without a restart.
+    ann.run_steps(2);
+    run_until(&mut ann, "ann hears of bob's entry", |a| {
+        a.session
+            .notices()
+            .iter()
+            .any(|n| n.text.contains("bob published \"Bob's tree\""))
+    });
+    assert!(ann
+        .state()
+        .session
+        .library_entries()
+        .iter()
+        .any(|e| e.id == bobs.id));
+
+    // Rating from the window: Bob gives Ann's entry 4 of 5.
+    bob.get_by_label("rate \"Ann's tree\" 4 of 5").click();
+    run_until(&mut bob, "the rating lands", |a| {
+        a.session
+            .library_entries()
+            .iter()
+            .any(|e| e.id == anns.id && e.ratings == vec![("bob".to_owned(), 4)])
+    });
+}

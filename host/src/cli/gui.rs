@@ -36,6 +36,15 @@ pub struct GuiArgs {
     /// [default: $XDG_DATA_HOME/cet/session, i.e. ~/.local/share/cet/session].
     #[arg(long, value_name = "DIR")]
     pub session_folder: Option<PathBuf>,
+    /// The team library: a SQLite file or a PostgreSQL server
+    /// (`postgres://user:password@host/db`) [default: CET_LIBRARY, else
+    /// $XDG_DATA_HOME/cet/library.sqlite, opened when the Library window
+    /// first opens].
+    #[arg(long, value_name = "PATH|URL")]
+    pub library: Option<String>,
+    /// Who you are in the library [default: your OS user name].
+    #[arg(long)]
+    pub author: Option<String>,
 }
 
 #[cfg(not(feature = "gui"))]
@@ -68,6 +77,14 @@ pub(super) fn gui(
             .clone()
             .or_else(crate::session::autosave::default_folder),
         fresh: args.fresh,
+        // Opened at the start when named (so colleagues' entries are
+        // announced from the first minute), else when the window asks.
+        library: args
+            .library
+            .clone()
+            .or_else(|| std::env::var(crate::library::location::LIBRARY_VAR).ok())
+            .filter(|s| !s.trim().is_empty()),
+        author: args.author.clone(),
     };
     crate::ui::run(catalog, path, options)?;
     Ok(ExitCode::SUCCESS)

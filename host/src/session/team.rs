@@ -181,12 +181,9 @@ fn serve(
             Request::Retract(id, member) => {
                 Reply::Updated(library.retract(&id, &member).map_err(text))
             }
-            Request::Lineage(id) => Reply::Lineage(
-                library
-                    .lineage(&id)
-                    .map(|l| (id.clone(), l))
-                    .map_err(text),
-            ),
+            Request::Lineage(id) => {
+                Reply::Lineage(library.lineage(&id).map(|l| (id.clone(), l)).map_err(text))
+            }
         };
         if !reporter.report(reply) {
             return;
@@ -362,7 +359,11 @@ impl Session {
         let entry = team
             .entries
             .iter()
-            .chain(team.lineage.iter().flat_map(|(_, l)| l.iter().map(|(_, e)| e)))
+            .chain(
+                team.lineage
+                    .iter()
+                    .flat_map(|(_, l)| l.iter().map(|(_, e)| e)),
+            )
             .find(|e| e.id == id)
             .ok_or_else(|| format!("entry {id} is not listed"))?;
         let species = self.catalog.get(&entry.species).cloned().ok_or_else(|| {
@@ -427,7 +428,10 @@ impl Session {
     /// from or published as, if any.
     pub fn library_link(&self, id: u64) -> Option<&str> {
         let species = self.species()?.id();
-        self.library_links.get(species)?.get(&id).map(String::as_str)
+        self.library_links
+            .get(species)?
+            .get(&id)
+            .map(String::as_str)
     }
 
     // ---- each frame -------------------------------------------------------

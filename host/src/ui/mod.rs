@@ -33,6 +33,12 @@ pub struct GuiOptions {
     /// Start afresh instead of restoring the saved session (it is still
     /// saved, over the old one).
     pub fresh: bool,
+    /// The team library to open at the start (a SQLite file or a
+    /// PostgreSQL URL); `None`: the Library window opens the default one
+    /// when first shown.
+    pub library: Option<String>,
+    /// Who the user is in the library; `None`: the OS user.
+    pub author: Option<String>,
 }
 
 /// Builds the session for a catalog loaded from `path`, and options.
@@ -44,6 +50,12 @@ pub fn session(
     let mut session = Session::new(catalog, path, options.seed)?;
     if let Some(folder) = &options.autosave {
         session.enable_autosave(folder.clone(), !options.fresh);
+    }
+    if let Some(at) = &options.library {
+        session.connect_library(
+            crate::library::Location::parse(at),
+            crate::sharing::member(options.author.as_deref()),
+        );
     }
     if let Some(id) = &options.species {
         if !session.select_id(id) {
@@ -65,7 +77,7 @@ pub fn session(
 /// Opens the window and runs until it is closed (or the screenshot is taken).
 pub fn run(catalog: Catalog, path: PluginPath, options: GuiOptions) -> Result<(), String> {
     let session = session(catalog, path, &options)?;
-    let mut app = CetApp::new(session);
+    let mut app = CetApp::new(session).with_library_member(options.author.clone());
     if let Some(path) = &options.screenshot {
         app = app.with_screenshot(path.clone(), options.frames);
     }

@@ -24,6 +24,7 @@ impl CetApp {
             };
             let mut keep = true;
             let mut family = None;
+            let mut publish = None;
             // It opens beside its individual (to the right, or to the left
             // when there is no room), never over it.
             let screen = ctx.content_rect();
@@ -57,6 +58,13 @@ impl CetApp {
                         {
                             family = Some(i);
                         }
+                        if ui
+                            .small_button("Publish…")
+                            .on_hover_text("Publish it to the team library")
+                            .clicked()
+                        {
+                            publish = Some(i);
+                        }
                     });
                     self.export_row(ui, i, &species);
                     egui::ScrollArea::vertical()
@@ -83,6 +91,9 @@ impl CetApp {
             }
             if let Some(i) = family {
                 self.open_family(i);
+            }
+            if let Some(i) = publish {
+                self.open_publish(i);
             }
         }
     }

@@ -480,5 +480,19 @@ impl CetApp {
                 self.open_family(i);
             }
         }
+        // And publishing, for windows wide enough for three buttons.
+        if rect.width() >= 170.0 {
+            let publish = Rect::from_min_size(
+                button.left_top() + Vec2::new(-100.0, 0.0),
+                Vec2::new(52.0, 16.0),
+            );
+            if ui
+                .put(publish, egui::Button::new(RichText::new("publish").small()))
+                .on_hover_text("Publish this individual to the team library")
+                .clicked()
+            {
+                self.open_publish(i);
+            }
+        }
     }
 }

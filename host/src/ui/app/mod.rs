@@ -32,6 +32,7 @@ mod files;
 mod genome;
 mod gesture;
 mod grid;
+mod library;
 mod panels;
 mod preview;
 mod screenshot;
@@ -87,6 +88,8 @@ pub struct CetApp {
     /// The open family tree window, if any.
     family: Option<family::FamilyView>,
     screenshot: Option<Screenshot>,
+    /// The Library window, its filters, thumbnails and Publish form.
+    library: library::LibraryView,
     frame: u64,
     last_rescan: f64,
 }
@@ -136,6 +139,10 @@ const HELP: &[(&str, &str)] = &[
     (
         "Show the best so far",
         "finds the run's best under the current weights; one from History comes back in place of the last window",
+    ),
+    (
+        "Library",
+        "the team's published characters: Branch brings one in; a window's publish button or a genome's Publish… adds yours",
     ),
     (
         "Export",
@@ -282,6 +289,7 @@ impl CetApp {
             favourite_preview: None,
             family: None,
             screenshot: None,
+            library: library::LibraryView::default(),
             frame: 0,
             last_rescan: 0.0,
         }
@@ -297,6 +305,13 @@ impl CetApp {
             image: Arc::new(Mutex::new(None)),
             saved: None,
         });
+        self
+    }
+
+    /// Who the user is in a library the window opens itself (`--author`;
+    /// the OS user otherwise).
+    pub fn with_library_member(mut self, member: Option<String>) -> Self {
+        self.library.member = member;
         self
     }
 
@@ -430,6 +445,7 @@ impl CetApp {
         });
         self.genome_windows(&ctx);
         self.family_window(&ctx);
+        self.library_windows(&ctx);
         self.help_window(&ctx);
         self.file_dialog(&ctx);
         self.handle_screenshot(&ctx);

@@ -420,6 +420,22 @@ impl CetApp {
 
         // Near the top: what the animator keeps is always in sight.
         self.favourites_panel(ui, &species);
+        ui.horizontal(|ui| {
+            let shown = self.library.open;
+            if ui
+                .selectable_label(shown, "Library…")
+                .on_hover_text(
+                    "The team's published characters: browse, branch from one, rate, follow lineages",
+                )
+                .clicked()
+            {
+                self.toggle_library();
+            }
+            let n = self.session.library_entries().len();
+            if n > 0 {
+                ui.weak(format!("{n} entries"));
+            }
+        });
 
         ui.separator();
         // Sections fold away, so the panel fits a 1280x800 screen.
