@@ -99,6 +99,7 @@ enum Reply {
 
 /// The open library, its connection thread and what the panel shows.
 pub(super) struct Team {
+    location: Location,
     member: String,
     requests: mpsc::Sender<Request>,
     connection: Worker<(), Reply>,
@@ -221,6 +222,7 @@ impl Session {
         match Worker::start("library", move |r| serve(&at, &incoming, &r)) {
             Ok(connection) => {
                 let mut team = Team {
+                    location,
                     member,
                     requests,
                     connection,
@@ -236,6 +238,14 @@ impl Session {
                 self.team = Some(team);
             }
             Err(e) => self.notify(true, format!("cannot open the library: {e}")),
+        }
+    }
+
+    /// Opens the library again where it was opened (after it failed, or
+    /// to start afresh).
+    pub fn reconnect_library(&mut self) {
+        if let Some(team) = self.team.take() {
+            self.connect_library(team.location, team.member);
         }
     }
 

@@ -16,7 +16,7 @@ use crate::{
 /// Thumbnail size in the window, in points (the rendered GIFs' own).
 const THUMB: Vec2 = Vec2::new(160.0, 120.0);
 /// Width of one entry's card.
-const CARD_WIDTH: f32 = 172.0;
+const CARD_WIDTH: f32 = 196.0;
 /// Thumbnails decoded per frame at most, so a long list opens smoothly.
 const DECODES_PER_FRAME: usize = 4;
 /// Side of a lineage member's thumbnail, and the gaps of its layout.
@@ -284,6 +284,9 @@ impl CetApp {
                 }
                 Some(Connection::Failed(why)) => {
                     ui.colored_label(Color32::from_rgb(255, 120, 110), why);
+                    if ui.small_button("Retry").clicked() {
+                        self.session.reconnect_library();
+                    }
                 }
             }
             if self.session.library_busy() {
@@ -350,9 +353,10 @@ impl CetApp {
             ui.horizontal_wrapped(|ui| {
                 for e in shown {
                     let available = self.session.catalog().get(&e.species).is_some();
-                    ui.allocate_ui(Vec2::new(CARD_WIDTH, 250.0), |ui| {
+                    let layout = egui::Layout::top_down(egui::Align::Min);
+                    ui.allocate_ui_with_layout(Vec2::new(CARD_WIDTH, 280.0), layout, |ui| {
                         egui::Frame::group(ui.style()).show(ui, |ui| {
-                            ui.set_width(CARD_WIDTH - 12.0);
+                            ui.set_width(CARD_WIDTH - 14.0);
                             if let Some(a) = self.card(ui, e, available, &me, &mut budget) {
                                 action = Some(a);
                             }
@@ -374,11 +378,10 @@ impl CetApp {
         budget: &mut usize,
     ) -> Option<Action> {
         let mut action = None;
-        let (rect, _) =
-            ui.allocate_exact_size(THUMB.min(Vec2::splat(CARD_WIDTH - 12.0)), Sense::hover());
+        let (rect, _) = ui.allocate_exact_size(THUMB, Sense::hover());
         let thumb = self.library.thumb(ui.ctx(), e, budget);
         paint_thumb(ui, rect, thumb, format!("thumbnail of {}", e.title)).on_hover_text(about(e));
-        ui.label(RichText::new(&e.title).strong());
+        ui.add(egui::Label::new(RichText::new(&e.title).strong()).truncate());
         ui.weak(format!("{} · by {}", e.species, e.author));
         ui.weak(format!("{} · {}", crate::sharing::stars(e), e.short_id()));
         if !e.tags.is_empty() {
@@ -391,6 +394,7 @@ impl CetApp {
             );
         }
         ui.horizontal(|ui| {
+            ui.spacing_mut().item_spacing.x = 4.0;
             if ui
                 .add_enabled(available, egui::Button::new("Branch").small())
                 .on_hover_text("Bring it into the population (checked to replay here first)")
@@ -416,6 +420,7 @@ impl CetApp {
         });
         let mine = e.ratings.iter().find(|(m, _)| m == me).map(|(_, s)| *s);
         ui.horizontal(|ui| {
+            ui.spacing_mut().item_spacing.x = 4.0;
             ui.weak(RichText::new("rate").small());
             for stars in 1..=5u8 {
                 let text = RichText::new(stars.to_string()).small();
@@ -467,7 +472,12 @@ impl CetApp {
             .id(egui::Id::unique("library lineage"))
             .open(&mut open)
             .resizable(true)
-            .default_size(lineage_size(&places) + Vec2::new(24.0, 70.0))
+            .default_pos(egui::pos2(260.0, 120.0))
+            .min_width(380.0)
+            .default_size(
+                (lineage_size(&places) + Vec2::new(24.0, 70.0))
+                    .clamp(Vec2::new(380.0, 320.0), ctx.content_rect().size() * 0.85),
+            )
             .show(ctx, |ui| {
                 ui.weak(format!(
                     "{} entries by {} · branched-from above, branched-to below · right-click one to branch from it",
