@@ -592,3 +592,59 @@ impl Session {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn generation(n: u32, ids_parents: &[(u64, &[u64])]) -> Population {
+        Population {
+            species: "s".into(),
+            species_version: "1".into(),
+            gene_ids: vec!["g".into()],
+            generation: n,
+            individuals: ids_parents
+                .iter()
+                .map(|(id, parents)| Individual {
+                    id: *id,
+                    genes: vec![0.5],
+                    parents: parents.to_vec(),
+                    generation: n,
+                    fitness: None,
+                    seed: None,
+                })
+                .collect(),
+            next_id: 100,
+            weights: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn links_pass_to_the_children_of_linked_parents_generation_after_generation() {
+        let mut links = Links::new();
+        links.entry("s".into()).or_default().insert(2, "ann".into());
+        links.entry("s".into()).or_default().insert(3, "bob".into());
+        // 4 descends from 2 alone, 5 from 1 (unlinked) x 3, 6 from nobody linked.
+        inherit(
+            &mut links,
+            "s",
+            &generation(1, &[(4, &[2]), (5, &[1, 3]), (6, &[1])]),
+        );
+        inherit(
+            &mut links,
+            "s",
+            &generation(2, &[(7, &[4]), (8, &[6]), (9, &[5, 4])]),
+        );
+        let s = &links["s"];
+        assert_eq!(s.get(&4).map(String::as_str), Some("ann"));
+        assert_eq!(s.get(&5).map(String::as_str), Some("bob"));
+        assert_eq!(s.get(&6), None);
+        assert_eq!(s.get(&7).map(String::as_str), Some("ann"));
+        assert_eq!(s.get(&8), None);
+        // The first linked parent names it.
+        assert_eq!(s.get(&9).map(String::as_str), Some("bob"));
+        // Another species' generations take nothing from these.
+        inherit(&mut links, "t", &generation(1, &[(4, &[2])]));
+        assert!(!links.contains_key("t"));
+    }
+}

@@ -14,6 +14,20 @@ impl CetApp {
             {
                 self.help = !self.help;
             }
+            // The team's characters, one click from anywhere.
+            let n = self.session.library_entries().len();
+            let text = if n > 0 {
+                format!("Library… ({n})")
+            } else {
+                "Library…".to_owned()
+            };
+            let library = ui.selectable_label(self.library.open, text).on_hover_text(
+                "The team's published characters: browse, branch from one, rate, follow lineages",
+            );
+            library.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, "Library…"));
+            if library.clicked() {
+                self.toggle_library();
+            }
             ui.separator();
             match (self.session.species(), self.session.population()) {
                 (Some(s), Some(p)) => {
@@ -420,22 +434,6 @@ impl CetApp {
 
         // Near the top: what the animator keeps is always in sight.
         self.favourites_panel(ui, &species);
-        ui.horizontal(|ui| {
-            let shown = self.library.open;
-            if ui
-                .selectable_label(shown, "Library…")
-                .on_hover_text(
-                    "The team's published characters: browse, branch from one, rate, follow lineages",
-                )
-                .clicked()
-            {
-                self.toggle_library();
-            }
-            let n = self.session.library_entries().len();
-            if n > 0 {
-                ui.weak(format!("{n} entries"));
-            }
-        });
 
         ui.separator();
         // Sections fold away, so the panel fits a 1280x800 screen.
