@@ -101,6 +101,8 @@ fn main() {
         evaluations: 2000,
         cells: 1296,
         batch: 100,
+        operator: Default::default(),
+        exploit: cet::explore::DEFAULT_EXPLOIT,
     };
     explore(&engine, dynamic, &settings, budget, None, |_, _| true).expect("tree explores");
     let explore_rate = 2000.0 / start.elapsed().as_secs_f64();

@@ -133,50 +133,56 @@ fn the_archive_is_the_same_on_any_thread_count_and_its_coverage_grows() {
 /// covers many kinds of vertebrate behaviour and still finds an individual
 /// at least as good as the GA's best.
 #[test]
-fn exploring_vertebrates_fills_cells_and_matches_the_ga() {
+fn exploring_vertebrates_fills_cells_and_beats_the_ga_on_the_median_seed() {
     let dir = plugins(&["species-vertebrates"]);
     let p = dir.path();
-    let out = p.join("v.toml");
-    let said = run(
-        p,
-        &[
-            "explore",
-            "--species",
-            "vertebrates",
-            "--evaluations",
-            "6000",
-            "--seed",
-            "1",
-            "--out",
-            arg(&out),
-        ],
-    );
-    let doc: toml::Value = toml::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    let elites = doc["individual"].as_array().unwrap();
-    assert!(elites.len() >= 150, "{} cells filled: {said}", elites.len());
-    let explore_best = elites[0]["fitness"].as_float().unwrap();
-    let log = p.join("ga.csv");
-    run(
-        p,
-        &[
-            "evolve",
-            "--species",
-            "vertebrates",
-            "--population",
-            "100",
-            "--generations",
-            "59",
-            "--seed",
-            "1",
-            "--log",
-            arg(&log),
-        ],
-    );
-    let (_, rows) = cet_e2e::read_log(&log);
-    let ga_best = rows.iter().map(|r| r[2]).fold(f64::NEG_INFINITY, f64::max);
+    let mut ratios = Vec::new();
+    for seed in ["1", "2", "3"] {
+        let out = p.join("v.toml");
+        let said = run(
+            p,
+            &[
+                "explore",
+                "--species",
+                "vertebrates",
+                "--evaluations",
+                "6000",
+                "--seed",
+                seed,
+                "--out",
+                arg(&out),
+            ],
+        );
+        let doc: toml::Value = toml::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let elites = doc["individual"].as_array().unwrap();
+        assert!(elites.len() >= 150, "{} cells filled: {said}", elites.len());
+        let explore_best = elites[0]["fitness"].as_float().unwrap();
+        // The GA at the same budget: 100 + 59 x 100 evaluations.
+        let log = p.join("ga.csv");
+        run(
+            p,
+            &[
+                "evolve",
+                "--species",
+                "vertebrates",
+                "--population",
+                "100",
+                "--generations",
+                "59",
+                "--seed",
+                seed,
+                "--log",
+                arg(&log),
+            ],
+        );
+        let (_, rows) = cet_e2e::read_log(&log);
+        let ga_best = rows.iter().map(|r| r[2]).fold(f64::NEG_INFINITY, f64::max);
+        ratios.push(explore_best / ga_best);
+    }
+    ratios.sort_by(f64::total_cmp);
     assert!(
-        explore_best >= ga_best,
-        "explore's best {explore_best} is below the GA's best {ga_best}"
+        ratios[1] >= 1.0,
+        "explore's best over the GA's, seeds 1-3 sorted: {ratios:?}"
     );
 }
 
@@ -194,6 +200,14 @@ fn bad_flags_get_clear_errors() {
             "has no fitness function `glow`",
         ),
         (vec!["--species", "nope"], "no species `nope`"),
+        (
+            vec!["--species", "albers", "--operator", "cma"],
+            "unknown operator `cma`: expected iso-line-dd or ga",
+        ),
+        (
+            vec!["--species", "albers", "--exploit", "1.5"],
+            "--exploit 1.5: expected 0 to 1",
+        ),
     ] {
         let mut all = vec!["--plugins-only", "--plugins", arg(dir.path()), "explore"];
         all.extend(args.iter().copied());

@@ -36,6 +36,16 @@ pub struct ExploreArgs {
     /// Candidates bred and evaluated together (in parallel).
     #[arg(long, default_value_t = 100)]
     pub batch: usize,
+    /// How candidates are bred from the archive: `iso-line-dd` (a small
+    /// random step plus a step along the line to another elite) or `ga`
+    /// (the GA's crossover and mutation, the operator before 2026-12).
+    #[arg(long, default_value = "iso-line-dd", value_name = "OPERATOR")]
+    pub operator: String,
+    /// The share of each batch bred as the GA breeds, from the best 100
+    /// elites by rank; the rest spreads by the operator (0: plain
+    /// MAP-Elites).
+    #[arg(long, default_value_t = crate::explore::DEFAULT_EXPLOIT, value_name = "SHARE")]
+    pub exploit: f32,
     /// The options every evaluating run shares.
     #[command(flatten)]
     pub run: RunArgs,
@@ -98,10 +108,18 @@ pub(super) fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode,
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let mut log_error = None;
+    let operator =
+        crate::explore::Operator::parse(&args.operator).map_err(|e| format!("--operator: {e}"))?;
     let budget = Budget {
         evaluations: args.evaluations,
         cells: args.cells,
         batch: args.batch,
+        operator,
+        exploit: if (0.0..=1.0).contains(&args.exploit) {
+            args.exploit
+        } else {
+            return Err(format!("--exploit {}: expected 0 to 1", args.exploit));
+        },
     };
     let outcome = explore(&engine, &species, &settings, budget, init, |p, _| {
         bar.set_position(p.evaluations as u64);

@@ -3,11 +3,11 @@
 //! one answer, the archive keeps the best individual of every kind of
 //! behaviour it has seen.
 //!
-//! Each batch is bred from the archive (a parent picked uniformly among the
-//! elites, crossed with a second one half of the time, then mutated by gene
-//! kind as the GA does, always changing at least one gene), evaluated on
-//! every core by the [`Engine`] with the same weighted score as `cet
-//! evolve`, and offered to the archive ([`archive::Archive::offer`]). Every
+//! Each batch is bred from the archive by the [`Operator`] (by default
+//! iso+line-DD: a parent picked uniformly among the elites, moved a little
+//! at random and along the line to a second elite), evaluated on every
+//! core by the [`Engine`] with the same weighted score as `cet evolve`, and
+//! offered to the archive ([`archive::Archive::offer`]). Every
 //! random choice comes from the run seed and the batch number, and
 //! candidates are offered in order, so a seed gives the same archive on any
 //! thread count.
@@ -27,8 +27,62 @@ use crate::{
 };
 pub use archive::{Archive, Elite, Grid};
 
+/// How a candidate is bred from the archive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Operator {
+    /// Iso+line-DD (Vassiliades and Mouret 2018, "Discovering the elite
+    /// hypervolume by leveraging interspecies correlation"): parent `x` and
+    /// a second elite `y`, both picked uniformly, give `x + σ_iso·N(0, I) +
+    /// σ_line·N(0, 1)·(y − x)` in the unit gene space (σ_iso from
+    /// [`ISO_LENGTH`], σ_line [`LINE_SIGMA`]; cyclic genes the short way round, reflected or
+    /// wrapped back into range as the GA does). The elites of a filled
+    /// archive share much of their genes, so moving along the line between
+    /// two finds good variations far more often than moving at random.
+    #[default]
+    IsoLineDd,
+    /// The GA's: a uniform parent, crossed with a second one half of the
+    /// time, then mutated by gene kind at the run's mutation rate, always
+    /// changing at least one gene.
+    Ga,
+}
+
+/// The share of each batch that is a GA's generation unless told otherwise
+/// (see [`Budget::exploit`]).
+pub const DEFAULT_EXPLOIT: f32 = 0.5;
+
+/// The GA share breeds from its last generation plus the archive's best
+/// `1/MIGRANT_SHARE` of its size.
+pub const MIGRANT_SHARE: usize = 10;
+
+/// Iso+line-DD's isotropic step, in unit gene space, is this over the square
+/// root of the gene count: a step of about this length in all, whatever the
+/// genome's size (the paper's 0.01 per gene on its 1000-gene arm is 0.32;
+/// this tool's genomes of 8 to 44 genes explore best around 0.1: per gene
+/// 0.035 for the tree, 0.015 for the Vertebrates).
+pub const ISO_LENGTH: f32 = 0.1;
+/// Iso+line-DD's step along the line between two elites (the paper's 0.2).
+pub const LINE_SIGMA: f32 = 0.2;
+
+impl Operator {
+    /// The name `cet explore --operator` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Operator::IsoLineDd => "iso-line-dd",
+            Operator::Ga => "ga",
+        }
+    }
+
+    /// The operator called `name`; the error lists the names.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        [Operator::IsoLineDd, Operator::Ga]
+            .into_iter()
+            .find(|o| o.name() == name)
+            .ok_or_else(|| format!("unknown operator `{name}`: expected iso-line-dd or ga"))
+    }
+}
+
 /// How to explore.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
     /// Evaluations in all.
     pub evaluations: usize,
@@ -36,6 +90,15 @@ pub struct Budget {
     pub cells: usize,
     /// Candidates per batch (evaluated in parallel).
     pub batch: usize,
+    /// How candidates are bred.
+    pub operator: Operator,
+    /// The share of each batch that is a GA's next generation (0: none,
+    /// plain MAP-Elites): the first batch is its first generation, and each
+    /// batch's share is bred from the last as `cet evolve` breeds (rank
+    /// weights, crossover, mutation, no elitism), every child offered to
+    /// the archive too. It climbs one kind of behaviour as far as a GA
+    /// would while the rest of the batch spreads.
+    pub exploit: f32,
 }
 
 /// The state after a batch, as the log and the progress bar show it.
@@ -99,6 +162,9 @@ pub fn explore(
     let mut done = 0usize;
     let mut floor = None;
     let mut batch_number = 0u32;
+    let params = ga::GaParams::for_kinds(kinds.clone(), settings.mutation_rate);
+    // The GA share's last generation and its scores.
+    let mut climbers_last: Option<(Population, Vec<Option<f32>>)> = None;
     while done < budget.evaluations {
         // The first batch is the whole --init file, if there is one.
         let wanted = match (&init, batch_number) {
@@ -121,27 +187,33 @@ pub fn explore(
         } else {
             let elites: Vec<&Elite> = archive.elites().map(|(_, e)| e).collect();
             let mut pop = Population::random(manifest, 0, &mut rng);
-            for _ in 0..size {
-                let a = elites[rng.random_range(0..elites.len())];
-                let mut parents = vec![a.individual.id];
-                let mut genes = if rng.random::<bool>() && elites.len() > 1 {
-                    let b = elites[rng.random_range(0..elites.len())];
-                    if b.individual.id != a.individual.id {
-                        parents.push(b.individual.id);
-                    }
-                    ga::crossover(&a.individual.genes, &b.individual.genes, switch, &mut rng)
-                } else {
-                    a.individual.genes.clone()
-                };
-                // A candidate identical to its parent would waste its
-                // evaluation: mutate until something changed.
-                let before = genes.clone();
-                for _ in 0..16 {
-                    ga::mutate(&mut genes, &kinds, settings.mutation_rate, &mut rng);
-                    if genes != before {
-                        break;
+            // The GA's share: its next generation, bred from its last.
+            let climbing = climbers(budget.exploit, size).min(size);
+            if let Some((last, scores)) = &climbers_last {
+                // Its parents: its last generation and the archive's best
+                // few (what it lost it can find again: elitism).
+                let mut parents = last.clone();
+                let mut scores = scores.clone();
+                let mut best: Vec<&&Elite> = elites.iter().collect();
+                best.sort_by(|a, b| b.score.total_cmp(&a.score));
+                for e in best.into_iter().take(climbing.div_ceil(MIGRANT_SHARE)) {
+                    if parents.individuals.iter().all(|i| i.id != e.individual.id) {
+                        parents.individuals.push(e.individual.clone());
+                        scores.push(Some(e.score));
                     }
                 }
+                let weights = ga::rank_weights(&scores);
+                pop.individuals = ga::breed(&mut parents, &weights, climbing, &params, &mut rng);
+            }
+            let breeder = Breeder {
+                elites: &elites,
+                operator: budget.operator,
+                kinds: &kinds,
+                switch,
+                mutation_rate: settings.mutation_rate,
+            };
+            while pop.individuals.len() < size {
+                let (genes, parents) = breeder.candidate(&mut rng);
                 pop.individuals.push(Individual {
                     id: 0,
                     genes,
@@ -160,6 +232,22 @@ pub fn explore(
             ind.generation = batch_number;
         }
         let evaluated = engine.evaluate(species, &mut candidates, settings);
+        // The next GA generation breeds from this batch's share (the whole
+        // first batch, as a GA's first generation is all random).
+        let climbing = if batch_number == 0 {
+            candidates.len()
+        } else {
+            climbers(budget.exploit, size).min(candidates.len())
+        };
+        climbers_last = (budget.exploit > 0.0 && climbing > 0).then(|| {
+            let mut parents = candidates.clone();
+            parents.individuals.truncate(climbing);
+            let scores = evaluated.outcomes[..climbing]
+                .iter()
+                .map(|o| o.as_ref().ok().map(|(_, s)| *s))
+                .collect();
+            (parents, scores)
+        });
         let mut faults = 0;
         for ((ind, outcome), descriptor) in candidates
             .individuals
@@ -213,6 +301,87 @@ pub fn explore(
     })
 }
 
+/// How many of a batch of `size` the GA's share is.
+fn climbers(exploit: f32, size: usize) -> usize {
+    (exploit.clamp(0.0, 1.0) * size as f32).round() as usize
+}
+
+/// Breeds the spreading share of a batch from the archive's elites, each
+/// parent picked uniformly, by the operator.
+struct Breeder<'a> {
+    elites: &'a [&'a Elite],
+    operator: Operator,
+    kinds: &'a [GeneKind],
+    switch: f32,
+    mutation_rate: f32,
+}
+
+impl Breeder<'_> {
+    /// One candidate's genes and parents.
+    fn candidate(&self, rng: &mut impl Rng) -> (Vec<f32>, Vec<u64>) {
+        let uniform = |rng: &mut _| self.elites[Rng::random_range(rng, 0..self.elites.len())];
+        let a = uniform(rng);
+        let mut parents = vec![a.individual.id];
+        if self.operator == Operator::IsoLineDd {
+            let b = uniform(rng);
+            if b.individual.id != a.individual.id {
+                parents.push(b.individual.id);
+            }
+            let genes = iso_line(&a.individual.genes, &b.individual.genes, self.kinds, rng);
+            return (genes, parents);
+        }
+        // The random draws in the order explore made them before
+        // iso+line-DD, so `--operator ga --exploit 0` finds the same archive.
+        let mut genes = if rng.random::<bool>() && self.elites.len() > 1 {
+            let b = uniform(rng);
+            if b.individual.id != a.individual.id {
+                parents.push(b.individual.id);
+            }
+            ga::crossover(&a.individual.genes, &b.individual.genes, self.switch, rng)
+        } else {
+            a.individual.genes.clone()
+        };
+        // A candidate identical to its parent would waste its evaluation:
+        // mutate until something changed.
+        let before = genes.clone();
+        for _ in 0..16 {
+            ga::mutate(&mut genes, self.kinds, self.mutation_rate, rng);
+            if genes != before {
+                break;
+            }
+        }
+        (genes, parents)
+    }
+}
+
+/// Iso+line-DD's variation of `x` towards or away from `y` (see
+/// [`Operator::IsoLineDd`]), by gene kind: cyclic genes move the short way
+/// round and wrap, the others reflect into `[0, 1]`.
+pub fn iso_line(x: &[f32], y: &[f32], kinds: &[GeneKind], rng: &mut impl Rng) -> Vec<f32> {
+    use rand_distr::{Distribution, StandardNormal};
+    let line: f32 = StandardNormal.sample(rng);
+    let iso_sigma = ISO_LENGTH / (x.len().max(1) as f32).sqrt();
+    x.iter()
+        .zip(y)
+        .enumerate()
+        .map(|(i, (&a, &b))| {
+            let iso: f32 = StandardNormal.sample(rng);
+            let cyclic = kinds.get(i).is_some_and(|k| k.is_cyclic());
+            let mut d = b - a;
+            if cyclic {
+                d -= d.round();
+            }
+            let v = a + iso_sigma * iso + LINE_SIGMA * line * d;
+            if cyclic {
+                ga::wrap_unit(v)
+            } else {
+                // Far steps (a line sample beyond ±5) fold back, then clamp.
+                ga::reflect_unit(v)
+            }
+        })
+        .collect()
+}
+
 /// The archive as a population, best first (each elite's `fitness` its
 /// score), with the descriptors in the same order: what `cet explore --out`
 /// writes and any `--init` reads.
@@ -235,4 +404,42 @@ pub fn to_population(species: &Species, outcome: &Outcome) -> (Population, Vec<V
         .unwrap_or(0);
     pop.next_id = pop.individuals.iter().map(|i| i.id + 1).max().unwrap_or(0);
     (pop, descriptors)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn iso_line_moves_along_the_line_stays_in_range_and_goes_round_cyclic_genes() {
+        let kinds = [GeneKind::CONTINUOUS, GeneKind::ANGLE, GeneKind::CONTINUOUS];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        // Gene 1 is cyclic: from 0.99 to 0.09 the short way is +0.1, across 0.
+        let (x, y) = ([0.2, 0.99, 0.999], [0.8, 0.09, 0.999]);
+        let mut along = 0.0f32;
+        let mut round = 0usize;
+        for _ in 0..2000 {
+            let c = iso_line(&x, &y, &kinds, &mut rng);
+            assert!(c.iter().all(|g| (0.0..=1.0).contains(g)), "{c:?}");
+            assert!(c[1] < 1.0, "a cyclic gene wraps below 1");
+            // The line term moves gene 0 and gene 1 together: with y - x =
+            // +0.6 and +0.1, gene 1's step is a sixth of gene 0's, plus noise.
+            along += (c[0] - x[0]) * (c[1] - x[1] + if c[1] < 0.5 { 1.0 } else { 0.0 });
+            round += usize::from(c[1] < 0.5);
+        }
+        assert!(along > 0.0, "the two genes move together along the line");
+        assert!(
+            round > 100,
+            "the cyclic gene crosses 0 the short way ({round})"
+        );
+    }
+
+    #[test]
+    fn the_ga_share_of_a_batch_rounds_to_whole_candidates() {
+        assert_eq!(climbers(0.0, 100), 0);
+        assert_eq!(climbers(0.3, 100), 30);
+        assert_eq!(climbers(0.5, 7), 4);
+        assert_eq!(climbers(2.0, 10), 10);
+    }
 }

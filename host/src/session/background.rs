@@ -167,6 +167,8 @@ impl Session {
                 evaluations: usize::MAX / 2,
                 cells: 1296,
                 batch: 100,
+                operator: crate::explore::Operator::default(),
+                exploit: crate::explore::DEFAULT_EXPLOIT,
             };
             let _ = crate::explore::explore(&engine, &species, &settings, budget, None, |p, a| {
                 r.report((*p, a.clone())) && !r.stopped()
