@@ -585,3 +585,18 @@ pub fn app(
     h.run_steps(2);
     h
 }
+
+/// Seeds as the report binaries take them: `1-10`, `1,4,7` or a mix.
+pub fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
+    let mut seeds = Vec::new();
+    for part in s.split(',') {
+        let bad = || format!("--seeds `{s}`: expected e.g. 1-10 or 1,4,7");
+        if let Some((a, b)) = part.split_once('-') {
+            let (a, b): (u64, u64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+            seeds.extend(a..=b);
+        } else {
+            seeds.push(part.parse().map_err(|_| bad())?);
+        }
+    }
+    Ok(seeds)
+}

@@ -40,20 +40,6 @@ struct Options {
     weightings: Vec<String>,
 }
 
-fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
-    let mut seeds = Vec::new();
-    for part in s.split(',') {
-        let bad = || format!("--seeds `{s}`: expected e.g. 1-5 or 1,4,7");
-        if let Some((a, b)) = part.split_once('-') {
-            let (a, b): (u64, u64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
-            seeds.extend(a..=b);
-        } else {
-            seeds.push(part.parse().map_err(|_| bad())?);
-        }
-    }
-    Ok(seeds)
-}
-
 fn options() -> Result<Options, String> {
     let mut o = Options {
         species: Vec::new(),
@@ -71,7 +57,7 @@ fn options() -> Result<Options, String> {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
         match a.as_str() {
             "--species" => o.species.push(value()?),
-            "--seeds" => o.seeds = parse_seeds(&value()?)?,
+            "--seeds" => o.seeds = cet_e2e::parse_seeds(&value()?)?,
             "--evaluations" => {
                 o.evaluations = value()?
                     .parse()

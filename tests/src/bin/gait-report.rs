@@ -122,20 +122,6 @@ impl Options {
     }
 }
 
-fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
-    let mut seeds = Vec::new();
-    for part in s.split(',') {
-        let bad = || format!("--seeds `{s}`: expected e.g. 1-10 or 1,4,7");
-        if let Some((a, b)) = part.split_once('-') {
-            let (a, b): (u64, u64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
-            seeds.extend(a..=b);
-        } else {
-            seeds.push(part.parse().map_err(|_| bad())?);
-        }
-    }
-    Ok(seeds)
-}
-
 fn options() -> Result<Options, String> {
     let mut o = Options {
         species: Vec::new(),
@@ -152,7 +138,7 @@ fn options() -> Result<Options, String> {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
         match a.as_str() {
             "--species" => o.species.push(value()?),
-            "--seeds" => o.seeds = parse_seeds(&value()?)?,
+            "--seeds" => o.seeds = cet_e2e::parse_seeds(&value()?)?,
             "--population" => {
                 o.population = value()?.parse().map_err(|e| format!("--population: {e}"))?
             }
