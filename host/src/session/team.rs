@@ -115,6 +115,9 @@ pub(super) struct Team {
     lineage: Option<(String, Vec<(i32, Entry)>)>,
     /// A branched entry, ready for the user to place.
     branched: Option<Incoming>,
+    /// The last poll's error: a server gone away is said once, not at
+    /// every poll.
+    poll_error: Option<String>,
 }
 
 impl Team {
@@ -140,16 +143,31 @@ fn serve(
         }
     };
     reporter.report(Reply::Opened(Ok(library.describe())));
+    // After a database error (a server restarted, a network gone) the next
+    // request opens the library afresh, so the window recovers by itself.
+    let mut broken = false;
     loop {
         let request = match requests.recv_timeout(Duration::from_millis(200)) {
             Ok(r) => r,
             Err(mpsc::RecvTimeoutError::Timeout) if !reporter.stopped() => continue,
             Err(_) => return,
         };
-        let text = |e: crate::library::LibraryError| e.to_string();
+        if broken {
+            if let Ok(again) = Library::open(location) {
+                library = again;
+                broken = false;
+            }
+        }
+        let mut text = |e: crate::library::LibraryError| {
+            use crate::library::LibraryError as E;
+            broken |= matches!(e, E::Database(_) | E::Unreachable { .. });
+            e.to_string()
+        };
         let reply = match request {
-            Request::List => Reply::Listed(library.list(&Filter::default()).map_err(text)),
-            Request::Poll(since) => Reply::Polled(library.published_since(since).map_err(text)),
+            Request::List => Reply::Listed(library.list(&Filter::default()).map_err(&mut text)),
+            Request::Poll(since) => {
+                Reply::Polled(library.published_since(since).map_err(&mut text))
+            }
             Request::Publish(p) => {
                 let result = sharing::new_entry(
                     &Publication {
@@ -163,7 +181,7 @@ fn serve(
                     },
                     p.words.clone(),
                 )
-                .and_then(|new| library.publish(new).map_err(text));
+                .and_then(|new| library.publish(new).map_err(&mut text));
                 Reply::Published {
                     species: p.species.id().to_owned(),
                     id: p.individual.id,
@@ -173,18 +191,21 @@ fn serve(
             Request::Branch(id, species) => Reply::Branched(
                 library
                     .find(&id)
-                    .map_err(text)
+                    .map_err(&mut text)
                     .and_then(|e| sharing::check_replay(&species, &e).map(|c| (e, c))),
             ),
             Request::Rate(id, member, stars) => {
-                Reply::Updated(library.rate(&id, &member, stars).map_err(text))
+                Reply::Updated(library.rate(&id, &member, stars).map_err(&mut text))
             }
             Request::Retract(id, member) => {
-                Reply::Updated(library.retract(&id, &member).map_err(text))
+                Reply::Updated(library.retract(&id, &member).map_err(&mut text))
             }
-            Request::Lineage(id) => {
-                Reply::Lineage(library.lineage(&id).map(|l| (id.clone(), l)).map_err(text))
-            }
+            Request::Lineage(id) => Reply::Lineage(
+                library
+                    .lineage(&id)
+                    .map(|l| (id.clone(), l))
+                    .map_err(&mut text),
+            ),
         };
         if !reporter.report(reply) {
             return;
@@ -233,6 +254,7 @@ impl Session {
                     waiting: 0,
                     lineage: None,
                     branched: None,
+                    poll_error: None,
                 };
                 team.send(Request::List);
                 self.team = Some(team);
@@ -453,6 +475,16 @@ impl Session {
             return;
         };
         let replies: Vec<Reply> = team.connection.reports().collect();
+        // A connection thread that ended by itself (it cannot while the
+        // session holds its channel, short of a bug) answers nothing more.
+        if replies.is_empty()
+            && team.connection.is_finished()
+            && !matches!(team.state, Connection::Failed(_))
+        {
+            team.state =
+                Connection::Failed("the library's connection stopped; Retry opens it again".into());
+            team.waiting = 0;
+        }
         team.since_poll += dt.max(0.0);
         let open = matches!(team.state, Connection::Open(_));
         if open && team.since_poll >= POLL_SECONDS && team.waiting == 0 {
@@ -490,6 +522,9 @@ impl Session {
                 team.entries = entries;
             }
             Reply::Polled(Ok(entries)) => {
+                if team.poll_error.take().is_some() {
+                    notices.push((false, "the library answers again".to_owned()));
+                }
                 for e in entries {
                     team.newest_ms = team.newest_ms.max(e.created_ms);
                     if team.entries.iter().any(|k| k.id == e.id) {
@@ -581,8 +616,13 @@ impl Session {
                 }
             }
             Reply::Lineage(Ok(line)) => team.lineage = Some(line),
+            Reply::Polled(Err(e)) => {
+                if team.poll_error.as_ref() != Some(&e) {
+                    notices.push((true, format!("library: {e}")));
+                    team.poll_error = Some(e);
+                }
+            }
             Reply::Listed(Err(e))
-            | Reply::Polled(Err(e))
             | Reply::Branched(Err(e))
             | Reply::Updated(Err(e))
             | Reply::Lineage(Err(e)) => notices.push((true, format!("library: {e}"))),
