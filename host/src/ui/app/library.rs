@@ -128,6 +128,79 @@ fn decode(thumbnail: &Thumbnail) -> Result<Vec<(egui::ColorImage, f32)>, String>
 }
 
 impl LibraryView {
+    /// One entry's card: thumbnail, words, and what can be done with it.
+    fn card(
+        &mut self,
+        ui: &mut egui::Ui,
+        e: &Entry,
+        available: bool,
+        me: &str,
+        budget: &mut usize,
+    ) -> Option<Action> {
+        let mut action = None;
+        let (rect, _) = ui.allocate_exact_size(THUMB, Sense::hover());
+        let thumb = self.thumb(ui.ctx(), e, budget);
+        paint_thumb(ui, rect, thumb, format!("thumbnail of {}", e.title)).on_hover_text(about(e));
+        ui.add(egui::Label::new(RichText::new(&e.title).strong()).truncate());
+        ui.weak(format!("{} · by {}", e.species, e.author));
+        ui.weak(format!("{} · {}", crate::sharing::stars(e), e.short_id()));
+        if !e.tags.is_empty() {
+            ui.weak(RichText::new(e.tags.join(", ")).small());
+        }
+        if !available {
+            ui.colored_label(
+                Color32::from_rgb(230, 170, 90),
+                RichText::new("unavailable: no such species loaded here").small(),
+            );
+        }
+        ui.horizontal(|ui| {
+            ui.spacing_mut().item_spacing.x = 4.0;
+            if ui
+                .add_enabled(available, egui::Button::new("Branch").small())
+                .on_hover_text("Bring it into the population (checked to replay here first)")
+                .clicked()
+            {
+                action = Some(Action::Branch(e.id.clone()));
+            }
+            if ui
+                .small_button("Lineage")
+                .on_hover_text("What it was branched from and what was branched from it")
+                .clicked()
+            {
+                action = Some(Action::Lineage(e.id.clone()));
+            }
+            if e.author == me
+                && ui
+                    .small_button("Retract")
+                    .on_hover_text("Hide it from the listing (lineages through it still show it)")
+                    .clicked()
+            {
+                action = Some(Action::Retract(e.id.clone()));
+            }
+        });
+        let mine = e.ratings.iter().find(|(m, _)| m == me).map(|(_, s)| *s);
+        ui.horizontal(|ui| {
+            ui.spacing_mut().item_spacing.x = 4.0;
+            ui.weak(RichText::new("rate").small());
+            for stars in 1..=5u8 {
+                let text = RichText::new(stars.to_string()).small();
+                let text = if mine.is_some_and(|m| stars <= m) {
+                    text.color(BEST_COLOR)
+                } else {
+                    text
+                };
+                let button = ui.add(egui::Button::new(text).small());
+                // Named for what it does, not its digit (screen readers, tests).
+                let name = format!("rate \"{}\" {stars} of 5", e.title);
+                button.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &name));
+                if button.on_hover_text(name.clone()).clicked() {
+                    action = Some(Action::Rate(e.id.clone(), stars));
+                }
+            }
+        });
+        action
+    }
+
     /// Entry `e`'s thumbnail, decoding it if `budget` allows this frame.
     fn thumb(&mut self, ctx: &egui::Context, e: &Entry, budget: &mut usize) -> Option<&Thumb> {
         if !self.thumbnails.contains_key(&e.id) {
@@ -303,7 +376,8 @@ impl CetApp {
                 self.session.refresh_library();
             }
         });
-        let entries = self.session.library_entries().to_vec();
+        // Borrowed, not copied: the entries carry their thumbnails' bytes.
+        let entries = self.session.library_entries();
         let mut species_ids: Vec<String> = entries.iter().map(|e| e.species.clone()).collect();
         species_ids.sort();
         species_ids.dedup();
@@ -357,86 +431,13 @@ impl CetApp {
                     ui.allocate_ui_with_layout(Vec2::new(CARD_WIDTH, 280.0), layout, |ui| {
                         egui::Frame::group(ui.style()).show(ui, |ui| {
                             ui.set_width(CARD_WIDTH - 14.0);
-                            if let Some(a) = self.card(ui, e, available, &me, &mut budget) {
+                            if let Some(a) = self.library.card(ui, e, available, &me, &mut budget) {
                                 action = Some(a);
                             }
                         });
                     });
                 }
             });
-        });
-        action
-    }
-
-    /// One entry's card: thumbnail, words, and what can be done with it.
-    fn card(
-        &mut self,
-        ui: &mut egui::Ui,
-        e: &Entry,
-        available: bool,
-        me: &str,
-        budget: &mut usize,
-    ) -> Option<Action> {
-        let mut action = None;
-        let (rect, _) = ui.allocate_exact_size(THUMB, Sense::hover());
-        let thumb = self.library.thumb(ui.ctx(), e, budget);
-        paint_thumb(ui, rect, thumb, format!("thumbnail of {}", e.title)).on_hover_text(about(e));
-        ui.add(egui::Label::new(RichText::new(&e.title).strong()).truncate());
-        ui.weak(format!("{} · by {}", e.species, e.author));
-        ui.weak(format!("{} · {}", crate::sharing::stars(e), e.short_id()));
-        if !e.tags.is_empty() {
-            ui.weak(RichText::new(e.tags.join(", ")).small());
-        }
-        if !available {
-            ui.colored_label(
-                Color32::from_rgb(230, 170, 90),
-                RichText::new("unavailable: no such species loaded here").small(),
-            );
-        }
-        ui.horizontal(|ui| {
-            ui.spacing_mut().item_spacing.x = 4.0;
-            if ui
-                .add_enabled(available, egui::Button::new("Branch").small())
-                .on_hover_text("Bring it into the population (checked to replay here first)")
-                .clicked()
-            {
-                action = Some(Action::Branch(e.id.clone()));
-            }
-            if ui
-                .small_button("Lineage")
-                .on_hover_text("What it was branched from and what was branched from it")
-                .clicked()
-            {
-                action = Some(Action::Lineage(e.id.clone()));
-            }
-            if e.author == me
-                && ui
-                    .small_button("Retract")
-                    .on_hover_text("Hide it from the listing (lineages through it still show it)")
-                    .clicked()
-            {
-                action = Some(Action::Retract(e.id.clone()));
-            }
-        });
-        let mine = e.ratings.iter().find(|(m, _)| m == me).map(|(_, s)| *s);
-        ui.horizontal(|ui| {
-            ui.spacing_mut().item_spacing.x = 4.0;
-            ui.weak(RichText::new("rate").small());
-            for stars in 1..=5u8 {
-                let text = RichText::new(stars.to_string()).small();
-                let text = if mine.is_some_and(|m| stars <= m) {
-                    text.color(BEST_COLOR)
-                } else {
-                    text
-                };
-                let button = ui.add(egui::Button::new(text).small());
-                // Named for what it does, not its digit (screen readers, tests).
-                let name = format!("rate \"{}\" {stars} of 5", e.title);
-                button.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &name));
-                if button.on_hover_text(name.clone()).clicked() {
-                    action = Some(Action::Rate(e.id.clone(), stars));
-                }
-            }
         });
         action
     }
