@@ -156,13 +156,12 @@ pub fn explore(
     }
     let grid = Grid::new(dims, budget.cells);
     let mut archive = Archive::new(grid);
-    let kinds: Vec<GeneKind> = manifest.genes.iter().map(|g| g.known_kind()).collect();
-    let switch = ga::crossover_rate(manifest.genes.len());
+    // The GA's operators, for the GA share and `Operator::Ga` alike.
+    let params = ga::GaParams::for_genes(&manifest.genes, settings.mutation_rate);
     let mut next_id = 0u64;
     let mut done = 0usize;
     let mut floor = None;
     let mut batch_number = 0u32;
-    let params = ga::GaParams::for_kinds(kinds.clone(), settings.mutation_rate);
     // The GA share's last generation and its scores.
     let mut climbers_last: Option<(Population, Vec<Option<f32>>)> = None;
     while done < budget.evaluations {
@@ -172,6 +171,13 @@ pub fn explore(
             _ => budget.batch,
         };
         let size = wanted.min(budget.evaluations - done);
+        // The GA share of this batch (all of the first: a GA's first
+        // generation is all random).
+        let climbing = if batch_number == 0 {
+            size
+        } else {
+            climbers(budget.exploit, size)
+        };
         let mut rng = seed::rng(engine.run_seed(), Stream::Explore, u64::from(batch_number));
         let mut candidates = if batch_number == 0 {
             let mut first = match &init {
@@ -188,7 +194,6 @@ pub fn explore(
             let elites: Vec<&Elite> = archive.elites().map(|(_, e)| e).collect();
             let mut pop = Population::random(manifest, 0, &mut rng);
             // The GA's share: its next generation, bred from its last.
-            let climbing = climbers(budget.exploit, size).min(size);
             if let Some((last, scores)) = &climbers_last {
                 // Its parents: its last generation and the archive's best
                 // few (what it lost it can find again: elitism).
@@ -208,9 +213,7 @@ pub fn explore(
             let breeder = Breeder {
                 elites: &elites,
                 operator: budget.operator,
-                kinds: &kinds,
-                switch,
-                mutation_rate: settings.mutation_rate,
+                params: &params,
             };
             while pop.individuals.len() < size {
                 let (genes, parents) = breeder.candidate(&mut rng);
@@ -232,13 +235,8 @@ pub fn explore(
             ind.generation = batch_number;
         }
         let evaluated = engine.evaluate(species, &mut candidates, settings);
-        // The next GA generation breeds from this batch's share (the whole
-        // first batch, as a GA's first generation is all random).
-        let climbing = if batch_number == 0 {
-            candidates.len()
-        } else {
-            climbers(budget.exploit, size).min(candidates.len())
-        };
+        // The next GA generation breeds from this batch's share.
+        let climbing = climbing.min(candidates.len());
         climbers_last = (budget.exploit > 0.0 && climbing > 0).then(|| {
             let mut parents = candidates.clone();
             parents.individuals.truncate(climbing);
@@ -311,9 +309,7 @@ fn climbers(exploit: f32, size: usize) -> usize {
 struct Breeder<'a> {
     elites: &'a [&'a Elite],
     operator: Operator,
-    kinds: &'a [GeneKind],
-    switch: f32,
-    mutation_rate: f32,
+    params: &'a ga::GaParams,
 }
 
 impl Breeder<'_> {
@@ -327,7 +323,12 @@ impl Breeder<'_> {
             if b.individual.id != a.individual.id {
                 parents.push(b.individual.id);
             }
-            let genes = iso_line(&a.individual.genes, &b.individual.genes, self.kinds, rng);
+            let genes = iso_line(
+                &a.individual.genes,
+                &b.individual.genes,
+                &self.params.kinds,
+                rng,
+            );
             return (genes, parents);
         }
         // The random draws in the order explore made them before
@@ -337,7 +338,12 @@ impl Breeder<'_> {
             if b.individual.id != a.individual.id {
                 parents.push(b.individual.id);
             }
-            ga::crossover(&a.individual.genes, &b.individual.genes, self.switch, rng)
+            ga::crossover(
+                &a.individual.genes,
+                &b.individual.genes,
+                self.params.crossover_rate,
+                rng,
+            )
         } else {
             a.individual.genes.clone()
         };
@@ -345,7 +351,12 @@ impl Breeder<'_> {
         // mutate until something changed.
         let before = genes.clone();
         for _ in 0..16 {
-            ga::mutate(&mut genes, self.kinds, self.mutation_rate, rng);
+            ga::mutate(
+                &mut genes,
+                &self.params.kinds,
+                self.params.mutation_rate,
+                rng,
+            );
             if genes != before {
                 break;
             }
