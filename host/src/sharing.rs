@@ -4,7 +4,7 @@
 //! individual again. `cet library` and the window's Library panel both
 //! work through here, so an entry published from either reads the same.
 
-use std::fmt::Write as _;
+use std::{fmt::Write as _, sync::Arc};
 
 use crate::{
     genotype::Individual,
@@ -22,12 +22,13 @@ pub fn member(given: Option<&str>) -> String {
         .unwrap_or_else(|| "unknown".to_owned())
 }
 
-/// One individual about to be published, as it was scored.
-pub struct Publication<'a> {
+/// One individual about to be published, as it was scored (owned, so
+/// that the window can hand it to the library's thread).
+pub struct Publication {
     /// Its species.
-    pub species: &'a Species,
+    pub species: Arc<Species>,
     /// The individual.
-    pub individual: &'a Individual,
+    pub individual: Individual,
     /// The phenotype seed it was evaluated with.
     pub seed: u64,
     /// Seconds of the clock it is scored over.
@@ -58,14 +59,9 @@ pub struct Words {
 /// The entry for `p`: the individual is evaluated here with every fitness
 /// plugin measuring (as the replay check will), and its thumbnail rendered
 /// by `export` unless one is given.
-pub fn new_entry(p: &Publication<'_>, words: Words) -> Result<NewEntry, String> {
+pub fn new_entry(p: &Publication, words: Words) -> Result<NewEntry, String> {
     let manifest = p.species.manifest();
-    if !(p.duration.is_finite() && p.duration > 0.0 && p.duration <= 3600.0) {
-        return Err(format!(
-            "a clock of {} s: expected 0 to 3600 seconds",
-            p.duration
-        ));
-    }
+    check_clock(p.duration)?;
     let replay = Replay {
         terms: Vec::new(),
         seed: p.seed,
@@ -83,11 +79,11 @@ pub fn new_entry(p: &Publication<'_>, words: Words) -> Result<NewEntry, String> 
             })
             .collect(),
     };
-    let ind = p.individual;
-    let terms = evaluate(p.species, &ind.genes, &replay)?;
+    let ind = &p.individual;
+    let terms = evaluate(&p.species, &ind.genes, &replay)?;
     let thumbnail = match &p.thumbnail {
         Some(t) => t.clone(),
-        None => render_thumbnail(p.species, &ind.genes, &replay)?,
+        None => render_thumbnail(&p.species, &ind.genes, &replay)?,
     };
     Ok(NewEntry {
         title: words.title,
@@ -96,7 +92,7 @@ pub fn new_entry(p: &Publication<'_>, words: Words) -> Result<NewEntry, String> 
         notes: words.notes,
         species: p.species.id().to_owned(),
         species_version: manifest.version.to_string(),
-        plugin_hash: plugin_hash(p.species),
+        plugin_hash: plugin_hash(&p.species),
         parent: words.parent,
         record: Record {
             genes: ind.genes.clone(),
@@ -110,6 +106,17 @@ pub fn new_entry(p: &Publication<'_>, words: Words) -> Result<NewEntry, String> 
         },
         thumbnail,
     })
+}
+
+/// Whether `seconds` is a clock an entry can be scored over (0 to 3600 s).
+pub fn check_clock(seconds: f32) -> Result<(), String> {
+    if seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "a clock of {seconds} s: expected 0 to 3600 seconds"
+        ))
+    }
 }
 
 /// The raw fitness terms of `genes` under `replay`'s seed, clock and

@@ -7,6 +7,7 @@ use std::{
     fmt::Write as _,
     path::{Path, PathBuf},
     process::ExitCode,
+    sync::Arc,
 };
 
 use clap::{Args, Subcommand};
@@ -389,7 +390,7 @@ struct Publishing<'a> {
 
 /// The entry for individual `p.individual` of `p.init`: evaluated here,
 /// as the replay check will.
-fn prepare(species: &Species, p: &Publishing<'_>, words: Words) -> Result<NewEntry, String> {
+fn prepare(species: &Arc<Species>, p: &Publishing<'_>, words: Words) -> Result<NewEntry, String> {
     let manifest = species.manifest();
     let (population, index) =
         super::export::select_individual(manifest, Some(p.init), p.individual, p.seed)?;
@@ -421,25 +422,20 @@ fn prepare(species: &Species, p: &Publishing<'_>, words: Words) -> Result<NewEnt
         }
         None => None,
     };
+    let duration = p.duration.unwrap_or(manifest.default_duration);
+    sharing::check_clock(duration).map_err(|e| format!("--duration: {e}"))?;
     sharing::new_entry(
         &Publication {
-            species,
-            individual: ind,
+            species: Arc::clone(species),
+            individual: ind.clone(),
             seed,
-            duration: p.duration.unwrap_or(manifest.default_duration),
+            duration,
             weights: weights(species, &population),
             gesture,
             thumbnail,
         },
         words,
     )
-    .map_err(|e| {
-        if e.starts_with("a clock of") {
-            format!("--duration: {e}")
-        } else {
-            e
-        }
-    })
 }
 
 /// The weights the population file records, else the species' defaults.

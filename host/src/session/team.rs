@@ -23,7 +23,7 @@ use std::{
 
 use super::{worker::Worker, Incoming, Session};
 use crate::{
-    genotype::{Individual, Population},
+    genotype::Population,
     library::{Entry, Filter, Library, Location},
     plugin::Species,
     sharing::{self, Publication, ReplayCheck, Words},
@@ -62,24 +62,13 @@ pub struct PublishForm {
 enum Request {
     List,
     Poll(i64),
-    Publish(Box<Pending>),
+    Publish(Box<(Publication, Words)>),
     Branch(String, Arc<Species>),
     /// Entry, member, stars.
     Rate(String, String, u8),
     /// Entry, member.
     Retract(String, String),
     Lineage(String),
-}
-
-/// An individual on its way into the library.
-struct Pending {
-    species: Arc<Species>,
-    individual: Individual,
-    seed: u64,
-    duration: f32,
-    weights: Vec<(String, f32)>,
-    gesture: Option<String>,
-    words: Words,
 }
 
 /// What came of a request.
@@ -168,23 +157,13 @@ fn serve(
             Request::Poll(since) => {
                 Reply::Polled(library.published_since(since).map_err(&mut text))
             }
-            Request::Publish(p) => {
-                let result = sharing::new_entry(
-                    &Publication {
-                        species: &p.species,
-                        individual: &p.individual,
-                        seed: p.seed,
-                        duration: p.duration,
-                        weights: p.weights.clone(),
-                        gesture: p.gesture.clone(),
-                        thumbnail: None,
-                    },
-                    p.words.clone(),
-                )
-                .and_then(|new| library.publish(new).map_err(&mut text));
+            Request::Publish(job) => {
+                let (publication, words) = *job;
+                let result = sharing::new_entry(&publication, words)
+                    .and_then(|new| library.publish(new).map_err(&mut text));
                 Reply::Published {
-                    species: p.species.id().to_owned(),
-                    id: p.individual.id,
+                    species: publication.species.id().to_owned(),
+                    id: publication.individual.id,
                     result,
                 }
             }
@@ -367,15 +346,18 @@ impl Session {
             parent,
         };
         let id = individual.id;
-        team.send(Request::Publish(Box::new(Pending {
-            species,
-            individual,
-            seed,
-            duration,
-            weights,
-            gesture,
+        team.send(Request::Publish(Box::new((
+            Publication {
+                species,
+                individual,
+                seed,
+                duration,
+                weights,
+                gesture,
+                thumbnail: None,
+            },
             words,
-        })));
+        ))));
         self.notify(false, format!("publishing #{id} \"{title}\"..."));
         Ok(())
     }
@@ -636,6 +618,7 @@ impl Session {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::genotype::Individual;
 
     fn generation(n: u32, ids_parents: &[(u64, &[u64])]) -> Population {
         Population {
