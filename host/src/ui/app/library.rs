@@ -40,6 +40,50 @@ pub(super) struct LibraryView {
     thumbnails: HashMap<String, Thumb>,
     /// The individual being published (its window and id) and its form.
     publishing: Option<(usize, u64, PublishForm)>,
+    /// The lineage window's layout, for the lineage it was made for.
+    lineage: Option<LineageLayout>,
+}
+
+/// A lineage laid out for drawing: computed when it arrives, kept while it
+/// is shown.
+struct LineageLayout {
+    /// The entry whose lineage it is, and how many members it had.
+    id: String,
+    members: usize,
+    /// Its title, and the authors who took part, for the window's words.
+    title: String,
+    authors: String,
+    /// `(parent, child)` by member index, and where each member goes.
+    links: Vec<(usize, usize)>,
+    places: Vec<TreePlace>,
+}
+
+impl LineageLayout {
+    fn new(id: &str, line: &[(i32, Entry)]) -> Self {
+        let index: HashMap<&str, usize> = line
+            .iter()
+            .enumerate()
+            .map(|(k, (_, e))| (e.id.as_str(), k))
+            .collect();
+        let links: Vec<(usize, usize)> = line
+            .iter()
+            .enumerate()
+            .filter_map(|(k, (_, e))| Some((*index.get(e.parent.as_deref()?)?, k)))
+            .collect();
+        let authors: std::collections::BTreeSet<&str> =
+            line.iter().map(|(_, e)| e.author.as_str()).collect();
+        Self {
+            id: id.to_owned(),
+            members: line.len(),
+            title: line
+                .iter()
+                .find(|(_, e)| e.id == id)
+                .map_or(id.to_owned(), |(_, e)| e.title.clone()),
+            authors: authors.into_iter().collect::<Vec<_>>().join(", "),
+            places: layered(line.len(), &links, LINEAGE_GAP),
+            links,
+        }
+    }
 }
 
 /// An entry's thumbnail as textures: its frames and how long each shows.
@@ -128,6 +172,82 @@ fn decode(thumbnail: &Thumbnail) -> Result<Vec<(egui::ColorImage, f32)>, String>
 }
 
 impl LibraryView {
+    /// Draws a lineage's links and members (see [`CetApp::lineage_window`]).
+    fn draw_lineage(
+        &mut self,
+        ui: &mut egui::Ui,
+        catalog: &crate::plugin::Catalog,
+        line: &[(i32, Entry)],
+        layout: &LineageLayout,
+    ) -> Option<Action> {
+        let (id, links, places) = (&layout.id, &layout.links, &layout.places);
+        let row = LINEAGE_SIDE.y + LINEAGE_CAPTION + LINEAGE_ROW_GAP;
+        let (area, _) = ui.allocate_exact_size(lineage_size(places), Sense::hover());
+        let rect_of = |p: &TreePlace| {
+            Rect::from_min_size(
+                area.min + Vec2::new(p.x * LINEAGE_SIDE.x, p.row as f32 * row),
+                LINEAGE_SIDE,
+            )
+        };
+        let stroke = Stroke::new(1.5, ui.visuals().weak_text_color());
+        for &(p, c) in links.iter() {
+            if let (Some(p), Some(c)) = (places.get(p), places.get(c)) {
+                let from = rect_of(p).center_bottom() + Vec2::new(0.0, LINEAGE_CAPTION - 2.0);
+                ui.painter()
+                    .line_segment([from, rect_of(c).center_top()], stroke);
+            }
+        }
+        let mut action = None;
+        let mut budget = DECODES_PER_FRAME;
+        for (k, (_, e)) in line.iter().enumerate() {
+            let Some(place) = places.get(k) else {
+                continue;
+            };
+            let rect = rect_of(place);
+            let thumb = self.thumb(ui.ctx(), e, &mut budget);
+            let response = paint_thumb(ui, rect, thumb, || {
+                format!("lineage {} by {}", e.title, e.author)
+            })
+            .on_hover_ui(|ui| {
+                ui.label(about(e));
+            });
+            let border = if e.id == *id {
+                Stroke::new(2.0, Color32::from_rgb(230, 90, 50))
+            } else {
+                Stroke::new(1.0, Color32::from_gray(90))
+            };
+            ui.painter()
+                .rect_stroke(rect, 4.0, border, egui::StrokeKind::Inside);
+            ui.painter().text(
+                rect.center_bottom() + Vec2::new(0.0, 3.0),
+                egui::Align2::CENTER_TOP,
+                format!(
+                    "{}\nby {}{}",
+                    e.title,
+                    e.author,
+                    if e.retracted { " (retracted)" } else { "" }
+                ),
+                egui::FontId::proportional(10.0),
+                ui.visuals().text_color(),
+            );
+            let available = catalog.get(&e.species).is_some();
+            response.context_menu(|ui| {
+                if ui
+                    .add_enabled(available, egui::Button::new("Branch into the population"))
+                    .clicked()
+                {
+                    action = Some(Action::Branch(e.id.clone()));
+                    ui.close();
+                }
+                if ui.button("Its lineage").clicked() {
+                    action = Some(Action::Lineage(e.id.clone()));
+                    ui.close();
+                }
+            });
+        }
+        action
+    }
+
     /// One entry's card: thumbnail, words, and what can be done with it.
     fn card(
         &mut self,
@@ -140,7 +260,9 @@ impl LibraryView {
         let mut action = None;
         let (rect, _) = ui.allocate_exact_size(THUMB, Sense::hover());
         let thumb = self.thumb(ui.ctx(), e, budget);
-        paint_thumb(ui, rect, thumb, format!("thumbnail of {}", e.title)).on_hover_text(about(e));
+        paint_thumb(ui, rect, thumb, || format!("thumbnail of {}", e.title)).on_hover_ui(|ui| {
+            ui.label(about(e));
+        });
         ui.add(egui::Label::new(RichText::new(&e.title).strong()).truncate());
         ui.weak(format!("{} · by {}", e.species, e.author));
         ui.weak(format!("{} · {}", crate::sharing::stars(e), e.short_id()));
@@ -191,9 +313,14 @@ impl LibraryView {
                 };
                 let button = ui.add(egui::Button::new(text).small());
                 // Named for what it does, not its digit (screen readers, tests).
-                let name = format!("rate \"{}\" {stars} of 5", e.title);
-                button.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &name));
-                if button.on_hover_text(name.clone()).clicked() {
+                let name = || format!("rate \"{}\" {stars} of 5", e.title);
+                button.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, name()));
+                if button
+                    .on_hover_ui(|ui| {
+                        ui.label(name());
+                    })
+                    .clicked()
+                {
                     action = Some(Action::Rate(e.id.clone(), stars));
                 }
             }
@@ -235,10 +362,12 @@ fn paint_thumb(
     ui: &mut egui::Ui,
     rect: Rect,
     thumb: Option<&Thumb>,
-    name: String,
+    name: impl Fn() -> String,
 ) -> egui::Response {
     let response = ui.allocate_rect(rect, Sense::click());
-    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, &name));
+    // Named, and its tooltips made, only when asked for: this runs every
+    // frame for every card.
+    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, name()));
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, Color32::from_gray(30));
     let time = ui.input(|i| i.time);
@@ -284,7 +413,15 @@ impl CetApp {
     /// library at its default place if none was opened at the start.
     pub fn toggle_library(&mut self) {
         self.library.open = !self.library.open;
-        if self.library.open && self.session.library_connection().is_none() {
+        if self.library.open {
+            self.open_default_library();
+        }
+    }
+
+    /// Opens the library at its default place (`CET_LIBRARY`, else the
+    /// user's SQLite file) unless one is open.
+    fn open_default_library(&mut self) {
+        if self.session.library_connection().is_none() {
             let member = crate::sharing::member(self.library.member.as_deref());
             self.session.connect_library(Location::chosen(None), member);
         }
@@ -300,10 +437,7 @@ impl CetApp {
         else {
             return;
         };
-        if self.session.library_connection().is_none() {
-            let member = crate::sharing::member(self.library.member.as_deref());
-            self.session.connect_library(Location::chosen(None), member);
-        }
+        self.open_default_library();
         self.library.publishing = Some((index, id, PublishForm::default()));
     }
 
@@ -446,127 +580,42 @@ impl CetApp {
     /// itself outlined, what was branched from it below, each with its
     /// author; right-click one to branch from it.
     fn lineage_window(&mut self, ctx: &egui::Context) -> Option<Action> {
-        let (id, line) = self.session.library_lineage()?.clone();
-        let index: HashMap<&str, usize> = line
-            .iter()
-            .enumerate()
-            .map(|(k, (_, e))| (e.id.as_str(), k))
-            .collect();
-        let links: Vec<(usize, usize)> = line
-            .iter()
-            .enumerate()
-            .filter_map(|(k, (_, e))| {
-                let p = e.parent.as_deref()?;
-                Some((*index.get(p)?, k))
-            })
-            .collect();
-        let places = layered(line.len(), &links, LINEAGE_GAP);
-        let authors: std::collections::BTreeSet<&str> =
-            line.iter().map(|(_, e)| e.author.as_str()).collect();
+        let Some((id, line)) = self.session.library_lineage() else {
+            self.library.lineage = None;
+            return None;
+        };
+        // Laid out once per lineage, not every frame.
+        let layout = match self.library.lineage.take() {
+            Some(l) if l.id == *id && l.members == line.len() => l,
+            _ => LineageLayout::new(id, line),
+        };
         let mut open = true;
         let mut action = None;
-        let title = line
-            .iter()
-            .find(|(_, e)| e.id == id)
-            .map_or(id.clone(), |(_, e)| e.title.clone());
-        egui::Window::new(format!("Lineage of \"{title}\""))
+        egui::Window::new(format!("Lineage of \"{}\"", layout.title))
             .id(egui::Id::unique("library lineage"))
             .open(&mut open)
             .resizable(true)
             .default_pos(egui::pos2(260.0, 120.0))
             .min_width(380.0)
             .default_size(
-                (lineage_size(&places) + Vec2::new(24.0, 70.0))
+                (lineage_size(&layout.places) + Vec2::new(24.0, 70.0))
                     .clamp(Vec2::new(380.0, 320.0), ctx.content_rect().size() * 0.85),
             )
             .show(ctx, |ui| {
                 ui.weak(format!(
                     "{} entries by {} · branched-from above, branched-to below · right-click one to branch from it",
                     line.len(),
-                    authors.into_iter().collect::<Vec<_>>().join(", ")
+                    layout.authors
                 ));
                 egui::ScrollArea::both().show(ui, |ui| {
-                    action = self.draw_lineage(ui, &id, &line, &links, &places);
+                    action =
+                        self.library
+                            .draw_lineage(ui, self.session.catalog(), line, &layout);
                 });
             });
+        self.library.lineage = Some(layout);
         if !open {
             self.session.close_lineage();
-        }
-        action
-    }
-
-    fn draw_lineage(
-        &mut self,
-        ui: &mut egui::Ui,
-        id: &str,
-        line: &[(i32, Entry)],
-        links: &[(usize, usize)],
-        places: &[TreePlace],
-    ) -> Option<Action> {
-        let row = LINEAGE_SIDE.y + LINEAGE_CAPTION + LINEAGE_ROW_GAP;
-        let (area, _) = ui.allocate_exact_size(lineage_size(places), Sense::hover());
-        let rect_of = |p: &TreePlace| {
-            Rect::from_min_size(
-                area.min + Vec2::new(p.x * LINEAGE_SIDE.x, p.row as f32 * row),
-                LINEAGE_SIDE,
-            )
-        };
-        let stroke = Stroke::new(1.5, ui.visuals().weak_text_color());
-        for &(p, c) in links {
-            if let (Some(p), Some(c)) = (places.get(p), places.get(c)) {
-                let from = rect_of(p).center_bottom() + Vec2::new(0.0, LINEAGE_CAPTION - 2.0);
-                ui.painter()
-                    .line_segment([from, rect_of(c).center_top()], stroke);
-            }
-        }
-        let mut action = None;
-        let mut budget = DECODES_PER_FRAME;
-        for (k, (_, e)) in line.iter().enumerate() {
-            let Some(place) = places.get(k) else {
-                continue;
-            };
-            let rect = rect_of(place);
-            let thumb = self.library.thumb(ui.ctx(), e, &mut budget);
-            let response = paint_thumb(
-                ui,
-                rect,
-                thumb,
-                format!("lineage {} by {}", e.title, e.author),
-            )
-            .on_hover_text(about(e));
-            let border = if e.id == id {
-                Stroke::new(2.0, Color32::from_rgb(230, 90, 50))
-            } else {
-                Stroke::new(1.0, Color32::from_gray(90))
-            };
-            ui.painter()
-                .rect_stroke(rect, 4.0, border, egui::StrokeKind::Inside);
-            ui.painter().text(
-                rect.center_bottom() + Vec2::new(0.0, 3.0),
-                egui::Align2::CENTER_TOP,
-                format!(
-                    "{}\nby {}{}",
-                    e.title,
-                    e.author,
-                    if e.retracted { " (retracted)" } else { "" }
-                ),
-                egui::FontId::proportional(10.0),
-                ui.visuals().text_color(),
-            );
-            let available = self.session.catalog().get(&e.species).is_some();
-            response.context_menu(|ui| {
-                if ui
-                    .add_enabled(available, egui::Button::new("Branch into the population"))
-                    .clicked()
-                {
-                    action = Some(Action::Branch(e.id.clone()));
-                    ui.close();
-                }
-                if ui.button("Its lineage").clicked() {
-                    action = Some(Action::Lineage(e.id.clone()));
-                    ui.close();
-                }
-            });
         }
         action
     }
@@ -702,4 +751,58 @@ fn about(e: &Entry) -> String {
         )),
         e.notes
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gifs_frames_are_composed_as_a_viewer_shows_them_and_a_png_is_one_frame() {
+        // A 4x2 GIF: a red frame, then a 1x1 blue patch at (2, 1) shown
+        // over it for 0.3 s.
+        let mut bytes = Vec::new();
+        {
+            let mut encoder = gif::Encoder::new(&mut bytes, 4, 2, &[]).unwrap();
+            let mut red = [255u8, 0, 0, 255].repeat(8);
+            let mut first = gif::Frame::from_rgba(4, 2, &mut red);
+            first.delay = 10;
+            encoder.write_frame(&first).unwrap();
+            let mut blue = [0u8, 0, 255, 255];
+            let mut patch = gif::Frame::from_rgba(1, 1, &mut blue);
+            (patch.left, patch.top, patch.delay) = (2, 1, 30);
+            encoder.write_frame(&patch).unwrap();
+        }
+        let gif = Thumbnail {
+            format: "gif".into(),
+            bytes,
+        };
+        let frames = decode(&gif).unwrap();
+        assert_eq!(frames.len(), 2);
+        assert_eq!((frames[0].1, frames[1].1), (0.1, 0.3));
+        let (first, second) = (&frames[0].0, &frames[1].0);
+        assert_eq!(second.size, [4, 2]);
+        assert_eq!(first.pixels[6], Color32::from_rgb(255, 0, 0));
+        assert_eq!(second.pixels[6], Color32::from_rgb(0, 0, 255), "the patch at (2, 1)");
+        assert_eq!(second.pixels[0], Color32::from_rgb(255, 0, 0), "the rest kept");
+
+        let mut png = Vec::new();
+        image::RgbaImage::from_pixel(3, 2, image::Rgba([0, 255, 0, 255]))
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        let frames = decode(&Thumbnail {
+            format: "png".into(),
+            bytes: png,
+        })
+        .unwrap();
+        assert_eq!(frames.len(), 1);
+        assert_eq!(frames[0].0.size, [3, 2]);
+        assert_eq!(frames[0].0.pixels[5], Color32::from_rgb(0, 255, 0));
+
+        let broken = Thumbnail {
+            format: "gif".into(),
+            bytes: b"GIF89a".to_vec(),
+        };
+        assert!(decode(&broken).is_err());
+    }
 }
