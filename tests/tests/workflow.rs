@@ -237,3 +237,47 @@ fn undo_keeps_unchanged_windows_running_and_survives_a_restart() {
     assert!(s.undo(), "Undo works after a restart");
     assert_eq!(genes(&s.population().unwrap().individuals), genes(&first));
 }
+
+#[test]
+fn a_branched_individual_keeps_its_origin_and_library_link_across_a_restart() {
+    let dir = cet_e2e::plugin_folder(&["species-tree"]);
+    let saved = tempfile::tempdir().expect("a folder");
+    let fresh = {
+        let mut s = session(dir.path(), 8);
+        s.enable_autosave(saved.path().to_path_buf(), false);
+        let genes = s.population().unwrap().individuals[1].genes.clone();
+        let incoming = cet::session::Incoming {
+            species: "tree".into(),
+            genes,
+            seed: Some(3),
+            id: 40,
+            parents: Vec::new(),
+            generation: 7,
+            fitness: None,
+            origin: "branched from \"Willow\" by ann (d3d95694)".into(),
+            action: "Branch from the library",
+            library: Some("d3d95694aaaabbbbccccddddeeeeffff".into()),
+        };
+        let fresh = s.place(&incoming, Place::Add).expect("placed");
+        assert_eq!(
+            s.library_link(fresh),
+            Some("d3d95694aaaabbbbccccddddeeeeffff")
+        );
+        fresh
+        // Dropping the session saves it.
+    };
+    let mut s = session(dir.path(), 8);
+    s.enable_autosave(saved.path().to_path_buf(), true);
+    assert!(s.select_id("tree"));
+    assert!(s
+        .population()
+        .unwrap()
+        .individuals
+        .iter()
+        .any(|i| i.id == fresh));
+    assert_eq!(
+        s.library_link(fresh),
+        Some("d3d95694aaaabbbbccccddddeeeeffff")
+    );
+    assert!(s.origin(fresh).is_some_and(|o| o.contains("Willow")));
+}

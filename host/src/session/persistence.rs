@@ -1,7 +1,7 @@
 //! The session on disk: autosave every [`AUTOSAVE_INTERVAL`] and on drop,
 //! restore at start (see [`autosave`] for the files).
 
-use std::path::PathBuf;
+use std::{collections::BTreeMap, path::PathBuf};
 
 use super::{
     autosave::{self, Snapshot, SpeciesEntry, Store},
@@ -50,22 +50,8 @@ impl Session {
 
     pub(super) fn restore(&mut self, store: &Store, file: autosave::SessionFile) {
         self.export_folder = file.export_folder.clone().filter(|f| f.is_dir());
-        for (species, by_id) in &file.origins {
-            let kept = self.origins.entry(species.clone()).or_default();
-            for (id, origin) in by_id {
-                if let Ok(id) = id.parse() {
-                    kept.insert(id, origin.clone());
-                }
-            }
-        }
-        for (species, by_id) in &file.library_links {
-            let kept = self.library_links.entry(species.clone()).or_default();
-            for (id, entry) in by_id {
-                if let Ok(id) = id.parse() {
-                    kept.insert(id, entry.clone());
-                }
-            }
-        }
+        read_by_id(&mut self.origins, &file.origins);
+        read_by_id(&mut self.library_links, &file.library_links);
         for (id, entry) in file.species {
             let Some(species) = self.catalog.get(&id).cloned() else {
                 self.unloaded.insert(id, entry);
@@ -156,22 +142,8 @@ impl Session {
             shown: self.species().map(|s| s.id().to_owned()),
             species: self.unloaded.clone(),
             export_folder: self.export_folder.clone(),
-            origins: self
-                .origins
-                .iter()
-                .map(|(s, by_id)| {
-                    let by_id = by_id.iter().map(|(id, o)| (id.to_string(), o.clone()));
-                    (s.clone(), by_id.collect())
-                })
-                .collect(),
-            library_links: self
-                .library_links
-                .iter()
-                .map(|(s, by_id)| {
-                    let by_id = by_id.iter().map(|(id, e)| (id.to_string(), e.clone()));
-                    (s.clone(), by_id.collect())
-                })
-                .collect(),
+            origins: written_by_id(&self.origins),
+            library_links: written_by_id(&self.library_links),
         };
         for (id, state) in &self.states {
             let Some(species) = self.catalog.get(id) else {
@@ -322,4 +294,35 @@ pub(super) fn entry_of(species: &crate::plugin::Species, state: &SpeciesState) -
         history: state.history.clone(),
         kept_history: Vec::new(),
     }
+}
+
+/// Per species, a phrase per individual id (origins, library links), as
+/// the session keeps them.
+type ById = BTreeMap<String, BTreeMap<u64, String>>;
+
+/// The same as the session file writes it: ids as text (TOML's keys).
+type ByIdText = BTreeMap<String, BTreeMap<String, String>>;
+
+/// `saved` added to `kept`; an id that is not a number is left out.
+fn read_by_id(kept: &mut ById, saved: &ByIdText) {
+    for (species, by_id) in saved {
+        let kept = kept.entry(species.clone()).or_default();
+        for (id, text) in by_id {
+            if let Ok(id) = id.parse() {
+                kept.insert(id, text.clone());
+            }
+        }
+    }
+}
+
+/// `kept` as the session file writes it.
+fn written_by_id(kept: &ById) -> ByIdText {
+    kept.iter()
+        .map(|(species, by_id)| {
+            let by_id = by_id
+                .iter()
+                .map(|(id, text)| (id.to_string(), text.clone()));
+            (species.clone(), by_id.collect())
+        })
+        .collect()
 }

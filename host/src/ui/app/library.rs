@@ -783,8 +783,16 @@ mod tests {
         let (first, second) = (&frames[0].0, &frames[1].0);
         assert_eq!(second.size, [4, 2]);
         assert_eq!(first.pixels[6], Color32::from_rgb(255, 0, 0));
-        assert_eq!(second.pixels[6], Color32::from_rgb(0, 0, 255), "the patch at (2, 1)");
-        assert_eq!(second.pixels[0], Color32::from_rgb(255, 0, 0), "the rest kept");
+        assert_eq!(
+            second.pixels[6],
+            Color32::from_rgb(0, 0, 255),
+            "the patch at (2, 1)"
+        );
+        assert_eq!(
+            second.pixels[0],
+            Color32::from_rgb(255, 0, 0),
+            "the rest kept"
+        );
 
         let mut png = Vec::new();
         image::RgbaImage::from_pixel(3, 2, image::Rgba([0, 255, 0, 255]))
