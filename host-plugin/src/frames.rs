@@ -3,12 +3,15 @@
 //!
 //! Here, a frame is stepped and drawn at once on the caller's thread.
 //! Apart, the whole grid goes to the species' [`Stage`] as one message from
-//! a worker thread while the caller paints the last frame's drawings, so a
-//! hung plugin never freezes the interface: it only stops its windows until
-//! the stage's deadline. The steps the clock takes meanwhile are owed and
-//! sent with the next frame.
+//! a worker thread while the caller paints earlier drawings, so a hung
+//! plugin never freezes the interface: it only stops its windows until the
+//! stage's deadline. Up to [`FRAMES_IN_FLIGHT`] frames are queued at the
+//! worker, so the species' process starts the next frame as soon as it has
+//! sent one instead of when the interface next looks; the steps the clock
+//! takes while the queue is full are owed and sent with the next frame.
 
 use std::{
+    collections::VecDeque,
     sync::{mpsc, Arc},
     thread,
 };
@@ -21,6 +24,14 @@ use crate::{
 /// Most steps a species' windows catch up by in one frame after its
 /// process was slow: beyond, the motion slows instead of jumping.
 pub const MAX_OWED_STEPS: u32 = 30;
+
+/// Frames a species' process may have queued: two, so that it works on the
+/// next while the interface takes the last. With one, a process that needed
+/// 12 ms of a 16.7 ms frame waited for the interface's next frame before
+/// starting, and any frame a little late cost a whole frame (100 sine
+/// windows: 0.78-0.93 of the frames drawn; with two, 1.00). The drawings
+/// shown are then two frames old, 33 ms at 60 Hz.
+pub const FRAMES_IN_FLIGHT: usize = 2;
 
 /// One window's phenotype and what it last drew.
 pub struct Window {
@@ -72,12 +83,48 @@ impl Window {
     }
 }
 
-/// A frame in flight in a species' stage.
-struct PendingFrame {
+/// A frame in flight in a species' stage: per result, the window and its
+/// phenotype's handle in the stage.
+type Owners = Vec<(usize, u64)>;
+
+/// One frame for a stage's worker to run.
+struct FrameJob {
+    handles: Vec<u64>,
+    steps: u32,
+    limits: DrawLimits,
+}
+
+/// The thread that carries one stage's frames, in the order they were
+/// sent, and the frames it has not answered yet.
+struct StageWorker {
     stage: Arc<Stage>,
-    /// Per result: the window and its phenotype's handle in `stage`.
-    owners: Vec<(usize, u64)>,
+    jobs: mpsc::Sender<FrameJob>,
     results: mpsc::Receiver<Vec<Result<Drawing, Fault>>>,
+    in_flight: VecDeque<Owners>,
+}
+
+impl StageWorker {
+    /// Starts the thread. It ends when the worker is dropped, after the
+    /// frame it is running (a hung one ends at the stage's deadline).
+    fn start(stage: Arc<Stage>) -> Self {
+        let (jobs, queue) = mpsc::channel::<FrameJob>();
+        let (answers, results) = mpsc::channel();
+        let worker_stage = stage.clone();
+        thread::spawn(move || {
+            for job in queue {
+                let drawn = worker_stage.frame(&job.handles, job.steps, STEP_DT, &job.limits);
+                if answers.send(drawn).is_err() {
+                    break;
+                }
+            }
+        });
+        Self {
+            stage,
+            jobs,
+            results,
+            in_flight: VecDeque::with_capacity(FRAMES_IN_FLIGHT),
+        }
+    }
 }
 
 /// Drives a grid of [`Window`]s frame by frame. Owned by the interface
@@ -86,10 +133,11 @@ struct PendingFrame {
 pub struct FramePump {
     /// Set when a window was (re)built and has not drawn yet.
     undrawn: bool,
-    /// The frame a stage is stepping and drawing.
-    pending: Option<PendingFrame>,
+    /// The stage the windows are in and the frames it is stepping and
+    /// drawing.
+    worker: Option<StageWorker>,
     /// Steps the clock took that a stage's windows were not stepped yet
-    /// (a frame was in flight).
+    /// (its queue was full).
     owed_steps: u32,
     /// Frames of drawings that reached the windows.
     frames_drawn: u64,
@@ -152,8 +200,8 @@ impl FramePump {
         faults
     }
 
-    /// Collects the frame in flight if it is done and, if none is in
-    /// flight, sends the next with every step owed since.
+    /// Collects the frames done and, while the stage's queue has room, sends
+    /// the next with every step owed since.
     fn advance_apart(
         &mut self,
         windows: &mut [Window],
@@ -162,56 +210,68 @@ impl FramePump {
         limits: &DrawLimits,
     ) -> usize {
         self.owed_steps = (self.owed_steps + steps).min(MAX_OWED_STEPS);
-        // A frame of another species (shown before a switch or a rescan) is
-        // not waited for.
-        if self
-            .pending
+        // Frames of another species (shown before a switch or a rescan) are
+        // not waited for: its worker is dropped with them.
+        if !self
+            .worker
             .as_ref()
-            .is_some_and(|f| !Arc::ptr_eq(&f.stage, &stage))
+            .is_some_and(|w| Arc::ptr_eq(&w.stage, &stage))
         {
-            self.pending = None;
+            self.worker = Some(StageWorker::start(stage));
         }
         let faults = self.poll(windows);
-        if self.pending.is_some() || (self.owed_steps == 0 && !self.undrawn) {
+        let Some(worker) = &mut self.worker else {
+            return faults;
+        };
+        if worker.in_flight.len() >= FRAMES_IN_FLIGHT || (self.owed_steps == 0 && !self.undrawn) {
             return faults;
         }
-        let owners: Vec<(usize, u64)> = windows
+        let owners: Owners = windows
             .iter()
             .enumerate()
             .filter_map(|(i, w)| Some((i, w.phenotype.as_ref()?.stage_handle()?.1)))
             .collect();
-        let handles: Vec<u64> = owners.iter().map(|(_, h)| *h).collect();
-        let (tx, results) = mpsc::channel();
-        let (worker_stage, limits, n) = (stage.clone(), *limits, self.owed_steps);
-        thread::spawn(move || {
-            let _ = tx.send(worker_stage.frame(&handles, n, STEP_DT, &limits));
-        });
-        self.pending = Some(PendingFrame {
-            stage,
-            owners,
-            results,
-        });
+        let job = FrameJob {
+            handles: owners.iter().map(|(_, h)| *h).collect(),
+            steps: self.owed_steps,
+            limits: *limits,
+        };
+        if worker.jobs.send(job).is_ok() {
+            worker.in_flight.push_back(owners);
+        }
         self.owed_steps = 0;
         self.undrawn = false;
         faults
     }
 
-    /// Takes the frame in flight's drawings and faults if it is done.
+    /// Takes the drawings and faults of every frame in flight that is done,
+    /// oldest first.
     fn poll(&mut self, windows: &mut [Window]) -> usize {
-        let Some(pending) = &self.pending else {
-            return 0;
+        let mut faults = 0;
+        while let Some(faulted) = self.poll_one(windows) {
+            faults += faulted;
+        }
+        faults
+    }
+
+    /// Takes the oldest frame in flight if it is done: how many windows
+    /// faulted, or `None` when none was done.
+    fn poll_one(&mut self, windows: &mut [Window]) -> Option<usize> {
+        let worker = self.worker.as_mut()?;
+        worker.in_flight.front()?;
+        let results = match worker.results.try_recv() {
+            Ok(r) => r,
+            Err(mpsc::TryRecvError::Empty) => return None,
+            // The worker's thread is gone (it panicked): start afresh.
+            Err(mpsc::TryRecvError::Disconnected) => {
+                self.worker = None;
+                return None;
+            }
         };
-        let results = match pending.results.try_recv() {
-            Ok(r) => Some(r),
-            Err(mpsc::TryRecvError::Empty) => return 0,
-            Err(mpsc::TryRecvError::Disconnected) => None,
-        };
-        let Some(pending) = self.pending.take() else {
-            return 0;
-        };
+        let owners = worker.in_flight.pop_front()?;
         self.frames_drawn += 1;
         let mut faults = 0;
-        for ((i, handle), result) in pending.owners.into_iter().zip(results.unwrap_or_default()) {
+        for ((i, handle), result) in owners.into_iter().zip(results) {
             let Some(w) = windows.get_mut(i) else {
                 continue;
             };
@@ -219,11 +279,11 @@ impl FramePump {
                 .phenotype
                 .as_ref()
                 .and_then(|p| p.stage_handle())
-                .is_some_and(|(s, h)| Arc::ptr_eq(s, &pending.stage) && h == handle);
+                .is_some_and(|(s, h)| Arc::ptr_eq(s, &worker.stage) && h == handle);
             if same {
                 faults += w.take(result) as usize;
             }
         }
-        faults
+        Some(faults)
     }
 }

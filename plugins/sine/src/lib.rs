@@ -346,9 +346,12 @@ impl Grid {
     pub const EMPTY: Self = Self([0; GRID]);
 
     fn cell(p: [f32; 2]) -> (usize, usize) {
+        // Truncation is the floor from 0 up, and `floor` is a libm call on
+        // plain x86-64: this runs for every sample and every symmetry
+        // lookup. (NaN lands in cell 0, as before.)
         let f = |v: f32, lo: f32, hi: f32| {
-            let c = ((v - lo) / (hi - lo) * GRID as f32).floor();
-            c.clamp(0.0, (GRID - 1) as f32) as usize
+            let c = (v - lo) / (hi - lo) * GRID as f32;
+            (c.max(0.0) as usize).min(GRID - 1)
         };
         (
             f(p[0], BOUNDS.min_x, BOUNDS.max_x),
@@ -414,10 +417,16 @@ const DIAGONAL: u16 = 4;
 
 /// Distance from every grid cell to the nearest inked cell: the symmetry
 /// measure's lookup table, recomputed into the same buffer each time.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DistanceField {
     /// Row by row, in thirds of a cell.
     cells: Vec<u16>,
+    /// The same, converted once per computation to what
+    /// [`DistanceField::distance`] reports (view units, less one cell): the
+    /// symmetry measure looks cells up some twenty thousand times.
+    units: Vec<f32>,
+    /// Whether there was no ink at all.
+    empty: bool,
 }
 
 impl Default for DistanceField {
@@ -431,6 +440,8 @@ impl DistanceField {
     pub fn new() -> Self {
         Self {
             cells: vec![u16::MAX; GRID * GRID],
+            units: vec![0.0; GRID * GRID],
+            empty: true,
         }
     }
 
@@ -479,22 +490,31 @@ impl DistanceField {
                 }
             }
         }
+        let cell = (BOUNDS.max_x - BOUNDS.min_x) / GRID as f32;
+        for (u, &v) in self.units.iter_mut().zip(d.iter()) {
+            *u = (f32::from(v) / f32::from(SIDE) - 1.0).max(0.0) * cell;
+        }
+        // With any ink the passes reach every cell.
+        self.empty = d[0] == u16::MAX;
     }
 
     /// Distance in view units from `p` to the nearest ink, less one cell
     /// (the rasterisation's own error); a point outside the picture adds
     /// how far out it is.
     pub fn distance(&self, p: [f32; 2]) -> f32 {
-        let cell = (BOUNDS.max_x - BOUNDS.min_x) / GRID as f32;
-        let (x, y) = Grid::cell(p);
-        let v = self.cells[y * GRID + x];
-        if v == u16::MAX {
-            // No ink at all.
+        if self.empty {
             return BOUNDS.max_x - BOUNDS.min_x;
         }
+        self.inked_distance(p)
+    }
+
+    /// [`Self::distance`] for a field with ink, without the check.
+    #[inline(always)]
+    fn inked_distance(&self, p: [f32; 2]) -> f32 {
+        let (x, y) = Grid::cell(p);
         let out_x = (BOUNDS.min_x - p[0]).max(p[0] - BOUNDS.max_x).max(0.0);
         let out_y = (BOUNDS.min_y - p[1]).max(p[1] - BOUNDS.max_y).max(0.0);
-        (f32::from(v) / f32::from(SIDE) - 1.0).max(0.0) * cell + out_x + out_y
+        self.units[y * GRID + x] + out_x + out_y
     }
 }
 
@@ -508,18 +528,29 @@ pub fn symmetry(points: &[[f32; 2]], field: &DistanceField) -> f32 {
     if points.is_empty() {
         return 0.0;
     }
-    let mean = |image: &dyn Fn([f32; 2]) -> [f32; 2]| {
-        let sum: f32 = points.iter().map(|&p| field.distance(image(p))).sum();
+    if field.empty {
+        return (-(BOUNDS.max_x - BOUNDS.min_x) / SYMMETRY_SCALE).exp();
+    }
+    // Generic, not a `dyn` closure: the lookups inline (some twenty
+    // thousand per measurement).
+    fn mean(
+        points: &[[f32; 2]],
+        field: &DistanceField,
+        image: impl Fn([f32; 2]) -> [f32; 2],
+    ) -> f32 {
+        let sum: f32 = points.iter().map(|&p| field.inked_distance(image(p))).sum();
         sum / points.len() as f32
-    };
-    let half_turn = mean(&|p| [-p[0], -p[1]]);
+    }
+    let half_turn = mean(points, field, |p| [-p[0], -p[1]]);
     let best = (0..MIRROR_AXES)
         .map(|k| {
             // Reflection across the line at angle a: a rotation by 2a of the
             // point's mirror in the x axis.
             let a = PI * k as f32 / MIRROR_AXES as f32;
             let (s, c) = (2.0 * a).sin_cos();
-            mean(&|p| [c * p[0] + s * p[1], s * p[0] - c * p[1]])
+            mean(points, field, |p| {
+                [c * p[0] + s * p[1], s * p[0] - c * p[1]]
+            })
         })
         .fold(half_turn, f32::min);
     (-best / SYMMETRY_SCALE).exp()
@@ -723,18 +754,37 @@ pub fn overlap(a: &Grid, b: &Grid) -> f32 {
 /// The sine biomorph species.
 pub struct Sine;
 
+/// Steps over which the windows' measurements are spread: a measurement
+/// falls due in the same step for every curve started together (a grid of a
+/// hundred took one 70 ms frame in fifteen), so each curve takes its due
+/// measurements on its own step of every [`SPREAD`], the steps between two
+/// measurements at 60 steps a second. A measurement is of the curve at the
+/// time it fell due, so when it is taken changes nothing.
+pub const SPREAD: u32 = 15;
+
+/// Due measurements a curve holds at most before it takes them at once
+/// (only when each step is long).
+const MAX_PENDING: usize = 4;
+
 /// A drifting sine curve and its fitness measurements.
 #[derive(Debug, Clone)]
 pub struct SinePhenotype {
     params: SineParams,
     time: f32,
     next_measure: f32,
-    /// The curve's points at the last measurement (reused, never reallocated).
-    points: Vec<[f32; 2]>,
-    /// Every [`SYMMETRY_STRIDE`]-th of them, for the symmetry measure.
-    sparse: Vec<[f32; 2]>,
-    /// The distance field of the last measurement's ink.
-    field: DistanceField,
+    /// Times of the measurements due and not taken yet, oldest first.
+    pending: Vec<f32>,
+    /// Steps taken, and which step of every [`SPREAD`] this curve measures
+    /// on (from its genes, so curves shown together differ).
+    steps: u32,
+    stagger: u32,
+    measures: Measures,
+    scratch: Scratch,
+}
+
+/// The running sums of the measurements.
+#[derive(Debug, Clone)]
+struct Measures {
     measurements: u32,
     intricacy_sum: f32,
     symmetry_sum: f32,
@@ -749,25 +799,76 @@ pub struct SinePhenotype {
     morph_sum: f32,
 }
 
+/// Buffers a measurement reuses.
+#[derive(Debug, Clone)]
+struct Scratch {
+    /// The curve's points at the last measurement.
+    points: Vec<[f32; 2]>,
+    /// Every [`SYMMETRY_STRIDE`]-th of them, for the symmetry measure.
+    sparse: Vec<[f32; 2]>,
+    /// The distance field of the last measurement's ink.
+    field: DistanceField,
+}
+
+impl Scratch {
+    fn new() -> Self {
+        Self {
+            points: vec![[0.0; 2]; SAMPLES + 1],
+            sparse: vec![[0.0; 2]; SAMPLES.div_ceil(SYMMETRY_STRIDE)],
+            field: DistanceField::new(),
+        }
+    }
+}
+
+impl Measures {
+    const NONE: Self = Self {
+        measurements: 0,
+        intricacy_sum: 0.0,
+        symmetry_sum: 0.0,
+        elongation_sum: 0.0,
+        curl_sum: 0.0,
+        last_grid: Grid::EMPTY,
+        morph_sum: 0.0,
+    };
+
+    /// Samples the curve at `time` and adds its intricacy, symmetry and
+    /// descriptors to the sums.
+    fn add(&mut self, params: &SineParams, time: f32, scratch: &mut Scratch) {
+        let points = &mut scratch.points;
+        params.samples(0, time, points);
+        let grid = Grid::rasterise(points);
+        self.intricacy_sum += intricacy(&grid);
+        self.elongation_sum += elongation(&points[..SAMPLES]);
+        self.curl_sum += curl(turns(points));
+        if self.measurements > 0 {
+            self.morph_sum += 1.0 - overlap(&grid, &self.last_grid);
+        }
+        self.last_grid = grid;
+        let every_few = points[..SAMPLES].iter().step_by(SYMMETRY_STRIDE);
+        for (slot, p) in scratch.sparse.iter_mut().zip(every_few) {
+            *slot = *p;
+        }
+        scratch.field.compute(&grid);
+        self.symmetry_sum += symmetry(&scratch.sparse, &scratch.field);
+        self.measurements += 1;
+    }
+}
+
 impl SinePhenotype {
-    /// The curve for `params`, measured once at time 0.
-    pub fn new(params: SineParams) -> Self {
+    /// The curve for `params`, measured once at time 0. `stagger` picks
+    /// the step of every [`SPREAD`] it takes its measurements on.
+    pub fn new(params: SineParams, stagger: u32) -> Self {
         let mut p = Self {
             params,
             time: 0.0,
             next_measure: MEASURE_EVERY,
-            points: vec![[0.0; 2]; SAMPLES + 1],
-            sparse: vec![[0.0; 2]; SAMPLES.div_ceil(SYMMETRY_STRIDE)],
-            field: DistanceField::new(),
-            measurements: 0,
-            intricacy_sum: 0.0,
-            symmetry_sum: 0.0,
-            elongation_sum: 0.0,
-            curl_sum: 0.0,
-            last_grid: Grid::EMPTY,
-            morph_sum: 0.0,
+            pending: Vec::with_capacity(MAX_PENDING),
+            steps: 0,
+            stagger: stagger % SPREAD,
+            measures: Measures::NONE,
+            scratch: Scratch::new(),
         };
-        p.measure();
+        p.measures.add(&p.params, 0.0, &mut p.scratch);
         p
     }
 
@@ -776,49 +877,54 @@ impl SinePhenotype {
         &self.params
     }
 
-    /// Samples the curve at the current time and adds its intricacy and
-    /// symmetry to the running means.
-    fn measure(&mut self) {
-        self.params.samples(0, self.time, &mut self.points);
-        let grid = Grid::rasterise(&self.points);
-        self.intricacy_sum += intricacy(&grid);
-        self.elongation_sum += elongation(&self.points[..SAMPLES]);
-        self.curl_sum += curl(turns(&self.points));
-        if self.measurements > 0 {
-            self.morph_sum += 1.0 - overlap(&grid, &self.last_grid);
+    /// Takes the due measurements.
+    fn catch_up(&mut self) {
+        for &time in &self.pending {
+            self.measures.add(&self.params, time, &mut self.scratch);
         }
-        self.last_grid = grid;
-        let every_few = self.points[..SAMPLES].iter().step_by(SYMMETRY_STRIDE);
-        for (slot, p) in self.sparse.iter_mut().zip(every_few) {
-            *slot = *p;
+        self.pending.clear();
+    }
+
+    /// The sums with every due measurement in: this curve's own when none
+    /// waits, else a copy brought up to date.
+    fn settled(&self) -> std::borrow::Cow<'_, Measures> {
+        if self.pending.is_empty() {
+            return std::borrow::Cow::Borrowed(&self.measures);
         }
-        self.field.compute(&grid);
-        self.symmetry_sum += symmetry(&self.sparse, &self.field);
-        self.measurements += 1;
+        let mut measures = self.measures.clone();
+        let mut scratch = Scratch::new();
+        for &time in &self.pending {
+            measures.add(&self.params, time, &mut scratch);
+        }
+        std::borrow::Cow::Owned(measures)
     }
 
     /// Mean intricacy over the measurements so far.
     pub fn intricacy(&self) -> f32 {
-        self.intricacy_sum / self.measurements.max(1) as f32
+        let m = self.settled();
+        m.intricacy_sum / m.measurements.max(1) as f32
     }
 
     /// Mean symmetry over the measurements so far.
     pub fn symmetry(&self) -> f32 {
-        self.symmetry_sum / self.measurements.max(1) as f32
+        let m = self.settled();
+        m.symmetry_sum / m.measurements.max(1) as f32
     }
 
     /// The `elongation` descriptor: the mean elongation of the curve over
     /// the measurements (see [`elongation`]): 0 as wide every way, towards
     /// 1 long and thin.
     pub fn elongation(&self) -> f32 {
-        self.elongation_sum / self.measurements.max(1) as f32
+        let m = self.settled();
+        m.elongation_sum / m.measurements.max(1) as f32
     }
 
     /// The `curl` descriptor: the mean curl of the curve over the
     /// measurements (see [`curl`]): 0 a single smooth loop, 1 a knot of
     /// tight curls.
     pub fn curl(&self) -> f32 {
-        self.curl_sum / self.measurements.max(1) as f32
+        let m = self.settled();
+        m.curl_sum / m.measurements.max(1) as f32
     }
 
     /// The `morph` descriptor: the mean share of the ink that changed from
@@ -826,16 +932,17 @@ impl SinePhenotype {
     /// curve that stands still, towards 1 for one that changes its shape
     /// all the time; 0 before the second measurement.
     pub fn morph(&self) -> f32 {
-        if self.measurements < 2 {
+        let m = self.settled();
+        if m.measurements < 2 {
             return 0.0;
         }
-        (self.morph_sum / (self.measurements - 1) as f32).clamp(0.0, 1.0)
+        (m.morph_sum / (m.measurements - 1) as f32).clamp(0.0, 1.0)
     }
 
     /// Measurements taken so far (one at build, then one per
-    /// [`MEASURE_EVERY`] seconds).
+    /// [`MEASURE_EVERY`] seconds), the due ones included.
     pub fn measurements(&self) -> u32 {
-        self.measurements
+        self.measures.measurements + self.pending.len() as u32
     }
 }
 
@@ -874,7 +981,13 @@ impl Species for Sine {
 
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<SinePhenotype, String> {
         // Nothing is random: the same genes draw the same curve whatever the seed.
-        Ok(SinePhenotype::new(SineParams::from_genes(genes)))
+        let stagger = genes
+            .values()
+            .iter()
+            .fold(0u32, |h, v| h.rotate_left(5) ^ v.to_bits())
+            .wrapping_mul(0x9e37_79b9)
+            >> 16;
+        Ok(SinePhenotype::new(SineParams::from_genes(genes), stagger))
     }
 }
 
@@ -885,10 +998,15 @@ impl Phenotype for SinePhenotype {
         // over time, not over steps. At most once a step, so a long step
         // costs no more than a short one.
         if self.time >= self.next_measure {
-            self.measure();
+            self.pending.push(self.time);
             while self.next_measure <= self.time {
                 self.next_measure += MEASURE_EVERY;
             }
+        }
+        self.steps = self.steps.wrapping_add(1);
+        let turn = self.steps % SPREAD == self.stagger;
+        if !self.pending.is_empty() && (turn || self.pending.len() >= MAX_PENDING) {
+            self.catch_up();
         }
     }
 

@@ -386,3 +386,57 @@ fn samples_in_a_row_are_the_samples_one_by_one() {
         }
     }
 }
+
+#[test]
+fn when_a_curve_takes_its_measurements_changes_nothing() {
+    for g in random_genomes(12, 21) {
+        let params = SineParams::from_genes(&Genes::new(&Sine::manifest().genes, &g));
+        let run = |stagger: u32, dt: f32, steps: usize| {
+            let mut p = SinePhenotype::new(params, stagger);
+            for _ in 0..steps {
+                p.step(dt);
+            }
+            let mut terms = [0.0f32; 2];
+            p.fitness(&mut terms);
+            let mut d = [0.0f32; 3];
+            p.descriptor(&mut d);
+            (
+                terms.map(f32::to_bits),
+                d.map(f32::to_bits),
+                p.measurements(),
+            )
+        };
+        let first = run(0, 1.0 / 60.0, 601);
+        assert_eq!(first.2, 41, "one measurement at build, then 4 a second");
+        for stagger in 1..SPREAD {
+            assert_eq!(run(stagger, 1.0 / 60.0, 601), first, "stagger {stagger}");
+        }
+        // Long steps take their measurements at once, with the same times.
+        let long = run(3, 0.3, 20);
+        assert_eq!(long, run(11, 0.3, 20));
+    }
+}
+
+#[test]
+fn a_grid_of_curves_spreads_its_measurements_over_the_steps() {
+    let mut curves: Vec<SinePhenotype> = random_genomes(100, 5).iter().map(|g| build(g)).collect();
+    let mut busiest = 0;
+    for _ in 0..120 {
+        let before: Vec<u32> = curves.iter().map(|c| c.measures.measurements).collect();
+        for c in &mut curves {
+            c.step(1.0 / 60.0);
+        }
+        let taken = curves
+            .iter()
+            .zip(&before)
+            .filter(|(c, &b)| c.measures.measurements != b)
+            .count();
+        busiest = busiest.max(taken);
+    }
+    // All hundred fall due in the same steps; spread over 15 steps, the
+    // busiest takes a small share of them.
+    assert!(
+        busiest <= 25,
+        "{busiest} of 100 curves measured in one step"
+    );
+}
