@@ -20,6 +20,27 @@ use cet::{
     seed::{self, Stream},
 };
 
+/// Background evolution as `cet evolve` runs it: generations of 100 (its
+/// own 10 s clock), evaluated in the plugin's own process on every core and
+/// bred, for about five seconds. Prints generations per second.
+fn generations_per_second(species: &Species) {
+    let mut settings = Settings::for_species(species.manifest());
+    settings.population_size = 100;
+    let engine = Engine::new(1, None).expect("threads start");
+    let mut pop = Population::random(species.manifest(), 100, &mut seed::rng(1, Stream::Init, 0));
+    let mut generation = || {
+        let evaluated = engine.evaluate(species, &mut pop, &settings);
+        engine.breed(species, &mut pop, &settings, &evaluated, &[]);
+    };
+    let (n, secs) = measure(Duration::from_secs(5), &mut generation);
+    println!(
+        "  {:<12} background evolution: {:.1} generations/s (population 100, {} s clock, every core, isolated)",
+        species.id(),
+        n as f64 / secs,
+        settings.duration
+    );
+}
+
 /// Runs `f` repeatedly for about `budget` and returns (iterations, seconds).
 fn measure(budget: Duration, mut f: impl FnMut()) -> (u64, f64) {
     f(); // warm-up
@@ -158,6 +179,9 @@ fn main() {
             species.id(),
             outside / inside
         );
+        if species.id() == "vertebrates" {
+            generations_per_second(isolated);
+        }
     }
 
     println!("GA operators (population 100, 50 genes)");
