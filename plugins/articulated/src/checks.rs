@@ -11,7 +11,7 @@ use phenotype_api::{
 };
 
 use crate::behaviour::index;
-use crate::figure::{Figure, SUBSTEP};
+use crate::figure::Figure;
 use crate::fitness::term;
 use crate::plan::Dim;
 use crate::skeleton::forward_kinematics;
@@ -27,12 +27,13 @@ const STROKE_DT: f32 = 0.05;
 /// coordinates it is drawn in, as a stroke (a point every 0.05 s, starting
 /// before the first step).
 pub fn head_stroke(figure: &mut Figure, seconds: f32, algorithm: GestureAlgorithm) -> Gesture {
-    let per_point = (STROKE_DT / SUBSTEP).round() as usize;
+    let h = figure.substep_seconds();
+    let per_point = (STROKE_DT / h).round() as usize;
     let n = (seconds / STROKE_DT).round() as usize;
     let mut points = Vec::with_capacity(n + 1);
     for k in 0..=n {
         if k > 0 {
-            figure.advance(per_point as f32 * SUBSTEP);
+            figure.advance(per_point as f32 * h);
         }
         let h = figure.head_view();
         points.push(GesturePoint {

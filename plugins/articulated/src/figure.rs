@@ -1,7 +1,8 @@
 //! [`Figure`]: a body plan brought to life, the phenotype every articulated
 //! species builds.
 //!
-//! It steps the physics at a fixed [`SUBSTEP`] whatever the host's step,
+//! It steps the physics at a fixed substep ([`Params::substep`]) whatever
+//! the host's step,
 //! keeps the fitness measures and the gesture scorer up to date, and draws
 //! itself (see [`crate::draw`]). A species only turns genes into a
 //! [`Plan`], a [`Scan`] and a [`Style`].
@@ -20,11 +21,12 @@ use crate::physics::{Body, Params};
 use crate::plan::{Dim, Plan};
 use crate::skeleton::Rig;
 
-/// The physics time step, seconds: two per host frame at 60 Hz.
+/// The default physics time step, seconds: two per host frame at 60 Hz
+/// (see [`Params::substep`]).
 pub const SUBSTEP: f32 = 1.0 / 120.0;
 
-/// At most this many substeps per call to `step` (five simulated seconds),
-/// so a huge `dt` cannot stall the host.
+/// At most this many substeps per call to `step` (five to ten simulated
+/// seconds), so a huge `dt` cannot stall the host.
 const MAX_SUBSTEPS: usize = 600;
 
 /// The distance (view units) at which the absolute gesture comparison gives
@@ -175,6 +177,12 @@ impl Figure {
         params: Params,
     ) -> Result<Self, String> {
         plan.validate()?;
+        let h = params.substep;
+        if !(h.is_finite() && (1.0 / 1000.0..=1.0 / 30.0).contains(&h)) {
+            return Err(format!(
+                "the physics substep is {h} s; it must be between 1/1000 and 1/30 of a second"
+            ));
+        }
         let mut body = Body::new(&plan);
         body.place(0.0, 0.0, 0.0);
         let head = body.nodes()[plan.head()];
@@ -191,7 +199,7 @@ impl Figure {
             rig: Rig::new(&plan),
             scorer: GestureScorer::new(scan, GESTURE_SCALE),
             camera: start.x,
-            camera_gain: 1.0 - libm::expf(-SUBSTEP / CAMERA_LAG),
+            camera_gain: 1.0 - libm::expf(-params.substep / CAMERA_LAG),
             start,
             style,
             plan,
@@ -299,7 +307,7 @@ impl Figure {
 
     /// Simulated seconds so far.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * f64::from(SUBSTEP)
+        self.steps as f64 * f64::from(self.params.substep)
     }
 
     /// Advances `dt` seconds in fixed substeps (the remainder carries over
@@ -308,40 +316,43 @@ impl Figure {
         if !(dt.is_finite() && dt > 0.0) {
             return;
         }
-        self.pending += dt.min(MAX_SUBSTEPS as f32 * SUBSTEP);
+        let h = self.params.substep;
+        self.pending += dt.min(MAX_SUBSTEPS as f32 * h);
         let mut n = 0;
-        while self.pending >= SUBSTEP * 0.999 && n < MAX_SUBSTEPS {
+        while self.pending >= h * 0.999 && n < MAX_SUBSTEPS {
             self.substep();
-            self.pending -= SUBSTEP;
+            self.pending -= h;
             n += 1;
         }
         self.pending = self.pending.max(0.0);
     }
 
+    /// The physics time step, seconds ([`Params::substep`]).
+    pub fn substep_seconds(&self) -> f32 {
+        self.params.substep
+    }
+
     fn substep(&mut self) {
+        let h = self.params.substep;
         self.steps += 1;
         // The motor's clock, folded into one period: exact (the motion
         // repeats every period) and keeps sin's argument small forever.
         let period = f64::from(self.plan.period());
         let t = (self.time() % period) as f32;
-        self.body.step(&self.plan, t, SUBSTEP, &self.params);
+        self.body.step(&self.plan, t, h, &self.params);
         if self.plan.dim() == Dim::Planar {
             let x = self.body.position().x;
             self.camera += (x - self.camera) * self.camera_gain;
             self.camera = self.camera.clamp(x - CAMERA_SLACK, x + CAMERA_SLACK);
         }
         let head = self.head_world();
-        self.tracker.observe(
-            self.body.position(),
-            self.body.angular_velocity(),
-            head,
-            SUBSTEP,
-        );
-        self.behaviour.observe(self.body.nodes(), SUBSTEP);
+        self.tracker
+            .observe(self.body.position(), self.body.angular_velocity(), head, h);
+        self.behaviour.observe(self.body.nodes(), h);
         self.gait
-            .observe(self.body.nodes(), self.body.position(), SUBSTEP);
+            .observe(self.body.nodes(), self.body.position(), h);
         let view = self.to_view(head);
-        self.scorer.observe(point(view), SUBSTEP);
+        self.scorer.observe(point(view), h);
     }
 
     /// The head node, world coordinates.

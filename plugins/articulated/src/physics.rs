@@ -98,6 +98,11 @@ pub struct Params {
     /// while its centre of mass is within this of the foot; beyond it, it
     /// falls.
     pub sole: f32,
+    /// The time step of the physics, seconds ([`crate::SUBSTEP`] unless a
+    /// species says otherwise): a figure steps at this whatever the host's
+    /// step. A coarser step is cheaper; [`Params::coarse`] says what it
+    /// does to the gaits.
+    pub substep: f32,
 }
 
 impl Default for Params {
@@ -114,11 +119,29 @@ impl Default for Params {
             max_speed: 60.0,
             max_push: 3.0,
             sole: 0.15,
+            substep: crate::SUBSTEP,
         }
     }
 }
 
 impl Params {
+    /// These constants stepped at 1/60 s, one physics step per host frame
+    /// (not two): half the cost of a figure-step, and the contacts, being
+    /// speculative, stay stable. Measured with the gait report (default
+    /// weights, population 100, 30 generations, seeds 1-20), walkers (mean
+    /// travel 3 or more, flip 1 or less) and seeds meeting every target
+    /// of issue 22, at 1/120 and at 1/60: stick figure 2D 11 and 10, 16
+    /// and 15; 3D variable morphology 19 and 0, 20 and 4 (its feet slide
+    /// less); the Vertebrates 12 and 0, 10 and 0. Stick figure 2D, variable
+    /// morphology, loses (11 and 11, 6 and 3: its bounders land short), so
+    /// it keeps 1/120.
+    pub fn coarse(self) -> Self {
+        Self {
+            substep: 1.0 / 60.0,
+            ..self
+        }
+    }
+
     /// Feet that grip: the defaults with the limbs pushing against the
     /// ground up to 10 units per second (not 3) and friction 2 (not 1), so a
     /// foot sweeping back under a running figure stays planted instead of

@@ -196,7 +196,7 @@ impl Species for Figure2d {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        Manifest::new("figure2d", "Stick figure 2D", "1.1.0")
+        Manifest::new("figure2d", "Stick figure 2D", "1.2.0")
             .explanation(&format!(
                 "The simplest of the articulated figures: a stick figure of five limbs, a torso \
                  with the head on top and two legs of two segments each, seen from the side. Its \
@@ -225,7 +225,8 @@ impl Species for Figure2d {
             plan(genes)?,
             Scan::read(genes, &SLOTS.scan),
             style,
-            Params::planted(),
+            // Stepped at 1/60 s from version 1.2.0 (`Params::coarse`).
+            Params::planted().coarse(),
         )?
         .in_slots(SLOTS.figure))
     }
@@ -401,13 +402,12 @@ mod tests {
     }
 
     /// Seed 7's best after 30 generations of 100 at the default weights
-    /// (genes rounded to three places): hips almost still, knees kicking
-    /// at 1.2 Hz, it bounds along upright on both feet, in the air 4.8 s
-    /// of 10.
+    /// (version 1.2.0, genes rounded to three places): hips almost still,
+    /// knees kicking, it bounds along upright on both feet.
     fn bounder() -> Vec<f32> {
         vec![
-            0.870, 0.014, 0.834, 0.583, 0.060, 0.927, 0.410, 0.138, 0.839, 0.510, 0.990, 0.770,
-            0.367, 0.368, 0.264,
+            0.823, 0.010, 0.064, 0.802, 0.048, 0.798, 0.658, 0.090, 0.757, 0.142, 0.955, 0.856,
+            0.194, 0.692, 0.846,
         ]
     }
 
@@ -430,7 +430,7 @@ mod tests {
             hops += usize::from(up && !was_up);
             was_up = up;
         }
-        // (Measured: 4.8 s in the air, 30 hops, travel 21.5, flip 1.41.)
+        // (Measured: 5.2 s in the air, 23 hops, travel 19.1, flip 1.14.)
         let t = w.terms();
         assert!(
             airborne > 4.0 && hops >= 20,
@@ -450,7 +450,7 @@ mod tests {
                 g.duty(k)
             );
         }
-        // (Measured: the median foot slides 3.0 units in all, 0.14 of the
+        // (Measured: the median foot slides 1.6 units in all, 0.08 of the
         // travel.)
         assert!(t[term::FOOT_SLIP] < 0.2 * t[term::TRAVEL], "{t:?}");
         assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
@@ -475,10 +475,10 @@ mod tests {
             ground(articulated::draw::SKID),
             ground(articulated::draw::PRINT),
         );
-        assert!(skids + planted >= 8, "{skids} {planted}");
+        assert!(skids + planted >= 5, "{skids} {planted}");
         let mut slides: Vec<f32> = g.prints().map(|p| p.from.distance(p.to)).collect();
         slides.sort_by(f32::total_cmp);
-        // (Measured: 45 stances, median 0.10, longest 0.31.)
+        // (Measured: 36 stances, median 0.09, longest 0.20; 7 drawn.)
         let (median, longest) = (slides[slides.len() / 2], slides[slides.len() - 1]);
         assert!(median < 0.15 && longest < 0.5, "stances slid {slides:?}");
         assert_eq!(

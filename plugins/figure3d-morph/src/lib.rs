@@ -285,7 +285,7 @@ impl Species for Figure3dMorph {
         Manifest::new(
             "figure3d-morph",
             "Stick figure 3D, variable morphology",
-            "2.0.0",
+            "2.1.0",
         )
         .explanation(&format!(
             "3D stick figures whose bodies evolve along with their motion. A torso carries \
@@ -315,10 +315,15 @@ impl Species for Figure3dMorph {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(170, 80, 40), GROUND);
-        Ok(
-            Figure::new(plan(genes)?, Scan::read(genes, &SLOTS.scan), style)?
-                .in_slots(SLOTS.figure),
-        )
+        // Stepped at 1/60 s: half the cost, and feet that slide less
+        // (`Params::coarse`); from version 2.1.0.
+        Ok(Figure::with_params(
+            plan(genes)?,
+            Scan::read(genes, &SLOTS.scan),
+            style,
+            articulated::Params::default().coarse(),
+        )?
+        .in_slots(SLOTS.figure))
     }
 }
 

@@ -1,6 +1,7 @@
 //! `cargo bench -p species-vertebrates`: how many figure-steps per second one
-//! core simulates (a figure-step is one host step of 1/60 s: two physics
-//! substeps, the fitness bookkeeping and the gesture scorer), for the
+//! core simulates (a figure-step is one host step of 1/60 s: one physics
+//! step since version 1.3.0, the fitness bookkeeping and the gesture
+//! scorer), for the
 //! largest morphology the genes allow and for random ones. Prints figures;
 //! asserts nothing about time. `FIGURE_STEPS_RUNS=N` runs exactly N
 //! evaluations of each instead of three seconds' worth.
@@ -74,7 +75,11 @@ fn main() {
         .sum();
     let w = steps_per_second(&[worst]);
     let r = steps_per_second(&random);
-    println!("vertebrates, one core, figure-steps per second (1/60 s each, 2 substeps):");
+    let substep = testing::build::<Vertebrates>(&random[0], 1).substep_seconds();
+    println!(
+        "vertebrates, one core, figure-steps per second (1/60 s each, physics at 1/{:.0} s):",
+        1.0 / substep
+    );
     println!("  largest (28 limbs):             {w:>10.0}");
     println!(
         "  random genomes (mean {:.1} limbs): {r:>10.0}",

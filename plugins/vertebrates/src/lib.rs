@@ -485,7 +485,7 @@ impl Species for Vertebrates {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        Manifest::new("vertebrates", "Vertebrates", "1.2.0")
+        Manifest::new("vertebrates", "Vertebrates", "1.3.0")
             .explanation(&format!(
                 "3D animals built on a segmented, bilaterally symmetric plan, the most complex \
                  articulated figures of the Character Evolution Tool. A backbone of one to four \
@@ -516,10 +516,15 @@ impl Species for Vertebrates {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(120, 60, 150), GROUND);
-        Ok(
-            Figure::new(grow(genes)?.plan, Scan::read(genes, &SLOTS.scan), style)?
-                .in_slots(SLOTS.figure),
-        )
+        // Stepped at 1/60 s: half the cost, gaits as good
+        // (`Params::coarse`); from version 1.3.0.
+        Ok(Figure::with_params(
+            grow(genes)?.plan,
+            Scan::read(genes, &SLOTS.scan),
+            style,
+            articulated::Params::default().coarse(),
+        )?
+        .in_slots(SLOTS.figure))
     }
 }
 
