@@ -124,6 +124,7 @@ fn main() {
         batch: 100,
         operator: Default::default(),
         exploit: cet::explore::DEFAULT_EXPLOIT,
+        adaptive: false,
     };
     explore(&engine, dynamic, &settings, budget, None, |_, _| true).expect("tree explores");
     let explore_rate = 2000.0 / start.elapsed().as_secs_f64();

@@ -55,6 +55,21 @@ fn the_archive_is_the_same_on_any_thread_count_and_its_coverage_grows() {
         "same seed, other threads"
     );
     assert_ne!(text, std::fs::read_to_string(&c).unwrap(), "another seed");
+    // An adaptive GA share is as reproducible, and it moves: another archive.
+    let (d, e) = (p.join("d.toml"), p.join("e.toml"));
+    for (out, threads) in [(&d, "1"), (&e, "2")] {
+        let mut auto = common.to_vec();
+        auto.extend(["--seed", "3", "--threads", threads, "--exploit", "auto"]);
+        auto.extend(["--out", arg(out)]);
+        run(p, &auto);
+    }
+    let adaptive = std::fs::read_to_string(&d).unwrap();
+    assert_eq!(
+        adaptive,
+        std::fs::read_to_string(&e).unwrap(),
+        "auto, other threads"
+    );
+    assert_ne!(adaptive, text, "the adaptive share moved from 0.5");
 
     let (header, rows) = cet_e2e::read_log(&log);
     assert_eq!(
@@ -206,7 +221,7 @@ fn bad_flags_get_clear_errors() {
         ),
         (
             vec!["--species", "albers", "--exploit", "1.5"],
-            "--exploit 1.5: expected 0 to 1",
+            "--exploit 1.5: expected a share from 0 to 1, or auto",
         ),
     ] {
         let mut all = vec!["--plugins-only", "--plugins", arg(dir.path()), "explore"];

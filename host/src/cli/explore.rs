@@ -41,11 +41,13 @@ pub struct ExploreArgs {
     /// (the GA's crossover and mutation, the operator before 2026-12).
     #[arg(long, default_value = "iso-line-dd", value_name = "OPERATOR")]
     pub operator: String,
-    /// The share of each batch bred as the GA breeds, from the best 100
-    /// elites by rank; the rest spreads by the operator (0: plain
-    /// MAP-Elites).
-    #[arg(long, default_value_t = crate::explore::DEFAULT_EXPLOIT, value_name = "SHARE")]
-    pub exploit: f32,
+    /// The share of each batch bred as the GA breeds, from its last
+    /// generation and the archive's best; the rest spreads by the operator
+    /// (0: plain MAP-Elites). `auto`: start at the default and move it,
+    /// batch by batch, towards the part whose candidates the archive takes
+    /// more often.
+    #[arg(long, default_value = "0.5", value_name = "SHARE|auto")]
+    pub exploit: String,
     /// The options every evaluating run shares.
     #[command(flatten)]
     pub run: RunArgs,
@@ -115,11 +117,17 @@ pub(super) fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode,
         cells: args.cells,
         batch: args.batch,
         operator,
-        exploit: if (0.0..=1.0).contains(&args.exploit) {
-            args.exploit
-        } else {
-            return Err(format!("--exploit {}: expected 0 to 1", args.exploit));
+        exploit: match args.exploit.parse::<f32>() {
+            Ok(share) if (0.0..=1.0).contains(&share) => share,
+            _ if args.exploit == "auto" => crate::explore::DEFAULT_EXPLOIT,
+            _ => {
+                return Err(format!(
+                    "--exploit {}: expected a share from 0 to 1, or auto",
+                    args.exploit
+                ))
+            }
         },
+        adaptive: args.exploit == "auto",
     };
     let outcome = explore(&engine, &species, &settings, budget, init, |p, _| {
         bar.set_position(p.evaluations as u64);

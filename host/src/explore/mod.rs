@@ -99,7 +99,18 @@ pub struct Budget {
     /// the archive too. It climbs one kind of behaviour as far as a GA
     /// would while the rest of the batch spreads.
     pub exploit: f32,
+    /// Whether the share moves from batch to batch towards the part of
+    /// the batch whose candidates the archive takes more often (each
+    /// part's share of new or better elites per candidate, smoothed over
+    /// batches, between [`ADAPTIVE_RANGE`]'s ends), starting at `exploit`.
+    pub adaptive: bool,
 }
+
+/// The least and the most an adaptive GA share may take of a batch.
+pub const ADAPTIVE_RANGE: (f32, f32) = (0.1, 0.9);
+
+/// How much of an adaptive share's success rates each batch renews.
+const ADAPTIVE_RATE: f32 = 0.3;
 
 /// The state after a batch, as the log and the progress bar show it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -164,6 +175,10 @@ pub fn explore(
     let mut batch_number = 0u32;
     // The GA share's last generation and its scores.
     let mut climbers_last: Option<(Population, Vec<Option<f32>>)> = None;
+    let mut share = budget.exploit.clamp(0.0, 1.0);
+    // The smoothed share of each part's candidates that the archive took
+    // (GA share, spreading share), for `Budget::adaptive`.
+    let mut success: Option<(f32, f32)> = None;
     while done < budget.evaluations {
         // The first batch is the whole --init file, if there is one.
         let wanted = match (&init, batch_number) {
@@ -176,7 +191,7 @@ pub fn explore(
         let climbing = if batch_number == 0 {
             size
         } else {
-            climbers(budget.exploit, size)
+            climbers(share, size)
         };
         let mut rng = seed::rng(engine.run_seed(), Stream::Explore, u64::from(batch_number));
         let mut candidates = if batch_number == 0 {
@@ -237,7 +252,7 @@ pub fn explore(
         let evaluated = engine.evaluate(species, &mut candidates, settings);
         // The next GA generation breeds from this batch's share.
         let climbing = climbing.min(candidates.len());
-        climbers_last = (budget.exploit > 0.0 && climbing > 0).then(|| {
+        climbers_last = (share > 0.0 && climbing > 0).then(|| {
             let mut parents = candidates.clone();
             parents.individuals.truncate(climbing);
             let scores = evaluated.outcomes[..climbing]
@@ -247,11 +262,13 @@ pub fn explore(
             (parents, scores)
         });
         let mut faults = 0;
-        for ((ind, outcome), descriptor) in candidates
+        let mut taken = [0usize; 2];
+        for (k, ((ind, outcome), descriptor)) in candidates
             .individuals
             .into_iter()
             .zip(&evaluated.outcomes)
             .zip(evaluated.descriptors)
+            .enumerate()
         {
             let Ok((_, score)) = outcome else {
                 faults += 1;
@@ -262,11 +279,27 @@ pub fn explore(
                 Some(f) => score.min(f),
                 None => *score,
             });
-            archive.offer(Elite {
+            let took = archive.offer(Elite {
                 individual: ind,
                 descriptor,
                 score: *score,
             });
+            taken[usize::from(k >= climbing)] += usize::from(took);
+        }
+        if budget.adaptive && batch_number > 0 {
+            let rate = |n: usize, of: usize| n as f32 / of.max(1) as f32;
+            let now = (rate(taken[0], climbing), rate(taken[1], size - climbing));
+            let (ga, spread) = match success {
+                Some((g, s)) => (
+                    g + ADAPTIVE_RATE * (now.0 - g),
+                    s + ADAPTIVE_RATE * (now.1 - s),
+                ),
+                None => now,
+            };
+            success = Some((ga, spread));
+            if ga + spread > 0.0 {
+                share = (ga / (ga + spread)).clamp(ADAPTIVE_RANGE.0, ADAPTIVE_RANGE.1);
+            }
         }
         done += size;
         batch_number += 1;

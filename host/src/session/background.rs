@@ -169,6 +169,7 @@ impl Session {
                 batch: 100,
                 operator: crate::explore::Operator::default(),
                 exploit: crate::explore::DEFAULT_EXPLOIT,
+                adaptive: false,
             };
             let _ = crate::explore::explore(&engine, &species, &settings, budget, None, |p, a| {
                 r.report((*p, a.clone())) && !r.stopped()
