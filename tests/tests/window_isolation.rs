@@ -213,6 +213,57 @@ fn the_window_never_loads_a_species_and_a_replaced_one_leaves_no_process() {
 }
 
 #[test]
+fn a_species_process_killed_from_outside_blames_no_window() {
+    isolate();
+    let dir = tempfile::tempdir().expect("a scratch folder");
+    copy_shipped_plugins(dir.path());
+    let mut h = app(dir.path(), Some("tree"), 1, |_| {});
+    let drawn = |a: &CetApp| {
+        let live = a.session.live();
+        live.len() == 12
+            && live
+                .iter()
+                .all(|l| l.phenotype.is_some() && !l.drawing.list.points().is_empty())
+    };
+    assert!(
+        run_until(&mut h, Duration::from_secs(30), drawn),
+        "tree draws"
+    );
+    let stage = |a: &CetApp| a.session.species().and_then(|s| s.stage().cloned());
+    for round in 0..3 {
+        let old = stage(h.state())
+            .and_then(|s| s.child_id())
+            .expect("its process runs");
+        // As the memory killer or a user would.
+        let killed = std::process::Command::new("kill")
+            .args(["-KILL", &old.to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(killed.success());
+        let fresh = run_until(&mut h, Duration::from_secs(30), |a| {
+            stage(a)
+                .and_then(|s| s.child_id())
+                .is_some_and(|id| id != old)
+        });
+        assert!(fresh, "round {round}: no fresh process");
+        assert!(
+            run_until(&mut h, Duration::from_secs(10), drawn),
+            "round {round}: the windows stopped"
+        );
+        // A kill that lands inside a phenotype's call blames that one
+        // (the child cannot tell a kill from a crash); between calls, none.
+        let faults: Vec<String> = h
+            .state()
+            .session
+            .live()
+            .iter()
+            .filter_map(|l| l.fault.clone())
+            .collect();
+        assert!(faults.len() <= 1, "round {round}: {faults:?}");
+    }
+}
+
+#[test]
 fn the_windows_clock_evaluates_in_the_species_sandbox_and_survives_its_crashes() {
     isolate();
     let lib = build_faulty_plugin("window-clock-segv-step", "segv-step", ApiChange::None);

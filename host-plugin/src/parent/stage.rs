@@ -24,7 +24,10 @@
 //! becomes a [`Fault`] naming what happened ("crashed with SIGSEGV during
 //! step"). The next message starts a fresh child, which builds every other
 //! phenotype again from its genes, seed and gesture, so the other windows go
-//! on (from the start of their motion).
+//! on (from the start of their motion). A child that dies while no
+//! phenotype is in a call (killed from outside) blames nobody: the frame
+//! runs again in a fresh child, and only if that one dies the same way is
+//! every phenotype of the frame blamed.
 
 //!
 //! The child's side of a stage is [`crate::child::shown`].
@@ -371,6 +374,10 @@ impl Stage {
     ) -> Vec<Result<Drawing, Fault>> {
         let mut child = self.child();
         let mut results: Vec<Option<Result<Drawing, Fault>>> = vec![None; handles.len()];
+        // A process that dies while no phenotype is in a call (killed from
+        // outside: the memory killer, a user) gets one more try in a fresh
+        // child before every phenotype is blamed.
+        let mut spare_try = true;
         // Each round blames one phenotype or ends.
         for _ in 0..=handles.len() {
             let started = self.start(&mut child);
@@ -442,7 +449,9 @@ impl Stage {
                             // frame runs again in a fresh child.
                             None => Vec::new(),
                         },
-                        // Nobody to blame: all of them.
+                        // Nobody to blame: once more in a fresh child,
+                        // then all of them.
+                        None if std::mem::take(&mut spare_try) => Vec::new(),
                         None => pending,
                     };
                     let mut book = self.book();
