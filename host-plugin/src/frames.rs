@@ -29,7 +29,7 @@ pub const MAX_OWED_STEPS: u32 = 30;
 /// next while the interface takes the last. With one, a process that needed
 /// 12 ms of a 16.7 ms frame waited for the interface's next frame before
 /// starting, and any frame a little late cost a whole frame (100 sine
-/// windows: 0.78-0.93 of the frames drawn; with two, 1.00). The drawings
+/// windows: 0.55-0.93 of the frames drawn; with two, 0.98-1.00). The drawings
 /// shown are then two frames old, 33 ms at 60 Hz.
 pub const FRAMES_IN_FLIGHT: usize = 2;
 

@@ -103,6 +103,15 @@ fn drawings(app: &CetApp) -> Vec<(usize, Vec<phenotype_api::Point3>)> {
         .collect()
 }
 
+/// What the windows that faulted say.
+fn window_faults(app: &CetApp) -> Vec<String> {
+    app.session
+        .live()
+        .iter()
+        .filter_map(|l| l.fault.clone())
+        .collect()
+}
+
 #[test]
 fn a_species_that_crashes_or_hangs_shows_its_fault_and_the_rest_keep_animating() {
     isolate();
@@ -119,13 +128,7 @@ fn a_species_that_crashes_or_hangs_shows_its_fault_and_the_rest_keep_animating()
                 .iter()
                 .any(|l| l.fault.as_deref().is_some_and(|f| f.contains(phrase)))
         });
-        let faults: Vec<String> = h
-            .state()
-            .session
-            .live()
-            .iter()
-            .filter_map(|l| l.fault.clone())
-            .collect();
+        let faults = window_faults(h.state());
         assert!(faulted, "{fault}: no window says {phrase:?}: {faults:?}");
         // The windows that did not fault keep moving.
         let before = drawings(h.state());
@@ -252,13 +255,7 @@ fn a_species_process_killed_from_outside_blames_no_window() {
         );
         // A kill that lands inside a phenotype's call blames that one
         // (the child cannot tell a kill from a crash); between calls, none.
-        let faults: Vec<String> = h
-            .state()
-            .session
-            .live()
-            .iter()
-            .filter_map(|l| l.fault.clone())
-            .collect();
+        let faults = window_faults(h.state());
         assert!(faults.len() <= 1, "round {round}: {faults:?}");
     }
 }

@@ -112,6 +112,7 @@ pub(super) fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode,
     let mut log_error = None;
     let operator =
         crate::explore::Operator::parse(&args.operator).map_err(|e| format!("--operator: {e}"))?;
+    let adaptive = args.exploit == "auto";
     let budget = Budget {
         evaluations: args.evaluations,
         cells: args.cells,
@@ -119,7 +120,7 @@ pub(super) fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode,
         operator,
         exploit: match args.exploit.parse::<f32>() {
             Ok(share) if (0.0..=1.0).contains(&share) => share,
-            _ if args.exploit == "auto" => crate::explore::DEFAULT_EXPLOIT,
+            _ if adaptive => crate::explore::DEFAULT_EXPLOIT,
             _ => {
                 return Err(format!(
                     "--exploit {}: expected a share from 0 to 1, or auto",
@@ -127,7 +128,7 @@ pub(super) fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode,
                 ))
             }
         },
-        adaptive: args.exploit == "auto",
+        adaptive,
     };
     let outcome = explore(&engine, &species, &settings, budget, init, |p, _| {
         bar.set_position(p.evaluations as u64);

@@ -27,13 +27,13 @@ const STROKE_DT: f32 = 0.05;
 /// coordinates it is drawn in, as a stroke (a point every 0.05 s, starting
 /// before the first step).
 pub fn head_stroke(figure: &mut Figure, seconds: f32, algorithm: GestureAlgorithm) -> Gesture {
-    let h = figure.substep_seconds();
-    let per_point = (STROKE_DT / h).round() as usize;
+    let substep = figure.substep_seconds();
+    let per_point = (STROKE_DT / substep).round() as usize;
     let n = (seconds / STROKE_DT).round() as usize;
     let mut points = Vec::with_capacity(n + 1);
     for k in 0..=n {
         if k > 0 {
-            figure.advance(per_point as f32 * h);
+            figure.advance(per_point as f32 * substep);
         }
         let h = figure.head_view();
         points.push(GesturePoint {

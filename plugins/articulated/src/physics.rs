@@ -126,15 +126,21 @@ impl Default for Params {
 
 impl Params {
     /// These constants stepped at 1/60 s, one physics step per host frame
-    /// (not two): half the cost of a figure-step, and the contacts, being
-    /// speculative, stay stable. Measured with the gait report (default
-    /// weights, population 100, 30 generations, seeds 1-20), walkers (mean
-    /// travel 3 or more, flip 1 or less) and seeds meeting every target
-    /// of issue 22, at 1/120 and at 1/60: stick figure 2D 11 and 10, 16
-    /// and 15; 3D variable morphology 19 and 0, 20 and 4 (its feet slide
-    /// less); the Vertebrates 12 and 0, 10 and 0. Stick figure 2D, variable
-    /// morphology, loses (11 and 11, 6 and 3: its bounders land short), so
-    /// it keeps 1/120.
+    /// (not two); the contacts, being speculative, stay stable. The
+    /// Vertebrates' figure-steps bench runs 20% faster for the largest body
+    /// and 60% for random ones (the per-step bookkeeping stays). Measured
+    /// with the gait report (default weights, population 100, 30
+    /// generations, seeds 1-20), walkers (mean travel 3 or more, flip 1 or
+    /// less) / seeds meeting every target of issue 22:
+    ///
+    /// | species | at 1/120 s | at 1/60 s |
+    /// | --- | --- | --- |
+    /// | stick figure 2D | 11 / 10 | 16 / 15 |
+    /// | stick figure 3D, variable morphology | 19 / 0 | 20 / 4 (its feet slide less) |
+    /// | Vertebrates | 12 / 0 | 10 / 0 |
+    /// | stick figure 2D, variable morphology | 11 / 11 | 6 / 3 (its bounders land short) |
+    ///
+    /// The last keeps 1/120 s.
     pub fn coarse(self) -> Self {
         Self {
             substep: 1.0 / 60.0,

@@ -315,8 +315,8 @@ impl Species for Figure3dMorph {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(170, 80, 40), GROUND);
-        // Stepped at 1/60 s: half the cost, and feet that slide less
-        // (`Params::coarse`); from version 2.1.0.
+        // Stepped at 1/60 s: one physics step per host step, and feet that
+        // slide less (`Params::coarse`); from version 2.1.0.
         Ok(Figure::with_params(
             plan(genes)?,
             Scan::read(genes, &SLOTS.scan),

@@ -852,6 +852,17 @@ impl Measures {
         self.symmetry_sum += symmetry(&scratch.sparse, &scratch.field);
         self.measurements += 1;
     }
+
+    fn mean(&self, sum: f32) -> f32 {
+        sum / self.measurements.max(1) as f32
+    }
+
+    fn morph(&self) -> f32 {
+        if self.measurements < 2 {
+            return 0.0;
+        }
+        (self.morph_sum / (self.measurements - 1) as f32).clamp(0.0, 1.0)
+    }
 }
 
 impl SinePhenotype {
@@ -902,13 +913,13 @@ impl SinePhenotype {
     /// Mean intricacy over the measurements so far.
     pub fn intricacy(&self) -> f32 {
         let m = self.settled();
-        m.intricacy_sum / m.measurements.max(1) as f32
+        m.mean(m.intricacy_sum)
     }
 
     /// Mean symmetry over the measurements so far.
     pub fn symmetry(&self) -> f32 {
         let m = self.settled();
-        m.symmetry_sum / m.measurements.max(1) as f32
+        m.mean(m.symmetry_sum)
     }
 
     /// The `elongation` descriptor: the mean elongation of the curve over
@@ -916,7 +927,7 @@ impl SinePhenotype {
     /// 1 long and thin.
     pub fn elongation(&self) -> f32 {
         let m = self.settled();
-        m.elongation_sum / m.measurements.max(1) as f32
+        m.mean(m.elongation_sum)
     }
 
     /// The `curl` descriptor: the mean curl of the curve over the
@@ -924,7 +935,7 @@ impl SinePhenotype {
     /// tight curls.
     pub fn curl(&self) -> f32 {
         let m = self.settled();
-        m.curl_sum / m.measurements.max(1) as f32
+        m.mean(m.curl_sum)
     }
 
     /// The `morph` descriptor: the mean share of the ink that changed from
@@ -932,11 +943,7 @@ impl SinePhenotype {
     /// curve that stands still, towards 1 for one that changes its shape
     /// all the time; 0 before the second measurement.
     pub fn morph(&self) -> f32 {
-        let m = self.settled();
-        if m.measurements < 2 {
-            return 0.0;
-        }
-        (m.morph_sum / (m.measurements - 1) as f32).clamp(0.0, 1.0)
+        self.settled().morph()
     }
 
     /// Measurements taken so far (one at build, then one per
@@ -1022,15 +1029,19 @@ impl Phenotype for SinePhenotype {
         }
     }
 
+    // Each brings the sums up to date once (a due measurement is taken on
+    // a copy), not once per value.
     fn descriptor(&self, out: &mut [f32]) {
-        out[SLOTS.elongation] = self.elongation();
-        out[SLOTS.curl] = self.curl();
-        out[SLOTS.morph] = self.morph();
+        let m = self.settled();
+        out[SLOTS.elongation] = m.mean(m.elongation_sum);
+        out[SLOTS.curl] = m.mean(m.curl_sum);
+        out[SLOTS.morph] = m.morph();
     }
 
     fn fitness(&self, terms: &mut [f32]) {
-        terms[SLOTS.intricacy] = self.intricacy();
-        terms[SLOTS.symmetry] = self.symmetry();
+        let m = self.settled();
+        terms[SLOTS.intricacy] = m.mean(m.intricacy_sum);
+        terms[SLOTS.symmetry] = m.mean(m.symmetry_sum);
     }
 }
 

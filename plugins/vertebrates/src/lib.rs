@@ -516,7 +516,7 @@ impl Species for Vertebrates {
     fn build(genes: &Genes<'_>, _seed: u64) -> Result<Figure, String> {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(120, 60, 150), GROUND);
-        // Stepped at 1/60 s: half the cost, gaits as good
+        // Stepped at 1/60 s: one physics step per host step, gaits as good
         // (`Params::coarse`); from version 1.3.0.
         Ok(Figure::with_params(
             grow(genes)?.plan,
