@@ -31,6 +31,9 @@ pub struct Pose {
     /// angle is its rest turned by its swing, so a step needs the swing's
     /// sine and cosine only ([`swing_sin_cos`]).
     rests: Vec<[(f32, f32); 2]>,
+    /// Per limb whose joint never moves (no swing in use), its joint's
+    /// rotation at rest, computed once: a step only composes it.
+    still: Vec<Option<Mat3A>>,
 }
 
 impl Pose {
@@ -59,7 +62,25 @@ impl Pose {
                     [yaw, libm::sincosf(l.pitch)]
                 })
                 .collect(),
+            still: Vec::new(),
         };
+        pose.still = plan
+            .limbs()
+            .iter()
+            .zip(&pose.rests)
+            .map(|(l, &[yaw, pitch])| {
+                let moves = match plan.dim() {
+                    Dim::Planar => l.pitch_motion.amplitude != 0.0,
+                    Dim::Spatial => {
+                        l.pitch_motion.amplitude != 0.0 || l.yaw_motion.amplitude != 0.0
+                    }
+                };
+                // The same arithmetic as a step's with no swing (sin 0,
+                // cos 1), so the figure moves exactly as before.
+                let rest = (0.0, 1.0);
+                (!moves).then(|| joint_rotation(turned(yaw, rest), turned(pitch, rest)))
+            })
+            .collect();
         pose.solve(plan, 0.0);
         pose
     }
@@ -78,6 +99,7 @@ impl Pose {
             .min(self.phases.len())
             .min(self.rests.len())
             .min(self.mids.len())
+            .min(self.still.len())
             .min(self.nodes.len().saturating_sub(1));
         if let Some(root) = self.nodes.first_mut() {
             *root = Vec3::ZERO;
@@ -85,19 +107,22 @@ impl Pose {
         let mut com = Vec3::ZERO;
         let mut mass = 0.0;
         for (i, limb) in limbs.iter().enumerate().take(n) {
-            let [yaw_phase, pitch_phase] = self.phases[i];
-            let yaw_swing = match dim {
-                Dim::Planar => 0.0,
-                Dim::Spatial => limb.yaw_motion.at_clock(&clock, yaw_phase),
+            let joint = match self.still[i] {
+                Some(rest) => rest,
+                None => {
+                    let [yaw_phase, pitch_phase] = self.phases[i];
+                    let yaw_swing = match dim {
+                        Dim::Planar => 0.0,
+                        Dim::Spatial => limb.yaw_motion.at_clock(&clock, yaw_phase),
+                    };
+                    let pitch_swing = limb.pitch_motion.at_clock(&clock, pitch_phase);
+                    // sin and cos of rest + swing (in 2D the yaw's rest is 0
+                    // and its swing 0: sin 0, cos 1).
+                    let [yaw_rest, pitch_rest] = self.rests[i];
+                    let [yaw_turn, pitch_turn] = swing_sin_cos(yaw_swing, pitch_swing);
+                    joint_rotation(turned(yaw_rest, yaw_turn), turned(pitch_rest, pitch_turn))
+                }
             };
-            let pitch_swing = limb.pitch_motion.at_clock(&clock, pitch_phase);
-            // sin and cos of rest + swing, by the angle-sum rule (in 2D the
-            // yaw's rest is 0 and its swing 0: sin 0, cos 1).
-            let turned =
-                |(s0, c0): (f32, f32), (s, c): (f32, f32)| (s0 * c + c0 * s, c0 * c - s0 * s);
-            let [yaw_rest, pitch_rest] = self.rests[i];
-            let [yaw_turn, pitch_turn] = swing_sin_cos(yaw_swing, pitch_swing);
-            let (yaw, pitch) = (turned(yaw_rest, yaw_turn), turned(pitch_rest, pitch_turn));
             let parent = limb
                 .parent
                 .and_then(|p| self.frames.get(p).copied())
@@ -105,7 +130,7 @@ impl Pose {
             // Hierarchical: a child's frame is its parent's frame turned by
             // the child's own joint (yaw about y, then pitch about z), so a
             // turning joint carries its subtree.
-            let mut frame = parent * joint_rotation(yaw, pitch);
+            let mut frame = parent * joint;
             if dim == Dim::Planar {
                 // Exactly in the plane (0 already, but possibly -0).
                 frame.x_axis.z = 0.0;
@@ -170,6 +195,12 @@ impl Pose {
     }
 }
 
+/// The sine and cosine of an angle turned by another, from theirs: the
+/// angle-sum rule.
+fn turned((s0, c0): (f32, f32), (s, c): (f32, f32)) -> (f32, f32) {
+    (s0 * c + c0 * s, c0 * c - s0 * s)
+}
+
 /// The rotation of a joint from the sines and cosines of its yaw and pitch:
 /// yaw about y, then pitch about z (`Ry(yaw) Rz(pitch)`, written out). In
 /// 2D the yaw is 0 and only the pitch turns (about z).
@@ -228,6 +259,30 @@ mod tests {
             .unwrap();
         let flat = Pose::new(&q);
         assert!(close(flat.nodes()[1] - flat.root(), Vec3::new(s, s, 0.0)));
+    }
+
+    #[test]
+    fn a_joint_without_swing_keeps_its_rest_angle_under_a_moving_parent() {
+        let mut p = Plan::new(Dim::Spatial, 1.3);
+        let a = p
+            .add(Limb::new(None, 1.0, 0.2, 0.1).pitching(Sine::new(0.6, Ratio::One, 0.4)))
+            .unwrap();
+        // Still: its rotation is computed once, at rest.
+        p.add(Limb::new(Some(a), 0.7, 0.3, -0.5)).unwrap();
+        let mut pose = Pose::new(&p);
+        let relative = |pose: &Pose| {
+            let parent = Mat3::from(pose.frames[0]);
+            parent.transpose() * Mat3::from(pose.frames[1])
+        };
+        let rest = relative(&pose);
+        let expected = Mat3::from(joint_rotation(libm::sincosf(0.3), libm::sincosf(-0.5)));
+        assert!(rest.abs_diff_eq(expected, 1e-6), "{rest:?}");
+        for t in [0.1, 0.37, 0.9] {
+            pose.solve(&p, t);
+            assert!(relative(&pose).abs_diff_eq(rest, 1e-5), "at {t}");
+        }
+        // While the parent itself turns.
+        assert_ne!(Pose::new(&p).frames[0], pose.frames[0]);
     }
 
     #[test]
