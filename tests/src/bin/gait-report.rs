@@ -42,8 +42,8 @@
 //!   values (no delay, the pace it was drawn at): its final mean gesture
 //!   term, which the free genes should reach.
 //!
-//! Arguments after `--` go to every `cet evolve` of the gait part (to try
-//! other weights: `-- --weight foot-slip=2`). `--only gait` or `--only
+//! Arguments after `--` go to every `cet evolve` (to try other weights:
+//! `-- --weight foot-slip=2`). `--only gait` or `--only
 //! gesture` runs one part.
 
 use std::{
@@ -363,7 +363,8 @@ fn gesture_run(
         .arg("--log")
         .arg(&log)
         .arg("--out")
-        .arg(out);
+        .arg(out)
+        .args(&o.extra);
     if let Some(a) = &o.algorithm {
         cmd.args(["--gesture-algorithm", a]);
     }
