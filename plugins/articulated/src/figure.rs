@@ -160,6 +160,8 @@ pub struct Figure {
     start: Vec3,
     style: Style,
     slots: Option<FigureSlots>,
+    /// See [`Figure::gait_judged_from`].
+    gait_travel: Option<f32>,
 }
 
 impl Figure {
@@ -204,7 +206,20 @@ impl Figure {
             style,
             plan,
             slots: None,
+            gait_travel: None,
         })
+    }
+
+    /// The gait terms (foot slip, drag, stepping, heading) count in full
+    /// once the figure has travelled `travel` units, and in proportion to
+    /// its travel below that. They judge a walk: a figure that barely
+    /// travels, one bred to follow a drawn gesture in place say, is then
+    /// judged by its other terms, and a population that cannot walk yet
+    /// is not taught that standing still is safest. Without this they
+    /// always count in full.
+    pub fn gait_judged_from(mut self, travel: f32) -> Self {
+        self.gait_travel = (travel.is_finite() && travel > 0.0).then_some(travel);
+        self
     }
 
     /// Fills the shared terms and descriptors into the slots their
@@ -394,6 +409,12 @@ impl Figure {
         t[term::DRAG] = self.gait.drag();
         t[term::STEPPING] = self.gait.stepping_share();
         t[term::HEADING] = self.gait.heading().unwrap_or(0.0);
+        if let Some(full) = self.gait_travel {
+            let share = (t[term::TRAVEL] / full).clamp(0.0, 1.0);
+            for gait in [term::FOOT_SLIP, term::DRAG, term::STEPPING, term::HEADING] {
+                t[gait] *= share;
+            }
+        }
         t.map(|v| if v.is_finite() { v } else { 0.0 })
     }
 
@@ -542,6 +563,27 @@ mod slot_tests {
         figure.descriptor(&mut descriptors);
         assert_eq!(descriptors[0], -1.0);
         assert_eq!(&descriptors[1..], &figure.descriptors()[..]);
+    }
+
+    #[test]
+    fn gait_terms_judged_from_a_travel_count_in_proportion_below_it() {
+        let plain = walked().terms();
+        let travel = plain[term::TRAVEL];
+        assert!(travel > 0.0 && plain[term::FOOT_SLIP] > 0.0, "{plain:?}");
+        // Judged from twice its travel: its gait terms count half.
+        let judged = walked().gait_judged_from(2.0 * travel).terms();
+        for t in 0..term::ALL {
+            let gait = [term::FOOT_SLIP, term::DRAG, term::STEPPING, term::HEADING].contains(&t);
+            let expected = if gait { plain[t] * 0.5 } else { plain[t] };
+            assert!(
+                (judged[t] - expected).abs() <= 1e-6 * plain[t].abs(),
+                "term {t}"
+            );
+        }
+        // Judged from less than its travel, or from nothing: in full.
+        assert_eq!(walked().gait_judged_from(0.5 * travel).terms(), plain);
+        assert_eq!(walked().gait_judged_from(0.0).terms(), plain);
+        assert_eq!(walked().gait_judged_from(f32::NAN).terms(), plain);
     }
 
     #[test]
