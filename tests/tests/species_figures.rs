@@ -52,33 +52,48 @@ struct Targets {
     flip: Option<f64>,
     /// Least mean head-up.
     head_up: Option<f64>,
+    /// Least share of the best individual's travel made head first (a
+    /// species with a front).
+    best_heading: Option<f64>,
+    /// Least share of the best individual's ground-touching feet that step.
+    best_stepping: Option<f64>,
 }
 
 /// Per species, in [`FIGURES`] order. Measured (gen 30, seeds 1, 2, 3):
 /// figure2d travel 3.06/4.36/3.92, flip .70/.57/.48, head-up .92/.87/.93;
 /// figure2d-morph travel 7.88/5.27/12.18, flip .86/.28/.56; figure3d-morph
-/// travel 7.41/5.94/6.55, flip .55/.42/.52; vertebrates travel
-/// 3.79/4.32/3.93, flip .11/.13/.59.
+/// travel 7.41/5.94/6.55, flip .55/.42/.52; vertebrates (version 2, bred
+/// to step head first) travel 5.87/3.38/6.37, flip .47/.28/.45, the best's
+/// heading 1.00 and stepping 1.00 on all three (version 1's best went
+/// sideways: heading 0).
 const TARGETS: [Targets; 4] = [
     Targets {
         travel: Some(3.0),
         flip: Some(1.0),
         head_up: Some(0.6),
+        best_heading: None,
+        best_stepping: None,
     },
     Targets {
         travel: Some(3.0),
         flip: Some(1.0),
         head_up: None,
+        best_heading: None,
+        best_stepping: None,
     },
     Targets {
         travel: Some(3.0),
         flip: Some(1.0),
         head_up: None,
+        best_heading: None,
+        best_stepping: None,
     },
     Targets {
         travel: Some(3.0),
         flip: Some(1.0),
         head_up: None,
+        best_heading: Some(0.7),
+        best_stepping: Some(0.5),
     },
 ];
 
@@ -140,14 +155,24 @@ fn evolution_breeds_upright_figures(i: usize) {
             last[col("mean_head-up")],
         );
         let target = &TARGETS[i];
+        let best = |term: &str| {
+            header
+                .iter()
+                .position(|h| h == &format!("best_{term}"))
+                .map_or(0.0, |c| last[c])
+        };
+        let (heading, stepping) = (best("heading"), best("stepping"));
         let pass = target.travel.is_none_or(|t| travel >= t)
             && target.flip.is_none_or(|t| flip <= t)
-            && target.head_up.is_none_or(|t| head_up >= t);
+            && target.head_up.is_none_or(|t| head_up >= t)
+            && target.best_heading.is_none_or(|t| heading >= t)
+            && target.best_stepping.is_none_or(|t| stepping >= t);
         reports.push((
             pass,
             format!(
                 "seed {seed}, generation {generations}: mean travel {travel:.2}, flip \
-                 {flip:.2}, head-up {head_up:.2}"
+                 {flip:.2}, head-up {head_up:.2}; the best's heading {heading:.2}, \
+                 stepping {stepping:.2}"
             ),
         ));
         let last3 = |c: usize| rows[generations - 2..].iter().map(|r| r[c]).sum::<f64>() / 3.0;

@@ -26,6 +26,18 @@
 //! veer phase, and the on/off switches of its pitch and veer motions. A base
 //! frequency gene and a veer frequency ratio complete the motor program. With
 //! the two motion scanning genes: 44 genes.
+//!
+//! A right limb moves as its left twin does, mirrored and in antiphase (half
+//! a cycle of each motion later), as the two sides of a walking or trotting
+//! animal do; the series values at the right joints' numbers go unused. This
+//! is version 2: before, each right joint took its own series values, and
+//! the two sides' motions were unrelated. Most random animals then pushed
+//! harder with one side than the other and evolution bred crabs: the best
+//! of every run of seeds 1-20 went sideways or backwards (not one within
+//! 45 degrees of its head). In antiphase, every half cycle is the previous
+//! one mirrored, so the sideways pushes of a whole cycle cancel and an
+//! animal travels along its backbone: the best of 16 of seeds 1-20 go head
+//! first (see [`WEIGHTS`] for the gait report).
 
 #![warn(missing_docs)]
 
@@ -52,18 +64,55 @@ pub const GROUND: Bounds = Bounds::new(-2.0, -2.0, 2.0, 2.0);
 /// lengths are set to be equal").
 pub const SEGMENT: f32 = 0.3;
 
-/// The default fitness weights: travel, head-up 0, gesture, flip 4 and head
-/// bumps 0.05. With flip at 1 (the shared baseline) the winners of
-/// most runs were fast rollers and cartwheels: on seeds 1-5 at generation
-/// 30, mean flip 0.7 to 2 turns. At 4, with the gene ranges below, mean
-/// travel is 3 units or more with flip under 1 on 7 of seeds 1-10
-/// (seeds 1, 2, 3: travel 3.79, 4.32, 3.93; flip 0.11, 0.13, 0.59). At 5
-/// the populations mostly stood still (1 of 10).
-pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 0.0, 0.0, 0.0];
+/// The default fitness weights: travel, head-up 0, gesture, flip 4, head
+/// bumps 0.05, and the gait terms: foot slip 0.25, drag 2, stepping 1 (and
+/// [`HEADING_WEIGHT`] 1). With flip at 1 (the shared baseline) the winners
+/// of most runs were fast rollers and cartwheels; at 4 they stay upright,
+/// at 5 the populations mostly stood still.
+///
+/// The gait terms, measured with the gait report (population 100, 30
+/// generations, seeds 1-20): walkers (the population's mean travel 3 or
+/// more, flip 1 or less) / runs whose best steps well (slip at most a
+/// quarter of its travel, half its feet stepping, drag at most 10%, 70%
+/// of its travel head first) / both:
+///
+/// | motor program, weights | walkers | best steps well | both |
+/// | --- | --- | --- | --- |
+/// | version 1, gait terms 0 | 10 | 0 | 0 |
+/// | version 1, these weights | 6 | 3 | 0 |
+/// | version 2, gait terms 0 | 7 | 3 | 1 |
+/// | version 2, these weights | 8 | 6 | 2 |
+/// | version 2, foot slip 0.5, drag 4 | 5 | 9 | 2 |
+/// | version 2, these weights, counted in full from 3 units of travel ([`GAIT_TRAVEL`]) | 10 | 4 | 0 |
+///
+/// Heavier penalties breed better gaits in fewer walkers: a population
+/// that cannot yet step finds standing still, or lying on its belly with
+/// its feet in the air, safer than sliding.
+pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 0.25, 2.0, 1.0];
 
-/// The heading's default weight: 0, as the other gait terms' (see
-/// `articulated::fitness::DEFAULT_WEIGHTS`).
-pub const HEADING_WEIGHT: f32 = 0.0;
+/// The travel (units in 10 s) from which the gait terms count in full
+/// ([`Figure::gait_judged_from`]): a walker's. Measured over seeds 1-20
+/// (the gait report, see [`WEIGHTS`]) and seeds 1-10 of its gestures (the
+/// bob, the sweep and the loop, each learnt or not):
+///
+/// | gait terms | walkers | best steps well | gestures learnt |
+/// | --- | --- | --- | --- |
+/// | version 1, weighted 0 | 10 | 0 | 17 of 30 |
+/// | version 2, weighted 0 | 7 | 3 | 19 |
+/// | version 2, weighted, in full | 8 | 6 | 13 |
+/// | version 2, weighted, in full from 1 unit | 11 | 6 | 14 |
+/// | version 2, weighted, in full from 2 units | 9 | 5 | 14 |
+/// | version 2, weighted, in full from 3 units | 10 | 4 | 18 |
+///
+/// In full, the foot slip an animal makes bobbing its head in place costs
+/// it the gesture: with the bob drawn, seeds 1-3 ended at a mean gesture
+/// term of 0.46, 0.77 and 0.48 (from 0.41), and 0.72, 0.85 and 0.80 from
+/// 3 units.
+pub const GAIT_TRAVEL: f32 = 3.0;
+
+/// The heading's default weight: 1 (see [`WEIGHTS`]). At 2 the populations
+/// travelled less (walkers on 7 of seeds 1-20) and stepped no better.
+pub const HEADING_WEIGHT: f32 = 1.0;
 
 /// The base frequency's range, Hz: brisker than the shared 0.3 to 1.5 (as
 /// stick figure 2D's). Legs of one 0.3-unit segment stride short, so the
@@ -228,6 +277,21 @@ impl Motor {
         }
     }
 
+    /// Joint `j`'s (counting from 1) pitch and veer motions, or, for a
+    /// right limb's joint, its left twin's (joint `j - 1`) half a cycle
+    /// later: in antiphase. (The limb mirrors them: see [`Limb::mirrored`].)
+    fn joint_on(&self, j: usize, side: Side) -> (Sine, Sine) {
+        match side {
+            Side::Left => self.joint(j),
+            Side::Right => {
+                let (mut pitch, mut veer) = self.joint(j.saturating_sub(1).max(1));
+                pitch.phase += PI;
+                veer.phase += PI;
+                (pitch, veer)
+            }
+        }
+    }
+
     /// Joint `j`'s (counting from 1) pitch and veer motions.
     fn joint(&self, j: usize) -> (Sine, Sine) {
         let switch = |s: &Series| if s.value(j) >= 0.5 { 1.0 } else { 0.0 };
@@ -301,7 +365,7 @@ pub fn grow(genes: &Genes<'_>) -> Result<Vertebrate, String> {
                 .zip(parents.iter_mut())
             {
                 joint += 1;
-                let (pitch_motion, veer_motion) = motor.joint(joint);
+                let (pitch_motion, veer_motion) = motor.joint_on(joint, side);
                 let (y, p) = if s == 0 {
                     (yaw, pitch)
                 } else {
@@ -485,7 +549,7 @@ impl Species for Vertebrates {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        Manifest::new("vertebrates", "Vertebrates", "1.3.0")
+        Manifest::new("vertebrates", "Vertebrates", "2.0.0")
             .explanation(&format!(
                 "3D animals built on a segmented, bilaterally symmetric plan, the most complex \
                  articulated figures of the Character Evolution Tool. A backbone of one to four \
@@ -494,7 +558,8 @@ impl Species for Vertebrates {
                  segments, and every segment has the same length. A few genes control a lot: \
                  how the backbone bends, at what pitch and veer (sideways turn) each pair \
                  branches off and how that changes from pair to pair, and how the limbs bend \
-                 at their joints. A right limb mirrors its left twin, so the animals come out \
+                 at their joints. A right limb mirrors its left twin and moves as it does half a \
+                 cycle later, as the two sides of a walking animal do. The animals come out \
                  like spiders, birds, four-legged mammals and many monsters. \
                  When there are more limb pairs than body segments, the extra pairs grow out \
                  of other limbs, an embryological quirk that breaks the symmetry and sometimes \
@@ -524,6 +589,7 @@ impl Species for Vertebrates {
             style,
             articulated::Params::default().coarse(),
         )?
+        .gait_judged_from(GAIT_TRAVEL)
         .in_slots(SLOTS.figure))
     }
 }
@@ -844,12 +910,15 @@ mod tests {
         let quarter = |k: usize| (k % 4) as f32 * FRAC_PI_2;
         for (i, l) in joints.iter().enumerate().skip(1) {
             let j = i + 1;
+            // A right limb (joints 3 and 5) takes its left twin's (2 and 4)
+            // values, half a cycle later.
+            let (twin, lag) = if j % 2 == 1 { (j - 1, PI) } else { (j, 0.0) };
             assert!(
-                (l.pitch_motion.phase - quarter(j)).abs() < 1e-5,
+                (l.pitch_motion.phase - quarter(twin) - lag).abs() < 1e-5,
                 "joint {j}"
             );
             assert!(
-                (l.yaw_motion.phase - quarter(j + 3)).abs() < 1e-5,
+                (l.yaw_motion.phase - quarter(twin + 3) - lag).abs() < 1e-5,
                 "joint {j}"
             );
             assert!((l.pitch_motion.amplitude - 15f32.to_radians()).abs() < 1e-5);
@@ -860,6 +929,14 @@ mod tests {
         assert!(left.yaw_motion.amplitude > 0.0 && right.yaw_motion.amplitude < 0.0);
         assert_eq!(left.yaw, -right.yaw);
         assert_eq!(left.pitch, right.pitch);
+        // And in antiphase: at every instant the right leg's swings are the
+        // left's, negated (the veer's mirrored back).
+        let f = v.plan.frequency();
+        for t in [0.0, 0.13, 0.4, 0.77] {
+            let (lp, rp) = (left.pitch_motion.at(f, t), right.pitch_motion.at(f, t));
+            let (ly, ry) = (left.yaw_motion.at(f, t), right.yaw_motion.at(f, t));
+            assert!((lp + rp).abs() < 1e-5 && (ly - ry).abs() < 1e-5, "at {t}");
+        }
         // Switching the pitch series off stills every pitch motion only.
         let mut off = quadruped();
         off[SLOTS.pitch_switch.low.index()] = 0.0;
@@ -903,75 +980,55 @@ mod tests {
     /// A hand-built four-legged gait: two body segments, two pairs of
     /// one-segment legs on the backbone (front and hind), the other genes
     /// found by a search (random genomes, then hill climbing) for travel
-    /// with little flip, the head off the ground and every foot stepping.
+    /// head first with little flip, the head off the ground and every foot
+    /// stepping (version 2's motor program: the right legs in antiphase).
     fn walker() -> Vec<f32> {
-        from_old(&[
+        vec![
             0.375,
-            0.5643406,
+            0.2401169,
             0.5,
-            0.11548593,
-            0.21976495,
-            0.059625853,
-            0.71741956,
+            0.49868315,
+            1.0,
+            0.7666243,
+            0.3217182,
             0.125,
-            0.5920335,
-            0.4041689,
-            0.65701926,
-            0.39214075,
-            0.28291905,
-            0.749469,
-            0.10823613,
-            0.792888,
-            0.13729498,
-            0.9754978,
-            0.5493154,
-            0.030532956,
-            0.6589436,
-            0.9763267,
-            0.7340185,
-            0.120731875,
-            0.35816,
-            0.25234115,
-            0.0030669235,
-            0.19710551,
-            0.94450516,
-            0.8204591,
-            0.08440639,
-            0.7313486,
-            0.6520894,
-            0.20034349,
-            0.7518781,
-            0.79170114,
-            0.22474374,
-            0.96660095,
-            0.13357803,
-            0.62943345,
-            0.77791464,
-            0.19621558,
-            0.0,
-            0.5,
-        ])
-    }
-
-    /// A genome first written for the old gene ranges (base frequency 0.3 to
-    /// 1.5 Hz, branch pitch -90 to 45 degrees, swings up to 60 degrees),
-    /// read as the same animal in today's ranges (a value beyond today's
-    /// range is cut to its end: the walker's widest pitch swing, 47.6
-    /// degrees, is now 40).
-    fn from_old(old: &[f32]) -> Vec<f32> {
-        let unit = |v: f32, (lo, hi): (f32, f32)| ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
-        let mut g = old.to_vec();
-        g[SLOTS.frequency.index()] = unit(0.3 + 1.2 * old[SLOTS.frequency.index()], FREQUENCY);
-        g[SLOTS.branch_pitch.index()] = unit(
-            -90.0 + 135.0 * old[SLOTS.branch_pitch.index()],
-            BRANCH_PITCH,
-        );
-        for series in [&SLOTS.pitch_amplitude, &SLOTS.veer_amplitude] {
-            for at in [series.low.index(), series.high.index()] {
-                g[at] = (old[at] * 60.0 / SWING_DEGREES).min(1.0);
-            }
-        }
-        g
+            0.42394084,
+            0.028612271,
+            0.21472506,
+            0.52455837,
+            0.8923361,
+            0.95398146,
+            0.44946593,
+            0.21066788,
+            0.85872495,
+            0.87046105,
+            0.35313952,
+            0.7421075,
+            1.0,
+            0.17900144,
+            0.87042516,
+            0.28347462,
+            1.0,
+            0.105085894,
+            0.8705675,
+            0.7045545,
+            0.119437695,
+            0.18651295,
+            0.020888418,
+            0.1549985,
+            0.24320385,
+            0.5779936,
+            0.697188,
+            0.50947744,
+            0.29509333,
+            0.76938134,
+            0.42188996,
+            0.565662,
+            0.56270134,
+            0.8454295,
+            1.0,
+            0.1094494,
+        ]
     }
 
     #[test]
@@ -999,7 +1056,8 @@ mod tests {
         assert!(lowest_up > 0.8, "it stays on its feet: {lowest_up}");
         // It steps: every foot lifts off again and again and carries the
         // animal a good part of the time, and the feet hold, not skate.
-        // (Measured: three feet down 3.1-3.2 s of the 10, the fourth 2.0.)
+        // (Measured: every foot lifts off 11 times or more and is down 2.5 s
+        // or more of the 10.)
         let g = q.gait();
         assert_eq!(g.feet().iter().map(|f| f.node).collect::<Vec<_>>(), feet);
         for (k, foot) in g.feet().iter().enumerate() {
@@ -1009,17 +1067,18 @@ mod tests {
                 g.duty(k)
             );
         }
-        // Down meaning within 0.02 of the ground, the feet skim low: each
-        // slides about a quarter of the travel while down (measured 0.25 of
-        // it, the median of the four).
-        assert!(t[term::FOOT_SLIP] < 0.3 * t[term::TRAVEL], "{t:?}");
+        // Down meaning within 0.02 of the ground, the feet skim low: they
+        // slide an eighth of the travel while down (measured 0.12 of it, the
+        // median of the four).
+        assert!(t[term::FOOT_SLIP] < 0.2 * t[term::TRAVEL], "{t:?}");
         assert!(t[term::DRAG] < 0.01, "{t:?}");
         assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
-        // And it walks sideways, a crab: its backbone lies along x (head
-        // forward), and it travels along -z. The heading says so.
+        // And it walks head first: its backbone lies along x, the head at
+        // +x, and it travels along +x. (Version 1's walker went sideways, a
+        // crab, along -z.) The heading says so.
         let moved = q.body().position() - q.start();
-        assert!(moved.z.abs() > 4.0 * moved.x.abs(), "{moved:?}");
-        assert!(t[term::HEADING] < 0.1, "{t:?}");
+        assert!(moved.x > 4.0 * moved.z.abs(), "{moved:?}");
+        assert!(t[term::HEADING] > 0.9, "{t:?}");
     }
 
     #[test]
