@@ -66,6 +66,14 @@ pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 /// window's population of 12, 2 of seeds 1-10 walk either way.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05, 1.0, 2.0, 1.0];
 
+/// The travel (units in 10 s) from which the gait terms count in full
+/// (`Figure::gait_judged_from`), as the Vertebrates': a figure that barely
+/// moves is not punished for its feet, so a population that cannot walk
+/// yet is not taught to stand still. Gait report, seeds 1-20: 16 meet
+/// every target of issue 22, against 11 with the terms always in full
+/// (version 2.2.0 on).
+pub const GAIT_TRAVEL: f32 = 3.0;
+
 /// The figure's genes and the shared terms and descriptors, each declared
 /// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
 /// is its slot.
@@ -266,7 +274,7 @@ impl Species for Figure2dMorph {
         Manifest::new(
             "figure2d-morph",
             "Stick figure 2D, variable morphology",
-            "2.1.0",
+            "2.2.0",
         )
         .explanation(&format!(
             "2D stick figures whose bodies evolve along with their motion. A torso carries \
@@ -301,6 +309,7 @@ impl Species for Figure2dMorph {
             style,
             articulated::Params::planted(),
         )?
+        .gait_judged_from(GAIT_TRAVEL)
         .in_slots(SLOTS.figure))
     }
 }
