@@ -159,9 +159,12 @@ impl Params {
     /// 1-20 meeting every target: 7 with the grip alone, 10 with the
     /// damping too and the rhythm slowed to 1.3 Hz at most (the damping
     /// alone, at 1.6 Hz, bred faster gaits that rocked: 4). Stick figure
-    /// 2D, variable morphology, uses it too (11 of 20, against 8). The 3D
-    /// species keep the defaults their weights were tuned under: with these
-    /// and the gait terms weighed their populations barely travelled.
+    /// 2D, variable morphology, uses it too (11 of 20, against 8), and so do
+    /// the Vertebrates from version 2.0.0 (4 of 20 meet every target,
+    /// against none; their best's feet slide at most a quarter of its
+    /// travel on 9 seeds, against 5). Stick figure 3D, variable morphology,
+    /// keeps the defaults its weights were tuned under: with these and the
+    /// gait terms weighed its populations barely travelled.
     pub fn planted() -> Self {
         Self {
             friction: 2.0,

@@ -84,6 +84,12 @@ pub const SEGMENT: f32 = 0.3;
 /// | version 2, these weights | 8 | 6 | 2 |
 /// | version 2, foot slip 0.5, drag 4 | 5 | 9 | 2 |
 /// | version 2, these weights, counted in full from 3 units of travel ([`GAIT_TRAVEL`]) | 10 | 4 | 0 |
+/// | the same, feet that grip (`Params::planted`): version 2.0.0 | 7 | 8 | 4 |
+///
+/// With the grip (friction 2, the limbs pushing up to 10 units a second,
+/// rotation damped more) the best's feet slide less (at most a quarter of
+/// its travel on 9 seeds, against 5) and more runs meet every target, for
+/// fewer walkers: most populations travel 2 to 3.2 units.
 ///
 /// Heavier penalties breed better gaits in fewer walkers: a population
 /// that cannot yet step finds standing still, or lying on its belly with
@@ -103,6 +109,7 @@ pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 
 /// | version 2, weighted, in full from 1 unit | 11 | 6 | 14 |
 /// | version 2, weighted, in full from 2 units | 9 | 5 | 14 |
 /// | version 2, weighted, in full from 3 units | 10 | 4 | 18 |
+/// | the same, feet that grip: version 2.0.0 | 7 | 8 | 21 |
 ///
 /// In full, the foot slip an animal makes bobbing its head in place costs
 /// it the gesture: with the bob drawn, seeds 1-3 ended at a mean gesture
@@ -582,12 +589,13 @@ impl Species for Vertebrates {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(120, 60, 150), GROUND);
         // Stepped at 1/60 s: one physics step per host step, gaits as good
-        // (`Params::coarse`); from version 1.3.0.
+        // (`Params::coarse`); from version 1.3.0. Feet that grip
+        // (`Params::planted`) from version 2.0.0: see `WEIGHTS`.
         Ok(Figure::with_params(
             grow(genes)?.plan,
             Scan::read(genes, &SLOTS.scan),
             style,
-            articulated::Params::default().coarse(),
+            articulated::Params::planted().coarse(),
         )?
         .gait_judged_from(GAIT_TRAVEL)
         .in_slots(SLOTS.figure))
@@ -1068,8 +1076,8 @@ mod tests {
             );
         }
         // Down meaning within 0.02 of the ground, the feet skim low: they
-        // slide an eighth of the travel while down (measured 0.12 of it, the
-        // median of the four).
+        // slide a little while down (measured 0.08 of the travel, the
+        // median of the four; 0.12 without the grip).
         assert!(t[term::FOOT_SLIP] < 0.2 * t[term::TRAVEL], "{t:?}");
         assert!(t[term::DRAG] < 0.01, "{t:?}");
         assert_eq!(t[term::STEPPING], 1.0, "{t:?}");
