@@ -36,7 +36,7 @@
 //! of every run of seeds 1-20 went sideways or backwards (not one within
 //! 45 degrees of its head). In antiphase, every half cycle is the previous
 //! one mirrored, so the sideways pushes of a whole cycle cancel and an
-//! animal travels along its backbone: the best of 16 of seeds 1-20 go head
+//! animal travels along its backbone: the best of 15 of seeds 1-20 go head
 //! first (see [`WEIGHTS`] for the gait report).
 
 #![warn(missing_docs)]
