@@ -118,7 +118,9 @@ pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 
 pub const GAIT_TRAVEL: f32 = 3.0;
 
 /// The heading's default weight: 1 (see [`WEIGHTS`]). At 2 the populations
-/// travelled less (walkers on 7 of seeds 1-20) and stepped no better.
+/// travelled less (walkers on 7 of seeds 1-20, against 8) and stepped worse
+/// (3 runs whose best steps well, against 6), measured with the gait terms
+/// in full and without the grip.
 pub const HEADING_WEIGHT: f32 = 1.0;
 
 /// The base frequency's range, Hz: brisker than the shared 0.3 to 1.5 (as
