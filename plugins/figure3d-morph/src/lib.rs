@@ -65,7 +65,30 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// shuffled on feet that never left the ground (a still body costs no flip);
 /// holding the head up favours figures that stand on their legs and step.
 /// Raising travel or lowering flip breeds tumblers again.
-pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.0, 0.0, 0.0];
+///
+/// The gait terms: foot slip 0.5, drag 2, stepping 1, counted in full from
+/// [`GAIT_TRAVEL`] units of travel, with feet that grip (`Params::planted`),
+/// from version 2.2.0. Gait report, population 100, 30 generations, seeds
+/// 1-20, walkers (mean travel 3 or more, flip 1 or less) / runs whose best
+/// steps well (slip at most a quarter of its travel, half its feet
+/// stepping, drag at most 10%) / runs meeting every target of issue 22:
+///
+/// | gait terms, physics | walkers | best steps well | every target |
+/// | --- | --- | --- | --- |
+/// | weighted 0, default physics (version 2.1.0) | 20 | 4 | 4 |
+/// | foot slip 0.25, in full from 3 units, default physics | 19 | 3 | 3 |
+/// | foot slip 0.25, from 3 units, grip | 17 | 8 | 6 |
+/// | **foot slip 0.5, from 3 units, grip** | 18 | 10 | 10 |
+/// | foot slip 0.5, always in full, grip | 17 | 7 | 7 |
+/// | foot slip 0.75, from 3 units, grip | 8 | 7 | 1 |
+/// | foot slip 1, from 3 units, grip | 4 | 8 | 2 |
+///
+/// Heavier slip penalties teach the populations to stand still.
+pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.5, 2.0, 1.0];
+
+/// The travel (units in 10 s) from which the gait terms count in full
+/// (`Figure::gait_judged_from`), as the Vertebrates': see [`WEIGHTS`].
+pub const GAIT_TRAVEL: f32 = 3.0;
 
 /// The figure's genes and the shared terms and descriptors, each declared
 /// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
@@ -285,7 +308,7 @@ impl Species for Figure3dMorph {
         Manifest::new(
             "figure3d-morph",
             "Stick figure 3D, variable morphology",
-            "2.1.0",
+            "2.2.0",
         )
         .explanation(&format!(
             "3D stick figures whose bodies evolve along with their motion. A torso carries \
@@ -316,13 +339,15 @@ impl Species for Figure3dMorph {
         // Nothing about this figure is random: the seed is not needed.
         let style = Style::new(Rgba::rgb(170, 80, 40), GROUND);
         // Stepped at 1/60 s: one physics step per host step, and feet that
-        // slide less (`Params::coarse`); from version 2.1.0.
+        // slide less (`Params::coarse`); from version 2.1.0. Feet that grip
+        // (`Params::planted`) from version 2.2.0: see `WEIGHTS`.
         Ok(Figure::with_params(
             plan(genes)?,
             Scan::read(genes, &SLOTS.scan),
             style,
-            articulated::Params::default().coarse(),
+            articulated::Params::planted().coarse(),
         )?
+        .gait_judged_from(GAIT_TRAVEL)
         .in_slots(SLOTS.figure))
     }
 }
