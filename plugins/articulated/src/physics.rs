@@ -162,7 +162,7 @@ impl Params {
     /// 2D, variable morphology, uses it too (11 of 20, against 8), and so do
     /// the Vertebrates from version 2.0.0 (4 of 20 meet every target,
     /// against none; their best's feet slide at most a quarter of its
-    /// travel on 9 seeds, against 5), and stick figure 3D, variable
+    /// travel on 8 seeds, against 5), and stick figure 3D, variable
     /// morphology, from 2.2.0 (10 of 20, against 4).
     pub fn planted() -> Self {
         Self {

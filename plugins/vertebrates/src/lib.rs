@@ -84,11 +84,11 @@ pub const SEGMENT: f32 = 0.3;
 /// | version 2, these weights | 8 | 6 | 2 |
 /// | version 2, foot slip 0.5, drag 4 | 5 | 9 | 2 |
 /// | version 2, these weights, counted in full from 3 units of travel ([`GAIT_TRAVEL`]) | 10 | 4 | 0 |
-/// | the same, feet that grip (`Params::planted`): version 2.0.0 | 7 | 8 | 4 |
+/// | the same, feet that grip (`Params::planted`): version 2.0.0 | 7 | 7 | 4 |
 ///
 /// With the grip (friction 2, the limbs pushing up to 10 units a second,
 /// rotation damped more) the best's feet slide less (at most a quarter of
-/// its travel on 9 seeds, against 5) and more runs meet every target, for
+/// its travel on 8 seeds, against 5) and more runs meet every target, for
 /// fewer walkers: most populations travel 2 to 3.2 units.
 ///
 /// Heavier penalties breed better gaits in fewer walkers: a population
@@ -109,7 +109,7 @@ pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 
 /// | version 2, weighted, in full from 1 unit | 11 | 6 | 14 |
 /// | version 2, weighted, in full from 2 units | 9 | 5 | 14 |
 /// | version 2, weighted, in full from 3 units | 10 | 4 | 18 |
-/// | the same, feet that grip: version 2.0.0 | 7 | 8 | 21 |
+/// | the same, feet that grip: version 2.0.0 | 7 | 7 | 21 |
 ///
 /// In full, the foot slip an animal makes bobbing its head in place costs
 /// it the gesture: with the bob drawn, seeds 1-3 ended at a mean gesture

@@ -13,7 +13,14 @@
 //! - the population's mean travel, flip and head-up;
 //! - the best individual's slip (its `foot-slip` term, the median over its
 //!   feet that touched the ground, over its travel), the share of those
-//!   feet that step, its drag and (Vertebrates) heading;
+//!   feet that step, its drag and (Vertebrates) heading. These are its
+//!   terms as logged: a species that judges the gait from a travel
+//!   (`Figure::gait_judged_from`: the Vertebrates and both variable
+//!   morphologies, from 3 units) scales all four by its travel over that
+//!   below it, so for a best that travelled less they all read low: its
+//!   slip and drag look better than they were, its stepping and heading
+//!   worse. A pass needs a mean travel of 3, so a passing run's best is
+//!   never scaled;
 //! - whether that seed meets issue 22's targets, and each species' pass
 //!   rate.
 //!
