@@ -62,11 +62,17 @@ pub const IDS: [&str; term::ALL] = [
 ///
 /// The gait terms weigh 0 here. Weighted (foot slip 1, so that a skater's
 /// travel is worth nothing; drag 2; stepping 1) under the default physics
-/// they breed figures that step but barely travel in 30 generations; the 2D
-/// species weigh them with feet that grip (`Params::planted`), the 3D ones
-/// do not yet (the gait report, `cargo run --release -p cet-e2e --bin
-/// gait-report`, measures it). Users can weigh them in.
+/// they breed figures that step but barely travel in 30 generations; every
+/// articulated species weighs them with feet that grip (`Params::planted`),
+/// and all but stick figure 2D count them from [`WALKER_TRAVEL`] (the gait
+/// report, `cargo run --release -p cet-e2e --bin gait-report`, measures
+/// it). Users can weigh them in.
 pub const DEFAULT_WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 1.0, 0.05, 0.0, 0.0, 0.0];
+
+/// A walker's travel, units in 10 s: issue 22's target for a population's
+/// mean, and the travel from which the species that judge the gait from a
+/// travel ([`crate::Figure::gait_judged_from`]) count its terms in full.
+pub const WALKER_TRAVEL: f32 = 3.0;
 
 /// The head counts as touching the ground below this height.
 pub const HEAD_TOUCH: f32 = 0.02;

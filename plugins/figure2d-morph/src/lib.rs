@@ -64,15 +64,14 @@ pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 /// every target of issue 22, against 8 with the default physics and the
 /// gait terms at 0 (whose best slid up to 0.49 of its travel); at the
 /// window's population of 12, 2 of seeds 1-10 walk either way.
+///
+/// From version 2.2.0 the gait terms count in full from a walker's travel
+/// (`articulated::fitness::WALKER_TRAVEL`, `Figure::gait_judged_from`), as
+/// the Vertebrates': a figure that barely moves is not punished for its
+/// feet, so a population that cannot walk yet is not taught to stand
+/// still. Gait report, seeds 1-20: 16 meet every target of issue 22,
+/// against 11 with the terms always in full.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.0, 1.0, 5.0, 0.05, 1.0, 2.0, 1.0];
-
-/// The travel (units in 10 s) from which the gait terms count in full
-/// (`Figure::gait_judged_from`), as the Vertebrates': a figure that barely
-/// moves is not punished for its feet, so a population that cannot walk
-/// yet is not taught to stand still. Gait report, seeds 1-20: 16 meet
-/// every target of issue 22, against 11 with the terms always in full
-/// (version 2.2.0 on).
-pub const GAIT_TRAVEL: f32 = 3.0;
 
 /// The figure's genes and the shared terms and descriptors, each declared
 /// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
@@ -309,7 +308,7 @@ impl Species for Figure2dMorph {
             style,
             articulated::Params::planted(),
         )?
-        .gait_judged_from(GAIT_TRAVEL)
+        .gait_judged_from(articulated::fitness::WALKER_TRAVEL)
         .in_slots(SLOTS.figure))
     }
 }

@@ -67,7 +67,7 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 /// Raising travel or lowering flip breeds tumblers again.
 ///
 /// The gait terms: foot slip 0.5, drag 2, stepping 1, counted in full from
-/// [`GAIT_TRAVEL`] units of travel, with feet that grip (`Params::planted`),
+/// a walker's travel (`articulated::fitness::WALKER_TRAVEL`, 3 units), with feet that grip (`Params::planted`),
 /// from version 2.2.0. Gait report, population 100, 30 generations, seeds
 /// 1-20, walkers (mean travel 3 or more, flip 1 or less) / runs whose best
 /// steps well (slip at most a quarter of its travel, half its feet
@@ -85,10 +85,6 @@ pub const MAX_AMPLITUDE: f32 = PI / 3.0;
 ///
 /// Heavier slip penalties teach the populations to stand still.
 pub const WEIGHTS: [f32; term::COUNT] = [1.0, 0.5, 1.0, 3.0, 0.05, 0.5, 2.0, 1.0];
-
-/// The travel (units in 10 s) from which the gait terms count in full
-/// (`Figure::gait_judged_from`), as the Vertebrates': see [`WEIGHTS`].
-pub const GAIT_TRAVEL: f32 = 3.0;
 
 /// The figure's genes and the shared terms and descriptors, each declared
 /// once, in [`SLOTS`]: the manifest lists them in that order, so a handle
@@ -347,7 +343,7 @@ impl Species for Figure3dMorph {
             style,
             articulated::Params::planted().coarse(),
         )?
-        .gait_judged_from(GAIT_TRAVEL)
+        .gait_judged_from(articulated::fitness::WALKER_TRAVEL)
         .in_slots(SLOTS.figure))
     }
 }

@@ -115,7 +115,7 @@ pub const WEIGHTS: [f32; articulated::term::COUNT] = [1.0, 0.0, 1.0, 4.0, 0.05, 
 /// it the gesture: with the bob drawn, seeds 1-3 ended at a mean gesture
 /// term of 0.46, 0.77 and 0.48 (from 0.41), and 0.72, 0.85 and 0.80 from
 /// 3 units.
-pub const GAIT_TRAVEL: f32 = 3.0;
+pub const GAIT_TRAVEL: f32 = articulated::fitness::WALKER_TRAVEL;
 
 /// The heading's default weight: 1 (see [`WEIGHTS`]). At 2 the populations
 /// travelled less (walkers on 7 of seeds 1-20, against 8) and stepped worse
