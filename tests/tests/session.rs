@@ -231,3 +231,64 @@ fn a_seeded_species_preview_replays_its_evaluation_frame_for_frame() {
         "the id as a seed replays the same runs: not a seeded species"
     );
 }
+
+/// The clock breeds more offspring than the grid shows and shows the
+/// fittest (issue 22): the twelve shown are exactly the best twelve, best
+/// first, of the brood of 40 bred from the generation it judged, the
+/// header says so, and breeding by hand still breeds the twelve.
+#[test]
+fn the_clock_shows_the_fittest_of_a_larger_brood() {
+    use cet::engine::{Engine, Run};
+    let dir = cet_e2e::plugin_folder(&["species-tree", "fitness-symmetry"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let mut s = Session::new(Catalog::load(&path), path, 7).expect("a session");
+    assert!(s.select_id("tree"));
+    s.update_settings(|st| {
+        st.duration = 0.5;
+        st.weights = vec![1.0, 1.0];
+        st.offspring = 40;
+    });
+    let judged = s.population().expect("a population").clone();
+    cet_e2e::run_out_clock(&mut s, 0.5);
+    s.settle();
+    let shown = s.population().expect("a population").clone();
+    assert_eq!(shown.len(), 12);
+    assert_eq!(shown.generation, judged.generation + 1);
+    assert_eq!(s.live().len(), 12);
+    assert_eq!(s.chosen_from(), Some(40), "the header names the brood");
+
+    // The same brood, bred and judged here.
+    let species = s.species().expect("the tree").clone();
+    let settings = s.state().expect("its state").settings.clone();
+    let engine = Engine::new(7, None).expect("an engine");
+    let mut run = Run::new(
+        engine.clone(),
+        species.clone(),
+        settings.clone(),
+        judged,
+        Default::default(),
+    );
+    let scored = run.evaluate();
+    run.breed(&scored, &[]);
+    let mut brood = run.population;
+    assert_eq!(brood.len(), 40);
+    let evaluated = engine.evaluate(&species, &mut brood, &settings);
+    let mut ranked: Vec<(f32, u64)> = evaluated
+        .scores()
+        .iter()
+        .zip(&brood.individuals)
+        .map(|(f, i)| (f.unwrap_or(f32::NEG_INFINITY), i.id))
+        .collect();
+    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+    assert!(ranked[0].0 > ranked[39].0, "the brood differs: {ranked:?}");
+    let fittest: Vec<u64> = ranked.iter().take(12).map(|r| r.1).collect();
+    let ids: Vec<u64> = shown.individuals.iter().map(|i| i.id).collect();
+    assert_eq!(ids, fittest);
+    assert!(shown.individuals.iter().all(|i| i.fitness.is_none()));
+
+    // By hand, the user's choice is the generation: twelve, not chosen.
+    s.set_rating(0, 1.0);
+    s.new_generation();
+    assert_eq!(s.population().map(|p| p.len()), Some(12));
+    assert_eq!(s.chosen_from(), None);
+}

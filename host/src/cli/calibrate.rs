@@ -71,6 +71,7 @@ pub(super) fn calibrate(catalog: &Catalog, args: &CalibrateArgs) -> Result<ExitC
     }
     let mut settings = Settings::for_species(manifest);
     settings.population_size = args.samples;
+    settings.offspring = args.samples;
     apply_clock_and_rate(&mut settings, args.duration, None)?;
     // Every term is measured: fitness plugins run only when weighted.
     settings.weights = vec![1.0; manifest.fitness.len()];

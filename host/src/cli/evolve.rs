@@ -28,6 +28,11 @@ pub struct EvolveArgs {
     /// Individuals per generation [default: 24, or the --init file's size].
     #[arg(long)]
     pub population: Option<usize>,
+    /// Offspring bred per generation, of which the fittest --population
+    /// are kept, as the window breeds (its defaults: 12 of 100) [default:
+    /// --population, each generation bred as it is].
+    #[arg(long)]
+    pub offspring: Option<usize>,
     /// Generations to breed after the initial one.
     #[arg(long, default_value_t = 20)]
     pub generations: u32,
@@ -97,6 +102,14 @@ pub(super) fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, S
     }
     let mut settings = Settings::for_species(manifest);
     settings.population_size = size;
+    settings.offspring = args.offspring.unwrap_or(size);
+    if settings.offspring > crate::engine::MAX_OFFSPRING {
+        return Err(format!(
+            "--offspring {}: at most {} offspring per generation",
+            settings.offspring,
+            crate::engine::MAX_OFFSPRING
+        ));
+    }
     apply_clock_and_rate(&mut settings, args.run.duration, args.run.mutation_rate)?;
     parse_weights(catalog, &species, &args.run.weights, &mut settings)?;
     if let Some(file) = &args.gesture {
@@ -166,6 +179,7 @@ pub(super) fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, S
         }
         if g < args.generations {
             run.breed(&scored, &[]);
+            run.select();
         }
     }
     bar.finish_and_clear();

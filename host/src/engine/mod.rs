@@ -20,11 +20,26 @@ use crate::{
     seed::{self, Stream},
 };
 
+/// Offspring the interface breeds per generation by default, of which its
+/// grid shows the fittest. At the grid's twelve, breeding only twelve is
+/// too narrow a search for the walkers: the Vertebrates walked on 1 of 5
+/// seeds within 30 generations (issue 22).
+pub const DEFAULT_OFFSPRING: usize = 100;
+
+/// The most offspring a generation may be bred as.
+pub const MAX_OFFSPRING: usize = 1000;
+
 /// The engine's settings, all user-adjustable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
-    /// Individuals per generation.
+    /// Individuals per generation: the windows of the interface's grid.
     pub population_size: usize,
+    /// Offspring bred per generation, of which the fittest
+    /// `population_size` become the next generation ([`Run::select`]); at
+    /// most `population_size` breeds exactly the next generation. The
+    /// interface breeds more than its grid shows so that a dozen windows
+    /// are the best of a search a hundred wide.
+    pub offspring: usize,
     /// Per-gene mutation probability.
     pub mutation_rate: f32,
     /// The biological clock: seconds of simulated time per evaluation.
@@ -43,17 +58,31 @@ pub struct Settings {
 
 impl Settings {
     /// The defaults for a species: its default duration and weights, 12
-    /// individuals (the interface's grid), the default mutation rate for its
+    /// individuals (the interface's grid) chosen from
+    /// [`DEFAULT_OFFSPRING`] offspring, the default mutation rate for its
     /// genome ([`crate::ga::default_mutation_rate`]).
     pub fn for_species(manifest: &Manifest) -> Self {
         Self {
             population_size: 12,
+            offspring: DEFAULT_OFFSPRING,
             mutation_rate: crate::ga::default_mutation_rate(manifest.genes.len()),
             duration: manifest.default_duration,
             weights: manifest.fitness.iter().map(|f| f.default_weight).collect(),
             user_weight: 0.0,
             gesture: None,
             novelty_weight: 0.0,
+        }
+    }
+
+    /// How many offspring each generation is bred as: `offspring`, but
+    /// never fewer than the population; exactly the population when the
+    /// user's rating is all that counts (a user weight of 1), since the
+    /// engine then has nothing of its own to choose the fittest by.
+    pub fn brood(&self) -> usize {
+        if self.user_weight >= 1.0 {
+            self.population_size
+        } else {
+            self.offspring.max(self.population_size)
         }
     }
 

@@ -59,9 +59,8 @@ impl Run {
         }
     }
 
-    /// Evaluates the current generation (its fitness recorded in each
-    /// individual), frozen genes set first.
-    pub fn evaluate(&mut self) -> Scored {
+    /// Sets the frozen genes of every individual.
+    fn hold_frozen(&mut self) {
         for ind in &mut self.population.individuals {
             for &(gene, value) in &self.frozen {
                 if let Some(v) = ind.genes.get_mut(gene) {
@@ -69,6 +68,12 @@ impl Run {
                 }
             }
         }
+    }
+
+    /// Evaluates the current generation (its fitness recorded in each
+    /// individual), frozen genes set first.
+    pub fn evaluate(&mut self) -> Scored {
+        self.hold_frozen();
         let (evaluated, stats, mean_novelty) = self.engine.evaluate_generation(
             &self.species,
             &mut self.population,
@@ -83,14 +88,65 @@ impl Run {
     }
 
     /// Replaces the generation with the next, bred by rank of the scores
-    /// blended with `user`'s ratings (empty for none).
+    /// blended with `user`'s ratings (empty for none): as a brood of
+    /// [`Settings::brood`] offspring, which [`Self::select`] then cuts down
+    /// to the population's size.
     pub fn breed(&mut self, scored: &Scored, user: &[f32]) {
+        let mut settings = self.settings.clone();
+        settings.population_size = self.settings.brood();
         self.engine.breed(
             &self.species,
             &mut self.population,
-            &self.settings,
+            &settings,
             &scored.evaluated,
             user,
         );
+    }
+
+    /// Whether the generation is a brood larger than the population, for
+    /// [`Self::select`] to cut down.
+    pub fn needs_selection(&self) -> bool {
+        self.population.len() > self.settings.population_size
+    }
+
+    /// Keeps the fittest `population_size` individuals of a brood (see
+    /// [`Self::breed`]): every offspring is evaluated as the next
+    /// evaluation will judge it (its own phenotype seed, frozen genes
+    /// held), and the kept ones stand best first, equals in brood order,
+    /// faults last. Their fitness is cleared again: the generation is
+    /// judged when its own clock runs out. Novelty is not counted: it
+    /// depends on what the run has seen by then. Does nothing when the
+    /// generation is no larger than the population.
+    pub fn select(&mut self) {
+        if !self.needs_selection() {
+            return;
+        }
+        self.hold_frozen();
+        let evaluated = self
+            .engine
+            .evaluate(&self.species, &mut self.population, &self.settings);
+        let scores = evaluated.scores();
+        let mut order: Vec<usize> = (0..self.population.len()).collect();
+        // Stable: equals keep their brood order.
+        order.sort_by(|&a, &b| match (scores[a], scores[b]) {
+            (Some(x), Some(y)) => y.total_cmp(&x),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => std::cmp::Ordering::Equal,
+        });
+        order.truncate(self.settings.population_size);
+        let mut brood: Vec<Option<crate::genotype::Individual>> =
+            std::mem::take(&mut self.population.individuals)
+                .into_iter()
+                .map(Some)
+                .collect();
+        self.population.individuals = order
+            .into_iter()
+            .filter_map(|i| brood.get_mut(i).and_then(Option::take))
+            .map(|mut ind| {
+                ind.fitness = None;
+                ind
+            })
+            .collect();
     }
 }

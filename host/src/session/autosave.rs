@@ -72,6 +72,11 @@ pub struct SessionFile {
 pub struct SpeciesEntry {
     /// Individuals per generation.
     pub population_size: usize,
+    /// Offspring bred per generation, of which the fittest are kept
+    /// (missing from sessions saved before there was a choice: the
+    /// default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offspring: Option<usize>,
     /// Per-gene mutation probability.
     pub mutation_rate: f32,
     /// The biological clock, seconds.

@@ -83,6 +83,7 @@ impl Session {
                 let scored = run.evaluate();
                 let evaluated = run.population.clone();
                 run.breed(&scored, &[]);
+                run.select();
                 if !r.report((scored.stats, evaluated, run.population.clone())) {
                     break;
                 }
@@ -318,6 +319,15 @@ impl Session {
             }
         }
         if let Some(pop) = latest {
+            let brood = self
+                .states
+                .get(&bg.species)
+                .map(|s| s.settings.brood())
+                .filter(|n| *n > pop.len());
+            match brood {
+                Some(n) => self.chosen.insert(bg.species.clone(), (pop.generation, n)),
+                None => self.chosen.remove(&bg.species),
+            };
             self.library.set(pop);
         }
         self.rebuild_all();

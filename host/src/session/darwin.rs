@@ -3,9 +3,9 @@
 //! history of earlier generations, family trees and bringing individuals
 //! back.
 
-use super::{worker::Worker, Judging, Session, MAX_INTERFACE_POPULATION};
+use super::{worker::Worker, Bred, Judging, Session, Stage, MAX_INTERFACE_POPULATION};
 use crate::{
-    engine::{Run, Settings},
+    engine::{Run, Scored, Settings},
     genealogy::FamilyTree,
     genotype::Population,
     plugin::{Species, STEP_DT},
@@ -29,6 +29,7 @@ impl Session {
         change(&mut state.settings);
         let s = &mut state.settings;
         s.population_size = s.population_size.clamp(1, MAX_INTERFACE_POPULATION);
+        s.offspring = s.offspring.clamp(1, crate::engine::MAX_OFFSPRING);
         s.mutation_rate = s.mutation_rate.clamp(0.0, 1.0);
         s.duration = s.duration.clamp(STEP_DT, 600.0);
         s.user_weight = s.user_weight.clamp(0.0, 1.0);
@@ -130,7 +131,7 @@ impl Session {
             Ok(worker) => {
                 self.judging = Some(Judging {
                     species: id,
-                    worker,
+                    stage: Stage::Evaluating(worker),
                 })
             }
             Err(e) => self.notify(true, e),
@@ -154,7 +155,8 @@ impl Session {
         Some((id, run))
     }
 
-    /// Whether the engine is evaluating a generation whose clock ran out.
+    /// Whether the engine is evaluating a generation whose clock ran out
+    /// (or choosing the fittest of the brood bred from it).
     pub fn judging(&self) -> bool {
         self.judging.is_some()
     }
@@ -178,72 +180,129 @@ impl Session {
         }
     }
 
-    /// Breeds the next generation once the evaluation is done (or, with
-    /// `wait`, after waiting for it): blend the engine's scores with the
-    /// ratings given meanwhile, breed by rank, show the new generation.
+    /// Moves the clock's judging on once its worker is done (or, with
+    /// `wait`, after waiting for it): an evaluated generation is bred from
+    /// (the engine's scores blended with the ratings given meanwhile); a
+    /// brood larger than the grid goes to a worker to keep its fittest; a
+    /// generation ready is shown.
     pub(super) fn poll_judging(&mut self, wait: bool) {
-        if !self
-            .judging
-            .as_ref()
-            .is_some_and(|j| wait || j.worker.is_finished())
-        {
-            return;
-        }
-        let Some(mut judging) = self.judging.take() else {
-            return;
-        };
-        let id = judging.species;
-        let Ok((mut run, scored)) = judging.worker.join() else {
-            // Stopped: the clock, already run out, would start it again at
-            // once.
-            if let Some(state) = self.states.get_mut(&id) {
-                state.running = false;
+        loop {
+            let done = match self.judging.as_ref().map(|j| &j.stage) {
+                Some(Stage::Evaluating(w)) => w.is_finished(),
+                Some(Stage::Selecting(w)) => w.is_finished(),
+                None => return,
+            };
+            if !(wait || done) {
+                return;
             }
-            self.notify(
-                true,
-                "the evaluation of a generation stopped with an internal error",
-            );
-            return;
-        };
-        let Some(species) = self
+            let Some(judging) = self.judging.take() else {
+                return;
+            };
+            let id = judging.species;
+            let bred = match judging.stage {
+                Stage::Evaluating(mut worker) => match worker.join() {
+                    Ok((run, scored)) => self.breed_judged(&id, run, scored),
+                    Err(_) => None,
+                },
+                Stage::Selecting(mut worker) => worker.join().ok(),
+            };
+            let Some(bred) = bred else {
+                // Stopped: the clock, already run out, would start it
+                // again at once.
+                if let Some(state) = self.states.get_mut(&id) {
+                    state.running = false;
+                }
+                self.notify(
+                    true,
+                    "the evaluation of a generation stopped with an internal error",
+                );
+                return;
+            };
+            if !bred.run.needs_selection() {
+                return self.show_bred(&id, bred);
+            }
+            match Worker::start("cet-selection", move |_| {
+                let mut bred = bred;
+                bred.run.select();
+                bred
+            }) {
+                Ok(worker) => {
+                    self.judging = Some(Judging {
+                        species: id,
+                        stage: Stage::Selecting(worker),
+                    })
+                }
+                Err(e) => return self.notify(true, e),
+            }
+        }
+    }
+
+    /// Breeds from a generation the clock judged, as the species is now,
+    /// with the settings and ratings given while it was evaluated. `None`
+    /// when the species is gone.
+    fn breed_judged(&mut self, id: &str, mut run: Run, scored: Scored) -> Option<Bred> {
+        let species = self
             .catalog
             .species()
             .iter()
-            .find(|s| s.id() == id)
-            .cloned()
-        else {
-            return;
-        };
+            .find(|s| s.id() == id)?
+            .clone();
+        let state = self.states.get(id)?;
+        let evaluated = run.population.clone();
+        let weighting = super::scoring::weighting_of(&run.settings);
+        run.species = species;
+        run.settings = state.settings.clone();
+        run.breed(&scored, &state.user_fitness);
+        let brood = run.needs_selection().then(|| run.population.len());
+        Some(Bred {
+            run,
+            evaluated,
+            weighting,
+            fault_note: scored.evaluated.first_fault_note(),
+            stats: scored.stats,
+            brood,
+        })
+    }
+
+    /// Shows a generation the clock bred (Undo brings back the one before),
+    /// keeping the one it was bred from in the history.
+    fn show_bred(&mut self, id: &str, bred: Bred) {
+        let Bred {
+            run,
+            evaluated,
+            weighting,
+            stats,
+            fault_note,
+            brood,
+        } = bred;
         let shown = self.species().is_some_and(|s| s.id() == id);
-        let stats = scored.stats.clone();
         if shown {
             self.checkpoint("Evolution's generation", None);
         }
-        let Some(state) = self.states.get(&id).cloned() else {
+        let Some(state) = self.states.get(id) else {
             return;
         };
         // Rated or edited by hand while its clock ran: the user's work.
         let touched = state.user_fitness.iter().any(|r| *r > 0.0)
-            || (run.population.individuals.iter()).any(|i| self.edited.contains(&i.id));
+            || (evaluated.individuals.iter()).any(|i| self.edited.contains(&i.id));
         let kept = super::past::Kept {
-            weighting: Some(super::scoring::weighting_of(&run.settings)),
+            weighting: Some(weighting),
             protected: touched,
             number: None,
         };
-        super::team::inherit(&mut self.library_links, &id, &run.population);
+        super::team::inherit(&mut self.library_links, id, &evaluated);
         let shelf = &self.shelf;
         self.past
-            .remember(&id, run.population.clone(), kept, |p| shelf.holds(&id, p));
-        // Bred as the species is now, with the settings and ratings given
-        // while it was evaluated.
-        run.species = species;
-        run.settings = state.settings;
-        run.breed(&scored, &state.user_fitness);
-        self.novelty.insert(id.clone(), run.novelty);
+            .remember(id, evaluated, kept, |p| shelf.holds(id, p));
+        self.novelty.insert(id.to_owned(), run.novelty);
         let pop = run.population;
         let size = pop.len();
+        match brood {
+            Some(n) => self.chosen.insert(id.to_owned(), (pop.generation, n)),
+            None => self.chosen.remove(id),
+        };
         self.library.set(pop);
-        if let Some(s) = self.states.get_mut(&id) {
+        if let Some(s) = self.states.get_mut(id) {
             s.history.push(stats.clone());
             s.user_fitness = vec![0.0; size];
         }
@@ -251,16 +310,25 @@ impl Session {
             self.notify(
                 true,
                 format!(
-                    "generation {}: {} evaluations faulted{}",
-                    stats.generation,
-                    stats.faults,
-                    scored.evaluated.first_fault_note()
+                    "generation {}: {} evaluations faulted{fault_note}",
+                    stats.generation, stats.faults
                 ),
             );
         }
         if shown {
             self.rebuild_all();
         }
+    }
+
+    /// How many offspring the shown generation is the fittest of, when the
+    /// clock chose it from a larger brood (the grid's header says so).
+    pub fn chosen_from(&self) -> Option<usize> {
+        let species = self.species()?.id();
+        let pop = self.population()?;
+        self.chosen
+            .get(species)
+            .filter(|(generation, _)| *generation == pop.generation)
+            .map(|(_, n)| *n)
     }
 
     /// The shown species' earlier generations, oldest first, each as it

@@ -160,18 +160,47 @@ pub struct Session {
     /// Per species and id, the library entry an individual descends from
     /// (saved with the session).
     library_links: team::Links,
+    /// Per species, the generation the clock chose as the fittest of a
+    /// larger brood, with the brood's size (what the grid's header says).
+    chosen: HashMap<String, (u32, usize)>,
 }
 
 /// A generation whose clock ran out, being evaluated on a worker thread
-/// while its phenotypes go on moving in the windows.
+/// while its phenotypes go on moving in the windows; then, when the
+/// species breeds more offspring than its grid shows, the brood bred from
+/// it being cut down to its fittest ([`Run::select`]), still on a worker.
 struct Judging {
     species: String,
-    worker: Worker<Judged>,
+    stage: Stage,
+}
+
+/// Where a [`Judging`] is.
+enum Stage {
+    /// The generation shown is being evaluated.
+    Evaluating(Worker<Judged>),
+    /// Its brood is being evaluated to keep the fittest.
+    Selecting(Worker<Bred>),
 }
 
 /// What the worker hands back: the run, its population with the engine's
 /// scores and its novelty archive carried on, and the evaluation.
 type Judged = (Run, Scored);
+
+/// A generation bred by the clock, ready to be shown.
+struct Bred {
+    /// The run, holding the next generation.
+    run: Run,
+    /// The generation it was bred from, with the engine's scores.
+    evaluated: Population,
+    /// The weights those scores are under.
+    weighting: scoring::Weighting,
+    /// Their statistics.
+    stats: Stats,
+    /// The first fault of the evaluation, as [`crate::engine::Evaluated::first_fault_note`] says it.
+    fault_note: String,
+    /// Offspring the next generation was chosen from, if it was.
+    brood: Option<usize>,
+}
 
 /// An exploration (MAP-Elites) running in the background.
 struct Exploration {
@@ -222,6 +251,7 @@ impl Session {
             edited: Default::default(),
             team: None,
             library_links: Default::default(),
+            chosen: HashMap::new(),
         };
         if !session.catalog.species().is_empty() {
             session.select(0);

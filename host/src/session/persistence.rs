@@ -253,6 +253,9 @@ pub(super) fn settings_from_entry(
 ) -> Settings {
     let mut settings = Settings::for_species(manifest);
     settings.population_size = entry.population_size.clamp(1, MAX_INTERFACE_POPULATION);
+    if let Some(n) = entry.offspring {
+        settings.offspring = n.clamp(1, crate::engine::MAX_OFFSPRING);
+    }
     if (0.0..=1.0).contains(&entry.mutation_rate) {
         settings.mutation_rate = entry.mutation_rate;
     }
@@ -279,6 +282,7 @@ pub(super) fn entry_of(species: &crate::plugin::Species, state: &SpeciesState) -
     let s = &state.settings;
     SpeciesEntry {
         population_size: s.population_size,
+        offspring: Some(s.offspring),
         mutation_rate: s.mutation_rate,
         duration: s.duration,
         user_weight: s.user_weight,

@@ -49,9 +49,23 @@
 //!   values (no delay, the pace it was drawn at): its final mean gesture
 //!   term, which the free genes should reach.
 //!
+//! Then the window (`--only window`): for each walker and seed, a headless
+//! session (`cet::session::Session`, the real plugins in their own
+//! processes, as the window runs them) at the window's defaults, seeded
+//! with the seed: pick the species, press Start evolution, and let the
+//! biological clock run 30 generations (simulated time, not real time).
+//! It prints the generation shown's mean travel and flip after 30
+//! generations, the first generation at which the shown population walks
+//! (mean travel ≥ 3, flip ≤ 1), and the pass rate: issue 22 asks for
+//! walkers within 30 generations on 8 seeds of 10. It also says whether
+//! the shown population still walks at generation 30, rather than having
+//! found a faster way to tumble. `--offspring N` breeds
+//! N offspring per generation there instead of the window's default (12,
+//! as many as the grid shows, is how the window bred before it chose).
+//!
 //! Arguments after `--` go to every `cet evolve` (to try other weights:
-//! `-- --weight foot-slip=2`). `--only gait` or `--only
-//! gesture` runs one part.
+//! `-- --weight foot-slip=2`). `--only gait`, `--only gesture` or `--only
+//! window` runs one part.
 
 use std::{
     path::{Path, PathBuf},
@@ -118,6 +132,8 @@ struct Options {
     extra: Vec<String>,
     only: Option<String>,
     algorithm: Option<String>,
+    /// The window part's offspring per generation, instead of its default.
+    offspring: Option<usize>,
 }
 
 impl Options {
@@ -139,6 +155,7 @@ fn options() -> Result<Options, String> {
         extra: Vec::new(),
         only: None,
         algorithm: None,
+        offspring: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -157,6 +174,9 @@ fn options() -> Result<Options, String> {
             "--threads" => o.threads = Some(value()?),
             "--only" => o.only = Some(value()?),
             "--gesture-algorithm" => o.algorithm = Some(value()?),
+            "--offspring" => {
+                o.offspring = Some(value()?.parse().map_err(|e| format!("--offspring: {e}"))?)
+            }
             // Anything after `--` goes to every `cet evolve` (weights, say).
             "--" => o.extra.extend(args.by_ref()),
             other => return Err(format!("unknown option `{other}`")),
@@ -284,11 +304,102 @@ fn report() -> Result<(), String> {
     let o = options()?;
     let dir = build()?;
     let cet = dir.join(format!("cet{}", std::env::consts::EXE_SUFFIX));
-    if o.only.as_deref() != Some("gesture") {
+    let only = |part: &str| o.only.as_deref().is_none_or(|p| p == part);
+    if only("gait") {
         gait_report(&cet, &dir, &o)?;
     }
-    if o.only.as_deref() != Some("gait") {
+    if only("gesture") {
         gesture_report(&cet, &dir, &o)?;
+    }
+    if only("window") {
+        window_report(&dir, &o)?;
+    }
+    Ok(())
+}
+
+/// Generations of the clock the window part runs.
+const WINDOW_GENERATIONS: usize = 30;
+
+/// The window part: a session at the window's defaults per walker and
+/// seed, its clock run for [`WINDOW_GENERATIONS`] generations.
+fn window_report(dir: &Path, o: &Options) -> Result<(), String> {
+    use cet::{
+        plugin::{Catalog, PluginPath},
+        session::Session,
+    };
+    println!(
+        "the window at its defaults, {WINDOW_GENERATIONS} generations of the clock, seeds {:?}",
+        o.seeds
+    );
+    println!(
+        "species         seed | shown  offspring | mean travel  flip | walkers from generation  still at {WINDOW_GENERATIONS} | pass"
+    );
+    let mut summary = Vec::new();
+    for w in o.walkers() {
+        let (mut passed, mut still) = (0, 0);
+        for &seed in &o.seeds {
+            let path = PluginPath::only(&[dir.to_path_buf()]);
+            let mut s = Session::new(Catalog::load(&path), path, seed)?;
+            if !s.select_id(w.id) {
+                return Err(format!("no species `{}` in {}", w.id, dir.display()));
+            }
+            let manifest = s.species().ok_or("no species shown")?.manifest().clone();
+            let term = |id: &str| {
+                manifest
+                    .fitness_index(id)
+                    .ok_or(format!("`{}` has no `{id}` term", w.id))
+            };
+            let (travel, flip) = (term("travel")?, term("flip")?);
+            if let Some(n) = o.offspring {
+                s.update_settings(|st| st.offspring = n);
+            }
+            let settings = s.state().ok_or("no state")?.settings.clone();
+            s.set_running(true);
+            // Generous: a generation is its clock's ticks plus its
+            // evaluation, which the ticks poll.
+            let most = WINDOW_GENERATIONS * (settings.steps() + 6000);
+            let mut ticks = 0;
+            while s.state().map_or(0, |st| st.history.len()) < WINDOW_GENERATIONS {
+                s.tick(STEP_DT);
+                ticks += 1;
+                if ticks > most {
+                    return Err(format!("{} seed {seed}: the clock stalled", w.id));
+                }
+                if ticks % 256 == 0 {
+                    // Let the evaluation's worker have the cores.
+                    std::thread::yield_now();
+                }
+            }
+            let history = &s.state().ok_or("no state")?.history;
+            let walks =
+                |h: &cet::engine::Stats| h.mean_terms[travel] >= 3.0 && h.mean_terms[flip] <= 1.0;
+            let first = history.iter().find(|h| walks(h)).map(|h| h.generation);
+            let last = history.last().ok_or("no generation")?;
+            let pass = first.is_some();
+            passed += usize::from(pass);
+            still += usize::from(walks(last));
+            println!(
+                "{:<15} {:>4} | {:>5} {:>10} | {:>11.2} {:>5.2} | {:>23} {:>12} | {}",
+                w.id,
+                seed,
+                settings.population_size,
+                settings.brood(),
+                last.mean_terms[travel],
+                last.mean_terms[flip],
+                first.map_or("-".into(), |g| g.to_string()),
+                if walks(last) { "yes" } else { "no" },
+                if pass { "yes" } else { "no" },
+            );
+        }
+        summary.push((w.id, passed, still));
+    }
+    println!();
+    for (id, passed, still) in summary {
+        println!(
+            "{id}: walkers in the window on {passed} of {} seeds, still walking at generation \
+             {WINDOW_GENERATIONS} on {still}",
+            o.seeds.len()
+        );
     }
     Ok(())
 }

@@ -43,7 +43,19 @@ impl CetApp {
                         p.generation
                     };
                     ui.label(format!("generation {generation}"));
-                    ui.label(format!("{} individuals", p.len()));
+                    match self.session.chosen_from() {
+                        Some(brood) => {
+                            ui.label(format!("the fittest {} of {brood} offspring", p.len()))
+                                .on_hover_text(
+                                    "The clock bred this many offspring and shows the fittest \
+                                     under the fitness weights (Darwin, Offspring); rating, \
+                                     breeding and gestures work on the ones shown",
+                                );
+                        }
+                        None => {
+                            ui.label(format!("{} individuals", p.len()));
+                        }
+                    }
                 }
                 _ => {
                     ui.label("no species loaded");
@@ -250,10 +262,25 @@ impl CetApp {
 
         ui.heading("Darwin");
         let mut s = state.settings.clone();
-        ui.add(
-            egui::Slider::new(&mut s.population_size, 1..=MAX_INTERFACE_POPULATION)
-                .text("Population"),
-        );
+        // One row: the grid's size and the brood it is chosen from.
+        ui.horizontal(|ui| {
+            ui.add(
+                egui::Slider::new(&mut s.population_size, 1..=MAX_INTERFACE_POPULATION)
+                    .text("Population"),
+            )
+            .on_hover_text("Individuals per generation: the windows of the grid");
+            ui.add(
+                egui::DragValue::new(&mut s.offspring)
+                    .range(1..=crate::engine::MAX_OFFSPRING)
+                    .suffix(" offspring"),
+            )
+            .on_hover_text(
+                "Offspring the clock breeds per generation: the fittest of them, as many \
+                 as the population, become the next generation (breeding by hand breeds \
+                 exactly the population). At most the population breeds exactly the next \
+                 generation",
+            );
+        });
         ui.add(egui::Slider::new(&mut s.mutation_rate, 0.0..=1.0).text("Mutation rate"));
         ui.add(egui::Slider::new(&mut s.duration, 0.5..=60.0).text("Clock (s)"))
             .on_hover_text("The biological clock: seconds each generation lives before the engine evaluates it");
