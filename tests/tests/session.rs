@@ -235,7 +235,8 @@ fn a_seeded_species_preview_replays_its_evaluation_frame_for_frame() {
 /// The clock breeds more offspring than the grid shows and shows the
 /// fittest (issue 22): the twelve shown are exactly the best twelve, best
 /// first, of the brood of 40 bred from the generation it judged, the
-/// header says so, and breeding by hand still breeds the twelve.
+/// header says so, the rest of the brood breeds beside them, and breeding
+/// by hand still breeds the twelve.
 #[test]
 fn the_clock_shows_the_fittest_of_a_larger_brood() {
     use cet::engine::{Engine, Run};
@@ -245,7 +246,7 @@ fn the_clock_shows_the_fittest_of_a_larger_brood() {
     assert!(s.select_id("tree"));
     s.update_settings(|st| {
         st.duration = 0.5;
-        st.weights = vec![1.0, 1.0];
+        st.weights = vec![1.0, 0.0];
         st.offspring = 40;
     });
     let judged = s.population().expect("a population").clone();
@@ -285,6 +286,26 @@ fn the_clock_shows_the_fittest_of_a_larger_brood() {
     let ids: Vec<u64> = shown.individuals.iter().map(|i| i.id).collect();
     assert_eq!(ids, fittest);
     assert!(shown.individuals.iter().all(|i| i.fitness.is_none()));
+
+    // The rest of the brood breeds beside the twelve: the next generation
+    // descends from both, a run of 40 of which the grid is the best part.
+    let reserve: Vec<u64> = ranked.iter().skip(12).map(|r| r.1).collect();
+    cet_e2e::run_out_clock(&mut s, 0.5);
+    s.settle();
+    let next = s.population().expect("a population").clone();
+    assert_eq!(next.generation, shown.generation + 1);
+    let parents: Vec<u64> = next
+        .individuals
+        .iter()
+        .flat_map(|i| i.parents.clone())
+        .collect();
+    assert!(parents
+        .iter()
+        .all(|p| ids.contains(p) || reserve.contains(p)));
+    assert!(
+        parents.iter().any(|p| reserve.contains(p)),
+        "no parent from the reserve: {parents:?}"
+    );
 
     // By hand, the user's choice is the generation: twelve, not chosen.
     s.set_rating(0, 1.0);

@@ -35,10 +35,11 @@ pub struct Settings {
     /// Individuals per generation: the windows of the interface's grid.
     pub population_size: usize,
     /// Offspring bred per generation, of which the fittest
-    /// `population_size` become the next generation ([`Run::select`]); at
-    /// most `population_size` breeds exactly the next generation. The
+    /// `population_size` become the next generation ([`Run::select`]) and
+    /// the rest breed beside them ([`Run::reserve`]); at most
+    /// `population_size` breeds exactly the next generation. The
     /// interface breeds more than its grid shows so that a dozen windows
-    /// are the best of a search a hundred wide.
+    /// are the best part of a population a hundred wide.
     pub offspring: usize,
     /// Per-gene mutation probability.
     pub mutation_rate: f32,
@@ -404,7 +405,20 @@ impl Engine {
         evaluated: &Evaluated,
         user: &[f32],
     ) {
-        let blended = blend(&evaluated.scores(), user, settings.user_weight);
+        self.breed_scored(species, population, settings, &evaluated.scores(), user);
+    }
+
+    /// [`Self::breed`] from the scores themselves (`None` for a fault), in
+    /// population order.
+    pub fn breed_scored(
+        &self,
+        species: &Species,
+        population: &mut Population,
+        settings: &Settings,
+        scores: &[Option<f32>],
+        user: &[f32],
+    ) {
+        let blended = blend(scores, user, settings.user_weight);
         let weights = ga::rank_weights(&blended);
         let params = GaParams::for_genes(&species.manifest().genes, settings.mutation_rate);
         let mut rng = seed::rng(self.run_seed, Stream::Breed, population.generation as u64);

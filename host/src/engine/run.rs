@@ -38,6 +38,12 @@ pub struct Run {
     /// Genes held at a stored value, as (gene index, value), before each
     /// evaluation (`cet evolve --freeze-gene`).
     pub frozen: Vec<(usize, f32)>,
+    /// The rest of the brood the population was chosen from
+    /// ([`Self::select`]), each with its score as its fitness: parents at
+    /// the next breeding beside the population, so that the run is a
+    /// population as large as its brood of which the population is the
+    /// fittest part. Empty when the population was not chosen.
+    pub reserve: Vec<crate::genotype::Individual>,
 }
 
 impl Run {
@@ -56,6 +62,7 @@ impl Run {
             novelty,
             engine,
             frozen: Vec::new(),
+            reserve: Vec::new(),
         }
     }
 
@@ -94,11 +101,16 @@ impl Run {
     pub fn breed(&mut self, scored: &Scored, user: &[f32]) {
         let mut settings = self.settings.clone();
         settings.population_size = self.settings.brood();
-        self.engine.breed(
+        // The reserve breeds beside the population, unrated.
+        let mut scores = scored.evaluated.scores();
+        scores.extend(self.reserve.iter().map(|i| i.fitness));
+        let reserve = std::mem::take(&mut self.reserve);
+        self.population.individuals.extend(reserve);
+        self.engine.breed_scored(
             &self.species,
             &mut self.population,
             &settings,
-            &scored.evaluated,
+            &scores,
             user,
         );
     }
@@ -114,7 +126,8 @@ impl Run {
     /// evaluation will judge it (its own phenotype seed, frozen genes
     /// held), and the kept ones stand best first, equals in brood order,
     /// faults last. Their fitness is cleared again: the generation is
-    /// judged when its own clock runs out. Novelty is not counted: it
+    /// judged when its own clock runs out. The others go to
+    /// [`Self::reserve`] with their scores. Novelty is not counted: it
     /// depends on what the run has seen by then. Does nothing when the
     /// generation is no larger than the population.
     pub fn select(&mut self) {
@@ -134,19 +147,23 @@ impl Run {
             (None, Some(_)) => std::cmp::Ordering::Greater,
             (None, None) => std::cmp::Ordering::Equal,
         });
-        order.truncate(self.settings.population_size);
         let mut brood: Vec<Option<crate::genotype::Individual>> =
             std::mem::take(&mut self.population.individuals)
                 .into_iter()
                 .map(Some)
                 .collect();
-        self.population.individuals = order
+        let mut ranked = order
             .into_iter()
-            .filter_map(|i| brood.get_mut(i).and_then(Option::take))
+            .filter_map(|i| brood.get_mut(i).and_then(Option::take));
+        self.population.individuals = ranked
+            .by_ref()
+            .take(self.settings.population_size)
             .map(|mut ind| {
                 ind.fitness = None;
                 ind
             })
             .collect();
+        // Their fitness is their score (`Engine::evaluate`), a fault's none.
+        self.reserve = ranked.collect();
     }
 }

@@ -3,10 +3,7 @@
 //! [`Worker`] polled once a frame.
 
 use super::{past::Kept, worker::Worker, Background, Exploration, Incoming, Place, Session};
-use crate::{
-    explore::{Archive, Budget, Progress},
-    genotype::Population,
-};
+use crate::explore::{Archive, Budget, Progress};
 
 /// What evolves the shown species: one thing at a time. Starting one stops
 /// the others.
@@ -84,7 +81,8 @@ impl Session {
                 let evaluated = run.population.clone();
                 run.breed(&scored, &[]);
                 run.select();
-                if !r.report((scored.stats, evaluated, run.population.clone())) {
+                let next = (run.population.clone(), run.reserve.clone());
+                if !r.report((scored.stats, evaluated, next)) {
                     break;
                 }
             }
@@ -311,23 +309,25 @@ impl Session {
                 .remember(species, scored, kept, |p| shelf.holds(species, p));
             latest = Some(pop);
         }
-        let size = latest.as_ref().map_or(0, Population::len);
+        let size = latest.as_ref().map_or(0, |(p, _)| p.len());
         if let Some(state) = self.states.get_mut(&bg.species) {
             state.history.extend(stats);
             if latest.is_some() {
                 state.user_fitness = vec![0.0; size];
             }
         }
-        if let Some(pop) = latest {
-            let brood = self
-                .states
-                .get(&bg.species)
-                .map(|s| s.settings.brood())
-                .filter(|n| *n > pop.len());
-            match brood {
-                Some(n) => self.chosen.insert(bg.species.clone(), (pop.generation, n)),
-                None => self.chosen.remove(&bg.species),
-            };
+        if let Some((pop, reserve)) = latest {
+            let brood = pop.len() + reserve.len();
+            if reserve.is_empty() {
+                self.chosen.remove(&bg.species);
+            } else {
+                let chosen = super::Chosen {
+                    generation: pop.generation,
+                    brood,
+                    reserve,
+                };
+                self.chosen.insert(bg.species.clone(), chosen);
+            }
             self.library.set(pop);
         }
         self.rebuild_all();

@@ -41,8 +41,12 @@ impl Session {
         let size = s.population_size;
         let gesture_changed = before.gesture != s.gesture;
         let reweighted = before.weights != s.weights || before.novelty_weight != s.novelty_weight;
-        // What changes a score has the shown generation scored again.
+        // What changes a score has the shown generation scored again, and
+        // the reserve's scores no longer compare with its.
         if reweighted || gesture_changed || before.duration != state.settings.duration {
+            if let Some(chosen) = self.chosen.get_mut(&id) {
+                chosen.reserve.clear();
+            }
             self.rescore();
         }
         if size != before.population_size {
@@ -145,13 +149,21 @@ impl Session {
     pub(super) fn work(&self) -> Option<(String, Run)> {
         let species = self.species()?.clone();
         let id = species.id().to_owned();
-        let run = Run::new(
+        let population = self.library.get(&id)?.clone();
+        let mut run = Run::new(
             self.engine.clone(),
             species,
             self.states.get(&id)?.settings.clone(),
-            self.library.get(&id)?.clone(),
+            population,
             self.novelty.get(&id).cloned().unwrap_or_default(),
         );
+        // The rest of the brood the shown generation was chosen from
+        // breeds beside it, while it is the one shown.
+        if let Some(chosen) = self.chosen.get(&id) {
+            if chosen.generation == run.population.generation {
+                run.reserve = chosen.reserve.clone();
+            }
+        }
         Some((id, run))
     }
 
@@ -298,9 +310,18 @@ impl Session {
         let pop = run.population;
         let size = pop.len();
         match brood {
-            Some(n) => self.chosen.insert(id.to_owned(), (pop.generation, n)),
-            None => self.chosen.remove(id),
-        };
+            Some(brood) => {
+                let chosen = super::Chosen {
+                    generation: pop.generation,
+                    brood,
+                    reserve: run.reserve,
+                };
+                self.chosen.insert(id.to_owned(), chosen);
+            }
+            None => {
+                self.chosen.remove(id);
+            }
+        }
         self.library.set(pop);
         if let Some(s) = self.states.get_mut(id) {
             s.history.push(stats.clone());
@@ -327,8 +348,8 @@ impl Session {
         let pop = self.population()?;
         self.chosen
             .get(species)
-            .filter(|(generation, _)| *generation == pop.generation)
-            .map(|(_, n)| *n)
+            .filter(|c| c.generation == pop.generation)
+            .map(|c| c.brood)
     }
 
     /// The shown species' earlier generations, oldest first, each as it

@@ -82,13 +82,17 @@ pub struct Notice {
     pub text: String,
 }
 
+/// The next generation Background bred, and the rest of the brood it was
+/// chosen from ([`Run::reserve`]).
+type Next = (Population, Vec<crate::genotype::Individual>);
+
 /// Background evolution in progress on a worker thread.
 struct Background {
     species: String,
     /// Reports per generation: its statistics, the generation as evaluated
     /// (for the history) and the next one bred from it.
-    worker: Worker<(), (Stats, Population, Population)>,
-    latest: Option<Population>,
+    worker: Worker<(), (Stats, Population, Next)>,
+    latest: Option<Next>,
     /// A stop was asked for: the worker ends after its generation.
     stopping: bool,
     /// The weights its generations are scored under.
@@ -161,8 +165,20 @@ pub struct Session {
     /// (saved with the session).
     library_links: team::Links,
     /// Per species, the generation the clock chose as the fittest of a
-    /// larger brood, with the brood's size (what the grid's header says).
-    chosen: HashMap<String, (u32, usize)>,
+    /// larger brood.
+    chosen: HashMap<String, Chosen>,
+}
+
+/// A generation the clock (or Background) chose as the fittest of a larger
+/// brood.
+struct Chosen {
+    /// Its number: a population shown with another is not the one chosen.
+    generation: u32,
+    /// The brood's size (what the grid's header says).
+    brood: usize,
+    /// The rest of the brood, with their scores, which breed beside it
+    /// ([`Run::reserve`]); emptied when the weights change.
+    reserve: Vec<crate::genotype::Individual>,
 }
 
 /// A generation whose clock ran out, being evaluated on a worker thread

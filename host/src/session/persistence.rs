@@ -152,7 +152,9 @@ impl Session {
             // During background evolution its latest generation is what
             // there is to keep.
             let population = match &self.background {
-                Some(bg) if &bg.species == id => bg.latest.as_ref().or(self.library.get(id)),
+                Some(bg) if &bg.species == id => {
+                    bg.latest.as_ref().map(|(p, _)| p).or(self.library.get(id))
+                }
                 _ => self.library.get(id),
             };
             let Some(population) = population else {
