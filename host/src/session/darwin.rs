@@ -213,7 +213,11 @@ impl Session {
             let id = judging.species;
             let bred = match judging.stage {
                 Stage::Evaluating(mut worker) => match worker.join() {
-                    Ok((run, scored)) => self.breed_judged(&id, run, scored),
+                    Ok((run, scored)) => match self.breed_judged(&id, run, scored) {
+                        Some(bred) => Some(bred),
+                        // The species is gone (a rescan): nothing to show.
+                        None => return,
+                    },
                     Err(_) => None,
                 },
                 Stage::Selecting(mut worker) => worker.join().ok(),
