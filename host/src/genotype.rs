@@ -181,6 +181,18 @@ impl Population {
         id
     }
 
+    /// Orders the individuals fittest first by their last fitness, the
+    /// unscored last, equals in their present order (a stable sort).
+    pub fn sort_fittest_first(&mut self) {
+        self.individuals
+            .sort_by(|a, b| match (a.fitness, b.fitness) {
+                (Some(x), Some(y)) => y.total_cmp(&x),
+                (Some(_), None) => std::cmp::Ordering::Less,
+                (None, Some(_)) => std::cmp::Ordering::Greater,
+                (None, None) => std::cmp::Ordering::Equal,
+            });
+    }
+
     /// Replaces the individuals with a new generation.
     pub fn replace_generation(&mut self, offspring: Vec<Individual>) {
         self.generation += 1;

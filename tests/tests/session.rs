@@ -286,6 +286,10 @@ fn the_clock_shows_the_fittest_of_a_larger_brood() {
     let ids: Vec<u64> = shown.individuals.iter().map(|i| i.id).collect();
     assert_eq!(ids, fittest);
     assert!(shown.individuals.iter().all(|i| i.fitness.is_none()));
+    // Their tags show the scores the selection found at once, without
+    // scoring them again.
+    assert_eq!(s.score(0), Some(ranked[0].0));
+    assert_eq!(s.score(11), Some(ranked[11].0));
 
     // The rest of the brood breeds beside the twelve: the next generation
     // descends from both, a run of 40 of which the grid is the best part.

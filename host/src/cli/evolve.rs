@@ -90,14 +90,7 @@ pub(super) fn evolve(catalog: &Catalog, args: &EvolveArgs) -> Result<ExitCode, S
     if population.len() > size {
         // A file larger than the run (an explore archive, a big population):
         // start from its fittest, in the file's order among equals.
-        population
-            .individuals
-            .sort_by(|a, b| match (a.fitness, b.fitness) {
-                (Some(x), Some(y)) => y.total_cmp(&x),
-                (Some(_), None) => std::cmp::Ordering::Less,
-                (None, Some(_)) => std::cmp::Ordering::Greater,
-                (None, None) => std::cmp::Ordering::Equal,
-            });
+        population.sort_fittest_first();
         population.individuals.truncate(size);
     }
     let mut settings = Settings::for_species(manifest);

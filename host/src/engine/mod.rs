@@ -21,9 +21,10 @@ use crate::{
 };
 
 /// Offspring the interface breeds per generation by default, of which its
-/// grid shows the fittest. At the grid's twelve, breeding only twelve is
-/// too narrow a search for the walkers: the Vertebrates walked on 1 of 5
-/// seeds within 30 generations (issue 22).
+/// grid shows the fittest. Breeding only the grid's twelve is too narrow a
+/// search for the walkers: the Vertebrates walked within 30 generations
+/// of the clock on 2 of seeds 1-10, and on 8 breeding 100 (`gait-report
+/// --only window`, issue 22).
 pub const DEFAULT_OFFSPRING: usize = 100;
 
 /// The most offspring a generation may be bred as.
@@ -450,6 +451,26 @@ impl Engine {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_brood_is_the_offspring_unless_only_the_user_judges() {
+        let mut s = Settings {
+            population_size: 12,
+            offspring: 100,
+            mutation_rate: 0.1,
+            duration: 1.0,
+            weights: Vec::new(),
+            user_weight: 0.5,
+            gesture: None,
+            novelty_weight: 0.0,
+        };
+        assert_eq!(s.brood(), 100);
+        s.offspring = 5;
+        assert_eq!(s.brood(), 12, "never fewer than the population");
+        s.offspring = 100;
+        s.user_weight = 1.0;
+        assert_eq!(s.brood(), 12, "nothing automatic to choose by");
+    }
 
     #[test]
     fn blend_rescales_auto_and_mixes_user() {

@@ -125,45 +125,29 @@ impl Run {
     /// [`Self::breed`]): every offspring is evaluated as the next
     /// evaluation will judge it (its own phenotype seed, frozen genes
     /// held), and the kept ones stand best first, equals in brood order,
-    /// faults last. Their fitness is cleared again: the generation is
-    /// judged when its own clock runs out. The others go to
-    /// [`Self::reserve`] with their scores. Novelty is not counted: it
-    /// depends on what the run has seen by then. Does nothing when the
-    /// generation is no larger than the population.
-    pub fn select(&mut self) {
+    /// faults last. Their fitness is cleared again (the generation is
+    /// judged when its own clock runs out); their scores are returned, in
+    /// order. The others go to [`Self::reserve`] with their scores.
+    /// Novelty is not counted: it depends on what the run has seen by
+    /// then. Does nothing (and returns no scores) when the generation is
+    /// no larger than the population.
+    pub fn select(&mut self) -> Vec<Option<f32>> {
         if !self.needs_selection() {
-            return;
+            return Vec::new();
         }
         self.hold_frozen();
-        let evaluated = self
-            .engine
+        // Records each one's score as its fitness, a fault's as none.
+        self.engine
             .evaluate(&self.species, &mut self.population, &self.settings);
-        let scores = evaluated.scores();
-        let mut order: Vec<usize> = (0..self.population.len()).collect();
-        // Stable: equals keep their brood order.
-        order.sort_by(|&a, &b| match (scores[a], scores[b]) {
-            (Some(x), Some(y)) => y.total_cmp(&x),
-            (Some(_), None) => std::cmp::Ordering::Less,
-            (None, Some(_)) => std::cmp::Ordering::Greater,
-            (None, None) => std::cmp::Ordering::Equal,
-        });
-        let mut brood: Vec<Option<crate::genotype::Individual>> =
-            std::mem::take(&mut self.population.individuals)
-                .into_iter()
-                .map(Some)
-                .collect();
-        let mut ranked = order
-            .into_iter()
-            .filter_map(|i| brood.get_mut(i).and_then(Option::take));
-        self.population.individuals = ranked
-            .by_ref()
-            .take(self.settings.population_size)
-            .map(|mut ind| {
-                ind.fitness = None;
-                ind
-            })
-            .collect();
-        // Their fitness is their score (`Engine::evaluate`), a fault's none.
-        self.reserve = ranked.collect();
+        self.population.sort_fittest_first();
+        self.reserve = self
+            .population
+            .individuals
+            .split_off(self.settings.population_size);
+        self.population
+            .individuals
+            .iter_mut()
+            .map(|ind| ind.fitness.take())
+            .collect()
     }
 }

@@ -317,17 +317,7 @@ impl Session {
             }
         }
         if let Some((pop, reserve)) = latest {
-            let brood = pop.len() + reserve.len();
-            if reserve.is_empty() {
-                self.chosen.remove(&bg.species);
-            } else {
-                let chosen = super::Chosen {
-                    generation: pop.generation,
-                    brood,
-                    reserve,
-                };
-                self.chosen.insert(bg.species.clone(), chosen);
-            }
+            self.keep_chosen(&bg.species, &pop, reserve);
             self.library.set(pop);
         }
         self.rebuild_all();

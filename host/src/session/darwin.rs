@@ -239,7 +239,7 @@ impl Session {
             }
             match Worker::start("cet-selection", move |_| {
                 let mut bred = bred;
-                bred.run.select();
+                bred.scores = bred.run.select();
                 bred
             }) {
                 Ok(worker) => {
@@ -269,14 +269,13 @@ impl Session {
         run.species = species;
         run.settings = state.settings.clone();
         run.breed(&scored, &state.user_fitness);
-        let brood = run.needs_selection().then(|| run.population.len());
         Some(Bred {
             run,
             evaluated,
             weighting,
             fault_note: scored.evaluated.first_fault_note(),
             stats: scored.stats,
-            brood,
+            scores: Vec::new(),
         })
     }
 
@@ -289,7 +288,7 @@ impl Session {
             weighting,
             stats,
             fault_note,
-            brood,
+            scores,
         } = bred;
         let shown = self.species().is_some_and(|s| s.id() == id);
         if shown {
@@ -313,20 +312,23 @@ impl Session {
         self.novelty.insert(id.to_owned(), run.novelty);
         let pop = run.population;
         let size = pop.len();
-        match brood {
-            Some(brood) => {
-                let chosen = super::Chosen {
-                    generation: pop.generation,
-                    brood,
-                    reserve: run.reserve,
-                };
-                self.chosen.insert(id.to_owned(), chosen);
-            }
-            None => {
-                self.chosen.remove(id);
-            }
-        }
+        // The selection scored the generation as the windows' tags would,
+        // unless novelty counts or the settings changed since.
+        let scored = (run.settings.novelty_weight == 0.0
+            && Some(&run.settings) == self.states.get(id).map(|s| &s.settings))
+        .then(|| {
+            (pop.individuals.iter().zip(&scores))
+                .map(|(ind, f)| crate::genotype::Individual {
+                    fitness: *f,
+                    ..ind.clone()
+                })
+                .collect::<Vec<_>>()
+        });
+        self.keep_chosen(id, &pop, run.reserve);
         self.library.set(pop);
+        if let Some(scored) = scored {
+            self.take_scores(id, &scored);
+        }
         if let Some(s) = self.states.get_mut(id) {
             s.history.push(stats.clone());
             s.user_fitness = vec![0.0; size];
@@ -343,6 +345,26 @@ impl Session {
         if shown {
             self.rebuild_all();
         }
+    }
+
+    /// Remembers `pop` as chosen from a brood, with the rest of the brood
+    /// (`reserve`, empty: it was not chosen).
+    pub(super) fn keep_chosen(
+        &mut self,
+        id: &str,
+        pop: &Population,
+        reserve: Vec<crate::genotype::Individual>,
+    ) {
+        if reserve.is_empty() {
+            self.chosen.remove(id);
+            return;
+        }
+        let chosen = super::Chosen {
+            generation: pop.generation,
+            brood: pop.len() + reserve.len(),
+            reserve,
+        };
+        self.chosen.insert(id.to_owned(), chosen);
     }
 
     /// How many offspring the shown generation is the fittest of, when the

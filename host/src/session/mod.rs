@@ -214,8 +214,9 @@ struct Bred {
     stats: Stats,
     /// The first fault of the evaluation, as [`crate::engine::Evaluated::first_fault_note`] says it.
     fault_note: String,
-    /// Offspring the next generation was chosen from, if it was.
-    brood: Option<usize>,
+    /// The next generation's scores when it was chosen from a brood
+    /// ([`Run::select`]), in its order; empty when it was not.
+    scores: Vec<Option<f32>>,
 }
 
 /// An exploration (MAP-Elites) running in the background.

@@ -162,7 +162,7 @@ impl Session {
 
     /// Keeps `scored`'s scores for `species`' individuals still there with
     /// the same genes.
-    fn take_scores(&mut self, species: &str, scored: &[Individual]) {
+    pub(super) fn take_scores(&mut self, species: &str, scored: &[Individual]) {
         let Some(pop) = self.library.get(species) else {
             return;
         };

@@ -365,10 +365,6 @@ fn window_report(dir: &Path, o: &Options) -> Result<(), String> {
                 if ticks > most {
                     return Err(format!("{} seed {seed}: the clock stalled", w.id));
                 }
-                if ticks % 256 == 0 {
-                    // Let the evaluation's worker have the cores.
-                    std::thread::yield_now();
-                }
             }
             let history = &s.state().ok_or("no state")?.history;
             let walks =
