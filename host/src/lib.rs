@@ -8,7 +8,7 @@ mod check;
 pub mod cli;
 pub mod engine;
 pub mod explore;
-mod export;
+pub mod export;
 pub mod ga;
 mod genealogy;
 pub mod genotype;

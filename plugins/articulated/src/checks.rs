@@ -23,8 +23,8 @@ pub const SKELETON_TOLERANCE: f32 = 1e-3;
 /// Seconds between the points of a recorded stroke.
 const STROKE_DT: f32 = 0.05;
 
-/// Runs `figure` for `seconds` and returns its head's trajectory, in the
-/// coordinates it is drawn in, as a stroke (a point every 0.05 s, starting
+/// Runs `figure` for `seconds` and returns its head's trajectory, where a
+/// gesture set now would judge it ([`Figure::head_for_gesture`]), as a stroke (a point every 0.05 s, starting
 /// before the first step).
 pub fn head_stroke(figure: &mut Figure, seconds: f32, algorithm: GestureAlgorithm) -> Gesture {
     let substep = figure.substep_seconds();
@@ -35,7 +35,7 @@ pub fn head_stroke(figure: &mut Figure, seconds: f32, algorithm: GestureAlgorith
         if k > 0 {
             figure.advance(per_point as f32 * substep);
         }
-        let h = figure.head_view();
+        let h = figure.head_for_gesture();
         points.push(GesturePoint {
             x: h.x,
             y: h.y,

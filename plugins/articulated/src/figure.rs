@@ -157,6 +157,9 @@ pub struct Figure {
     scorer: GestureScorer,
     camera: f32,
     camera_gain: f32,
+    /// The 2D camera's offset when the gesture was set: see
+    /// [`Figure::head_for_gesture`].
+    gesture_camera: f32,
     start: Vec3,
     style: Style,
     slots: Option<FigureSlots>,
@@ -201,6 +204,7 @@ impl Figure {
             rig: Rig::new(&plan),
             scorer: GestureScorer::new(scan, GESTURE_SCALE),
             camera: start.x,
+            gesture_camera: start.x,
             camera_gain: 1.0 - libm::expf(-params.substep / CAMERA_LAG),
             start,
             style,
@@ -366,8 +370,8 @@ impl Figure {
         self.behaviour.observe(self.body.nodes(), h);
         self.gait
             .observe(self.body.nodes(), self.body.position(), h);
-        let view = self.to_view(head);
-        self.scorer.observe(point(view), h);
+        let seen = self.head_for_gesture();
+        self.scorer.observe(point(seen), h);
     }
 
     /// The head node, world coordinates.
@@ -388,6 +392,20 @@ impl Figure {
     /// The 2D view's horizontal offset: world x at the middle of the view.
     pub fn camera(&self) -> f32 {
         self.camera
+    }
+
+    /// The head where the gesture is judged: in 3D the world, in 2D the
+    /// ground as the view showed it when the gesture was set (world x less
+    /// the camera's offset then). Not the view itself: it follows a walker
+    /// with [`CAMERA_LAG`], so there a steady walker's head stands still and
+    /// a stroke across the view could only be followed by the first second
+    /// of a start. A figure that stays in place sees no difference.
+    pub fn head_for_gesture(&self) -> Vec3 {
+        let head = self.head_world();
+        match self.plan.dim() {
+            Dim::Planar => Vec3::new(head.x - self.gesture_camera, head.y, 0.0),
+            Dim::Spatial => head,
+        }
     }
 
     /// The head in drawing coordinates (what [`Phenotype::head`] reports).
@@ -463,6 +481,7 @@ impl Phenotype for Figure {
     }
 
     fn set_gesture(&mut self, gesture: &Gesture) {
+        self.gesture_camera = self.camera;
         self.scorer.set(gesture);
     }
 

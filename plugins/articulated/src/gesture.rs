@@ -232,9 +232,9 @@ impl GestureScorer {
         self.gesture.is_some()
     }
 
-    /// Advances `h` seconds with the tracked point at `point` (in the
-    /// coordinates the figure is drawn in; the gesture projects it onto its
-    /// view plane).
+    /// Advances `h` seconds with the tracked point at `point` (where the
+    /// figure judges its gesture, `Figure::head_for_gesture`: the world in
+    /// 3D, the ground in 2D; the gesture projects it onto its plane).
     pub fn observe(&mut self, point: Point3, h: f32) {
         let Some(g) = &self.gesture else {
             return;

@@ -270,10 +270,12 @@ impl Species for Figure2dMorph {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
+        // 2.3.0: the gesture is judged on the ground, not in the view that
+        // follows the figure (`Figure::head_for_gesture`).
         Manifest::new(
             "figure2d-morph",
             "Stick figure 2D, variable morphology",
-            "2.2.0",
+            "2.3.0",
         )
         .explanation(&format!(
             "2D stick figures whose bodies evolve along with their motion. A torso carries \

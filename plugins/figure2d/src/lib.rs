@@ -196,7 +196,9 @@ impl Species for Figure2d {
     type Phenotype = Figure;
 
     fn manifest() -> Manifest {
-        Manifest::new("figure2d", "Stick figure 2D", "1.2.0")
+        // 1.3.0: the gesture is judged on the ground, not in the view that
+        // follows the figure (`Figure::head_for_gesture`).
+        Manifest::new("figure2d", "Stick figure 2D", "1.3.0")
             .explanation(&format!(
                 "The simplest of the articulated figures: a stick figure of five limbs, a torso \
                  with the head on top and two legs of two segments each, seen from the side. Its \
@@ -238,7 +240,10 @@ export_species!(Figure2d);
 mod tests {
     use super::*;
     use articulated::{checks, term, SUBSTEP};
-    use phenotype_api::{testing, Capabilities, DrawList, GeneKind, Phenotype, Rng};
+    use phenotype_api::{
+        testing, Capabilities, DrawList, GeneKind, Gesture, GestureAlgorithm, GesturePoint,
+        Phenotype, Rng,
+    };
 
     /// Genes for given sines (amplitude as a fraction of the maximum,
     /// ratio gene, phase gene), frequency gene, scan delay 0 and rate 1.
@@ -521,6 +526,55 @@ mod tests {
                 p.x >= BOUNDS.min_x - 0.2 && p.x <= BOUNDS.max_x + 0.2,
                 "{p:?}"
             );
+        }
+    }
+
+    #[test]
+    fn a_gesture_is_judged_on_the_ground_not_in_the_view_that_follows_a_walker() {
+        const STEPS: usize = 240;
+        // The bounder, two seconds on, then its head's next four seconds:
+        // on the ground (world x less where the view is when the gesture
+        // is set), and in the view, which follows it.
+        // Scanning genes neutral: read at once, at the pace drawn.
+        let mut genes = bounder();
+        genes[GENES - 2..].copy_from_slice(&[0.0, 0.5]);
+        let started = || {
+            let mut f = figure(&genes);
+            f.advance(2.0);
+            f
+        };
+        let mut f = started();
+        let (camera, h) = (f.camera(), f.substep_seconds());
+        let (mut ground, mut view) = (Vec::new(), Vec::new());
+        for k in 0..=STEPS {
+            if k > 0 {
+                f.advance(h);
+            }
+            let t = k as f32 * h;
+            let (w, v) = (f.head_world(), f.head_view());
+            ground.push(GesturePoint {
+                x: w.x - camera,
+                y: w.y,
+                t,
+            });
+            view.push(GesturePoint { x: v.x, y: v.y, t });
+        }
+        let panned = f.camera() - camera;
+        assert!(panned.abs() > 2.0, "the view moved {panned}");
+        for algorithm in [GestureAlgorithm::SHAPE, GestureAlgorithm::ABSOLUTE_DISTANCE] {
+            let score = |points: &[GesturePoint]| {
+                let mut twin = started();
+                twin.set_gesture(&Gesture::on_plane(points.iter().copied(), algorithm));
+                for _ in 0..STEPS {
+                    twin.advance(h);
+                }
+                twin.terms()[term::GESTURE]
+            };
+            // A head that follows the stroke across the ground matches it;
+            // the path the view showed is not where the head went.
+            let (on_ground, in_view) = (score(&ground), score(&view));
+            assert!(on_ground > 0.95, "{algorithm:?}: {on_ground}");
+            assert!(in_view < 0.5, "{algorithm:?}: {in_view}");
         }
     }
 

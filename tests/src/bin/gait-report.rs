@@ -36,7 +36,10 @@
 //!   rise;
 //! - the *yardstick*, the same for every algorithm: per individual (its
 //!   plugin loaded in process, through the host's loader), the mean
-//!   distance between its head's path and the stroke, after the best start
+//!   distance between its head's path on the ground (its skeleton joint's
+//!   place in the world, from the species' poses: a 2D view follows a
+//!   walker, so in the view a steady walker's head stands still) and the
+//!   stroke, after the best start
 //!   and pace within the scanning genes' range (a delay of 0 to 4 s, half
 //!   to twice the pace), each path taken about its own mean point (the
 //!   shape of the motion, not where it happens: direction and speed match at
@@ -44,7 +47,8 @@
 //!   and whether the final mean beats a head held still (whose yardstick is
 //!   the stroke's own spread). A population that learnt only to stand still
 //!   can meet the rise and the fall against a wildly moving generation 0,
-//!   so this column says whether it follows the stroke at all;
+//!   so this column says whether it follows the stroke at all. The *in
+//!   view* column is the fall with the head as the view shows it;
 //! - the same run with the motion scanning genes frozen at their neutral
 //!   values (no delay, the pace it was drawn at): its final mean gesture
 //!   term, which the free genes should reach.
@@ -73,12 +77,13 @@ use std::{
 };
 
 use cet::{
+    export::skeletal::forward_kinematics,
     genotype::Population,
     plugin::STEP_DT,
     plugin::{loader::open_in_process, Species},
 };
 use cet_e2e::read_log;
-use phenotype_api::Gesture;
+use phenotype_api::{Gesture, Point3};
 
 /// A species the report knows.
 struct Walker {
@@ -557,12 +562,16 @@ fn yardstick(head: &[(f32, f32)], stroke: &Gesture) -> f32 {
     best
 }
 
-/// The population mean of the yardstick over the individuals of `file`,
-/// each simulated for the species' duration with the stroke set.
-fn mean_yardstick(species: &Species, file: &Path, stroke: &Gesture) -> Result<f64, String> {
+/// The population means of the yardstick over the individuals of `file`,
+/// each simulated for the species' duration with the stroke set: with the
+/// head on the ground (its skeleton joint's place in the world, from the
+/// species' poses), and as [`Phenotype::head`](cet::plugin::Phenotype)
+/// reports it in the view. The two differ for a 2D figure that walks: its
+/// view follows it, so there a steady walker's head stands still.
+fn mean_yardsticks(species: &Species, file: &Path, stroke: &Gesture) -> Result<(f64, f64), String> {
     let population = Population::load(file, species.manifest()).map_err(|e| e.to_string())?;
     let steps = (species.manifest().default_duration / STEP_DT).round() as usize;
-    let mut sum = 0.0;
+    let (mut ground_sum, mut view_sum) = (0.0, 0.0);
     let mut n = 0usize;
     for ind in &population.individuals {
         // Phenotype seed 0: the articulated species ignore it (their figures
@@ -570,23 +579,52 @@ fn mean_yardstick(species: &Species, file: &Path, stroke: &Gesture) -> Result<f6
         let Ok(mut p) = species.build(&ind.genes, 0) else {
             continue;
         };
+        let Ok(Some(joints)) = p.skeleton() else {
+            continue;
+        };
         if p.set_gesture(stroke).is_err() {
             continue;
         }
-        let mut head = Vec::with_capacity(steps);
-        for _ in 0..steps {
+        let (mut view, mut ground) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
+        // The joint at the head: the one at its height (the view moves
+        // along x only) over the first steps.
+        let mut head_joint = None;
+        let mut misses = vec![0.0f32; joints.len()];
+        let mut world = Vec::with_capacity(steps);
+        for step in 0..steps {
             if p.step(STEP_DT).is_err() {
                 break;
             }
-            match p.head() {
-                Ok(Some(h)) => head.push(stroke.project(h)),
-                _ => break,
+            let (Ok(Some(h)), Ok((root, rotations))) = (p.head(), p.pose(joints.len())) else {
+                break;
+            };
+            let placed = forward_kinematics(&joints, root, &rotations);
+            if step < 10 {
+                for (miss, (q, _)) in misses.iter_mut().zip(&placed) {
+                    *miss += (q.y - h.y).abs() + (q.z - h.z).abs();
+                }
+            }
+            view.push(stroke.project(h));
+            world.push(placed);
+            if step == 9 {
+                head_joint = misses
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| a.1.total_cmp(b.1))
+                    .map(|(j, _)| j);
             }
         }
-        if head.len() == steps {
-            let y = yardstick(&head, stroke);
-            if y.is_finite() {
-                sum += f64::from(y);
+        if let Some(j) = head_joint {
+            for placed in &world {
+                let q = placed[j].0;
+                ground.push(stroke.project(Point3::new(q.x, q.y, q.z)));
+            }
+        }
+        if view.len() == steps && ground.len() == steps {
+            let (g, v) = (yardstick(&ground, stroke), yardstick(&view, stroke));
+            if g.is_finite() && v.is_finite() {
+                ground_sum += f64::from(g);
+                view_sum += f64::from(v);
                 n += 1;
             }
         }
@@ -597,7 +635,7 @@ fn mean_yardstick(species: &Species, file: &Path, stroke: &Gesture) -> Result<f6
             file.display()
         ));
     }
-    Ok(sum / n as f64)
+    Ok((ground_sum / n as f64, view_sum / n as f64))
 }
 
 fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
@@ -608,7 +646,7 @@ fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
         o.algorithm.as_deref().unwrap_or("the files' (shape)")
     );
     println!(
-        "species      stroke seed | gesture gen 0 -> 20  rise | yardstick gen 0 -> 20  fall | frozen scan | pass | beats still"
+        "species      stroke seed | gesture gen 0 -> 20  rise | yardstick gen 0 -> 20  fall | in view | frozen scan | pass | beats still"
     );
     let mut summary = Vec::new();
     for w in o.walkers().filter(|w| w.strokes) {
@@ -640,18 +678,20 @@ fn gesture_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
                     gesture_run(cet, dir, id, seed, &stroke_file, o, 20, false, &last_file)?;
                 let (_, frozen) =
                     gesture_run(cet, dir, id, seed, &stroke_file, o, 20, true, &frozen_file)?;
-                let y0 = mean_yardstick(&species, &first_file, &stroke)?;
-                let y1 = mean_yardstick(&species, &last_file, &stroke)?;
+                let (y0, v0) = mean_yardsticks(&species, &first_file, &stroke)?;
+                let (y1, v1) = mean_yardsticks(&species, &last_file, &stroke)?;
                 let rise = last / first.max(1e-6);
                 let fall = 1.0 - y1 / y0.max(1e-9);
+                let view_fall = 1.0 - v1 / v0.max(1e-9);
                 let pass = rise >= 1.5 && fall >= 0.3;
                 passed += usize::from(pass);
                 beat += usize::from(y1 < still);
                 free_sum += last;
                 frozen_sum += frozen;
                 println!(
-                    "{id:<12} {stroke_name:>6} {seed:>4} | {first:>7.3} -> {last:>6.3} {rise:>5.2} | {y0:>9.3} -> {y1:>6.3} {:>4.0}% | {frozen:>11.3} | {:>4} | {}",
+                    "{id:<12} {stroke_name:>6} {seed:>4} | {first:>7.3} -> {last:>6.3} {rise:>5.2} | {y0:>9.3} -> {y1:>6.3} {:>4.0}% | {:>6.0}% | {frozen:>11.3} | {:>4} | {}",
                     100.0 * fall,
+                    100.0 * view_fall,
                     if pass { "yes" } else { "no" },
                     if y1 < still { "yes" } else { "no" }
                 );
