@@ -8,7 +8,7 @@ mod check;
 pub mod cli;
 pub mod engine;
 pub mod explore;
-pub mod export;
+mod export;
 pub mod ga;
 mod genealogy;
 pub mod genotype;
@@ -29,3 +29,7 @@ pub use cet_library as library;
 /// Plugins: finding, loading and checking them, and running them here or
 /// in child processes (the `cet-plugin` crate, below everything else here).
 pub use cet_plugin as plugin;
+/// Every joint's place and rotation in the world for one pose of a
+/// species' skeleton, as the skeletal exports place them (the gait report
+/// replays heads on the ground with it).
+pub use export::skeletal::forward_kinematics;

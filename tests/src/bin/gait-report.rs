@@ -77,7 +77,7 @@ use std::{
 };
 
 use cet::{
-    export::skeletal::forward_kinematics,
+    forward_kinematics,
     genotype::Population,
     plugin::STEP_DT,
     plugin::{loader::open_in_process, Species},
