@@ -4,6 +4,7 @@
 //! feature).
 
 use cet::{
+    genotype::Population,
     plugin::{Catalog, PluginPath},
     session::Session,
 };
@@ -316,4 +317,64 @@ fn the_clock_shows_the_fittest_of_a_larger_brood() {
     s.new_generation();
     assert_eq!(s.population().map(|p| p.len()), Some(12));
     assert_eq!(s.chosen_from(), None);
+}
+
+/// The rest of the brood is kept with the session: after a restart the
+/// header still names the brood and the next generation breeds from all
+/// of it; once the weights change, its scores no longer compare and its
+/// file goes.
+#[test]
+fn the_rest_of_the_brood_is_saved_with_the_session() {
+    let dir = cet_e2e::plugin_folder(&["species-tree", "fitness-symmetry"]);
+    let path = PluginPath::only(&[dir.path().to_path_buf()]);
+    let saved = tempfile::tempdir().expect("a folder");
+    let file = saved.path().join("tree-reserve.toml");
+    let shown = {
+        let mut s = Session::new(Catalog::load(&path), path.clone(), 7).expect("a session");
+        s.enable_autosave(saved.path().to_path_buf(), false);
+        assert!(s.select_id("tree"));
+        s.update_settings(|st| {
+            st.duration = 0.5;
+            st.weights = vec![1.0, 0.0];
+            st.offspring = 40;
+        });
+        cet_e2e::run_out_clock(&mut s, 0.5);
+        s.settle();
+        assert_eq!(s.chosen_from(), Some(40));
+        s.autosave_now();
+        s.population().expect("a population").clone()
+    };
+    let species = Catalog::load(&path).get("tree").expect("the tree").clone();
+    let rest = Population::load(&file, species.manifest()).expect("the reserve's file");
+    assert_eq!(rest.len(), 28);
+    assert_eq!(rest.generation, shown.generation);
+    assert!(rest.individuals.iter().all(|i| i.fitness.is_some()));
+    let reserve: Vec<u64> = rest.individuals.iter().map(|i| i.id).collect();
+
+    let mut s = Session::new(Catalog::load(&path), path, 7).expect("a session");
+    s.enable_autosave(saved.path().to_path_buf(), true);
+    assert!(s.select_id("tree"));
+    assert_eq!(s.population().map(|p| p.generation), Some(shown.generation));
+    assert_eq!(
+        s.chosen_from(),
+        Some(40),
+        "the header still names the brood"
+    );
+    cet_e2e::run_out_clock(&mut s, 0.5);
+    s.settle();
+    let parents: Vec<u64> = s
+        .population()
+        .expect("a population")
+        .individuals
+        .iter()
+        .flat_map(|i| i.parents.clone())
+        .collect();
+    assert!(
+        parents.iter().any(|p| reserve.contains(p)),
+        "no parent from the saved reserve: {parents:?}"
+    );
+    // New weights: the reserve's scores are under the old ones.
+    s.update_settings(|st| st.weights = vec![0.5, 1.0]);
+    s.autosave_now();
+    assert!(!file.exists(), "the reserve outlived its weights");
 }

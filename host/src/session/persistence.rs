@@ -75,6 +75,23 @@ impl Session {
                     }
                 }
             }
+            let reserve = store.path(&format!("{id}-reserve.toml"));
+            if reserve.exists() {
+                match Population::load(&reserve, manifest) {
+                    Ok(rest) => {
+                        // Only beside the generation it was chosen with.
+                        if let Some(shown) = self.library.get(&id).cloned() {
+                            if shown.generation == rest.generation {
+                                self.keep_chosen(&id, &shown, rest.individuals);
+                            }
+                        }
+                    }
+                    Err(e) => self.notify(
+                        true,
+                        format!("{e}; `{id}`'s next generation breeds from the grid alone"),
+                    ),
+                }
+            }
             let mut settings = settings_from_entry(manifest, &entry);
             let gesture_path = store.path(&format!("{id}-gesture.toml"));
             if gesture_path.exists() {
@@ -162,6 +179,19 @@ impl Session {
             };
             let mut population = population.clone();
             population.weights = crate::genotype::term_weights(species, &state.settings.weights);
+            // The rest of the brood the generation shown was chosen from,
+            // with its scores, so the next generation after a restart
+            // breeds from all of it, as it would have without the restart.
+            let reserve = self
+                .chosen
+                .get(id)
+                .filter(|c| c.generation == population.generation && !c.reserve.is_empty())
+                .map(|c| {
+                    let mut rest = population.clone();
+                    rest.individuals = c.reserve.clone();
+                    rest.to_toml()
+                });
+            snapshot.insert(format!("{id}-reserve.toml"), reserve);
             snapshot.insert(format!("{id}.toml"), Some(population.to_toml()));
             let s = &state.settings;
             let gesture = match &s.gesture {
