@@ -377,4 +377,27 @@ fn the_rest_of_the_brood_is_saved_with_the_session() {
     s.update_settings(|st| st.weights = vec![0.5, 1.0]);
     s.autosave_now();
     assert!(!file.exists(), "the reserve outlived its weights");
+
+    // While Background runs, a save keeps its latest generation with the
+    // rest of that generation's brood (as a crash would find them).
+    let before = s.population().expect("a population").generation;
+    s.start_background();
+    let mut saved_generation = before;
+    for _ in 0..400 {
+        s.tick(0.05);
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        s.autosave_now();
+        let pop = Population::load(&saved.path().join("tree.toml"), species.manifest())
+            .expect("tree's file");
+        saved_generation = pop.generation;
+        if saved_generation > before {
+            break;
+        }
+    }
+    assert!(saved_generation > before, "Background saved no generation");
+    let rest = Population::load(&file, species.manifest()).expect("the reserve's file");
+    assert_eq!(rest.generation, saved_generation);
+    assert_eq!(rest.len(), 28);
+    s.stop_background();
+    s.settle();
 }

@@ -177,7 +177,8 @@ struct Chosen {
     /// The brood's size (what the grid's header says).
     brood: usize,
     /// The rest of the brood, with their scores, which breed beside it
-    /// ([`Run::reserve`]); emptied when the weights change.
+    /// ([`Run::reserve`]); emptied when the weights, gesture or clock
+    /// change, since its scores no longer compare.
     reserve: Vec<crate::genotype::Individual>,
 }
 

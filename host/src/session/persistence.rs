@@ -167,32 +167,34 @@ impl Session {
                 continue;
             };
             // During background evolution its latest generation is what
-            // there is to keep.
-            let population = match &self.background {
-                Some(bg) if &bg.species == id => {
-                    bg.latest.as_ref().map(|(p, _)| p).or(self.library.get(id))
-                }
-                _ => self.library.get(id),
+            // there is to keep; otherwise the one shown. Each with the rest
+            // of the brood it was chosen from, with its scores, so that
+            // after a restart the next generation breeds from all of it.
+            let latest = match &self.background {
+                Some(bg) if &bg.species == id => bg.latest.as_ref().map(|(p, r)| (p, &r[..])),
+                _ => None,
             };
-            let Some(population) = population else {
+            let kept = latest.or_else(|| {
+                let shown = self.library.get(id)?;
+                let reserve = self
+                    .chosen
+                    .get(id)
+                    .filter(|c| c.generation == shown.generation)
+                    .map_or(&[][..], |c| &c.reserve[..]);
+                Some((shown, reserve))
+            });
+            let Some((population, reserve)) = kept else {
                 continue;
             };
             let mut population = population.clone();
             population.weights = crate::genotype::term_weights(species, &state.settings.weights);
-            // The rest of the brood the generation shown was chosen from,
-            // with its scores, so the next generation after a restart
-            // breeds from all of it, as it would have without the restart.
-            let reserve = self
-                .chosen
-                .get(id)
-                .filter(|c| c.generation == population.generation && !c.reserve.is_empty())
-                .map(|c| {
-                    let mut rest = population.clone();
-                    rest.individuals = c.reserve.clone();
-                    rest.to_toml()
-                });
-            snapshot.insert(format!("{id}-reserve.toml"), reserve);
             snapshot.insert(format!("{id}.toml"), Some(population.to_toml()));
+            // The same file's header and weights, the reserve's individuals.
+            let reserve = (!reserve.is_empty()).then(|| {
+                population.individuals = reserve.to_vec();
+                population.to_toml()
+            });
+            snapshot.insert(format!("{id}-reserve.toml"), reserve);
             let s = &state.settings;
             let gesture = match &s.gesture {
                 Some(g) => Some(crate::gesture_file::to_toml(g)?),
