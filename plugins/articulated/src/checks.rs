@@ -24,8 +24,8 @@ pub const SKELETON_TOLERANCE: f32 = 1e-3;
 const STROKE_DT: f32 = 0.05;
 
 /// Runs `figure` for `seconds` and returns its head's trajectory, where a
-/// gesture set now would judge it ([`Figure::head_for_gesture`]), as a stroke (a point every 0.05 s, starting
-/// before the first step).
+/// gesture set now would judge it ([`Figure::head_for_gesture`]), as a
+/// stroke (a point every 0.05 s, starting before the first step).
 pub fn head_stroke(figure: &mut Figure, seconds: f32, algorithm: GestureAlgorithm) -> Gesture {
     let substep = figure.substep_seconds();
     let per_point = (STROKE_DT / substep).round() as usize;
