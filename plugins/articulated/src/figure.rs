@@ -396,8 +396,8 @@ impl Figure {
 
     /// The head where the gesture is judged: in 3D the world, in 2D the
     /// ground as the view showed it when the gesture was set (world x less
-    /// the camera's offset then). Not the view itself: it follows a walker
-    /// with [`CAMERA_LAG`], so there a steady walker's head stands still and
+    /// the camera's offset then). Not the view itself: it trails a walker
+    /// by 0.8 s (`CAMERA_LAG`), so there a steady walker's head stands still and
     /// a stroke across the view could only be followed by the first second
     /// of a start. A figure that stays in place sees no difference.
     pub fn head_for_gesture(&self) -> Vec3 {
