@@ -168,9 +168,13 @@ pub fn cet(args: &[&str]) -> Output {
     // A data folder of the tests' own: a window opened here never restores
     // (or overwrites) the user's saved session.
     let data = artifacts().dir.join("test-data-home");
+    // And a cache of the tests' own (the plugins' probes, see
+    // `cet::plugin::parent::probe_cache`).
+    let cache = artifacts().dir.join("test-cache-home");
     Command::new(&artifacts().cet)
         .args(args)
         .env("XDG_DATA_HOME", data)
+        .env("XDG_CACHE_HOME", cache)
         .env_remove("CET_PLUGIN_PATH")
         .output()
         .expect("cet runs")

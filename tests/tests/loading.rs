@@ -185,3 +185,88 @@ fn check_plugin_fails_clearly_on_a_non_species_file() {
         "{err}"
     );
 }
+
+/// `cet species` with the probe cache at `cache`, as text (stdout then
+/// stderr).
+fn species_with_cache(dir: &std::path::Path, cache: &std::path::Path) -> String {
+    let out = std::process::Command::new(&artifacts().cet)
+        .args(["--plugins-only", "--plugins", arg(dir), "species"])
+        .env("CET_PROBE_CACHE", cache)
+        .output()
+        .expect("cet runs");
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// Puts `file`'s modification time back to `when`.
+fn set_modified(file: &std::path::Path, when: std::time::SystemTime) {
+    let f = fs::OpenOptions::new().write(true).open(file).unwrap();
+    f.set_modified(when).unwrap();
+}
+
+#[test]
+fn an_unchanged_plugin_is_not_probed_again_and_a_changed_one_is() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = copy_shipped_plugins(dir.path());
+    let cache = dir.path().join("cache").join("probes.bin");
+    let lists_tree = |text: &str| text.lines().any(|l| l.starts_with("tree "));
+    let first = species_with_cache(dir.path(), &cache);
+    assert!(lists_tree(&first) && first.contains("albers"), "{first}");
+    assert!(
+        cache.is_file(),
+        "the probes were kept in {}",
+        cache.display()
+    );
+
+    // The tree's file replaced by garbage of the same length, its
+    // modification time put back: to the cache it is the file it probed,
+    // so no process loads it to list it (a probe would refuse it).
+    let tree = files
+        .iter()
+        .find(|f| f.to_string_lossy().contains("tree"))
+        .expect("the tree plugin");
+    let original = fs::read(tree).unwrap();
+    let modified = fs::metadata(tree).unwrap().modified().unwrap();
+    let garbage = vec![0x5au8; original.len()];
+    fs::write(tree, &garbage).unwrap();
+    set_modified(tree, modified);
+    assert_eq!(
+        species_with_cache(dir.path(), &cache),
+        first,
+        "listed from the cache"
+    );
+    // Without the cache every file is probed.
+    let off = species_with_cache(dir.path(), std::path::Path::new("off"));
+    assert!(!lists_tree(&off), "{off}");
+    assert!(
+        off.contains(&format!(
+            "error: {}: not a loadable shared library",
+            arg(tree)
+        )),
+        "{off}"
+    );
+
+    // A new modification time is a new file: probed, and refused.
+    set_modified(tree, modified + std::time::Duration::from_secs(1));
+    let probed = species_with_cache(dir.path(), &cache);
+    assert!(
+        !lists_tree(&probed) && probed.contains("albers"),
+        "{probed}"
+    );
+    assert!(
+        probed.contains(&format!("error: {}", arg(tree))),
+        "the broken file is named: {probed}"
+    );
+    // Errors are not kept: fixed, it loads at once.
+    fs::write(tree, &original).unwrap();
+    assert!(lists_tree(&species_with_cache(dir.path(), &cache)));
+
+    // A garbled cache is ignored and replaced.
+    fs::write(&cache, b"not a cache").unwrap();
+    let again = species_with_cache(dir.path(), &cache);
+    assert_eq!(again, first);
+    assert_ne!(fs::read(&cache).unwrap(), b"not a cache");
+}

@@ -33,6 +33,7 @@
 //! [`crate::protocol`].
 
 pub mod probe;
+pub mod probe_cache;
 pub mod sandbox;
 pub use sandbox::Sandbox;
 pub use stage::Stage;

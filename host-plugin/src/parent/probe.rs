@@ -10,7 +10,7 @@ use std::{
 
 use phenotype_api::{FitnessManifest, Manifest};
 
-use super::{HostProcess, Isolation, LOAD_DEADLINE};
+use super::{probe_cache::ProbeCache, HostProcess, Isolation, LOAD_DEADLINE};
 use crate::{
     protocol::{Attachments, Reply},
     LoadError, LoadErrorKind,
@@ -60,19 +60,38 @@ fn crashed(file: &Path, reason: String) -> LoadError {
 
 /// Probes many files at once, each in its own child, in parallel, and keeps
 /// the results for the [`probe`] of each that follows (until the file
-/// changes). Loading a folder of plugins then costs one probe's time.
+/// changes). Loading a folder of plugins then costs one probe's time. A
+/// file that loaded unchanged in an earlier run is not probed again: its
+/// manifest comes from [`super::probe_cache`].
 pub fn probe_all(isolation: &Isolation, files: &[PathBuf]) {
-    let results: Vec<(PathBuf, Option<Stamp>, Result<Probed, LoadError>)> =
-        thread::scope(|scope| {
-            let running: Vec<_> = files
-                .iter()
-                .map(|f| (f, scope.spawn(|| probe_now(isolation, f))))
-                .collect();
-            running
-                .into_iter()
-                .filter_map(|(f, h)| h.join().ok().map(|r| (f.clone(), Stamp::of(f), r)))
-                .collect()
-        });
+    let mut disk = ProbeCache::open(isolation);
+    let mut results: Vec<(PathBuf, Option<Stamp>, Result<Probed, LoadError>)> = Vec::new();
+    let mut missing: Vec<&PathBuf> = Vec::new();
+    for f in files {
+        match disk.as_ref().and_then(|c| c.get(f)) {
+            Some(probed) => results.push((f.clone(), Stamp::of(f), Ok(probed))),
+            None => missing.push(f),
+        }
+    }
+    let fresh: Vec<(PathBuf, Option<Stamp>, Result<Probed, LoadError>)> = thread::scope(|scope| {
+        let running: Vec<_> = missing
+            .iter()
+            .map(|&f| (f, scope.spawn(|| probe_now(isolation, f))))
+            .collect();
+        running
+            .into_iter()
+            .filter_map(|(f, h)| h.join().ok().map(|r| (f.clone(), Stamp::of(f), r)))
+            .collect()
+    });
+    if let Some(mut disk) = disk.take() {
+        for (file, _, result) in &fresh {
+            if let Ok(probed) = result {
+                disk.put(file, probed);
+            }
+        }
+        disk.save();
+    }
+    results.extend(fresh);
     let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
     for (file, stamp, result) in results {
         if let Some(stamp) = stamp {
