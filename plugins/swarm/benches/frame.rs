@@ -48,6 +48,12 @@ fn main() {
     let ms = |d: Duration| d.as_secs_f64() * 1000.0 / f64::from(frames);
     println!("swarm, 100 windows, one core, per interface frame:");
     println!("  step  {:>6.2} ms", ms(step));
-    println!("  draw  {:>6.2} ms  ({commands} draw commands, {points} points)", ms(draw));
-    println!("  both  {:>6.2} ms  (a frame at 60 Hz is 16.7 ms)", ms(step + draw));
+    println!(
+        "  draw  {:>6.2} ms  ({commands} draw commands, {points} points)",
+        ms(draw)
+    );
+    println!(
+        "  both  {:>6.2} ms  (a frame at 60 Hz is 16.7 ms)",
+        ms(step + draw)
+    );
 }
