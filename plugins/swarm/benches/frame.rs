@@ -1,8 +1,9 @@
 //! `cargo bench -p species-swarm`: what one interface frame of 100 swarm
 //! windows costs the species' process (the window's stage steps every
-//! phenotype one 1/60 s step and draws it, each frame): the step and the
-//! drawing apart, per frame of all 100, and the draw list's size. Prints
-//! figures; asserts nothing about time.
+//! phenotype one 1/60 s step and draws it, each frame): the step, the
+//! drawing and the encoding of the drawings as the stage ships them
+//! (postcard, as `cet`'s wire does) apart, per frame of all 100, and their
+//! size. Prints figures; asserts nothing about time.
 
 use std::{
     hint::black_box,
@@ -23,7 +24,9 @@ fn main() {
             s.step(1.0 / 60.0);
         }
     }
-    let (mut step, mut draw, mut frames) = (Duration::ZERO, Duration::ZERO, 0u32);
+    let (mut step, mut draw, mut encode, mut frames) =
+        (Duration::ZERO, Duration::ZERO, Duration::ZERO, 0u32);
+    let mut bytes = 0;
     let (mut commands, mut points) = (0, 0);
     let start = Instant::now();
     let mut list = DrawList::new();
@@ -33,16 +36,22 @@ fn main() {
             s.step(1.0 / 60.0);
         }
         let t2 = Instant::now();
-        (commands, points) = (0, 0);
+        (commands, points, bytes) = (0, 0, 0);
+        let mut lists = Vec::with_capacity(swarms.len());
         for s in &swarms {
             list.clear();
             s.draw(&mut list);
             commands += list.commands().len();
             points += list.points().len();
-            black_box(&list);
+            lists.push(list.clone());
+        }
+        let t3 = Instant::now();
+        for l in &lists {
+            bytes += postcard::to_stdvec(l).map_or(0, |b| b.len());
         }
         step += t2 - t;
-        draw += t2.elapsed();
+        draw += t3 - t2;
+        encode += t3.elapsed();
         frames += 1;
     }
     let ms = |d: Duration| d.as_secs_f64() * 1000.0 / f64::from(frames);
@@ -53,7 +62,12 @@ fn main() {
         ms(draw)
     );
     println!(
-        "  both  {:>6.2} ms  (a frame at 60 Hz is 16.7 ms)",
-        ms(step + draw)
+        "  encode {:>5.2} ms  ({:.0} kB)",
+        ms(encode),
+        bytes as f64 / 1000.0
+    );
+    println!(
+        "  all   {:>6.2} ms  (a frame at 60 Hz is 16.7 ms)",
+        ms(step + draw + encode)
     );
 }
