@@ -47,7 +47,7 @@ fn main() {
         }
         let t3 = Instant::now();
         for l in &lists {
-            bytes += postcard::to_stdvec(l).map_or(0, |b| b.len());
+            bytes += black_box(postcard::to_stdvec(l)).map_or(0, |b| b.len());
         }
         step += t2 - t;
         draw += t3 - t2;
