@@ -22,7 +22,7 @@
 //!   worse. A pass needs a mean travel of 3, so a passing run's best is
 //!   never scaled;
 //! - whether that seed meets issue 22's targets, and each species' pass
-//!   rate.
+//!   rate with how many seeds miss each target.
 //!
 //! Then, for stick figure 2D and the Vertebrates, how well a drawn gesture
 //! is learnt: for each of the three committed strokes
@@ -242,15 +242,34 @@ struct Run {
     heading: Option<f64>,
 }
 
+/// Issue 22's targets, in the order the report names the misses.
+const TARGETS: [&str; 7] = [
+    "mean travel < 3",
+    "mean flip > 1",
+    "mean head-up < 0.6",
+    "best's slip > 0.25",
+    "best's stepping < 0.5",
+    "best's drag > 0.1",
+    "best's heading < 0.7",
+];
+
 impl Run {
+    /// Per target of [`TARGETS`], whether this run misses it (a target the
+    /// species is not held to is never missed).
+    fn misses(&self, w: &Walker) -> [bool; TARGETS.len()] {
+        [
+            self.travel < 3.0,
+            self.flip > 1.0,
+            w.head_up && self.head_up < 0.6,
+            self.slip > 0.25,
+            self.stepping < 0.5,
+            self.drag > 0.1,
+            w.front && !self.heading.is_some_and(|h| h >= 0.7),
+        ]
+    }
+
     fn passes(&self, w: &Walker) -> bool {
-        self.travel >= 3.0
-            && self.flip <= 1.0
-            && (!w.head_up || self.head_up >= 0.6)
-            && self.slip <= 0.25
-            && self.stepping >= 0.5
-            && self.drag <= 0.1
-            && (!w.front || self.heading.is_some_and(|h| h >= 0.7))
+        !self.misses(w).contains(&true)
     }
 }
 
@@ -423,10 +442,14 @@ fn gait_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
     let mut summary = Vec::new();
     for w in o.walkers() {
         let mut passed = 0;
+        let mut missed = [0usize; TARGETS.len()];
         for &seed in &o.seeds {
             let r = run(cet, dir, w, seed, o)?;
             let pass = r.passes(w);
             passed += usize::from(pass);
+            for (m, miss) in missed.iter_mut().zip(r.misses(w)) {
+                *m += usize::from(miss);
+            }
             println!(
                 "{:<15} {:>4} | {:>11.2} {:>5.2} {:>7.2} | {:>11.2} {:>11.2} {:>8.2} {:>4.2} {:>7} | {}",
                 w.id,
@@ -442,11 +465,27 @@ fn gait_report(cet: &Path, dir: &Path, o: &Options) -> Result<(), String> {
                 if pass { "yes" } else { "no" },
             );
         }
-        summary.push((w.id, passed));
+        summary.push((w.id, passed, missed));
     }
     println!();
-    for (id, passed) in summary {
-        println!("{id}: {passed} of {} seeds pass", o.seeds.len());
+    for (id, passed, missed) in summary {
+        // Which targets the other seeds miss, so that the next change aims
+        // at the right one (a seed can miss several).
+        let misses: Vec<String> = TARGETS
+            .iter()
+            .zip(missed)
+            .filter(|(_, n)| *n > 0)
+            .map(|(t, n)| format!("{t} on {n}"))
+            .collect();
+        println!(
+            "{id}: {passed} of {} seeds pass{}",
+            o.seeds.len(),
+            if misses.is_empty() {
+                String::new()
+            } else {
+                format!(" (missed: {})", misses.join(", "))
+            }
+        );
     }
     Ok(())
 }
