@@ -226,7 +226,10 @@ fn an_unchanged_plugin_is_not_probed_again_and_a_changed_one_is() {
     // so no process loads it to list it (a probe would refuse it).
     let tree = files
         .iter()
-        .find(|f| f.to_string_lossy().contains("tree"))
+        .find(|f| {
+            f.file_name()
+                .is_some_and(|n| n.to_string_lossy().contains("tree"))
+        })
         .expect("the tree plugin");
     let original = fs::read(tree).unwrap();
     let modified = fs::metadata(tree).unwrap().modified().unwrap();

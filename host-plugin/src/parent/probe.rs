@@ -10,7 +10,10 @@ use std::{
 
 use phenotype_api::{FitnessManifest, Manifest};
 
-use super::{probe_cache::ProbeCache, HostProcess, Isolation, LOAD_DEADLINE};
+use super::{
+    probe_cache::{ProbeCache, Version},
+    HostProcess, Isolation, LOAD_DEADLINE,
+};
 use crate::{
     protocol::{Attachments, Reply},
     LoadError, LoadErrorKind,
@@ -65,24 +68,25 @@ fn crashed(file: &Path, reason: String) -> LoadError {
 /// manifest comes from [`super::probe_cache`].
 pub fn probe_all(isolation: &Isolation, files: &[PathBuf]) {
     let mut disk = ProbeCache::open(isolation);
-    let mut results: Vec<(PathBuf, Option<Stamp>, Result<Probed, LoadError>)> = Vec::new();
+    let mut results: Vec<(PathBuf, Option<Version>, Result<Probed, LoadError>)> = Vec::new();
     let mut missing: Vec<&PathBuf> = Vec::new();
     for f in files {
         match disk.as_ref().and_then(|c| c.get(f)) {
-            Some(probed) => results.push((f.clone(), Stamp::of(f), Ok(probed))),
+            Some(probed) => results.push((f.clone(), Version::of(f), Ok(probed))),
             None => missing.push(f),
         }
     }
-    let fresh: Vec<(PathBuf, Option<Stamp>, Result<Probed, LoadError>)> = thread::scope(|scope| {
-        let running: Vec<_> = missing
-            .iter()
-            .map(|&f| (f, scope.spawn(|| probe_now(isolation, f))))
-            .collect();
-        running
-            .into_iter()
-            .filter_map(|(f, h)| h.join().ok().map(|r| (f.clone(), Stamp::of(f), r)))
-            .collect()
-    });
+    let fresh: Vec<(PathBuf, Option<Version>, Result<Probed, LoadError>)> =
+        thread::scope(|scope| {
+            let running: Vec<_> = missing
+                .iter()
+                .map(|&f| (f, scope.spawn(|| probe_now(isolation, f))))
+                .collect();
+            running
+                .into_iter()
+                .filter_map(|(f, h)| h.join().ok().map(|r| (f.clone(), Version::of(f), r)))
+                .collect()
+        });
     if let Some(mut disk) = disk.take() {
         for (file, _, result) in &fresh {
             if let Ok(probed) = result {
@@ -101,27 +105,16 @@ pub fn probe_all(isolation: &Isolation, files: &[PathBuf]) {
     }
 }
 
-/// What identifies a version of a file: its length and modification time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Stamp(u64, Option<std::time::SystemTime>);
-
-impl Stamp {
-    fn of(file: &Path) -> Option<Self> {
-        let m = std::fs::metadata(file).ok()?;
-        Some(Self(m.len(), m.modified().ok()))
-    }
-}
-
 /// Results of [`probe_all`], by file and version.
 #[allow(clippy::type_complexity)]
-static PROBED: Mutex<Vec<(PathBuf, Stamp, Result<Probed, LoadError>)>> = Mutex::new(Vec::new());
+static PROBED: Mutex<Vec<(PathBuf, Version, Result<Probed, LoadError>)>> = Mutex::new(Vec::new());
 
 /// Loads `file` in a child process and returns its manifest, or the load
 /// error (the plugin's own, or how the child crashed or hung), within
 /// [`LOAD_DEADLINE`]. A result [`probe_all`] found for this version of the
 /// file is used once instead.
 pub fn probe(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
-    let stamp = Stamp::of(file);
+    let stamp = Version::of(file);
     {
         let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(k) = cache

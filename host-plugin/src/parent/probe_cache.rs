@@ -39,8 +39,9 @@ const FORMAT: u32 = 1;
 /// dropped first): a test suite's scratch folders must not grow it forever.
 const MAX_ENTRIES: usize = 256;
 
-/// A version of a file: its length and modification time (seconds and
-/// nanoseconds since 1970), or nothing when it cannot be read.
+/// What identifies a version of a file: its length and modification time
+/// (seconds and nanoseconds since 1970). The probes of this run are kept
+/// by it too ([`super::probe`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub(super) struct Version {
     len: u64,
@@ -49,7 +50,7 @@ pub(super) struct Version {
 }
 
 impl Version {
-    /// `file`'s version now.
+    /// `file`'s version now, or `None` when it cannot be read.
     pub(super) fn of(file: &Path) -> Option<Self> {
         let m = fs::metadata(file).ok()?;
         let since = m.modified().ok()?.duration_since(UNIX_EPOCH).ok()?;

@@ -28,8 +28,10 @@ fn main() {
         (Duration::ZERO, Duration::ZERO, Duration::ZERO, 0u32);
     let mut bytes = 0;
     let (mut commands, mut points) = (0, 0);
+    // One list per window, cleared and refilled each frame, as the stage
+    // keeps them.
+    let mut lists: Vec<DrawList> = swarms.iter().map(|_| DrawList::new()).collect();
     let start = Instant::now();
-    let mut list = DrawList::new();
     while start.elapsed() < Duration::from_secs(3) {
         let t = Instant::now();
         for s in &mut swarms {
@@ -37,13 +39,11 @@ fn main() {
         }
         let t2 = Instant::now();
         (commands, points, bytes) = (0, 0, 0);
-        let mut lists = Vec::with_capacity(swarms.len());
-        for s in &swarms {
+        for (s, list) in swarms.iter().zip(&mut lists) {
             list.clear();
-            s.draw(&mut list);
+            s.draw(list);
             commands += list.commands().len();
             points += list.points().len();
-            lists.push(list.clone());
         }
         let t3 = Instant::now();
         for l in &lists {
