@@ -31,9 +31,9 @@ pub struct Pose {
     /// angle is its rest turned by its swing, so a step needs the swing's
     /// sine and cosine only ([`swing_sin_cos`]).
     rests: Vec<[(f32, f32); 2]>,
-    /// Per limb whose joint never moves (no swing in use), its joint's
-    /// rotation at rest, computed once: a step only composes it.
-    still: Vec<Option<Mat3A>>,
+    /// Per limb, whether its joint moves (a swing in use); a still joint
+    /// keeps its rest's sines and cosines, and a step only composes them.
+    moves: Vec<bool>,
 }
 
 impl Pose {
@@ -62,25 +62,17 @@ impl Pose {
                     [yaw, libm::sincosf(l.pitch)]
                 })
                 .collect(),
-            still: Vec::new(),
-        };
-        pose.still = plan
-            .limbs()
-            .iter()
-            .zip(&pose.rests)
-            .map(|(l, &[yaw, pitch])| {
-                let moves = match plan.dim() {
+            moves: plan
+                .limbs()
+                .iter()
+                .map(|l| match plan.dim() {
                     Dim::Planar => l.pitch_motion.amplitude != 0.0,
                     Dim::Spatial => {
                         l.pitch_motion.amplitude != 0.0 || l.yaw_motion.amplitude != 0.0
                     }
-                };
-                // The same arithmetic as a step's with no swing (sin 0,
-                // cos 1), so the figure moves exactly as before.
-                let rest = (0.0, 1.0);
-                (!moves).then(|| joint_rotation(turned(yaw, rest), turned(pitch, rest)))
-            })
-            .collect();
+                })
+                .collect(),
+        };
         pose.solve(plan, 0.0);
         pose
     }
@@ -99,7 +91,7 @@ impl Pose {
             .min(self.phases.len())
             .min(self.rests.len())
             .min(self.mids.len())
-            .min(self.still.len())
+            .min(self.moves.len())
             .min(self.nodes.len().saturating_sub(1));
         if let Some(root) = self.nodes.first_mut() {
             *root = Vec3::ZERO;
@@ -107,21 +99,21 @@ impl Pose {
         let mut com = Vec3::ZERO;
         let mut mass = 0.0;
         for (i, limb) in limbs.iter().enumerate().take(n) {
-            let joint = match self.still[i] {
-                Some(rest) => rest,
-                None => {
-                    let [yaw_phase, pitch_phase] = self.phases[i];
-                    let yaw_swing = match dim {
-                        Dim::Planar => 0.0,
-                        Dim::Spatial => limb.yaw_motion.at_clock(&clock, yaw_phase),
-                    };
-                    let pitch_swing = limb.pitch_motion.at_clock(&clock, pitch_phase);
-                    // sin and cos of rest + swing (in 2D the yaw's rest is 0
-                    // and its swing 0: sin 0, cos 1).
-                    let [yaw_rest, pitch_rest] = self.rests[i];
-                    let [yaw_turn, pitch_turn] = swing_sin_cos(yaw_swing, pitch_swing);
-                    joint_rotation(turned(yaw_rest, yaw_turn), turned(pitch_rest, pitch_turn))
-                }
+            let [yaw_rest, pitch_rest] = self.rests[i];
+            let (yaw, pitch) = if self.moves[i] {
+                let [yaw_phase, pitch_phase] = self.phases[i];
+                let yaw_swing = match dim {
+                    Dim::Planar => 0.0,
+                    Dim::Spatial => limb.yaw_motion.at_clock(&clock, yaw_phase),
+                };
+                let pitch_swing = limb.pitch_motion.at_clock(&clock, pitch_phase);
+                // sin and cos of rest + swing (in 2D the yaw's rest is 0
+                // and its swing 0: sin 0, cos 1).
+                let [yaw_turn, pitch_turn] = swing_sin_cos(yaw_swing, pitch_swing);
+                (turned(yaw_rest, yaw_turn), turned(pitch_rest, pitch_turn))
+            } else {
+                // A still joint: its rest (turned by sin 0, cos 1 exactly).
+                (yaw_rest, pitch_rest)
             };
             let parent = limb
                 .parent
@@ -130,11 +122,15 @@ impl Pose {
             // Hierarchical: a child's frame is its parent's frame turned by
             // the child's own joint (yaw about y, then pitch about z), so a
             // turning joint carries its subtree.
-            let mut frame = parent * joint;
-            if dim == Dim::Planar {
-                // Exactly in the plane (0 already, but possibly -0).
-                frame.x_axis.z = 0.0;
-            }
+            let frame = match dim {
+                Dim::Planar => {
+                    let mut frame = pitched(&parent, pitch);
+                    // Exactly in the plane (0 already, but possibly -0).
+                    frame.x_axis.z = 0.0;
+                    frame
+                }
+                Dim::Spatial => turned_frame(&parent, yaw, pitch),
+            };
             let start = self.nodes[plan.start_node(i)];
             let end = start + Vec3::from(frame.x_axis) * limb.length;
             self.frames[i] = frame;
@@ -201,15 +197,27 @@ fn turned((s0, c0): (f32, f32), (s, c): (f32, f32)) -> (f32, f32) {
     (s0 * c + c0 * s, c0 * c - s0 * s)
 }
 
-/// The rotation of a joint from the sines and cosines of its yaw and pitch:
-/// yaw about y, then pitch about z (`Ry(yaw) Rz(pitch)`, written out). In
-/// 2D the yaw is 0 and only the pitch turns (about z).
-fn joint_rotation((sy, cy): (f32, f32), (sp, cp): (f32, f32)) -> Mat3A {
+/// `parent` turned by a joint from the sines and cosines of its yaw and
+/// pitch: yaw about y, then pitch about the new z (`parent · Ry(yaw) ·
+/// Rz(pitch)`). The products and sums of building the joint's matrix and
+/// multiplying by it, in the same order, so the figures move bit for bit as
+/// they did when it was built.
+fn turned_frame(parent: &Mat3A, (sy, cy): (f32, f32), (sp, cp): (f32, f32)) -> Mat3A {
+    let [x, y, z] = [parent.x_axis, parent.y_axis, parent.z_axis];
     Mat3A::from_cols(
-        Vec3A::new(cy * cp, sp, -sy * cp),
-        Vec3A::new(-cy * sp, cp, sy * sp),
-        Vec3A::new(sy, 0.0, cy),
+        x * (cy * cp) + y * sp + z * (-sy * cp),
+        x * (-cy * sp) + y * cp + z * (sy * sp),
+        x * sy + y * 0.0 + z * cy,
     )
+}
+
+/// `parent` turned by a pitch alone, about its z axis (`parent · Rz(pitch)`):
+/// a 2D joint, whose yaw is 0. [`turned_frame`] without its terms in the
+/// yaw's sine, which are zero (the results differ at most in the sign of a
+/// zero), and a third of its work.
+fn pitched(parent: &Mat3A, (sp, cp): (f32, f32)) -> Mat3A {
+    let [x, y, z] = [parent.x_axis, parent.y_axis, parent.z_axis];
+    Mat3A::from_cols(x * cp + y * sp, x * (-sp) + y * cp, z)
 }
 
 #[cfg(test)]
@@ -267,7 +275,7 @@ mod tests {
         let a = p
             .add(Limb::new(None, 1.0, 0.2, 0.1).pitching(Sine::new(0.6, Ratio::One, 0.4)))
             .unwrap();
-        // Still: its rotation is computed once, at rest.
+        // Still: it keeps its rest's sines and cosines.
         p.add(Limb::new(Some(a), 0.7, 0.3, -0.5)).unwrap();
         let mut pose = Pose::new(&p);
         let relative = |pose: &Pose| {
@@ -275,7 +283,11 @@ mod tests {
             parent.transpose() * Mat3::from(pose.frames[1])
         };
         let rest = relative(&pose);
-        let expected = Mat3::from(joint_rotation(libm::sincosf(0.3), libm::sincosf(-0.5)));
+        let expected = Mat3::from(turned_frame(
+            &Mat3A::IDENTITY,
+            libm::sincosf(0.3),
+            libm::sincosf(-0.5),
+        ));
         assert!(rest.abs_diff_eq(expected, 1e-6), "{rest:?}");
         for t in [0.1, 0.37, 0.9] {
             pose.solve(&p, t);
