@@ -201,7 +201,9 @@ fn turned((s0, c0): (f32, f32), (s, c): (f32, f32)) -> (f32, f32) {
 /// pitch: yaw about y, then pitch about the new z (`parent · Ry(yaw) ·
 /// Rz(pitch)`). The products and sums of building the joint's matrix and
 /// multiplying by it, in the same order, so the figures move bit for bit as
-/// they did when it was built.
+/// they did when it was built. (As two plane rotations it would cost a
+/// third less but round differently, and the walkers' evolution is chaotic:
+/// that re-rolls every gait report seed, see the README's gait section.)
 fn turned_frame(parent: &Mat3A, (sy, cy): (f32, f32), (sp, cp): (f32, f32)) -> Mat3A {
     let [x, y, z] = [parent.x_axis, parent.y_axis, parent.z_axis];
     Mat3A::from_cols(
