@@ -78,29 +78,32 @@ pub fn probe_all(isolation: &Isolation, files: &[PathBuf]) {
     }
     let fresh: Vec<(PathBuf, Option<Version>, Result<Probed, LoadError>)> =
         thread::scope(|scope| {
+            // Each file's version is taken before its probe: a file replaced
+            // while it was probed is then kept under its old version, and
+            // probed again next time, never listed with the old manifest.
             let running: Vec<_> = missing
                 .iter()
-                .map(|&f| (f, scope.spawn(|| probe_now(isolation, f))))
+                .map(|&f| (f, Version::of(f), scope.spawn(|| probe_now(isolation, f))))
                 .collect();
             running
                 .into_iter()
-                .filter_map(|(f, h)| h.join().ok().map(|r| (f.clone(), Version::of(f), r)))
+                .filter_map(|(f, v, h)| h.join().ok().map(|r| (f.clone(), v, r)))
                 .collect()
         });
     if let Some(mut disk) = disk.take() {
-        for (file, _, result) in &fresh {
-            if let Ok(probed) = result {
-                disk.put(file, probed);
+        for (file, version, result) in &fresh {
+            if let (Ok(probed), Some(version)) = (result, version) {
+                disk.put(file, *version, probed);
             }
         }
         disk.save();
     }
     results.extend(fresh);
     let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
-    for (file, stamp, result) in results {
-        if let Some(stamp) = stamp {
+    for (file, version, result) in results {
+        if let Some(version) = version {
             cache.retain(|(f, _, _)| f != &file);
-            cache.push((file, stamp, result));
+            cache.push((file, version, result));
         }
     }
 }
@@ -114,12 +117,12 @@ static PROBED: Mutex<Vec<(PathBuf, Version, Result<Probed, LoadError>)>> = Mutex
 /// [`LOAD_DEADLINE`]. A result [`probe_all`] found for this version of the
 /// file is used once instead.
 pub fn probe(isolation: &Isolation, file: &Path) -> Result<Probed, LoadError> {
-    let stamp = Version::of(file);
+    let version = Version::of(file);
     {
         let mut cache = PROBED.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(k) = cache
             .iter()
-            .position(|(f, s, _)| f == file && Some(*s) == stamp)
+            .position(|(f, v, _)| f == file && Some(*v) == version)
         {
             return cache.swap_remove(k).2;
         }

@@ -157,9 +157,10 @@ impl ProbeCache {
         }
     }
 
-    /// Keeps what a fresh probe of `file` found (a load error is not kept).
-    pub(super) fn put(&mut self, file: &Path, probed: &Probed) {
-        let (Ok(file), Some(version)) = (fs::canonicalize(file), Version::of(file)) else {
+    /// Keeps what a fresh probe of `file`, at `version` (taken before the
+    /// probe), found (a load error is not kept).
+    pub(super) fn put(&mut self, file: &Path, version: Version, probed: &Probed) {
+        let Ok(file) = fs::canonicalize(file) else {
             return;
         };
         let reply = match probed {

@@ -255,17 +255,19 @@ const TARGETS: [&str; 7] = [
 
 impl Run {
     /// Per target of [`TARGETS`], whether this run misses it (a target the
-    /// species is not held to is never missed).
+    /// species is not held to is never missed). Written as what meets each,
+    /// negated, so that a figure the log gives as NaN misses.
     fn misses(&self, w: &Walker) -> [bool; TARGETS.len()] {
         [
-            self.travel < 3.0,
-            self.flip > 1.0,
-            w.head_up && self.head_up < 0.6,
-            self.slip > 0.25,
-            self.stepping < 0.5,
-            self.drag > 0.1,
-            w.front && !self.heading.is_some_and(|h| h >= 0.7),
+            self.travel >= 3.0,
+            self.flip <= 1.0,
+            !w.head_up || self.head_up >= 0.6,
+            self.slip <= 0.25,
+            self.stepping >= 0.5,
+            self.drag <= 0.1,
+            !w.front || self.heading.is_some_and(|h| h >= 0.7),
         ]
+        .map(|meets| !meets)
     }
 
     fn passes(&self, w: &Walker) -> bool {
