@@ -123,8 +123,7 @@ fn main() {
         cells: 1296,
         batch: 100,
         operator: Default::default(),
-        exploit: cet::explore::DEFAULT_EXPLOIT,
-        adaptive: false,
+        exploit: Default::default(),
     };
     explore(&engine, dynamic, &settings, budget, None, |_, _| true).expect("tree explores");
     let explore_rate = 2000.0 / start.elapsed().as_secs_f64();

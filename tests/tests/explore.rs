@@ -70,6 +70,21 @@ fn the_archive_is_the_same_on_any_thread_count_and_its_coverage_grows() {
         "auto, other threads"
     );
     assert_ne!(adaptive, text, "the adaptive share moved from 0.5");
+    // So is a share on a line from 0.9 to 0.3, and it breeds otherwise.
+    let (f, g) = (p.join("f.toml"), p.join("g.toml"));
+    for (out, threads) in [(&f, "1"), (&g, "2")] {
+        let mut line = common.to_vec();
+        line.extend(["--seed", "3", "--threads", threads, "--exploit", "0.9..0.3"]);
+        line.extend(["--out", arg(out)]);
+        run(p, &line);
+    }
+    let line = std::fs::read_to_string(&f).unwrap();
+    assert_eq!(
+        line,
+        std::fs::read_to_string(&g).unwrap(),
+        "a line, other threads"
+    );
+    assert_ne!(line, text, "a line from 0.9 to 0.3 is not 0.5 throughout");
 
     let (header, rows) = cet_e2e::read_log(&log);
     assert_eq!(
@@ -223,7 +238,11 @@ fn bad_flags_get_clear_errors() {
         ),
         (
             vec!["--species", "albers", "--exploit", "1.5"],
-            "--exploit 1.5: expected a share from 0 to 1, or auto",
+            "--exploit `1.5`: expected a share from 0 to 1, a line FROM..TO of two, or auto",
+        ),
+        (
+            vec!["--species", "albers", "--exploit", "0.9..2"],
+            "--exploit `0.9..2`: expected a share from 0 to 1",
         ),
     ] {
         let mut all = vec!["--plugins-only", "--plugins", arg(dir.path()), "explore"];

@@ -43,10 +43,11 @@ pub struct ExploreArgs {
     pub operator: String,
     /// The share of each batch bred as the GA breeds, from its last
     /// generation and the archive's best; the rest spreads by the operator
-    /// (0: plain MAP-Elites). `auto`: start at the default and move it,
-    /// batch by batch, towards the part whose candidates the archive takes
-    /// more often.
-    #[arg(long, default_value = "0.5", value_name = "SHARE|auto")]
+    /// (0: plain MAP-Elites). `FROM..TO` (e.g. `0.9..0.3`): a straight
+    /// line from one share at the first evaluation to the other at the
+    /// last. `auto`: start at the default and move it, batch by batch,
+    /// towards the part whose candidates the archive takes more often.
+    #[arg(long, default_value = "0.5", value_name = "SHARE|FROM..TO|auto")]
     pub exploit: String,
     /// The options every evaluating run shares.
     #[command(flatten)]
@@ -112,23 +113,13 @@ pub(super) fn explore(catalog: &Catalog, args: &ExploreArgs) -> Result<ExitCode,
     let mut log_error = None;
     let operator =
         crate::explore::Operator::parse(&args.operator).map_err(|e| format!("--operator: {e}"))?;
-    let adaptive = args.exploit == "auto";
     let budget = Budget {
         evaluations: args.evaluations,
         cells: args.cells,
         batch: args.batch,
         operator,
-        exploit: match args.exploit.parse::<f32>() {
-            Ok(share) if (0.0..=1.0).contains(&share) => share,
-            _ if adaptive => crate::explore::DEFAULT_EXPLOIT,
-            _ => {
-                return Err(format!(
-                    "--exploit {}: expected a share from 0 to 1, or auto",
-                    args.exploit
-                ))
-            }
-        },
-        adaptive,
+        exploit: crate::explore::Share::parse(&args.exploit)
+            .map_err(|e| format!("--exploit {e}"))?,
     };
     let outcome = explore(&engine, &species, &settings, budget, init, |p, _| {
         bar.set_position(p.evaluations as u64);

@@ -98,12 +98,77 @@ pub struct Budget {
     /// weights, crossover, mutation, no elitism), every child offered to
     /// the archive too. It climbs one kind of behaviour as far as a GA
     /// would while the rest of the batch spreads.
-    pub exploit: f32,
-    /// Whether the share moves from batch to batch towards the part of
-    /// the batch whose candidates the archive takes more often (each
+    pub exploit: Share,
+}
+
+/// How the GA share of each batch is set (see [`Budget::exploit`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Share {
+    /// The same share of every batch, 0 to 1.
+    Fixed(f32),
+    /// A straight line from `from` at the first evaluation to `to` at the
+    /// budget's last: `0.9..0.3` climbs first and spreads more as the
+    /// archive fills (Vertebrates and stick figure 2D with travel alone,
+    /// seeds 1-5: the best rose from 0.79 and 0.90 of the GA's to 0.97 and
+    /// 1.08, with 2% fewer cells; see the README's explore section).
+    Line {
+        /// The share of the first batches.
+        from: f32,
+        /// The share the last batch reaches.
+        to: f32,
+    },
+    /// Starts at the value and moves from batch to batch towards the part
+    /// of the batch whose candidates the archive takes more often (each
     /// part's share of new or better elites per candidate, smoothed over
-    /// batches, between [`ADAPTIVE_RANGE`]'s ends), starting at `exploit`.
-    pub adaptive: bool,
+    /// batches, between [`ADAPTIVE_RANGE`]'s ends).
+    Adaptive(f32),
+}
+
+impl Default for Share {
+    /// [`DEFAULT_EXPLOIT`] of every batch.
+    fn default() -> Self {
+        Share::Fixed(DEFAULT_EXPLOIT)
+    }
+}
+
+impl Share {
+    /// Reads `cet explore --exploit`: a share (`0.5`), a line (`0.9..0.3`)
+    /// or `auto` (adaptive from [`DEFAULT_EXPLOIT`]). Shares are 0 to 1.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let share = |t: &str| match t.trim().parse::<f32>() {
+            Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+            _ => Err(format!(
+                "`{text}`: expected a share from 0 to 1, a line FROM..TO of two, or auto"
+            )),
+        };
+        if text == "auto" {
+            return Ok(Share::Adaptive(DEFAULT_EXPLOIT));
+        }
+        match text.split_once("..") {
+            Some((from, to)) => Ok(Share::Line {
+                from: share(from)?,
+                to: share(to)?,
+            }),
+            None => share(text).map(Share::Fixed),
+        }
+    }
+
+    /// The share where the run starts.
+    fn start(self) -> f32 {
+        match self {
+            Share::Fixed(s) | Share::Adaptive(s) | Share::Line { from: s, .. } => s.clamp(0.0, 1.0),
+        }
+    }
+
+    /// A line's share once `done` of `all` evaluations are made; `None`
+    /// for the others, whose share is the last one.
+    fn on_line(self, done: usize, all: usize) -> Option<f32> {
+        let Share::Line { from, to } = self else {
+            return None;
+        };
+        let along = (done as f64 / all.max(1) as f64).clamp(0.0, 1.0) as f32;
+        Some((from + (to - from) * along).clamp(0.0, 1.0))
+    }
 }
 
 /// The least and the most an adaptive GA share may take of a batch.
@@ -175,9 +240,9 @@ pub fn explore(
     let mut batch_number = 0u32;
     // The GA share's last generation and its scores.
     let mut climbers_last: Option<(Population, Vec<Option<f32>>)> = None;
-    let mut share = budget.exploit.clamp(0.0, 1.0);
+    let mut share = budget.exploit.start();
     // The smoothed share of each part's candidates that the archive took
-    // (GA share, spreading share), for `Budget::adaptive`.
+    // (GA share, spreading share), for `Share::Adaptive`.
     let mut success: Option<(f32, f32)> = None;
     while done < budget.evaluations {
         // The first batch is the whole --init file, if there is one.
@@ -186,6 +251,9 @@ pub fn explore(
             _ => budget.batch,
         };
         let size = wanted.min(budget.evaluations - done);
+        if let Some(s) = budget.exploit.on_line(done, budget.evaluations) {
+            share = s;
+        }
         // The GA share of this batch (all of the first: a GA's first
         // generation is all random).
         let climbing = if batch_number == 0 {
@@ -286,7 +354,7 @@ pub fn explore(
             });
             taken[usize::from(k >= climbing)] += usize::from(took);
         }
-        if budget.adaptive && batch_number > 0 {
+        if matches!(budget.exploit, Share::Adaptive(_)) && batch_number > 0 {
             let rate = |n: usize, of: usize| n as f32 / of.max(1) as f32;
             let now = (rate(taken[0], climbing), rate(taken[1], size - climbing));
             let (ga, spread) = match success {
@@ -485,5 +553,24 @@ mod tests {
         assert_eq!(climbers(0.3, 100), 30);
         assert_eq!(climbers(0.5, 7), 4);
         assert_eq!(climbers(2.0, 10), 10);
+    }
+
+    #[test]
+    fn a_share_reads_as_a_number_a_line_or_auto_and_a_line_runs_from_end_to_end() {
+        assert_eq!(Share::parse("0.5"), Ok(Share::Fixed(0.5)));
+        assert_eq!(Share::parse("auto"), Ok(Share::Adaptive(DEFAULT_EXPLOIT)));
+        let line = Share::parse("0.9..0.3").expect("a line");
+        assert_eq!(line, Share::Line { from: 0.9, to: 0.3 });
+        for bad in ["1.5", "0.9..", "..0.3", "0.2..1.1", "half", ""] {
+            let e = Share::parse(bad).expect_err(bad);
+            assert!(e.contains(&format!("`{bad}`")), "{e}");
+        }
+        assert_eq!(line.start(), 0.9);
+        assert_eq!(line.on_line(0, 6000), Some(0.9));
+        let middle = line.on_line(3000, 6000).expect("on the line");
+        assert!((middle - 0.6).abs() < 1e-6, "{middle}");
+        assert!((line.on_line(6000, 6000).expect("end") - 0.3).abs() < 1e-6);
+        assert_eq!(Share::Fixed(0.5).on_line(3000, 6000), None);
+        assert_eq!(Share::Adaptive(0.5).on_line(3000, 6000), None);
     }
 }

@@ -167,8 +167,7 @@ impl Session {
                 cells: 1296,
                 batch: 100,
                 operator: crate::explore::Operator::default(),
-                exploit: crate::explore::DEFAULT_EXPLOIT,
-                adaptive: false,
+                exploit: Default::default(),
             };
             let _ = crate::explore::explore(&engine, &species, &settings, budget, None, |p, a| {
                 r.report((*p, a.clone())) && !r.stopped()

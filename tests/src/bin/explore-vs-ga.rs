@@ -4,6 +4,7 @@
 //! ```sh
 //! cargo run --release -p cet-e2e --bin explore-vs-ga -- [--species ID]... [--seeds 1-5]
 //!     [--evaluations 6000] [--variant iso-line-dd:0.5,ga:0] [--weighting default,first]
+//!     (a variant is OPERATOR:SHARE or OPERATOR:SHARE:BATCH)
 //! ```
 //!
 //! For each species, weighting and seed it runs the real `cet explore`
@@ -35,8 +36,8 @@ struct Options {
     species: Vec<String>,
     seeds: Vec<u64>,
     evaluations: usize,
-    /// (operator, exploit share) per variant.
-    variants: Vec<(String, String)>,
+    /// (operator, exploit share, batch if not the default) per variant.
+    variants: Vec<(String, String, Option<String>)>,
     weightings: Vec<String>,
 }
 
@@ -46,8 +47,8 @@ fn options() -> Result<Options, String> {
         seeds: (1..=5).collect(),
         evaluations: 6000,
         variants: vec![
-            ("iso-line-dd".into(), "0.5".into()),
-            ("ga".into(), "0".into()),
+            ("iso-line-dd".into(), "0.5".into(), None),
+            ("ga".into(), "0".into(), None),
         ],
         weightings: vec!["default".into(), "first".into()],
     };
@@ -66,9 +67,12 @@ fn options() -> Result<Options, String> {
             "--variant" => {
                 o.variants = list(value()?)
                     .into_iter()
-                    .map(|v| match v.split_once(':') {
-                        Some((op, share)) => Ok((op.to_owned(), share.to_owned())),
-                        None => Err(format!("--variant `{v}`: expected OPERATOR:SHARE")),
+                    .map(|v| match v.split(':').collect::<Vec<_>>()[..] {
+                        [op, share] => Ok((op.to_owned(), share.to_owned(), None)),
+                        [op, share, batch] => {
+                            Ok((op.to_owned(), share.to_owned(), Some(batch.to_owned())))
+                        }
+                        _ => Err(format!("--variant `{v}`: expected OPERATOR:SHARE[:BATCH]")),
                     })
                     .collect::<Result<_, _>>()?
             }
@@ -177,10 +181,11 @@ fn main() -> Result<(), String> {
         "{:<12} {:<8} {:>4} {:>8}",
         "species", "weights", "seed", "GA best"
     );
-    for (op, share) in &o.variants {
+    for (op, share, batch) in &o.variants {
+        let batch = batch.as_ref().map(|b| format!(":{b}")).unwrap_or_default();
         print!(
             " {:>16} {:>6} {:>6}",
-            format!("{op}:{share} best"),
+            format!("{op}:{share}{batch} best"),
             "ratio",
             "cells"
         );
@@ -226,12 +231,15 @@ fn main() -> Result<(), String> {
                     .into_iter()
                     .fold(f64::NEG_INFINITY, f64::max);
                 print!("{species:<12} {weighting:<8} {seed:>4} {ga_best:>8.3}");
-                for (k, (op, share)) in o.variants.iter().enumerate() {
+                for (k, (op, share, batch)) in o.variants.iter().enumerate() {
                     let log = scratch.path().join("explore.csv");
                     let mut args = common("explore");
                     args.extend(["--evaluations".into(), o.evaluations.to_string()]);
                     args.extend(["--operator".into(), op.clone()]);
                     args.extend(["--exploit".into(), share.clone()]);
+                    if let Some(b) = batch {
+                        args.extend(["--batch".into(), b.clone()]);
+                    }
                     args.extend([
                         "--out".into(),
                         scratch.path().join("ex.toml").display().to_string(),
