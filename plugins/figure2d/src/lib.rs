@@ -52,8 +52,15 @@ pub const MAX_KNEE_DEGREES: f32 = 40.0;
 /// of the range, and the fastest bounders rock (with the gait terms
 /// weighed and `Params::planted`, seeds 1-20: 10 meet every target of
 /// issue 22 at 0.6 to 1.3 Hz, 4 at 0.6 to 1.6 Hz, where mean flip ended
-/// 1.02 to 1.10 turns on 12).
-pub const FREQUENCY: (f32, f32) = (0.6, 1.3);
+/// 1.02 to 1.10 turns on 12). Since version 1.4.0, 0.6 to 1.2 Hz: most
+/// runs that missed were fast walkers rocking just over a turn of flip,
+/// and a slower top keeps them under it (gait report, held-out seeds
+/// 21-100 and 101-200: 65 of 80 and 83 of 100 meet every target, against
+/// 61 and 72 at 0.6 to 1.3 Hz: flip missed on 3 and 3 against 14 and
+/// 21, a slow population or a sliding best on a few more). Raising the
+/// bottom too (0.8 to 1.2 Hz: 70 and 84) halved the runs that learnt a
+/// bobbing gesture (14 of seeds 1-30 against 24; 22 here).
+pub const FREQUENCY: (f32, f32) = (0.6, 1.2);
 
 /// The default fitness weights: travel, head-up 0.5, gesture, flip 3.5,
 /// head bumps 0.05, and the gait terms: foot slip 1 (a unit of sliding
@@ -197,8 +204,10 @@ impl Species for Figure2d {
 
     fn manifest() -> Manifest {
         // 1.3.0: the gesture is judged on the ground, not in the view that
-        // follows the figure (`Figure::head_for_gesture`).
-        Manifest::new("figure2d", "Stick figure 2D", "1.3.0")
+        // follows the figure (`Figure::head_for_gesture`). 1.4.0: the base
+        // frequency spans 0.6 to 1.2 Hz (it was 0.6 to 1.3), so a stored
+        // frequency gene plays another rhythm.
+        Manifest::new("figure2d", "Stick figure 2D", "1.4.0")
             .explanation(&format!(
                 "The simplest of the articulated figures: a stick figure of five limbs, a torso \
                  with the head on top and two legs of two segments each, seen from the side. Its \
@@ -407,11 +416,12 @@ mod tests {
     }
 
     /// Seed 7's best after 30 generations of 100 at the default weights
-    /// (version 1.2.0, genes rounded to three places): hips almost still,
-    /// knees kicking, it bounds along upright on both feet.
+    /// (version 1.2.0, genes rounded to three places; its 1.176 Hz is
+    /// 0.960 of 1.4.0's range): hips almost still, knees kicking, it bounds
+    /// along upright on both feet.
     fn bounder() -> Vec<f32> {
         vec![
-            0.823, 0.010, 0.064, 0.802, 0.048, 0.798, 0.658, 0.090, 0.757, 0.142, 0.955, 0.856,
+            0.960, 0.010, 0.064, 0.802, 0.048, 0.798, 0.658, 0.090, 0.757, 0.142, 0.955, 0.856,
             0.194, 0.692, 0.846,
         ]
     }
