@@ -53,6 +53,15 @@ pub const LENGTH: (f32, f32) = (0.2, 0.7);
 /// The largest joint swing, radians either side of rest (60 degrees).
 pub const MAX_AMPLITUDE: f32 = std::f32::consts::PI / 3.0;
 
+/// The base frequency's range, Hz. Since version 2.4.0 0.8 to 1.5 Hz: the
+/// shared range's slow half (0.3 to 1.5 Hz before) left populations that
+/// had not found a stride by generation 30 (gait report, held-out seeds
+/// 21-100 and 101-200: 59 of 80 and 65 of 100 meet every target, against
+/// 50 and 59; mean travel missed on 13 and 24 against 24 and 33, the
+/// best's slip on 2 and 11 against 7 and 5; 0.6 to 1.5 Hz 54 of 80, 1.0 to
+/// 1.5 54, 0.8 to 1.8 52).
+pub const FREQUENCY: (f32, f32) = (0.8, 1.5);
+
 /// The default fitness weights: as the shared defaults, with a turn of the
 /// body costing five units of travel. Many legs make fast runners that rock
 /// as they go: at the shared weight 1 evolution bred rockers turning more
@@ -128,7 +137,7 @@ pub static SLOTS: Declared<Slots> = Declared::new(|d| Slots {
         GeneInfo::integer("segments", "Leg limbs", 1, MAX_SEGMENTS as i32)
             .doc("How many limbs make each leg: 1 a stilt, 2 a thigh and a shin, 3 a foot too"),
     ),
-    frequency: d.gene(articulated::frequency_gene("every joint")),
+    frequency: d.gene(articulated::frequency_gene_over("every joint", FREQUENCY)),
     torso_length: d.gene(length_gene(
         "torso-length",
         "Torso length",
@@ -271,11 +280,12 @@ impl Species for Figure2dMorph {
 
     fn manifest() -> Manifest {
         // 2.3.0: the gesture is judged on the ground, not in the view that
-        // follows the figure (`Figure::head_for_gesture`).
+        // follows the figure (`Figure::head_for_gesture`). 2.4.0: the base
+        // frequency spans 0.8 to 1.5 Hz ([`FREQUENCY`]; it was 0.3 to 1.5).
         Manifest::new(
             "figure2d-morph",
             "Stick figure 2D, variable morphology",
-            "2.3.0",
+            "2.4.0",
         )
         .explanation(&format!(
             "2D stick figures whose bodies evolve along with their motion. A torso carries \
