@@ -55,36 +55,23 @@ fn the_archive_is_the_same_on_any_thread_count_and_its_coverage_grows() {
         "same seed, other threads"
     );
     assert_ne!(text, std::fs::read_to_string(&c).unwrap(), "another seed");
-    // An adaptive GA share is as reproducible, and it moves: another archive.
-    let (d, e) = (p.join("d.toml"), p.join("e.toml"));
-    for (out, threads) in [(&d, "1"), (&e, "2")] {
-        let mut auto = common.to_vec();
-        auto.extend(["--seed", "3", "--threads", threads, "--exploit", "auto"]);
-        auto.extend(["--out", arg(out)]);
-        run(p, &auto);
+    // An adaptive GA share, and one on a line from 0.9 to 0.3, are as
+    // reproducible, and each breeds otherwise than half and half.
+    for (share, what) in [("auto", "the adaptive share"), ("0.9..0.3", "a line")] {
+        let archives: Vec<String> = ["1", "2"]
+            .into_iter()
+            .map(|threads| {
+                let out = p.join(format!("share-{threads}.toml"));
+                let mut args = common.to_vec();
+                args.extend(["--seed", "3", "--threads", threads, "--exploit", share]);
+                args.extend(["--out", arg(&out)]);
+                run(p, &args);
+                std::fs::read_to_string(&out).unwrap()
+            })
+            .collect();
+        assert_eq!(archives[0], archives[1], "{what}, other threads");
+        assert_ne!(archives[0], text, "{what} is not 0.5 throughout");
     }
-    let adaptive = std::fs::read_to_string(&d).unwrap();
-    assert_eq!(
-        adaptive,
-        std::fs::read_to_string(&e).unwrap(),
-        "auto, other threads"
-    );
-    assert_ne!(adaptive, text, "the adaptive share moved from 0.5");
-    // So is a share on a line from 0.9 to 0.3, and it breeds otherwise.
-    let (f, g) = (p.join("f.toml"), p.join("g.toml"));
-    for (out, threads) in [(&f, "1"), (&g, "2")] {
-        let mut line = common.to_vec();
-        line.extend(["--seed", "3", "--threads", threads, "--exploit", "0.9..0.3"]);
-        line.extend(["--out", arg(out)]);
-        run(p, &line);
-    }
-    let line = std::fs::read_to_string(&f).unwrap();
-    assert_eq!(
-        line,
-        std::fs::read_to_string(&g).unwrap(),
-        "a line, other threads"
-    );
-    assert_ne!(line, text, "a line from 0.9 to 0.3 is not 0.5 throughout");
 
     let (header, rows) = cet_e2e::read_log(&log);
     assert_eq!(
