@@ -44,8 +44,8 @@ pub struct ExploreArgs {
     /// The share of each batch bred as the GA breeds, from its last
     /// generation and the archive's best; the rest spreads by the operator
     /// (0: plain MAP-Elites). `FROM..TO` (e.g. `0.9..0.3`): a straight
-    /// line from one share at the first evaluation to the other at the
-    /// last. `auto`: start at the default and move it, batch by batch,
+    /// line from one share at the first evaluation towards the other as
+    /// the budget runs out. `auto`: start at the default and move it, batch by batch,
     /// towards the part whose candidates the archive takes more often.
     #[arg(long, default_value = "0.5", value_name = "SHARE|FROM..TO|auto")]
     pub exploit: String,

@@ -106,15 +106,16 @@ pub struct Budget {
 pub enum Share {
     /// The same share of every batch, 0 to 1.
     Fixed(f32),
-    /// A straight line from `from` at the first evaluation to `to` at the
-    /// budget's last: `0.9..0.3` climbs first and spreads more as the
+    /// A straight line from `from` at the first evaluation towards `to` as
+    /// the budget runs out (each batch takes the line's value where it
+    /// starts, so the last is within a batch's worth of `to`): `0.9..0.3` climbs first and spreads more as the
     /// archive fills (Vertebrates and stick figure 2D with travel alone,
     /// seeds 1-5: the best rose from 0.79 and 0.90 of the GA's to 0.97 and
     /// 1.08, with 2% fewer cells; see the README's explore section).
     Line {
         /// The share of the first batches.
         from: f32,
-        /// The share the last batch reaches.
+        /// The share the line reaches when the budget is spent.
         to: f32,
     },
     /// Starts at the value and moves from batch to batch towards the part
